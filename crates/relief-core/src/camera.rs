@@ -1,0 +1,104 @@
+//! A right-handed, Y-up camera with perspective or orthographic projection.
+
+use glam::{Mat4, Vec3};
+
+/// How view space is projected. Depth maps to [0, 1] as wgpu expects; x and y are exactly
+/// those of an OpenGL projection with the same parameters, so images line up pixel for pixel.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Projection {
+    /// `fov_y` is the vertical field of view in radians.
+    Perspective { fov_y: f32, near: f32, far: f32 },
+    /// `height` is the world-space height of the view volume; its width follows the aspect.
+    Orthographic { height: f32, near: f32, far: f32 },
+}
+
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Camera {
+    pub position: Vec3,
+    pub target: Vec3,
+    pub up: Vec3,
+    pub projection: Projection,
+}
+
+impl Camera {
+    pub fn look_at(position: Vec3, target: Vec3, projection: Projection) -> Self {
+        Self { position, target, up: Vec3::Y, projection }
+    }
+
+    /// LearnOpenGL's camera: at (0, 0, 3) looking at the origin, 45° vertical, near 0.1, far 100.
+    pub fn learnopengl() -> Self {
+        Self::look_at(
+            Vec3::new(0.0, 0.0, 3.0),
+            Vec3::ZERO,
+            Projection::Perspective { fov_y: 45f32.to_radians(), near: 0.1, far: 100.0 },
+        )
+    }
+
+    pub fn view(&self) -> Mat4 {
+        glam::camera::rh::view::look_at_mat4(self.position, self.target, self.up)
+    }
+
+    pub fn projection(&self, aspect: f32) -> Mat4 {
+        use glam::camera::rh::proj::directx;
+        match self.projection {
+            Projection::Perspective { fov_y, near, far } => {
+                directx::perspective(fov_y, aspect, near, far)
+            }
+            Projection::Orthographic { height, near, far } => {
+                let (hw, hh) = (height * aspect * 0.5, height * 0.5);
+                directx::orthographic(-hw, hw, -hh, hh, near, far)
+            }
+        }
+    }
+
+    pub fn view_projection(&self, aspect: f32) -> Mat4 {
+        self.projection(aspect) * self.view()
+    }
+
+    /// Unit vector from the camera towards what it looks at.
+    pub fn forward(&self) -> Vec3 {
+        (self.target - self.position).normalize_or(Vec3::NEG_Z)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use glam::Vec4;
+
+    #[test]
+    fn target_projects_to_the_centre_and_up_is_up() {
+        let cam = Camera::learnopengl();
+        let vp = cam.view_projection(800.0 / 600.0);
+        let c = vp * Vec4::new(0.0, 0.0, 0.0, 1.0);
+        assert!((c.x / c.w).abs() < 1e-6 && (c.y / c.w).abs() < 1e-6);
+        let z = c.z / c.w;
+        assert!((0.0..=1.0).contains(&z), "depth {z} outside wgpu's [0,1]");
+        let top = vp * Vec4::new(0.0, 0.5, 0.0, 1.0);
+        assert!(top.y / top.w > 0.0, "+Y must be up on screen");
+        let right = vp * Vec4::new(0.5, 0.0, 0.0, 1.0);
+        assert!(right.x / right.w > 0.0, "+X must be right on screen");
+    }
+
+    #[test]
+    fn perspective_matches_opengl_in_x_and_y() {
+        // gluPerspective's x scale is f/aspect, y scale f, with f = 1/tan(fov/2).
+        let cam = Camera::learnopengl();
+        let p = cam.projection(2.0);
+        let f = 1.0 / (22.5f32.to_radians()).tan();
+        assert!((p.x_axis.x - f / 2.0).abs() < 1e-5);
+        assert!((p.y_axis.y - f).abs() < 1e-5);
+    }
+
+    #[test]
+    fn orthographic_maps_height_to_ndc() {
+        let cam = Camera::look_at(
+            Vec3::new(0.0, 0.0, 5.0),
+            Vec3::ZERO,
+            Projection::Orthographic { height: 4.0, near: 0.1, far: 10.0 },
+        );
+        let vp = cam.view_projection(1.0);
+        let edge = vp * Vec4::new(2.0, 2.0, 0.0, 1.0);
+        assert!((edge.x - 1.0).abs() < 1e-5 && (edge.y - 1.0).abs() < 1e-5);
+    }
+}

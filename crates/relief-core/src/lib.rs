@@ -1,0 +1,23 @@
+//! relief-core: everything about lighting surface detail that needs no GPU.
+//!
+//! Meshes and primitives, cameras and lights, materials, scenes and presets, and the CPU
+//! reference shading in [`shading`]: a twin of every WGSL function the renderer runs, used as
+//! the test oracle for GPU output.
+
+pub mod camera;
+pub mod light;
+pub mod material;
+pub mod mesh;
+pub mod presets;
+pub mod primitives;
+pub mod scene;
+pub mod shading;
+pub mod assets;
+pub mod texture;
+
+pub use camera::{Camera, Projection};
+pub use light::{Attenuation, Light, LightKind, MAX_LIGHTS};
+pub use material::{LightingModel, Material};
+pub use mesh::{Mesh, MeshError};
+pub use scene::{Object, OutputEncoding, RenderSettings, Scene, SceneError};
+pub use texture::{ColorSpace, Texture, TextureError};

@@ -1,0 +1,194 @@
+//! Surface descriptions. The GPU twin is `relief_render::uniforms::MaterialUniform`.
+
+use std::sync::Arc;
+
+use glam::{Mat3, Vec3};
+
+use crate::texture::Texture;
+
+/// Which specular term lights the surface.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Hash)]
+pub enum LightingModel {
+    /// `pow(max(V·R, 0), s)`: cut off sharply once the angle between V and R passes 90°.
+    Phong,
+    /// `pow(max(N·H, 0), s)` with the halfway vector H: no cut-off.
+    #[default]
+    BlinnPhong,
+}
+
+impl LightingModel {
+    pub fn name(self) -> &'static str {
+        match self {
+            Self::Phong => "Phong",
+            Self::BlinnPhong => "Blinn-Phong",
+        }
+    }
+}
+
+/// Which way a tangent-space normal map's green channel points.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Hash)]
+pub enum NormalConvention {
+    /// Green = +Y = towards +v (OpenGL, Blender, glTF).
+    #[default]
+    OpenGl,
+    /// Green = −Y (DirectX, Unreal, 3ds Max): the green channel is flipped on read.
+    DirectX,
+}
+
+/// How a normal map stores its vectors.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Hash)]
+pub enum NormalEncoding {
+    /// RGB holds XYZ remapped from [−1, 1] to [0, 1].
+    #[default]
+    Xyz,
+    /// RG holds XY; Z is reconstructed as `sqrt(1 − x² − y²)` (BC5-style maps).
+    Xy,
+}
+
+#[derive(Debug, Clone, PartialEq)]
+pub struct NormalMap {
+    pub texture: Arc<Texture>,
+    /// Scales the tangent-space XY before renormalising (glTF's `normalTexture.scale`).
+    pub strength: f32,
+    pub convention: NormalConvention,
+    pub encoding: NormalEncoding,
+}
+
+impl NormalMap {
+    pub fn new(texture: Arc<Texture>) -> Self {
+        Self {
+            texture,
+            strength: 1.0,
+            convention: NormalConvention::OpenGl,
+            encoding: NormalEncoding::Xyz,
+        }
+    }
+}
+
+/// Whether white in a height texture means raised or sunken.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Hash)]
+pub enum HeightKind {
+    /// White = high (most texture libraries).
+    #[default]
+    Height,
+    /// White = deep (LearnOpenGL's `bricks2_disp.jpg`).
+    Depth,
+}
+
+/// The texture channel a height or depth value is read from.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Hash)]
+pub enum Channel {
+    #[default]
+    R,
+    /// Height packed in a normal map's alpha.
+    A,
+}
+
+#[derive(Debug, Clone, PartialEq)]
+pub struct HeightMap {
+    pub texture: Arc<Texture>,
+    pub kind: HeightKind,
+    pub channel: Channel,
+    /// Depth of the relief in UV units (LearnOpenGL's `heightScale`).
+    pub scale: f32,
+    /// Added to the height before scaling, for the offset methods.
+    pub bias: f32,
+}
+
+/// How texture coordinates are displaced by the height map.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Hash)]
+pub enum ParallaxMethod {
+    #[default]
+    None,
+    /// The course's `uv − V.xy / V.z · h · scale`.
+    Offset,
+    /// Offset limiting: `uv − V.xy · h · scale`, without the division by V.z.
+    OffsetLimited,
+    /// Layered ray march.
+    Steep,
+    /// Parallax occlusion mapping: steep, then a linear step between the last two layers.
+    Occlusion,
+    /// Relief mapping: steep, then a binary search.
+    Relief,
+}
+
+/// What happens where displaced coordinates leave the [0, 1]² square.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Hash)]
+pub enum EdgeMode {
+    /// The texture tiles: keep the fragment.
+    #[default]
+    Repeat,
+    /// A non-tiling surface: discard the fragment, so the silhouette follows the relief.
+    Clamp,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Parallax {
+    pub method: ParallaxMethod,
+    pub min_layers: f32,
+    pub max_layers: f32,
+    /// Binary-search steps of relief mapping.
+    pub refine_steps: u32,
+    /// March towards each light through the height field.
+    pub shadows: bool,
+    pub edge: EdgeMode,
+    /// Write the displaced depth so the relief intersects other geometry correctly.
+    pub depth_offset: bool,
+}
+
+impl Default for Parallax {
+    fn default() -> Self {
+        Self {
+            method: ParallaxMethod::None,
+            min_layers: 8.0,
+            max_layers: 32.0,
+            refine_steps: 5,
+            shadows: false,
+            edge: EdgeMode::Repeat,
+            depth_offset: false,
+        }
+    }
+}
+
+#[derive(Debug, Clone, PartialEq)]
+pub struct Material {
+    /// Linear RGB; multiplied with the albedo map when there is one.
+    pub albedo: Vec3,
+    pub albedo_map: Option<Arc<Texture>>,
+    /// Ambient term as a fraction of the albedo.
+    pub ambient: f32,
+    pub specular_strength: f32,
+    pub shininess: f32,
+    pub lighting: LightingModel,
+    pub normal_map: Option<NormalMap>,
+    pub height_map: Option<HeightMap>,
+    pub parallax: Parallax,
+    /// Applied to UVs before every texture lookup (glTF's `KHR_texture_transform`).
+    pub uv_transform: Mat3,
+    /// Draw back faces too, lit with the flipped normal (glTF `doubleSided`); otherwise they are culled.
+    pub double_sided: bool,
+}
+
+impl Default for Material {
+    fn default() -> Self {
+        Self {
+            albedo: Vec3::splat(0.8),
+            albedo_map: None,
+            ambient: 0.05,
+            specular_strength: 0.5,
+            shininess: 32.0,
+            lighting: LightingModel::BlinnPhong,
+            normal_map: None,
+            height_map: None,
+            parallax: Parallax::default(),
+            uv_transform: Mat3::IDENTITY,
+            double_sided: false,
+        }
+    }
+}
+
+impl Material {
+    pub fn colored(albedo: Vec3) -> Self {
+        Self { albedo, ..Self::default() }
+    }
+}

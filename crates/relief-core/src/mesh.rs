@@ -1,0 +1,166 @@
+//! Indexed triangle meshes with optional vec4 tangents (w = handedness).
+
+use glam::{Vec2, Vec3, Vec4};
+use thiserror::Error;
+
+/// Why a mesh cannot be rendered.
+#[derive(Debug, Error, PartialEq)]
+pub enum MeshError {
+    #[error("mesh has no triangles")]
+    Empty,
+    #[error("index count {0} is not a multiple of 3")]
+    RaggedIndices(usize),
+    #[error("index {index} at position {at} is out of range (mesh has {vertices} vertices)")]
+    IndexOutOfRange { at: usize, index: u32, vertices: usize },
+    #[error("{attribute} has {found} entries but the mesh has {expected} vertices")]
+    AttributeLength { attribute: &'static str, found: usize, expected: usize },
+    #[error("{attribute} of vertex {vertex} is not finite")]
+    NotFinite { attribute: &'static str, vertex: usize },
+    #[error("tangent of vertex {vertex} has handedness w = {w}, expected +1 or -1")]
+    BadHandedness { vertex: usize, w: f32 },
+}
+
+/// An indexed triangle list. Normals and UVs are per vertex and required; tangents are
+/// optional and carry the bitangent sign in `w`, so that `B = w · cross(N, T)`.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct Mesh {
+    pub positions: Vec<Vec3>,
+    pub normals: Vec<Vec3>,
+    pub uvs: Vec<Vec2>,
+    pub tangents: Option<Vec<Vec4>>,
+    pub indices: Vec<u32>,
+}
+
+impl Mesh {
+    pub fn vertex_count(&self) -> usize {
+        self.positions.len()
+    }
+
+    pub fn triangle_count(&self) -> usize {
+        self.indices.len() / 3
+    }
+
+    /// Iterates over triangles as index triples.
+    pub fn triangles(&self) -> impl Iterator<Item = [usize; 3]> + '_ {
+        self.indices
+            .chunks_exact(3)
+            .map(|t| [t[0] as usize, t[1] as usize, t[2] as usize])
+    }
+
+    /// Checks everything the GPU would otherwise turn into garbage or a device loss.
+    pub fn validate(&self) -> Result<(), MeshError> {
+        let n = self.positions.len();
+        if self.indices.is_empty() {
+            return Err(MeshError::Empty);
+        }
+        if self.indices.len() % 3 != 0 {
+            return Err(MeshError::RaggedIndices(self.indices.len()));
+        }
+        let check_len = |attribute, found| {
+            if found == n {
+                Ok(())
+            } else {
+                Err(MeshError::AttributeLength { attribute, found, expected: n })
+            }
+        };
+        check_len("normals", self.normals.len())?;
+        check_len("uvs", self.uvs.len())?;
+        if let Some(t) = &self.tangents {
+            check_len("tangents", t.len())?;
+        }
+        if let Some((at, &index)) = self
+            .indices
+            .iter()
+            .enumerate()
+            .find(|(_, i)| **i as usize >= n)
+        {
+            return Err(MeshError::IndexOutOfRange { at, index, vertices: n });
+        }
+        let first_bad = |attribute: &'static str, bad: Option<usize>| match bad {
+            Some(vertex) => Err(MeshError::NotFinite { attribute, vertex }),
+            None => Ok(()),
+        };
+        first_bad("position", self.positions.iter().position(|p| !p.is_finite()))?;
+        first_bad("normal", self.normals.iter().position(|p| !p.is_finite()))?;
+        first_bad("uv", self.uvs.iter().position(|p| !p.is_finite()))?;
+        if let Some(t) = &self.tangents {
+            first_bad("tangent", t.iter().position(|p| !p.is_finite()))?;
+            if let Some(vertex) = t.iter().position(|t| (t.w.abs() - 1.0).abs() > 1e-3) {
+                return Err(MeshError::BadHandedness { vertex, w: t[vertex].w });
+            }
+        }
+        Ok(())
+    }
+
+    /// Axis-aligned bounds `(min, max)`; `None` for a mesh without vertices.
+    pub fn bounds(&self) -> Option<(Vec3, Vec3)> {
+        let first = *self.positions.first()?;
+        Some(
+            self.positions
+                .iter()
+                .fold((first, first), |(lo, hi), p| (lo.min(*p), hi.max(*p))),
+        )
+    }
+
+    /// Smooth per-vertex normals, area-weighted over the faces that share each vertex.
+    pub fn compute_smooth_normals(&mut self) {
+        let mut acc = vec![Vec3::ZERO; self.positions.len()];
+        for [a, b, c] in self.triangles() {
+            let face = (self.positions[b] - self.positions[a])
+                .cross(self.positions[c] - self.positions[a]);
+            for i in [a, b, c] {
+                acc[i] += face;
+            }
+        }
+        self.normals = acc
+            .into_iter()
+            .map(|n| n.try_normalize().unwrap_or(Vec3::Z))
+            .collect();
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::primitives;
+
+    #[test]
+    fn validation_catches_each_fault() {
+        let good = primitives::quad(1.0, 1.0);
+        assert_eq!(good.validate(), Ok(()));
+
+        let mut m = good.clone();
+        m.indices[4] = 99;
+        assert_eq!(
+            m.validate(),
+            Err(MeshError::IndexOutOfRange { at: 4, index: 99, vertices: 4 })
+        );
+
+        let mut m = good.clone();
+        m.positions[2].y = f32::NAN;
+        assert_eq!(
+            m.validate(),
+            Err(MeshError::NotFinite { attribute: "position", vertex: 2 })
+        );
+
+        let mut m = good.clone();
+        m.uvs.pop();
+        assert!(matches!(m.validate(), Err(MeshError::AttributeLength { attribute: "uvs", .. })));
+
+        let mut m = good.clone();
+        m.indices.pop();
+        assert_eq!(m.validate(), Err(MeshError::RaggedIndices(5)));
+
+        let mut m = good;
+        m.tangents = Some(vec![Vec4::new(1.0, 0.0, 0.0, 0.5); 4]);
+        assert!(matches!(m.validate(), Err(MeshError::BadHandedness { vertex: 0, .. })));
+    }
+
+    #[test]
+    fn smooth_normals_of_a_flat_quad_point_up_its_face() {
+        let mut m = primitives::quad(2.0, 2.0);
+        m.normals.iter_mut().for_each(|n| *n = Vec3::X);
+        m.compute_smooth_normals();
+        assert!(m.normals.iter().all(|n| n.abs_diff_eq(Vec3::Z, 1e-6)));
+    }
+}

@@ -1,0 +1,204 @@
+//! Built-in scenes: relief's default scene, teaching scenes, and exact reproductions of
+//! LearnOpenGL's Advanced Lighting scenes (parameters from its public code).
+
+use std::f32::consts::FRAC_PI_6;
+use std::sync::Arc;
+
+use glam::{Mat4, UVec2, Vec3, Vec4};
+use thiserror::Error;
+
+use crate::assets;
+use crate::camera::{Camera, Projection};
+use crate::light::{Attenuation, Light};
+use crate::material::{LightingModel, Material};
+use crate::primitives;
+use crate::scene::{Object, OutputEncoding, RenderSettings, Scene};
+use crate::texture::{ColorSpace, Texture, TextureError, VOrigin};
+
+#[derive(Debug, Error)]
+pub enum PresetError {
+    #[error("unknown preset '{name}'; known presets: {}", NAMES.join(", "))]
+    Unknown { name: String },
+    #[error("preset '{preset}' needs {path}: {source} (set RELIEF_SHARED to the folder holding assets/learnopengl/)")]
+    Asset { preset: String, path: String, source: TextureError },
+}
+
+/// Every preset name, in the order `relief render --help` lists them.
+pub const NAMES: &[&str] = &["default", "phong-cutoff", "learnopengl-blinn", "learnopengl-phong"];
+
+pub fn by_name(name: &str) -> Result<Scene, PresetError> {
+    match name {
+        "default" => Ok(default_scene()),
+        "phong-cutoff" => Ok(phong_cutoff(LightingModel::BlinnPhong)),
+        "learnopengl-blinn" => learnopengl_floor(LightingModel::BlinnPhong),
+        "learnopengl-phong" => learnopengl_floor(LightingModel::Phong),
+        _ => Err(PresetError::Unknown { name: name.to_owned() }),
+    }
+}
+
+/// relief's built-in scene: a glossy sphere, a cube and a floor under a warm key light, a spot
+/// and a cool fill, chosen so that diffuse falloff, highlights and the spot's cone all show.
+pub fn default_scene() -> Scene {
+    let mut scene = Scene::new(Camera::look_at(
+        Vec3::new(0.0, 2.4, 5.6),
+        Vec3::new(0.0, 0.55, 0.0),
+        Projection::Perspective { fov_y: 40f32.to_radians(), near: 0.1, far: 50.0 },
+    ));
+    scene.objects.push(Object::new(
+        "floor",
+        primitives::plane(12.0, 6.0),
+        Mat4::IDENTITY,
+        Material { shininess: 16.0, specular_strength: 0.15, ..Material::colored(Vec3::new(0.55, 0.55, 0.52)) },
+    ));
+    scene.objects.push(Object::new(
+        "sphere",
+        primitives::uv_sphere(0.85, 64, 32),
+        Mat4::from_translation(Vec3::new(-1.25, 0.85, 0.0)),
+        Material { shininess: 96.0, specular_strength: 0.8, ..Material::colored(Vec3::new(0.70, 0.12, 0.08)) },
+    ));
+    scene.objects.push(Object::new(
+        "cube",
+        primitives::cube(1.2),
+        Mat4::from_translation(Vec3::new(1.35, 0.6, -0.2)) * Mat4::from_rotation_y(FRAC_PI_6),
+        Material { shininess: 24.0, specular_strength: 0.4, ..Material::colored(Vec3::new(0.10, 0.28, 0.65)) },
+    ));
+    let falloff = Attenuation { constant: 1.0, linear: 0.045, quadratic: 0.0075 };
+    scene.lights = vec![
+        Light::point(Vec3::new(2.8, 3.2, 2.6), Vec3::new(1.0, 0.86, 0.70) * 1.6).with_attenuation(falloff),
+        Light::spot(
+            Vec3::new(-3.2, 3.8, 1.8),
+            Vec3::new(3.2, -3.8, -1.8),
+            12f32.to_radians(),
+            20f32.to_radians(),
+            Vec3::new(0.9, 0.95, 1.0) * 1.2,
+        ),
+        Light::directional(Vec3::new(0.4, -1.0, -0.6), Vec3::new(0.22, 0.27, 0.38)),
+    ];
+    scene.settings.clear_color = Vec4::new(0.015, 0.017, 0.022, 1.0);
+    scene
+}
+
+/// A grey floor lit at a grazing angle with low shininess, seen from the light's side: Phong's
+/// highlight ends in a hard edge where the view-reflection angle passes 90°, Blinn-Phong's fades.
+pub fn phong_cutoff(lighting: LightingModel) -> Scene {
+    let mut scene = Scene::new(Camera::look_at(
+        Vec3::new(0.0, 1.0, 4.0),
+        Vec3::new(0.0, 0.0, -1.0),
+        Projection::Perspective { fov_y: 50f32.to_radians(), near: 0.1, far: 50.0 },
+    ));
+    scene.objects.push(Object::new(
+        "floor",
+        primitives::plane(20.0, 10.0),
+        Mat4::IDENTITY,
+        Material {
+            ambient: 0.05,
+            specular_strength: 0.6,
+            shininess: 1.0,
+            lighting,
+            ..Material::colored(Vec3::new(0.25, 0.25, 0.25))
+        },
+    ));
+    scene.lights = vec![Light::point(Vec3::new(0.0, 0.35, 0.0), Vec3::ONE)];
+    scene.settings.size = UVec2::new(640, 480);
+    scene
+}
+
+fn learnopengl_texture(preset: &str, file: &str, space: ColorSpace) -> Result<Arc<Texture>, PresetError> {
+    let path = assets::learnopengl_dir().join(file);
+    Texture::load(&path, space)
+        .map(|t| Arc::new(t.with_v_origin(VOrigin::Top)))
+        .map_err(|source| PresetError::Asset {
+            preset: preset.to_owned(),
+            path: path.display().to_string(),
+            source,
+        })
+}
+
+/// Settings common to every LearnOpenGL scene: no gamma, no MSAA, grey clear, 800×600.
+fn learnopengl_settings() -> RenderSettings {
+    RenderSettings {
+        clear_color: Vec4::new(0.1, 0.1, 0.1, 1.0),
+        output: OutputEncoding::Linear,
+        msaa: 1,
+        lighting_override: None,
+        size: UVec2::new(800, 600),
+    }
+}
+
+/// LearnOpenGL 5.1 "Advanced Lighting": a wood floor at y = −0.5 lit by a point at the origin.
+pub fn learnopengl_floor(lighting: LightingModel) -> Result<Scene, PresetError> {
+    let preset = match lighting {
+        LightingModel::BlinnPhong => "learnopengl-blinn",
+        LightingModel::Phong => "learnopengl-phong",
+    };
+    let wood = learnopengl_texture(preset, "wood.png", ColorSpace::Linear)?;
+    let mut scene = Scene::new(Camera::learnopengl());
+    scene.objects.push(Object::new(
+        "floor",
+        primitives::plane(20.0, 10.0),
+        Mat4::from_translation(Vec3::new(0.0, -0.5, 0.0)),
+        Material {
+            albedo: Vec3::ONE,
+            albedo_map: Some(wood),
+            ambient: 0.05,
+            specular_strength: 0.3,
+            shininess: match lighting {
+                LightingModel::Phong => 8.0,
+                LightingModel::BlinnPhong => 32.0,
+            },
+            lighting,
+            ..Material::default()
+        },
+    ));
+    scene.lights = vec![Light::point(Vec3::ZERO, Vec3::ONE)];
+    scene.settings = learnopengl_settings();
+    Ok(scene)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn every_builtin_preset_is_valid() {
+        for name in ["default", "phong-cutoff"] {
+            by_name(name).unwrap().validate().unwrap();
+        }
+    }
+
+    #[test]
+    fn unknown_preset_lists_the_known_ones() {
+        let e = by_name("nope").unwrap_err().to_string();
+        assert!(e.starts_with("unknown preset 'nope'; known presets: default, "), "{e}");
+    }
+
+    #[test]
+    fn learnopengl_floor_matches_the_parameter_sheet() {
+        let s = learnopengl_floor(LightingModel::Phong).expect("LearnOpenGL textures (RELIEF_SHARED)");
+        let floor = &s.objects[0];
+        let world: Vec<Vec3> =
+            floor.mesh.positions.iter().map(|p| floor.transform.transform_point3(*p)).collect();
+        // (10,−.5,10)→uv(10,0), (−10,−.5,10)→(0,0), (−10,−.5,−10)→(0,10), (10,−.5,−10)→(10,10)
+        let expect = [
+            (Vec3::new(10.0, -0.5, 10.0), (10.0, 0.0)),
+            (Vec3::new(-10.0, -0.5, 10.0), (0.0, 0.0)),
+            (Vec3::new(-10.0, -0.5, -10.0), (0.0, 10.0)),
+            (Vec3::new(10.0, -0.5, -10.0), (10.0, 10.0)),
+        ];
+        for (p, (u, v)) in expect {
+            let i = world.iter().position(|w| w.abs_diff_eq(p, 1e-5)).expect("corner");
+            assert_eq!((floor.mesh.uvs[i].x, floor.mesh.uvs[i].y), (u, v));
+        }
+        assert_eq!(floor.material.shininess, 8.0);
+        assert_eq!(floor.material.ambient, 0.05);
+        assert_eq!(floor.material.specular_strength, 0.3);
+        let wood = floor.material.albedo_map.as_ref().unwrap();
+        assert_eq!((wood.color_space, wood.v_origin), (ColorSpace::Linear, VOrigin::Top));
+        assert_eq!(s.lights, vec![Light::point(Vec3::ZERO, Vec3::ONE)]);
+        assert_eq!(s.settings.output, OutputEncoding::Linear);
+        assert_eq!((s.settings.msaa, s.settings.size), (1, UVec2::new(800, 600)));
+        assert_eq!(s.camera, Camera::learnopengl());
+        let b = learnopengl_floor(LightingModel::BlinnPhong).unwrap();
+        assert_eq!(b.objects[0].material.shininess, 32.0);
+    }
+}

@@ -1,0 +1,185 @@
+//! What one frame shows: camera, lights, objects and how the image is encoded.
+
+use std::sync::Arc;
+
+use glam::{Mat3, Mat4, UVec2, Vec3, Vec4};
+use thiserror::Error;
+
+use crate::camera::Camera;
+use crate::light::{Light, MAX_LIGHTS};
+use crate::material::{LightingModel, Material};
+use crate::mesh::{Mesh, MeshError};
+
+#[derive(Debug, Error, PartialEq)]
+pub enum SceneError {
+    #[error("scene has {0} lights; at most {MAX_LIGHTS} are supported")]
+    TooManyLights(usize),
+    #[error("object {index} ({name}): {source}")]
+    Mesh { index: usize, name: String, source: MeshError },
+    #[error("object {index} ({name}): transform is not finite or not invertible")]
+    Transform { index: usize, name: String },
+    #[error("MSAA sample count {0} is not supported (use 1 or 4)")]
+    Msaa(u32),
+}
+
+/// How shaded values become stored pixels.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Hash)]
+pub enum OutputEncoding {
+    /// Gamma-correct: lighting in linear space, encoded to sRGB on write.
+    #[default]
+    Srgb,
+    /// Values written as computed, like LearnOpenGL's framebuffer without gamma correction.
+    Linear,
+}
+
+#[derive(Debug, Clone, PartialEq)]
+pub struct RenderSettings {
+    /// Background, in the same space as shaded values (linear when the output is sRGB).
+    pub clear_color: Vec4,
+    pub output: OutputEncoding,
+    /// 1 or 4.
+    pub msaa: u32,
+    /// Replaces every material's lighting model when set (`--lighting`).
+    pub lighting_override: Option<LightingModel>,
+    /// Image size in pixels when the scene decides it (a preset, a scene file).
+    pub size: UVec2,
+}
+
+impl Default for RenderSettings {
+    fn default() -> Self {
+        Self {
+            clear_color: Vec4::new(0.02, 0.02, 0.025, 1.0),
+            output: OutputEncoding::Srgb,
+            msaa: 4,
+            lighting_override: None,
+            size: UVec2::new(1024, 768),
+        }
+    }
+}
+
+#[derive(Debug, Clone, PartialEq)]
+pub struct Object {
+    pub name: String,
+    pub mesh: Arc<Mesh>,
+    /// Model → world.
+    pub transform: Mat4,
+    pub material: Material,
+}
+
+impl Object {
+    pub fn new(name: impl Into<String>, mesh: Mesh, transform: Mat4, material: Material) -> Self {
+        Self { name: name.into(), mesh: Arc::new(mesh), transform, material }
+    }
+
+    /// Normals transform by the inverse-transpose of the model matrix so that they stay
+    /// perpendicular to the surface under non-uniform scale; tangents, which lie in the
+    /// surface, transform by the model matrix itself.
+    pub fn normal_matrix(&self) -> Mat3 {
+        Mat3::from_mat4(self.transform).inverse().transpose()
+    }
+}
+
+#[derive(Debug, Clone, PartialEq)]
+pub struct Scene {
+    pub camera: Camera,
+    pub lights: Vec<Light>,
+    pub objects: Vec<Object>,
+    pub settings: RenderSettings,
+}
+
+impl Scene {
+    pub fn new(camera: Camera) -> Self {
+        Self { camera, lights: Vec::new(), objects: Vec::new(), settings: RenderSettings::default() }
+    }
+
+    /// The lighting model an object is shaded with, after any override.
+    pub fn lighting_for(&self, material: &Material) -> LightingModel {
+        self.settings.lighting_override.unwrap_or(material.lighting)
+    }
+
+    /// Everything a renderer would otherwise trip over, reported before any GPU work.
+    pub fn validate(&self) -> Result<(), SceneError> {
+        if self.lights.len() > MAX_LIGHTS {
+            return Err(SceneError::TooManyLights(self.lights.len()));
+        }
+        if !matches!(self.settings.msaa, 1 | 4) {
+            return Err(SceneError::Msaa(self.settings.msaa));
+        }
+        for (index, o) in self.objects.iter().enumerate() {
+            o.mesh.validate().map_err(|source| SceneError::Mesh {
+                index,
+                name: o.name.clone(),
+                source,
+            })?;
+            let det = o.transform.determinant();
+            if !o.transform.is_finite() || det.abs() < 1e-12 {
+                return Err(SceneError::Transform { index, name: o.name.clone() });
+            }
+        }
+        Ok(())
+    }
+
+    /// World-space bounds of every object.
+    pub fn bounds(&self) -> Option<(Vec3, Vec3)> {
+        self.objects
+            .iter()
+            .filter_map(|o| {
+                let (lo, hi) = o.mesh.bounds()?;
+                let corners = (0..8).map(|i| {
+                    let pick = |bit, a: f32, b: f32| if i & bit == 0 { a } else { b };
+                    o.transform.transform_point3(Vec3::new(
+                        pick(1, lo.x, hi.x),
+                        pick(2, lo.y, hi.y),
+                        pick(4, lo.z, hi.z),
+                    ))
+                });
+                corners.fold(None, |acc: Option<(Vec3, Vec3)>, p| {
+                    Some(acc.map_or((p, p), |(a, b)| (a.min(p), b.max(p))))
+                })
+            })
+            .reduce(|(a, b), (c, d)| (a.min(c), b.max(d)))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::primitives;
+
+    #[test]
+    fn normal_matrix_keeps_normals_perpendicular_under_non_uniform_scale() {
+        let o = Object::new(
+            "s",
+            primitives::uv_sphere(1.0, 8, 4),
+            Mat4::from_scale(Vec3::new(3.0, 1.0, 0.5)),
+            Material::default(),
+        );
+        // A surface tangent t and normal n of the unit sphere at 45° in the XY plane.
+        let n = Vec3::new(1.0, 1.0, 0.0).normalize();
+        let t = Vec3::new(-1.0, 1.0, 0.0).normalize();
+        let tw = o.transform.transform_vector3(t);
+        let right = o.normal_matrix() * n;
+        let wrong = o.transform.transform_vector3(n);
+        assert!(right.dot(tw).abs() < 1e-6);
+        assert!(wrong.dot(tw).abs() > 0.5, "the model matrix bends normals");
+    }
+
+    #[test]
+    fn validation_names_the_object() {
+        let mut s = Scene::new(Camera::learnopengl());
+        let mut mesh = primitives::quad(1.0, 1.0);
+        mesh.indices[0] = 7;
+        s.objects.push(Object::new("wall", mesh, Mat4::IDENTITY, Material::default()));
+        let e = s.validate().unwrap_err();
+        assert_eq!(
+            e.to_string(),
+            "object 0 (wall): index 7 at position 0 is out of range (mesh has 4 vertices)"
+        );
+        s.objects[0].transform = Mat4::from_scale(Vec3::ZERO);
+        s.objects[0].mesh = Arc::new(primitives::quad(1.0, 1.0));
+        assert!(matches!(s.validate(), Err(SceneError::Transform { .. })));
+        s.objects.clear();
+        s.lights = vec![Light::point(Vec3::ZERO, Vec3::ONE); 9];
+        assert_eq!(s.validate(), Err(SceneError::TooManyLights(9)));
+    }
+}
