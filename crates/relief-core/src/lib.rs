@@ -19,5 +19,5 @@ pub use camera::{Camera, Projection};
 pub use light::{Attenuation, Light, LightKind, MAX_LIGHTS};
 pub use material::{LightingModel, Material};
 pub use mesh::{Mesh, MeshError};
-pub use scene::{Object, OutputEncoding, RenderSettings, Scene, SceneError};
+pub use scene::{DebugView, Object, OutputEncoding, RenderSettings, Scene, SceneError, TbnStrategy};
 pub use texture::{ColorSpace, Texture, TextureError};

@@ -120,8 +120,8 @@ fn learnopengl_settings() -> RenderSettings {
         clear_color: Vec4::new(0.1, 0.1, 0.1, 1.0),
         output: OutputEncoding::Linear,
         msaa: 1,
-        lighting_override: None,
         size: UVec2::new(800, 600),
+        ..RenderSettings::default()
     }
 }
 

@@ -22,6 +22,39 @@ pub enum SceneError {
     Msaa(u32),
 }
 
+/// Where normal mapping is done (the course's two options).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Hash)]
+pub enum TbnStrategy {
+    /// Build TBN per fragment and bring the sampled normal to world space.
+    #[default]
+    World,
+    /// Bring light and view positions into tangent space per vertex; light in tangent space.
+    Tangent,
+}
+
+/// A false-colour view of one shading input instead of the lit image.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Hash)]
+pub enum DebugView {
+    #[default]
+    None,
+    /// Final shading normal (world), `0.5 + 0.5·n`.
+    Normals,
+    /// World tangent T, `0.5 + 0.5·t`.
+    Tangents,
+    /// World bitangent `B = w·cross(N, T)`, `0.5 + 0.5·b`.
+    Bitangents,
+    /// Green where `w = +1`, red where `w = −1` (mirrored UVs).
+    Handedness,
+    /// `fract(uv)` in red and green.
+    Uv,
+    /// The interpolated frame's errors: red `|T·N|`, green `1 − |T|`, blue `1 − |N|`, ×4.
+    Tbn,
+    /// Parallax displacement of the UVs, `0.5 + 10·Δuv` in red and green.
+    ParallaxOffset,
+    /// Ray-march steps per pixel as a heat map (blue few, red many).
+    ParallaxLayers,
+}
+
 /// How shaded values become stored pixels.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Hash)]
 pub enum OutputEncoding {
@@ -43,6 +76,10 @@ pub struct RenderSettings {
     pub lighting_override: Option<LightingModel>,
     /// Image size in pixels when the scene decides it (a preset, a scene file).
     pub size: UVec2,
+    pub tbn: TbnStrategy,
+    /// Re-orthogonalise T against N per fragment (and per vertex for the tangent strategy).
+    pub gram_schmidt: bool,
+    pub debug: DebugView,
 }
 
 impl Default for RenderSettings {
@@ -53,6 +90,9 @@ impl Default for RenderSettings {
             msaa: 4,
             lighting_override: None,
             size: UVec2::new(1024, 768),
+            tbn: TbnStrategy::World,
+            gram_schmidt: true,
+            debug: DebugView::None,
         }
     }
 }

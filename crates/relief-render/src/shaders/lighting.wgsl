@@ -1,0 +1,85 @@
+// Lighting functions. Each has a CPU twin of the same name in relief_core::shading, used as
+// the test oracle. L always points from the surface towards the light: the course's
+// `frag_pos - light_pos` points the other way and leaves lit surfaces black.
+
+fn light_vector(light: LightUniform, frag_pos: vec3<f32>) -> vec4<f32> {
+    // xyz: unit direction towards the light, w: distance (-1 for a directional light).
+    if light.kind == LIGHT_DIRECTIONAL {
+        return vec4<f32>(-normalize(light.direction), -1.0);
+    }
+    let d = light.position - frag_pos;
+    let len = length(d);
+    return vec4<f32>(select(vec3<f32>(0.0), d / len, len > 0.0), len);
+}
+
+fn attenuation_factor(a: vec3<f32>, distance: f32) -> f32 {
+    if distance < 0.0 {
+        return 1.0;
+    }
+    return 1.0 / max(a.x + a.y * distance + a.z * distance * distance, 1e-6);
+}
+
+fn spot_factor(spot_direction: vec3<f32>, l: vec3<f32>, cos_inner: f32, cos_outer: f32) -> f32 {
+    let cos_theta = dot(-l, spot_direction);
+    return clamp((cos_theta - cos_outer) / max(cos_inner - cos_outer, 1e-6), 0.0, 1.0);
+}
+
+fn diffuse_term(n: vec3<f32>, l: vec3<f32>) -> f32 {
+    return max(dot(n, l), 0.0);
+}
+
+fn phong_specular(n: vec3<f32>, l: vec3<f32>, v: vec3<f32>, shininess: f32) -> f32 {
+    let r = reflect(-l, n);
+    return pow(max(dot(v, r), 0.0), shininess);
+}
+
+fn blinn_phong_specular(n: vec3<f32>, l: vec3<f32>, v: vec3<f32>, shininess: f32) -> f32 {
+    let hv = l + v;
+    let h = select(vec3<f32>(0.0), normalize(hv), dot(hv, hv) > 0.0);
+    return pow(max(dot(n, h), 0.0), shininess);
+}
+
+fn specular_term(model: u32, n: vec3<f32>, l: vec3<f32>, v: vec3<f32>, shininess: f32) -> f32 {
+    if model == MODEL_PHONG {
+        return phong_specular(n, l, v, shininess);
+    }
+    return blinn_phong_specular(n, l, v, shininess);
+}
+
+// Distance and cone falloff of a light at a world-space point (rotation-invariant, so the
+// tangent-space strategy evaluates it in world space too).
+fn light_falloff(light: LightUniform, world_pos: vec3<f32>) -> f32 {
+    let lv = light_vector(light, world_pos);
+    var f = attenuation_factor(light.attenuation, lv.w);
+    if light.kind == LIGHT_SPOT {
+        f *= spot_factor(normalize(light.direction), lv.xyz, light.cos_inner, light.cos_outer);
+    }
+    return f;
+}
+
+// One light's contribution with L and V already in the space of `n`.
+fn shade_light(n: vec3<f32>, l: vec3<f32>, v: vec3<f32>, albedo: vec3<f32>, light: LightUniform, falloff: f32) -> vec3<f32> {
+    let diffuse = diffuse_term(n, l) * albedo;
+    let spec = draw.specular_strength * specular_term(draw.lighting_model, n, l, v, draw.shininess);
+    return (diffuse + vec3<f32>(spec)) * light.color * falloff;
+}
+
+fn linear_to_srgb(c: vec3<f32>) -> vec3<f32> {
+    let x = clamp(c, vec3<f32>(0.0), vec3<f32>(1.0));
+    return select(1.055 * pow(x, vec3<f32>(1.0 / 2.4)) - 0.055, x * 12.92, x <= vec3<f32>(0.0031308));
+}
+
+fn srgb_to_linear(c: vec3<f32>) -> vec3<f32> {
+    let x = clamp(c, vec3<f32>(0.0), vec3<f32>(1.0));
+    return select(pow((x + 0.055) / 1.055, vec3<f32>(2.4)), x / 12.92, x <= vec3<f32>(0.04045));
+}
+
+// Makes the stored pixel the same whatever the target's format: an sRGB target encodes on
+// write, so a linear-output frame rendered into one must be decoded first, and vice versa.
+fn output_transfer(c: vec3<f32>) -> vec3<f32> {
+    switch frame.output_transfer {
+        case TRANSFER_ENCODE_SRGB: { return linear_to_srgb(c); }
+        case TRANSFER_DECODE_SRGB: { return srgb_to_linear(c); }
+        default: { return c; }
+    }
+}

@@ -1,0 +1,36 @@
+// Tangent frames and normal maps. CPU twins: relief_core::tangents (orthonormalize, bitangent)
+// and relief_core::shading (decode_normal).
+
+// Gram-Schmidt: removes from T its component along N, so that T, B, N are orthonormal even
+// after interpolation or a shear from the model matrix.
+fn orthonormalize(t: vec3<f32>, n: vec3<f32>) -> vec3<f32> {
+    let o = t - dot(t, n) * n;
+    let len2 = dot(o, o);
+    if len2 < 1e-12 {
+        // T parallel to N (a degenerate frame): any perpendicular keeps the map usable.
+        let a = select(vec3<f32>(1.0, 0.0, 0.0), vec3<f32>(0.0, 1.0, 0.0), abs(n.x) > 0.9);
+        return normalize(cross(n, cross(a, n)));
+    }
+    return o * inverseSqrt(len2);
+}
+
+// B = w · cross(N, T): derived, not stored, so mirrored UVs (w = −1) flip it.
+fn bitangent(n: vec3<f32>, t: vec4<f32>) -> vec3<f32> {
+    return t.w * cross(n, t.xyz);
+}
+
+// A normal-map texel to a unit tangent-space normal: [0,1] → [−1,1], convention, encoding,
+// strength.
+fn decode_normal(texel: vec4<f32>, flags: u32, strength: f32) -> vec3<f32> {
+    var xy = texel.xy * 2.0 - 1.0;
+    if has_flag(flags, MAT_NORMAL_DIRECTX) {
+        xy.y = -xy.y;
+    }
+    var z = texel.z * 2.0 - 1.0;
+    if has_flag(flags, MAT_NORMAL_XY) {
+        z = sqrt(max(1.0 - dot(xy, xy), 0.0));
+    }
+    let n = vec3<f32>(xy * strength, z);
+    let len2 = dot(n, n);
+    return select(vec3<f32>(0.0, 0.0, 1.0), n * inverseSqrt(len2), len2 > 1e-12);
+}
