@@ -10,7 +10,7 @@ use clap::{Parser, Subcommand};
 struct Cli {
     /// Graphics backend (overrides WGPU_BACKEND).
     #[arg(long, global = true, value_enum)]
-    backend: Option<relief_render::Backend>,
+    backend: Option<cmd::BackendArg>,
     #[command(subcommand)]
     command: Option<Command>,
 }
@@ -27,15 +27,38 @@ enum Command {
     Info,
 }
 
+/// Mesa's Vulkan driver complains on every start when XDG_RUNTIME_DIR is unset (common in
+/// containers and CI); give it a private folder instead.
+#[allow(unsafe_code)]
+fn ensure_runtime_dir() {
+    if std::env::var_os("XDG_RUNTIME_DIR").is_some() {
+        return;
+    }
+    use std::os::unix::fs::{DirBuilderExt, PermissionsExt};
+    let dir = std::env::temp_dir().join("relief-runtime");
+    let _ = std::fs::DirBuilder::new().mode(0o700).create(&dir);
+    let private = std::fs::metadata(&dir).is_ok_and(|m| m.is_dir() && m.permissions().mode() & 0o777 == 0o700);
+    if private {
+        // SAFETY: called first thing in main, before any other thread exists.
+        unsafe { std::env::set_var("XDG_RUNTIME_DIR", &dir) };
+    }
+}
+
 fn main() {
-    env_logger::Builder::from_env(env_logger::Env::default().default_filter_or("warn")).init();
+    ensure_runtime_dir();
+    // EGL logs an error for each driver it probes before the one that works; that is noise.
+    env_logger::Builder::from_env(
+        env_logger::Env::default().default_filter_or("warn,wgpu_hal::gles::egl=off"),
+    )
+    .init();
     let cli = Cli::parse();
+    let backend = cli.backend.map(Into::into);
     let result = match cli.command {
-        None => cmd::render::run(cmd::render::Args::default(), cli.backend),
-        Some(Command::Render(args)) => cmd::render::run(args, cli.backend),
-        Some(Command::Compare(args)) => cmd::compare::run(args, cli.backend),
-        Some(Command::Bench(args)) => cmd::bench::run(args, cli.backend),
-        Some(Command::Info) => cmd::info::run(cli.backend),
+        None => cmd::render::run(cmd::render::Args::default(), backend),
+        Some(Command::Render(args)) => cmd::render::run(args, backend),
+        Some(Command::Compare(args)) => cmd::compare::run(args, backend),
+        Some(Command::Bench(args)) => cmd::bench::run(args, backend),
+        Some(Command::Info) => cmd::info::run(backend),
     };
     if let Err(e) = result {
         // One line: the chain of causes joined, so scripts and people see the reason at once.

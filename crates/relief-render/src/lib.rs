@@ -1,1 +1,21 @@
+//! relief-render: draws a [`relief_core::Scene`] with wgpu.
+//!
+//! One entry point, [`Renderer::render`], draws into any texture view: the headless PNG path
+//! ([`headless`]), the tests and the interactive viewer all go through it.
 
+mod context;
+pub mod headless;
+mod pipeline;
+mod resources;
+pub mod shaders;
+mod timing;
+pub mod uniforms;
+
+mod renderer;
+
+pub use context::{Backend, GpuContext, RenderError};
+pub use headless::{HeadlessTarget, render_to_image};
+pub use renderer::Renderer;
+pub use timing::FrameTimer;
+/// The wgpu this crate was built against, so callers need not pin their own.
+pub use wgpu;

@@ -1,0 +1,242 @@
+//! One module per subcommand, plus the argument types they share.
+
+pub mod bench;
+pub mod compare;
+pub mod info;
+pub mod render;
+
+use anyhow::{Context, Result, bail};
+use clap::ValueEnum;
+use relief_core::{DebugView, LightingModel, TbnStrategy};
+use relief_render::{Backend, GpuContext, Renderer};
+
+#[derive(Debug, Clone, Copy, ValueEnum)]
+pub enum BackendArg {
+    Vulkan,
+    Gl,
+}
+
+impl From<BackendArg> for Backend {
+    fn from(b: BackendArg) -> Self {
+        match b {
+            BackendArg::Vulkan => Backend::Vulkan,
+            BackendArg::Gl => Backend::Gl,
+        }
+    }
+}
+
+#[derive(Debug, Clone, Copy, ValueEnum)]
+pub enum LightingArg {
+    Phong,
+    BlinnPhong,
+}
+
+impl From<LightingArg> for LightingModel {
+    fn from(l: LightingArg) -> Self {
+        match l {
+            LightingArg::Phong => LightingModel::Phong,
+            LightingArg::BlinnPhong => LightingModel::BlinnPhong,
+        }
+    }
+}
+
+#[derive(Debug, Clone, Copy, ValueEnum)]
+pub enum TbnArg {
+    World,
+    Tangent,
+}
+
+impl From<TbnArg> for TbnStrategy {
+    fn from(t: TbnArg) -> Self {
+        match t {
+            TbnArg::World => TbnStrategy::World,
+            TbnArg::Tangent => TbnStrategy::Tangent,
+        }
+    }
+}
+
+#[derive(Debug, Clone, Copy, ValueEnum)]
+pub enum DebugArg {
+    Normals,
+    Tangents,
+    Bitangents,
+    Handedness,
+    Uv,
+    Tbn,
+    ParallaxOffset,
+    ParallaxLayers,
+}
+
+impl From<DebugArg> for DebugView {
+    fn from(d: DebugArg) -> Self {
+        match d {
+            DebugArg::Normals => DebugView::Normals,
+            DebugArg::Tangents => DebugView::Tangents,
+            DebugArg::Bitangents => DebugView::Bitangents,
+            DebugArg::Handedness => DebugView::Handedness,
+            DebugArg::Uv => DebugView::Uv,
+            DebugArg::Tbn => DebugView::Tbn,
+            DebugArg::ParallaxOffset => DebugView::ParallaxOffset,
+            DebugArg::ParallaxLayers => DebugView::ParallaxLayers,
+        }
+    }
+}
+
+/// `WIDTHxHEIGHT`, each 1..=16384.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Size {
+    pub width: u32,
+    pub height: u32,
+}
+
+impl std::str::FromStr for Size {
+    type Err = String;
+
+    fn from_str(s: &str) -> Result<Self, Self::Err> {
+        let bad = || format!("invalid size '{s}': expected WIDTHxHEIGHT with each side 1 to 16384, e.g. 800x600");
+        let (w, h) = s.split_once(['x', 'X', '×']).ok_or_else(bad)?;
+        let parse = |v: &str| v.trim().parse::<u32>().ok().filter(|v| (1..=16384).contains(v));
+        match (parse(w), parse(h)) {
+            (Some(width), Some(height)) => Ok(Self { width, height }),
+            _ => Err(bad()),
+        }
+    }
+}
+
+impl std::fmt::Display for Size {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(f, "{}x{}", self.width, self.height)
+    }
+}
+
+/// Opens the GPU and a renderer on it.
+pub fn open_renderer(backend: Option<Backend>) -> Result<(GpuContext, Renderer)> {
+    let ctx = GpuContext::headless(backend)?;
+    let renderer = Renderer::new(&ctx.device, &ctx.queue);
+    Ok((ctx, renderer))
+}
+
+/// Fails unless `size` fits what the device can render.
+pub fn check_size(ctx: &GpuContext, size: Size) -> Result<()> {
+    let limit = ctx.device.limits().max_texture_dimension_2d;
+    if size.width > limit || size.height > limit {
+        bail!("size {size} exceeds this device's limit of {limit} pixels per side");
+    }
+    Ok(())
+}
+
+/// Loads a preset by name, with the error naming the known ones.
+pub fn preset(name: &str) -> Result<relief_core::Scene> {
+    relief_core::presets::by_name(name).with_context(|| format!("cannot load preset '{name}'"))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn size_parses_and_rejects_garbage() {
+        assert_eq!("800x600".parse::<Size>(), Ok(Size { width: 800, height: 600 }));
+        assert_eq!("1920X1080".parse::<Size>(), Ok(Size { width: 1920, height: 1080 }));
+        for bad in ["800", "x600", "0x10", "800x-1", "axb", "99999x10", ""] {
+            let e = bad.parse::<Size>().unwrap_err();
+            assert!(e.starts_with(&format!("invalid size '{bad}'")), "{e}");
+        }
+    }
+}
+
+#[derive(Debug, Clone, Copy, ValueEnum)]
+pub enum EncodingArg {
+    /// Gamma-correct sRGB output.
+    Srgb,
+    /// Values written as computed (LearnOpenGL without gamma correction).
+    Linear,
+}
+
+/// Settings that every rendering subcommand accepts; each overrides the scene's own.
+#[derive(Debug, Clone, Default, clap::Args)]
+pub struct SceneArgs {
+    /// Built-in scene.
+    #[arg(long, default_value = "default")]
+    pub preset: String,
+    /// Specular model for every material.
+    #[arg(long, value_enum)]
+    pub lighting: Option<LightingArg>,
+    /// Multisample anti-aliasing samples: 1 or 4.
+    #[arg(long, value_parser = parse_msaa)]
+    pub msaa: Option<u32>,
+    /// Where normal mapping happens: per fragment in world space, or per vertex in tangent space.
+    #[arg(long, value_enum)]
+    pub tbn: Option<TbnArg>,
+    /// Turn off Gram-Schmidt re-orthogonalisation of the tangent frame.
+    #[arg(long)]
+    pub no_gram_schmidt: bool,
+    /// Show one shading input in false colour instead of the lit image.
+    #[arg(long, value_enum)]
+    pub debug: Option<DebugArg>,
+    /// Output encoding: sRGB (gamma-correct) or linear (no gamma).
+    #[arg(long, value_enum)]
+    pub encoding: Option<EncodingArg>,
+}
+
+impl SceneArgs {
+    /// The preset with every given override applied.
+    pub fn scene(&self) -> Result<relief_core::Scene> {
+        let mut scene = preset(&self.preset)?;
+        self.apply(&mut scene);
+        Ok(scene)
+    }
+
+    pub fn apply(&self, scene: &mut relief_core::Scene) {
+        let s = &mut scene.settings;
+        if let Some(l) = self.lighting {
+            s.lighting_override = Some(l.into());
+        }
+        if let Some(m) = self.msaa {
+            s.msaa = m;
+        }
+        if let Some(t) = self.tbn {
+            s.tbn = t.into();
+        }
+        if self.no_gram_schmidt {
+            s.gram_schmidt = false;
+        }
+        if let Some(d) = self.debug {
+            s.debug = d.into();
+        }
+        if let Some(e) = self.encoding {
+            s.output = match e {
+                EncodingArg::Srgb => relief_core::OutputEncoding::Srgb,
+                EncodingArg::Linear => relief_core::OutputEncoding::Linear,
+            };
+        }
+    }
+}
+
+fn parse_msaa(s: &str) -> Result<u32, String> {
+    match s {
+        "1" => Ok(1),
+        "4" => Ok(4),
+        _ => Err(format!("invalid MSAA sample count '{s}': use 1 or 4")),
+    }
+}
+
+/// Files a scene reads, so an output path can be checked against them.
+pub fn scene_inputs(scene: &relief_core::Scene) -> Vec<std::path::PathBuf> {
+    let mut paths = Vec::new();
+    for o in &scene.objects {
+        let m = &o.material;
+        let maps = [
+            m.albedo_map.as_ref(),
+            m.normal_map.as_ref().map(|n| &n.texture),
+            m.height_map.as_ref().map(|h| &h.texture),
+        ];
+        for t in maps.into_iter().flatten() {
+            let p = std::path::PathBuf::from(&t.name);
+            if p.is_file() {
+                paths.push(p);
+            }
+        }
+    }
+    paths
+}

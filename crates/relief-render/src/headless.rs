@@ -1,0 +1,113 @@
+//! Rendering without a window: an offscreen target and readback into an `image::RgbaImage`.
+
+use image::RgbaImage;
+use relief_core::{OutputEncoding, Scene};
+
+use crate::context::RenderError;
+use crate::renderer::Renderer;
+
+/// An offscreen colour texture that can be rendered into and read back.
+#[derive(Debug)]
+pub struct HeadlessTarget {
+    pub texture: wgpu::Texture,
+    pub view: wgpu::TextureView,
+    readback: wgpu::Buffer,
+    padded_row: u32,
+}
+
+impl HeadlessTarget {
+    /// sRGB output renders into an sRGB texture (the hardware encodes); linear output into a
+    /// plain UNORM one, so no shader-side transfer is needed on this path.
+    pub fn new(device: &wgpu::Device, width: u32, height: u32, output: OutputEncoding) -> Result<Self, RenderError> {
+        let limit = device.limits().max_texture_dimension_2d;
+        if width == 0 || height == 0 || width > limit || height > limit {
+            return Err(RenderError::TargetTooLarge { width, height, limit });
+        }
+        let format = match output {
+            OutputEncoding::Srgb => wgpu::TextureFormat::Rgba8UnormSrgb,
+            OutputEncoding::Linear => wgpu::TextureFormat::Rgba8Unorm,
+        };
+        let texture = device.create_texture(&wgpu::TextureDescriptor {
+            label: Some("headless target"),
+            size: wgpu::Extent3d { width, height, depth_or_array_layers: 1 },
+            mip_level_count: 1,
+            sample_count: 1,
+            dimension: wgpu::TextureDimension::D2,
+            format,
+            usage: wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::COPY_SRC,
+            view_formats: &[],
+        });
+        let padded_row = (width * 4).div_ceil(wgpu::COPY_BYTES_PER_ROW_ALIGNMENT) * wgpu::COPY_BYTES_PER_ROW_ALIGNMENT;
+        let readback = device.create_buffer(&wgpu::BufferDescriptor {
+            label: Some("readback"),
+            size: padded_row as u64 * height as u64,
+            usage: wgpu::BufferUsages::MAP_READ | wgpu::BufferUsages::COPY_DST,
+            mapped_at_creation: false,
+        });
+        let view = texture.create_view(&Default::default());
+        Ok(Self { texture, view, readback, padded_row })
+    }
+
+    pub fn size(&self) -> (u32, u32) {
+        (self.texture.width(), self.texture.height())
+    }
+
+    /// Copies the target to the CPU, removing the 256-byte row padding wgpu requires.
+    pub fn read(&self, device: &wgpu::Device, queue: &wgpu::Queue) -> Result<RgbaImage, RenderError> {
+        let (width, height) = self.size();
+        let mut encoder = device.create_command_encoder(&Default::default());
+        encoder.copy_texture_to_buffer(
+            self.texture.as_image_copy(),
+            wgpu::TexelCopyBufferInfo {
+                buffer: &self.readback,
+                layout: wgpu::TexelCopyBufferLayout {
+                    offset: 0,
+                    bytes_per_row: Some(self.padded_row),
+                    rows_per_image: Some(height),
+                },
+            },
+            self.texture.size(),
+        );
+        queue.submit([encoder.finish()]);
+        let padded = map_and_read(device, &self.readback)?;
+        let row = width as usize * 4;
+        let mut pixels = Vec::with_capacity(row * height as usize);
+        for r in padded.chunks_exact(self.padded_row as usize) {
+            pixels.extend_from_slice(&r[..row]);
+        }
+        RgbaImage::from_raw(width, height, pixels)
+            .ok_or_else(|| RenderError::Readback("pixel buffer has the wrong size".into()))
+    }
+}
+
+/// Maps `buffer` for reading, waits for the GPU and returns a copy of its contents.
+pub(crate) fn map_and_read(device: &wgpu::Device, buffer: &wgpu::Buffer) -> Result<Vec<u8>, RenderError> {
+    let (tx, rx) = std::sync::mpsc::channel();
+    let slice = buffer.slice(..);
+    slice.map_async(wgpu::MapMode::Read, move |r| {
+        let _ = tx.send(r);
+    });
+    // GL gives up waiting after about two seconds with a timeout; a slow software frame can take
+    // longer, so keep polling until the map completes or the device reports a real error.
+    let started = std::time::Instant::now();
+    loop {
+        match device.poll(wgpu::PollType::wait_indefinitely()) {
+            Ok(_) => break,
+            Err(wgpu::PollError::Timeout) if started.elapsed().as_secs() < 600 => continue,
+            Err(e) => return Err(RenderError::Readback(e.to_string())),
+        }
+    }
+    rx.recv()
+        .map_err(|e| RenderError::Readback(e.to_string()))?
+        .map_err(|e| RenderError::Readback(e.to_string()))?;
+    let data = slice.get_mapped_range().map_err(|e| RenderError::Readback(e.to_string()))?.to_vec();
+    buffer.unmap();
+    Ok(data)
+}
+
+/// Renders `scene` at `width × height` offscreen and returns the image.
+pub fn render_to_image(renderer: &mut Renderer, scene: &Scene, width: u32, height: u32) -> Result<RgbaImage, RenderError> {
+    let target = HeadlessTarget::new(renderer.device(), width, height, scene.settings.output)?;
+    renderer.render(scene, &target.view)?;
+    target.read(renderer.device(), renderer.queue())
+}

@@ -1,0 +1,311 @@
+//! [`Renderer::render`]: the one place a scene becomes pixels.
+
+use std::collections::HashMap;
+use std::sync::Arc;
+
+use relief_core::{OutputEncoding, Scene};
+
+use crate::context::RenderError;
+use crate::pipeline::{DEPTH_FORMAT, PipelineKey, Pipelines};
+use crate::resources::{GpuTexture, Resources};
+use crate::timing::FrameTimer;
+use crate::uniforms::{DrawUniform, FrameUniform, OutputTransfer};
+
+/// Depth and multisample buffers matching the last target.
+#[derive(Debug)]
+struct Attachments {
+    size: (u32, u32),
+    format: wgpu::TextureFormat,
+    samples: u32,
+    depth: wgpu::TextureView,
+    msaa: Option<wgpu::TextureView>,
+}
+
+/// Draws scenes with one device. Caches pipelines, uploaded meshes and textures between frames.
+#[derive(Debug)]
+pub struct Renderer {
+    device: wgpu::Device,
+    queue: wgpu::Queue,
+    pipelines: Pipelines,
+    resources: Resources,
+    sampler: wgpu::Sampler,
+    frame_buffer: wgpu::Buffer,
+    frame_group: wgpu::BindGroup,
+    draw_buffer: wgpu::Buffer,
+    draw_stride: u64,
+    draw_capacity: u64,
+    /// Bind groups for (albedo, normal, height) views; cleared when the draw buffer grows.
+    draw_groups: HashMap<[usize; 3], wgpu::BindGroup>,
+    attachments: Option<Attachments>,
+    timer: Option<FrameTimer>,
+}
+
+impl Renderer {
+    pub fn new(device: &wgpu::Device, queue: &wgpu::Queue) -> Self {
+        let pipelines = Pipelines::new(device);
+        let frame_buffer = device.create_buffer(&wgpu::BufferDescriptor {
+            label: Some("frame uniform"),
+            size: size_of::<FrameUniform>() as u64,
+            usage: wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
+            mapped_at_creation: false,
+        });
+        let frame_group = device.create_bind_group(&wgpu::BindGroupDescriptor {
+            label: Some("frame"),
+            layout: &pipelines.frame_layout,
+            entries: &[wgpu::BindGroupEntry { binding: 0, resource: frame_buffer.as_entire_binding() }],
+        });
+        let align = device.limits().min_uniform_buffer_offset_alignment as u64;
+        let draw_stride = (size_of::<DrawUniform>() as u64).div_ceil(align) * align;
+        let sampler = device.create_sampler(&wgpu::SamplerDescriptor {
+            label: Some("material"),
+            address_mode_u: wgpu::AddressMode::Repeat,
+            address_mode_v: wgpu::AddressMode::Repeat,
+            mag_filter: wgpu::FilterMode::Linear,
+            min_filter: wgpu::FilterMode::Linear,
+            mipmap_filter: wgpu::MipmapFilterMode::Linear,
+            ..Default::default()
+        });
+        let mut renderer = Self {
+            device: device.clone(),
+            queue: queue.clone(),
+            resources: Resources::new(device, queue),
+            pipelines,
+            sampler,
+            frame_buffer,
+            frame_group,
+            draw_buffer: device.create_buffer(&wgpu::BufferDescriptor {
+                label: Some("draw uniforms"),
+                size: draw_stride,
+                usage: wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
+                mapped_at_creation: false,
+            }),
+            draw_stride,
+            draw_capacity: 1,
+            draw_groups: HashMap::new(),
+            attachments: None,
+            timer: None,
+        };
+        renderer.ensure_draw_capacity(16);
+        renderer
+    }
+
+    /// Turns GPU timestamps around the main pass on (where supported); see [`Self::last_gpu_ms`].
+    pub fn enable_timing(&mut self) -> bool {
+        if self.timer.is_none() {
+            self.timer = FrameTimer::new(&self.device, &self.queue);
+        }
+        self.timer.is_some()
+    }
+
+    /// GPU time of the last rendered frame's pass, waiting for it to finish.
+    pub fn last_gpu_ms(&self) -> Option<Result<f64, RenderError>> {
+        self.timer.as_ref().map(|t| t.read_ms(&self.device))
+    }
+
+    /// How a scene's output encoding is reached on a target of `format`.
+    pub fn output_transfer(output: OutputEncoding, format: wgpu::TextureFormat) -> OutputTransfer {
+        match (output, format.is_srgb()) {
+            (OutputEncoding::Srgb, false) => OutputTransfer::EncodeSrgb,
+            (OutputEncoding::Linear, true) => OutputTransfer::DecodeSrgb,
+            _ => OutputTransfer::None,
+        }
+    }
+
+    /// Draws `scene` into `target`, a view of a whole 2D texture with `RENDER_ATTACHMENT`
+    /// usage. The view's texture decides size and format; MSAA is resolved into it.
+    pub fn render(&mut self, scene: &Scene, target: &wgpu::TextureView) -> Result<(), RenderError> {
+        scene.validate()?;
+        let texture = target.texture();
+        let (width, height) = (texture.width(), texture.height());
+        let format = texture.format();
+        if !matches!(
+            format.remove_srgb_suffix(),
+            wgpu::TextureFormat::Rgba8Unorm | wgpu::TextureFormat::Bgra8Unorm
+        ) {
+            return Err(RenderError::TargetFormat(format));
+        }
+        let errors = self.device.push_error_scope(wgpu::ErrorFilter::Validation);
+        let oom = self.device.push_error_scope(wgpu::ErrorFilter::OutOfMemory);
+
+        let transfer = Self::output_transfer(scene.settings.output, format);
+        let frame = FrameUniform::new(scene, width as f32 / height.max(1) as f32, transfer);
+        self.queue.write_buffer(&self.frame_buffer, 0, bytemuck::bytes_of(&frame));
+        self.ensure_attachments(width, height, format, scene.settings.msaa);
+
+        self.ensure_draw_capacity(scene.objects.len() as u64);
+        let mut draws = Vec::with_capacity(scene.objects.len());
+        let mut staging = vec![0u8; (self.draw_stride * scene.objects.len() as u64) as usize];
+        for (i, object) in scene.objects.iter().enumerate() {
+            let m = &object.material;
+            let uniform = DrawUniform::new(object.transform, m, scene.lighting_for(m));
+            let at = i * self.draw_stride as usize;
+            staging[at..at + size_of::<DrawUniform>()].copy_from_slice(bytemuck::bytes_of(&uniform));
+            let mesh = self.resources.mesh(&self.device, &object.mesh);
+            let albedo = self.texture_or(m.albedo_map.as_ref(), |r| r.white.clone());
+            let normal = self.texture_or(m.normal_map.as_ref().map(|n| &n.texture), |r| r.flat_normal.clone());
+            let height = self.texture_or(m.height_map.as_ref().map(|h| &h.texture), |r| r.zero_height.clone());
+            let group_key = self.draw_group([&albedo, &normal, &height]);
+            draws.push((mesh, group_key, (i as u64 * self.draw_stride) as u32, m.double_sided));
+        }
+        if !staging.is_empty() {
+            self.queue.write_buffer(&self.draw_buffer, 0, &staging);
+        }
+
+        let samples = scene.settings.msaa;
+        for double_sided in [false, true] {
+            self.pipelines.get(&self.device, PipelineKey { format, samples, double_sided });
+        }
+        let attachments = self.attachments.as_ref().expect("ensured above");
+        let c = scene.settings.clear_color.as_dvec4();
+        // The clear colour is given in shading space; apply the same transfer the shader does.
+        let clear = match transfer {
+            OutputTransfer::EncodeSrgb => c.truncate().map(|x| relief_core::shading::linear_to_srgb(x as f32) as f64).extend(c.w),
+            OutputTransfer::DecodeSrgb => c.truncate().map(|x| relief_core::shading::srgb_to_linear(x as f32) as f64).extend(c.w),
+            OutputTransfer::None => c,
+        };
+        let (view, resolve) = match &attachments.msaa {
+            Some(msaa) => (msaa, Some(target)),
+            None => (target, None),
+        };
+        let mut encoder = self.device.create_command_encoder(&Default::default());
+        {
+            let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
+                label: Some("scene"),
+                color_attachments: &[Some(wgpu::RenderPassColorAttachment {
+                    view,
+                    resolve_target: resolve,
+                    depth_slice: None,
+                    ops: wgpu::Operations {
+                        load: wgpu::LoadOp::Clear(wgpu::Color { r: clear.x, g: clear.y, b: clear.z, a: clear.w }),
+                        store: if resolve.is_some() { wgpu::StoreOp::Discard } else { wgpu::StoreOp::Store },
+                    },
+                })],
+                depth_stencil_attachment: Some(wgpu::RenderPassDepthStencilAttachment {
+                    view: &attachments.depth,
+                    depth_ops: Some(wgpu::Operations {
+                        load: wgpu::LoadOp::Clear(1.0),
+                        store: wgpu::StoreOp::Discard,
+                    }),
+                    stencil_ops: None,
+                }),
+                timestamp_writes: self.timer.as_ref().map(|t| t.pass_writes()),
+                occlusion_query_set: None,
+                multiview_mask: None,
+            });
+            pass.set_bind_group(0, &self.frame_group, &[]);
+            for (mesh, group_key, offset, double_sided) in &draws {
+                let key = PipelineKey { format, samples, double_sided: *double_sided };
+                pass.set_pipeline(self.pipelines.get(&self.device, key));
+                pass.set_bind_group(1, &self.draw_groups[group_key], &[*offset]);
+                pass.set_vertex_buffer(0, mesh.vertices.slice(..));
+                pass.set_index_buffer(mesh.indices.slice(..), wgpu::IndexFormat::Uint32);
+                pass.draw_indexed(0..mesh.index_count, 0, 0..1);
+            }
+        }
+        if let Some(t) = &self.timer {
+            t.resolve(&mut encoder);
+        }
+        self.queue.submit([encoder.finish()]);
+        self.resources.prune();
+
+        if let Some(e) = pollster::block_on(oom.pop()) {
+            return Err(RenderError::Gpu(format!("out of memory: {e}")));
+        }
+        if let Some(e) = pollster::block_on(errors.pop()) {
+            return Err(RenderError::Gpu(e.to_string()));
+        }
+        Ok(())
+    }
+
+    fn texture_or(
+        &mut self,
+        tex: Option<&Arc<relief_core::Texture>>,
+        fallback: impl Fn(&Resources) -> Arc<GpuTexture>,
+    ) -> Arc<GpuTexture> {
+        match tex {
+            Some(t) => self.resources.texture(&self.device, &self.queue, t),
+            None => fallback(&self.resources),
+        }
+    }
+
+    fn draw_group(&mut self, views: [&Arc<GpuTexture>; 3]) -> [usize; 3] {
+        let key = views.map(|v| Arc::as_ptr(v) as usize);
+        if !self.draw_groups.contains_key(&key) {
+            let group = self.device.create_bind_group(&wgpu::BindGroupDescriptor {
+                label: Some("draw"),
+                layout: &self.pipelines.draw_layout,
+                entries: &[
+                    wgpu::BindGroupEntry {
+                        binding: 0,
+                        resource: wgpu::BindingResource::Buffer(wgpu::BufferBinding {
+                            buffer: &self.draw_buffer,
+                            offset: 0,
+                            size: wgpu::BufferSize::new(size_of::<DrawUniform>() as u64),
+                        }),
+                    },
+                    wgpu::BindGroupEntry { binding: 1, resource: wgpu::BindingResource::TextureView(&views[0].view) },
+                    wgpu::BindGroupEntry { binding: 2, resource: wgpu::BindingResource::TextureView(&views[1].view) },
+                    wgpu::BindGroupEntry { binding: 3, resource: wgpu::BindingResource::TextureView(&views[2].view) },
+                    wgpu::BindGroupEntry { binding: 4, resource: wgpu::BindingResource::Sampler(&self.sampler) },
+                ],
+            });
+            self.draw_groups.insert(key, group);
+        }
+        key
+    }
+
+    fn ensure_draw_capacity(&mut self, count: u64) {
+        if count <= self.draw_capacity {
+            return;
+        }
+        let capacity = count.next_power_of_two();
+        self.draw_buffer = self.device.create_buffer(&wgpu::BufferDescriptor {
+            label: Some("draw uniforms"),
+            size: capacity * self.draw_stride,
+            usage: wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
+            mapped_at_creation: false,
+        });
+        self.draw_capacity = capacity;
+        // Old groups point at the old buffer.
+        self.draw_groups.clear();
+    }
+
+    fn ensure_attachments(&mut self, width: u32, height: u32, format: wgpu::TextureFormat, samples: u32) {
+        if let Some(a) = &self.attachments
+            && a.size == (width, height)
+            && a.format == format
+            && a.samples == samples
+        {
+            return;
+        }
+        let make = |label, format, samples| {
+            self.device
+                .create_texture(&wgpu::TextureDescriptor {
+                    label: Some(label),
+                    size: wgpu::Extent3d { width, height, depth_or_array_layers: 1 },
+                    mip_level_count: 1,
+                    sample_count: samples,
+                    dimension: wgpu::TextureDimension::D2,
+                    format,
+                    usage: wgpu::TextureUsages::RENDER_ATTACHMENT,
+                    view_formats: &[],
+                })
+                .create_view(&Default::default())
+        };
+        self.attachments = Some(Attachments {
+            size: (width, height),
+            format,
+            samples,
+            depth: make("depth", DEPTH_FORMAT, samples),
+            msaa: (samples > 1).then(|| make("msaa colour", format, samples)),
+        });
+    }
+
+    pub fn device(&self) -> &wgpu::Device {
+        &self.device
+    }
+
+    pub fn queue(&self) -> &wgpu::Queue {
+        &self.queue
+    }
+}

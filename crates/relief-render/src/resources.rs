@@ -1,0 +1,187 @@
+//! GPU copies of meshes and textures, uploaded once and reused while the CPU data lives.
+//!
+//! Entries are keyed by the address of the `Arc` that holds the CPU data and keep a `Weak` to
+//! it: an address reused by a new allocation is recognised because the old `Weak` is dead.
+
+use std::collections::HashMap;
+use std::sync::{Arc, Weak};
+
+use bytemuck::{Pod, Zeroable};
+use relief_core::texture::{ColorSpace, Texture};
+use relief_core::Mesh;
+use wgpu::util::DeviceExt;
+
+#[repr(C)]
+#[derive(Debug, Clone, Copy, Pod, Zeroable)]
+pub struct Vertex {
+    pub position: [f32; 3],
+    pub normal: [f32; 3],
+    pub uv: [f32; 2],
+    pub tangent: [f32; 4],
+}
+
+impl Vertex {
+    pub const ATTRIBUTES: [wgpu::VertexAttribute; 4] =
+        wgpu::vertex_attr_array![0 => Float32x3, 1 => Float32x3, 2 => Float32x2, 3 => Float32x4];
+
+    pub fn layout() -> wgpu::VertexBufferLayout<'static> {
+        wgpu::VertexBufferLayout {
+            array_stride: size_of::<Self>() as u64,
+            step_mode: wgpu::VertexStepMode::Vertex,
+            attributes: &Self::ATTRIBUTES,
+        }
+    }
+}
+
+#[derive(Debug)]
+pub struct GpuMesh {
+    pub vertices: wgpu::Buffer,
+    pub indices: wgpu::Buffer,
+    pub index_count: u32,
+}
+
+#[derive(Debug)]
+pub struct GpuTexture {
+    pub view: wgpu::TextureView,
+}
+
+struct Cached<T, G> {
+    source: Weak<T>,
+    gpu: G,
+}
+
+/// Uploads and caches the GPU side of scene data.
+pub struct Resources {
+    meshes: HashMap<usize, Cached<Mesh, Arc<GpuMesh>>>,
+    textures: HashMap<usize, Cached<Texture, Arc<GpuTexture>>>,
+    /// 1×1 stand-ins bound where a material has no map: white albedo, flat normal, zero height.
+    pub white: Arc<GpuTexture>,
+    pub flat_normal: Arc<GpuTexture>,
+    pub zero_height: Arc<GpuTexture>,
+}
+
+impl std::fmt::Debug for Resources {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("Resources")
+            .field("meshes", &self.meshes.len())
+            .field("textures", &self.textures.len())
+            .finish()
+    }
+}
+
+impl Resources {
+    pub fn new(device: &wgpu::Device, queue: &wgpu::Queue) -> Self {
+        let solid = |name, rgba, space| Arc::new(upload_texture(device, queue, &Texture::solid(name, rgba, space)));
+        Self {
+            meshes: HashMap::new(),
+            textures: HashMap::new(),
+            white: solid("white", [255, 255, 255, 255], ColorSpace::Linear),
+            flat_normal: solid("flat normal", [128, 128, 255, 255], ColorSpace::Linear),
+            zero_height: solid("zero height", [0, 0, 0, 0], ColorSpace::Linear),
+        }
+    }
+
+    pub fn mesh(&mut self, device: &wgpu::Device, mesh: &Arc<Mesh>) -> Arc<GpuMesh> {
+        let key = Arc::as_ptr(mesh) as usize;
+        if let Some(c) = self.meshes.get(&key)
+            && c.source.upgrade().is_some_and(|m| Arc::ptr_eq(&m, mesh))
+        {
+            return c.gpu.clone();
+        }
+        let gpu = Arc::new(upload_mesh(device, mesh));
+        self.meshes.insert(key, Cached { source: Arc::downgrade(mesh), gpu: gpu.clone() });
+        gpu
+    }
+
+    pub fn texture(&mut self, device: &wgpu::Device, queue: &wgpu::Queue, tex: &Arc<Texture>) -> Arc<GpuTexture> {
+        let key = Arc::as_ptr(tex) as usize;
+        if let Some(c) = self.textures.get(&key)
+            && c.source.upgrade().is_some_and(|t| Arc::ptr_eq(&t, tex))
+        {
+            return c.gpu.clone();
+        }
+        let gpu = Arc::new(upload_texture(device, queue, tex));
+        self.textures.insert(key, Cached { source: Arc::downgrade(tex), gpu: gpu.clone() });
+        gpu
+    }
+
+    /// Drops GPU copies whose CPU data is gone, so long sessions do not grow without bound.
+    pub fn prune(&mut self) {
+        self.meshes.retain(|_, c| c.source.strong_count() > 0);
+        self.textures.retain(|_, c| c.source.strong_count() > 0);
+    }
+}
+
+fn upload_mesh(device: &wgpu::Device, mesh: &Mesh) -> GpuMesh {
+    let vertices: Vec<Vertex> = (0..mesh.vertex_count())
+        .map(|i| Vertex {
+            position: mesh.positions[i].to_array(),
+            normal: mesh.normals[i].to_array(),
+            uv: mesh.uvs[i].to_array(),
+            // Without tangents the normal map has no frame; any perpendicular keeps lighting
+            // finite, and the loaders generate real tangents before this point.
+            tangent: mesh
+                .tangents
+                .as_ref()
+                .map_or_else(|| fallback_tangent(mesh.normals[i]), |t| t[i].to_array()),
+        })
+        .collect();
+    GpuMesh {
+        vertices: device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
+            label: Some("vertices"),
+            contents: bytemuck::cast_slice(&vertices),
+            usage: wgpu::BufferUsages::VERTEX,
+        }),
+        indices: device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
+            label: Some("indices"),
+            contents: bytemuck::cast_slice(&mesh.indices),
+            usage: wgpu::BufferUsages::INDEX,
+        }),
+        index_count: mesh.indices.len() as u32,
+    }
+}
+
+fn fallback_tangent(n: glam::Vec3) -> [f32; 4] {
+    n.any_orthonormal_vector().extend(1.0).to_array()
+}
+
+/// The format a texture is sampled through: only colour (albedo) is ever decoded from sRGB.
+pub fn texture_format(space: ColorSpace) -> wgpu::TextureFormat {
+    match space {
+        ColorSpace::Srgb => wgpu::TextureFormat::Rgba8UnormSrgb,
+        ColorSpace::Linear => wgpu::TextureFormat::Rgba8Unorm,
+    }
+}
+
+fn upload_texture(device: &wgpu::Device, queue: &wgpu::Queue, tex: &Texture) -> GpuTexture {
+    let rows = flip_for_v_origin(tex);
+    let texture = device.create_texture_with_data(
+        queue,
+        &wgpu::TextureDescriptor {
+            label: Some(&tex.name),
+            size: wgpu::Extent3d { width: tex.width, height: tex.height, depth_or_array_layers: 1 },
+            mip_level_count: 1,
+            sample_count: 1,
+            dimension: wgpu::TextureDimension::D2,
+            format: texture_format(tex.color_space),
+            usage: wgpu::TextureUsages::TEXTURE_BINDING | wgpu::TextureUsages::COPY_DST,
+            view_formats: &[],
+        },
+        wgpu::util::TextureDataOrder::LayerMajor,
+        &rows,
+    );
+    GpuTexture { view: texture.create_view(&wgpu::TextureViewDescriptor::default()) }
+}
+
+/// wgpu samples `v = 0` from the first row uploaded; relief's `v = 0` is the image's bottom row
+/// unless the texture says otherwise, so rows go up bottom first.
+fn flip_for_v_origin(tex: &Texture) -> std::borrow::Cow<'_, [u8]> {
+    use relief_core::texture::VOrigin;
+    match tex.v_origin {
+        VOrigin::Top => std::borrow::Cow::Borrowed(&tex.rgba8),
+        VOrigin::Bottom => {
+            let row = tex.width as usize * 4;
+            std::borrow::Cow::Owned(tex.rgba8.chunks_exact(row).rev().flatten().copied().collect())
+        }
+    }
+}
