@@ -1,0 +1,74 @@
+//! Shared by the GPU integration tests: a device on the backend CI asks for, and image
+//! comparison against committed reference images.
+#![allow(dead_code)]
+
+use std::path::PathBuf;
+
+use image::RgbaImage;
+use relief_render::{GpuContext, Renderer};
+
+/// A renderer on the backend named by `WGPU_BACKEND` (CI runs every test on vulkan and on gl).
+pub fn gpu() -> (GpuContext, Renderer) {
+    let ctx = GpuContext::headless(None).unwrap_or_else(|e| panic!("{e}"));
+    let renderer = Renderer::new(&ctx.device, &ctx.queue);
+    (ctx, renderer)
+}
+
+pub fn backend_name(ctx: &GpuContext) -> String {
+    format!("{:?}", ctx.backend()).to_lowercase()
+}
+
+fn workspace_root() -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../..")
+}
+
+/// Where failing tests leave their `-actual` and `-diff` images.
+pub fn output_dir() -> PathBuf {
+    let target = std::env::var_os("CARGO_TARGET_DIR").map(PathBuf::from).unwrap_or_else(|| workspace_root().join("target"));
+    let dir = target.join("test-output");
+    std::fs::create_dir_all(&dir).expect("create target/test-output");
+    dir
+}
+
+/// Mean FLIP error between two images (0 = identical, 1 = maximal), and the error map.
+pub fn flip(reference: &RgbaImage, test: &RgbaImage) -> (f32, RgbaImage) {
+    let rgb = |img: &RgbaImage| {
+        let data: Vec<u8> = img.pixels().flat_map(|p| [p[0], p[1], p[2]]).collect();
+        nv_flip::FlipImageRgb8::with_data(img.width(), img.height(), &data)
+    };
+    let map = nv_flip::flip(rgb(reference), rgb(test), nv_flip::DEFAULT_PIXELS_PER_DEGREE);
+    let mean = nv_flip::FlipPool::from_image(&map).mean();
+    let colored = map.apply_color_lut(&nv_flip::magma_lut());
+    let rgb = colored.to_vec();
+    let diff = RgbaImage::from_fn(colored.width(), colored.height(), |x, y| {
+        let i = ((y * colored.width() + x) * 3) as usize;
+        image::Rgba([rgb[i], rgb[i + 1], rgb[i + 2], 255])
+    });
+    (mean, diff)
+}
+
+/// Compares `image` with `tests/reference/NAME.png` by mean FLIP. `RELIEF_UPDATE_REFERENCES=1`
+/// rewrites the reference instead; nothing else ever does.
+pub fn assert_matches_reference(name: &str, image: &RgbaImage, max_mean_flip: f32) {
+    let path = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("tests/reference").join(format!("{name}.png"));
+    if std::env::var("RELIEF_UPDATE_REFERENCES").is_ok_and(|v| v == "1") {
+        image.save(&path).expect("write reference");
+        eprintln!("updated reference {}", path.display());
+        return;
+    }
+    let reference = image::open(&path)
+        .unwrap_or_else(|e| panic!("reference {} missing or unreadable ({e}); create it with RELIEF_UPDATE_REFERENCES=1", path.display()))
+        .into_rgba8();
+    let out = output_dir();
+    let actual_path = out.join(format!("{name}-actual.png"));
+    assert_eq!(reference.dimensions(), image.dimensions(), "{name}: size differs from the reference");
+    let (mean, diff) = flip(&reference, image);
+    if mean > max_mean_flip {
+        image.save(&actual_path).expect("write actual");
+        diff.save(out.join(format!("{name}-diff.png"))).expect("write diff");
+        panic!(
+            "{name}: mean FLIP {mean:.4} exceeds {max_mean_flip}; see {} and its -diff",
+            actual_path.display()
+        );
+    }
+}
