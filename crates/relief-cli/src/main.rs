@@ -6,7 +6,11 @@ mod output;
 use clap::{Parser, Subcommand};
 
 #[derive(Debug, Parser)]
-#[command(name = "relief", version, about = "Lighting of surface detail: Blinn-Phong, normal and parallax mapping")]
+#[command(
+    name = "relief",
+    version,
+    about = "Lighting of surface detail: Blinn-Phong, normal and parallax mapping"
+)]
 struct Cli {
     /// Graphics backend (overrides WGPU_BACKEND).
     #[arg(long, global = true, value_enum)]
@@ -37,7 +41,8 @@ fn ensure_runtime_dir() {
     use std::os::unix::fs::{DirBuilderExt, PermissionsExt};
     let dir = std::env::temp_dir().join("relief-runtime");
     let _ = std::fs::DirBuilder::new().mode(0o700).create(&dir);
-    let private = std::fs::metadata(&dir).is_ok_and(|m| m.is_dir() && m.permissions().mode() & 0o777 == 0o700);
+    let private = std::fs::metadata(&dir)
+        .is_ok_and(|m| m.is_dir() && m.permissions().mode() & 0o777 == 0o700);
     if private {
         // SAFETY: called first thing in main, before any other thread exists.
         unsafe { std::env::set_var("XDG_RUNTIME_DIR", &dir) };

@@ -11,14 +11,18 @@ pub fn check_not_input(output: &Path, inputs: &[PathBuf]) -> Result<()> {
     let out = canonical_or_absolute(output);
     for input in inputs {
         if canonical_or_absolute(input) == out {
-            bail!("output {} is also an input; refusing to overwrite it", output.display());
+            bail!(
+                "output {} is also an input; refusing to overwrite it",
+                output.display()
+            );
         }
     }
     Ok(())
 }
 
 fn canonical_or_absolute(p: &Path) -> PathBuf {
-    p.canonicalize().unwrap_or_else(|_| std::path::absolute(p).unwrap_or_else(|_| p.to_path_buf()))
+    p.canonicalize()
+        .unwrap_or_else(|_| std::path::absolute(p).unwrap_or_else(|_| p.to_path_buf()))
 }
 
 /// Encodes `image` as PNG and writes it to `path` through a temporary file in the same folder
@@ -26,7 +30,10 @@ fn canonical_or_absolute(p: &Path) -> PathBuf {
 pub fn write_png(image: &RgbaImage, path: &Path) -> Result<()> {
     let mut bytes = Vec::new();
     image::DynamicImage::ImageRgba8(image.clone())
-        .write_to(&mut std::io::Cursor::new(&mut bytes), image::ImageFormat::Png)
+        .write_to(
+            &mut std::io::Cursor::new(&mut bytes),
+            image::ImageFormat::Png,
+        )
         .context("cannot encode PNG")?;
     write_atomically(path, &bytes)
 }
@@ -41,8 +48,14 @@ pub fn write_atomically(path: &Path, bytes: &[u8]) -> Result<()> {
         Some(d) if !d.as_os_str().is_empty() => d,
         _ => Path::new("."),
     };
-    let name = path.file_name().with_context(|| format!("cannot write {shown}: no file name"))?;
-    let tmp = dir.join(format!(".{}.{}.tmp", name.to_string_lossy(), std::process::id()));
+    let name = path
+        .file_name()
+        .with_context(|| format!("cannot write {shown}: no file name"))?;
+    let tmp = dir.join(format!(
+        ".{}.{}.tmp",
+        name.to_string_lossy(),
+        std::process::id()
+    ));
     let result = (|| -> std::io::Result<()> {
         let mut f = std::fs::File::create(&tmp)?;
         f.write_all(bytes)?;
@@ -91,14 +104,22 @@ pub fn draw_text(img: &mut RgbaImage, x: u32, y: u32, text: &str, color: Rgba<u8
 pub fn labelled_row(panels: &[(String, RgbaImage)]) -> RgbaImage {
     let gap = 4;
     let height = panels.iter().map(|(_, p)| p.height()).max().unwrap_or(0) + LABEL_HEIGHT;
-    let width = panels.iter().map(|(_, p)| p.width()).sum::<u32>() + gap * panels.len().saturating_sub(1) as u32;
+    let width = panels.iter().map(|(_, p)| p.width()).sum::<u32>()
+        + gap * panels.len().saturating_sub(1) as u32;
     let mut out = RgbaImage::from_pixel(width.max(1), height, Rgba([24, 24, 28, 255]));
     let mut x = 0;
     for (label, panel) in panels {
         image::imageops::replace(&mut out, panel, x as i64, LABEL_HEIGHT as i64);
         let text_width = label.chars().count() as u32 * 8 * LABEL_SCALE;
         let tx = x + panel.width().saturating_sub(text_width) / 2;
-        draw_text(&mut out, tx, 6, label, Rgba([235, 235, 235, 255]), LABEL_SCALE);
+        draw_text(
+            &mut out,
+            tx,
+            6,
+            label,
+            Rgba([235, 235, 235, 255]),
+            LABEL_SCALE,
+        );
         x += panel.width() + gap;
     }
     out
@@ -117,9 +138,19 @@ mod tests {
         assert_eq!(std::fs::read(&target).unwrap(), b"second");
         let missing = dir.path().join("no/such/dir/out.png");
         let e = write_atomically(&missing, b"x").unwrap_err().to_string();
-        assert!(e.starts_with("cannot write ") && e.contains("No such file"), "{e}");
-        let names: Vec<_> = std::fs::read_dir(dir.path()).unwrap().map(|e| e.unwrap().file_name()).collect();
-        assert_eq!(names, vec![std::ffi::OsString::from("out.png")], "no temporary file may remain");
+        assert!(
+            e.starts_with("cannot write ") && e.contains("No such file"),
+            "{e}"
+        );
+        let names: Vec<_> = std::fs::read_dir(dir.path())
+            .unwrap()
+            .map(|e| e.unwrap().file_name())
+            .collect();
+        assert_eq!(
+            names,
+            vec![std::ffi::OsString::from("out.png")],
+            "no temporary file may remain"
+        );
     }
 
     #[test]
@@ -128,7 +159,9 @@ mod tests {
         let input = dir.path().join("in.png");
         std::fs::write(&input, b"x").unwrap();
         let via_dots = dir.path().join(".").join("in.png");
-        let e = check_not_input(&via_dots, &[input.clone()]).unwrap_err().to_string();
+        let e = check_not_input(&via_dots, std::slice::from_ref(&input))
+            .unwrap_err()
+            .to_string();
         assert!(e.contains("is also an input"), "{e}");
         assert!(check_not_input(&dir.path().join("other.png"), &[input]).is_ok());
     }
@@ -138,8 +171,10 @@ mod tests {
         let panel = RgbaImage::from_pixel(64, 32, Rgba([0, 0, 255, 255]));
         let row = labelled_row(&[("A".into(), panel.clone()), ("B".into(), panel)]);
         assert_eq!((row.width(), row.height()), (64 * 2 + 4, 32 + LABEL_HEIGHT));
-        let header_lit = (0..row.width()).flat_map(|x| (0..LABEL_HEIGHT).map(move |y| (x, y)))
-            .filter(|&(x, y)| row.get_pixel(x, y)[0] > 200).count();
+        let header_lit = (0..row.width())
+            .flat_map(|x| (0..LABEL_HEIGHT).map(move |y| (x, y)))
+            .filter(|&(x, y)| row.get_pixel(x, y)[0] > 200)
+            .count();
         assert!(header_lit > 20, "label text must be drawn");
         assert_eq!(row.get_pixel(10, LABEL_HEIGHT + 5), &Rgba([0, 0, 255, 255]));
     }

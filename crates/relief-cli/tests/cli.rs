@@ -16,7 +16,10 @@ fn stderr(o: &Output) -> String {
 }
 
 fn files_in(dir: &Path) -> Vec<String> {
-    let mut v: Vec<_> = std::fs::read_dir(dir).unwrap().map(|e| e.unwrap().file_name().to_string_lossy().into_owned()).collect();
+    let mut v: Vec<_> = std::fs::read_dir(dir)
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+        .collect();
     v.sort();
     v
 }
@@ -36,7 +39,20 @@ fn no_arguments_renders_the_default_scene_and_says_where() {
 #[test]
 fn render_size_and_output_are_honoured() {
     let dir = tempfile::tempdir().unwrap();
-    let o = relief(dir.path(), &["render", "--preset", "phong-cutoff", "--size", "64x48", "--msaa", "1", "-o", "p.png"]);
+    let o = relief(
+        dir.path(),
+        &[
+            "render",
+            "--preset",
+            "phong-cutoff",
+            "--size",
+            "64x48",
+            "--msaa",
+            "1",
+            "-o",
+            "p.png",
+        ],
+    );
     assert!(o.status.success(), "{}", stderr(&o));
     let img = image::open(dir.path().join("p.png")).unwrap();
     assert_eq!((img.width(), img.height()), (64, 48));
@@ -48,7 +64,12 @@ fn unknown_preset_is_one_clear_line_and_writes_nothing() {
     let o = relief(dir.path(), &["render", "--preset", "nope"]);
     assert_eq!(o.status.code(), Some(1));
     let e = stderr(&o);
-    assert!(e.starts_with("error: cannot load preset 'nope': unknown preset 'nope'; known presets: default,"), "{e}");
+    assert!(
+        e.starts_with(
+            "error: cannot load preset 'nope': unknown preset 'nope'; known presets: default,"
+        ),
+        "{e}"
+    );
     assert_eq!(e.trim_end().lines().count(), 1, "{e}");
     assert!(files_in(dir.path()).is_empty());
 }
@@ -58,17 +79,27 @@ fn malformed_size_is_rejected() {
     let dir = tempfile::tempdir().unwrap();
     let o = relief(dir.path(), &["render", "--size", "800by600"]);
     assert!(!o.status.success());
-    assert!(stderr(&o).contains("invalid size '800by600': expected WIDTHxHEIGHT"), "{}", stderr(&o));
+    assert!(
+        stderr(&o).contains("invalid size '800by600': expected WIDTHxHEIGHT"),
+        "{}",
+        stderr(&o)
+    );
     assert!(files_in(dir.path()).is_empty());
 }
 
 #[test]
 fn unwritable_output_is_an_error_and_leaves_no_partial_file() {
     let dir = tempfile::tempdir().unwrap();
-    let o = relief(dir.path(), &["render", "--size", "32x32", "-o", "missing/dir/out.png"]);
+    let o = relief(
+        dir.path(),
+        &["render", "--size", "32x32", "-o", "missing/dir/out.png"],
+    );
     assert_eq!(o.status.code(), Some(1));
     let e = stderr(&o);
-    assert!(e.starts_with("error: cannot write missing/dir/out.png: "), "{e}");
+    assert!(
+        e.starts_with("error: cannot write missing/dir/out.png: "),
+        "{e}"
+    );
     assert!(files_in(dir.path()).is_empty());
 
     let o = relief(dir.path(), &["render", "--size", "32x32", "-o", "."]);
@@ -79,13 +110,33 @@ fn unwritable_output_is_an_error_and_leaves_no_partial_file() {
 #[test]
 fn output_equal_to_an_input_is_refused() {
     let wood = relief_core::assets::learnopengl_dir().join("wood.png");
-    assert!(wood.is_file(), "LearnOpenGL textures missing at {} (set RELIEF_SHARED)", wood.display());
+    assert!(
+        wood.is_file(),
+        "LearnOpenGL textures missing at {} (set RELIEF_SHARED)",
+        wood.display()
+    );
     let before = std::fs::metadata(&wood).unwrap().modified().unwrap();
     let dir = tempfile::tempdir().unwrap();
-    let o = relief(dir.path(), &["render", "--preset", "learnopengl-blinn", "-o", wood.to_str().unwrap()]);
+    let o = relief(
+        dir.path(),
+        &[
+            "render",
+            "--preset",
+            "learnopengl-blinn",
+            "-o",
+            wood.to_str().unwrap(),
+        ],
+    );
     assert_eq!(o.status.code(), Some(1));
-    assert!(stderr(&o).contains("is also an input; refusing to overwrite it"), "{}", stderr(&o));
-    assert_eq!(std::fs::metadata(&wood).unwrap().modified().unwrap(), before);
+    assert!(
+        stderr(&o).contains("is also an input; refusing to overwrite it"),
+        "{}",
+        stderr(&o)
+    );
+    assert_eq!(
+        std::fs::metadata(&wood).unwrap().modified().unwrap(),
+        before
+    );
 }
 
 #[test]
@@ -109,7 +160,10 @@ fn no_adapter_names_the_package_to_install() {
 #[test]
 fn compare_lighting_writes_one_labelled_figure() {
     let dir = tempfile::tempdir().unwrap();
-    let o = relief(dir.path(), &["compare", "--lighting", "--size", "160x120", "-o", "c.png"]);
+    let o = relief(
+        dir.path(),
+        &["compare", "--lighting", "--size", "160x120", "-o", "c.png"],
+    );
     assert!(o.status.success(), "{}", stderr(&o));
     let img = image::open(dir.path().join("c.png")).unwrap().into_rgba8();
     assert_eq!(img.width(), 160 * 2 + 4);
@@ -119,15 +173,34 @@ fn compare_lighting_writes_one_labelled_figure() {
     let (x, y) = (80, header + 50);
     let phong = img.get_pixel(x, y)[0];
     let blinn = img.get_pixel(x + 164, y)[0];
-    assert!(blinn > phong + 20, "Phong {phong} vs Blinn-Phong {blinn} beyond the cut-off");
+    assert!(
+        blinn > phong + 20,
+        "Phong {phong} vs Blinn-Phong {blinn} beyond the cut-off"
+    );
 }
 
 #[test]
 fn bench_prints_min_median_max() {
     let dir = tempfile::tempdir().unwrap();
-    let o = relief(dir.path(), &["bench", "--preset", "phong-cutoff", "--size", "64x64", "--frames", "5", "--warmup", "1"]);
+    let o = relief(
+        dir.path(),
+        &[
+            "bench",
+            "--preset",
+            "phong-cutoff",
+            "--size",
+            "64x64",
+            "--frames",
+            "5",
+            "--warmup",
+            "1",
+        ],
+    );
     assert!(o.status.success(), "{}", stderr(&o));
     let out = String::from_utf8_lossy(&o.stdout);
     assert!(out.starts_with("phong-cutoff 64x64 on "), "{out}");
-    assert!(out.contains("min ") && out.contains("/ median ") && out.contains("/ max "), "{out}");
+    assert!(
+        out.contains("min ") && out.contains("/ median ") && out.contains("/ max "),
+        "{out}"
+    );
 }

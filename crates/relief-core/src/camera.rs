@@ -22,7 +22,12 @@ pub struct Camera {
 
 impl Camera {
     pub fn look_at(position: Vec3, target: Vec3, projection: Projection) -> Self {
-        Self { position, target, up: Vec3::Y, projection }
+        Self {
+            position,
+            target,
+            up: Vec3::Y,
+            projection,
+        }
     }
 
     /// LearnOpenGL's camera: at (0, 0, 3) looking at the origin, 45° vertical, near 0.1, far 100.
@@ -30,7 +35,11 @@ impl Camera {
         Self::look_at(
             Vec3::new(0.0, 0.0, 3.0),
             Vec3::ZERO,
-            Projection::Perspective { fov_y: 45f32.to_radians(), near: 0.1, far: 100.0 },
+            Projection::Perspective {
+                fov_y: 45f32.to_radians(),
+                near: 0.1,
+                far: 100.0,
+            },
         )
     }
 
@@ -95,7 +104,11 @@ mod tests {
         let cam = Camera::look_at(
             Vec3::new(0.0, 0.0, 5.0),
             Vec3::ZERO,
-            Projection::Orthographic { height: 4.0, near: 0.1, far: 10.0 },
+            Projection::Orthographic {
+                height: 4.0,
+                near: 0.1,
+                far: 10.0,
+            },
         );
         let vp = cam.view_projection(1.0);
         let edge = vp * Vec4::new(2.0, 2.0, 0.0, 1.0);

@@ -4,6 +4,7 @@
 //! reference shading in [`shading`]: a twin of every WGSL function the renderer runs, used as
 //! the test oracle for GPU output.
 
+pub mod assets;
 pub mod camera;
 pub mod light;
 pub mod material;
@@ -12,12 +13,13 @@ pub mod presets;
 pub mod primitives;
 pub mod scene;
 pub mod shading;
-pub mod assets;
 pub mod texture;
 
 pub use camera::{Camera, Projection};
 pub use light::{Attenuation, Light, LightKind, MAX_LIGHTS};
 pub use material::{LightingModel, Material};
 pub use mesh::{Mesh, MeshError};
-pub use scene::{DebugView, Object, OutputEncoding, RenderSettings, Scene, SceneError, TbnStrategy};
+pub use scene::{
+    DebugView, Object, OutputEncoding, RenderSettings, Scene, SceneError, TbnStrategy,
+};
 pub use texture::{ColorSpace, Texture, TextureError};

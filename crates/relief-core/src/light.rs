@@ -15,17 +15,30 @@ pub struct Attenuation {
 
 impl Attenuation {
     /// No falloff, as in LearnOpenGL's Advanced Lighting scenes.
-    pub const NONE: Self = Self { constant: 1.0, linear: 0.0, quadratic: 0.0 };
+    pub const NONE: Self = Self {
+        constant: 1.0,
+        linear: 0.0,
+        quadratic: 0.0,
+    };
 }
 
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum LightKind {
-    Point { position: Vec3, attenuation: Attenuation },
+    Point {
+        position: Vec3,
+        attenuation: Attenuation,
+    },
     /// `direction` is where the light travels (from the light towards the scene).
     Directional { direction: Vec3 },
     /// A point light restricted to a cone; full intensity inside `inner`, none outside `outer`
     /// (half-angles, radians), smooth in between.
-    Spot { position: Vec3, direction: Vec3, inner: f32, outer: f32, attenuation: Attenuation },
+    Spot {
+        position: Vec3,
+        direction: Vec3,
+        inner: f32,
+        outer: f32,
+        attenuation: Attenuation,
+    },
 }
 
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -37,11 +50,22 @@ pub struct Light {
 
 impl Light {
     pub fn point(position: Vec3, color: Vec3) -> Self {
-        Self { kind: LightKind::Point { position, attenuation: Attenuation::NONE }, color }
+        Self {
+            kind: LightKind::Point {
+                position,
+                attenuation: Attenuation::NONE,
+            },
+            color,
+        }
     }
 
     pub fn directional(direction: Vec3, color: Vec3) -> Self {
-        Self { kind: LightKind::Directional { direction: direction.normalize() }, color }
+        Self {
+            kind: LightKind::Directional {
+                direction: direction.normalize(),
+            },
+            color,
+        }
     }
 
     pub fn spot(position: Vec3, direction: Vec3, inner: f32, outer: f32, color: Vec3) -> Self {

@@ -189,6 +189,9 @@ impl Default for Material {
 
 impl Material {
     pub fn colored(albedo: Vec3) -> Self {
-        Self { albedo, ..Self::default() }
+        Self {
+            albedo,
+            ..Self::default()
+        }
     }
 }

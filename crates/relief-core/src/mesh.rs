@@ -11,11 +11,22 @@ pub enum MeshError {
     #[error("index count {0} is not a multiple of 3")]
     RaggedIndices(usize),
     #[error("index {index} at position {at} is out of range (mesh has {vertices} vertices)")]
-    IndexOutOfRange { at: usize, index: u32, vertices: usize },
+    IndexOutOfRange {
+        at: usize,
+        index: u32,
+        vertices: usize,
+    },
     #[error("{attribute} has {found} entries but the mesh has {expected} vertices")]
-    AttributeLength { attribute: &'static str, found: usize, expected: usize },
+    AttributeLength {
+        attribute: &'static str,
+        found: usize,
+        expected: usize,
+    },
     #[error("{attribute} of vertex {vertex} is not finite")]
-    NotFinite { attribute: &'static str, vertex: usize },
+    NotFinite {
+        attribute: &'static str,
+        vertex: usize,
+    },
     #[error("tangent of vertex {vertex} has handedness w = {w}, expected +1 or -1")]
     BadHandedness { vertex: usize, w: f32 },
 }
@@ -53,14 +64,18 @@ impl Mesh {
         if self.indices.is_empty() {
             return Err(MeshError::Empty);
         }
-        if self.indices.len() % 3 != 0 {
+        if !self.indices.len().is_multiple_of(3) {
             return Err(MeshError::RaggedIndices(self.indices.len()));
         }
         let check_len = |attribute, found| {
             if found == n {
                 Ok(())
             } else {
-                Err(MeshError::AttributeLength { attribute, found, expected: n })
+                Err(MeshError::AttributeLength {
+                    attribute,
+                    found,
+                    expected: n,
+                })
             }
         };
         check_len("normals", self.normals.len())?;
@@ -74,19 +89,29 @@ impl Mesh {
             .enumerate()
             .find(|(_, i)| **i as usize >= n)
         {
-            return Err(MeshError::IndexOutOfRange { at, index, vertices: n });
+            return Err(MeshError::IndexOutOfRange {
+                at,
+                index,
+                vertices: n,
+            });
         }
         let first_bad = |attribute: &'static str, bad: Option<usize>| match bad {
             Some(vertex) => Err(MeshError::NotFinite { attribute, vertex }),
             None => Ok(()),
         };
-        first_bad("position", self.positions.iter().position(|p| !p.is_finite()))?;
+        first_bad(
+            "position",
+            self.positions.iter().position(|p| !p.is_finite()),
+        )?;
         first_bad("normal", self.normals.iter().position(|p| !p.is_finite()))?;
         first_bad("uv", self.uvs.iter().position(|p| !p.is_finite()))?;
         if let Some(t) = &self.tangents {
             first_bad("tangent", t.iter().position(|p| !p.is_finite()))?;
             if let Some(vertex) = t.iter().position(|t| (t.w.abs() - 1.0).abs() > 1e-3) {
-                return Err(MeshError::BadHandedness { vertex, w: t[vertex].w });
+                return Err(MeshError::BadHandedness {
+                    vertex,
+                    w: t[vertex].w,
+                });
             }
         }
         Ok(())
@@ -133,19 +158,32 @@ mod tests {
         m.indices[4] = 99;
         assert_eq!(
             m.validate(),
-            Err(MeshError::IndexOutOfRange { at: 4, index: 99, vertices: 4 })
+            Err(MeshError::IndexOutOfRange {
+                at: 4,
+                index: 99,
+                vertices: 4
+            })
         );
 
         let mut m = good.clone();
         m.positions[2].y = f32::NAN;
         assert_eq!(
             m.validate(),
-            Err(MeshError::NotFinite { attribute: "position", vertex: 2 })
+            Err(MeshError::NotFinite {
+                attribute: "position",
+                vertex: 2
+            })
         );
 
         let mut m = good.clone();
         m.uvs.pop();
-        assert!(matches!(m.validate(), Err(MeshError::AttributeLength { attribute: "uvs", .. })));
+        assert!(matches!(
+            m.validate(),
+            Err(MeshError::AttributeLength {
+                attribute: "uvs",
+                ..
+            })
+        ));
 
         let mut m = good.clone();
         m.indices.pop();
@@ -153,7 +191,10 @@ mod tests {
 
         let mut m = good;
         m.tangents = Some(vec![Vec4::new(1.0, 0.0, 0.0, 0.5); 4]);
-        assert!(matches!(m.validate(), Err(MeshError::BadHandedness { vertex: 0, .. })));
+        assert!(matches!(
+            m.validate(),
+            Err(MeshError::BadHandedness { vertex: 0, .. })
+        ));
     }
 
     #[test]

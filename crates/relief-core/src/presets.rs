@@ -19,12 +19,23 @@ use crate::texture::{ColorSpace, Texture, TextureError, VOrigin};
 pub enum PresetError {
     #[error("unknown preset '{name}'; known presets: {}", NAMES.join(", "))]
     Unknown { name: String },
-    #[error("preset '{preset}' needs {path}: {source} (set RELIEF_SHARED to the folder holding assets/learnopengl/)")]
-    Asset { preset: String, path: String, source: TextureError },
+    #[error(
+        "preset '{preset}' needs {path}: {source} (set RELIEF_SHARED to the folder holding assets/learnopengl/)"
+    )]
+    Asset {
+        preset: String,
+        path: String,
+        source: Box<TextureError>,
+    },
 }
 
 /// Every preset name, in the order `relief render --help` lists them.
-pub const NAMES: &[&str] = &["default", "phong-cutoff", "learnopengl-blinn", "learnopengl-phong"];
+pub const NAMES: &[&str] = &[
+    "default",
+    "phong-cutoff",
+    "learnopengl-blinn",
+    "learnopengl-phong",
+];
 
 pub fn by_name(name: &str) -> Result<Scene, PresetError> {
     match name {
@@ -32,7 +43,9 @@ pub fn by_name(name: &str) -> Result<Scene, PresetError> {
         "phong-cutoff" => Ok(phong_cutoff(LightingModel::BlinnPhong)),
         "learnopengl-blinn" => learnopengl_floor(LightingModel::BlinnPhong),
         "learnopengl-phong" => learnopengl_floor(LightingModel::Phong),
-        _ => Err(PresetError::Unknown { name: name.to_owned() }),
+        _ => Err(PresetError::Unknown {
+            name: name.to_owned(),
+        }),
     }
 }
 
@@ -42,29 +55,50 @@ pub fn default_scene() -> Scene {
     let mut scene = Scene::new(Camera::look_at(
         Vec3::new(0.0, 2.4, 5.6),
         Vec3::new(0.0, 0.55, 0.0),
-        Projection::Perspective { fov_y: 40f32.to_radians(), near: 0.1, far: 50.0 },
+        Projection::Perspective {
+            fov_y: 40f32.to_radians(),
+            near: 0.1,
+            far: 50.0,
+        },
     ));
     scene.objects.push(Object::new(
         "floor",
         primitives::plane(12.0, 6.0),
         Mat4::IDENTITY,
-        Material { shininess: 16.0, specular_strength: 0.15, ..Material::colored(Vec3::new(0.55, 0.55, 0.52)) },
+        Material {
+            shininess: 16.0,
+            specular_strength: 0.15,
+            ..Material::colored(Vec3::new(0.55, 0.55, 0.52))
+        },
     ));
     scene.objects.push(Object::new(
         "sphere",
         primitives::uv_sphere(0.85, 64, 32),
         Mat4::from_translation(Vec3::new(-1.25, 0.85, 0.0)),
-        Material { shininess: 96.0, specular_strength: 0.8, ..Material::colored(Vec3::new(0.70, 0.12, 0.08)) },
+        Material {
+            shininess: 96.0,
+            specular_strength: 0.8,
+            ..Material::colored(Vec3::new(0.70, 0.12, 0.08))
+        },
     ));
     scene.objects.push(Object::new(
         "cube",
         primitives::cube(1.2),
         Mat4::from_translation(Vec3::new(1.35, 0.6, -0.2)) * Mat4::from_rotation_y(FRAC_PI_6),
-        Material { shininess: 24.0, specular_strength: 0.4, ..Material::colored(Vec3::new(0.10, 0.28, 0.65)) },
+        Material {
+            shininess: 24.0,
+            specular_strength: 0.4,
+            ..Material::colored(Vec3::new(0.10, 0.28, 0.65))
+        },
     ));
-    let falloff = Attenuation { constant: 1.0, linear: 0.045, quadratic: 0.0075 };
+    let falloff = Attenuation {
+        constant: 1.0,
+        linear: 0.045,
+        quadratic: 0.0075,
+    };
     scene.lights = vec![
-        Light::point(Vec3::new(2.8, 3.2, 2.6), Vec3::new(1.0, 0.86, 0.70) * 1.6).with_attenuation(falloff),
+        Light::point(Vec3::new(2.8, 3.2, 2.6), Vec3::new(1.0, 0.86, 0.70) * 1.6)
+            .with_attenuation(falloff),
         Light::spot(
             Vec3::new(-3.2, 3.8, 1.8),
             Vec3::new(3.2, -3.8, -1.8),
@@ -84,7 +118,11 @@ pub fn phong_cutoff(lighting: LightingModel) -> Scene {
     let mut scene = Scene::new(Camera::look_at(
         Vec3::new(0.0, 1.0, 4.0),
         Vec3::new(0.0, 0.0, -1.0),
-        Projection::Perspective { fov_y: 50f32.to_radians(), near: 0.1, far: 50.0 },
+        Projection::Perspective {
+            fov_y: 50f32.to_radians(),
+            near: 0.1,
+            far: 50.0,
+        },
     ));
     scene.objects.push(Object::new(
         "floor",
@@ -103,14 +141,18 @@ pub fn phong_cutoff(lighting: LightingModel) -> Scene {
     scene
 }
 
-fn learnopengl_texture(preset: &str, file: &str, space: ColorSpace) -> Result<Arc<Texture>, PresetError> {
+fn learnopengl_texture(
+    preset: &str,
+    file: &str,
+    space: ColorSpace,
+) -> Result<Arc<Texture>, PresetError> {
     let path = assets::learnopengl_dir().join(file);
     Texture::load(&path, space)
         .map(|t| Arc::new(t.with_v_origin(VOrigin::Top)))
         .map_err(|source| PresetError::Asset {
             preset: preset.to_owned(),
             path: path.display().to_string(),
-            source,
+            source: Box::new(source),
         })
 }
 
@@ -169,15 +211,23 @@ mod tests {
     #[test]
     fn unknown_preset_lists_the_known_ones() {
         let e = by_name("nope").unwrap_err().to_string();
-        assert!(e.starts_with("unknown preset 'nope'; known presets: default, "), "{e}");
+        assert!(
+            e.starts_with("unknown preset 'nope'; known presets: default, "),
+            "{e}"
+        );
     }
 
     #[test]
     fn learnopengl_floor_matches_the_parameter_sheet() {
-        let s = learnopengl_floor(LightingModel::Phong).expect("LearnOpenGL textures (RELIEF_SHARED)");
+        let s =
+            learnopengl_floor(LightingModel::Phong).expect("LearnOpenGL textures (RELIEF_SHARED)");
         let floor = &s.objects[0];
-        let world: Vec<Vec3> =
-            floor.mesh.positions.iter().map(|p| floor.transform.transform_point3(*p)).collect();
+        let world: Vec<Vec3> = floor
+            .mesh
+            .positions
+            .iter()
+            .map(|p| floor.transform.transform_point3(*p))
+            .collect();
         // (10,−.5,10)→uv(10,0), (−10,−.5,10)→(0,0), (−10,−.5,−10)→(0,10), (10,−.5,−10)→(10,10)
         let expect = [
             (Vec3::new(10.0, -0.5, 10.0), (10.0, 0.0)),
@@ -186,17 +236,26 @@ mod tests {
             (Vec3::new(10.0, -0.5, -10.0), (10.0, 10.0)),
         ];
         for (p, (u, v)) in expect {
-            let i = world.iter().position(|w| w.abs_diff_eq(p, 1e-5)).expect("corner");
+            let i = world
+                .iter()
+                .position(|w| w.abs_diff_eq(p, 1e-5))
+                .expect("corner");
             assert_eq!((floor.mesh.uvs[i].x, floor.mesh.uvs[i].y), (u, v));
         }
         assert_eq!(floor.material.shininess, 8.0);
         assert_eq!(floor.material.ambient, 0.05);
         assert_eq!(floor.material.specular_strength, 0.3);
         let wood = floor.material.albedo_map.as_ref().unwrap();
-        assert_eq!((wood.color_space, wood.v_origin), (ColorSpace::Linear, VOrigin::Top));
+        assert_eq!(
+            (wood.color_space, wood.v_origin),
+            (ColorSpace::Linear, VOrigin::Top)
+        );
         assert_eq!(s.lights, vec![Light::point(Vec3::ZERO, Vec3::ONE)]);
         assert_eq!(s.settings.output, OutputEncoding::Linear);
-        assert_eq!((s.settings.msaa, s.settings.size), (1, UVec2::new(800, 600)));
+        assert_eq!(
+            (s.settings.msaa, s.settings.size),
+            (1, UVec2::new(800, 600))
+        );
         assert_eq!(s.camera, Camera::learnopengl());
         let b = learnopengl_floor(LightingModel::BlinnPhong).unwrap();
         assert_eq!(b.objects[0].material.shininess, 32.0);

@@ -7,7 +7,7 @@
 
 use std::f32::consts::{PI, TAU};
 
-use glam::{Vec2, Vec3, Vec4};
+use glam::{Vec2, Vec3};
 
 use crate::mesh::Mesh;
 
@@ -19,7 +19,12 @@ pub fn quad(width: f32, height: f32) -> Mesh {
 /// A `size × size` floor in the y = 0 plane facing +Y, with the UVs repeating `repeat` times.
 /// `u` runs along +X and `v` along −Z, so that seen from above with −Z up the texture is upright.
 pub fn plane(size: f32, repeat: f32) -> Mesh {
-    face(Vec3::ZERO, Vec3::X * size, Vec3::NEG_Z * size, Vec2::splat(repeat))
+    face(
+        Vec3::ZERO,
+        Vec3::X * size,
+        Vec3::NEG_Z * size,
+        Vec2::splat(repeat),
+    )
 }
 
 /// A cube of edge `size` centred on the origin, each face carrying the whole [0,1]² UV square.
@@ -48,7 +53,11 @@ pub fn uv_sphere(radius: f32, segments: u32, rings: u32) -> Mesh {
     let (segments, rings) = (segments.max(3), rings.max(2));
     grid(segments, rings, |u, v| {
         let (lambda, phi) = (u * TAU, (v - 0.5) * PI);
-        let n = Vec3::new(phi.cos() * lambda.sin(), phi.sin(), phi.cos() * lambda.cos());
+        let n = Vec3::new(
+            phi.cos() * lambda.sin(),
+            phi.sin(),
+            phi.cos() * lambda.cos(),
+        );
         let t = Vec3::new(lambda.cos(), 0.0, -lambda.sin());
         (n * radius, n, t)
     })
@@ -78,7 +87,10 @@ fn face(centre: Vec3, u_edge: Vec3, v_edge: Vec3, uv_scale: Vec2) -> Mesh {
             .map(|&(a, b)| centre + u_edge * (a - 0.5) + v_edge * (b - 0.5))
             .collect(),
         normals: vec![n; 4],
-        uvs: corners.iter().map(|&(a, b)| Vec2::new(a, b) * uv_scale).collect(),
+        uvs: corners
+            .iter()
+            .map(|&(a, b)| Vec2::new(a, b) * uv_scale)
+            .collect(),
         tangents: Some(vec![t; 4]),
         indices: vec![0, 1, 2, 0, 2, 3],
     }
@@ -86,7 +98,10 @@ fn face(centre: Vec3, u_edge: Vec3, v_edge: Vec3, uv_scale: Vec2) -> Mesh {
 
 /// A `(cols + 1) × (rows + 1)` vertex grid over the unit UV square, counter-clockwise from outside.
 fn grid(cols: u32, rows: u32, at: impl Fn(f32, f32) -> (Vec3, Vec3, Vec3)) -> Mesh {
-    let mut mesh = Mesh { tangents: Some(Vec::new()), ..Mesh::default() };
+    let mut mesh = Mesh {
+        tangents: Some(Vec::new()),
+        ..Mesh::default()
+    };
     let tangents = mesh.tangents.as_mut().expect("just set");
     for r in 0..=rows {
         for c in 0..=cols {
@@ -102,7 +117,8 @@ fn grid(cols: u32, rows: u32, at: impl Fn(f32, f32) -> (Vec3, Vec3, Vec3)) -> Me
     for r in 0..rows {
         for c in 0..cols {
             let i = r * stride + c;
-            mesh.indices.extend([i, i + 1, i + stride + 1, i, i + stride + 1, i + stride]);
+            mesh.indices
+                .extend([i, i + 1, i + stride + 1, i, i + stride + 1, i + stride]);
         }
     }
     mesh
@@ -114,7 +130,7 @@ fn append(into: &mut Mesh, part: &Mesh) {
     into.normals.extend(&part.normals);
     into.uvs.extend(&part.uvs);
     let tangents = into.tangents.get_or_insert_with(Vec::new);
-    tangents.extend(part.tangents.iter().flatten().copied().map(Vec4::from));
+    tangents.extend(part.tangents.iter().flatten().copied());
     into.indices.extend(part.indices.iter().map(|i| i + base));
 }
 
@@ -137,11 +153,16 @@ mod tests {
         for (name, m) in all() {
             m.validate().unwrap_or_else(|e| panic!("{name}: {e}"));
             let t = m.tangents.as_ref().unwrap();
-            for i in 0..m.vertex_count() {
-                let n = m.normals[i];
-                assert!((n.length() - 1.0).abs() < 1e-5, "{name}: normal {i} not unit");
-                assert!(t[i].truncate().dot(n).abs() < 1e-5, "{name}: T not ⟂ N at {i}");
-                assert_eq!(t[i].w, 1.0);
+            for (i, (n, t)) in m.normals.iter().zip(t).enumerate() {
+                assert!(
+                    (n.length() - 1.0).abs() < 1e-5,
+                    "{name}: normal {i} not unit"
+                );
+                assert!(
+                    t.truncate().dot(*n).abs() < 1e-5,
+                    "{name}: T not ⟂ N at {i}"
+                );
+                assert_eq!(t.w, 1.0);
             }
         }
     }
@@ -158,7 +179,10 @@ mod tests {
                     continue; // collapsed triangles at the sphere's poles
                 }
                 let avg = m.normals[a] + m.normals[b] + m.normals[c];
-                assert!(face.dot(avg) > 0.0, "{name}: triangle {a},{b},{c} wound clockwise");
+                assert!(
+                    face.dot(avg) > 0.0,
+                    "{name}: triangle {a},{b},{c} wound clockwise"
+                );
                 // dP/du from the triangle must point along the tangent, dP/dv along the bitangent.
                 let (e1, e2) = (pb - pa, pc - pa);
                 let (d1, d2) = (m.uvs[b] - m.uvs[a], m.uvs[c] - m.uvs[a]);
@@ -180,7 +204,12 @@ mod tests {
     fn sphere_positions_lie_on_the_sphere() {
         let m = uv_sphere(2.0, 16, 8);
         assert!(m.positions.iter().all(|p| (p.length() - 2.0).abs() < 1e-5));
-        assert!(m.positions.iter().zip(&m.normals).all(|(p, n)| p.normalize().abs_diff_eq(*n, 1e-5)));
+        assert!(
+            m.positions
+                .iter()
+                .zip(&m.normals)
+                .all(|(p, n)| p.normalize().abs_diff_eq(*n, 1e-5))
+        );
     }
 
     #[test]

@@ -15,7 +15,11 @@ pub enum SceneError {
     #[error("scene has {0} lights; at most {MAX_LIGHTS} are supported")]
     TooManyLights(usize),
     #[error("object {index} ({name}): {source}")]
-    Mesh { index: usize, name: String, source: MeshError },
+    Mesh {
+        index: usize,
+        name: String,
+        source: MeshError,
+    },
     #[error("object {index} ({name}): transform is not finite or not invertible")]
     Transform { index: usize, name: String },
     #[error("MSAA sample count {0} is not supported (use 1 or 4)")]
@@ -108,7 +112,12 @@ pub struct Object {
 
 impl Object {
     pub fn new(name: impl Into<String>, mesh: Mesh, transform: Mat4, material: Material) -> Self {
-        Self { name: name.into(), mesh: Arc::new(mesh), transform, material }
+        Self {
+            name: name.into(),
+            mesh: Arc::new(mesh),
+            transform,
+            material,
+        }
     }
 
     /// Normals transform by the inverse-transpose of the model matrix so that they stay
@@ -129,7 +138,12 @@ pub struct Scene {
 
 impl Scene {
     pub fn new(camera: Camera) -> Self {
-        Self { camera, lights: Vec::new(), objects: Vec::new(), settings: RenderSettings::default() }
+        Self {
+            camera,
+            lights: Vec::new(),
+            objects: Vec::new(),
+            settings: RenderSettings::default(),
+        }
     }
 
     /// The lighting model an object is shaded with, after any override.
@@ -153,7 +167,10 @@ impl Scene {
             })?;
             let det = o.transform.determinant();
             if !o.transform.is_finite() || det.abs() < 1e-12 {
-                return Err(SceneError::Transform { index, name: o.name.clone() });
+                return Err(SceneError::Transform {
+                    index,
+                    name: o.name.clone(),
+                });
             }
         }
         Ok(())
@@ -209,7 +226,12 @@ mod tests {
         let mut s = Scene::new(Camera::learnopengl());
         let mut mesh = primitives::quad(1.0, 1.0);
         mesh.indices[0] = 7;
-        s.objects.push(Object::new("wall", mesh, Mat4::IDENTITY, Material::default()));
+        s.objects.push(Object::new(
+            "wall",
+            mesh,
+            Mat4::IDENTITY,
+            Material::default(),
+        ));
         let e = s.validate().unwrap_err();
         assert_eq!(
             e.to_string(),

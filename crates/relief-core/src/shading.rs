@@ -86,7 +86,13 @@ pub fn shade_light(s: &Surface, light: &Light, view_pos: Vec3) -> Vec3 {
     let v = (view_pos - s.position).normalize_or_zero();
     let falloff = match light.kind {
         LightKind::Point { attenuation, .. } => attenuation_factor(attenuation, distance),
-        LightKind::Spot { direction, inner, outer, attenuation, .. } => {
+        LightKind::Spot {
+            direction,
+            inner,
+            outer,
+            attenuation,
+            ..
+        } => {
             attenuation_factor(attenuation, distance)
                 * spot_factor(direction.normalize_or_zero(), l, inner.cos(), outer.cos())
         }
@@ -99,28 +105,47 @@ pub fn shade_light(s: &Surface, light: &Light, view_pos: Vec3) -> Vec3 {
 
 /// Ambient plus every light: the twin of the fragment shader's `shade_surface`.
 pub fn shade_surface(s: &Surface, lights: &[Light], view_pos: Vec3) -> Vec3 {
-    lights
-        .iter()
-        .fold(s.ambient * s.albedo, |acc, light| acc + shade_light(s, light, view_pos))
+    lights.iter().fold(s.ambient * s.albedo, |acc, light| {
+        acc + shade_light(s, light, view_pos)
+    })
 }
 
 /// The sRGB transfer function a `*UnormSrgb` render target applies on write.
 pub fn linear_to_srgb(c: f32) -> f32 {
     let c = c.clamp(0.0, 1.0);
-    if c <= 0.003_130_8 { c * 12.92 } else { 1.055 * c.powf(1.0 / 2.4) - 0.055 }
+    if c <= 0.003_130_8 {
+        c * 12.92
+    } else {
+        1.055 * c.powf(1.0 / 2.4) - 0.055
+    }
 }
 
 /// Its inverse, applied by the sampler when an albedo map is stored as sRGB.
 pub fn srgb_to_linear(c: f32) -> f32 {
     let c = c.clamp(0.0, 1.0);
-    if c <= 0.040_45 { c / 12.92 } else { ((c + 0.055) / 1.055).powf(2.4) }
+    if c <= 0.040_45 {
+        c / 12.92
+    } else {
+        ((c + 0.055) / 1.055).powf(2.4)
+    }
 }
 
 /// A shaded colour as the 8-bit pixel the GPU would store, with or without sRGB encoding.
 pub fn to_rgba8(c: Vec4, srgb: bool) -> [u8; 4] {
-    let enc = |x: f32| if srgb { linear_to_srgb(x) } else { x.clamp(0.0, 1.0) };
+    let enc = |x: f32| {
+        if srgb {
+            linear_to_srgb(x)
+        } else {
+            x.clamp(0.0, 1.0)
+        }
+    };
     let q = |x: f32| (x * 255.0).round() as u8;
-    [q(enc(c.x)), q(enc(c.y)), q(enc(c.z)), q(c.w.clamp(0.0, 1.0))]
+    [
+        q(enc(c.x)),
+        q(enc(c.y)),
+        q(enc(c.z)),
+        q(c.w.clamp(0.0, 1.0)),
+    ]
 }
 
 #[cfg(test)]
@@ -178,7 +203,11 @@ mod tests {
 
     #[test]
     fn attenuation_and_spot_cone() {
-        let a = Attenuation { constant: 1.0, linear: 0.09, quadratic: 0.032 };
+        let a = Attenuation {
+            constant: 1.0,
+            linear: 0.09,
+            quadratic: 0.032,
+        };
         assert!((attenuation_factor(a, 10.0) - 1.0 / (1.0 + 0.9 + 3.2)).abs() < 1e-6);
         assert_eq!(attenuation_factor(Attenuation::NONE, 123.0), 1.0);
         let (ci, co) = (10f32.to_radians().cos(), 20f32.to_radians().cos());
@@ -214,7 +243,13 @@ mod tests {
             let x = i as f32 / 255.0;
             assert!((srgb_to_linear(linear_to_srgb(x)) - x).abs() < 1e-5);
         }
-        assert_eq!(to_rgba8(Vec4::new(0.5, 0.0, 1.0, 1.0), true), [188, 0, 255, 255]);
-        assert_eq!(to_rgba8(Vec4::new(0.5, 0.0, 1.0, 1.0), false), [128, 0, 255, 255]);
+        assert_eq!(
+            to_rgba8(Vec4::new(0.5, 0.0, 1.0, 1.0), true),
+            [188, 0, 255, 255]
+        );
+        assert_eq!(
+            to_rgba8(Vec4::new(0.5, 0.0, 1.0, 1.0), false),
+            [128, 0, 255, 255]
+        );
     }
 }

@@ -14,13 +14,29 @@ use crate::shading::srgb_to_linear;
 #[derive(Debug, Error)]
 pub enum TextureError {
     #[error("cannot read texture {path}: {source}")]
-    Io { path: String, source: std::io::Error },
+    Io {
+        path: String,
+        source: std::io::Error,
+    },
     #[error("cannot decode texture {path}: {source}")]
-    Decode { path: String, source: image::ImageError },
+    Decode {
+        path: String,
+        source: image::ImageError,
+    },
     #[error("texture {name} is empty ({width}×{height})")]
-    Empty { name: String, width: u32, height: u32 },
+    Empty {
+        name: String,
+        width: u32,
+        height: u32,
+    },
     #[error("texture {name}: {found} bytes for {width}×{height} RGBA8, expected {expected}")]
-    Size { name: String, width: u32, height: u32, found: usize, expected: usize },
+    Size {
+        name: String,
+        width: u32,
+        height: u32,
+        found: usize,
+        expected: usize,
+    },
 }
 
 /// How stored values map to shading values.
@@ -63,13 +79,30 @@ impl Texture {
     ) -> Result<Self, TextureError> {
         let name = name.into();
         if width == 0 || height == 0 {
-            return Err(TextureError::Empty { name, width, height });
+            return Err(TextureError::Empty {
+                name,
+                width,
+                height,
+            });
         }
         let expected = width as usize * height as usize * 4;
         if rgba8.len() != expected {
-            return Err(TextureError::Size { name, width, height, found: rgba8.len(), expected });
+            return Err(TextureError::Size {
+                name,
+                width,
+                height,
+                found: rgba8.len(),
+                expected,
+            });
         }
-        Ok(Self { name, width, height, rgba8, color_space, v_origin: VOrigin::Bottom })
+        Ok(Self {
+            name,
+            width,
+            height,
+            rgba8,
+            color_space,
+            v_origin: VOrigin::Bottom,
+        })
     }
 
     /// A 1×1 texture of one colour, given as stored bytes.
@@ -87,10 +120,15 @@ impl Texture {
     /// Decodes an image file (PNG, JPEG, TGA, ...) into RGBA8.
     pub fn load(path: &Path, color_space: ColorSpace) -> Result<Self, TextureError> {
         let shown = path.display().to_string();
-        let bytes =
-            std::fs::read(path).map_err(|source| TextureError::Io { path: shown.clone(), source })?;
+        let bytes = std::fs::read(path).map_err(|source| TextureError::Io {
+            path: shown.clone(),
+            source,
+        })?;
         let img = image::load_from_memory(&bytes)
-            .map_err(|source| TextureError::Decode { path: shown.clone(), source })?
+            .map_err(|source| TextureError::Decode {
+                path: shown.clone(),
+                source,
+            })?
             .into_rgba8();
         let (w, h) = img.dimensions();
         Self::from_rgba8(shown, w, h, img.into_raw(), color_space)
@@ -104,14 +142,21 @@ impl Texture {
     /// The stored bytes of texel `(x, y)`, `y` counted from the top row of the image.
     pub fn texel(&self, x: u32, y: u32) -> [u8; 4] {
         let i = (y as usize * self.width as usize + x as usize) * 4;
-        [self.rgba8[i], self.rgba8[i + 1], self.rgba8[i + 2], self.rgba8[i + 3]]
+        [
+            self.rgba8[i],
+            self.rgba8[i + 1],
+            self.rgba8[i + 2],
+            self.rgba8[i + 3],
+        ]
     }
 
     /// The value a shader would read for texel `(x, y)`: linear, in [0, 1].
     pub fn texel_value(&self, x: u32, y: u32) -> Vec4 {
         let [r, g, b, a] = self.texel(x, y).map(|c| c as f32 / 255.0);
         match self.color_space {
-            ColorSpace::Srgb => Vec4::new(srgb_to_linear(r), srgb_to_linear(g), srgb_to_linear(b), a),
+            ColorSpace::Srgb => {
+                Vec4::new(srgb_to_linear(r), srgb_to_linear(g), srgb_to_linear(b), a)
+            }
             ColorSpace::Linear => Vec4::new(r, g, b, a),
         }
     }
@@ -144,7 +189,10 @@ mod tests {
     #[test]
     fn rejects_wrong_sizes_and_empty_images() {
         let e = Texture::from_rgba8("t", 2, 2, vec![0; 15], ColorSpace::Linear).unwrap_err();
-        assert_eq!(e.to_string(), "texture t: 15 bytes for 2×2 RGBA8, expected 16");
+        assert_eq!(
+            e.to_string(),
+            "texture t: 15 bytes for 2×2 RGBA8, expected 16"
+        );
         let e = Texture::from_rgba8("t", 0, 2, vec![], ColorSpace::Linear).unwrap_err();
         assert_eq!(e.to_string(), "texture t is empty (0×2)");
     }
@@ -152,7 +200,11 @@ mod tests {
     #[test]
     fn missing_and_corrupt_files_are_errors_naming_the_file() {
         let e = Texture::load(Path::new("/nonexistent/x.png"), ColorSpace::Srgb).unwrap_err();
-        assert!(e.to_string().starts_with("cannot read texture /nonexistent/x.png"), "{e}");
+        assert!(
+            e.to_string()
+                .starts_with("cannot read texture /nonexistent/x.png"),
+            "{e}"
+        );
         let dir = std::env::temp_dir().join(format!("relief-tex-{}", std::process::id()));
         std::fs::create_dir_all(&dir).unwrap();
         let bad = dir.join("bad.png");
@@ -183,6 +235,12 @@ mod tests {
         .unwrap();
         let bottom = Vec2::new(0.5, 0.25);
         assert_eq!(t.sample_bilinear(bottom).x, 1.0);
-        assert_eq!(t.clone().with_v_origin(VOrigin::Top).sample_bilinear(bottom).x, 0.0);
+        assert_eq!(
+            t.clone()
+                .with_v_origin(VOrigin::Top)
+                .sample_bilinear(bottom)
+                .x,
+            0.0
+        );
     }
 }

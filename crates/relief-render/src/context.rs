@@ -88,7 +88,12 @@ impl GpuContext {
             })
             .await?;
         log::info!("adapter: {}", describe(&adapter.get_info()));
-        Ok(Self { instance, adapter, device, queue })
+        Ok(Self {
+            instance,
+            adapter,
+            device,
+            queue,
+        })
     }
 
     /// One line: name, backend, device type, driver.

@@ -18,10 +18,19 @@ pub struct HeadlessTarget {
 impl HeadlessTarget {
     /// sRGB output renders into an sRGB texture (the hardware encodes); linear output into a
     /// plain UNORM one, so no shader-side transfer is needed on this path.
-    pub fn new(device: &wgpu::Device, width: u32, height: u32, output: OutputEncoding) -> Result<Self, RenderError> {
+    pub fn new(
+        device: &wgpu::Device,
+        width: u32,
+        height: u32,
+        output: OutputEncoding,
+    ) -> Result<Self, RenderError> {
         let limit = device.limits().max_texture_dimension_2d;
         if width == 0 || height == 0 || width > limit || height > limit {
-            return Err(RenderError::TargetTooLarge { width, height, limit });
+            return Err(RenderError::TargetTooLarge {
+                width,
+                height,
+                limit,
+            });
         }
         let format = match output {
             OutputEncoding::Srgb => wgpu::TextureFormat::Rgba8UnormSrgb,
@@ -29,7 +38,11 @@ impl HeadlessTarget {
         };
         let texture = device.create_texture(&wgpu::TextureDescriptor {
             label: Some("headless target"),
-            size: wgpu::Extent3d { width, height, depth_or_array_layers: 1 },
+            size: wgpu::Extent3d {
+                width,
+                height,
+                depth_or_array_layers: 1,
+            },
             mip_level_count: 1,
             sample_count: 1,
             dimension: wgpu::TextureDimension::D2,
@@ -37,7 +50,8 @@ impl HeadlessTarget {
             usage: wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::COPY_SRC,
             view_formats: &[],
         });
-        let padded_row = (width * 4).div_ceil(wgpu::COPY_BYTES_PER_ROW_ALIGNMENT) * wgpu::COPY_BYTES_PER_ROW_ALIGNMENT;
+        let padded_row = (width * 4).div_ceil(wgpu::COPY_BYTES_PER_ROW_ALIGNMENT)
+            * wgpu::COPY_BYTES_PER_ROW_ALIGNMENT;
         let readback = device.create_buffer(&wgpu::BufferDescriptor {
             label: Some("readback"),
             size: padded_row as u64 * height as u64,
@@ -45,7 +59,12 @@ impl HeadlessTarget {
             mapped_at_creation: false,
         });
         let view = texture.create_view(&Default::default());
-        Ok(Self { texture, view, readback, padded_row })
+        Ok(Self {
+            texture,
+            view,
+            readback,
+            padded_row,
+        })
     }
 
     pub fn size(&self) -> (u32, u32) {
@@ -53,7 +72,11 @@ impl HeadlessTarget {
     }
 
     /// Copies the target to the CPU, removing the 256-byte row padding wgpu requires.
-    pub fn read(&self, device: &wgpu::Device, queue: &wgpu::Queue) -> Result<RgbaImage, RenderError> {
+    pub fn read(
+        &self,
+        device: &wgpu::Device,
+        queue: &wgpu::Queue,
+    ) -> Result<RgbaImage, RenderError> {
         let (width, height) = self.size();
         let mut encoder = device.create_command_encoder(&Default::default());
         encoder.copy_texture_to_buffer(
@@ -81,7 +104,10 @@ impl HeadlessTarget {
 }
 
 /// Maps `buffer` for reading, waits for the GPU and returns a copy of its contents.
-pub(crate) fn map_and_read(device: &wgpu::Device, buffer: &wgpu::Buffer) -> Result<Vec<u8>, RenderError> {
+pub(crate) fn map_and_read(
+    device: &wgpu::Device,
+    buffer: &wgpu::Buffer,
+) -> Result<Vec<u8>, RenderError> {
     let (tx, rx) = std::sync::mpsc::channel();
     let slice = buffer.slice(..);
     slice.map_async(wgpu::MapMode::Read, move |r| {
@@ -100,13 +126,21 @@ pub(crate) fn map_and_read(device: &wgpu::Device, buffer: &wgpu::Buffer) -> Resu
     rx.recv()
         .map_err(|e| RenderError::Readback(e.to_string()))?
         .map_err(|e| RenderError::Readback(e.to_string()))?;
-    let data = slice.get_mapped_range().map_err(|e| RenderError::Readback(e.to_string()))?.to_vec();
+    let data = slice
+        .get_mapped_range()
+        .map_err(|e| RenderError::Readback(e.to_string()))?
+        .to_vec();
     buffer.unmap();
     Ok(data)
 }
 
 /// Renders `scene` at `width × height` offscreen and returns the image.
-pub fn render_to_image(renderer: &mut Renderer, scene: &Scene, width: u32, height: u32) -> Result<RgbaImage, RenderError> {
+pub fn render_to_image(
+    renderer: &mut Renderer,
+    scene: &Scene,
+    width: u32,
+    height: u32,
+) -> Result<RgbaImage, RenderError> {
     let target = HeadlessTarget::new(renderer.device(), width, height, scene.settings.output)?;
     renderer.render(scene, &target.view)?;
     target.read(renderer.device(), renderer.queue())

@@ -82,7 +82,13 @@ impl Pipelines {
             label: Some("mesh.wgsl"),
             source: wgpu::ShaderSource::Wgsl(crate::shaders::mesh_source().into()),
         });
-        Self { frame_layout, draw_layout, layout, shader, cache: HashMap::new() }
+        Self {
+            frame_layout,
+            draw_layout,
+            layout,
+            shader,
+            cache: HashMap::new(),
+        }
     }
 
     pub fn get(&mut self, device: &wgpu::Device, key: PipelineKey) -> &wgpu::RenderPipeline {
@@ -100,7 +106,11 @@ impl Pipelines {
                 primitive: wgpu::PrimitiveState {
                     topology: wgpu::PrimitiveTopology::TriangleList,
                     front_face: wgpu::FrontFace::Ccw,
-                    cull_mode: if key.double_sided { None } else { Some(wgpu::Face::Back) },
+                    cull_mode: if key.double_sided {
+                        None
+                    } else {
+                        Some(wgpu::Face::Back)
+                    },
                     ..Default::default()
                 },
                 depth_stencil: Some(wgpu::DepthStencilState {
@@ -110,7 +120,10 @@ impl Pipelines {
                     stencil: Default::default(),
                     bias: Default::default(),
                 }),
-                multisample: wgpu::MultisampleState { count: key.samples, ..Default::default() },
+                multisample: wgpu::MultisampleState {
+                    count: key.samples,
+                    ..Default::default()
+                },
                 fragment: Some(wgpu::FragmentState {
                     module: shader,
                     entry_point: Some("fs_main"),

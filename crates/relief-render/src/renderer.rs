@@ -52,7 +52,10 @@ impl Renderer {
         let frame_group = device.create_bind_group(&wgpu::BindGroupDescriptor {
             label: Some("frame"),
             layout: &pipelines.frame_layout,
-            entries: &[wgpu::BindGroupEntry { binding: 0, resource: frame_buffer.as_entire_binding() }],
+            entries: &[wgpu::BindGroupEntry {
+                binding: 0,
+                resource: frame_buffer.as_entire_binding(),
+            }],
         });
         let align = device.limits().min_uniform_buffer_offset_alignment as u64;
         let draw_stride = (size_of::<DrawUniform>() as u64).div_ceil(align) * align;
@@ -129,7 +132,8 @@ impl Renderer {
 
         let transfer = Self::output_transfer(scene.settings.output, format);
         let frame = FrameUniform::new(scene, width as f32 / height.max(1) as f32, transfer);
-        self.queue.write_buffer(&self.frame_buffer, 0, bytemuck::bytes_of(&frame));
+        self.queue
+            .write_buffer(&self.frame_buffer, 0, bytemuck::bytes_of(&frame));
         self.ensure_attachments(width, height, format, scene.settings.msaa);
 
         self.ensure_draw_capacity(scene.objects.len() as u64);
@@ -139,13 +143,23 @@ impl Renderer {
             let m = &object.material;
             let uniform = DrawUniform::new(object.transform, m, scene.lighting_for(m));
             let at = i * self.draw_stride as usize;
-            staging[at..at + size_of::<DrawUniform>()].copy_from_slice(bytemuck::bytes_of(&uniform));
+            staging[at..at + size_of::<DrawUniform>()]
+                .copy_from_slice(bytemuck::bytes_of(&uniform));
             let mesh = self.resources.mesh(&self.device, &object.mesh);
             let albedo = self.texture_or(m.albedo_map.as_ref(), |r| r.white.clone());
-            let normal = self.texture_or(m.normal_map.as_ref().map(|n| &n.texture), |r| r.flat_normal.clone());
-            let height = self.texture_or(m.height_map.as_ref().map(|h| &h.texture), |r| r.zero_height.clone());
+            let normal = self.texture_or(m.normal_map.as_ref().map(|n| &n.texture), |r| {
+                r.flat_normal.clone()
+            });
+            let height = self.texture_or(m.height_map.as_ref().map(|h| &h.texture), |r| {
+                r.zero_height.clone()
+            });
             let group_key = self.draw_group([&albedo, &normal, &height]);
-            draws.push((mesh, group_key, (i as u64 * self.draw_stride) as u32, m.double_sided));
+            draws.push((
+                mesh,
+                group_key,
+                (i as u64 * self.draw_stride) as u32,
+                m.double_sided,
+            ));
         }
         if !staging.is_empty() {
             self.queue.write_buffer(&self.draw_buffer, 0, &staging);
@@ -153,14 +167,27 @@ impl Renderer {
 
         let samples = scene.settings.msaa;
         for double_sided in [false, true] {
-            self.pipelines.get(&self.device, PipelineKey { format, samples, double_sided });
+            self.pipelines.get(
+                &self.device,
+                PipelineKey {
+                    format,
+                    samples,
+                    double_sided,
+                },
+            );
         }
         let attachments = self.attachments.as_ref().expect("ensured above");
         let c = scene.settings.clear_color.as_dvec4();
         // The clear colour is given in shading space; apply the same transfer the shader does.
         let clear = match transfer {
-            OutputTransfer::EncodeSrgb => c.truncate().map(|x| relief_core::shading::linear_to_srgb(x as f32) as f64).extend(c.w),
-            OutputTransfer::DecodeSrgb => c.truncate().map(|x| relief_core::shading::srgb_to_linear(x as f32) as f64).extend(c.w),
+            OutputTransfer::EncodeSrgb => c
+                .truncate()
+                .map(|x| relief_core::shading::linear_to_srgb(x as f32) as f64)
+                .extend(c.w),
+            OutputTransfer::DecodeSrgb => c
+                .truncate()
+                .map(|x| relief_core::shading::srgb_to_linear(x as f32) as f64)
+                .extend(c.w),
             OutputTransfer::None => c,
         };
         let (view, resolve) = match &attachments.msaa {
@@ -176,8 +203,17 @@ impl Renderer {
                     resolve_target: resolve,
                     depth_slice: None,
                     ops: wgpu::Operations {
-                        load: wgpu::LoadOp::Clear(wgpu::Color { r: clear.x, g: clear.y, b: clear.z, a: clear.w }),
-                        store: if resolve.is_some() { wgpu::StoreOp::Discard } else { wgpu::StoreOp::Store },
+                        load: wgpu::LoadOp::Clear(wgpu::Color {
+                            r: clear.x,
+                            g: clear.y,
+                            b: clear.z,
+                            a: clear.w,
+                        }),
+                        store: if resolve.is_some() {
+                            wgpu::StoreOp::Discard
+                        } else {
+                            wgpu::StoreOp::Store
+                        },
                     },
                 })],
                 depth_stencil_attachment: Some(wgpu::RenderPassDepthStencilAttachment {
@@ -194,7 +230,11 @@ impl Renderer {
             });
             pass.set_bind_group(0, &self.frame_group, &[]);
             for (mesh, group_key, offset, double_sided) in &draws {
-                let key = PipelineKey { format, samples, double_sided: *double_sided };
+                let key = PipelineKey {
+                    format,
+                    samples,
+                    double_sided: *double_sided,
+                };
                 pass.set_pipeline(self.pipelines.get(&self.device, key));
                 pass.set_bind_group(1, &self.draw_groups[group_key], &[*offset]);
                 pass.set_vertex_buffer(0, mesh.vertices.slice(..));
@@ -243,10 +283,22 @@ impl Renderer {
                             size: wgpu::BufferSize::new(size_of::<DrawUniform>() as u64),
                         }),
                     },
-                    wgpu::BindGroupEntry { binding: 1, resource: wgpu::BindingResource::TextureView(&views[0].view) },
-                    wgpu::BindGroupEntry { binding: 2, resource: wgpu::BindingResource::TextureView(&views[1].view) },
-                    wgpu::BindGroupEntry { binding: 3, resource: wgpu::BindingResource::TextureView(&views[2].view) },
-                    wgpu::BindGroupEntry { binding: 4, resource: wgpu::BindingResource::Sampler(&self.sampler) },
+                    wgpu::BindGroupEntry {
+                        binding: 1,
+                        resource: wgpu::BindingResource::TextureView(&views[0].view),
+                    },
+                    wgpu::BindGroupEntry {
+                        binding: 2,
+                        resource: wgpu::BindingResource::TextureView(&views[1].view),
+                    },
+                    wgpu::BindGroupEntry {
+                        binding: 3,
+                        resource: wgpu::BindingResource::TextureView(&views[2].view),
+                    },
+                    wgpu::BindGroupEntry {
+                        binding: 4,
+                        resource: wgpu::BindingResource::Sampler(&self.sampler),
+                    },
                 ],
             });
             self.draw_groups.insert(key, group);
@@ -270,7 +322,13 @@ impl Renderer {
         self.draw_groups.clear();
     }
 
-    fn ensure_attachments(&mut self, width: u32, height: u32, format: wgpu::TextureFormat, samples: u32) {
+    fn ensure_attachments(
+        &mut self,
+        width: u32,
+        height: u32,
+        format: wgpu::TextureFormat,
+        samples: u32,
+    ) {
         if let Some(a) = &self.attachments
             && a.size == (width, height)
             && a.format == format
@@ -282,7 +340,11 @@ impl Renderer {
             self.device
                 .create_texture(&wgpu::TextureDescriptor {
                     label: Some(label),
-                    size: wgpu::Extent3d { width, height, depth_or_array_layers: 1 },
+                    size: wgpu::Extent3d {
+                        width,
+                        height,
+                        depth_or_array_layers: 1,
+                    },
                     mip_level_count: 1,
                     sample_count: samples,
                     dimension: wgpu::TextureDimension::D2,

@@ -7,8 +7,8 @@ use std::collections::HashMap;
 use std::sync::{Arc, Weak};
 
 use bytemuck::{Pod, Zeroable};
-use relief_core::texture::{ColorSpace, Texture};
 use relief_core::Mesh;
+use relief_core::texture::{ColorSpace, Texture};
 use wgpu::util::DeviceExt;
 
 #[repr(C)]
@@ -71,7 +71,13 @@ impl std::fmt::Debug for Resources {
 
 impl Resources {
     pub fn new(device: &wgpu::Device, queue: &wgpu::Queue) -> Self {
-        let solid = |name, rgba, space| Arc::new(upload_texture(device, queue, &Texture::solid(name, rgba, space)));
+        let solid = |name, rgba, space| {
+            Arc::new(upload_texture(
+                device,
+                queue,
+                &Texture::solid(name, rgba, space),
+            ))
+        };
         Self {
             meshes: HashMap::new(),
             textures: HashMap::new(),
@@ -89,11 +95,22 @@ impl Resources {
             return c.gpu.clone();
         }
         let gpu = Arc::new(upload_mesh(device, mesh));
-        self.meshes.insert(key, Cached { source: Arc::downgrade(mesh), gpu: gpu.clone() });
+        self.meshes.insert(
+            key,
+            Cached {
+                source: Arc::downgrade(mesh),
+                gpu: gpu.clone(),
+            },
+        );
         gpu
     }
 
-    pub fn texture(&mut self, device: &wgpu::Device, queue: &wgpu::Queue, tex: &Arc<Texture>) -> Arc<GpuTexture> {
+    pub fn texture(
+        &mut self,
+        device: &wgpu::Device,
+        queue: &wgpu::Queue,
+        tex: &Arc<Texture>,
+    ) -> Arc<GpuTexture> {
         let key = Arc::as_ptr(tex) as usize;
         if let Some(c) = self.textures.get(&key)
             && c.source.upgrade().is_some_and(|t| Arc::ptr_eq(&t, tex))
@@ -101,7 +118,13 @@ impl Resources {
             return c.gpu.clone();
         }
         let gpu = Arc::new(upload_texture(device, queue, tex));
-        self.textures.insert(key, Cached { source: Arc::downgrade(tex), gpu: gpu.clone() });
+        self.textures.insert(
+            key,
+            Cached {
+                source: Arc::downgrade(tex),
+                gpu: gpu.clone(),
+            },
+        );
         gpu
     }
 
@@ -159,7 +182,11 @@ fn upload_texture(device: &wgpu::Device, queue: &wgpu::Queue, tex: &Texture) -> 
         queue,
         &wgpu::TextureDescriptor {
             label: Some(&tex.name),
-            size: wgpu::Extent3d { width: tex.width, height: tex.height, depth_or_array_layers: 1 },
+            size: wgpu::Extent3d {
+                width: tex.width,
+                height: tex.height,
+                depth_or_array_layers: 1,
+            },
             mip_level_count: 1,
             sample_count: 1,
             dimension: wgpu::TextureDimension::D2,
@@ -170,7 +197,9 @@ fn upload_texture(device: &wgpu::Device, queue: &wgpu::Queue, tex: &Texture) -> 
         wgpu::util::TextureDataOrder::LayerMajor,
         &rows,
     );
-    GpuTexture { view: texture.create_view(&wgpu::TextureViewDescriptor::default()) }
+    GpuTexture {
+        view: texture.create_view(&wgpu::TextureViewDescriptor::default()),
+    }
 }
 
 /// wgpu samples `v = 0` from the first row uploaded; relief's `v = 0` is the image's bottom row
@@ -181,7 +210,14 @@ fn flip_for_v_origin(tex: &Texture) -> std::borrow::Cow<'_, [u8]> {
         VOrigin::Top => std::borrow::Cow::Borrowed(&tex.rgba8),
         VOrigin::Bottom => {
             let row = tex.width as usize * 4;
-            std::borrow::Cow::Owned(tex.rgba8.chunks_exact(row).rev().flatten().copied().collect())
+            std::borrow::Cow::Owned(
+                tex.rgba8
+                    .chunks_exact(row)
+                    .rev()
+                    .flatten()
+                    .copied()
+                    .collect(),
+            )
         }
     }
 }

@@ -11,7 +11,10 @@ pub const MESH_FILES: &[(&str, &str)] = &[
 
 /// The whole surface shader as one WGSL module.
 pub fn mesh_source() -> String {
-    MESH_FILES.iter().map(|(name, src)| format!("// ---- {name}\n{src}\n")).collect()
+    MESH_FILES
+        .iter()
+        .map(|(name, src)| format!("// ---- {name}\n{src}\n"))
+        .collect()
 }
 
 #[cfg(test)]
@@ -25,10 +28,17 @@ mod tests {
         let src = mesh_source();
         let module = naga::front::wgsl::parse_str(&src)
             .unwrap_or_else(|e| panic!("{}", e.emit_to_string(&src)));
-        naga::valid::Validator::new(naga::valid::ValidationFlags::all(), naga::valid::Capabilities::all())
-            .validate(&module)
-            .unwrap_or_else(|e| panic!("{}", e.emit_to_string(&src)));
-        let mut names: Vec<_> = module.entry_points.iter().map(|e| e.name.as_str()).collect();
+        naga::valid::Validator::new(
+            naga::valid::ValidationFlags::all(),
+            naga::valid::Capabilities::all(),
+        )
+        .validate(&module)
+        .unwrap_or_else(|e| panic!("{}", e.emit_to_string(&src)));
+        let mut names: Vec<_> = module
+            .entry_points
+            .iter()
+            .map(|e| e.name.as_str())
+            .collect();
         names.sort();
         assert_eq!(names, ["fs_main", "vs_main"]);
     }

@@ -4,8 +4,12 @@
 
 use bytemuck::{Pod, Zeroable};
 use glam::{Mat3, Mat4, Vec3};
-use relief_core::material::{Channel, EdgeMode, HeightKind, NormalConvention, NormalEncoding, ParallaxMethod};
-use relief_core::{DebugView, Light, LightKind, LightingModel, Material, MAX_LIGHTS, Scene, TbnStrategy};
+use relief_core::material::{
+    Channel, EdgeMode, HeightKind, NormalConvention, NormalEncoding, ParallaxMethod,
+};
+use relief_core::{
+    DebugView, Light, LightKind, LightingModel, MAX_LIGHTS, Material, Scene, TbnStrategy,
+};
 
 #[repr(C)]
 #[derive(Debug, Clone, Copy, Pod, Zeroable)]
@@ -27,24 +31,45 @@ pub const LIGHT_SPOT: u32 = 2;
 impl From<&Light> for LightUniform {
     fn from(light: &Light) -> Self {
         let color = light.color.to_array();
-        let mut u = Self { color, attenuation: [1.0, 0.0, 0.0], ..Self::zeroed() };
+        let mut u = Self {
+            color,
+            attenuation: [1.0, 0.0, 0.0],
+            ..Self::zeroed()
+        };
         match light.kind {
-            LightKind::Point { position, attenuation } => {
+            LightKind::Point {
+                position,
+                attenuation,
+            } => {
                 u.kind = LIGHT_POINT;
                 u.position = position.to_array();
-                u.attenuation = [attenuation.constant, attenuation.linear, attenuation.quadratic];
+                u.attenuation = [
+                    attenuation.constant,
+                    attenuation.linear,
+                    attenuation.quadratic,
+                ];
             }
             LightKind::Directional { direction } => {
                 u.kind = LIGHT_DIRECTIONAL;
                 u.direction = direction.normalize_or(Vec3::NEG_Y).to_array();
             }
-            LightKind::Spot { position, direction, inner, outer, attenuation } => {
+            LightKind::Spot {
+                position,
+                direction,
+                inner,
+                outer,
+                attenuation,
+            } => {
                 u.kind = LIGHT_SPOT;
                 u.position = position.to_array();
                 u.direction = direction.normalize_or(Vec3::NEG_Y).to_array();
                 u.cos_inner = inner.cos();
                 u.cos_outer = outer.cos();
-                u.attenuation = [attenuation.constant, attenuation.linear, attenuation.quadratic];
+                u.attenuation = [
+                    attenuation.constant,
+                    attenuation.linear,
+                    attenuation.quadratic,
+                ];
             }
         }
         u
@@ -94,7 +119,11 @@ impl FrameUniform {
                 TbnStrategy::World => 0,
                 TbnStrategy::Tangent => 1,
             },
-            frame_flags: if s.gram_schmidt { FRAME_GRAM_SCHMIDT } else { 0 },
+            frame_flags: if s.gram_schmidt {
+                FRAME_GRAM_SCHMIDT
+            } else {
+                0
+            },
             lights,
         }
     }
@@ -148,7 +177,11 @@ pub const MAT_DOUBLE_SIDED: u32 = 512;
 
 /// WGSL's `mat3x3<f32>` in a uniform buffer: three columns padded to 16 bytes.
 fn mat3_padded(m: Mat3) -> [[f32; 4]; 3] {
-    [m.x_axis.extend(0.0).to_array(), m.y_axis.extend(0.0).to_array(), m.z_axis.extend(0.0).to_array()]
+    [
+        m.x_axis.extend(0.0).to_array(),
+        m.y_axis.extend(0.0).to_array(),
+        m.z_axis.extend(0.0).to_array(),
+    ]
 }
 
 pub fn parallax_code(m: ParallaxMethod) -> u32 {
@@ -173,7 +206,10 @@ impl DrawUniform {
         };
         if let Some(n) = &material.normal_map {
             set(true, MAT_NORMAL_MAP);
-            set(n.convention == NormalConvention::DirectX, MAT_NORMAL_DIRECTX);
+            set(
+                n.convention == NormalConvention::DirectX,
+                MAT_NORMAL_DIRECTX,
+            );
             set(n.encoding == NormalEncoding::Xy, MAT_NORMAL_XY);
         }
         let (mut height_scale, mut height_bias) = (0.0, 0.0);
@@ -206,7 +242,11 @@ impl DrawUniform {
             height_scale,
             height_bias,
             // Without a height map there is nothing to march through.
-            parallax_method: if material.height_map.is_some() { parallax_code(p.method) } else { 0 },
+            parallax_method: if material.height_map.is_some() {
+                parallax_code(p.method)
+            } else {
+                0
+            },
             min_layers: p.min_layers,
             max_layers: p.max_layers,
             refine_steps: p.refine_steps,
@@ -232,7 +272,10 @@ mod tests {
             .unwrap_or_else(|| panic!("struct {name} not in the shader"));
         match &ty.inner {
             naga::TypeInner::Struct { members, span } => (
-                members.iter().map(|m| (m.name.clone().unwrap_or_default(), m.offset)).collect(),
+                members
+                    .iter()
+                    .map(|m| (m.name.clone().unwrap_or_default(), m.offset))
+                    .collect(),
                 *span,
             ),
             other => panic!("{name} is not a struct: {other:?}"),
@@ -252,14 +295,59 @@ mod tests {
     #[test]
     fn layouts_match_the_shader() {
         let m = module();
-        assert_layout!(m, LightUniform, "LightUniform",
-            [position, kind, direction, cos_inner, color, cos_outer, attenuation, _pad]);
-        assert_layout!(m, FrameUniform, "FrameUniform",
-            [view_proj, camera_position, light_count, output_transfer, debug_view, tbn_mode, frame_flags, lights]);
-        assert_layout!(m, DrawUniform, "DrawUniform",
-            [model, normal_matrix, uv_transform, albedo, ambient, specular_strength, shininess,
-             lighting_model, normal_strength, material_flags, height_scale, height_bias,
-             parallax_method, min_layers, max_layers, refine_steps]);
+        assert_layout!(
+            m,
+            LightUniform,
+            "LightUniform",
+            [
+                position,
+                kind,
+                direction,
+                cos_inner,
+                color,
+                cos_outer,
+                attenuation,
+                _pad
+            ]
+        );
+        assert_layout!(
+            m,
+            FrameUniform,
+            "FrameUniform",
+            [
+                view_proj,
+                camera_position,
+                light_count,
+                output_transfer,
+                debug_view,
+                tbn_mode,
+                frame_flags,
+                lights
+            ]
+        );
+        assert_layout!(
+            m,
+            DrawUniform,
+            "DrawUniform",
+            [
+                model,
+                normal_matrix,
+                uv_transform,
+                albedo,
+                ambient,
+                specular_strength,
+                shininess,
+                lighting_model,
+                normal_strength,
+                material_flags,
+                height_scale,
+                height_bias,
+                parallax_method,
+                min_layers,
+                max_layers,
+                refine_steps
+            ]
+        );
     }
 
     /// Every flag and enum code the Rust side writes must equal the shader's constant.
@@ -298,7 +386,10 @@ mod tests {
             ("MAT_DOUBLE_SIDED", MAT_DOUBLE_SIDED),
             ("DEBUG_NORMALS", debug_view_code(DebugView::Normals)),
             ("DEBUG_TBN", debug_view_code(DebugView::Tbn)),
-            ("DEBUG_PARALLAX_LAYERS", debug_view_code(DebugView::ParallaxLayers)),
+            (
+                "DEBUG_PARALLAX_LAYERS",
+                debug_view_code(DebugView::ParallaxLayers),
+            ),
         ];
         for &(name, rust) in pairs {
             assert_eq!(value(name), rust, "{name}");

@@ -9,7 +9,8 @@ mod common;
 use glam::{Mat4, UVec2, Vec2, Vec3, Vec4};
 use relief_core::shading::{Surface, shade_surface, to_rgba8};
 use relief_core::{
-    Attenuation, Camera, Light, LightingModel, Material, Object, OutputEncoding, Projection, Scene, primitives,
+    Attenuation, Camera, Light, LightingModel, Material, Object, OutputEncoding, Projection, Scene,
+    primitives,
 };
 use relief_render::render_to_image;
 
@@ -22,7 +23,11 @@ fn analytic_scene(model: LightingModel, output: OutputEncoding) -> Scene {
     let mut scene = Scene::new(Camera::look_at(
         Vec3::new(0.0, 0.0, 4.0),
         Vec3::ZERO,
-        Projection::Orthographic { height: 2.0 * HALF, near: 0.1, far: 10.0 },
+        Projection::Orthographic {
+            height: 2.0 * HALF,
+            near: 0.1,
+            far: 10.0,
+        },
     ));
     scene.objects.push(Object::new(
         "quad",
@@ -38,9 +43,20 @@ fn analytic_scene(model: LightingModel, output: OutputEncoding) -> Scene {
         },
     ));
     scene.lights = vec![
-        Light::point(Vec3::new(0.4, 0.3, 0.6), Vec3::new(1.0, 0.9, 0.8))
-            .with_attenuation(Attenuation { constant: 1.0, linear: 0.2, quadratic: 0.3 }),
-        Light::spot(Vec3::new(-0.5, -0.4, 1.2), Vec3::new(0.2, 0.1, -1.0), 0.3, 0.5, Vec3::new(0.3, 0.5, 0.9)),
+        Light::point(Vec3::new(0.4, 0.3, 0.6), Vec3::new(1.0, 0.9, 0.8)).with_attenuation(
+            Attenuation {
+                constant: 1.0,
+                linear: 0.2,
+                quadratic: 0.3,
+            },
+        ),
+        Light::spot(
+            Vec3::new(-0.5, -0.4, 1.2),
+            Vec3::new(0.2, 0.1, -1.0),
+            0.3,
+            0.5,
+            Vec3::new(0.3, 0.5, 0.9),
+        ),
         Light::directional(Vec3::new(-0.3, 0.6, -1.0), Vec3::new(0.15, 0.1, 0.05)),
     ];
     scene.settings.msaa = 1;
@@ -51,7 +67,10 @@ fn analytic_scene(model: LightingModel, output: OutputEncoding) -> Scene {
 
 /// World position of pixel `(x, y)`'s centre on the quad.
 fn pixel_position(x: u32, y: u32) -> Vec3 {
-    let ndc = Vec2::new((x as f32 + 0.5) / SIZE as f32 * 2.0 - 1.0, 1.0 - (y as f32 + 0.5) / SIZE as f32 * 2.0);
+    let ndc = Vec2::new(
+        (x as f32 + 0.5) / SIZE as f32 * 2.0 - 1.0,
+        1.0 - (y as f32 + 0.5) / SIZE as f32 * 2.0,
+    );
     (ndc * HALF).extend(0.0)
 }
 
@@ -73,7 +92,10 @@ fn check(model: LightingModel, output: OutputEncoding) {
         };
         let c = shade_surface(&s, &scene.lights, scene.camera.position);
         let expect = to_rgba8(Vec4::from((c, 1.0)), output == OutputEncoding::Srgb);
-        let err = (0..3).map(|i| (px[i] as i32 - expect[i] as i32).abs()).max().unwrap();
+        let err = (0..3)
+            .map(|i| (px[i] as i32 - expect[i] as i32).abs())
+            .max()
+            .unwrap();
         if err > worst.0 {
             worst = (err, x, y);
         }
@@ -117,5 +139,8 @@ fn light_in_front_lights_the_surface() {
     let image = render_to_image(&mut renderer, &scene, SIZE, SIZE).unwrap();
     let centre = image.get_pixel(SIZE / 2, SIZE / 2);
     let ambient = (0.08 * 0.8 * 255.0) as u8;
-    assert!(centre[0] > 200, "lit centre is {centre:?}, ambient alone would be {ambient}");
+    assert!(
+        centre[0] > 200,
+        "lit centre is {centre:?}, ambient alone would be {ambient}"
+    );
 }

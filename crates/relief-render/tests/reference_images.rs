@@ -49,5 +49,8 @@ fn a_changed_scene_exceeds_the_limit() {
     let ia = render_to_image(&mut renderer, &a, 160, 120).unwrap();
     let ib = render_to_image(&mut renderer, &b, 160, 120).unwrap();
     let (mean, _) = common::flip(&ia, &ib);
-    assert!(mean > MAX_MEAN_FLIP, "removing two lights changed mean FLIP by only {mean}");
+    assert!(
+        mean > MAX_MEAN_FLIP,
+        "removing two lights changed mean FLIP by only {mean}"
+    );
 }

@@ -25,7 +25,11 @@ pub struct Args {
 pub fn summarize(samples: &mut [f64]) -> (f64, f64, f64) {
     samples.sort_by(f64::total_cmp);
     let n = samples.len();
-    let median = if n % 2 == 1 { samples[n / 2] } else { (samples[n / 2 - 1] + samples[n / 2]) / 2.0 };
+    let median = if n % 2 == 1 {
+        samples[n / 2]
+    } else {
+        (samples[n / 2 - 1] + samples[n / 2]) / 2.0
+    };
     (samples[0], median, samples[n - 1])
 }
 
@@ -37,7 +41,12 @@ pub fn run(args: Args, backend: Option<Backend>) -> Result<()> {
     let (ctx, mut renderer) = open_renderer(backend)?;
     check_size(&ctx, args.size)?;
     let gpu_timing = renderer.enable_timing();
-    let target = HeadlessTarget::new(&ctx.device, args.size.width, args.size.height, scene.settings.output)?;
+    let target = HeadlessTarget::new(
+        &ctx.device,
+        args.size.width,
+        args.size.height,
+        scene.settings.output,
+    )?;
     let mut samples = Vec::with_capacity(args.frames);
     for i in 0..args.warmup + args.frames {
         let start = Instant::now();
@@ -63,7 +72,11 @@ pub fn run(args: Args, backend: Option<Backend>) -> Result<()> {
         ctx.describe(),
         median / mpx,
         args.frames,
-        if gpu_timing { "GPU timestamps" } else { "wall time to completion" },
+        if gpu_timing {
+            "GPU timestamps"
+        } else {
+            "wall time to completion"
+        },
     );
     Ok(())
 }

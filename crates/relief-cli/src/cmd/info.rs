@@ -11,7 +11,11 @@ pub fn run(backend: Option<Backend>) -> Result<()> {
     println!("max texture size: {}", limits.max_texture_dimension_2d);
     println!(
         "GPU timestamps: {}",
-        if features.contains(wgpu_feature_timestamp()) { "yes" } else { "no (bench uses wall time)" }
+        if features.contains(wgpu_feature_timestamp()) {
+            "yes"
+        } else {
+            "no (bench uses wall time)"
+        }
     );
     Ok(())
 }

@@ -93,9 +93,18 @@ impl std::str::FromStr for Size {
     type Err = String;
 
     fn from_str(s: &str) -> Result<Self, Self::Err> {
-        let bad = || format!("invalid size '{s}': expected WIDTHxHEIGHT with each side 1 to 16384, e.g. 800x600");
+        let bad = || {
+            format!(
+                "invalid size '{s}': expected WIDTHxHEIGHT with each side 1 to 16384, e.g. 800x600"
+            )
+        };
         let (w, h) = s.split_once(['x', 'X', '×']).ok_or_else(bad)?;
-        let parse = |v: &str| v.trim().parse::<u32>().ok().filter(|v| (1..=16384).contains(v));
+        let parse = |v: &str| {
+            v.trim()
+                .parse::<u32>()
+                .ok()
+                .filter(|v| (1..=16384).contains(v))
+        };
         match (parse(w), parse(h)) {
             (Some(width), Some(height)) => Ok(Self { width, height }),
             _ => Err(bad()),
@@ -136,8 +145,20 @@ mod tests {
 
     #[test]
     fn size_parses_and_rejects_garbage() {
-        assert_eq!("800x600".parse::<Size>(), Ok(Size { width: 800, height: 600 }));
-        assert_eq!("1920X1080".parse::<Size>(), Ok(Size { width: 1920, height: 1080 }));
+        assert_eq!(
+            "800x600".parse::<Size>(),
+            Ok(Size {
+                width: 800,
+                height: 600
+            })
+        );
+        assert_eq!(
+            "1920X1080".parse::<Size>(),
+            Ok(Size {
+                width: 1920,
+                height: 1080
+            })
+        );
         for bad in ["800", "x600", "0x10", "800x-1", "axb", "99999x10", ""] {
             let e = bad.parse::<Size>().unwrap_err();
             assert!(e.starts_with(&format!("invalid size '{bad}'")), "{e}");

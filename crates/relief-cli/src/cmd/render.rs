@@ -24,7 +24,10 @@ pub struct Args {
 impl Default for Args {
     fn default() -> Self {
         Self {
-            scene: SceneArgs { preset: "default".into(), ..SceneArgs::default() },
+            scene: SceneArgs {
+                preset: "default".into(),
+                ..SceneArgs::default()
+            },
             size: None,
             output: PathBuf::from("relief.png"),
         }
@@ -35,7 +38,10 @@ pub fn run(args: Args, backend: Option<Backend>) -> Result<()> {
     let started = Instant::now();
     let scene = args.scene.scene()?;
     check_not_input(&args.output, &scene_inputs(&scene))?;
-    let size = args.size.unwrap_or(Size { width: scene.settings.size.x, height: scene.settings.size.y });
+    let size = args.size.unwrap_or(Size {
+        width: scene.settings.size.x,
+        height: scene.settings.size.y,
+    });
     let (ctx, mut renderer) = open_renderer(backend)?;
     check_size(&ctx, size)?;
     let image = render_to_image(&mut renderer, &scene, size.width, size.height)?;

@@ -24,7 +24,9 @@ fn workspace_root() -> PathBuf {
 
 /// Where failing tests leave their `-actual` and `-diff` images.
 pub fn output_dir() -> PathBuf {
-    let target = std::env::var_os("CARGO_TARGET_DIR").map(PathBuf::from).unwrap_or_else(|| workspace_root().join("target"));
+    let target = std::env::var_os("CARGO_TARGET_DIR")
+        .map(PathBuf::from)
+        .unwrap_or_else(|| workspace_root().join("target"));
     let dir = target.join("test-output");
     std::fs::create_dir_all(&dir).expect("create target/test-output");
     dir
@@ -36,7 +38,11 @@ pub fn flip(reference: &RgbaImage, test: &RgbaImage) -> (f32, RgbaImage) {
         let data: Vec<u8> = img.pixels().flat_map(|p| [p[0], p[1], p[2]]).collect();
         nv_flip::FlipImageRgb8::with_data(img.width(), img.height(), &data)
     };
-    let map = nv_flip::flip(rgb(reference), rgb(test), nv_flip::DEFAULT_PIXELS_PER_DEGREE);
+    let map = nv_flip::flip(
+        rgb(reference),
+        rgb(test),
+        nv_flip::DEFAULT_PIXELS_PER_DEGREE,
+    );
     let mean = nv_flip::FlipPool::from_image(&map).mean();
     let colored = map.apply_color_lut(&nv_flip::magma_lut());
     let rgb = colored.to_vec();
@@ -50,7 +56,9 @@ pub fn flip(reference: &RgbaImage, test: &RgbaImage) -> (f32, RgbaImage) {
 /// Compares `image` with `tests/reference/NAME.png` by mean FLIP. `RELIEF_UPDATE_REFERENCES=1`
 /// rewrites the reference instead; nothing else ever does.
 pub fn assert_matches_reference(name: &str, image: &RgbaImage, max_mean_flip: f32) {
-    let path = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("tests/reference").join(format!("{name}.png"));
+    let path = PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+        .join("tests/reference")
+        .join(format!("{name}.png"));
     if std::env::var("RELIEF_UPDATE_REFERENCES").is_ok_and(|v| v == "1") {
         image.save(&path).expect("write reference");
         eprintln!("updated reference {}", path.display());
@@ -61,11 +69,16 @@ pub fn assert_matches_reference(name: &str, image: &RgbaImage, max_mean_flip: f3
         .into_rgba8();
     let out = output_dir();
     let actual_path = out.join(format!("{name}-actual.png"));
-    assert_eq!(reference.dimensions(), image.dimensions(), "{name}: size differs from the reference");
+    assert_eq!(
+        reference.dimensions(),
+        image.dimensions(),
+        "{name}: size differs from the reference"
+    );
     let (mean, diff) = flip(&reference, image);
     if mean > max_mean_flip {
         image.save(&actual_path).expect("write actual");
-        diff.save(out.join(format!("{name}-diff.png"))).expect("write diff");
+        diff.save(out.join(format!("{name}-diff.png")))
+            .expect("write diff");
         panic!(
             "{name}: mean FLIP {mean:.4} exceeds {max_mean_flip}; see {} and its -diff",
             actual_path.display()
