@@ -104,7 +104,7 @@ pub fn default_scene() -> Scene {
             Vec3::new(3.2, -3.8, -1.8),
             12f32.to_radians(),
             20f32.to_radians(),
-            Vec3::new(0.9, 0.95, 1.0) * 1.2,
+            Vec3::new(0.9, 0.95, 1.0) * 0.75,
         ),
         Light::directional(Vec3::new(0.4, -1.0, -0.6), Vec3::new(0.22, 0.27, 0.38)),
     ];
