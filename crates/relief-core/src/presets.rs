@@ -10,9 +10,11 @@ use thiserror::Error;
 use crate::assets;
 use crate::camera::{Camera, Projection};
 use crate::light::{Attenuation, Light};
-use crate::material::{LightingModel, Material};
+use crate::material::{
+    EdgeMode, HeightKind, HeightMap, LightingModel, Material, NormalMap, Parallax, ParallaxMethod,
+};
 use crate::primitives;
-use crate::scene::{Object, OutputEncoding, RenderSettings, Scene};
+use crate::scene::{Object, OutputEncoding, RenderSettings, Scene, TbnStrategy};
 use crate::texture::{ColorSpace, Texture, TextureError, VOrigin};
 
 #[derive(Debug, Error)]
@@ -43,6 +45,10 @@ pub fn by_name(name: &str) -> Result<Scene, PresetError> {
         "phong-cutoff" => Ok(phong_cutoff(LightingModel::BlinnPhong)),
         "learnopengl-blinn" => learnopengl_floor(LightingModel::BlinnPhong),
         "learnopengl-phong" => learnopengl_floor(LightingModel::Phong),
+        "learnopengl-normal" => learnopengl_normal(),
+        "learnopengl-parallax" => learnopengl_parallax(ParallaxMethod::OffsetLimited),
+        "learnopengl-steep" => learnopengl_parallax(ParallaxMethod::Steep),
+        "learnopengl-pom" => learnopengl_parallax(ParallaxMethod::Occlusion),
         _ => Err(PresetError::Unknown {
             name: name.to_owned(),
         }),
@@ -197,6 +203,87 @@ pub fn learnopengl_floor(lighting: LightingModel) -> Result<Scene, PresetError> 
     Ok(scene)
 }
 
+/// LearnOpenGL's light position in the normal and parallax mapping chapters.
+const LEARNOPENGL_WALL_LIGHT: Vec3 = Vec3::new(0.5, 1.0, 0.3);
+
+/// The wall quad and the tutorial's light marker: the same quad at the light, scaled by 0.1,
+/// drawn with the same shader and textures.
+fn learnopengl_wall(material: Material) -> Scene {
+    let mut scene = Scene::new(Camera::learnopengl());
+    scene.objects.push(Object::new(
+        "wall",
+        primitives::quad(2.0, 2.0),
+        Mat4::IDENTITY,
+        material.clone(),
+    ));
+    scene.objects.push(Object::new(
+        "light marker",
+        primitives::quad(2.0, 2.0),
+        Mat4::from_translation(LEARNOPENGL_WALL_LIGHT) * Mat4::from_scale(Vec3::splat(0.1)),
+        material,
+    ));
+    scene.lights = vec![Light::point(LEARNOPENGL_WALL_LIGHT, Vec3::ONE)];
+    scene.settings = RenderSettings {
+        tbn: TbnStrategy::Tangent,
+        gram_schmidt: true,
+        ..learnopengl_settings()
+    };
+    scene
+}
+
+fn wall_material(albedo: Arc<Texture>, normal: Arc<Texture>) -> Material {
+    Material {
+        albedo: Vec3::ONE,
+        albedo_map: Some(albedo),
+        ambient: 0.1,
+        specular_strength: 0.2,
+        shininess: 32.0,
+        lighting: LightingModel::BlinnPhong,
+        normal_map: Some(NormalMap::new(normal)),
+        ..Material::default()
+    }
+}
+
+/// LearnOpenGL 5.4 "Normal Mapping": the brick wall lit in tangent space.
+pub fn learnopengl_normal() -> Result<Scene, PresetError> {
+    let p = "learnopengl-normal";
+    let albedo = learnopengl_texture(p, "brickwall.jpg", ColorSpace::Linear)?;
+    let normal = learnopengl_texture(p, "brickwall_normal.jpg", ColorSpace::Linear)?;
+    Ok(learnopengl_wall(wall_material(albedo, normal)))
+}
+
+/// LearnOpenGL 5.5 "Parallax Mapping": bricks2 with its depth map, heightScale 0.1, 8–32
+/// layers, fragments whose displaced UV leaves [0,1]² discarded. The tutorial's basic
+/// parallax shader omits the division by V.z, so `learnopengl-parallax` is offset limiting.
+pub fn learnopengl_parallax(method: ParallaxMethod) -> Result<Scene, PresetError> {
+    let p = match method {
+        ParallaxMethod::Steep => "learnopengl-steep",
+        ParallaxMethod::Occlusion => "learnopengl-pom",
+        _ => "learnopengl-parallax",
+    };
+    let albedo = learnopengl_texture(p, "bricks2.jpg", ColorSpace::Linear)?;
+    let normal = learnopengl_texture(p, "bricks2_normal.jpg", ColorSpace::Linear)?;
+    let depth = learnopengl_texture(p, "bricks2_disp.jpg", ColorSpace::Linear)?;
+    let material = Material {
+        height_map: Some(HeightMap {
+            texture: depth,
+            kind: HeightKind::Depth,
+            channel: Default::default(),
+            scale: 0.1,
+            bias: 0.0,
+        }),
+        parallax: Parallax {
+            method,
+            min_layers: 8.0,
+            max_layers: 32.0,
+            edge: EdgeMode::Clamp,
+            ..Parallax::default()
+        },
+        ..wall_material(albedo, normal)
+    };
+    Ok(learnopengl_wall(material))
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -215,6 +302,81 @@ mod tests {
             e.starts_with("unknown preset 'nope'; known presets: default, "),
             "{e}"
         );
+    }
+
+    #[test]
+    fn learnopengl_walls_match_the_parameter_sheet() {
+        let s = learnopengl_normal().expect("LearnOpenGL textures (RELIEF_SHARED)");
+        let wall = &s.objects[0];
+        let corners = [
+            (-1.0, 1.0, 0.0, 1.0),
+            (-1.0, -1.0, 0.0, 0.0),
+            (1.0, -1.0, 1.0, 0.0),
+            (1.0, 1.0, 1.0, 1.0),
+        ];
+        for (x, y, u, v) in corners {
+            let i = wall
+                .mesh
+                .positions
+                .iter()
+                .position(|p| p.abs_diff_eq(Vec3::new(x, y, 0.0), 1e-6))
+                .expect("corner");
+            assert_eq!((wall.mesh.uvs[i].x, wall.mesh.uvs[i].y), (u, v));
+        }
+        assert!(wall.mesh.normals.iter().all(|n| *n == Vec3::Z));
+        assert!(
+            wall.mesh
+                .tangents
+                .as_ref()
+                .unwrap()
+                .iter()
+                .all(|t| *t == glam::Vec4::new(1.0, 0.0, 0.0, 1.0))
+        );
+        let m = &wall.material;
+        assert_eq!(
+            (m.ambient, m.specular_strength, m.shininess),
+            (0.1, 0.2, 32.0)
+        );
+        assert!(m.normal_map.is_some() && m.height_map.is_none());
+        let marker = &s.objects[1];
+        assert_eq!(
+            marker.transform,
+            Mat4::from_translation(Vec3::new(0.5, 1.0, 0.3)) * Mat4::from_scale(Vec3::splat(0.1))
+        );
+        assert_eq!(
+            s.lights,
+            vec![Light::point(Vec3::new(0.5, 1.0, 0.3), Vec3::ONE)]
+        );
+        assert_eq!(
+            (s.settings.tbn, s.settings.gram_schmidt),
+            (TbnStrategy::Tangent, true)
+        );
+        assert_eq!(s.settings.output, OutputEncoding::Linear);
+
+        for (method, name) in [
+            (ParallaxMethod::OffsetLimited, "learnopengl-parallax"),
+            (ParallaxMethod::Steep, "learnopengl-steep"),
+            (ParallaxMethod::Occlusion, "learnopengl-pom"),
+        ] {
+            let s = by_name(name).unwrap();
+            let m = &s.objects[0].material;
+            let h = m.height_map.as_ref().unwrap();
+            assert_eq!((h.kind, h.scale, h.bias), (HeightKind::Depth, 0.1, 0.0));
+            assert!(h.texture.name.ends_with("bricks2_disp.jpg"));
+            assert_eq!(m.parallax.method, method);
+            assert_eq!(
+                (
+                    m.parallax.min_layers,
+                    m.parallax.max_layers,
+                    m.parallax.edge
+                ),
+                (8.0, 32.0, EdgeMode::Clamp)
+            );
+            assert_eq!(
+                s.objects[1].material, *m,
+                "the marker uses the same shader and textures"
+            );
+        }
     }
 
     #[test]

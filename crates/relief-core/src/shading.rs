@@ -10,6 +10,8 @@
 
 use glam::{Vec3, Vec4};
 
+pub mod parallax;
+
 use crate::light::{Attenuation, Light, LightKind};
 use crate::material::LightingModel;
 

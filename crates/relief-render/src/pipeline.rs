@@ -15,6 +15,8 @@ pub struct PipelineKey {
     pub samples: u32,
     /// Back faces are culled for single-sided materials and drawn for double-sided ones.
     pub double_sided: bool,
+    /// Writes the parallax hit's depth (`fs_depth_offset`) instead of the polygon's.
+    pub depth_offset: bool,
 }
 
 #[derive(Debug)]
@@ -126,7 +128,11 @@ impl Pipelines {
                 },
                 fragment: Some(wgpu::FragmentState {
                     module: shader,
-                    entry_point: Some("fs_main"),
+                    entry_point: Some(if key.depth_offset {
+                        "fs_depth_offset"
+                    } else {
+                        "fs_main"
+                    }),
                     compilation_options: Default::default(),
                     targets: &[Some(wgpu::ColorTargetState {
                         format: key.format,

@@ -154,28 +154,19 @@ impl Renderer {
                 r.zero_height.clone()
             });
             let group_key = self.draw_group([&albedo, &normal, &height]);
-            draws.push((
-                mesh,
-                group_key,
-                (i as u64 * self.draw_stride) as u32,
-                m.double_sided,
-            ));
+            let key = PipelineKey {
+                format,
+                samples: scene.settings.msaa,
+                double_sided: m.double_sided,
+                depth_offset: m.parallax.depth_offset && uniform.parallax_method != 0,
+            };
+            self.pipelines.get(&self.device, key);
+            draws.push((mesh, group_key, (i as u64 * self.draw_stride) as u32, key));
         }
         if !staging.is_empty() {
             self.queue.write_buffer(&self.draw_buffer, 0, &staging);
         }
 
-        let samples = scene.settings.msaa;
-        for double_sided in [false, true] {
-            self.pipelines.get(
-                &self.device,
-                PipelineKey {
-                    format,
-                    samples,
-                    double_sided,
-                },
-            );
-        }
         let attachments = self.attachments.as_ref().expect("ensured above");
         let c = scene.settings.clear_color.as_dvec4();
         // The clear colour is given in shading space; apply the same transfer the shader does.
@@ -229,13 +220,8 @@ impl Renderer {
                 multiview_mask: None,
             });
             pass.set_bind_group(0, &self.frame_group, &[]);
-            for (mesh, group_key, offset, double_sided) in &draws {
-                let key = PipelineKey {
-                    format,
-                    samples,
-                    double_sided: *double_sided,
-                };
-                pass.set_pipeline(self.pipelines.get(&self.device, key));
+            for (mesh, group_key, offset, key) in &draws {
+                pass.set_pipeline(self.pipelines.get(&self.device, *key));
                 pass.set_bind_group(1, &self.draw_groups[group_key], &[*offset]);
                 pass.set_vertex_buffer(0, mesh.vertices.slice(..));
                 pass.set_index_buffer(mesh.indices.slice(..), wgpu::IndexFormat::Uint32);

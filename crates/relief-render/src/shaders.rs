@@ -6,6 +6,7 @@ pub const MESH_FILES: &[(&str, &str)] = &[
     ("common.wgsl", include_str!("shaders/common.wgsl")),
     ("lighting.wgsl", include_str!("shaders/lighting.wgsl")),
     ("normal_map.wgsl", include_str!("shaders/normal_map.wgsl")),
+    ("parallax.wgsl", include_str!("shaders/parallax.wgsl")),
     ("mesh.wgsl", include_str!("shaders/mesh.wgsl")),
 ];
 
@@ -40,6 +41,6 @@ mod tests {
             .map(|e| e.name.as_str())
             .collect();
         names.sort();
-        assert_eq!(names, ["fs_main", "vs_main"]);
+        assert_eq!(names, ["fs_depth_offset", "fs_main", "vs_main"]);
     }
 }

@@ -101,47 +101,80 @@ fn debug_color(v: vec3<f32>) -> vec3<f32> {
     return v * 0.5 + 0.5;
 }
 
-@fragment
-fn fs_main(in: VertexOut, @builtin(front_facing) front: bool) -> @location(0) vec4<f32> {
-    let uv = (draw.uv_transform * vec3<f32>(in.uv, 1.0)).xy;
+// The tangent frame seen from a back face: B and N flip, so tangent-space y and z do too.
+fn mirror_yz(v: vec3<f32>) -> vec3<f32> {
+    return vec3<f32>(v.x, -v.y, -v.z);
+}
+
+struct Shaded {
+    color: vec4<f32>,
+    // World position of the point the parallax ray hit, for the depth-offset entry point.
+    hit_world: vec3<f32>,
+}
+
+fn shade(in: VertexOut, front: bool) -> Shaded {
+    let uv0 = (draw.uv_transform * vec3<f32>(in.uv, 1.0)).xy;
+    let g = UvGrad(dpdx(uv0), dpdy(uv0));
     let back = !front && has_flag(draw.material_flags, MAT_DOUBLE_SIDED);
     var tbn = tangent_frame(in.world_normal, in.world_tangent);
     if back {
         tbn = mat3x3<f32>(tbn[0], -tbn[1], -tbn[2]);
     }
+    let world_to_tangent = transpose(tbn);
+    let tangent_mode = frame.tbn_mode == TBN_TANGENT;
+    let v_world = normalize(frame.camera_position - in.world_pos);
+    var v_tangent = world_to_tangent * v_world;
+    if tangent_mode {
+        v_tangent = normalize(in.t_view - in.t_frag);
+        if back {
+            v_tangent = mirror_yz(v_tangent);
+        }
+    }
+
+    var p = ParallaxResult(uv0, 0.0, 0.0);
+    if draw.parallax_method != PARALLAX_NONE {
+        p = parallax_uv(uv0, v_tangent, g);
+        let outside = any(p.uv < vec2<f32>(0.0)) || any(p.uv > vec2<f32>(1.0));
+        if has_flag(draw.material_flags, MAT_EDGE_CLAMP) && outside {
+            discard;
+        }
+    }
+    let uv = p.uv;
 
     var n_tangent = vec3<f32>(0.0, 0.0, 1.0);
     if has_flag(draw.material_flags, MAT_NORMAL_MAP) {
-        n_tangent = decode_normal(textureSample(normal_map, material_sampler, uv), draw.material_flags, draw.normal_strength);
+        n_tangent = decode_normal(textureSampleGrad(normal_map, material_sampler, uv, g.dx, g.dy), draw.material_flags, draw.normal_strength);
     }
-    let albedo = draw.albedo.rgb * textureSample(albedo_map, material_sampler, uv).rgb;
+    let albedo = draw.albedo.rgb * textureSampleGrad(albedo_map, material_sampler, uv, g.dx, g.dy).rgb;
+    let shadows = has_flag(draw.material_flags, MAT_PARALLAX_SHADOWS) && draw.parallax_method != PARALLAX_NONE;
 
     var color = draw.ambient * albedo;
-    if frame.tbn_mode == TBN_TANGENT {
-        // Everything already in tangent space; the frame's mirror for back faces flips y and z.
-        var n = n_tangent;
-        if back {
-            n = vec3<f32>(n.x, -n.y, -n.z);
-        }
-        let v = normalize(in.t_view - in.t_frag);
-        for (var i = 0u; i < frame.light_count; i++) {
+    let n_world = normalize(tbn * n_tangent);
+    for (var i = 0u; i < frame.light_count; i++) {
+        let light = frame.lights[i];
+        var n = n_world;
+        var l = light_vector(light, in.world_pos).xyz;
+        var v = v_world;
+        var l_tangent = world_to_tangent * l;
+        if tangent_mode {
             let tl = tangent_light(in, i);
-            let l = select(normalize(tl.xyz), normalize(tl.xyz - in.t_frag), tl.w > 0.5);
-            let light = frame.lights[i];
-            color += shade_light(n, l, v, albedo, light, light_falloff(light, in.world_pos));
+            l = select(normalize(tl.xyz), normalize(tl.xyz - in.t_frag), tl.w > 0.5);
+            if back {
+                l = mirror_yz(l);
+            }
+            l_tangent = l;
+            n = n_tangent;
+            v = v_tangent;
         }
-    } else {
-        let n = normalize(tbn * n_tangent);
-        let v = normalize(frame.camera_position - in.world_pos);
-        for (var i = 0u; i < frame.light_count; i++) {
-            let light = frame.lights[i];
-            let l = light_vector(light, in.world_pos).xyz;
-            color += shade_light(n, l, v, albedo, light, light_falloff(light, in.world_pos));
+        var lit = light_falloff(light, in.world_pos);
+        if shadows {
+            lit *= parallax_shadow(uv, p.depth, l_tangent, g);
         }
+        color += shade_light(n, l, v, albedo, light, lit);
     }
 
     switch frame.debug_view {
-        case DEBUG_NORMALS: { color = debug_color(normalize(tbn * n_tangent)); }
+        case DEBUG_NORMALS: { color = debug_color(n_world); }
         case DEBUG_TANGENTS: { color = debug_color(tbn[0]); }
         case DEBUG_BITANGENTS: { color = debug_color(tbn[1]); }
         case DEBUG_HANDEDNESS: {
@@ -154,7 +187,36 @@ fn fs_main(in: VertexOut, @builtin(front_facing) front: bool) -> @location(0) ve
             let n = normalize(in.world_normal);
             color = 4.0 * abs(vec3<f32>(dot(t, n), 1.0 - length(in.world_tangent.xyz), 1.0 - length(in.world_normal)));
         }
+        case DEBUG_PARALLAX_OFFSET: { color = vec3<f32>(0.5 + 10.0 * (uv - uv0), 0.5); }
+        case DEBUG_PARALLAX_LAYERS: {
+            let t = clamp(p.steps / max(draw.max_layers, 1.0), 0.0, 1.0);
+            color = clamp(vec3<f32>(1.5 - abs(4.0 * t - 3.0), 1.5 - abs(4.0 * t - 2.0), 1.5 - abs(4.0 * t - 1.0)), vec3<f32>(0.0), vec3<f32>(1.0));
+        }
         default: {}
     }
-    return vec4<f32>(output_transfer(color), 1.0);
+
+    // The hit lies below the surface along the view ray; converting the depth from UV units to
+    // world units uses the local UV density, so the offset follows the material's scale.
+    let world_per_uv = length(dpdx(in.world_pos)) / max(length(g.dx), 1e-8);
+    let along = p.depth * draw.height_scale * world_per_uv / max(v_tangent.z, 1e-3);
+    return Shaded(vec4<f32>(output_transfer(color), 1.0), in.world_pos - v_world * along);
+}
+
+@fragment
+fn fs_main(in: VertexOut, @builtin(front_facing) front: bool) -> @location(0) vec4<f32> {
+    return shade(in, front).color;
+}
+
+struct DepthOut {
+    @location(0) color: vec4<f32>,
+    @builtin(frag_depth) depth: f32,
+}
+
+// Writes the depth of the displaced point so parallax relief intersects other geometry where
+// the relief is, not where the flat polygon is. Costs early depth testing for these draws.
+@fragment
+fn fs_depth_offset(in: VertexOut, @builtin(front_facing) front: bool) -> DepthOut {
+    let s = shade(in, front);
+    let clip = frame.view_proj * vec4<f32>(s.hit_world, 1.0);
+    return DepthOut(s.color, clamp(clip.z / clip.w, 0.0, 1.0));
 }

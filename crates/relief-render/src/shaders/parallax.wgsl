@@ -1,0 +1,152 @@
+// Parallax (displacement) mapping of texture coordinates: the course's offset formula, offset
+// limiting, and the layered ray marches (steep, occlusion, relief), plus self-shadowing.
+// Each function has a CPU twin of the same name in relief_core::shading::parallax.
+//
+// Everything works on depth (0 at the surface, 1 deepest) in tangent space, where V points from
+// the surface towards the eye and xy runs along +u, +v. Height maps are read as 1 − height.
+
+const PARALLAX_NONE: u32 = 0u;
+const PARALLAX_OFFSET: u32 = 1u;
+const PARALLAX_OFFSET_LIMITED: u32 = 2u;
+const PARALLAX_STEEP: u32 = 3u;
+const PARALLAX_OCCLUSION: u32 = 4u;
+const PARALLAX_RELIEF: u32 = 5u;
+
+// Ray marches never take more steps than this, whatever the material asks.
+const MAX_PARALLAX_STEPS: u32 = 256u;
+
+// Derivatives of the undisplaced UVs, taken once in uniform control flow: sampling inside the
+// loops with these keeps mip selection stable (no aliasing when minified, no seams where
+// neighbouring pixels took different numbers of steps).
+struct UvGrad {
+    dx: vec2<f32>,
+    dy: vec2<f32>,
+}
+
+struct ParallaxResult {
+    uv: vec2<f32>,
+    // Depth (0..1) of the point the view ray hit.
+    depth: f32,
+    // Steps taken, for the layer heat map.
+    steps: f32,
+}
+
+fn depth_at(uv: vec2<f32>, g: UvGrad) -> f32 {
+    let texel = textureSampleGrad(height_map, material_sampler, uv, g.dx, g.dy);
+    let v = select(texel.r, texel.a, has_flag(draw.material_flags, MAT_HEIGHT_IN_ALPHA));
+    return select(1.0 - v, v, has_flag(draw.material_flags, MAT_HEIGHT_IS_DEPTH));
+}
+
+// The course's formula: uv − V.xy / V.z · (depth · scale + bias).
+fn parallax_offset(uv: vec2<f32>, v: vec3<f32>, g: UvGrad) -> ParallaxResult {
+    let d = depth_at(uv, g);
+    let p = v.xy / max(v.z, 1e-3) * (d * draw.height_scale + draw.height_bias);
+    return ParallaxResult(uv - p, d, 1.0);
+}
+
+// Offset limiting: no division by V.z, so the offset never exceeds the depth at grazing angles.
+fn parallax_offset_limited(uv: vec2<f32>, v: vec3<f32>, g: UvGrad) -> ParallaxResult {
+    let d = depth_at(uv, g);
+    let p = v.xy * (d * draw.height_scale + draw.height_bias);
+    return ParallaxResult(uv - p, d, 1.0);
+}
+
+fn layer_count(cos_angle: f32) -> f32 {
+    return clamp(mix(draw.max_layers, draw.min_layers, abs(cos_angle)), 1.0, f32(MAX_PARALLAX_STEPS));
+}
+
+// Steep parallax: march the view ray down through layers until it is below the surface.
+// Occlusion then interpolates linearly between the last two layers; relief binary-searches.
+fn parallax_march(uv: vec2<f32>, v: vec3<f32>, g: UvGrad, method: u32) -> ParallaxResult {
+    let layers = layer_count(v.z);
+    let layer_depth = 1.0 / layers;
+    // UV shift from the surface to depth 1 along the view ray.
+    let full = v.xy / max(v.z, 1e-3) * draw.height_scale;
+    let delta = full / layers;
+    var cur_uv = uv;
+    var cur_layer = 0.0;
+    var cur_depth = depth_at(cur_uv, g);
+    var steps = 0u;
+    loop {
+        if cur_layer >= cur_depth || steps >= MAX_PARALLAX_STEPS || cur_layer >= 1.0 {
+            break;
+        }
+        cur_uv -= delta;
+        cur_depth = depth_at(cur_uv, g);
+        cur_layer += layer_depth;
+        steps += 1u;
+    }
+    if method == PARALLAX_OCCLUSION && steps > 0u {
+        let prev_uv = cur_uv + delta;
+        let after = cur_depth - cur_layer;
+        let before = depth_at(prev_uv, g) - cur_layer + layer_depth;
+        let denom = after - before;
+        let w = select(0.0, after / denom, abs(denom) > 1e-6);
+        return ParallaxResult(mix(cur_uv, prev_uv, w), mix(cur_layer, cur_layer - layer_depth, w), f32(steps));
+    }
+    if method == PARALLAX_RELIEF && steps > 0u {
+        // The surface lies between the previous layer (above) and this one (below).
+        var lo_uv = cur_uv + delta;
+        var lo_layer = cur_layer - layer_depth;
+        var hi_uv = cur_uv;
+        var hi_layer = cur_layer;
+        for (var i = 0u; i < draw.refine_steps && i < 32u; i++) {
+            let mid_uv = 0.5 * (lo_uv + hi_uv);
+            let mid_layer = 0.5 * (lo_layer + hi_layer);
+            if mid_layer >= depth_at(mid_uv, g) {
+                hi_uv = mid_uv;
+                hi_layer = mid_layer;
+            } else {
+                lo_uv = mid_uv;
+                lo_layer = mid_layer;
+            }
+        }
+        return ParallaxResult(hi_uv, hi_layer, f32(steps + draw.refine_steps));
+    }
+    return ParallaxResult(cur_uv, cur_layer, f32(steps));
+}
+
+fn parallax_uv(uv: vec2<f32>, v: vec3<f32>, g: UvGrad) -> ParallaxResult {
+    switch draw.parallax_method {
+        case PARALLAX_OFFSET: { return parallax_offset(uv, v, g); }
+        case PARALLAX_OFFSET_LIMITED: { return parallax_offset_limited(uv, v, g); }
+        case PARALLAX_STEEP, PARALLAX_OCCLUSION, PARALLAX_RELIEF: { return parallax_march(uv, v, g, draw.parallax_method); }
+        default: { return ParallaxResult(uv, 0.0, 0.0); }
+    }
+}
+
+// How fast the self-shadow darkens with the light ray's penetration below the surface: a ray
+// 1/8 of the full depth below it, at the start of the march, is fully shadowed.
+const SHADOW_SHARPNESS: f32 = 8.0;
+
+// Self-shadowing: march from the displaced point towards the light. Soft: the deepest
+// penetration of the light ray below the surface, weighted towards the start, darkens
+// gradually instead of switching. 1 = lit, 0 = fully shadowed.
+fn parallax_shadow(uv: vec2<f32>, depth: f32, l: vec3<f32>, g: UvGrad) -> f32 {
+    if l.z <= 0.0 {
+        return 0.0;
+    }
+    if depth <= 1e-4 {
+        return 1.0;
+    }
+    let layers = layer_count(l.z);
+    let layer_depth = depth / layers;
+    let delta = l.xy / l.z * draw.height_scale / layers * depth;
+    var cur_uv = uv + delta;
+    var cur_layer = depth - layer_depth;
+    var worst = 0.0;
+    var i = 1.0;
+    loop {
+        if cur_layer <= 0.0 || i > layers {
+            break;
+        }
+        let d = depth_at(cur_uv, g);
+        if d < cur_layer {
+            worst = max(worst, (cur_layer - d) * SHADOW_SHARPNESS * (1.0 - i / layers));
+        }
+        cur_uv += delta;
+        cur_layer -= layer_depth;
+        i += 1.0;
+    }
+    return 1.0 - clamp(worst, 0.0, 1.0);
+}
