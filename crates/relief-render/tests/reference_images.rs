@@ -39,6 +39,26 @@ fn learnopengl_phong() {
     check_preset("learnopengl-phong", 320, 240);
 }
 
+#[test]
+fn learnopengl_normal() {
+    check_preset("learnopengl-normal", 320, 240);
+}
+
+#[test]
+fn learnopengl_parallax() {
+    check_preset("learnopengl-parallax", 320, 240);
+}
+
+#[test]
+fn learnopengl_steep() {
+    check_preset("learnopengl-steep", 320, 240);
+}
+
+#[test]
+fn learnopengl_pom() {
+    check_preset("learnopengl-pom", 320, 240);
+}
+
 /// The comparison itself must be able to fail: a changed scene is caught.
 #[test]
 fn a_changed_scene_exceeds_the_limit() {
