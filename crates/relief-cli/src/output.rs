@@ -4,7 +4,7 @@ use std::io::Write;
 use std::path::{Path, PathBuf};
 
 use anyhow::{Context, Result, bail};
-use image::{Rgba, RgbaImage};
+use image::{ImageEncoder, Rgba, RgbaImage};
 
 /// Refuses an output that would overwrite one of the inputs.
 pub fn check_not_input(output: &Path, inputs: &[PathBuf]) -> Result<()> {
@@ -28,14 +28,21 @@ fn canonical_or_absolute(p: &Path) -> PathBuf {
 /// Encodes `image` as PNG and writes it to `path` through a temporary file in the same folder
 /// and a rename, so a failure or an interruption never leaves a half-written PNG behind.
 pub fn write_png(image: &RgbaImage, path: &Path) -> Result<()> {
+    write_atomically(path, &encode_png(image)?)
+}
+
+/// PNG bytes of `image`.
+pub fn encode_png(image: &RgbaImage) -> Result<Vec<u8>> {
     let mut bytes = Vec::new();
-    image::DynamicImage::ImageRgba8(image.clone())
-        .write_to(
-            &mut std::io::Cursor::new(&mut bytes),
-            image::ImageFormat::Png,
+    image::codecs::png::PngEncoder::new(&mut bytes)
+        .write_image(
+            image.as_raw(),
+            image.width(),
+            image.height(),
+            image::ExtendedColorType::Rgba8,
         )
         .context("cannot encode PNG")?;
-    write_atomically(path, &bytes)
+    Ok(bytes)
 }
 
 /// Writes `bytes` to `path` via a temporary sibling file and a rename.

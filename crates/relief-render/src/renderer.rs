@@ -11,6 +11,21 @@ use crate::resources::{GpuTexture, Resources};
 use crate::timing::FrameTimer;
 use crate::uniforms::{DrawUniform, FrameUniform, OutputTransfer};
 
+fn pipeline_key(
+    format: wgpu::TextureFormat,
+    samples: u32,
+    m: &relief_core::Material,
+) -> PipelineKey {
+    PipelineKey {
+        format,
+        samples,
+        double_sided: m.double_sided,
+        depth_offset: m.parallax.depth_offset
+            && m.height_map.is_some()
+            && m.parallax.method != relief_core::material::ParallaxMethod::None,
+    }
+}
+
 /// Depth and multisample buffers matching the last target.
 #[derive(Debug)]
 struct Attachments {
@@ -154,12 +169,7 @@ impl Renderer {
                 r.zero_height.clone()
             });
             let group_key = self.draw_group([&albedo, &normal, &height]);
-            let key = PipelineKey {
-                format,
-                samples: scene.settings.msaa,
-                double_sided: m.double_sided,
-                depth_offset: m.parallax.depth_offset && uniform.parallax_method != 0,
-            };
+            let key = pipeline_key(format, scene.settings.msaa, m);
             self.pipelines.get(&self.device, key);
             draws.push((mesh, group_key, (i as u64 * self.draw_stride) as u32, key));
         }
@@ -239,6 +249,43 @@ impl Renderer {
         }
         if let Some(e) = pollster::block_on(errors.pop()) {
             return Err(RenderError::Gpu(e.to_string()));
+        }
+        Ok(())
+    }
+
+    /// Builds every pipeline `scene` needs on a target of `format`, so the first frame does
+    /// not pay for shader compilation (and timings can tell the two apart).
+    pub fn prepare(
+        &mut self,
+        scene: &Scene,
+        format: wgpu::TextureFormat,
+    ) -> Result<(), RenderError> {
+        scene.validate()?;
+        for o in &scene.objects {
+            self.pipelines.get(
+                &self.device,
+                pipeline_key(format, scene.settings.msaa, &o.material),
+            );
+        }
+        Ok(())
+    }
+
+    /// Uploads every mesh and texture of `scene` that is not on the GPU yet.
+    pub fn upload(&mut self, scene: &Scene) -> Result<(), RenderError> {
+        scene.validate()?;
+        for o in &scene.objects {
+            let m = &o.material;
+            self.resources.mesh(&self.device, &o.mesh);
+            for t in [
+                m.albedo_map.as_ref(),
+                m.normal_map.as_ref().map(|n| &n.texture),
+                m.height_map.as_ref().map(|h| &h.texture),
+            ]
+            .into_iter()
+            .flatten()
+            {
+                self.resources.texture(&self.device, &self.queue, t);
+            }
         }
         Ok(())
     }

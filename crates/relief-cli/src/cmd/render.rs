@@ -4,10 +4,10 @@ use std::path::PathBuf;
 use std::time::Instant;
 
 use anyhow::Result;
-use relief_render::{Backend, render_to_image};
+use relief_render::{Backend, GpuContext, HeadlessTarget, Renderer};
 
-use super::{SceneArgs, Size, check_size, open_renderer, scene_inputs};
-use crate::output::{check_not_input, write_png};
+use super::{SceneArgs, Size, check_size, scene_inputs};
+use crate::output::{check_not_input, encode_png, write_atomically};
 
 #[derive(Debug, Clone, clap::Args)]
 pub struct Args {
@@ -19,6 +19,9 @@ pub struct Args {
     /// Where to write the PNG.
     #[arg(short, long, default_value = "relief.png")]
     pub output: PathBuf,
+    /// Print how long each phase took, from process start to the PNG on disk.
+    #[arg(long)]
+    pub timings: bool,
 }
 
 impl Default for Args {
@@ -30,27 +33,59 @@ impl Default for Args {
             },
             size: None,
             output: PathBuf::from("relief.png"),
+            timings: false,
         }
+    }
+}
+
+/// Milliseconds of each phase, in order.
+#[derive(Debug, Default)]
+struct Phases(Vec<(&'static str, f64)>);
+
+impl Phases {
+    fn mark(&mut self, name: &'static str, since: &mut Instant) {
+        self.0.push((name, since.elapsed().as_secs_f64() * 1e3));
+        *since = Instant::now();
     }
 }
 
 pub fn run(args: Args, backend: Option<Backend>) -> Result<()> {
     let started = Instant::now();
+    let mut t = Instant::now();
+    let mut phases = Phases::default();
     let scene = args.scene.scene()?;
     check_not_input(&args.output, &scene_inputs(&scene))?;
     let size = args.size.unwrap_or(Size {
         width: scene.settings.size.x,
         height: scene.settings.size.y,
     });
-    let (ctx, mut renderer) = open_renderer(backend)?;
+    phases.mark("scene and textures", &mut t);
+    let ctx = GpuContext::headless(backend)?;
     check_size(&ctx, size)?;
-    let image = render_to_image(&mut renderer, &scene, size.width, size.height)?;
-    write_png(&image, &args.output)?;
+    phases.mark("device", &mut t);
+    let mut renderer = Renderer::new(&ctx.device, &ctx.queue);
+    let target = HeadlessTarget::new(&ctx.device, size.width, size.height, scene.settings.output)?;
+    renderer.prepare(&scene, target.texture.format())?;
+    phases.mark("shaders and pipelines", &mut t);
+    renderer.upload(&scene)?;
+    phases.mark("uploads", &mut t);
+    renderer.render(&scene, &target.view)?;
+    let image = target.read(&ctx.device, &ctx.queue)?;
+    phases.mark("draw and readback", &mut t);
+    let png = encode_png(&image)?;
+    phases.mark("encode", &mut t);
+    write_atomically(&args.output, &png)?;
+    phases.mark("write", &mut t);
     println!(
         "wrote {} ({size}, {}, {:.0} ms)",
         args.output.display(),
         ctx.describe(),
         started.elapsed().as_secs_f64() * 1e3
     );
+    if args.timings {
+        for (name, ms) in &phases.0 {
+            println!("  {name:>22}: {ms:8.1} ms");
+        }
+    }
     Ok(())
 }
