@@ -5,7 +5,9 @@
 //! the test oracle for GPU output.
 
 pub mod assets;
+pub mod bake;
 pub mod camera;
+pub mod files;
 pub mod light;
 pub mod material;
 pub mod mesh;
@@ -22,4 +24,4 @@ pub use mesh::{Mesh, MeshError};
 pub use scene::{
     DebugView, Object, OutputEncoding, RenderSettings, Scene, SceneError, TbnStrategy,
 };
-pub use texture::{ColorSpace, Texture, TextureError};
+pub use texture::{ColorSpace, Texels, Texture, TextureError, TextureRole};

@@ -7,10 +7,16 @@
 //! from the light *to* the surface, and with it `N·L` is negative exactly where the surface is
 //! lit. Every formula here uses `L = normalize(light_pos - frag_pos)`, the direction from the
 //! surface towards the light; see [`light_vector`] and its test.
+//!
+//! Normal and height maps are read by [`decode_normal`] and [`height_value`].
+
+mod normal;
 
 use glam::{Vec3, Vec4};
 
 pub mod parallax;
+
+pub use normal::{decode_normal, encode_normal, height_value};
 
 use crate::light::{Attenuation, Light, LightKind};
 use crate::material::LightingModel;

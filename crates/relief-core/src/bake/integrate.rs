@@ -1,0 +1,175 @@
+//! Normal map to height map: Frankot–Chellappa integration in the Fourier domain.
+//!
+//! A normal `n` implies the slopes `p = ∂h/∂x = −n.x / n.z` and `q = ∂h/∂y = −n.y / n.z`
+//! (OpenGL frame, `y` up). A real map's slope field is rarely exactly the gradient of anything
+//! (noise, compression, hand painting), so the height sought is the least-squares one: the `h`
+//! minimising `Σ |D_x h − p|² + |D_y h − q|²`. Diagonalised by the DFT, with `d_x(ω)` the
+//! frequency response of the derivative along x, this is, for every frequency but zero,
+//!
+//! ```text
+//! H = (conj(d_x)·P + conj(d_y)·Q) / (|d_x|² + |d_y|²)
+//! ```
+//!
+//! The derivative is the baker's central difference, `d(ω) = j·sin ω` (with a sign for `y`,
+//! which runs against the row index), so integration undoes [`super::height_to_normal`] exactly
+//! where the bake kept information. `sin ω` falls back to 0 at the Nyquist frequency, where
+//! dividing by it would amplify noise without bound; beyond `|ω| = π/2` (periods under four
+//! texels) the response is held at `±j`, which keeps the amplification at most 1 there.
+//!
+//! The DFT assumes the field tiles. With [`Wrap::Clamp`] the slope field is mirrored into a
+//! field twice as wide and high first (slopes change sign in the mirror), which makes it tile
+//! without a seam and lets the edges take whatever height the slopes say.
+//!
+//! The DC term (the mean height) is unknowable and set to 0; the result is then normalised to
+//! [0, 1], and the factor that normalisation removed is returned as the strength that bakes the
+//! result back into the same normals.
+
+use std::f32::consts::{FRAC_PI_2, PI};
+use std::sync::Arc;
+
+use rayon::prelude::*;
+use rustfft::num_complex::Complex32;
+use rustfft::{Fft, FftDirection, FftPlanner};
+
+use super::{HeightField, NormalField, Wrap};
+use crate::material::NormalConvention;
+
+/// How to read the normals being integrated.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub struct IntegrateOptions {
+    /// The convention the map was stored in.
+    pub convention: NormalConvention,
+    /// Whether the map tiles ([`Wrap::Repeat`]) or has free edges ([`Wrap::Clamp`]).
+    pub wrap: Wrap,
+}
+
+/// The height recovered from a normal map.
+#[derive(Debug, Clone, PartialEq)]
+pub struct IntegratedHeight {
+    /// Normalised to [0, 1] (all 0 for a flat map).
+    pub height: HeightField,
+    /// The bake strength (central kernel) that turns `height` back into the input normals:
+    /// the relief's height range in texel units.
+    pub strength: f32,
+}
+
+/// Smallest `n.z` trusted when turning normals into slopes: a grazing normal would otherwise
+/// imply an unbounded slope and one texel would dominate the whole height field.
+const MIN_NZ: f32 = 0.05;
+
+/// Integrates `normals` into a height field (see the [module docs](self)).
+pub fn normal_to_height(normals: &NormalField, opts: &IntegrateOptions) -> IntegratedHeight {
+    let (w, h) = (normals.width as usize, normals.height as usize);
+    let mirror = opts.wrap == Wrap::Clamp;
+    let (fw, fh) = if mirror { (2 * w, 2 * h) } else { (w, h) };
+    let y_sign = match opts.convention {
+        NormalConvention::OpenGl => 1.0,
+        NormalConvention::DirectX => -1.0,
+    };
+
+    // Both real slope fields travel in one complex field z = p + j·q, halving the FFT work.
+    let mut field = vec![Complex32::default(); fw * fh];
+    field.par_chunks_mut(fw).enumerate().for_each(|(r, row)| {
+        let (sr, qs) = if r < h { (r, 1.0) } else { (fh - 1 - r, -1.0) };
+        for (c, out) in row.iter_mut().enumerate() {
+            let (sc, ps) = if c < w { (c, 1.0) } else { (fw - 1 - c, -1.0) };
+            let i = sr * w + sc;
+            let nz = normals.z[i].max(MIN_NZ);
+            let p = -normals.x[i] / nz;
+            let q = -y_sign * normals.y[i] / nz;
+            *out = Complex32::new(ps * p, qs * q);
+        }
+    });
+
+    let mut planner = FftPlanner::<f32>::new();
+    fft2(&mut field, fw, fh, &mut planner, FftDirection::Forward);
+
+    let resp = |k: usize, n: usize| {
+        let omega = 2.0 * PI * k as f32 / n as f32;
+        let omega = if omega > PI { omega - 2.0 * PI } else { omega };
+        if omega.abs() <= FRAC_PI_2 { omega.sin() } else { omega.signum() }
+    };
+    let rx: Vec<f32> = (0..fw).map(|k| resp(k, fw)).collect();
+    // y runs against the row index: d_y = −j·sin(ω_row).
+    let ry: Vec<f32> = (0..fh).map(|k| -resp(k, fh)).collect();
+    let mut spectrum = vec![Complex32::default(); fw * fh];
+    spectrum.par_chunks_mut(fw).enumerate().for_each(|(ky, row)| {
+        let kyn = (fh - ky) % fh;
+        for (kx, out) in row.iter_mut().enumerate() {
+            let kxn = (fw - kx) % fw;
+            let zk = field[ky * fw + kx];
+            let zn = field[kyn * fw + kxn].conj();
+            let p = (zk + zn) * 0.5;
+            // (zk − zn) / 2j
+            let d = (zk - zn) * 0.5;
+            let q = Complex32::new(d.im, -d.re);
+            let (dx, dy) = (rx[kx], ry[ky]);
+            let den = dx * dx + dy * dy;
+            // conj(j·dx)·P + conj(j·dy)·Q = −j·(dx·P + dy·Q)
+            *out = if den > 1e-12 {
+                let s = (p * dx + q * dy) / den;
+                Complex32::new(s.im, -s.re)
+            } else {
+                Complex32::default()
+            };
+        }
+    });
+    drop(field);
+    fft2(&mut spectrum, fw, fh, &mut planner, FftDirection::Inverse);
+
+    let scale = 1.0 / (fw * fh) as f32;
+    let mut data = vec![0.0f32; w * h];
+    data.par_chunks_mut(w).enumerate().for_each(|(r, row)| {
+        for (c, v) in row.iter_mut().enumerate() {
+            *v = spectrum[r * fw + c].re * scale;
+        }
+    });
+    let mut height = HeightField { width: normals.width, height: normals.height, data };
+    let (lo, hi) = height.range();
+    let strength = hi - lo;
+    let inv = if strength > 1e-9 { 1.0 / strength } else { 0.0 };
+    height.data.par_iter_mut().for_each(|v| *v = (*v - lo) * inv);
+    IntegratedHeight { height, strength }
+}
+
+/// In-place 2-D DFT (unnormalised), rows then columns, each pass parallel over lines.
+fn fft2(
+    buf: &mut [Complex32],
+    w: usize,
+    h: usize,
+    planner: &mut FftPlanner<f32>,
+    dir: FftDirection,
+) {
+    let rows = planner.plan_fft(w, dir);
+    let cols = planner.plan_fft(h, dir);
+    fft_lines(buf, w, &rows);
+    let mut t = transpose(buf, w, h);
+    fft_lines(&mut t, h, &cols);
+    buf.copy_from_slice(&transpose(&t, h, w));
+}
+
+fn fft_lines(buf: &mut [Complex32], len: usize, plan: &Arc<dyn Fft<f32>>) {
+    let scratch_len = plan.get_inplace_scratch_len();
+    buf.par_chunks_mut(len).for_each_init(
+        || vec![Complex32::default(); scratch_len],
+        |scratch, line| plan.process_with_scratch(line, scratch),
+    );
+}
+
+/// `w × h` (row-major) to `h × w`, in 64-wide column tiles so each task reads a cache-friendly
+/// band of the source.
+fn transpose(src: &[Complex32], w: usize, h: usize) -> Vec<Complex32> {
+    const TILE: usize = 64;
+    let mut out = vec![Complex32::default(); w * h];
+    out.par_chunks_mut(TILE * h).enumerate().for_each(|(t, band)| {
+        let c0 = t * TILE;
+        let cols = band.len() / h;
+        for r in 0..h {
+            let src_row = &src[r * w + c0..r * w + c0 + cols];
+            for (dc, &v) in src_row.iter().enumerate() {
+                band[dc * h + r] = v;
+            }
+        }
+    });
+    out
+}

@@ -1,0 +1,347 @@
+//! Baking between height maps and tangent-space normal maps.
+//!
+//! # Frames and units
+//! A [`HeightField`] holds `h(x, y)`, nominally in [0, 1], one value per texel, rows stored top
+//! row first as in image files. Its axes are the texture's: `x` to the right (+u) and `y` **up**
+//! in the image (+v), so `y` grows towards row 0. Derivatives are taken in height units per
+//! texel, which makes a bake depend on resolution: the same relief at twice the size needs twice
+//! the strength for the same normals.
+//!
+//! With strength `s`, the OpenGL-convention normal is
+//!
+//! ```text
+//! n = normalize(−s·∂h/∂x, −s·∂h/∂y, 1)
+//! ```
+//!
+//! and a DirectX map stores the same vector with `y` negated. See [`Kernel`] for the derivative
+//! estimates, and [`normal_to_height`] for the way back.
+
+mod integrate;
+pub mod io;
+mod kernel;
+
+use std::fmt;
+use std::str::FromStr;
+
+use glam::Vec3;
+use rayon::prelude::*;
+
+use crate::material::{Channel, HeightKind, NormalConvention};
+use crate::shading::height_value;
+use crate::texture::{ColorSpace, Texels, Texture, TextureError};
+
+pub use integrate::{IntegrateOptions, IntegratedHeight, normal_to_height};
+pub use kernel::height_to_normal;
+
+/// A scalar field of heights, one `f32` per texel, row 0 at the top of the image.
+#[derive(Debug, Clone, PartialEq)]
+pub struct HeightField {
+    pub width: u32,
+    pub height: u32,
+    pub data: Vec<f32>,
+}
+
+impl HeightField {
+    pub fn new(width: u32, height: u32, data: Vec<f32>) -> Result<Self, TextureError> {
+        let expected = width as usize * height as usize;
+        if width == 0 || height == 0 {
+            return Err(TextureError::Empty { name: "height field".into(), width, height });
+        }
+        if data.len() != expected {
+            return Err(TextureError::Size {
+                name: "height field".into(),
+                width,
+                height,
+                found: data.len(),
+                expected,
+            });
+        }
+        Ok(Self { width, height, data })
+    }
+
+    /// Evaluates `f(column, row)` at every texel, rows in parallel.
+    pub fn from_fn(width: u32, height: u32, f: impl Fn(u32, u32) -> f32 + Sync) -> Self {
+        let mut data = vec![0.0; width as usize * height as usize];
+        data.par_chunks_mut(width.max(1) as usize).enumerate().for_each(|(r, row)| {
+            for (c, v) in row.iter_mut().enumerate() {
+                *v = f(c as u32, r as u32);
+            }
+        });
+        Self { width, height, data }
+    }
+
+    /// Heights as a shader reads them from `texture` (see [`height_value`]): grey files, whose
+    /// texels load as `(l, l, l, a)`, and RGB files read from red give the same field.
+    pub fn from_texture(texture: &Texture, kind: HeightKind, channel: Channel) -> Self {
+        let (w, h) = (texture.width, texture.height);
+        let mut data = vec![0.0; w as usize * h as usize];
+        data.par_chunks_mut(w as usize).enumerate().for_each(|(r, row)| {
+            for (c, v) in row.iter_mut().enumerate() {
+                *v = height_value(texture.texel_value(c as u32, r as u32), kind, channel);
+            }
+        });
+        Self { width: w, height: h, data }
+    }
+
+    #[inline]
+    pub fn get(&self, x: u32, y: u32) -> f32 {
+        self.data[y as usize * self.width as usize + x as usize]
+    }
+
+    /// Smallest and largest value.
+    pub fn range(&self) -> (f32, f32) {
+        self.data
+            .par_iter()
+            .fold(|| (f32::INFINITY, f32::NEG_INFINITY), |(lo, hi), &v| (lo.min(v), hi.max(v)))
+            .reduce(|| (f32::INFINITY, f32::NEG_INFINITY), |a, b| (a.0.min(b.0), a.1.max(b.1)))
+    }
+
+    /// A grey, linear texture of the heights clamped to [0, 1].
+    pub fn to_texture(&self, name: impl Into<String>, bits: BitDepth) -> Texture {
+        let texels = match bits {
+            BitDepth::Eight => Texels::Rgba8(
+                self.data
+                    .iter()
+                    .flat_map(|&v| {
+                        let q = quantize8(v);
+                        [q, q, q, 255]
+                    })
+                    .collect(),
+            ),
+            BitDepth::Sixteen => Texels::Rgba16(
+                self.data
+                    .iter()
+                    .flat_map(|&v| {
+                        let q = quantize16(v);
+                        [q, q, q, 65535]
+                    })
+                    .collect(),
+            ),
+        };
+        Texture::from_texels(name, self.width, self.height, texels, ColorSpace::Linear)
+            .expect("a height field is never empty and has one value per texel")
+    }
+}
+
+/// Unit normals as a map stores them (a DirectX field's `y` is already negated), one plane per
+/// component, row 0 at the top.
+#[derive(Debug, Clone, PartialEq)]
+pub struct NormalField {
+    pub width: u32,
+    pub height: u32,
+    pub x: Vec<f32>,
+    pub y: Vec<f32>,
+    pub z: Vec<f32>,
+}
+
+impl NormalField {
+    #[inline]
+    pub fn get(&self, x: u32, y: u32) -> Vec3 {
+        let i = y as usize * self.width as usize + x as usize;
+        Vec3::new(self.x[i], self.y[i], self.z[i])
+    }
+
+    /// The stored vectors of a normal map, `rgb · 2 − 1`, without renormalising (so that
+    /// quantisation and non-unit maps stay visible to whoever asks).
+    pub fn from_texture(texture: &Texture) -> Self {
+        let n = texture.width as usize * texture.height as usize;
+        let (mut x, mut y, mut z) = (vec![0.0; n], vec![0.0; n], vec![0.0; n]);
+        x.par_iter_mut().zip(&mut y).zip(&mut z).enumerate().for_each(|(i, ((x, y), z))| {
+            let t = texture.texels.raw(i) * 2.0 - 1.0;
+            (*x, *y, *z) = (t.x, t.y, t.z);
+        });
+        Self { width: texture.width, height: texture.height, x, y, z }
+    }
+
+    /// Interleaved RGB samples of the encoded normals (`n · 0.5 + 0.5`), rows in parallel.
+    pub fn encode_rgb8(&self) -> Vec<u8> {
+        self.encode_rgb(quantize8)
+    }
+
+    pub fn encode_rgb16(&self) -> Vec<u16> {
+        self.encode_rgb(quantize16)
+    }
+
+    fn encode_rgb<T: Copy + Default + Send>(&self, q: impl Fn(f32) -> T + Sync) -> Vec<T> {
+        let w = self.width as usize;
+        let mut out = vec![T::default(); w * self.height as usize * 3];
+        out.par_chunks_mut(w * 3).enumerate().for_each(|(r, row)| {
+            let base = r * w;
+            for (c, px) in row.chunks_exact_mut(3).enumerate() {
+                let i = base + c;
+                px[0] = q(self.x[i] * 0.5 + 0.5);
+                px[1] = q(self.y[i] * 0.5 + 0.5);
+                px[2] = q(self.z[i] * 0.5 + 0.5);
+            }
+        });
+        out
+    }
+
+    /// A linear RGBA texture of the encoded normals.
+    pub fn to_texture(&self, name: impl Into<String>, bits: BitDepth) -> Texture {
+        let widen = |rgb: &[u8]| -> Vec<u8> {
+            rgb.chunks_exact(3).flat_map(|p| [p[0], p[1], p[2], 255]).collect()
+        };
+        let texels = match bits {
+            BitDepth::Eight => Texels::Rgba8(widen(&self.encode_rgb8())),
+            BitDepth::Sixteen => Texels::Rgba16(
+                self.encode_rgb16().chunks_exact(3).flat_map(|p| [p[0], p[1], p[2], 65535]).collect(),
+            ),
+        };
+        Texture::from_texels(name, self.width, self.height, texels, ColorSpace::Linear)
+            .expect("a normal field has one vector per texel")
+    }
+}
+
+#[inline]
+fn quantize8(v: f32) -> u8 {
+    (v.clamp(0.0, 1.0) * 255.0 + 0.5) as u8
+}
+
+#[inline]
+fn quantize16(v: f32) -> u16 {
+    (v.clamp(0.0, 1.0) * 65535.0 + 0.5) as u16
+}
+
+/// Bits per channel of a written map.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default)]
+pub enum BitDepth {
+    #[default]
+    Eight,
+    Sixteen,
+}
+
+/// How `∂h/∂x` and `∂h/∂y` are estimated from the 3×3 neighbourhood, all scaled so that a
+/// linear ramp rising by `k` per texel gives exactly `k`. Writing rows as up (`y + 1`, the row
+/// above in the image), middle and down:
+///
+/// ```text
+/// ∂h/∂x = a·(up[x+1] − up[x−1]) + b·(mid[x+1] − mid[x−1]) + a·(down[x+1] − down[x−1])
+/// ∂h/∂y = a·(up[x−1] − down[x−1]) + b·(up[x] − down[x]) + a·(up[x+1] − down[x+1])
+/// ```
+///
+/// with `(a, b)` = `(0, 1/2)` central, `(1/8, 2/8)` Sobel, `(3/32, 10/32)` Scharr. The wider
+/// kernels smooth across the edge direction, which hides noise and JPEG blocks; central keeps
+/// one-texel detail and is the exact inverse of [`normal_to_height`].
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default)]
+pub enum Kernel {
+    #[default]
+    Central,
+    Sobel,
+    Scharr,
+}
+
+impl Kernel {
+    pub(crate) fn weights(self) -> (f32, f32) {
+        match self {
+            Self::Central => (0.0, 0.5),
+            Self::Sobel => (1.0 / 8.0, 2.0 / 8.0),
+            Self::Scharr => (3.0 / 32.0, 10.0 / 32.0),
+        }
+    }
+
+    pub fn name(self) -> &'static str {
+        match self {
+            Self::Central => "central",
+            Self::Sobel => "sobel",
+            Self::Scharr => "scharr",
+        }
+    }
+}
+
+/// What lies beyond the image's edges.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default)]
+pub enum Wrap {
+    /// The image tiles: the column left of 0 is the last one.
+    #[default]
+    Repeat,
+    /// The edge texel repeats outwards (so edges read as flat across the border).
+    Clamp,
+}
+
+impl Wrap {
+    pub fn name(self) -> &'static str {
+        match self {
+            Self::Repeat => "repeat",
+            Self::Clamp => "clamp",
+        }
+    }
+}
+
+/// A name that is none of the accepted ones.
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+#[error("unknown {what} {found:?}: expected one of {expected}")]
+pub struct ParseNameError {
+    pub what: &'static str,
+    pub found: String,
+    pub expected: &'static str,
+}
+
+impl FromStr for Kernel {
+    type Err = ParseNameError;
+    fn from_str(s: &str) -> Result<Self, Self::Err> {
+        match s.to_ascii_lowercase().as_str() {
+            "central" => Ok(Self::Central),
+            "sobel" => Ok(Self::Sobel),
+            "scharr" => Ok(Self::Scharr),
+            _ => Err(ParseNameError { what: "kernel", found: s.into(), expected: "central, sobel, scharr" }),
+        }
+    }
+}
+
+impl FromStr for Wrap {
+    type Err = ParseNameError;
+    fn from_str(s: &str) -> Result<Self, Self::Err> {
+        match s.to_ascii_lowercase().as_str() {
+            "repeat" => Ok(Self::Repeat),
+            "clamp" => Ok(Self::Clamp),
+            _ => Err(ParseNameError { what: "wrap mode", found: s.into(), expected: "repeat, clamp" }),
+        }
+    }
+}
+
+impl fmt::Display for Kernel {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(self.name())
+    }
+}
+
+impl fmt::Display for Wrap {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(self.name())
+    }
+}
+
+/// Parses `gl`/`opengl` and `dx`/`directx`.
+pub fn parse_convention(s: &str) -> Result<NormalConvention, ParseNameError> {
+    match s.to_ascii_lowercase().as_str() {
+        "gl" | "opengl" => Ok(NormalConvention::OpenGl),
+        "dx" | "directx" => Ok(NormalConvention::DirectX),
+        _ => Err(ParseNameError { what: "normal convention", found: s.into(), expected: "gl, dx" }),
+    }
+}
+
+/// Everything a height-to-normal bake depends on.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct BakeOptions {
+    /// `s` in `normalize(−s·∂h/∂x, −s·∂h/∂y, 1)`, with derivatives per texel.
+    pub strength: f32,
+    pub kernel: Kernel,
+    pub wrap: Wrap,
+    /// Which way the written green channel points.
+    pub convention: NormalConvention,
+    /// Treat the input as depth (`1 − h`): white is low.
+    pub invert: bool,
+}
+
+impl Default for BakeOptions {
+    fn default() -> Self {
+        Self {
+            strength: 1.0,
+            kernel: Kernel::Central,
+            wrap: Wrap::Repeat,
+            convention: NormalConvention::OpenGl,
+            invert: false,
+        }
+    }
+}

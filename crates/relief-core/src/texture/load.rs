@@ -1,0 +1,108 @@
+//! Decoding files into [`Texture`]s, with limits so a hostile or broken file is an error
+//! rather than an out-of-memory abort.
+
+use std::io::Cursor;
+use std::path::Path;
+
+use image::{DynamicImage, ImageFormat, ImageReader, Limits};
+
+use super::{ColorSpace, Texels, Texture, TextureError, TextureRole};
+
+/// The largest width or height relief decodes (the common GPU limit).
+pub const MAX_DIMENSION: u32 = 16384;
+/// The most memory one decode may take: a 16384² RGBA8 image is exactly 1 GiB, so this admits
+/// any 8-bit image within [`MAX_DIMENSION`] and refuses a 16-bit or float one of that size.
+pub const MAX_DECODED_BYTES: u64 = 1 << 30;
+
+impl Texture {
+    /// Decodes an image file (PNG, JPEG, TGA, HDR, EXR; 8- or 16-bit; grey, grey+alpha, RGB or
+    /// RGBA) keeping its precision. Grey is widened to `(l, l, l, a)`.
+    pub fn load(path: &Path, color_space: ColorSpace) -> Result<Self, TextureError> {
+        let shown = path.display().to_string();
+        let bytes =
+            std::fs::read(path).map_err(|source| TextureError::Io { path: shown.clone(), source })?;
+        let img = decode_limited(&bytes, path, &shown)?;
+        let (w, h) = (img.width(), img.height());
+        let texels = match img {
+            DynamicImage::ImageLuma8(_)
+            | DynamicImage::ImageLumaA8(_)
+            | DynamicImage::ImageRgb8(_)
+            | DynamicImage::ImageRgba8(_) => Texels::Rgba8(img.into_rgba8().into_raw()),
+            DynamicImage::ImageLuma16(_)
+            | DynamicImage::ImageLumaA16(_)
+            | DynamicImage::ImageRgb16(_)
+            | DynamicImage::ImageRgba16(_) => Texels::Rgba16(img.into_rgba16().into_raw()),
+            DynamicImage::ImageRgb32F(_) | DynamicImage::ImageRgba32F(_) => {
+                Texels::RgbaF32(img.into_rgba32f().into_raw())
+            }
+            other => Texels::RgbaF32(other.into_rgba32f().into_raw()),
+        };
+        Self::from_texels(shown, w, h, texels, color_space)
+    }
+
+    /// Loads a file in the colour space its role demands: albedo as sRGB, everything else
+    /// linear. Floating-point files hold linear values whatever their role.
+    pub fn load_for(path: &Path, role: TextureRole) -> Result<Self, TextureError> {
+        let mut t = Self::load(path, role.color_space())?;
+        if matches!(t.texels, Texels::RgbaF32(_)) {
+            t.color_space = ColorSpace::Linear;
+        }
+        Ok(t)
+    }
+}
+
+fn decode_limited(bytes: &[u8], path: &Path, shown: &str) -> Result<DynamicImage, TextureError> {
+    let reader = |limited: bool| -> Result<ImageReader<Cursor<&[u8]>>, TextureError> {
+        let mut r = ImageReader::new(Cursor::new(bytes));
+        // TGA has no magic number: the extension is its only name; content wins for the rest.
+        if let Ok(format) = ImageFormat::from_path(path) {
+            r.set_format(format);
+        }
+        let mut r = r
+            .with_guessed_format()
+            .map_err(|source| TextureError::Io { path: shown.to_owned(), source })?;
+        if r.format().is_none() {
+            return Err(TextureError::UnknownFormat { path: shown.to_owned() });
+        }
+        if limited {
+            r.limits(limits());
+        } else {
+            r.no_limits();
+        }
+        Ok(r)
+    };
+    let decode_err = |source| TextureError::Decode { path: shown.to_owned(), source };
+    // The header alone tells the size (reading it allocates nothing): refuse before decoding.
+    let (width, height) = reader(false)?.into_dimensions().map_err(decode_err)?;
+    if width == 0 || height == 0 {
+        return Err(TextureError::Empty { name: shown.to_owned(), width, height });
+    }
+    if width > MAX_DIMENSION
+        || height > MAX_DIMENSION
+        || width as u64 * height as u64 * 4 > MAX_DECODED_BYTES
+    {
+        return Err(too_large(shown, width, height));
+    }
+    reader(true)?.decode().map_err(|e| match e {
+        image::ImageError::Limits(_) => too_large(shown, width, height),
+        other => decode_err(other),
+    })
+}
+
+fn limits() -> Limits {
+    let mut l = Limits::default();
+    l.max_image_width = Some(MAX_DIMENSION);
+    l.max_image_height = Some(MAX_DIMENSION);
+    l.max_alloc = Some(MAX_DECODED_BYTES);
+    l
+}
+
+fn too_large(path: &str, width: u32, height: u32) -> TextureError {
+    TextureError::TooLarge {
+        path: path.to_owned(),
+        width,
+        height,
+        max: MAX_DIMENSION,
+        max_bytes: MAX_DECODED_BYTES,
+    }
+}
