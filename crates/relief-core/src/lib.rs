@@ -7,12 +7,14 @@
 pub mod assets;
 pub mod bake;
 pub mod camera;
+pub mod doctor;
 pub mod files;
 pub mod light;
 pub mod material;
 pub mod mesh;
 pub mod presets;
 pub mod primitives;
+pub mod procedural;
 pub mod scene;
 pub mod shading;
 pub mod texture;

@@ -3,6 +3,7 @@
 
 use std::path::Path;
 
+use rayon::prelude::*;
 use thiserror::Error;
 
 use super::{
@@ -65,8 +66,20 @@ pub fn check_output(input: &Path, output: &Path) -> Result<(), BakeError> {
 
 /// A height map file's heights, from red (grey files too), linear; `invert` is the bake's.
 pub fn load_height(path: &Path) -> Result<HeightField, BakeError> {
-    let t = Texture::load_for(path, TextureRole::Height)?;
-    Ok(HeightField::from_texture(&t, HeightKind::Height, Channel::R))
+    let (img, shown) = crate::texture::decode_file(path)?;
+    // Grey files, the usual height maps, skip the widening to RGBA.
+    let (w, h) = (img.width(), img.height());
+    let data: Vec<f32> = match img {
+        image::DynamicImage::ImageLuma8(g) => g.into_raw().par_iter().map(|&v| v as f32 / 255.0).collect(),
+        image::DynamicImage::ImageLuma16(g) => {
+            g.into_raw().par_iter().map(|&v| v as f32 / 65535.0).collect()
+        }
+        other => {
+            let t = Texture::from_image(other, shown, TextureRole::Height.color_space())?;
+            return Ok(HeightField::from_texture(&t, HeightKind::Height, Channel::R));
+        }
+    };
+    Ok(HeightField { width: w, height: h, data })
 }
 
 /// A normal map file's stored vectors.

@@ -16,9 +16,22 @@ use crate::material::NormalConvention;
 /// `∂h/∂x = (h[r][c+1] − h[r][c−1]) / 2` and `∂h/∂y = (h[r−1][c] − h[r+1][c]) / 2`, row `r − 1`
 /// being the one above.
 pub fn height_to_normal(height: &HeightField, opts: &BakeOptions) -> NormalField {
+    let mut out = NormalField { width: 0, height: 0, x: Vec::new(), y: Vec::new(), z: Vec::new() };
+    height_to_normal_into(height, opts, &mut out);
+    out
+}
+
+/// [`height_to_normal`] into an existing field, reusing its planes' memory: baking again at the
+/// same size (an interactive strength slider) allocates nothing.
+pub fn height_to_normal_into(height: &HeightField, opts: &BakeOptions, out: &mut NormalField) {
     let (w, h) = (height.width as usize, height.height as usize);
     let n = w * h;
-    let (mut x, mut y, mut z) = (vec![0.0f32; n], vec![0.0f32; n], vec![0.0f32; n]);
+    for plane in [&mut out.x, &mut out.y, &mut out.z] {
+        // Every value is overwritten below: only the length matters.
+        plane.resize(n, 0.0);
+    }
+    (out.width, out.height) = (height.width, height.height);
+    let NormalField { x, y, z, .. } = out;
     let s = if opts.invert { -opts.strength } else { opts.strength };
     let params = Params {
         weights: opts.kernel.weights(),
@@ -39,7 +52,6 @@ pub fn height_to_normal(height: &HeightField, opts: &BakeOptions) -> NormalField
             let row = |i: usize| &rows[i * w..(i + 1) * w];
             bake_row(row(ru), row(r), row(rd), ox, oy, oz, &params);
         });
-    NormalField { width: height.width, height: height.height, x, y, z }
 }
 
 struct Params {

@@ -31,7 +31,7 @@ use crate::shading::height_value;
 use crate::texture::{ColorSpace, Texels, Texture, TextureError};
 
 pub use integrate::{IntegrateOptions, IntegratedHeight, normal_to_height};
-pub use kernel::height_to_normal;
+pub use kernel::{height_to_normal, height_to_normal_into};
 
 /// A scalar field of heights, one `f32` per texel, row 0 at the top of the image.
 #[derive(Debug, Clone, PartialEq)]

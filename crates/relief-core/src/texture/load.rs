@@ -18,10 +18,16 @@ impl Texture {
     /// Decodes an image file (PNG, JPEG, TGA, HDR, EXR; 8- or 16-bit; grey, grey+alpha, RGB or
     /// RGBA) keeping its precision. Grey is widened to `(l, l, l, a)`.
     pub fn load(path: &Path, color_space: ColorSpace) -> Result<Self, TextureError> {
-        let shown = path.display().to_string();
-        let bytes =
-            std::fs::read(path).map_err(|source| TextureError::Io { path: shown.clone(), source })?;
-        let img = decode_limited(&bytes, path, &shown)?;
+        let (img, shown) = decode_file(path)?;
+        Self::from_image(img, shown, color_space)
+    }
+
+    /// Wraps a decoded image, widening it to RGBA at its own precision.
+    pub fn from_image(
+        img: DynamicImage,
+        name: impl Into<String>,
+        color_space: ColorSpace,
+    ) -> Result<Self, TextureError> {
         let (w, h) = (img.width(), img.height());
         let texels = match img {
             DynamicImage::ImageLuma8(_)
@@ -37,7 +43,7 @@ impl Texture {
             }
             other => Texels::RgbaF32(other.into_rgba32f().into_raw()),
         };
-        Self::from_texels(shown, w, h, texels, color_space)
+        Self::from_texels(name, w, h, texels, color_space)
     }
 
     /// Loads a file in the colour space its role demands: albedo as sRGB, everything else
@@ -49,6 +55,16 @@ impl Texture {
         }
         Ok(t)
     }
+}
+
+/// Reads and decodes `path` under the size limits; returns the image and the path as shown in
+/// messages.
+pub fn decode_file(path: &Path) -> Result<(DynamicImage, String), TextureError> {
+    let shown = path.display().to_string();
+    let bytes =
+        std::fs::read(path).map_err(|source| TextureError::Io { path: shown.clone(), source })?;
+    let img = decode_limited(&bytes, path, &shown)?;
+    Ok((img, shown))
 }
 
 fn decode_limited(bytes: &[u8], path: &Path, shown: &str) -> Result<DynamicImage, TextureError> {

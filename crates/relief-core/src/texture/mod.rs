@@ -19,7 +19,7 @@ use thiserror::Error;
 
 use crate::shading::srgb_to_linear;
 
-pub use load::{MAX_DECODED_BYTES, MAX_DIMENSION};
+pub use load::{MAX_DECODED_BYTES, MAX_DIMENSION, decode_file};
 pub use mip::MipLevel;
 pub use png::PngLayout;
 pub(crate) use png::{encode_png8, encode_png16};

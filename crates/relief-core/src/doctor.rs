@@ -1,0 +1,355 @@
+//! Diagnosing normal and height maps from their texels alone.
+//!
+//! # Which way is green?
+//! A normal map made from any surface (baked from a mesh or a height map, photographed,
+//! sculpted) describes slopes of one height field `h`: with `n` decoded, `p = −n.x / n.z` is
+//! `∂h/∂x` and `q = −n.y / n.z` is `∂h/∂y`. A gradient field has no curl:
+//! `∂q/∂x − ∂p/∂y = ∂²h/∂x∂y − ∂²h/∂y∂x = 0`. Read with the wrong green convention, `q` changes
+//! sign and the curl becomes `−∂q/∂x − ∂p/∂y = −2·∂²h/∂x∂y`, which is large wherever the relief
+//! has corners, bumps or noise (anything not made of straight ridges along one axis).
+//!
+//! So the doctor computes, over the whole map, `A = mean (∂q/∂x − ∂p/∂y)²` (the squared curl
+//! if green is up, OpenGL) and `B = mean (∂q/∂x + ∂p/∂y)²` (if green is down, DirectX), and
+//! reports the reading with the smaller one, with confidence `|B − A| / (A + B)`: 1 when one
+//! reading is a perfect gradient field, 0 when both are equally (in)consistent. Squares let the
+//! few texels with strong evidence (corners, bumps) outweigh the many with compression noise,
+//! which adds curl to both readings alike and so lowers the confidence without biasing it. A map
+//! whose relief runs along the axes only (straight grooves) gives no evidence and is reported as
+//! unclear.
+//!
+//! In practice the doctor uses the tilt `(−n.x, −n.y)` rather than the slope `−n.xy / n.z`:
+//! the same direction, bounded, so the steepest texels (where hand edits and compression make
+//! maps least consistent, and `1 / n.z` explodes) do not drown the rest. The tilt field is the
+//! gradient field scaled by `n.z`, whose curl under the right reading is small where the
+//! slope varies smoothly, and the wrong reading still adds the `2·∂²h/∂x∂y` term.
+//!
+//! Everything is judged in image terms: `x` to the right, `y` up the image as the file is
+//! stored. A map sampled with `v = 0` at its top row (LearnOpenGL's loader) has its bitangent
+//! pointing down the image, and is therefore a DirectX map in these terms.
+
+use std::fmt;
+
+use glam::Vec3;
+use rayon::prelude::*;
+
+use crate::material::{NormalConvention, NormalEncoding};
+use crate::shading::srgb_to_linear;
+use crate::texture::{ColorSpace, Texels, Texture};
+
+/// One verdict about a map; [`fmt::Display`] renders it as one line.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Finding {
+    /// The green convention the map's slopes agree with.
+    Convention { convention: NormalConvention, confidence: f32, curl_gl: f32, curl_dx: f32 },
+    /// Neither reading is more consistent (flat map, or relief along the axes only).
+    ConventionUnclear { curl_gl: f32, curl_dx: f32 },
+    /// Lengths of the decoded vectors: `within` is the fraction within 5% of unit length.
+    /// Compression spreads lengths without shifting their mean, so the mean decides.
+    Normalisation { mean_length: f32, within: f32 },
+    /// Whether the stored values look like linear data or like an sRGB encoding of it.
+    Encoding { srgb: bool, flat_rgb: [u8; 3], error_linear: f32, error_srgb: f32 },
+    /// Blue is (almost) empty: a two-channel map whose z must be reconstructed.
+    TwoChannel,
+    /// The texture is tagged sRGB: a sampler would decode it and bend every normal.
+    TaggedSrgb,
+    /// Red, green and blue are equal: a height map (or other grey data), not a normal map.
+    Grey,
+    /// The height values used.
+    HeightRange { min: f32, max: f32, levels: u32 },
+    /// Colour channels differ in a height map: only red is read.
+    ColourHeight,
+    /// A height map whose texels look like a tangent-space normal map.
+    LooksLikeNormalMap,
+}
+
+impl Finding {
+    /// Whether the finding asks for action.
+    pub fn is_problem(&self) -> bool {
+        match self {
+            Self::Convention { .. } | Self::TwoChannel => false,
+            Self::ConventionUnclear { .. } => false,
+            Self::Normalisation { mean_length, within } => {
+                (mean_length - 1.0).abs() > 0.03 || *within < 0.5
+            }
+            Self::Encoding { srgb, .. } => *srgb,
+            Self::TaggedSrgb | Self::Grey | Self::ColourHeight | Self::LooksLikeNormalMap => true,
+            Self::HeightRange { min, max, .. } => max - min < 0.5,
+        }
+    }
+}
+
+fn convention_name(c: NormalConvention) -> &'static str {
+    match c {
+        NormalConvention::OpenGl => "OpenGL (green up)",
+        NormalConvention::DirectX => "DirectX (green down)",
+    }
+}
+
+impl fmt::Display for Finding {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(if self.is_problem() { "warning: " } else { "ok: " })?;
+        match *self {
+            Self::Convention { convention, confidence, curl_gl, curl_dx } => write!(
+                f,
+                "convention {}, confidence {:.0}% (mean |curl| {curl_gl:.4} read as OpenGL, {curl_dx:.4} as DirectX)",
+                convention_name(convention),
+                confidence * 100.0
+            ),
+            Self::ConventionUnclear { curl_gl, curl_dx } => write!(
+                f,
+                "convention unclear: the relief gives no evidence (mean |curl| {curl_gl:.4} read as OpenGL, {curl_dx:.4} as DirectX)"
+            ),
+            Self::Normalisation { mean_length, within } if self.is_problem() => write!(
+                f,
+                "not normalised: mean |n| {mean_length:.3}, {:.1}% of texels within 5% of unit length (renormalise before saving)",
+                within * 100.0
+            ),
+            Self::Normalisation { mean_length, within } => write!(
+                f,
+                "normalised: mean |n| {mean_length:.3}, {:.1}% of texels within 5% of unit length",
+                within * 100.0
+            ),
+            Self::Encoding { srgb: true, flat_rgb: [r, g, b], error_linear, error_srgb } => write!(
+                f,
+                "stored sRGB-encoded: flat texels read ({r}, {g}, {b}) instead of (128, 128, 255); vectors are unit only after an sRGB decode (mean length error {error_srgb:.3} vs {error_linear:.3}): re-save as linear data"
+            ),
+            Self::Encoding { srgb: false, flat_rgb: [r, g, b], error_linear, .. } => write!(
+                f,
+                "stored as linear data: flat texels read ({r}, {g}, {b}), mean length error {error_linear:.3}"
+            ),
+            Self::TwoChannel => f.write_str(
+                "two-channel map (blue empty): read it with z reconstructed from x and y (NormalEncoding::Xy)",
+            ),
+            Self::TaggedSrgb => f.write_str(
+                "texture is tagged sRGB: sampling would decode it and bend the normals; load it as linear data",
+            ),
+            Self::Grey => f.write_str("red, green and blue are equal: this is grey data (a height map?), not a normal map"),
+            Self::HeightRange { min, max, levels } if self.is_problem() => write!(
+                f,
+                "heights span only {min:.3}–{max:.3} ({:.0}% of the range, {levels} distinct levels): stretch to [0, 1] and lower the height scale to match",
+                (max - min) * 100.0
+            ),
+            Self::HeightRange { min, max, levels } => write!(
+                f,
+                "heights span {min:.3}–{max:.3} ({:.0}% of the range, {levels} distinct levels)",
+                (max - min) * 100.0
+            ),
+            Self::ColourHeight => f.write_str("colour image used as a height map: only its red channel is read"),
+            Self::LooksLikeNormalMap => f.write_str(
+                "texels look like a tangent-space normal map (blue high, red and green around half), not heights",
+            ),
+        }
+    }
+}
+
+/// Confidence under which the convention is reported as unclear.
+const MIN_CONFIDENCE: f32 = 0.1;
+/// The curl is measured between texels this far apart, on slopes box-blurred over about as
+/// many: compression noise (JPEG's 8×8 blocks above all) averages out while relief survives.
+const CURL_SCALE: usize = 4;
+
+/// Checks a tangent-space normal map: convention (see the [module docs](self)), encoding
+/// (two-channel, sRGB), and whether its vectors are unit length.
+pub fn diagnose_normal_map(texture: &Texture) -> Vec<Finding> {
+    let mut findings = Vec::new();
+    let stats = channel_stats(texture);
+    if texture.color_space == ColorSpace::Srgb {
+        findings.push(Finding::TaggedSrgb);
+    }
+    if stats.grey {
+        findings.push(Finding::Grey);
+    }
+    let two_channel = stats.mean_b < 0.1;
+    let encoding = if two_channel { NormalEncoding::Xy } else { NormalEncoding::Xyz };
+    if two_channel {
+        findings.push(Finding::TwoChannel);
+    }
+    let normals = decode_all(texture, encoding, false);
+    if !two_channel {
+        let srgb_normals = decode_all(texture, encoding, true);
+        let error_linear = mean_length_error(&normals);
+        let error_srgb = mean_length_error(&srgb_normals);
+        let flat_rgb = stats.flat_rgb;
+        // sRGB stores 0.5 as 188: the flat texels say it as clearly as the lengths do.
+        let srgb = error_srgb < 0.5 * error_linear && flat_rgb[0] > 160 && flat_rgb[1] > 160;
+        findings.push(Finding::Encoding { srgb, flat_rgb, error_linear, error_srgb });
+        let lengths: Vec<f32> = normals.par_iter().map(|n| n.length()).collect();
+        let mean_length = lengths.iter().sum::<f32>() / lengths.len() as f32;
+        let within = lengths.iter().filter(|l| (*l - 1.0).abs() <= 0.05).count() as f32
+            / lengths.len() as f32;
+        findings.push(Finding::Normalisation { mean_length, within });
+    }
+    findings.push(convention_finding(&normals, texture.width as usize, texture.height as usize));
+    findings
+}
+
+/// Only the convention finding of [`diagnose_normal_map`].
+pub fn detect_convention(texture: &Texture) -> Finding {
+    let two_channel = channel_stats(texture).mean_b < 0.1;
+    let encoding = if two_channel { NormalEncoding::Xy } else { NormalEncoding::Xyz };
+    let normals = decode_all(texture, encoding, false);
+    convention_finding(&normals, texture.width as usize, texture.height as usize)
+}
+
+/// Checks a height (or depth) map read from red: range used, colour, and whether it is in fact
+/// a normal map.
+pub fn diagnose_height_map(texture: &Texture) -> Vec<Finding> {
+    let mut findings = Vec::new();
+    let stats = channel_stats(texture);
+    if stats.looks_normal {
+        findings.push(Finding::LooksLikeNormalMap);
+    } else if !stats.grey {
+        findings.push(Finding::ColourHeight);
+    }
+    let n = texture.width as usize * texture.height as usize;
+    let (min, max) = (0..n)
+        .into_par_iter()
+        .map(|i| texture.texels.raw(i).x)
+        .fold(|| (f32::INFINITY, f32::NEG_INFINITY), |(lo, hi), v| (lo.min(v), hi.max(v)))
+        .reduce(|| (f32::INFINITY, f32::NEG_INFINITY), |a, b| (a.0.min(b.0), a.1.max(b.1)));
+    let levels = distinct_levels(texture);
+    findings.push(Finding::HeightRange { min, max, levels });
+    findings
+}
+
+fn distinct_levels(t: &Texture) -> u32 {
+    let mut seen = std::collections::HashSet::new();
+    match &t.texels {
+        Texels::Rgba8(v) => v.chunks_exact(4).for_each(|p| {
+            seen.insert(p[0] as u32);
+        }),
+        Texels::Rgba16(v) => v.chunks_exact(4).for_each(|p| {
+            seen.insert(p[0] as u32);
+        }),
+        Texels::RgbaF32(v) => v.chunks_exact(4).for_each(|p| {
+            seen.insert(p[0].to_bits());
+        }),
+    }
+    seen.len() as u32
+}
+
+struct ChannelStats {
+    mean_b: f32,
+    grey: bool,
+    looks_normal: bool,
+    /// Median red, green and blue: the value of the flat texels that dominate a normal map.
+    flat_rgb: [u8; 3],
+}
+
+fn channel_stats(t: &Texture) -> ChannelStats {
+    let n = t.width as usize * t.height as usize;
+    // A strided sample is plenty for medians and means, and keeps this cheap on 16k maps.
+    let step = (n / 65536).max(1);
+    let samples: Vec<[f32; 3]> = (0..n)
+        .step_by(step)
+        .map(|i| {
+            let c = t.texels.raw(i);
+            [c.x, c.y, c.z]
+        })
+        .collect();
+    let median = |k: usize| {
+        let mut v: Vec<f32> = samples.iter().map(|s| s[k]).collect();
+        v.sort_by(f32::total_cmp);
+        v[v.len() / 2]
+    };
+    let (mr, mg, mb) = (median(0), median(1), median(2));
+    let mean_b = samples.iter().map(|s| s[2]).sum::<f32>() / samples.len() as f32;
+    let grey = samples.iter().all(|s| (s[0] - s[1]).abs() < 0.02 && (s[1] - s[2]).abs() < 0.02);
+    let q = |v: f32| (v.clamp(0.0, 1.0) * 255.0).round() as u8;
+    ChannelStats {
+        mean_b,
+        grey,
+        looks_normal: !grey && mb > 0.75 && (mr - 0.5).abs() < 0.15 && (mg - 0.5).abs() < 0.15,
+        flat_rgb: [q(mr), q(mg), q(mb)],
+    }
+}
+
+fn decode_all(t: &Texture, encoding: NormalEncoding, srgb: bool) -> Vec<Vec3> {
+    let n = t.width as usize * t.height as usize;
+    (0..n)
+        .into_par_iter()
+        .map(|i| {
+            let mut c = t.texels.raw(i);
+            if srgb {
+                c = glam::Vec4::new(srgb_to_linear(c.x), srgb_to_linear(c.y), srgb_to_linear(c.z), c.w);
+            }
+            let x = c.x * 2.0 - 1.0;
+            let y = c.y * 2.0 - 1.0;
+            let z = match encoding {
+                NormalEncoding::Xyz => c.z * 2.0 - 1.0,
+                NormalEncoding::Xy => (1.0 - x * x - y * y).max(0.0).sqrt(),
+            };
+            Vec3::new(x, y, z)
+        })
+        .collect()
+}
+
+fn mean_length_error(v: &[Vec3]) -> f32 {
+    v.par_iter().map(|n| (n.length() - 1.0).abs()).sum::<f32>() / v.len() as f32
+}
+
+/// Mean squared curl of the tilt field under each reading (see the module docs), at the scale
+/// [`CURL_SCALE`], over the interior.
+fn convention_finding(normals: &[Vec3], w: usize, h: usize) -> Finding {
+    let k = CURL_SCALE;
+    if w < 2 * k + 1 || h < 2 * k + 1 {
+        return Finding::ConventionUnclear { curl_gl: 0.0, curl_dx: 0.0 };
+    }
+    let p = box_blur(&normals.par_iter().map(|n| -n.x).collect::<Vec<_>>(), w, h, k / 2);
+    let q = box_blur(&normals.par_iter().map(|n| -n.y).collect::<Vec<_>>(), w, h, k / 2);
+    let (a, b) = (k..h - k)
+        .into_par_iter()
+        .map(|r| {
+            let (mut a, mut b) = (0.0f64, 0.0f64);
+            for c in k..w - k {
+                // ∂q/∂x along the row, ∂p/∂y up the image (the row above minus the row below).
+                let dq_dx = (q[r * w + c + k] - q[r * w + c - k]) as f64;
+                let dp_dy = (p[(r - k) * w + c] - p[(r + k) * w + c]) as f64;
+                a += (dq_dx - dp_dy).powi(2);
+                b += (dq_dx + dp_dy).powi(2);
+            }
+            (a, b)
+        })
+        .reduce(|| (0.0, 0.0), |x, y| (x.0 + y.0, x.1 + y.1));
+    let count = ((w - 2 * k) * (h - 2 * k)) as f64;
+    let (curl_gl, curl_dx) = ((a / count) as f32, (b / count) as f32);
+    let total = curl_gl + curl_dx;
+    let confidence = if total > 1e-9 { (curl_dx - curl_gl).abs() / total } else { 0.0 };
+    if confidence < MIN_CONFIDENCE {
+        return Finding::ConventionUnclear { curl_gl, curl_dx };
+    }
+    let convention =
+        if curl_gl < curl_dx { NormalConvention::OpenGl } else { NormalConvention::DirectX };
+    Finding::Convention { convention, confidence, curl_gl, curl_dx }
+}
+
+/// Box blur of radius `r` (window 2r + 1), edges clamped, separable.
+fn box_blur(v: &[f32], w: usize, h: usize, r: usize) -> Vec<f32> {
+    if r == 0 {
+        return v.to_vec();
+    }
+    let norm = 1.0 / (2 * r + 1) as f32;
+    let mut rows = vec![0.0f32; w * h];
+    rows.par_chunks_mut(w).enumerate().for_each(|(y, out)| {
+        let src = &v[y * w..(y + 1) * w];
+        for (x, o) in out.iter_mut().enumerate() {
+            let mut s = 0.0;
+            for d in 0..=2 * r {
+                let i = (x + d).saturating_sub(r).min(w - 1);
+                s += src[i];
+            }
+            *o = s * norm;
+        }
+    });
+    let mut out = vec![0.0f32; w * h];
+    out.par_chunks_mut(w).enumerate().for_each(|(y, o)| {
+        for d in 0..=2 * r {
+            let yy = (y + d).saturating_sub(r).min(h - 1);
+            for (x, v) in o.iter_mut().enumerate() {
+                *v += rows[yy * w + x];
+            }
+        }
+        o.iter_mut().for_each(|v| *v *= norm);
+    });
+    out
+}

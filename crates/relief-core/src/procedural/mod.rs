@@ -1,0 +1,134 @@
+//! Procedural surface materials: albedo, height and the normal map baked from that height.
+//!
+//! Every pattern is a function of `(u, v)` on the unit square that tiles with period 1 (cell
+//! counts are integers and noise is periodic, see [`noise`]), evaluated at texel centres, so the
+//! textures are seamless at any size. The seed feeds every random choice through a hash and
+//! rows are evaluated independently, so the output depends on `(kind, size, seed)` alone, not on
+//! thread scheduling.
+
+pub mod noise;
+mod patterns;
+
+use std::fmt;
+use std::str::FromStr;
+
+use glam::{Vec2, Vec3};
+use rayon::prelude::*;
+
+use crate::bake::{BakeOptions, BitDepth, HeightField, Kernel, ParseNameError, Wrap, height_to_normal};
+use crate::shading::linear_to_srgb;
+use crate::texture::{ColorSpace, Texels, Texture};
+
+/// The patterns relief can generate.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum ProceduralKind {
+    /// Running-bond bricks with recessed mortar, per-brick colour and chipped edges.
+    Bricks,
+    /// Square glazed tiles with thin grout.
+    Tiles,
+    /// Rounded stones in Voronoi cells, with dirt between them.
+    Cobblestones,
+    /// Brushed steel panels with domed rivets along their seams.
+    Rivets,
+}
+
+impl ProceduralKind {
+    pub const ALL: [Self; 4] = [Self::Bricks, Self::Tiles, Self::Cobblestones, Self::Rivets];
+
+    pub fn name(self) -> &'static str {
+        match self {
+            Self::Bricks => "bricks",
+            Self::Tiles => "tiles",
+            Self::Cobblestones => "cobblestones",
+            Self::Rivets => "rivets",
+        }
+    }
+
+    /// Depth of the relief (height 0 to 1) in uv units: sets the bake strength at every size.
+    fn depth(self) -> f32 {
+        match self {
+            Self::Bricks => 0.03,
+            Self::Tiles => 0.015,
+            Self::Cobblestones => 0.04,
+            Self::Rivets => 0.02,
+        }
+    }
+}
+
+impl fmt::Display for ProceduralKind {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(self.name())
+    }
+}
+
+impl FromStr for ProceduralKind {
+    type Err = ParseNameError;
+    fn from_str(s: &str) -> Result<Self, Self::Err> {
+        Self::ALL.into_iter().find(|k| k.name().eq_ignore_ascii_case(s)).ok_or_else(|| {
+            ParseNameError {
+                what: "procedural material",
+                found: s.into(),
+                expected: "bricks, tiles, cobblestones, rivets",
+            }
+        })
+    }
+}
+
+/// The three maps of one generated material, all `size × size`.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ProceduralMaterial {
+    /// sRGB colour, RGBA8.
+    pub albedo: Texture,
+    /// Linear grey heights (1 = top), RGBA16.
+    pub height: Texture,
+    /// OpenGL-convention tangent-space normals baked from `height`, linear RGBA8.
+    pub normal: Texture,
+    /// The strength the normals were baked with (derivatives per texel).
+    pub strength: f32,
+}
+
+/// What a pattern returns at one point: height in [0, 1] and linear albedo.
+pub(crate) struct Sample {
+    pub height: f32,
+    pub albedo: Vec3,
+}
+
+/// Generates `kind` at `size × size` texels (at least 1) from `seed`.
+pub fn generate(kind: ProceduralKind, size: u32, seed: u64) -> ProceduralMaterial {
+    let size = size.max(1);
+    let n = size as usize * size as usize;
+    let sample = |c: u32, r: u32| {
+        let p = Vec2::new((c as f32 + 0.5) / size as f32, (r as f32 + 0.5) / size as f32);
+        match kind {
+            ProceduralKind::Bricks => patterns::bricks(p, seed),
+            ProceduralKind::Tiles => patterns::tiles(p, seed),
+            ProceduralKind::Cobblestones => patterns::cobblestones(p, seed),
+            ProceduralKind::Rivets => patterns::rivets(p, seed),
+        }
+    };
+    let mut heights = vec![0.0f32; n];
+    let mut albedo = vec![0u8; n * 4];
+    heights.par_chunks_mut(size as usize).zip(albedo.par_chunks_mut(size as usize * 4)).enumerate().for_each(
+        |(r, (hrow, arow))| {
+            for (c, (h, a)) in hrow.iter_mut().zip(arow.chunks_exact_mut(4)).enumerate() {
+                let s = sample(c as u32, r as u32);
+                *h = s.height.clamp(0.0, 1.0);
+                let q = |x: f32| (linear_to_srgb(x) * 255.0).round() as u8;
+                a.copy_from_slice(&[q(s.albedo.x), q(s.albedo.y), q(s.albedo.z), 255]);
+            }
+        },
+    );
+    let field = HeightField { width: size, height: size, data: heights };
+    let strength = kind.depth() * size as f32;
+    let opts = BakeOptions { strength, kernel: Kernel::Central, wrap: Wrap::Repeat, ..Default::default() };
+    let normals = height_to_normal(&field, &opts);
+    let name = |map: &str| format!("{}-{size}-{seed}-{map}", kind.name());
+    let albedo = Texture::from_texels(name("albedo"), size, size, Texels::Rgba8(albedo), ColorSpace::Srgb)
+        .expect("size × size RGBA");
+    ProceduralMaterial {
+        albedo,
+        height: field.to_texture(name("height"), BitDepth::Sixteen),
+        normal: normals.to_texture(name("normal"), BitDepth::Eight),
+        strength,
+    }
+}

@@ -1,0 +1,199 @@
+//! The four patterns, each a pure function of a point on the unit square and the seed.
+//! Lengths are in uv units; salts keep each random layer independent.
+
+use glam::{Vec2, Vec3};
+
+use super::Sample;
+use super::noise::{fbm, hash2, value_noise, voronoi};
+use crate::shading::srgb_to_linear;
+
+/// An sRGB colour as a designer picks it, to linear.
+fn srgb(r: u8, g: u8, b: u8) -> Vec3 {
+    Vec3::new(
+        srgb_to_linear(r as f32 / 255.0),
+        srgb_to_linear(g as f32 / 255.0),
+        srgb_to_linear(b as f32 / 255.0),
+    )
+}
+
+fn smoothstep(e0: f32, e1: f32, x: f32) -> f32 {
+    let t = ((x - e0) / (e1 - e0)).clamp(0.0, 1.0);
+    t * t * (3.0 - 2.0 * t)
+}
+
+/// Signed distance from `p` to a rectangle of half-extent `half` centred at the origin with
+/// corners rounded by `radius`: negative inside.
+fn rounded_box(p: Vec2, half: Vec2, radius: f32) -> f32 {
+    let q = p.abs() - half + radius;
+    q.max(Vec2::ZERO).length() + q.x.max(q.y).min(0.0) - radius
+}
+
+/// A quarter-circle profile: 0 at the edge, 1 once `inside` reaches `width`.
+fn rounded_edge(inside: f32, width: f32) -> f32 {
+    let t = (inside / width).clamp(0.0, 1.0);
+    (1.0 - (1.0 - t) * (1.0 - t)).sqrt()
+}
+
+fn pick(palette: &[Vec3], r: f32) -> Vec3 {
+    palette[((r * palette.len() as f32) as usize).min(palette.len() - 1)]
+}
+
+pub(super) fn bricks(p: Vec2, seed: u64) -> Sample {
+    const ROWS: i64 = 10;
+    const COLS: i64 = 4;
+    const MORTAR: f32 = 0.0055;
+    let row = ((p.y * ROWS as f32).floor() as i64).rem_euclid(ROWS);
+    // Running bond: odd rows shift by half a brick, every row by a little more at random.
+    let shift = if row % 2 == 1 { 0.5 } else { 0.0 } + (hash2(row, 0, seed, 1) - 0.5) * 0.12;
+    let bu = p.x * COLS as f32 + shift;
+    let col = (bu.floor() as i64).rem_euclid(COLS);
+    let local = Vec2::new(
+        (bu - bu.floor() - 0.5) / COLS as f32,
+        (p.y * ROWS as f32 - (p.y * ROWS as f32).floor() - 0.5) / ROWS as f32,
+    );
+    let half = Vec2::new(0.5 / COLS as f32, 0.5 / ROWS as f32) - MORTAR;
+    // Edges wobble a little, so no brick is a perfect box.
+    let wobble = (fbm(p, 16, 3, seed, 20) - 0.5) * 0.006;
+    let inside = -rounded_box(local, half, 0.004) + wobble;
+    let id = (col, row);
+    let rnd = |salt| hash2(id.0, id.1, seed, salt);
+    let grain = fbm(p, 24, 5, seed, 30);
+    let fine = value_noise(p, (160, 160), seed, 40);
+
+    let mortar_h = 0.06 + 0.10 * grain;
+    let mortar_c = srgb(152, 146, 134) * (0.8 + 0.35 * fine);
+    if inside <= 0.0 {
+        return Sample { height: mortar_h, albedo: mortar_c };
+    }
+    // Chips: where noise runs low near an edge the brick is broken away.
+    let chip = smoothstep(0.25, 0.4, fbm(p, 32, 3, seed, 50) + inside * 18.0);
+    let profile = rounded_edge(inside, 0.010) * chip;
+    let tilt = (rnd(2) - 0.5) * 0.06 * (local.x * COLS as f32 * 2.0);
+    let surface = 0.78 + 0.10 * (grain - 0.5) + 0.04 * (fine - 0.5) + 0.08 * (rnd(3) - 0.5) + tilt;
+    let height = mortar_h + (surface - mortar_h) * profile;
+
+    let palette = [
+        srgb(150, 62, 42),
+        srgb(168, 78, 52),
+        srgb(128, 52, 38),
+        srgb(176, 96, 66),
+        srgb(112, 48, 36),
+    ];
+    let base = pick(&palette, rnd(4)) * (0.85 + 0.3 * rnd(5));
+    let soot = 1.0 - 0.35 * smoothstep(0.55, 0.8, fbm(p, 8, 4, seed, 60)) * rnd(6);
+    let speckle = if fine > 0.82 { 0.7 } else { 1.0 };
+    let brick_c = base * soot * speckle * (0.85 + 0.3 * grain);
+    // Broken and bevelled texels show the mortar-side colour and a little occlusion.
+    let albedo = mortar_c.lerp(brick_c, smoothstep(0.0, 0.6, profile)) * (0.8 + 0.2 * profile);
+    Sample { height, albedo }
+}
+
+pub(super) fn tiles(p: Vec2, seed: u64) -> Sample {
+    const N: i64 = 4;
+    const GROUT: f32 = 0.004;
+    let g = p * N as f32;
+    let id = ((g.x.floor() as i64).rem_euclid(N), (g.y.floor() as i64).rem_euclid(N));
+    let local = (g - g.floor() - 0.5) / N as f32;
+    let half = Vec2::splat(0.5 / N as f32 - GROUT);
+    let inside = -rounded_box(local, half, 0.006);
+    let rnd = |salt| hash2(id.0, id.1, seed, salt);
+    let mottle = fbm(p, 12, 4, seed, 70);
+    let grout_c = srgb(120, 118, 112) * (0.85 + 0.3 * value_noise(p, (200, 200), seed, 71));
+    let grout_h = 0.1 + 0.05 * mottle;
+    if inside <= 0.0 {
+        return Sample { height: grout_h, albedo: grout_c };
+    }
+    let profile = rounded_edge(inside, 0.008);
+    // Tiles sit slightly unevenly in their bed: a tiny random slope per tile.
+    let lean = Vec2::new(rnd(2) - 0.5, rnd(3) - 0.5) * 0.25;
+    let top = 0.9 + lean.dot(local * N as f32) * 0.2 + 0.015 * (mottle - 0.5);
+    let palette = [srgb(222, 216, 200), srgb(206, 212, 214), srgb(230, 224, 212), srgb(64, 96, 122)];
+    // Mostly pale tiles, one in eight the dark accent.
+    let colour = if rnd(4) < 0.125 { palette[3] } else { pick(&palette[..3], rnd(5)) };
+    let albedo = colour * (0.94 + 0.12 * mottle) * (0.85 + 0.15 * profile);
+    Sample { height: grout_h + (top - grout_h) * profile, albedo: grout_c.lerp(albedo, profile.sqrt()) }
+}
+
+pub(super) fn cobblestones(p: Vec2, seed: u64) -> Sample {
+    const CELLS: u32 = 7;
+    const GAP: f32 = 0.006;
+    let warp = Vec2::new(fbm(p, 6, 3, seed, 80), fbm(p, 6, 3, seed, 81)) - 0.5;
+    let hit = voronoi(p + warp * 0.02, CELLS, 0.85, seed);
+    let rnd = |salt| hash2(hit.cell.0, hit.cell.1, seed, salt);
+    let grain = fbm(p, 20, 5, seed, 82);
+    let dirt_h = 0.05 + 0.12 * grain;
+    let dirt_c = srgb(92, 78, 62) * (0.7 + 0.5 * grain);
+    let inside = hit.border - GAP - 0.004 * (rnd(2) - 0.5);
+    if inside <= 0.0 {
+        return Sample { height: dirt_h, albedo: dirt_c };
+    }
+    // Worn cobbles are pillow-shaped: a rounded rim, and a paraboloid over the site distance
+    // (smooth inside the cell, unlike the border distance, whose ridges would show as creases).
+    let cell = 1.0 / CELLS as f32;
+    let rim = rounded_edge(inside, 0.18 * cell);
+    let crown = 1.0 - (hit.f1 / (0.75 * cell)).powi(2).min(1.0);
+    let top = 0.62 + 0.25 * crown + 0.16 * (rnd(3) - 0.5) + 0.08 * (grain - 0.5);
+    let dome = rim;
+    let height = dirt_h + (top - dirt_h) * dome;
+    let palette = [srgb(128, 124, 118), srgb(146, 136, 120), srgb(104, 102, 100), srgb(156, 146, 128), srgb(120, 110, 98)];
+    let base = pick(&palette, rnd(4)) * (0.85 + 0.3 * rnd(5));
+    let veins = 0.85 + 0.3 * fbm(p * 1.0, 40, 3, seed, 83);
+    let albedo = dirt_c.lerp(base * veins, smoothstep(0.0, 0.35, dome)) * (0.75 + 0.25 * dome);
+    Sample { height, albedo }
+}
+
+pub(super) fn rivets(p: Vec2, seed: u64) -> Sample {
+    const PANELS: i64 = 2;
+    const SEAM: f32 = 0.005;
+    const RADIUS: f32 = 0.011;
+    const INSET: f32 = 0.022;
+    const PER_SIDE: i64 = 8;
+    let g = p * PANELS as f32;
+    let id = ((g.x.floor() as i64).rem_euclid(PANELS), (g.y.floor() as i64).rem_euclid(PANELS));
+    let local = (g - g.floor()) / PANELS as f32; // [0, 1/PANELS)² within the panel
+    let panel = 1.0 / PANELS as f32;
+    let rnd = |salt| hash2(id.0, id.1, seed, salt);
+
+    // Brushed steel: streaks along u, fine across v, with a per-panel brushing direction.
+    let along_v = rnd(2) < 0.5;
+    let bp = if along_v { Vec2::new(p.y, p.x) } else { p };
+    let brush = 0.6 * value_noise(bp, (4, 700), seed, 90) + 0.4 * value_noise(bp, (12, 300), seed, 91);
+    let plate_h = 0.3 + 0.012 * (brush - 0.5);
+    let tint = 0.92 + 0.12 * rnd(3);
+    let steel = srgb(150, 154, 158) * tint * (0.88 + 0.24 * brush);
+
+    // Seams between panels: a narrow groove with rounded shoulders.
+    let edge = local.x.min(panel - local.x).min(local.y.min(panel - local.y));
+    let groove = rounded_edge(edge - SEAM, 0.004);
+    let mut height = 0.05 + (plate_h - 0.05) * groove;
+    let mut albedo = steel * (0.45 + 0.55 * groove);
+
+    // Rivets in a ring along the panel border, `PER_SIDE` per side.
+    let spacing = (panel - 2.0 * INSET) / PER_SIDE as f32;
+    let mut nearest = f32::INFINITY;
+    for side in 0..4 {
+        for k in 0..PER_SIDE {
+            let t = INSET + k as f32 * spacing;
+            let c = match side {
+                0 => Vec2::new(t, INSET),
+                1 => Vec2::new(panel - INSET, t),
+                2 => Vec2::new(panel - t, panel - INSET),
+                _ => Vec2::new(INSET, panel - t),
+            };
+            nearest = nearest.min((local - c).length());
+        }
+    }
+    if nearest < RADIUS * 1.5 {
+        // A shallow dished ring around each head, then the dome.
+        let ring = smoothstep(RADIUS * 1.5, RADIUS, nearest);
+        height -= 0.03 * ring;
+        albedo *= 1.0 - 0.25 * ring;
+    }
+    if nearest < RADIUS {
+        let d = nearest / RADIUS;
+        let dome = (1.0 - d * d).max(0.0).sqrt();
+        height = height.max(plate_h - 0.03 + 0.55 * dome);
+        albedo = srgb(136, 138, 140) * tint * (0.8 + 0.25 * dome);
+    }
+    Sample { height, albedo }
+}
