@@ -232,7 +232,7 @@ struct ChannelStats {
     mean_b: f32,
     grey: bool,
     looks_normal: bool,
-    /// Median red, green and blue: the value of the flat texels that dominate a normal map.
+    /// Median red, green and blue of the bluest texels: what the map stores for "flat".
     flat_rgb: [u8; 3],
 }
 
@@ -247,12 +247,18 @@ fn channel_stats(t: &Texture) -> ChannelStats {
             [c.x, c.y, c.z]
         })
         .collect();
-    let median = |k: usize| {
-        let mut v: Vec<f32> = samples.iter().map(|s| s[k]).collect();
+    let median = |v: &mut Vec<f32>| {
         v.sort_by(f32::total_cmp);
         v[v.len() / 2]
     };
-    let (mr, mg, mb) = (median(0), median(1), median(2));
+    let channel = |k: usize| samples.iter().map(|s| s[k]).collect::<Vec<f32>>();
+    let (mr, mg, mb) = (median(&mut channel(0)), median(&mut channel(1)), median(&mut channel(2)));
+    // The flattest texels are those with the most blue: the top 5 %.
+    let mut blues = channel(2);
+    blues.sort_by(f32::total_cmp);
+    let cut = blues[blues.len() * 95 / 100];
+    let flat: Vec<&[f32; 3]> = samples.iter().filter(|s| s[2] >= cut).collect();
+    let flat_median = |k: usize| median(&mut flat.iter().map(|s| s[k]).collect());
     let mean_b = samples.iter().map(|s| s[2]).sum::<f32>() / samples.len() as f32;
     let grey = samples.iter().all(|s| (s[0] - s[1]).abs() < 0.02 && (s[1] - s[2]).abs() < 0.02);
     let q = |v: f32| (v.clamp(0.0, 1.0) * 255.0).round() as u8;
@@ -260,7 +266,7 @@ fn channel_stats(t: &Texture) -> ChannelStats {
         mean_b,
         grey,
         looks_normal: !grey && mb > 0.75 && (mr - 0.5).abs() < 0.15 && (mg - 0.5).abs() < 0.15,
-        flat_rgb: [q(mr), q(mg), q(mb)],
+        flat_rgb: [q(flat_median(0)), q(flat_median(1)), q(flat_median(2))],
     }
 }
 
