@@ -42,7 +42,11 @@ fn main() {
     });
     println!("bake {SIZE}×{SIZE}, {threads} threads, median of runs");
     for kernel in [Kernel::Central, Kernel::Sobel, Kernel::Scharr] {
-        let opts = BakeOptions { strength: 4.0, kernel, ..Default::default() };
+        let opts = BakeOptions {
+            strength: 4.0,
+            kernel,
+            ..Default::default()
+        };
         let mut out = height_to_normal(&height, &opts);
         let d = time(9, || height_to_normal_into(&height, &opts, &mut out));
         let fresh = time(5, || height_to_normal(&height, &opts));
@@ -59,8 +63,15 @@ fn main() {
     let dir = std::env::temp_dir().join(format!("relief-bench-bake-{}", std::process::id()));
     std::fs::create_dir_all(&dir).expect("temporary folder");
     let input = dir.join("height.png");
-    height.to_texture("height", BitDepth::Sixteen).save_png(&input, PngLayout::Grey).expect("write input");
-    let opts = BakeOptions { strength: 4.0, kernel: Kernel::Sobel, ..Default::default() };
+    height
+        .to_texture("height", BitDepth::Sixteen)
+        .save_png(&input, PngLayout::Grey)
+        .expect("write input");
+    let opts = BakeOptions {
+        strength: 4.0,
+        kernel: Kernel::Sobel,
+        ..Default::default()
+    };
     let (mut dec, mut bake, mut enc) = (Vec::new(), Vec::new(), Vec::new());
     let total = time(3, || {
         let t = Instant::now();

@@ -28,26 +28,37 @@
 //! pointing down the image, and is therefore a DirectX map in these terms.
 
 use std::fmt;
+use std::path::Path;
 
 use glam::Vec3;
 use rayon::prelude::*;
 
 use crate::material::{NormalConvention, NormalEncoding};
 use crate::shading::srgb_to_linear;
-use crate::texture::{ColorSpace, Texels, Texture};
+use crate::texture::{ColorSpace, Texels, Texture, TextureError, TextureRole};
 
 /// One verdict about a map; [`fmt::Display`] renders it as one line.
 #[derive(Debug, Clone, PartialEq)]
 pub enum Finding {
     /// The green convention the map's slopes agree with.
-    Convention { convention: NormalConvention, confidence: f32, curl_gl: f32, curl_dx: f32 },
+    Convention {
+        convention: NormalConvention,
+        confidence: f32,
+        curl_gl: f32,
+        curl_dx: f32,
+    },
     /// Neither reading is more consistent (flat map, or relief along the axes only).
     ConventionUnclear { curl_gl: f32, curl_dx: f32 },
     /// Lengths of the decoded vectors: `within` is the fraction within 5% of unit length.
     /// Compression spreads lengths without shifting their mean, so the mean decides.
     Normalisation { mean_length: f32, within: f32 },
     /// Whether the stored values look like linear data or like an sRGB encoding of it.
-    Encoding { srgb: bool, flat_rgb: [u8; 3], error_linear: f32, error_srgb: f32 },
+    Encoding {
+        srgb: bool,
+        flat_rgb: [u8; 3],
+        error_linear: f32,
+        error_srgb: f32,
+    },
     /// Blue is (almost) empty: a two-channel map whose z must be reconstructed.
     TwoChannel,
     /// The texture is tagged sRGB: a sampler would decode it and bend every normal.
@@ -68,9 +79,10 @@ impl Finding {
         match self {
             Self::Convention { .. } | Self::TwoChannel => false,
             Self::ConventionUnclear { .. } => false,
-            Self::Normalisation { mean_length, within } => {
-                (mean_length - 1.0).abs() > 0.03 || *within < 0.5
-            }
+            Self::Normalisation {
+                mean_length,
+                within,
+            } => (mean_length - 1.0).abs() > 0.03 || *within < 0.5,
             Self::Encoding { srgb, .. } => *srgb,
             Self::TaggedSrgb | Self::Grey | Self::ColourHeight | Self::LooksLikeNormalMap => true,
             Self::HeightRange { min, max, .. } => max - min < 0.5,
@@ -87,7 +99,11 @@ fn convention_name(c: NormalConvention) -> &'static str {
 
 impl fmt::Display for Finding {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        f.write_str(if self.is_problem() { "warning: " } else { "ok: " })?;
+        f.write_str(if self.is_problem() {
+            "warning: "
+        } else {
+            "ok: "
+        })?;
         match *self {
             Self::Convention { convention, confidence, curl_gl, curl_dx } => write!(
                 f,
@@ -142,6 +158,34 @@ impl fmt::Display for Finding {
     }
 }
 
+/// What a map handed to the doctor is.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum MapKind {
+    Normal,
+    Height,
+}
+
+/// Loads `path` as linear data and diagnoses it as `kind`, or, without one, as a height map
+/// when it is grey and as a normal map otherwise. Returns the kind used and the findings.
+pub fn diagnose_file(
+    path: &Path,
+    kind: Option<MapKind>,
+) -> Result<(MapKind, Vec<Finding>), TextureError> {
+    let texture = Texture::load_for(path, TextureRole::Data)?;
+    let kind = kind.unwrap_or_else(|| {
+        if channel_stats(&texture).grey {
+            MapKind::Height
+        } else {
+            MapKind::Normal
+        }
+    });
+    let findings = match kind {
+        MapKind::Normal => diagnose_normal_map(&texture),
+        MapKind::Height => diagnose_height_map(&texture),
+    };
+    Ok((kind, findings))
+}
+
 /// Confidence under which the convention is reported as unclear.
 const MIN_CONFIDENCE: f32 = 0.1;
 /// The curl is measured between texels this far apart, on slopes box-blurred over about as
@@ -160,7 +204,11 @@ pub fn diagnose_normal_map(texture: &Texture) -> Vec<Finding> {
         findings.push(Finding::Grey);
     }
     let two_channel = stats.mean_b < 0.1;
-    let encoding = if two_channel { NormalEncoding::Xy } else { NormalEncoding::Xyz };
+    let encoding = if two_channel {
+        NormalEncoding::Xy
+    } else {
+        NormalEncoding::Xyz
+    };
     if two_channel {
         findings.push(Finding::TwoChannel);
     }
@@ -172,21 +220,37 @@ pub fn diagnose_normal_map(texture: &Texture) -> Vec<Finding> {
         let flat_rgb = stats.flat_rgb;
         // sRGB stores 0.5 as 188: the flat texels say it as clearly as the lengths do.
         let srgb = error_srgb < 0.5 * error_linear && flat_rgb[0] > 160 && flat_rgb[1] > 160;
-        findings.push(Finding::Encoding { srgb, flat_rgb, error_linear, error_srgb });
+        findings.push(Finding::Encoding {
+            srgb,
+            flat_rgb,
+            error_linear,
+            error_srgb,
+        });
         let lengths: Vec<f32> = normals.par_iter().map(|n| n.length()).collect();
         let mean_length = lengths.iter().sum::<f32>() / lengths.len() as f32;
         let within = lengths.iter().filter(|l| (*l - 1.0).abs() <= 0.05).count() as f32
             / lengths.len() as f32;
-        findings.push(Finding::Normalisation { mean_length, within });
+        findings.push(Finding::Normalisation {
+            mean_length,
+            within,
+        });
     }
-    findings.push(convention_finding(&normals, texture.width as usize, texture.height as usize));
+    findings.push(convention_finding(
+        &normals,
+        texture.width as usize,
+        texture.height as usize,
+    ));
     findings
 }
 
 /// Only the convention finding of [`diagnose_normal_map`].
 pub fn detect_convention(texture: &Texture) -> Finding {
     let two_channel = channel_stats(texture).mean_b < 0.1;
-    let encoding = if two_channel { NormalEncoding::Xy } else { NormalEncoding::Xyz };
+    let encoding = if two_channel {
+        NormalEncoding::Xy
+    } else {
+        NormalEncoding::Xyz
+    };
     let normals = decode_all(texture, encoding, false);
     convention_finding(&normals, texture.width as usize, texture.height as usize)
 }
@@ -205,8 +269,14 @@ pub fn diagnose_height_map(texture: &Texture) -> Vec<Finding> {
     let (min, max) = (0..n)
         .into_par_iter()
         .map(|i| texture.texels.raw(i).x)
-        .fold(|| (f32::INFINITY, f32::NEG_INFINITY), |(lo, hi), v| (lo.min(v), hi.max(v)))
-        .reduce(|| (f32::INFINITY, f32::NEG_INFINITY), |a, b| (a.0.min(b.0), a.1.max(b.1)));
+        .fold(
+            || (f32::INFINITY, f32::NEG_INFINITY),
+            |(lo, hi), v| (lo.min(v), hi.max(v)),
+        )
+        .reduce(
+            || (f32::INFINITY, f32::NEG_INFINITY),
+            |a, b| (a.0.min(b.0), a.1.max(b.1)),
+        );
     let levels = distinct_levels(texture);
     findings.push(Finding::HeightRange { min, max, levels });
     findings
@@ -252,7 +322,11 @@ fn channel_stats(t: &Texture) -> ChannelStats {
         v[v.len() / 2]
     };
     let channel = |k: usize| samples.iter().map(|s| s[k]).collect::<Vec<f32>>();
-    let (mr, mg, mb) = (median(&mut channel(0)), median(&mut channel(1)), median(&mut channel(2)));
+    let (mr, mg, mb) = (
+        median(&mut channel(0)),
+        median(&mut channel(1)),
+        median(&mut channel(2)),
+    );
     // The flattest texels are those with the most blue: the top 5 %.
     let mut blues = channel(2);
     blues.sort_by(f32::total_cmp);
@@ -260,7 +334,9 @@ fn channel_stats(t: &Texture) -> ChannelStats {
     let flat: Vec<&[f32; 3]> = samples.iter().filter(|s| s[2] >= cut).collect();
     let flat_median = |k: usize| median(&mut flat.iter().map(|s| s[k]).collect());
     let mean_b = samples.iter().map(|s| s[2]).sum::<f32>() / samples.len() as f32;
-    let grey = samples.iter().all(|s| (s[0] - s[1]).abs() < 0.02 && (s[1] - s[2]).abs() < 0.02);
+    let grey = samples
+        .iter()
+        .all(|s| (s[0] - s[1]).abs() < 0.02 && (s[1] - s[2]).abs() < 0.02);
     let q = |v: f32| (v.clamp(0.0, 1.0) * 255.0).round() as u8;
     ChannelStats {
         mean_b,
@@ -277,7 +353,12 @@ fn decode_all(t: &Texture, encoding: NormalEncoding, srgb: bool) -> Vec<Vec3> {
         .map(|i| {
             let mut c = t.texels.raw(i);
             if srgb {
-                c = glam::Vec4::new(srgb_to_linear(c.x), srgb_to_linear(c.y), srgb_to_linear(c.z), c.w);
+                c = glam::Vec4::new(
+                    srgb_to_linear(c.x),
+                    srgb_to_linear(c.y),
+                    srgb_to_linear(c.z),
+                    c.w,
+                );
             }
             let x = c.x * 2.0 - 1.0;
             let y = c.y * 2.0 - 1.0;
@@ -299,10 +380,23 @@ fn mean_length_error(v: &[Vec3]) -> f32 {
 fn convention_finding(normals: &[Vec3], w: usize, h: usize) -> Finding {
     let k = CURL_SCALE;
     if w < 2 * k + 1 || h < 2 * k + 1 {
-        return Finding::ConventionUnclear { curl_gl: 0.0, curl_dx: 0.0 };
+        return Finding::ConventionUnclear {
+            curl_gl: 0.0,
+            curl_dx: 0.0,
+        };
     }
-    let p = box_blur(&normals.par_iter().map(|n| -n.x).collect::<Vec<_>>(), w, h, k / 2);
-    let q = box_blur(&normals.par_iter().map(|n| -n.y).collect::<Vec<_>>(), w, h, k / 2);
+    let p = box_blur(
+        &normals.par_iter().map(|n| -n.x).collect::<Vec<_>>(),
+        w,
+        h,
+        k / 2,
+    );
+    let q = box_blur(
+        &normals.par_iter().map(|n| -n.y).collect::<Vec<_>>(),
+        w,
+        h,
+        k / 2,
+    );
     let (a, b) = (k..h - k)
         .into_par_iter()
         .map(|r| {
@@ -320,13 +414,25 @@ fn convention_finding(normals: &[Vec3], w: usize, h: usize) -> Finding {
     let count = ((w - 2 * k) * (h - 2 * k)) as f64;
     let (curl_gl, curl_dx) = ((a / count) as f32, (b / count) as f32);
     let total = curl_gl + curl_dx;
-    let confidence = if total > 1e-9 { (curl_dx - curl_gl).abs() / total } else { 0.0 };
+    let confidence = if total > 1e-9 {
+        (curl_dx - curl_gl).abs() / total
+    } else {
+        0.0
+    };
     if confidence < MIN_CONFIDENCE {
         return Finding::ConventionUnclear { curl_gl, curl_dx };
     }
-    let convention =
-        if curl_gl < curl_dx { NormalConvention::OpenGl } else { NormalConvention::DirectX };
-    Finding::Convention { convention, confidence, curl_gl, curl_dx }
+    let convention = if curl_gl < curl_dx {
+        NormalConvention::OpenGl
+    } else {
+        NormalConvention::DirectX
+    };
+    Finding::Convention {
+        convention,
+        confidence,
+        curl_gl,
+        curl_dx,
+    }
 }
 
 /// Box blur of radius `r` (window 2r + 1), edges clamped, separable.

@@ -5,14 +5,18 @@ use std::path::PathBuf;
 use relief_core::bake::{BakeOptions, HeightField, height_to_normal};
 use relief_core::doctor::{Finding, detect_convention, diagnose_height_map, diagnose_normal_map};
 use relief_core::material::NormalConvention::{self, DirectX, OpenGl};
-use relief_core::procedural::{ProceduralKind, generate};
 use relief_core::procedural::noise::fbm;
+use relief_core::procedural::{ProceduralKind, generate};
 use relief_core::shading::linear_to_srgb;
 use relief_core::{ColorSpace, Texels, Texture, TextureRole};
 
 fn learnopengl(file: &str) -> Texture {
     let path: PathBuf = relief_core::assets::learnopengl_dir().join(file);
-    assert!(path.exists(), "test asset missing: {} (set RELIEF_SHARED)", path.display());
+    assert!(
+        path.exists(),
+        "test asset missing: {} (set RELIEF_SHARED)",
+        path.display()
+    );
     Texture::load_for(&path, TextureRole::Normal).unwrap()
 }
 
@@ -29,23 +33,40 @@ fn flip_green(t: &Texture) -> Texture {
 
 fn map_rgb(t: &Texture, f: impl Fn(u8, usize) -> u8) -> Texture {
     let mut t = t.clone();
-    let Texels::Rgba8(v) = &mut t.texels else { panic!("8-bit maps only") };
-    v.chunks_exact_mut(4).for_each(|p| (0..3).for_each(|c| p[c] = f(p[c], c)));
+    let Texels::Rgba8(v) = &mut t.texels else {
+        panic!("8-bit maps only")
+    };
+    v.chunks_exact_mut(4)
+        .for_each(|p| (0..3).for_each(|c| p[c] = f(p[c], c)));
     t
 }
 
 fn convention(f: &Finding) -> (NormalConvention, f32) {
     match f {
-        Finding::Convention { convention, confidence, .. } => (*convention, *confidence),
+        Finding::Convention {
+            convention,
+            confidence,
+            ..
+        } => (*convention, *confidence),
         other => panic!("no convention found: {other}"),
     }
 }
 
 fn noise_normals(convention: NormalConvention) -> Texture {
     let h = HeightField::from_fn(256, 256, |c, r| {
-        fbm(glam::Vec2::new(c as f32 / 256.0, r as f32 / 256.0), 8, 4, 11, 0)
+        fbm(
+            glam::Vec2::new(c as f32 / 256.0, r as f32 / 256.0),
+            8,
+            4,
+            11,
+            0,
+        )
     });
-    let opts = BakeOptions { strength: 40.0, convention, ..Default::default() };
+    let opts = BakeOptions {
+        strength: 40.0,
+        convention,
+        ..Default::default()
+    };
     height_to_normal(&h, &opts).to_texture("noise", relief_core::bake::BitDepth::Eight)
 }
 
@@ -59,20 +80,34 @@ fn synthetic_maps_are_read_in_the_convention_they_were_baked_in() {
         let (flipped, _) = convention(&detect_convention(&flip_green(&t)));
         assert_ne!(flipped, baked);
     }
-    for kind in [ProceduralKind::Bricks, ProceduralKind::Cobblestones, ProceduralKind::Rivets] {
+    for kind in [
+        ProceduralKind::Bricks,
+        ProceduralKind::Cobblestones,
+        ProceduralKind::Rivets,
+    ] {
         let m = generate(kind, 256, 4);
         let (found, confidence) = convention(&detect_convention(&m.normal));
         assert_eq!(found, OpenGl, "{kind}");
         assert!(confidence > 0.5, "{kind}: confidence {confidence}");
-        assert_eq!(convention(&detect_convention(&flip_green(&m.normal))).0, DirectX, "{kind}");
+        assert_eq!(
+            convention(&detect_convention(&flip_green(&m.normal))).0,
+            DirectX,
+            "{kind}"
+        );
     }
 }
 
 #[test]
 fn grooves_along_one_axis_give_no_evidence() {
     let h = HeightField::from_fn(128, 128, |c, _| ((c as f32) * 0.3).sin() * 0.5 + 0.5);
-    let t = height_to_normal(&h, &BakeOptions { strength: 5.0, ..Default::default() })
-        .to_texture("grooves", relief_core::bake::BitDepth::Eight);
+    let t = height_to_normal(
+        &h,
+        &BakeOptions {
+            strength: 5.0,
+            ..Default::default()
+        },
+    )
+    .to_texture("grooves", relief_core::bake::BitDepth::Eight);
     let f = detect_convention(&t);
     assert!(matches!(f, Finding::ConventionUnclear { .. }), "{f}");
 }
@@ -102,15 +137,32 @@ fn learnopengl_bricks_are_green_below_and_magenta_above() {
     let t = learnopengl("bricks2_normal.jpg");
     let mean_g = |rows: std::ops::Range<u32>| {
         let n = rows.len() as f32 * 400.0;
-        rows.map(|r| (50..450).map(|c| t.texel(c, r)[1] as f32).sum::<f32>()).sum::<f32>() / n
+        rows.map(|r| (50..450).map(|c| t.texel(c, r)[1] as f32).sum::<f32>())
+            .sum::<f32>()
+            / n
     };
     let profile: Vec<f32> = (60..110).map(|r| mean_g(r..r + 1)).collect();
     let (argmax, argmin) = (
-        profile.iter().enumerate().max_by(|a, b| a.1.total_cmp(b.1)).unwrap().0,
-        profile.iter().enumerate().min_by(|a, b| a.1.total_cmp(b.1)).unwrap().0,
+        profile
+            .iter()
+            .enumerate()
+            .max_by(|a, b| a.1.total_cmp(b.1))
+            .unwrap()
+            .0,
+        profile
+            .iter()
+            .enumerate()
+            .min_by(|a, b| a.1.total_cmp(b.1))
+            .unwrap()
+            .0,
     );
     // Green peaks (bottom edge of the upper brick) above the trough (top edge of the lower one).
-    assert!(argmax < argmin, "green peak at row {} and trough at row {}", argmax + 60, argmin + 60);
+    assert!(
+        argmax < argmin,
+        "green peak at row {} and trough at row {}",
+        argmax + 60,
+        argmin + 60
+    );
 }
 
 #[test]
@@ -118,21 +170,48 @@ fn lengths_srgb_and_two_channel_maps_are_recognised() {
     let good = noise_normals(OpenGl);
     let findings = diagnose_normal_map(&good);
     assert!(findings.iter().all(|f| !f.is_problem()), "{findings:?}");
-    assert!(findings.iter().any(|f| matches!(f, Finding::Encoding { srgb: false, .. })));
+    assert!(
+        findings
+            .iter()
+            .any(|f| matches!(f, Finding::Encoding { srgb: false, .. }))
+    );
 
     // Shrink every vector to 80 % of unit length.
-    let short = map_rgb(&good, |v, _| ((v as f32 / 255.0 - 0.5) * 0.8 * 255.0 + 127.5).round() as u8);
+    let short = map_rgb(&good, |v, _| {
+        ((v as f32 / 255.0 - 0.5) * 0.8 * 255.0 + 127.5).round() as u8
+    });
     let f = diagnose_normal_map(&short);
-    let norm = f.iter().find(|f| matches!(f, Finding::Normalisation { .. })).unwrap();
+    let norm = f
+        .iter()
+        .find(|f| matches!(f, Finding::Normalisation { .. }))
+        .unwrap();
     assert!(norm.is_problem(), "{norm}");
-    assert!(norm.to_string().starts_with("warning: not normalised"), "{norm}");
+    assert!(
+        norm.to_string().starts_with("warning: not normalised"),
+        "{norm}"
+    );
 
     // Saved through an sRGB encode: flat (128, 128, 255) becomes (188, 188, 255).
-    let srgb = map_rgb(&good, |v, _| (linear_to_srgb(v as f32 / 255.0) * 255.0).round() as u8);
+    let srgb = map_rgb(&good, |v, _| {
+        (linear_to_srgb(v as f32 / 255.0) * 255.0).round() as u8
+    });
     let f = diagnose_normal_map(&srgb);
-    let enc = f.iter().find(|f| matches!(f, Finding::Encoding { .. })).unwrap();
-    let Finding::Encoding { srgb: true, flat_rgb: [r, g, b], .. } = enc else { panic!("{enc}") };
-    assert!(r.abs_diff(188) <= 2 && g.abs_diff(188) <= 2 && *b >= 250, "{enc}");
+    let enc = f
+        .iter()
+        .find(|f| matches!(f, Finding::Encoding { .. }))
+        .unwrap();
+    let Finding::Encoding {
+        srgb: true,
+        flat_rgb: [r, g, b],
+        ..
+    } = enc
+    else {
+        panic!("{enc}")
+    };
+    assert!(
+        r.abs_diff(188) <= 2 && g.abs_diff(188) <= 2 && *b >= 250,
+        "{enc}"
+    );
 
     // Blue dropped: a two-channel map, and its convention still shows.
     let xy = map_rgb(&good, |v, c| if c == 2 { 0 } else { v });
@@ -151,7 +230,9 @@ fn height_maps_are_checked_for_range_and_mix_ups() {
     let disp = learnopengl("bricks2_disp.jpg");
     let f = diagnose_height_map(&disp);
     assert!(f.iter().all(|f| !f.is_problem()), "{f:?}");
-    let Some(Finding::HeightRange { min, max, .. }) = f.last() else { panic!("{f:?}") };
+    let Some(Finding::HeightRange { min, max, .. }) = f.last() else {
+        panic!("{f:?}")
+    };
     assert!(*min < 0.02 && *max > 0.95, "{min}..{max}");
     assert!(diagnose_normal_map(&disp).contains(&Finding::Grey));
 
@@ -159,7 +240,12 @@ fn height_maps_are_checked_for_range_and_mix_ups() {
     let f = diagnose_height_map(&narrow);
     let range = f.last().unwrap();
     assert!(range.is_problem(), "{range}");
-    assert!(range.to_string().starts_with("warning: heights span only 0.392–0.514"), "{range}");
+    assert!(
+        range
+            .to_string()
+            .starts_with("warning: heights span only 0.392–0.514"),
+        "{range}"
+    );
 
     let f = diagnose_height_map(&learnopengl("bricks2_normal.jpg"));
     assert!(f.contains(&Finding::LooksLikeNormalMap), "{f:?}");
@@ -167,11 +253,21 @@ fn height_maps_are_checked_for_range_and_mix_ups() {
 
 #[test]
 fn every_finding_is_one_line() {
-    let maps = [noise_normals(OpenGl), learnopengl("brickwall_normal.jpg"), learnopengl("bricks2_disp.jpg")];
+    let maps = [
+        noise_normals(OpenGl),
+        learnopengl("brickwall_normal.jpg"),
+        learnopengl("bricks2_disp.jpg"),
+    ];
     for t in &maps {
-        for f in diagnose_normal_map(t).into_iter().chain(diagnose_height_map(t)) {
+        for f in diagnose_normal_map(t)
+            .into_iter()
+            .chain(diagnose_height_map(t))
+        {
             let line = f.to_string();
-            assert!(!line.contains('\n') && (line.starts_with("ok: ") || line.starts_with("warning: ")), "{line}");
+            assert!(
+                !line.contains('\n') && (line.starts_with("ok: ") || line.starts_with("warning: ")),
+                "{line}"
+            );
         }
     }
 }

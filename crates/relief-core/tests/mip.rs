@@ -5,7 +5,9 @@ use relief_core::texture::MipLevel;
 use relief_core::{Texels, TextureRole};
 
 fn lengths(level: &MipLevel) -> Vec<f32> {
-    let Texels::Rgba8(v) = &level.texels else { panic!("8-bit levels expected") };
+    let Texels::Rgba8(v) = &level.texels else {
+        panic!("8-bit levels expected")
+    };
     v.chunks_exact(4)
         .map(|p| {
             let n = glam::Vec3::new(p[0] as f32, p[1] as f32, p[2] as f32) / 255.0 * 2.0 - 1.0;
@@ -22,10 +24,16 @@ fn normal_map_mips_stay_unit_length_and_plain_averages_shrink() {
     for (i, level) in chain.iter().enumerate() {
         assert_eq!(level.width, 256 >> i);
         // 8-bit quantisation alone moves a unit vector's length by up to ~0.007.
-        let worst = lengths(level).iter().map(|l| (l - 1.0).abs()).fold(0.0, f32::max);
+        let worst = lengths(level)
+            .iter()
+            .map(|l| (l - 1.0).abs())
+            .fold(0.0, f32::max);
         assert!(worst < 0.012, "level {i}: |n| off by {worst}");
     }
     let plain = normal.mip_chain(TextureRole::Data);
     let shortest = lengths(&plain[4]).into_iter().fold(1.0, f32::min);
-    assert!(shortest < 0.9, "averaging without renormalising should shorten vectors ({shortest})");
+    assert!(
+        shortest < 0.9,
+        "averaging without renormalising should shorten vectors ({shortest})"
+    );
 }

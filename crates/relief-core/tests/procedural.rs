@@ -5,18 +5,26 @@ use relief_core::{ColorSpace, Texels, Texture};
 
 /// Mean |difference| between column `a` and column `b` of red, over all rows.
 fn column_gap(t: &Texture, a: u32, b: u32) -> f32 {
-    (0..t.height).map(|r| (t.texel_raw(a, r).x - t.texel_raw(b, r).x).abs()).sum::<f32>() / t.height as f32
+    (0..t.height)
+        .map(|r| (t.texel_raw(a, r).x - t.texel_raw(b, r).x).abs())
+        .sum::<f32>()
+        / t.height as f32
 }
 
 fn row_gap(t: &Texture, a: u32, b: u32) -> f32 {
-    (0..t.width).map(|c| (t.texel_raw(c, a).x - t.texel_raw(c, b).x).abs()).sum::<f32>() / t.width as f32
+    (0..t.width)
+        .map(|c| (t.texel_raw(c, a).x - t.texel_raw(c, b).x).abs())
+        .sum::<f32>()
+        / t.width as f32
 }
 
 /// Whether the wrap-around step (last column to first, last row to first) looks like any other
 /// step between neighbours: no larger than the largest step between interior neighbours.
 fn seamless(t: &Texture) -> Result<(), String> {
     let (w, h) = (t.width, t.height);
-    let max_col = (0..w - 1).map(|c| column_gap(t, c, c + 1)).fold(0.0, f32::max);
+    let max_col = (0..w - 1)
+        .map(|c| column_gap(t, c, c + 1))
+        .fold(0.0, f32::max);
     let max_row = (0..h - 1).map(|r| row_gap(t, r, r + 1)).fold(0.0, f32::max);
     let (seam_x, seam_y) = (column_gap(t, w - 1, 0), row_gap(t, h - 1, 0));
     if seam_x > max_col * 1.05 + 1e-4 || seam_y > max_row * 1.05 + 1e-4 {
@@ -34,7 +42,11 @@ fn cropped(t: &Texture, k: u32) -> Texture {
     let mut v = Vec::new();
     for r in 0..h {
         for c in 0..w {
-            v.extend(t.texel_raw(c, r).to_array().map(|x| (x * 65535.0).round() as u16));
+            v.extend(
+                t.texel_raw(c, r)
+                    .to_array()
+                    .map(|x| (x * 65535.0).round() as u16),
+            );
         }
     }
     Texture::from_rgba16(format!("{} cropped", t.name), w, h, v, ColorSpace::Linear).unwrap()
@@ -47,8 +59,14 @@ fn same_seed_same_bytes_other_seed_other_bytes() {
         let b = generate(kind, 96, 42);
         assert_eq!(a, b, "{kind}");
         let c = generate(kind, 96, 43);
-        assert_ne!(a.albedo.texels, c.albedo.texels, "{kind}: seed changes nothing in albedo");
-        assert_ne!(a.height.texels, c.height.texels, "{kind}: seed changes nothing in height");
+        assert_ne!(
+            a.albedo.texels, c.albedo.texels,
+            "{kind}: seed changes nothing in albedo"
+        );
+        assert_ne!(
+            a.height.texels, c.height.texels,
+            "{kind}: seed changes nothing in height"
+        );
     }
 }
 
@@ -62,7 +80,10 @@ fn every_map_tiles_and_the_check_catches_a_seam() {
         // The control: the same map cropped no longer tiles, and the check says so. (Rivet
         // plates are left out: flat steel meets flat steel across almost any cut.)
         if kind != ProceduralKind::Rivets {
-            assert!(seamless(&cropped(&m.height, 23)).is_err(), "{kind}: a cropped map passed as seamless");
+            assert!(
+                seamless(&cropped(&m.height, 23)).is_err(),
+                "{kind}: a cropped map passed as seamless"
+            );
         }
     }
 }
@@ -74,15 +95,30 @@ fn maps_have_the_right_spaces_precision_and_relief() {
         assert_eq!(m.albedo.color_space, ColorSpace::Srgb);
         assert_eq!(m.height.color_space, ColorSpace::Linear);
         assert_eq!(m.normal.color_space, ColorSpace::Linear);
-        assert!(matches!(m.height.texels, Texels::Rgba16(_)), "{kind}: height not 16-bit");
+        assert!(
+            matches!(m.height.texels, Texels::Rgba16(_)),
+            "{kind}: height not 16-bit"
+        );
         let heights: Vec<f32> = (0..128 * 128).map(|i| m.height.texels.raw(i).x).collect();
-        let (lo, hi) = heights.iter().fold((1.0f32, 0.0f32), |(a, b), &h| (a.min(h), b.max(h)));
-        assert!(lo < 0.2 && hi > 0.6, "{kind}: heights {lo}..{hi} are not recessed and raised");
+        let (lo, hi) = heights
+            .iter()
+            .fold((1.0f32, 0.0f32), |(a, b), &h| (a.min(h), b.max(h)));
+        assert!(
+            lo < 0.2 && hi > 0.6,
+            "{kind}: heights {lo}..{hi} are not recessed and raised"
+        );
         // Mortar, grout, gaps and seams are low; most of the surface is not.
         let low = heights.iter().filter(|&&h| h < 0.25).count() as f32 / heights.len() as f32;
-        assert!((0.005..0.4).contains(&low), "{kind}: {low} of the surface is recessed");
+        assert!(
+            (0.005..0.4).contains(&low),
+            "{kind}: {low} of the surface is recessed"
+        );
         let n = m.normal.texel_value(17, 33).truncate() * 2.0 - 1.0;
-        assert!((n.length() - 1.0).abs() < 0.01, "{kind}: normal length {}", n.length());
+        assert!(
+            (n.length() - 1.0).abs() < 0.01,
+            "{kind}: normal length {}",
+            n.length()
+        );
         assert!(m.strength > 0.0);
     }
 }

@@ -14,7 +14,8 @@ fn tmp() -> tempfile::TempDir {
 
 fn save(dir: &Path, name: &str, img: DynamicImage) -> PathBuf {
     let p = dir.join(name);
-    img.save(&p).unwrap_or_else(|e| panic!("writing {}: {e}", p.display()));
+    img.save(&p)
+        .unwrap_or_else(|e| panic!("writing {}: {e}", p.display()));
     p
 }
 
@@ -23,7 +24,10 @@ fn one_line_error(path: &Path, role: TextureRole) -> String {
     let e = Texture::load_for(path, role).expect_err("loading must fail");
     let text = e.to_string();
     assert!(!text.contains('\n'), "not one line: {text:?}");
-    assert!(text.contains(&path.display().to_string()), "does not name the file: {text}");
+    assert!(
+        text.contains(&path.display().to_string()),
+        "does not name the file: {text}"
+    );
     text
 }
 
@@ -32,7 +36,11 @@ fn crc32(bytes: &[u8]) -> u32 {
     for &b in bytes {
         crc ^= b as u32;
         for _ in 0..8 {
-            crc = if crc & 1 != 0 { (crc >> 1) ^ 0xEDB8_8320 } else { crc >> 1 };
+            crc = if crc & 1 != 0 {
+                (crc >> 1) ^ 0xEDB8_8320
+            } else {
+                crc >> 1
+            };
         }
     }
     !crc
@@ -52,7 +60,11 @@ fn png_claiming(w: u32, h: u32) -> Vec<u8> {
     let ihdr = [&w.to_be_bytes()[..], &h.to_be_bytes(), &[8, 6, 0, 0, 0]].concat();
     chunk(&mut png, b"IHDR", &ihdr);
     // zlib header, one empty stored block, Adler-32 of nothing.
-    chunk(&mut png, b"IDAT", &[0x78, 0x01, 0x01, 0x00, 0x00, 0xff, 0xff, 0, 0, 0, 1]);
+    chunk(
+        &mut png,
+        b"IDAT",
+        &[0x78, 0x01, 0x01, 0x00, 0x00, 0xff, 0xff, 0, 0, 0, 1],
+    );
     chunk(&mut png, b"IEND", &[]);
     png
 }
@@ -70,9 +82,15 @@ fn sixteen_bit_grey_and_rgba_keep_every_value() {
     let grey = ImageBuffer::<Luma<u16>, _>::from_raw(4, 2, values.to_vec()).unwrap();
     let p = save(dir.path(), "grey16.png", DynamicImage::ImageLuma16(grey));
     let t = Texture::load_for(&p, TextureRole::Height).unwrap();
-    let Texels::Rgba16(v) = &t.texels else { panic!("16-bit grey loaded as {}-bit", t.texels.bits()) };
+    let Texels::Rgba16(v) = &t.texels else {
+        panic!("16-bit grey loaded as {}-bit", t.texels.bits())
+    };
     for (i, &want) in values.iter().enumerate() {
-        assert_eq!(&v[i * 4..i * 4 + 4], &[want, want, want, 65535], "texel {i}");
+        assert_eq!(
+            &v[i * 4..i * 4 + 4],
+            &[want, want, want, 65535],
+            "texel {i}"
+        );
     }
     assert_eq!(t.texel_raw(1, 0).x, 1.0 / 65535.0);
 
@@ -98,7 +116,9 @@ fn grey_alpha_rgb_tga_and_exr_load() {
 
     let hdr = ImageBuffer::<Rgba<f32>, _>::from_raw(1, 1, vec![2.5, 0.25, 0.0, 1.0]).unwrap();
     let p = dir.path().join("light.exr");
-    DynamicImage::ImageRgba32F(hdr).save_with_format(&p, ImageFormat::OpenExr).unwrap();
+    DynamicImage::ImageRgba32F(hdr)
+        .save_with_format(&p, ImageFormat::OpenExr)
+        .unwrap();
     let t = Texture::load_for(&p, TextureRole::Albedo).unwrap();
     assert_eq!(t.texels, Texels::RgbaF32(vec![2.5, 0.25, 0.0, 1.0]));
     // Floating-point files hold linear values: no sRGB decode even as albedo.
@@ -162,7 +182,10 @@ fn a_text_file_is_not_an_image() {
     let p = dir.path().join("notes.txt");
     std::fs::write(&p, "not an image at all").unwrap();
     let text = one_line_error(&p, TextureRole::Albedo);
-    assert!(text.ends_with("not a PNG, JPEG, TGA, HDR or EXR image"), "{text}");
+    assert!(
+        text.ends_with("not a PNG, JPEG, TGA, HDR or EXR image"),
+        "{text}"
+    );
     let p = dir.path().join("liar.png");
     std::fs::write(&p, "not an image at all").unwrap();
     assert!(one_line_error(&p, TextureRole::Albedo).starts_with("cannot decode texture"));
@@ -171,7 +194,8 @@ fn a_text_file_is_not_an_image() {
 #[test]
 fn a_truncated_png_is_a_decode_error() {
     let dir = tmp();
-    let img = ImageBuffer::<Rgb<u8>, _>::from_fn(64, 64, |x, y| Rgb([(x * 4) as u8, (y * 4) as u8, 7]));
+    let img =
+        ImageBuffer::<Rgb<u8>, _>::from_fn(64, 64, |x, y| Rgb([(x * 4) as u8, (y * 4) as u8, 7]));
     let p = save(dir.path(), "whole.png", DynamicImage::ImageRgb8(img));
     let bytes = std::fs::read(&p).unwrap();
     let cut = dir.path().join("cut.png");
@@ -197,9 +221,20 @@ fn absurd_dimensions_are_refused_before_decoding() {
     std::fs::write(&p, png_claiming(100_000, 100_000)).unwrap();
     let e = Texture::load_for(&p, TextureRole::Albedo).unwrap_err();
     assert!(
-        matches!(e, TextureError::TooLarge { width: 100_000, height: 100_000, max: MAX_DIMENSION, .. }),
+        matches!(
+            e,
+            TextureError::TooLarge {
+                width: 100_000,
+                height: 100_000,
+                max: MAX_DIMENSION,
+                ..
+            }
+        ),
         "{e}"
     );
     let text = one_line_error(&p, TextureRole::Albedo);
-    assert!(text.contains("100000×100000 exceeds the limit of 16384×16384"), "{text}");
+    assert!(
+        text.contains("100000×100000 exceeds the limit of 16384×16384"),
+        "{text}"
+    );
 }

@@ -87,33 +87,40 @@ pub fn normal_to_height(normals: &NormalField, opts: &IntegrateOptions) -> Integ
     let resp = |k: usize, n: usize| {
         let omega = 2.0 * PI * k as f32 / n as f32;
         let omega = if omega > PI { omega - 2.0 * PI } else { omega };
-        if omega.abs() <= FRAC_PI_2 { omega.sin() } else { omega.signum() }
+        if omega.abs() <= FRAC_PI_2 {
+            omega.sin()
+        } else {
+            omega.signum()
+        }
     };
     let rx: Vec<f32> = (0..fw).map(|k| resp(k, fw)).collect();
     // y runs against the row index: d_y = −j·sin(ω_row).
     let ry: Vec<f32> = (0..fh).map(|k| -resp(k, fh)).collect();
     let mut spectrum = vec![Complex32::default(); fw * fh];
-    spectrum.par_chunks_mut(fw).enumerate().for_each(|(ky, row)| {
-        let kyn = (fh - ky) % fh;
-        for (kx, out) in row.iter_mut().enumerate() {
-            let kxn = (fw - kx) % fw;
-            let zk = field[ky * fw + kx];
-            let zn = field[kyn * fw + kxn].conj();
-            let p = (zk + zn) * 0.5;
-            // (zk − zn) / 2j
-            let d = (zk - zn) * 0.5;
-            let q = Complex32::new(d.im, -d.re);
-            let (dx, dy) = (rx[kx], ry[ky]);
-            let den = dx * dx + dy * dy;
-            // conj(j·dx)·P + conj(j·dy)·Q = −j·(dx·P + dy·Q)
-            *out = if den > 1e-12 {
-                let s = (p * dx + q * dy) / den;
-                Complex32::new(s.im, -s.re)
-            } else {
-                Complex32::default()
-            };
-        }
-    });
+    spectrum
+        .par_chunks_mut(fw)
+        .enumerate()
+        .for_each(|(ky, row)| {
+            let kyn = (fh - ky) % fh;
+            for (kx, out) in row.iter_mut().enumerate() {
+                let kxn = (fw - kx) % fw;
+                let zk = field[ky * fw + kx];
+                let zn = field[kyn * fw + kxn].conj();
+                let p = (zk + zn) * 0.5;
+                // (zk − zn) / 2j
+                let d = (zk - zn) * 0.5;
+                let q = Complex32::new(d.im, -d.re);
+                let (dx, dy) = (rx[kx], ry[ky]);
+                let den = dx * dx + dy * dy;
+                // conj(j·dx)·P + conj(j·dy)·Q = −j·(dx·P + dy·Q)
+                *out = if den > 1e-12 {
+                    let s = (p * dx + q * dy) / den;
+                    Complex32::new(s.im, -s.re)
+                } else {
+                    Complex32::default()
+                };
+            }
+        });
     drop(field);
     fft2(&mut spectrum, fw, fh, &mut planner, FftDirection::Inverse);
 
@@ -124,11 +131,18 @@ pub fn normal_to_height(normals: &NormalField, opts: &IntegrateOptions) -> Integ
             *v = spectrum[r * fw + c].re * scale;
         }
     });
-    let mut height = HeightField { width: normals.width, height: normals.height, data };
+    let mut height = HeightField {
+        width: normals.width,
+        height: normals.height,
+        data,
+    };
     let (lo, hi) = height.range();
     let strength = hi - lo;
     let inv = if strength > 1e-9 { 1.0 / strength } else { 0.0 };
-    height.data.par_iter_mut().for_each(|v| *v = (*v - lo) * inv);
+    height
+        .data
+        .par_iter_mut()
+        .for_each(|v| *v = (*v - lo) * inv);
     IntegratedHeight { height, strength }
 }
 
@@ -161,15 +175,17 @@ fn fft_lines(buf: &mut [Complex32], len: usize, plan: &Arc<dyn Fft<f32>>) {
 fn transpose(src: &[Complex32], w: usize, h: usize) -> Vec<Complex32> {
     const TILE: usize = 64;
     let mut out = vec![Complex32::default(); w * h];
-    out.par_chunks_mut(TILE * h).enumerate().for_each(|(t, band)| {
-        let c0 = t * TILE;
-        let cols = band.len() / h;
-        for r in 0..h {
-            let src_row = &src[r * w + c0..r * w + c0 + cols];
-            for (dc, &v) in src_row.iter().enumerate() {
-                band[dc * h + r] = v;
+    out.par_chunks_mut(TILE * h)
+        .enumerate()
+        .for_each(|(t, band)| {
+            let c0 = t * TILE;
+            let cols = band.len() / h;
+            for r in 0..h {
+                let src_row = &src[r * w + c0..r * w + c0 + cols];
+                for (dc, &v) in src_row.iter().enumerate() {
+                    band[dc * h + r] = v;
+                }
             }
-        }
-    });
+        });
     out
 }

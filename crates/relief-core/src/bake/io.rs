@@ -11,7 +11,7 @@ use super::{
     normal_to_height,
 };
 use crate::material::{Channel, HeightKind};
-use crate::texture::{Texture, TextureError, TextureRole, encode_png16, encode_png8};
+use crate::texture::{Texture, TextureError, TextureRole, encode_png8, encode_png16};
 
 #[derive(Debug, Error)]
 pub enum BakeError {
@@ -20,9 +20,15 @@ pub enum BakeError {
     #[error("refusing to overwrite the input {path} with the output")]
     SameFile { path: String },
     #[error("cannot encode {path} as PNG: {source}")]
-    Encode { path: String, source: image::ImageError },
+    Encode {
+        path: String,
+        source: image::ImageError,
+    },
     #[error("cannot write {path}: {source}")]
-    Write { path: String, source: std::io::Error },
+    Write {
+        path: String,
+        source: std::io::Error,
+    },
 }
 
 /// What a bake turns into what.
@@ -59,7 +65,9 @@ impl BakeStage {
 /// Refuses an output that is the input file (by any path that leads to it).
 pub fn check_output(input: &Path, output: &Path) -> Result<(), BakeError> {
     if crate::files::same_file(input, output) {
-        return Err(BakeError::SameFile { path: output.display().to_string() });
+        return Err(BakeError::SameFile {
+            path: output.display().to_string(),
+        });
     }
     Ok(())
 }
@@ -70,16 +78,28 @@ pub fn load_height(path: &Path) -> Result<HeightField, BakeError> {
     // Grey files, the usual height maps, skip the widening to RGBA.
     let (w, h) = (img.width(), img.height());
     let data: Vec<f32> = match img {
-        image::DynamicImage::ImageLuma8(g) => g.into_raw().par_iter().map(|&v| v as f32 / 255.0).collect(),
-        image::DynamicImage::ImageLuma16(g) => {
-            g.into_raw().par_iter().map(|&v| v as f32 / 65535.0).collect()
+        image::DynamicImage::ImageLuma8(g) => {
+            g.into_raw().par_iter().map(|&v| v as f32 / 255.0).collect()
         }
+        image::DynamicImage::ImageLuma16(g) => g
+            .into_raw()
+            .par_iter()
+            .map(|&v| v as f32 / 65535.0)
+            .collect(),
         other => {
             let t = Texture::from_image(other, shown, TextureRole::Height.color_space())?;
-            return Ok(HeightField::from_texture(&t, HeightKind::Height, Channel::R));
+            return Ok(HeightField::from_texture(
+                &t,
+                HeightKind::Height,
+                Channel::R,
+            ));
         }
     };
-    Ok(HeightField { width: w, height: h, data })
+    Ok(HeightField {
+        width: w,
+        height: h,
+        data,
+    })
 }
 
 /// A normal map file's stored vectors.
@@ -94,7 +114,10 @@ pub fn encode_normals(n: &NormalField, bits: BitDepth, shown: &str) -> Result<Ve
         BitDepth::Eight => encode_png8(&n.encode_rgb8(), n.width, n.height, 3),
         BitDepth::Sixteen => encode_png16(&n.encode_rgb16(), n.width, n.height, 3),
     };
-    r.map_err(|source| BakeError::Encode { path: shown.to_owned(), source })
+    r.map_err(|source| BakeError::Encode {
+        path: shown.to_owned(),
+        source,
+    })
 }
 
 /// PNG bytes of a height field: grey, 8 or 16 bits, clamped to [0, 1].
@@ -109,13 +132,18 @@ pub fn encode_height(h: &HeightField, bits: BitDepth, shown: &str) -> Result<Vec
             encode_png16(&v, h.width, h.height, 1)
         }
     };
-    r.map_err(|source| BakeError::Encode { path: shown.to_owned(), source })
+    r.map_err(|source| BakeError::Encode {
+        path: shown.to_owned(),
+        source,
+    })
 }
 
 /// Writes `bytes` atomically (temporary file in the same folder, then rename).
 pub fn write_output(path: &Path, bytes: &[u8]) -> Result<(), BakeError> {
-    crate::files::write_atomic(path, bytes)
-        .map_err(|source| BakeError::Write { path: path.display().to_string(), source })
+    crate::files::write_atomic(path, bytes).map_err(|source| BakeError::Write {
+        path: path.display().to_string(),
+        source,
+    })
 }
 
 /// What [`bake_file`] did.
@@ -143,7 +171,10 @@ pub fn bake_file(
         stage(BakeStage::Bake);
         let integrated = normal_to_height(
             &normals,
-            &IntegrateOptions { convention: opts.bake.convention, wrap: opts.bake.wrap },
+            &IntegrateOptions {
+                convention: opts.bake.convention,
+                wrap: opts.bake.wrap,
+            },
         );
         let mut height = integrated.height;
         if opts.bake.invert {
@@ -161,7 +192,11 @@ pub fn bake_file(
         stage(BakeStage::Bake);
         let normals = height_to_normal(&height, &opts.bake);
         stage(BakeStage::Encode);
-        let report = BakeReport { width: normals.width, height: normals.height, strength: None };
+        let report = BakeReport {
+            width: normals.width,
+            height: normals.height,
+            strength: None,
+        };
         (encode_normals(&normals, opts.bits, &shown)?, report)
     };
     stage(BakeStage::Write);

@@ -16,7 +16,13 @@ use crate::material::NormalConvention;
 /// `∂h/∂x = (h[r][c+1] − h[r][c−1]) / 2` and `∂h/∂y = (h[r−1][c] − h[r+1][c]) / 2`, row `r − 1`
 /// being the one above.
 pub fn height_to_normal(height: &HeightField, opts: &BakeOptions) -> NormalField {
-    let mut out = NormalField { width: 0, height: 0, x: Vec::new(), y: Vec::new(), z: Vec::new() };
+    let mut out = NormalField {
+        width: 0,
+        height: 0,
+        x: Vec::new(),
+        y: Vec::new(),
+        z: Vec::new(),
+    };
     height_to_normal_into(height, opts, &mut out);
     out
 }
@@ -32,7 +38,11 @@ pub fn height_to_normal_into(height: &HeightField, opts: &BakeOptions, out: &mut
     }
     (out.width, out.height) = (height.width, height.height);
     let NormalField { x, y, z, .. } = out;
-    let s = if opts.invert { -opts.strength } else { opts.strength };
+    let s = if opts.invert {
+        -opts.strength
+    } else {
+        opts.strength
+    };
     let params = Params {
         weights: opts.kernel.weights(),
         sx: -s,
@@ -101,7 +111,12 @@ fn bake_row(
     let w = mid.len();
     let edge = |c: usize, ox: &mut [f32], oy: &mut [f32], oz: &mut [f32]| {
         let (l, r) = neighbours(c, w, p.wrap);
-        let t = texel((up[l], up[c], up[r]), (mid[l], mid[r]), (down[l], down[c], down[r]), p);
+        let t = texel(
+            (up[l], up[c], up[r]),
+            (mid[l], mid[r]),
+            (down[l], down[c], down[r]),
+            p,
+        );
         (ox[c], oy[c], oz[c]) = t;
     };
     if w < 3 {
@@ -142,35 +157,72 @@ mod tests {
     #[test]
     fn every_kernel_reads_a_ramp_exactly_in_both_conventions() {
         for kernel in [Kernel::Central, Kernel::Sobel, Kernel::Scharr] {
-            let opts = BakeOptions { strength: 2.0, kernel, wrap: Wrap::Clamp, ..Default::default() };
+            let opts = BakeOptions {
+                strength: 2.0,
+                kernel,
+                wrap: Wrap::Clamp,
+                ..Default::default()
+            };
             let n = height_to_normal(&ramp(7, 5, 0.1, 0.05), &opts);
             let want = Vec3::new(-0.2, -0.1, 1.0).normalize();
-            assert!(n.get(3, 2).abs_diff_eq(want, 1e-6), "{kernel}: {}", n.get(3, 2));
+            assert!(
+                n.get(3, 2).abs_diff_eq(want, 1e-6),
+                "{kernel}: {}",
+                n.get(3, 2)
+            );
             let dx = height_to_normal(
                 &ramp(7, 5, 0.1, 0.05),
-                &BakeOptions { convention: NormalConvention::DirectX, ..opts },
+                &BakeOptions {
+                    convention: NormalConvention::DirectX,
+                    ..opts
+                },
             );
-            assert!(dx.get(3, 2).abs_diff_eq(want * Vec3::new(1.0, -1.0, 1.0), 1e-6));
-            let inv = height_to_normal(&ramp(7, 5, 0.1, 0.05), &BakeOptions { invert: true, ..opts });
-            assert!(inv.get(3, 2).abs_diff_eq(want * Vec3::new(-1.0, -1.0, 1.0), 1e-6));
+            assert!(
+                dx.get(3, 2)
+                    .abs_diff_eq(want * Vec3::new(1.0, -1.0, 1.0), 1e-6)
+            );
+            let inv = height_to_normal(
+                &ramp(7, 5, 0.1, 0.05),
+                &BakeOptions {
+                    invert: true,
+                    ..opts
+                },
+            );
+            assert!(
+                inv.get(3, 2)
+                    .abs_diff_eq(want * Vec3::new(-1.0, -1.0, 1.0), 1e-6)
+            );
         }
     }
 
     #[test]
     fn wrap_decides_the_edges() {
         let f = ramp(4, 3, 0.25, 0.0);
-        let opts = BakeOptions { wrap: Wrap::Repeat, ..Default::default() };
+        let opts = BakeOptions {
+            wrap: Wrap::Repeat,
+            ..Default::default()
+        };
         // Repeat: column 0's left neighbour is column 3 (0.75): a steep step down to the right.
         let rep = height_to_normal(&f, &opts).get(0, 1);
         assert!((rep.x / rep.z - (0.75 - 0.25) / 2.0).abs() < 1e-6, "{rep}");
-        let cl = height_to_normal(&f, &BakeOptions { wrap: Wrap::Clamp, ..opts }).get(0, 1);
+        let cl = height_to_normal(
+            &f,
+            &BakeOptions {
+                wrap: Wrap::Clamp,
+                ..opts
+            },
+        )
+        .get(0, 1);
         assert!((cl.x / cl.z + 0.25 / 2.0).abs() < 1e-6, "{cl}");
     }
 
     #[test]
     fn tiny_images_bake_without_panicking() {
         for (w, h) in [(1, 1), (2, 1), (1, 3), (2, 2)] {
-            let n = height_to_normal(&HeightField::from_fn(w, h, |c, _| c as f32), &BakeOptions::default());
+            let n = height_to_normal(
+                &HeightField::from_fn(w, h, |c, _| c as f32),
+                &BakeOptions::default(),
+            );
             assert_eq!(n.x.len(), (w * h) as usize);
             assert!(n.z.iter().all(|z| z.is_finite() && *z > 0.0));
         }

@@ -45,7 +45,11 @@ impl HeightField {
     pub fn new(width: u32, height: u32, data: Vec<f32>) -> Result<Self, TextureError> {
         let expected = width as usize * height as usize;
         if width == 0 || height == 0 {
-            return Err(TextureError::Empty { name: "height field".into(), width, height });
+            return Err(TextureError::Empty {
+                name: "height field".into(),
+                width,
+                height,
+            });
         }
         if data.len() != expected {
             return Err(TextureError::Size {
@@ -56,18 +60,28 @@ impl HeightField {
                 expected,
             });
         }
-        Ok(Self { width, height, data })
+        Ok(Self {
+            width,
+            height,
+            data,
+        })
     }
 
     /// Evaluates `f(column, row)` at every texel, rows in parallel.
     pub fn from_fn(width: u32, height: u32, f: impl Fn(u32, u32) -> f32 + Sync) -> Self {
         let mut data = vec![0.0; width as usize * height as usize];
-        data.par_chunks_mut(width.max(1) as usize).enumerate().for_each(|(r, row)| {
-            for (c, v) in row.iter_mut().enumerate() {
-                *v = f(c as u32, r as u32);
-            }
-        });
-        Self { width, height, data }
+        data.par_chunks_mut(width.max(1) as usize)
+            .enumerate()
+            .for_each(|(r, row)| {
+                for (c, v) in row.iter_mut().enumerate() {
+                    *v = f(c as u32, r as u32);
+                }
+            });
+        Self {
+            width,
+            height,
+            data,
+        }
     }
 
     /// Heights as a shader reads them from `texture` (see [`height_value`]): grey files, whose
@@ -75,12 +89,18 @@ impl HeightField {
     pub fn from_texture(texture: &Texture, kind: HeightKind, channel: Channel) -> Self {
         let (w, h) = (texture.width, texture.height);
         let mut data = vec![0.0; w as usize * h as usize];
-        data.par_chunks_mut(w as usize).enumerate().for_each(|(r, row)| {
-            for (c, v) in row.iter_mut().enumerate() {
-                *v = height_value(texture.texel_value(c as u32, r as u32), kind, channel);
-            }
-        });
-        Self { width: w, height: h, data }
+        data.par_chunks_mut(w as usize)
+            .enumerate()
+            .for_each(|(r, row)| {
+                for (c, v) in row.iter_mut().enumerate() {
+                    *v = height_value(texture.texel_value(c as u32, r as u32), kind, channel);
+                }
+            });
+        Self {
+            width: w,
+            height: h,
+            data,
+        }
     }
 
     #[inline]
@@ -92,8 +112,14 @@ impl HeightField {
     pub fn range(&self) -> (f32, f32) {
         self.data
             .par_iter()
-            .fold(|| (f32::INFINITY, f32::NEG_INFINITY), |(lo, hi), &v| (lo.min(v), hi.max(v)))
-            .reduce(|| (f32::INFINITY, f32::NEG_INFINITY), |a, b| (a.0.min(b.0), a.1.max(b.1)))
+            .fold(
+                || (f32::INFINITY, f32::NEG_INFINITY),
+                |(lo, hi), &v| (lo.min(v), hi.max(v)),
+            )
+            .reduce(
+                || (f32::INFINITY, f32::NEG_INFINITY),
+                |a, b| (a.0.min(b.0), a.1.max(b.1)),
+            )
     }
 
     /// A grey, linear texture of the heights clamped to [0, 1].
@@ -146,11 +172,21 @@ impl NormalField {
     pub fn from_texture(texture: &Texture) -> Self {
         let n = texture.width as usize * texture.height as usize;
         let (mut x, mut y, mut z) = (vec![0.0; n], vec![0.0; n], vec![0.0; n]);
-        x.par_iter_mut().zip(&mut y).zip(&mut z).enumerate().for_each(|(i, ((x, y), z))| {
-            let t = texture.texels.raw(i) * 2.0 - 1.0;
-            (*x, *y, *z) = (t.x, t.y, t.z);
-        });
-        Self { width: texture.width, height: texture.height, x, y, z }
+        x.par_iter_mut()
+            .zip(&mut y)
+            .zip(&mut z)
+            .enumerate()
+            .for_each(|(i, ((x, y), z))| {
+                let t = texture.texels.raw(i) * 2.0 - 1.0;
+                (*x, *y, *z) = (t.x, t.y, t.z);
+            });
+        Self {
+            width: texture.width,
+            height: texture.height,
+            x,
+            y,
+            z,
+        }
     }
 
     /// Interleaved RGB samples of the encoded normals (`n · 0.5 + 0.5`), rows in parallel.
@@ -180,12 +216,17 @@ impl NormalField {
     /// A linear RGBA texture of the encoded normals.
     pub fn to_texture(&self, name: impl Into<String>, bits: BitDepth) -> Texture {
         let widen = |rgb: &[u8]| -> Vec<u8> {
-            rgb.chunks_exact(3).flat_map(|p| [p[0], p[1], p[2], 255]).collect()
+            rgb.chunks_exact(3)
+                .flat_map(|p| [p[0], p[1], p[2], 255])
+                .collect()
         };
         let texels = match bits {
             BitDepth::Eight => Texels::Rgba8(widen(&self.encode_rgb8())),
             BitDepth::Sixteen => Texels::Rgba16(
-                self.encode_rgb16().chunks_exact(3).flat_map(|p| [p[0], p[1], p[2], 65535]).collect(),
+                self.encode_rgb16()
+                    .chunks_exact(3)
+                    .flat_map(|p| [p[0], p[1], p[2], 65535])
+                    .collect(),
             ),
         };
         Texture::from_texels(name, self.width, self.height, texels, ColorSpace::Linear)
@@ -284,7 +325,11 @@ impl FromStr for Kernel {
             "central" => Ok(Self::Central),
             "sobel" => Ok(Self::Sobel),
             "scharr" => Ok(Self::Scharr),
-            _ => Err(ParseNameError { what: "kernel", found: s.into(), expected: "central, sobel, scharr" }),
+            _ => Err(ParseNameError {
+                what: "kernel",
+                found: s.into(),
+                expected: "central, sobel, scharr",
+            }),
         }
     }
 }
@@ -295,7 +340,11 @@ impl FromStr for Wrap {
         match s.to_ascii_lowercase().as_str() {
             "repeat" => Ok(Self::Repeat),
             "clamp" => Ok(Self::Clamp),
-            _ => Err(ParseNameError { what: "wrap mode", found: s.into(), expected: "repeat, clamp" }),
+            _ => Err(ParseNameError {
+                what: "wrap mode",
+                found: s.into(),
+                expected: "repeat, clamp",
+            }),
         }
     }
 }
@@ -317,7 +366,11 @@ pub fn parse_convention(s: &str) -> Result<NormalConvention, ParseNameError> {
     match s.to_ascii_lowercase().as_str() {
         "gl" | "opengl" => Ok(NormalConvention::OpenGl),
         "dx" | "directx" => Ok(NormalConvention::DirectX),
-        _ => Err(ParseNameError { what: "normal convention", found: s.into(), expected: "gl, dx" }),
+        _ => Err(ParseNameError {
+            what: "normal convention",
+            found: s.into(),
+            expected: "gl, dx",
+        }),
     }
 }
 

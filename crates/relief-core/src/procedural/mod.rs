@@ -10,14 +10,17 @@ pub mod noise;
 mod patterns;
 
 use std::fmt;
+use std::path::{Path, PathBuf};
 use std::str::FromStr;
 
 use glam::{Vec2, Vec3};
 use rayon::prelude::*;
 
-use crate::bake::{BakeOptions, BitDepth, HeightField, Kernel, ParseNameError, Wrap, height_to_normal};
+use crate::bake::{
+    BakeOptions, BitDepth, HeightField, Kernel, ParseNameError, Wrap, height_to_normal,
+};
 use crate::shading::linear_to_srgb;
-use crate::texture::{ColorSpace, Texels, Texture};
+use crate::texture::{ColorSpace, PngLayout, Texels, Texture, TextureError};
 
 /// The patterns relief can generate.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
@@ -64,13 +67,14 @@ impl fmt::Display for ProceduralKind {
 impl FromStr for ProceduralKind {
     type Err = ParseNameError;
     fn from_str(s: &str) -> Result<Self, Self::Err> {
-        Self::ALL.into_iter().find(|k| k.name().eq_ignore_ascii_case(s)).ok_or_else(|| {
-            ParseNameError {
+        Self::ALL
+            .into_iter()
+            .find(|k| k.name().eq_ignore_ascii_case(s))
+            .ok_or_else(|| ParseNameError {
                 what: "procedural material",
                 found: s.into(),
                 expected: "bricks, tiles, cobblestones, rivets",
-            }
-        })
+            })
     }
 }
 
@@ -98,7 +102,10 @@ pub fn generate(kind: ProceduralKind, size: u32, seed: u64) -> ProceduralMateria
     let size = size.max(1);
     let n = size as usize * size as usize;
     let sample = |c: u32, r: u32| {
-        let p = Vec2::new((c as f32 + 0.5) / size as f32, (r as f32 + 0.5) / size as f32);
+        let p = Vec2::new(
+            (c as f32 + 0.5) / size as f32,
+            (r as f32 + 0.5) / size as f32,
+        );
         match kind {
             ProceduralKind::Bricks => patterns::bricks(p, seed),
             ProceduralKind::Tiles => patterns::tiles(p, seed),
@@ -108,27 +115,57 @@ pub fn generate(kind: ProceduralKind, size: u32, seed: u64) -> ProceduralMateria
     };
     let mut heights = vec![0.0f32; n];
     let mut albedo = vec![0u8; n * 4];
-    heights.par_chunks_mut(size as usize).zip(albedo.par_chunks_mut(size as usize * 4)).enumerate().for_each(
-        |(r, (hrow, arow))| {
+    heights
+        .par_chunks_mut(size as usize)
+        .zip(albedo.par_chunks_mut(size as usize * 4))
+        .enumerate()
+        .for_each(|(r, (hrow, arow))| {
             for (c, (h, a)) in hrow.iter_mut().zip(arow.chunks_exact_mut(4)).enumerate() {
                 let s = sample(c as u32, r as u32);
                 *h = s.height.clamp(0.0, 1.0);
                 let q = |x: f32| (linear_to_srgb(x) * 255.0).round() as u8;
                 a.copy_from_slice(&[q(s.albedo.x), q(s.albedo.y), q(s.albedo.z), 255]);
             }
-        },
-    );
-    let field = HeightField { width: size, height: size, data: heights };
+        });
+    let field = HeightField {
+        width: size,
+        height: size,
+        data: heights,
+    };
     let strength = kind.depth() * size as f32;
-    let opts = BakeOptions { strength, kernel: Kernel::Central, wrap: Wrap::Repeat, ..Default::default() };
+    let opts = BakeOptions {
+        strength,
+        kernel: Kernel::Central,
+        wrap: Wrap::Repeat,
+        ..Default::default()
+    };
     let normals = height_to_normal(&field, &opts);
     let name = |map: &str| format!("{}-{size}-{seed}-{map}", kind.name());
-    let albedo = Texture::from_texels(name("albedo"), size, size, Texels::Rgba8(albedo), ColorSpace::Srgb)
-        .expect("size × size RGBA");
+    let albedo = Texture::from_texels(
+        name("albedo"),
+        size,
+        size,
+        Texels::Rgba8(albedo),
+        ColorSpace::Srgb,
+    )
+    .expect("size × size RGBA");
     ProceduralMaterial {
         albedo,
         height: field.to_texture(name("height"), BitDepth::Sixteen),
         normal: normals.to_texture(name("normal"), BitDepth::Eight),
         strength,
+    }
+}
+
+impl ProceduralMaterial {
+    /// Writes `NAME_albedo.png` (sRGB RGB8), `NAME_height.png` (grey 16-bit) and
+    /// `NAME_normal.png` (RGB8) into `dir`, each atomically; returns the paths.
+    pub fn save(&self, dir: &Path, name: &str) -> Result<[PathBuf; 3], TextureError> {
+        let path = |map: &str| dir.join(format!("{name}_{map}.png"));
+        let paths = [path("albedo"), path("height"), path("normal")];
+        self.albedo.save_png(&paths[0], PngLayout::Rgb)?;
+        self.height.save_png(&paths[1], PngLayout::Grey)?;
+        self.normal.save_png(&paths[2], PngLayout::Rgb)?;
+        Ok(paths)
     }
 }

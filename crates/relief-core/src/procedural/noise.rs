@@ -34,7 +34,12 @@ pub fn value_noise(p: Vec2, periods: (u32, u32), seed: u64, salt: u64) -> f32 {
     let (fx, fy) = (quintic(x - x0), quintic(y - y0));
     let (ix, iy) = (x0 as i64, y0 as i64);
     let at = |dx: i64, dy: i64| {
-        hash2((ix + dx).rem_euclid(px), (iy + dy).rem_euclid(py), seed, salt)
+        hash2(
+            (ix + dx).rem_euclid(px),
+            (iy + dy).rem_euclid(py),
+            seed,
+            salt,
+        )
     };
     let top = at(0, 0) + (at(1, 0) - at(0, 0)) * fx;
     let bottom = at(0, 1) + (at(1, 1) - at(0, 1)) * fx;
@@ -79,9 +84,15 @@ pub fn voronoi(p: Vec2, cells: u32, jitter: f32, seed: u64) -> VoronoiHit {
     let site = |cx: i64, cy: i64| {
         let (wx, wy) = (cx.rem_euclid(n), cy.rem_euclid(n));
         let j = Vec2::new(hash2(wx, wy, seed, 11), hash2(wx, wy, seed, 12)) - 0.5;
-        ((Vec2::new(wx as f32, wy as f32) + 0.5 + j * jitter) * size, (wx, wy))
+        (
+            (Vec2::new(wx as f32, wy as f32) + 0.5 + j * jitter) * size,
+            (wx, wy),
+        )
     };
-    let (gx, gy) = ((p.x * n as f32).floor() as i64, (p.y * n as f32).floor() as i64);
+    let (gx, gy) = (
+        (p.x * n as f32).floor() as i64,
+        (p.y * n as f32).floor() as i64,
+    );
     let mut sites = [(Vec2::ZERO, (0, 0)); 25];
     let mut k = 0;
     for dy in -2..=2 {
@@ -111,7 +122,11 @@ pub fn voronoi(p: Vec2, cells: u32, jitter: f32, seed: u64) -> VoronoiHit {
             border = border.min((a + *b).dot(ab) * 0.5 / len);
         }
     }
-    VoronoiHit { cell: sites[best].1, f1: best_d.sqrt(), border }
+    VoronoiHit {
+        cell: sites[best].1,
+        f1: best_d.sqrt(),
+        border,
+    }
 }
 
 #[cfg(test)]
@@ -141,7 +156,12 @@ mod tests {
         for i in 1..2000 {
             let h = voronoi(Vec2::new(i as f32 / 2000.0, 0.5), 6, 0.8, 3);
             if h.cell != last.cell {
-                assert!(h.border < 2e-3 && last.border < 2e-3, "{} {}", h.border, last.border);
+                assert!(
+                    h.border < 2e-3 && last.border < 2e-3,
+                    "{} {}",
+                    h.border,
+                    last.border
+                );
             }
             last = h;
         }

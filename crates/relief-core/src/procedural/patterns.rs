@@ -63,7 +63,10 @@ pub(super) fn bricks(p: Vec2, seed: u64) -> Sample {
     let mortar_h = 0.06 + 0.10 * grain;
     let mortar_c = srgb(152, 146, 134) * (0.8 + 0.35 * fine);
     if inside <= 0.0 {
-        return Sample { height: mortar_h, albedo: mortar_c };
+        return Sample {
+            height: mortar_h,
+            albedo: mortar_c,
+        };
     }
     // Chips: where noise runs low near an edge the brick is broken away.
     let chip = smoothstep(0.25, 0.4, fbm(p, 32, 3, seed, 50) + inside * 18.0);
@@ -92,7 +95,10 @@ pub(super) fn tiles(p: Vec2, seed: u64) -> Sample {
     const N: i64 = 4;
     const GROUT: f32 = 0.004;
     let g = p * N as f32;
-    let id = ((g.x.floor() as i64).rem_euclid(N), (g.y.floor() as i64).rem_euclid(N));
+    let id = (
+        (g.x.floor() as i64).rem_euclid(N),
+        (g.y.floor() as i64).rem_euclid(N),
+    );
     let local = (g - g.floor() - 0.5) / N as f32;
     let half = Vec2::splat(0.5 / N as f32 - GROUT);
     let inside = -rounded_box(local, half, 0.006);
@@ -101,17 +107,32 @@ pub(super) fn tiles(p: Vec2, seed: u64) -> Sample {
     let grout_c = srgb(120, 118, 112) * (0.85 + 0.3 * value_noise(p, (200, 200), seed, 71));
     let grout_h = 0.1 + 0.05 * mottle;
     if inside <= 0.0 {
-        return Sample { height: grout_h, albedo: grout_c };
+        return Sample {
+            height: grout_h,
+            albedo: grout_c,
+        };
     }
     let profile = rounded_edge(inside, 0.008);
     // Tiles sit slightly unevenly in their bed: a tiny random slope per tile.
     let lean = Vec2::new(rnd(2) - 0.5, rnd(3) - 0.5) * 0.25;
     let top = 0.9 + lean.dot(local * N as f32) * 0.2 + 0.015 * (mottle - 0.5);
-    let palette = [srgb(222, 216, 200), srgb(206, 212, 214), srgb(230, 224, 212), srgb(64, 96, 122)];
+    let palette = [
+        srgb(222, 216, 200),
+        srgb(206, 212, 214),
+        srgb(230, 224, 212),
+        srgb(64, 96, 122),
+    ];
     // Mostly pale tiles, one in eight the dark accent.
-    let colour = if rnd(4) < 0.125 { palette[3] } else { pick(&palette[..3], rnd(5)) };
+    let colour = if rnd(4) < 0.125 {
+        palette[3]
+    } else {
+        pick(&palette[..3], rnd(5))
+    };
     let albedo = colour * (0.94 + 0.12 * mottle) * (0.85 + 0.15 * profile);
-    Sample { height: grout_h + (top - grout_h) * profile, albedo: grout_c.lerp(albedo, profile.sqrt()) }
+    Sample {
+        height: grout_h + (top - grout_h) * profile,
+        albedo: grout_c.lerp(albedo, profile.sqrt()),
+    }
 }
 
 pub(super) fn cobblestones(p: Vec2, seed: u64) -> Sample {
@@ -125,7 +146,10 @@ pub(super) fn cobblestones(p: Vec2, seed: u64) -> Sample {
     let dirt_c = srgb(92, 78, 62) * (0.7 + 0.5 * grain);
     let inside = hit.border - GAP - 0.004 * (rnd(2) - 0.5);
     if inside <= 0.0 {
-        return Sample { height: dirt_h, albedo: dirt_c };
+        return Sample {
+            height: dirt_h,
+            albedo: dirt_c,
+        };
     }
     // Worn cobbles are pillow-shaped: a rounded rim, and a paraboloid over the site distance
     // (smooth inside the cell, unlike the border distance, whose ridges would show as creases).
@@ -135,7 +159,13 @@ pub(super) fn cobblestones(p: Vec2, seed: u64) -> Sample {
     let top = 0.62 + 0.25 * crown + 0.16 * (rnd(3) - 0.5) + 0.08 * (grain - 0.5);
     let dome = rim;
     let height = dirt_h + (top - dirt_h) * dome;
-    let palette = [srgb(128, 124, 118), srgb(146, 136, 120), srgb(104, 102, 100), srgb(156, 146, 128), srgb(120, 110, 98)];
+    let palette = [
+        srgb(128, 124, 118),
+        srgb(146, 136, 120),
+        srgb(104, 102, 100),
+        srgb(156, 146, 128),
+        srgb(120, 110, 98),
+    ];
     let base = pick(&palette, rnd(4)) * (0.85 + 0.3 * rnd(5));
     let veins = 0.85 + 0.3 * fbm(p * 1.0, 40, 3, seed, 83);
     let albedo = dirt_c.lerp(base * veins, smoothstep(0.0, 0.35, dome)) * (0.75 + 0.25 * dome);
@@ -149,7 +179,10 @@ pub(super) fn rivets(p: Vec2, seed: u64) -> Sample {
     const INSET: f32 = 0.022;
     const PER_SIDE: i64 = 8;
     let g = p * PANELS as f32;
-    let id = ((g.x.floor() as i64).rem_euclid(PANELS), (g.y.floor() as i64).rem_euclid(PANELS));
+    let id = (
+        (g.x.floor() as i64).rem_euclid(PANELS),
+        (g.y.floor() as i64).rem_euclid(PANELS),
+    );
     let local = (g - g.floor()) / PANELS as f32; // [0, 1/PANELS)² within the panel
     let panel = 1.0 / PANELS as f32;
     let rnd = |salt| hash2(id.0, id.1, seed, salt);
@@ -157,13 +190,17 @@ pub(super) fn rivets(p: Vec2, seed: u64) -> Sample {
     // Brushed steel: streaks along u, fine across v, with a per-panel brushing direction.
     let along_v = rnd(2) < 0.5;
     let bp = if along_v { Vec2::new(p.y, p.x) } else { p };
-    let brush = 0.6 * value_noise(bp, (4, 700), seed, 90) + 0.4 * value_noise(bp, (12, 300), seed, 91);
+    let brush =
+        0.6 * value_noise(bp, (4, 700), seed, 90) + 0.4 * value_noise(bp, (12, 300), seed, 91);
     let plate_h = 0.3 + 0.012 * (brush - 0.5);
     let tint = 0.92 + 0.12 * rnd(3);
     let steel = srgb(150, 154, 158) * tint * (0.88 + 0.24 * brush);
 
     // Seams between panels: a narrow groove with rounded shoulders.
-    let edge = local.x.min(panel - local.x).min(local.y.min(panel - local.y));
+    let edge = local
+        .x
+        .min(panel - local.x)
+        .min(local.y.min(panel - local.y));
     let groove = rounded_edge(edge - SEAM, 0.004);
     let mut height = 0.05 + (plate_h - 0.05) * groove;
     let mut albedo = steel * (0.45 + 0.55 * groove);

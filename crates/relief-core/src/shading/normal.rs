@@ -32,7 +32,11 @@ pub fn decode_normal(
     y *= strength;
     let n = Vec3::new(x, y, z);
     let len2 = n.length_squared();
-    if len2 > 1e-12 { n / len2.sqrt() } else { Vec3::Z }
+    if len2 > 1e-12 {
+        n / len2.sqrt()
+    } else {
+        Vec3::Z
+    }
 }
 
 /// The inverse of [`decode_normal`] at strength 1 for [`NormalEncoding::Xyz`]: a unit normal in
@@ -101,7 +105,10 @@ mod tests {
         let n = decode_normal(t, GL, NormalEncoding::Xyz, 2.0);
         assert!((n.length() - 1.0).abs() < 1e-6);
         assert!((n.x / n.z - 2.0).abs() < 1e-5, "{n}");
-        assert_eq!(decode_normal(Vec4::new(0.5, 0.5, 0.5, 1.0), GL, NormalEncoding::Xyz, 1.0), Vec3::Z);
+        assert_eq!(
+            decode_normal(Vec4::new(0.5, 0.5, 0.5, 1.0), GL, NormalEncoding::Xyz, 1.0),
+            Vec3::Z
+        );
     }
 
     #[test]

@@ -61,10 +61,32 @@ impl Texture {
 /// messages.
 pub fn decode_file(path: &Path) -> Result<(DynamicImage, String), TextureError> {
     let shown = path.display().to_string();
-    let bytes =
-        std::fs::read(path).map_err(|source| TextureError::Io { path: shown.clone(), source })?;
+    let bytes = std::fs::read(path).map_err(|source| TextureError::Io {
+        path: shown.clone(),
+        source,
+    })?;
     let img = decode_limited(&bytes, path, &shown)?;
     Ok((img, shown))
+}
+
+/// Width and height from the file's header alone, without decoding it.
+pub fn dimensions(path: &Path) -> Result<(u32, u32), TextureError> {
+    let shown = path.display().to_string();
+    let mut r = ImageReader::open(path)
+        .map_err(|source| TextureError::Io {
+            path: shown.clone(),
+            source,
+        })?
+        .with_guessed_format()
+        .map_err(|source| TextureError::Io {
+            path: shown.clone(),
+            source,
+        })?;
+    r.no_limits();
+    r.into_dimensions().map_err(|source| TextureError::Decode {
+        path: shown,
+        source,
+    })
 }
 
 fn decode_limited(bytes: &[u8], path: &Path, shown: &str) -> Result<DynamicImage, TextureError> {
@@ -74,11 +96,14 @@ fn decode_limited(bytes: &[u8], path: &Path, shown: &str) -> Result<DynamicImage
         if let Ok(format) = ImageFormat::from_path(path) {
             r.set_format(format);
         }
-        let mut r = r
-            .with_guessed_format()
-            .map_err(|source| TextureError::Io { path: shown.to_owned(), source })?;
+        let mut r = r.with_guessed_format().map_err(|source| TextureError::Io {
+            path: shown.to_owned(),
+            source,
+        })?;
         if r.format().is_none() {
-            return Err(TextureError::UnknownFormat { path: shown.to_owned() });
+            return Err(TextureError::UnknownFormat {
+                path: shown.to_owned(),
+            });
         }
         if limited {
             r.limits(limits());
@@ -87,11 +112,18 @@ fn decode_limited(bytes: &[u8], path: &Path, shown: &str) -> Result<DynamicImage
         }
         Ok(r)
     };
-    let decode_err = |source| TextureError::Decode { path: shown.to_owned(), source };
+    let decode_err = |source| TextureError::Decode {
+        path: shown.to_owned(),
+        source,
+    };
     // The header alone tells the size (reading it allocates nothing): refuse before decoding.
     let (width, height) = reader(false)?.into_dimensions().map_err(decode_err)?;
     if width == 0 || height == 0 {
-        return Err(TextureError::Empty { name: shown.to_owned(), width, height });
+        return Err(TextureError::Empty {
+            name: shown.to_owned(),
+            width,
+            height,
+        });
     }
     if width > MAX_DIMENSION
         || height > MAX_DIMENSION

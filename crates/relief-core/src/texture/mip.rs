@@ -47,8 +47,11 @@ impl Texture {
     /// linear space, anything else as stored.
     pub fn mip_chain(&self, role: TextureRole) -> Vec<MipLevel> {
         let filter = filter_for(self.color_space, role);
-        let mut levels =
-            vec![MipLevel { width: self.width, height: self.height, texels: self.texels.clone() }];
+        let mut levels = vec![MipLevel {
+            width: self.width,
+            height: self.height,
+            texels: self.texels.clone(),
+        }];
         loop {
             let last = levels.last().expect("level 0 is always there");
             if last.width == 1 && last.height == 1 {
@@ -89,7 +92,11 @@ fn half(texels: &Texels, w: u32, h: u32, filter: Filter) -> MipLevel {
         Texels::Rgba16(v) => Texels::Rgba16(downsample(v, w, h, ow, oh, filter)),
         Texels::RgbaF32(v) => Texels::RgbaF32(downsample(v, w, h, ow, oh, filter)),
     };
-    MipLevel { width: ow, height: oh, texels }
+    MipLevel {
+        width: ow,
+        height: oh,
+        texels,
+    }
 }
 
 /// A stored channel value.
@@ -147,57 +154,59 @@ fn downsample<T: Chan>(src: &[T], w: u32, h: u32, ow: u32, oh: u32, filter: Filt
         a..b
     };
     let mut out = vec![T::default(); ow * oh * 4];
-    out.par_chunks_mut(ow * 4).enumerate().for_each(|(oy, row)| {
-        let ys = span(oy, h, oh);
-        for (ox, texel) in row.chunks_exact_mut(4).enumerate() {
-            let xs = span(ox, w, ow);
-            let mut sum = Vec4::ZERO;
-            for y in ys.clone() {
-                for x in xs.clone() {
-                    let j = (y * w + x) * 4;
-                    let c = &src[j..j + 4];
-                    sum += match filter {
-                        Filter::Plain => Vec4::new(
-                            c[0].to_unit(),
-                            c[1].to_unit(),
-                            c[2].to_unit(),
-                            c[3].to_unit(),
-                        ),
-                        Filter::Srgb => Vec4::new(
-                            c[0].srgb_decode(),
-                            c[1].srgb_decode(),
-                            c[2].srgb_decode(),
-                            c[3].to_unit(),
-                        ),
-                        Filter::Normal => Vec4::new(
-                            c[0].to_unit() * 2.0 - 1.0,
-                            c[1].to_unit() * 2.0 - 1.0,
-                            c[2].to_unit() * 2.0 - 1.0,
-                            c[3].to_unit(),
-                        ),
-                    };
+    out.par_chunks_mut(ow * 4)
+        .enumerate()
+        .for_each(|(oy, row)| {
+            let ys = span(oy, h, oh);
+            for (ox, texel) in row.chunks_exact_mut(4).enumerate() {
+                let xs = span(ox, w, ow);
+                let mut sum = Vec4::ZERO;
+                for y in ys.clone() {
+                    for x in xs.clone() {
+                        let j = (y * w + x) * 4;
+                        let c = &src[j..j + 4];
+                        sum += match filter {
+                            Filter::Plain => Vec4::new(
+                                c[0].to_unit(),
+                                c[1].to_unit(),
+                                c[2].to_unit(),
+                                c[3].to_unit(),
+                            ),
+                            Filter::Srgb => Vec4::new(
+                                c[0].srgb_decode(),
+                                c[1].srgb_decode(),
+                                c[2].srgb_decode(),
+                                c[3].to_unit(),
+                            ),
+                            Filter::Normal => Vec4::new(
+                                c[0].to_unit() * 2.0 - 1.0,
+                                c[1].to_unit() * 2.0 - 1.0,
+                                c[2].to_unit() * 2.0 - 1.0,
+                                c[3].to_unit(),
+                            ),
+                        };
+                    }
+                }
+                let avg = sum / (ys.len() * xs.len()) as f32;
+                let stored = match filter {
+                    Filter::Plain => avg,
+                    Filter::Srgb => Vec4::new(
+                        linear_to_srgb(avg.x),
+                        linear_to_srgb(avg.y),
+                        linear_to_srgb(avg.z),
+                        avg.w,
+                    ),
+                    Filter::Normal => {
+                        // Opposite normals cancel: a flat normal is the least wrong answer.
+                        let n = avg.truncate().try_normalize().unwrap_or(Vec3::Z);
+                        (n * 0.5 + 0.5).extend(avg.w)
+                    }
+                };
+                for (t, c) in texel.iter_mut().zip(stored.to_array()) {
+                    *t = T::from_unit(c);
                 }
             }
-            let avg = sum / (ys.len() * xs.len()) as f32;
-            let stored = match filter {
-                Filter::Plain => avg,
-                Filter::Srgb => Vec4::new(
-                    linear_to_srgb(avg.x),
-                    linear_to_srgb(avg.y),
-                    linear_to_srgb(avg.z),
-                    avg.w,
-                ),
-                Filter::Normal => {
-                    // Opposite normals cancel: a flat normal is the least wrong answer.
-                    let n = avg.truncate().try_normalize().unwrap_or(Vec3::Z);
-                    (n * 0.5 + 0.5).extend(avg.w)
-                }
-            };
-            for (t, c) in texel.iter_mut().zip(stored.to_array()) {
-                *t = T::from_unit(c);
-            }
-        }
-    });
+        });
     out
 }
 
@@ -221,20 +230,33 @@ mod tests {
         // Half black and half white is linear 0.5, which sRGB stores as 188, not 128.
         assert_eq!(m[1].texels, Texels::Rgba8(vec![188, 188, 188, 255]));
         let d = checker([0, 0, 0, 255], [255, 255, 255, 255], ColorSpace::Linear);
-        assert_eq!(d.mip_chain(TextureRole::Data)[1].texels, Texels::Rgba8(vec![128, 128, 128, 255]));
+        assert_eq!(
+            d.mip_chain(TextureRole::Data)[1].texels,
+            Texels::Rgba8(vec![128, 128, 128, 255])
+        );
     }
 
     #[test]
     fn chain_reaches_one_texel_and_counts_odd_edges() {
-        let t = Texture::from_rgba16("o", 5, 3, (0..60).map(|i| i as u16 * 1000).collect(), ColorSpace::Linear)
-            .unwrap();
+        let t = Texture::from_rgba16(
+            "o",
+            5,
+            3,
+            (0..60).map(|i| i as u16 * 1000).collect(),
+            ColorSpace::Linear,
+        )
+        .unwrap();
         let m = t.mip_chain(TextureRole::Data);
         let sizes: Vec<_> = m.iter().map(|l| (l.width, l.height)).collect();
         assert_eq!(sizes, [(5, 3), (2, 1), (1, 1)]);
         // Red of texel i is 4000·i. Level 1 boxes: columns 0..2 (mean i 5.5) and 2..5 (mean i 8).
-        let Texels::Rgba16(one) = &m[1].texels else { panic!("storage changed") };
+        let Texels::Rgba16(one) = &m[1].texels else {
+            panic!("storage changed")
+        };
         assert_eq!((one[0], one[4]), (22000, 32000));
-        let Texels::Rgba16(last) = &m[2].texels else { panic!("storage changed") };
+        let Texels::Rgba16(last) = &m[2].texels else {
+            panic!("storage changed")
+        };
         assert_eq!(last[0], 27000);
     }
 

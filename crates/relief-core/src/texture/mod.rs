@@ -19,7 +19,7 @@ use thiserror::Error;
 
 use crate::shading::srgb_to_linear;
 
-pub use load::{MAX_DECODED_BYTES, MAX_DIMENSION, decode_file};
+pub use load::{MAX_DECODED_BYTES, MAX_DIMENSION, decode_file, dimensions};
 pub use mip::MipLevel;
 pub use png::PngLayout;
 pub(crate) use png::{encode_png8, encode_png16};
@@ -27,21 +27,46 @@ pub(crate) use png::{encode_png8, encode_png16};
 #[derive(Debug, Error)]
 pub enum TextureError {
     #[error("cannot read texture {path}: {source}")]
-    Io { path: String, source: std::io::Error },
+    Io {
+        path: String,
+        source: std::io::Error,
+    },
     #[error("cannot decode texture {path}: {source}")]
-    Decode { path: String, source: image::ImageError },
+    Decode {
+        path: String,
+        source: image::ImageError,
+    },
     #[error("cannot decode texture {path}: not a PNG, JPEG, TGA, HDR or EXR image")]
     UnknownFormat { path: String },
     #[error("texture {name} is empty ({width}×{height})")]
-    Empty { name: String, width: u32, height: u32 },
+    Empty {
+        name: String,
+        width: u32,
+        height: u32,
+    },
     #[error(
         "texture {path} is too large: {width}×{height} exceeds the limit of {max}×{max} or {max_bytes} decoded bytes"
     )]
-    TooLarge { path: String, width: u32, height: u32, max: u32, max_bytes: u64 },
+    TooLarge {
+        path: String,
+        width: u32,
+        height: u32,
+        max: u32,
+        max_bytes: u64,
+    },
     #[error("texture {name}: {found} values for {width}×{height} RGBA, expected {expected}")]
-    Size { name: String, width: u32, height: u32, found: usize, expected: usize },
+    Size {
+        name: String,
+        width: u32,
+        height: u32,
+        found: usize,
+        expected: usize,
+    },
     #[error("cannot encode texture {name} as PNG: {source}")]
-    Encode { name: String, source: image::ImageError },
+    Encode {
+        name: String,
+        source: image::ImageError,
+    },
 }
 
 /// How stored values map to shading values.
@@ -125,11 +150,20 @@ impl Texels {
         let j = i * 4;
         match self {
             Self::Rgba8(v) => {
-                Vec4::new(v[j] as f32, v[j + 1] as f32, v[j + 2] as f32, v[j + 3] as f32) / 255.0
+                Vec4::new(
+                    v[j] as f32,
+                    v[j + 1] as f32,
+                    v[j + 2] as f32,
+                    v[j + 3] as f32,
+                ) / 255.0
             }
             Self::Rgba16(v) => {
-                Vec4::new(v[j] as f32, v[j + 1] as f32, v[j + 2] as f32, v[j + 3] as f32)
-                    / 65535.0
+                Vec4::new(
+                    v[j] as f32,
+                    v[j + 1] as f32,
+                    v[j + 2] as f32,
+                    v[j + 3] as f32,
+                ) / 65535.0
             }
             Self::RgbaF32(v) => Vec4::new(v[j], v[j + 1], v[j + 2], v[j + 3]),
         }
@@ -158,13 +192,30 @@ impl Texture {
     ) -> Result<Self, TextureError> {
         let name = name.into();
         if width == 0 || height == 0 {
-            return Err(TextureError::Empty { name, width, height });
+            return Err(TextureError::Empty {
+                name,
+                width,
+                height,
+            });
         }
         let expected = width as usize * height as usize * 4;
         if texels.len() != expected {
-            return Err(TextureError::Size { name, width, height, found: texels.len(), expected });
+            return Err(TextureError::Size {
+                name,
+                width,
+                height,
+                found: texels.len(),
+                expected,
+            });
         }
-        Ok(Self { name, width, height, texels, color_space, v_origin: VOrigin::Bottom })
+        Ok(Self {
+            name,
+            width,
+            height,
+            texels,
+            color_space,
+            v_origin: VOrigin::Bottom,
+        })
     }
 
     pub fn from_rgba8(
@@ -256,9 +307,12 @@ impl Texture {
     pub fn texel_value(&self, x: u32, y: u32) -> Vec4 {
         let c = self.texel_raw(x, y);
         match self.color_space {
-            ColorSpace::Srgb => {
-                Vec4::new(srgb_to_linear(c.x), srgb_to_linear(c.y), srgb_to_linear(c.z), c.w)
-            }
+            ColorSpace::Srgb => Vec4::new(
+                srgb_to_linear(c.x),
+                srgb_to_linear(c.y),
+                srgb_to_linear(c.z),
+                c.w,
+            ),
             ColorSpace::Linear => c,
         }
     }
@@ -301,11 +355,17 @@ mod tests {
     #[test]
     fn rejects_wrong_sizes_and_empty_images() {
         let e = Texture::from_rgba8("t", 2, 2, vec![0; 15], ColorSpace::Linear).unwrap_err();
-        assert_eq!(e.to_string(), "texture t: 15 values for 2×2 RGBA, expected 16");
+        assert_eq!(
+            e.to_string(),
+            "texture t: 15 values for 2×2 RGBA, expected 16"
+        );
         let e = Texture::from_rgba8("t", 0, 2, vec![], ColorSpace::Linear).unwrap_err();
         assert_eq!(e.to_string(), "texture t is empty (0×2)");
         let e = Texture::from_rgba16("t", 1, 1, vec![0; 3], ColorSpace::Linear).unwrap_err();
-        assert_eq!(e.to_string(), "texture t: 3 values for 1×1 RGBA, expected 4");
+        assert_eq!(
+            e.to_string(),
+            "texture t: 3 values for 1×1 RGBA, expected 4"
+        );
     }
 
     #[test]
@@ -318,8 +378,8 @@ mod tests {
 
     #[test]
     fn sixteen_bit_texels_keep_precision_and_round_to_eight() {
-        let t = Texture::from_rgba16("t", 1, 1, vec![0, 257, 65535, 1000], ColorSpace::Linear)
-            .unwrap();
+        let t =
+            Texture::from_rgba16("t", 1, 1, vec![0, 257, 65535, 1000], ColorSpace::Linear).unwrap();
         assert_eq!(t.texel(0, 0), [0, 1, 255, 4]);
         assert_eq!(t.texel_raw(0, 0).w, 1000.0 / 65535.0);
         assert!(t.rgba8().is_none());
@@ -347,6 +407,12 @@ mod tests {
         .unwrap();
         let bottom = Vec2::new(0.5, 0.25);
         assert_eq!(t.sample_bilinear(bottom).x, 1.0);
-        assert_eq!(t.clone().with_v_origin(VOrigin::Top).sample_bilinear(bottom).x, 0.0);
+        assert_eq!(
+            t.clone()
+                .with_v_origin(VOrigin::Top)
+                .sample_bilinear(bottom)
+                .x,
+            0.0
+        );
     }
 }

@@ -30,7 +30,12 @@ impl PngLayout {
 }
 
 /// Encodes interleaved 8-bit samples (`channels` of 1–4 per pixel).
-pub(crate) fn encode_png8(data: &[u8], w: u32, h: u32, channels: usize) -> Result<Vec<u8>, ImageError> {
+pub(crate) fn encode_png8(
+    data: &[u8],
+    w: u32,
+    h: u32,
+    channels: usize,
+) -> Result<Vec<u8>, ImageError> {
     let color = match channels {
         1 => ExtendedColorType::L8,
         2 => ExtendedColorType::La8,
@@ -46,7 +51,12 @@ pub(crate) fn encode_png8(data: &[u8], w: u32, h: u32, channels: usize) -> Resul
 }
 
 /// Encodes interleaved 16-bit samples.
-pub(crate) fn encode_png16(data: &[u16], w: u32, h: u32, channels: usize) -> Result<Vec<u8>, ImageError> {
+pub(crate) fn encode_png16(
+    data: &[u16],
+    w: u32,
+    h: u32,
+    channels: usize,
+) -> Result<Vec<u8>, ImageError> {
     let color = match channels {
         1 => ExtendedColorType::L16,
         2 => ExtendedColorType::La16,
@@ -60,7 +70,9 @@ pub(crate) fn encode_png16(data: &[u16], w: u32, h: u32, channels: usize) -> Res
 }
 
 fn pick<T: Copy>(v: &[T], channels: &[usize]) -> Vec<T> {
-    v.chunks_exact(4).flat_map(|t| channels.iter().map(move |&c| t[c])).collect()
+    v.chunks_exact(4)
+        .flat_map(|t| channels.iter().map(move |&c| t[c]))
+        .collect()
 }
 
 impl Texture {
@@ -73,18 +85,25 @@ impl Texture {
             Texels::Rgba8(v) => encode_png8(&pick(v, ch), w, h, ch.len()),
             Texels::Rgba16(v) => encode_png16(&pick(v, ch), w, h, ch.len()),
             Texels::RgbaF32(v) => {
-                let q: Vec<u16> =
-                    v.iter().map(|&c| (c.clamp(0.0, 1.0) * 65535.0).round() as u16).collect();
+                let q: Vec<u16> = v
+                    .iter()
+                    .map(|&c| (c.clamp(0.0, 1.0) * 65535.0).round() as u16)
+                    .collect();
                 encode_png16(&pick(&q, ch), w, h, ch.len())
             }
         };
-        encoded.map_err(|source| TextureError::Encode { name: self.name.clone(), source })
+        encoded.map_err(|source| TextureError::Encode {
+            name: self.name.clone(),
+            source,
+        })
     }
 
     /// Writes [`Texture::encode_png`]'s bytes to `path` atomically.
     pub fn save_png(&self, path: &Path, layout: PngLayout) -> Result<(), TextureError> {
         let bytes = self.encode_png(layout)?;
-        crate::files::write_atomic(path, &bytes)
-            .map_err(|source| TextureError::Io { path: path.display().to_string(), source })
+        crate::files::write_atomic(path, &bytes).map_err(|source| TextureError::Io {
+            path: path.display().to_string(),
+            source,
+        })
     }
 }

@@ -1,0 +1,114 @@
+//! `relief bake`: height map to tangent-space normal map, or back with `--to-height`.
+
+use std::path::PathBuf;
+use std::time::Duration;
+
+use clap::builder::{PossibleValuesParser, TypedValueParser};
+use indicatif::{ProgressBar, ProgressStyle};
+use relief_core::bake::io::{BakeFileOptions, BakeStage, bake_file};
+use relief_core::bake::{BakeOptions, BitDepth, Kernel, Wrap, parse_convention};
+use relief_core::material::NormalConvention;
+
+/// Images at least this large (in texels) get a progress bar.
+const PROGRESS_TEXELS: u64 = 2048 * 2048;
+
+#[derive(Debug, clap::Args)]
+pub struct Args {
+    /// Height map to read (white = high), or a normal map with --to-height.
+    pub input: PathBuf,
+    /// Where to write the result (PNG); never the input itself.
+    #[arg(short, long)]
+    pub output: PathBuf,
+    /// Slope scale: n = normalize(−s·∂h/∂x, −s·∂h/∂y, 1), derivatives in height units per texel.
+    #[arg(long, default_value_t = 1.0)]
+    pub strength: f32,
+    /// Derivative estimate.
+    #[arg(long, default_value = "central",
+        value_parser = PossibleValuesParser::new(["central", "sobel", "scharr"])
+            .map(|s| s.parse::<Kernel>().expect("listed values parse")))]
+    pub kernel: Kernel,
+    /// What lies beyond the edges: repeat for tiling maps, clamp otherwise.
+    #[arg(long, default_value = "repeat",
+        value_parser = PossibleValuesParser::new(["repeat", "clamp"])
+            .map(|s| s.parse::<Wrap>().expect("listed values parse")))]
+    pub wrap: Wrap,
+    /// Green channel convention of the normal map: gl (green up) or dx (green down).
+    #[arg(long, default_value = "gl",
+        value_parser = PossibleValuesParser::new(["gl", "dx"])
+            .map(|s| parse_convention(&s).expect("listed values parse")))]
+    pub convention: NormalConvention,
+    /// Bits per channel of the written PNG.
+    #[arg(long, default_value = "8",
+        value_parser = PossibleValuesParser::new(["8", "16"])
+            .map(|s| if s == "16" { BitDepth::Sixteen } else { BitDepth::Eight }))]
+    pub bits: BitDepth,
+    /// The input is a depth map (white = deep); with --to-height, write depth.
+    #[arg(long)]
+    pub invert: bool,
+    /// Integrate a normal map into a height map (Frankot–Chellappa) instead.
+    #[arg(long)]
+    pub to_height: bool,
+}
+
+pub fn run(args: Args) -> anyhow::Result<()> {
+    let opts = BakeFileOptions {
+        bake: BakeOptions {
+            strength: args.strength,
+            kernel: args.kernel,
+            wrap: args.wrap,
+            convention: args.convention,
+            invert: args.invert,
+        },
+        bits: args.bits,
+        to_height: args.to_height,
+    };
+    // The header alone says whether a progress bar is worth drawing; a bad file is reported by
+    // the bake itself.
+    let big = relief_core::texture::dimensions(&args.input)
+        .map(|(w, h)| w as u64 * h as u64 >= PROGRESS_TEXELS)
+        .unwrap_or(false);
+    let bar = if big { ProgressBar::new(BakeStage::ALL.len() as u64) } else { ProgressBar::hidden() };
+    bar.set_style(
+        ProgressStyle::with_template("{spinner} [{bar:20}] {msg} ({elapsed})")
+            .expect("valid template")
+            .progress_chars("=> "),
+    );
+    bar.enable_steady_tick(Duration::from_millis(100));
+    let mut first = true;
+    let report = bake_file(&args.input, &args.output, &opts, |stage| {
+        if !first {
+            bar.inc(1);
+        }
+        first = false;
+        bar.set_message(stage.name());
+    });
+    bar.finish_and_clear();
+    // The error's message already names its cause: rebuilt from the message, so that a
+    // `{:#}` chain does not print the cause twice.
+    let report = report.map_err(|e| anyhow::anyhow!("relief bake {}: {e}", args.input.display()))?;
+    let bits = match args.bits {
+        BitDepth::Eight => 8,
+        BitDepth::Sixteen => 16,
+    };
+    match report.strength {
+        Some(s) => println!(
+            "wrote {} ({}×{}, {bits}-bit height); `relief bake` it back with --strength {s:.3}",
+            args.output.display(),
+            report.width,
+            report.height
+        ),
+        None => println!(
+            "wrote {} ({}×{}, {} kernel, strength {}, {}, {bits}-bit)",
+            args.output.display(),
+            report.width,
+            report.height,
+            args.kernel,
+            args.strength,
+            match args.convention {
+                NormalConvention::OpenGl => "OpenGL",
+                NormalConvention::DirectX => "DirectX",
+            }
+        ),
+    }
+    Ok(())
+}
