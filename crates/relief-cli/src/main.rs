@@ -29,6 +29,12 @@ enum Command {
     Bench(cmd::bench::Args),
     /// Print the graphics adapter relief would use.
     Info,
+    /// Bake a height map into a normal map, or a normal map back into heights.
+    Bake(cmd::bake::Args),
+    /// Diagnose a normal or height map: convention, encoding, normalisation, range.
+    Doctor(cmd::doctor::Args),
+    /// Generate a seamless material (albedo, height, normal) from a seed.
+    Procedural(cmd::procedural::Args),
 }
 
 /// Mesa's Vulkan driver complains on every start when XDG_RUNTIME_DIR is unset (common in
@@ -64,6 +70,9 @@ fn main() {
         Some(Command::Compare(args)) => cmd::compare::run(args, backend),
         Some(Command::Bench(args)) => cmd::bench::run(args, backend),
         Some(Command::Info) => cmd::info::run(backend),
+        Some(Command::Bake(args)) => cmd::bake::run(args),
+        Some(Command::Doctor(args)) => cmd::doctor::run(args),
+        Some(Command::Procedural(args)) => cmd::procedural::run(args),
     };
     if let Err(e) = result {
         // One line: the chain of causes joined, so scripts and people see the reason at once.

@@ -206,18 +206,13 @@ fn upload_texture(device: &wgpu::Device, queue: &wgpu::Queue, tex: &Texture) -> 
 /// unless the texture says otherwise, so rows go up bottom first.
 fn flip_for_v_origin(tex: &Texture) -> std::borrow::Cow<'_, [u8]> {
     use relief_core::texture::VOrigin;
+    // 16-bit and float texels are rounded to RGBA8 here; 8-bit ones are borrowed as stored.
+    let bytes = tex.to_rgba8();
     match tex.v_origin {
-        VOrigin::Top => std::borrow::Cow::Borrowed(&tex.rgba8),
+        VOrigin::Top => bytes,
         VOrigin::Bottom => {
             let row = tex.width as usize * 4;
-            std::borrow::Cow::Owned(
-                tex.rgba8
-                    .chunks_exact(row)
-                    .rev()
-                    .flatten()
-                    .copied()
-                    .collect(),
-            )
+            std::borrow::Cow::Owned(bytes.chunks_exact(row).rev().flatten().copied().collect())
         }
     }
 }

@@ -67,7 +67,11 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     let big = relief_core::texture::dimensions(&args.input)
         .map(|(w, h)| w as u64 * h as u64 >= PROGRESS_TEXELS)
         .unwrap_or(false);
-    let bar = if big { ProgressBar::new(BakeStage::ALL.len() as u64) } else { ProgressBar::hidden() };
+    let bar = if big {
+        ProgressBar::new(BakeStage::ALL.len() as u64)
+    } else {
+        ProgressBar::hidden()
+    };
     bar.set_style(
         ProgressStyle::with_template("{spinner} [{bar:20}] {msg} ({elapsed})")
             .expect("valid template")
@@ -85,14 +89,15 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     bar.finish_and_clear();
     // The error's message already names its cause: rebuilt from the message, so that a
     // `{:#}` chain does not print the cause twice.
-    let report = report.map_err(|e| anyhow::anyhow!("relief bake {}: {e}", args.input.display()))?;
+    let report =
+        report.map_err(|e| anyhow::anyhow!("relief bake {}: {e}", args.input.display()))?;
     let bits = match args.bits {
         BitDepth::Eight => 8,
         BitDepth::Sixteen => 16,
     };
     match report.strength {
         Some(s) => println!(
-            "wrote {} ({}×{}, {bits}-bit height); `relief bake` it back with --strength {s:.3}",
+            "wrote {} ({}×{}, {bits}-bit height); bake it back with --strength {s:.3}",
             args.output.display(),
             report.width,
             report.height

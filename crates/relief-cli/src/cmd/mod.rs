@@ -1,8 +1,11 @@
 //! One module per subcommand, plus the argument types they share.
 
+pub mod bake;
 pub mod bench;
 pub mod compare;
+pub mod doctor;
 pub mod info;
+pub mod procedural;
 pub mod render;
 
 use anyhow::{Context, Result, bail};

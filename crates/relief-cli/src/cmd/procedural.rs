@@ -33,6 +33,9 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     for p in paths {
         println!("wrote {}", p.display());
     }
-    println!("normals baked at strength {:.2} (OpenGL convention)", material.strength);
+    println!(
+        "normals baked at strength {:.2} (OpenGL convention)",
+        material.strength
+    );
     Ok(())
 }

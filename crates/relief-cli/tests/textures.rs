@@ -1,0 +1,149 @@
+//! `relief procedural`, `relief bake` and `relief doctor` as a user runs them.
+
+use std::path::Path;
+use std::process::{Command, Output};
+
+fn relief(dir: &Path, args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_relief"))
+        .args(args)
+        .current_dir(dir)
+        .output()
+        .expect("run relief")
+}
+
+fn text(bytes: &[u8]) -> String {
+    String::from_utf8_lossy(bytes).into_owned()
+}
+
+#[test]
+fn procedural_then_bake_then_doctor() {
+    let dir = tempfile::tempdir().unwrap();
+    let o = relief(
+        dir.path(),
+        &[
+            "procedural",
+            "cobblestones",
+            "--size",
+            "128",
+            "--seed",
+            "7",
+            "-o",
+            "mat",
+        ],
+    );
+    assert!(o.status.success(), "{}", text(&o.stderr));
+    for map in ["albedo", "height", "normal"] {
+        let img = image::open(dir.path().join(format!("mat/cobblestones_{map}.png"))).unwrap();
+        assert_eq!((img.width(), img.height()), (128, 128), "{map}");
+    }
+    let height = image::open(dir.path().join("mat/cobblestones_height.png")).unwrap();
+    assert!(
+        matches!(height, image::DynamicImage::ImageLuma16(_)),
+        "height must be 16-bit grey"
+    );
+
+    let o = relief(
+        dir.path(),
+        &[
+            "bake",
+            "mat/cobblestones_height.png",
+            "-o",
+            "n.png",
+            "--strength",
+            "5",
+            "--kernel",
+            "sobel",
+            "--convention",
+            "dx",
+            "--bits",
+            "16",
+        ],
+    );
+    assert!(o.status.success(), "{}", text(&o.stderr));
+    let out = text(&o.stdout);
+    assert!(
+        out.starts_with("wrote n.png (128×128, sobel kernel, strength 5, DirectX, 16-bit)"),
+        "{out}"
+    );
+    assert!(matches!(
+        image::open(dir.path().join("n.png")).unwrap(),
+        image::DynamicImage::ImageRgb16(_)
+    ));
+
+    let o = relief(dir.path(), &["doctor", "n.png"]);
+    assert!(o.status.success(), "{}", text(&o.stderr));
+    let out = text(&o.stdout);
+    assert!(out.starts_with("n.png (as a normal map):\n"), "{out}");
+    assert!(out.contains("ok: convention DirectX (green down)"), "{out}");
+
+    let o = relief(
+        dir.path(),
+        &[
+            "bake",
+            "n.png",
+            "-o",
+            "h.png",
+            "--to-height",
+            "--convention",
+            "dx",
+        ],
+    );
+    assert!(o.status.success(), "{}", text(&o.stderr));
+    assert!(
+        text(&o.stdout).contains("bake it back with --strength"),
+        "{}",
+        text(&o.stdout)
+    );
+}
+
+#[test]
+fn doctor_succeeds_on_bad_maps_and_says_why() {
+    let dir = tempfile::tempdir().unwrap();
+    let narrow = image::GrayImage::from_fn(32, 32, |x, _| image::Luma([100 + (x as u8)]));
+    narrow.save(dir.path().join("narrow.png")).unwrap();
+    let o = relief(dir.path(), &["doctor", "narrow.png"]);
+    assert!(o.status.success(), "{}", text(&o.stderr));
+    let out = text(&o.stdout);
+    assert!(out.contains("(as a height map)"), "{out}");
+    assert!(out.contains("warning: heights span only"), "{out}");
+    let o = relief(dir.path(), &["doctor", "narrow.png", "--role", "normal"]);
+    assert!(o.status.success());
+    assert!(
+        text(&o.stdout).contains("warning: red, green and blue are equal"),
+        "{}",
+        text(&o.stdout)
+    );
+}
+
+#[test]
+fn errors_are_one_line_and_fail() {
+    let dir = tempfile::tempdir().unwrap();
+    image::GrayImage::new(4, 4)
+        .save(dir.path().join("h.png"))
+        .unwrap();
+    let cases: [(&[&str], &str); 3] = [
+        (
+            &["bake", "h.png", "-o", "./h.png"],
+            "refusing to overwrite the input ./h.png with the output",
+        ),
+        (
+            &["bake", "missing.png", "-o", "n.png"],
+            "cannot read texture missing.png: No such file",
+        ),
+        (
+            &["doctor", "nothing.png"],
+            "cannot read texture nothing.png",
+        ),
+    ];
+    for (args, want) in cases {
+        let o = relief(dir.path(), args);
+        assert!(!o.status.success(), "{args:?} succeeded");
+        let err = text(&o.stderr);
+        assert_eq!(err.lines().count(), 1, "{args:?}: {err}");
+        assert!(
+            err.starts_with("error: ") && err.contains(want),
+            "{args:?}: {err}"
+        );
+    }
+    assert!(!dir.path().join("n.png").exists());
+}
