@@ -263,7 +263,8 @@ pub enum BitDepth {
 ///
 /// with `(a, b)` = `(0, 1/2)` central, `(1/8, 2/8)` Sobel, `(3/32, 10/32)` Scharr. The wider
 /// kernels smooth across the edge direction, which hides noise and JPEG blocks; central keeps
-/// one-texel detail and is the exact inverse of [`normal_to_height`].
+/// one-texel detail, and [`normal_to_height`] undoes it exactly (for periods of four texels
+/// and more).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default)]
 pub enum Kernel {
     #[default]
