@@ -84,6 +84,8 @@ pub struct RenderSettings {
     /// Re-orthogonalise T against N per fragment (and per vertex for the tangent strategy).
     pub gram_schmidt: bool,
     pub debug: DebugView,
+    /// Maximum anisotropic filtering (1 = off, up to 16); devices without it filter trilinearly.
+    pub anisotropy: u16,
 }
 
 impl Default for RenderSettings {
@@ -97,6 +99,7 @@ impl Default for RenderSettings {
             tbn: TbnStrategy::World,
             gram_schmidt: true,
             debug: DebugView::None,
+            anisotropy: 8,
         }
     }
 }

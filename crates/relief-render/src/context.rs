@@ -78,7 +78,7 @@ impl GpuContext {
             .map_err(|_| RenderError::NoAdapter {
                 backends: backend_names(backends),
             })?;
-        let wanted = wgpu::Features::TIMESTAMP_QUERY;
+        let wanted = wgpu::Features::TIMESTAMP_QUERY | wgpu::Features::TEXTURE_FORMAT_16BIT_NORM;
         let (device, queue) = adapter
             .request_device(&wgpu::DeviceDescriptor {
                 label: Some("relief"),

@@ -3,6 +3,7 @@
 use std::collections::HashMap;
 use std::sync::Arc;
 
+use relief_core::texture::TextureRole;
 use relief_core::{OutputEncoding, Scene};
 
 use crate::context::RenderError;
@@ -43,14 +44,17 @@ pub struct Renderer {
     queue: wgpu::Queue,
     pipelines: Pipelines,
     resources: Resources,
-    sampler: wgpu::Sampler,
+    /// One sampler per anisotropy level asked for.
+    samplers: HashMap<u16, wgpu::Sampler>,
     frame_buffer: wgpu::Buffer,
     frame_group: wgpu::BindGroup,
     draw_buffer: wgpu::Buffer,
     draw_stride: u64,
     draw_capacity: u64,
-    /// Bind groups for (albedo, normal, height) views; cleared when the draw buffer grows.
-    draw_groups: HashMap<[usize; 3], wgpu::BindGroup>,
+    /// Bind groups for (albedo, normal, height) views and anisotropy; cleared when the draw
+    /// buffer grows.
+    /// The values hold the views too, so an address is never reused while its group lives.
+    draw_groups: HashMap<([usize; 3], u16), (wgpu::BindGroup, [Arc<GpuTexture>; 3])>,
     attachments: Option<Attachments>,
     timer: Option<FrameTimer>,
 }
@@ -74,21 +78,12 @@ impl Renderer {
         });
         let align = device.limits().min_uniform_buffer_offset_alignment as u64;
         let draw_stride = (size_of::<DrawUniform>() as u64).div_ceil(align) * align;
-        let sampler = device.create_sampler(&wgpu::SamplerDescriptor {
-            label: Some("material"),
-            address_mode_u: wgpu::AddressMode::Repeat,
-            address_mode_v: wgpu::AddressMode::Repeat,
-            mag_filter: wgpu::FilterMode::Linear,
-            min_filter: wgpu::FilterMode::Linear,
-            mipmap_filter: wgpu::MipmapFilterMode::Linear,
-            ..Default::default()
-        });
         let mut renderer = Self {
             device: device.clone(),
             queue: queue.clone(),
             resources: Resources::new(device, queue),
             pipelines,
-            sampler,
+            samplers: HashMap::new(),
             frame_buffer,
             frame_group,
             draw_buffer: device.create_buffer(&wgpu::BufferDescriptor {
@@ -161,14 +156,20 @@ impl Renderer {
             staging[at..at + size_of::<DrawUniform>()]
                 .copy_from_slice(bytemuck::bytes_of(&uniform));
             let mesh = self.resources.mesh(&self.device, &object.mesh);
-            let albedo = self.texture_or(m.albedo_map.as_ref(), |r| r.white.clone());
-            let normal = self.texture_or(m.normal_map.as_ref().map(|n| &n.texture), |r| {
-                r.flat_normal.clone()
+            let albedo = self.texture_or(m.albedo_map.as_ref(), TextureRole::Albedo, |r| {
+                r.white.clone()
             });
-            let height = self.texture_or(m.height_map.as_ref().map(|h| &h.texture), |r| {
-                r.zero_height.clone()
-            });
-            let group_key = self.draw_group([&albedo, &normal, &height]);
+            let normal = self.texture_or(
+                m.normal_map.as_ref().map(|n| &n.texture),
+                TextureRole::Normal,
+                |r| r.flat_normal.clone(),
+            );
+            let height = self.texture_or(
+                m.height_map.as_ref().map(|h| &h.texture),
+                TextureRole::Height,
+                |r| r.zero_height.clone(),
+            );
+            let group_key = self.draw_group([albedo, normal, height], scene.settings.anisotropy);
             let key = pipeline_key(format, scene.settings.msaa, m);
             self.pipelines.get(&self.device, key);
             draws.push((mesh, group_key, (i as u64 * self.draw_stride) as u32, key));
@@ -232,7 +233,7 @@ impl Renderer {
             pass.set_bind_group(0, &self.frame_group, &[]);
             for (mesh, group_key, offset, key) in &draws {
                 pass.set_pipeline(self.pipelines.get(&self.device, *key));
-                pass.set_bind_group(1, &self.draw_groups[group_key], &[*offset]);
+                pass.set_bind_group(1, &self.draw_groups[group_key].0, &[*offset]);
                 pass.set_vertex_buffer(0, mesh.vertices.slice(..));
                 pass.set_index_buffer(mesh.indices.slice(..), wgpu::IndexFormat::Uint32);
                 pass.draw_indexed(0..mesh.index_count, 0, 0..1);
@@ -243,6 +244,9 @@ impl Renderer {
         }
         self.queue.submit([encoder.finish()]);
         self.resources.prune();
+        // A group whose views only it still holds belongs to textures the scene dropped.
+        self.draw_groups
+            .retain(|_, (_, views)| views.iter().all(|v| Arc::strong_count(v) > 1));
 
         if let Some(e) = pollster::block_on(oom.pop()) {
             return Err(RenderError::Gpu(format!("out of memory: {e}")));
@@ -276,15 +280,21 @@ impl Renderer {
         for o in &scene.objects {
             let m = &o.material;
             self.resources.mesh(&self.device, &o.mesh);
-            for t in [
-                m.albedo_map.as_ref(),
-                m.normal_map.as_ref().map(|n| &n.texture),
-                m.height_map.as_ref().map(|h| &h.texture),
-            ]
-            .into_iter()
-            .flatten()
-            {
-                self.resources.texture(&self.device, &self.queue, t);
+            let maps = [
+                (m.albedo_map.as_ref(), TextureRole::Albedo),
+                (
+                    m.normal_map.as_ref().map(|n| &n.texture),
+                    TextureRole::Normal,
+                ),
+                (
+                    m.height_map.as_ref().map(|h| &h.texture),
+                    TextureRole::Height,
+                ),
+            ];
+            for (t, role) in maps {
+                if let Some(t) = t {
+                    self.resources.texture(&self.device, &self.queue, t, role);
+                }
             }
         }
         Ok(())
@@ -293,17 +303,39 @@ impl Renderer {
     fn texture_or(
         &mut self,
         tex: Option<&Arc<relief_core::Texture>>,
+        role: TextureRole,
         fallback: impl Fn(&Resources) -> Arc<GpuTexture>,
     ) -> Arc<GpuTexture> {
         match tex {
-            Some(t) => self.resources.texture(&self.device, &self.queue, t),
+            Some(t) => self.resources.texture(&self.device, &self.queue, t, role),
             None => fallback(&self.resources),
         }
     }
 
-    fn draw_group(&mut self, views: [&Arc<GpuTexture>; 3]) -> [usize; 3] {
-        let key = views.map(|v| Arc::as_ptr(v) as usize);
+    fn sampler(&mut self, anisotropy: u16) -> &wgpu::Sampler {
+        let clamp = anisotropy.clamp(1, 16);
+        self.samplers.entry(clamp).or_insert_with(|| {
+            self.device.create_sampler(&wgpu::SamplerDescriptor {
+                label: Some("material"),
+                address_mode_u: wgpu::AddressMode::Repeat,
+                address_mode_v: wgpu::AddressMode::Repeat,
+                mag_filter: wgpu::FilterMode::Linear,
+                min_filter: wgpu::FilterMode::Linear,
+                mipmap_filter: wgpu::MipmapFilterMode::Linear,
+                anisotropy_clamp: clamp,
+                ..Default::default()
+            })
+        })
+    }
+
+    fn draw_group(&mut self, views: [Arc<GpuTexture>; 3], anisotropy: u16) -> ([usize; 3], u16) {
+        let key = (
+            views.each_ref().map(|v| Arc::as_ptr(v) as usize),
+            anisotropy,
+        );
         if !self.draw_groups.contains_key(&key) {
+            let sampler = self.sampler(anisotropy).clone();
+            let view = |i: usize| wgpu::BindingResource::TextureView(&views[i].view);
             let group = self.device.create_bind_group(&wgpu::BindGroupDescriptor {
                 label: Some("draw"),
                 layout: &self.pipelines.draw_layout,
@@ -318,23 +350,23 @@ impl Renderer {
                     },
                     wgpu::BindGroupEntry {
                         binding: 1,
-                        resource: wgpu::BindingResource::TextureView(&views[0].view),
+                        resource: view(0),
                     },
                     wgpu::BindGroupEntry {
                         binding: 2,
-                        resource: wgpu::BindingResource::TextureView(&views[1].view),
+                        resource: view(1),
                     },
                     wgpu::BindGroupEntry {
                         binding: 3,
-                        resource: wgpu::BindingResource::TextureView(&views[2].view),
+                        resource: view(2),
                     },
                     wgpu::BindGroupEntry {
                         binding: 4,
-                        resource: wgpu::BindingResource::Sampler(&self.sampler),
+                        resource: wgpu::BindingResource::Sampler(&sampler),
                     },
                 ],
             });
-            self.draw_groups.insert(key, group);
+            self.draw_groups.insert(key, (group, views));
         }
         key
     }

@@ -4,7 +4,8 @@
 //! perspective camera. For each pixel centre the test intersects the view ray with the quad,
 //! runs `relief_core::shading::parallax` on the same texels, and compares the displaced UV the
 //! GPU reports through the `parallax-offset` debug view (`0.5 + 10·Δuv` in red and green).
-//! Tolerance: 3/255 per channel (Δuv within 0.0012) for at least 98% of the quad's pixels, and
+//! Tolerance: 3/255 per channel (Δuv within 0.0012) for at least 98% of the quad's pixels (97%
+//! for steep parallax, whose unrefined layers make every boundary a visible step), and
 //! every pixel within one layer's UV step of the CPU: a layered march may stop one layer
 //! earlier or later where the ray grazes a layer boundary and the GPU's bilinear weights
 //! (8-bit on Mesa) round the other way. The mean error must stay under 0.6/255.
@@ -24,6 +25,7 @@ use relief_render::render_to_image;
 
 const W: u32 = 128;
 const H: u32 = 96;
+/// Small enough that the quad magnifies it everywhere: the CPU twin samples mip level 0.
 const TEX: u32 = 64;
 
 fn depth_texture() -> Arc<Texture> {
@@ -78,6 +80,8 @@ fn scene(method: ParallaxMethod, camera_pos: Vec3, edge: EdgeMode) -> Scene {
     ));
     scene.lights = vec![Light::point(Vec3::new(0.0, 1.0, 2.0), Vec3::ONE)];
     scene.settings.msaa = 1;
+    // The CPU twin samples bilinearly from level 0; anisotropic taps would differ.
+    scene.settings.anisotropy = 1;
     scene.settings.output = OutputEncoding::Linear;
     scene.settings.clear_color = Vec4::new(0.0, 0.0, 1.0, 1.0);
     scene

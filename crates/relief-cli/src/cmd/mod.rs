@@ -201,6 +201,9 @@ pub struct SceneArgs {
     /// Output encoding: sRGB (gamma-correct) or linear (no gamma).
     #[arg(long, value_enum)]
     pub encoding: Option<EncodingArg>,
+    /// Anisotropic filtering, 1 (off) to 16, where the device supports it.
+    #[arg(long, value_parser = clap::value_parser!(u16).range(1..=16))]
+    pub anisotropy: Option<u16>,
 }
 
 impl SceneArgs {
@@ -227,6 +230,9 @@ impl SceneArgs {
         }
         if let Some(d) = self.debug {
             s.debug = d.into();
+        }
+        if let Some(a) = self.anisotropy {
+            s.anisotropy = a;
         }
         if let Some(e) = self.encoding {
             s.output = match e {

@@ -8,7 +8,9 @@ use std::sync::{Arc, Weak};
 
 use bytemuck::{Pod, Zeroable};
 use relief_core::Mesh;
-use relief_core::texture::{ColorSpace, Texture};
+use relief_core::texture::{ColorSpace, Texture, TextureRole};
+
+mod texture;
 use wgpu::util::DeviceExt;
 
 #[repr(C)]
@@ -43,6 +45,7 @@ pub struct GpuMesh {
 #[derive(Debug)]
 pub struct GpuTexture {
     pub view: wgpu::TextureView,
+    pub format: wgpu::TextureFormat,
 }
 
 struct Cached<T, G> {
@@ -53,7 +56,8 @@ struct Cached<T, G> {
 /// Uploads and caches the GPU side of scene data.
 pub struct Resources {
     meshes: HashMap<usize, Cached<Mesh, Arc<GpuMesh>>>,
-    textures: HashMap<usize, Cached<Texture, Arc<GpuTexture>>>,
+    /// Keyed by role too: the same image filtered as colour and as normals gives other mips.
+    textures: HashMap<(usize, TextureRole), Cached<Texture, Arc<GpuTexture>>>,
     /// 1×1 stand-ins bound where a material has no map: white albedo, flat normal, zero height.
     pub white: Arc<GpuTexture>,
     pub flat_normal: Arc<GpuTexture>,
@@ -72,10 +76,11 @@ impl std::fmt::Debug for Resources {
 impl Resources {
     pub fn new(device: &wgpu::Device, queue: &wgpu::Queue) -> Self {
         let solid = |name, rgba, space| {
-            Arc::new(upload_texture(
+            Arc::new(texture::upload(
                 device,
                 queue,
                 &Texture::solid(name, rgba, space),
+                TextureRole::Data,
             ))
         };
         Self {
@@ -110,14 +115,15 @@ impl Resources {
         device: &wgpu::Device,
         queue: &wgpu::Queue,
         tex: &Arc<Texture>,
+        role: TextureRole,
     ) -> Arc<GpuTexture> {
-        let key = Arc::as_ptr(tex) as usize;
+        let key = (Arc::as_ptr(tex) as usize, role);
         if let Some(c) = self.textures.get(&key)
             && c.source.upgrade().is_some_and(|t| Arc::ptr_eq(&t, tex))
         {
             return c.gpu.clone();
         }
-        let gpu = Arc::new(upload_texture(device, queue, tex));
+        let gpu = Arc::new(texture::upload(device, queue, tex, role));
         self.textures.insert(
             key,
             Cached {
@@ -166,53 +172,4 @@ fn upload_mesh(device: &wgpu::Device, mesh: &Mesh) -> GpuMesh {
 
 fn fallback_tangent(n: glam::Vec3) -> [f32; 4] {
     n.any_orthonormal_vector().extend(1.0).to_array()
-}
-
-/// The format a texture is sampled through: only colour (albedo) is ever decoded from sRGB.
-pub fn texture_format(space: ColorSpace) -> wgpu::TextureFormat {
-    match space {
-        ColorSpace::Srgb => wgpu::TextureFormat::Rgba8UnormSrgb,
-        ColorSpace::Linear => wgpu::TextureFormat::Rgba8Unorm,
-    }
-}
-
-fn upload_texture(device: &wgpu::Device, queue: &wgpu::Queue, tex: &Texture) -> GpuTexture {
-    let rows = flip_for_v_origin(tex);
-    let texture = device.create_texture_with_data(
-        queue,
-        &wgpu::TextureDescriptor {
-            label: Some(&tex.name),
-            size: wgpu::Extent3d {
-                width: tex.width,
-                height: tex.height,
-                depth_or_array_layers: 1,
-            },
-            mip_level_count: 1,
-            sample_count: 1,
-            dimension: wgpu::TextureDimension::D2,
-            format: texture_format(tex.color_space),
-            usage: wgpu::TextureUsages::TEXTURE_BINDING | wgpu::TextureUsages::COPY_DST,
-            view_formats: &[],
-        },
-        wgpu::util::TextureDataOrder::LayerMajor,
-        &rows,
-    );
-    GpuTexture {
-        view: texture.create_view(&wgpu::TextureViewDescriptor::default()),
-    }
-}
-
-/// wgpu samples `v = 0` from the first row uploaded; relief's `v = 0` is the image's bottom row
-/// unless the texture says otherwise, so rows go up bottom first.
-fn flip_for_v_origin(tex: &Texture) -> std::borrow::Cow<'_, [u8]> {
-    use relief_core::texture::VOrigin;
-    // 16-bit and float texels are rounded to RGBA8 here; 8-bit ones are borrowed as stored.
-    let bytes = tex.to_rgba8();
-    match tex.v_origin {
-        VOrigin::Top => bytes,
-        VOrigin::Bottom => {
-            let row = tex.width as usize * 4;
-            std::borrow::Cow::Owned(bytes.chunks_exact(row).rev().flatten().copied().collect())
-        }
-    }
 }
