@@ -13,6 +13,7 @@ pub mod presets;
 pub mod primitives;
 pub mod scene;
 pub mod shading;
+pub mod tangents;
 pub mod texture;
 
 pub use camera::{Camera, Projection};
@@ -21,5 +22,9 @@ pub use material::{LightingModel, Material};
 pub use mesh::{Mesh, MeshError};
 pub use scene::{
     DebugView, Object, OutputEncoding, RenderSettings, Scene, SceneError, TbnStrategy,
+};
+pub use tangents::{
+    AngleStats, TangentError, TangentMethod, TangentPolicy, TangentReport, compare_tangents,
+    ensure_tangents, generate_tangents,
 };
 pub use texture::{ColorSpace, Texture, TextureError};

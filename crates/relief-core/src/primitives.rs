@@ -76,6 +76,21 @@ pub fn torus(major_radius: f32, minor_radius: f32, segments: u32, sides: u32) ->
     })
 }
 
+/// The primitives the command line can name, at the sizes and resolutions it uses.
+pub const NAMES: [&str; 5] = ["quad", "plane", "cube", "sphere", "torus"];
+
+/// A primitive from [`NAMES`], or `None` for any other name.
+pub fn by_name(name: &str) -> Option<Mesh> {
+    Some(match name {
+        "quad" => quad(2.0, 2.0),
+        "plane" => plane(10.0, 5.0),
+        "cube" => cube(2.0),
+        "sphere" => uv_sphere(1.0, 64, 32),
+        "torus" => torus(1.0, 0.35, 64, 32),
+        _ => return None,
+    })
+}
+
 /// A parallelogram centred on `centre`, spanned by `u_edge` and `v_edge`.
 fn face(centre: Vec3, u_edge: Vec3, v_edge: Vec3, uv_scale: Vec2) -> Mesh {
     let n = u_edge.cross(v_edge).normalize();
@@ -210,6 +225,15 @@ mod tests {
                 .zip(&m.normals)
                 .all(|(p, n)| p.normalize().abs_diff_eq(*n, 1e-5))
         );
+    }
+
+    #[test]
+    fn every_name_resolves() {
+        for name in NAMES {
+            let m = by_name(name).unwrap_or_else(|| panic!("{name} does not resolve"));
+            assert_eq!(m.validate(), Ok(()), "{name}");
+        }
+        assert_eq!(by_name("teapot"), None);
     }
 
     #[test]
