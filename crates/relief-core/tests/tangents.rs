@@ -462,3 +462,29 @@ fn invalid_meshes_are_refused_unchanged() {
     assert!(generate_tangents(&mut m, TangentMethod::MikkTSpace).is_err());
     assert_eq!(m, before);
 }
+
+/// What `relief tangents` prints: every figure of the report and of the comparison.
+#[test]
+fn summary_text_names_every_figure() {
+    let text = report_for(&mirrored_quad(), TangentMethod::PerTriangle)
+        .unwrap()
+        .to_string();
+    for line in [
+        "method            per-triangle",
+        "vertices          50",
+        "triangles         64",
+        "degenerate faces  0",
+        "handedness        +1: 25  -1: 25",
+        "split vertices    5",
+        "(the mesh supplied no tangents)",
+    ] {
+        assert!(text.contains(line), "{line:?} missing from:\n{text}");
+    }
+    let text = report_for(&primitives::cube(1.0), TangentMethod::MikkTSpace)
+        .unwrap()
+        .to_string();
+    assert!(
+        text.contains("median 0.000°, p99 0.000°, max 0.000°, handedness mismatches 0 of 24"),
+        "{text}"
+    );
+}
