@@ -17,11 +17,18 @@
 //! seams keep their exact vertex layout.
 //!
 //! # Degenerate faces
-//! A face with (nearly) zero area or a (nearly) singular UV mapping has no tangent of its own; it
-//! contributes nothing and its corners take the frame of the vertex they share with healthy
-//! faces. A vertex touched only by such faces gets [`fallback_tangent`], a unit vector
-//! perpendicular to `N` with `w = +1`. Output is never NaN: every tangent is unit, perpendicular
-//! to the (normalised) vertex normal and has `w` exactly ±1.
+//! A face with (nearly) zero area or a (nearly) singular UV mapping has no tangent of its own; its
+//! corners take the frame of the vertex they share with healthy faces (the per-triangle method
+//! also leaves such faces out of the sums). A vertex touched only by such faces gets
+//! [`fallback_tangent`], a unit vector perpendicular to `N` with `w = +1`. Output is never NaN:
+//! every tangent is unit, perpendicular to the (normalised) vertex normal and has `w` exactly ±1.
+//!
+//! Apart from those corners, MikkTSpace's frames are used exactly as the library computes them,
+//! because a normal map only looks right with the frames it was baked against. That includes
+//! places where they look odd: the library welds only bit-identical corners, so the pole
+//! triangles of a UV sphere (collapsed in space, not in UV) still join their neighbours' sums
+//! and the pole vertices get tangents far from the analytic ones, where the per-triangle method
+//! is off by half a segment.
 
 mod mikktspace;
 mod per_triangle;
@@ -139,12 +146,12 @@ pub fn generate_tangents(
     };
     // MikkTSpace does give degenerate faces a frame, but one that can disagree with their healthy
     // neighbours' and so split vertices for nothing; both generators let such corners inherit.
-    for (corner, _) in corners
-        .iter_mut()
-        .zip(degenerate.iter().flat_map(|&d| [d; 3]))
-        .filter(|(_, d)| *d)
+    for (face, _) in corners
+        .chunks_exact_mut(3)
+        .zip(&degenerate)
+        .filter(|(_, d)| **d)
     {
-        *corner = None;
+        face.fill(None);
     }
     weld::weld_or_split(mesh, &normals, corners);
     let tangents = mesh.tangents.as_deref().unwrap_or_default();
