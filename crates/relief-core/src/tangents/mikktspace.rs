@@ -118,15 +118,19 @@ fn corner_tangents_in_batches(
         }
         raw
     };
-    Ok(raw
-        .into_iter()
-        .zip(&mesh.indices)
+    Ok(finish(raw, &mesh.indices, normals))
+}
+
+/// `w` exactly ±1 and `T` exactly perpendicular to the unit normal; `None` where none is left.
+fn finish(raw: Vec<Option<Vec4>>, indices: &[u32], normals: &[Vec3]) -> Vec<Option<Vec4>> {
+    raw.into_iter()
+        .zip(indices)
         .map(|(t, &v)| {
             let t = t?;
             let w = if t.w < 0.0 { -1.0 } else { 1.0 };
             try_orthonormalize(t.truncate(), normals[v as usize]).map(|t| t.extend(w))
         })
-        .collect())
+        .collect()
 }
 
 /// Faces grouped into batches of whole independent parts (at least `min_batch` faces each but
@@ -271,16 +275,7 @@ mod tests {
         let batched = pool
             .install(|| corner_tangents_in_batches(&mesh, &normals, 1))
             .unwrap();
-        let single = run(&mesh, &normals, None).unwrap();
-        let single: Vec<Option<Vec4>> = single
-            .into_iter()
-            .zip(&mesh.indices)
-            .map(|(t, &v)| {
-                let t = t?;
-                let w = if t.w < 0.0 { -1.0 } else { 1.0 };
-                try_orthonormalize(t.truncate(), normals[v as usize]).map(|t| t.extend(w))
-            })
-            .collect();
+        let single = finish(run(&mesh, &normals, None).unwrap(), &mesh.indices, &normals);
         assert!(batched.iter().all(Option::is_some));
         assert_eq!(batched.len(), single.len());
         if let Some(c) = (0..single.len()).find(|&c| batched[c] != single[c]) {

@@ -193,10 +193,17 @@ pub fn ensure_tangents(
 }
 
 /// Gram-Schmidt: the part of `t` perpendicular to the unit normal `n`, normalised,
-/// `T = normalize(T − dot(T, N)·N)`. The CPU twin of the shader's `orthonormalize`; like the
-/// shader's `normalize`, it gives NaN when `t` is parallel to `n` (see [`try_orthonormalize`]).
+/// `T = normalize(T − dot(T, N)·N)`. The CPU twin of the shader's `orthonormalize`, including
+/// its answer when `t` is (nearly) parallel to `n`: the projection of +X (of +Y when `n` is
+/// within ~25° of ±X), so that a degenerate frame stays usable instead of turning into NaN.
 pub fn orthonormalize(t: Vec3, n: Vec3) -> Vec3 {
-    (t - t.dot(n) * n).normalize()
+    let o = t - t.dot(n) * n;
+    let len2 = o.dot(o);
+    if len2 < 1e-12 {
+        let a = if n.x.abs() > 0.9 { Vec3::Y } else { Vec3::X };
+        return n.cross(a.cross(n)).normalize();
+    }
+    o * len2.sqrt().recip()
 }
 
 /// [`orthonormalize`], or `None` when `t` has (almost) no component perpendicular to `n`.
@@ -216,19 +223,11 @@ pub fn bitangent(n: Vec3, t: Vec4) -> Vec3 {
     t.w * n.cross(t.truncate())
 }
 
-/// A unit tangent perpendicular to `n` (with `w = +1`) for vertices whose UVs give none: built
-/// from the world axis least aligned with `n`, so it is stable and never degenerate.
+/// A unit tangent perpendicular to `n` (with `w = +1`) for vertices whose UVs give none: the
+/// frame the shader's [`orthonormalize`] would itself pick for a degenerate tangent, so CPU and
+/// GPU agree on it.
 pub fn fallback_tangent(n: Vec3) -> Vec4 {
-    let n = unit_normal(n);
-    let a = n.abs();
-    let axis = if a.x <= a.y && a.x <= a.z {
-        Vec3::X
-    } else if a.y <= a.z {
-        Vec3::Y
-    } else {
-        Vec3::Z
-    };
-    orthonormalize(axis, n).extend(1.0)
+    orthonormalize(Vec3::ZERO, unit_normal(n)).extend(1.0)
 }
 
 /// The normal tangents are made perpendicular to; a zero normal (which validation lets through)
@@ -273,7 +272,11 @@ mod tests {
     fn orthonormalize_removes_the_normal_component() {
         let t = orthonormalize(Vec3::new(1.0, 1.0, 0.0), Vec3::Y);
         assert!(t.abs_diff_eq(Vec3::X, 1e-6));
-        assert!(orthonormalize(Vec3::Y, Vec3::Y).is_nan());
+        // The shader's degenerate case: +X projected, or +Y near ±X.
+        assert!(orthonormalize(Vec3::Y, Vec3::Y).abs_diff_eq(Vec3::X, 1e-6));
+        assert!(orthonormalize(Vec3::X * 2.0, Vec3::NEG_X).abs_diff_eq(Vec3::Y, 1e-6));
+        let n = Vec3::new(0.6, 0.8, 0.0);
+        assert!(orthonormalize(n, n).abs_diff_eq(Vec3::new(0.64, -0.48, 0.0) / 0.8, 1e-6));
         assert_eq!(try_orthonormalize(Vec3::Y * 3.0, Vec3::Y), None);
         assert!(try_orthonormalize(Vec3::ZERO, Vec3::Y).is_none());
     }
