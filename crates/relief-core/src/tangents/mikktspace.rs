@@ -146,8 +146,8 @@ fn independent_batches(mesh: &Mesh, normals: &[Vec3], min_batch: usize) -> Vec<V
     }
     // MikkTSpace also joins vertices that merely have identical attributes.
     let mut first_with: HashMap<[u32; 8], usize> = HashMap::with_capacity(mesh.vertex_count());
-    for v in 0..mesh.vertex_count() {
-        let (p, n, uv) = (mesh.positions[v], normals[v], mesh.uvs[v]);
+    let attributes = mesh.positions.iter().zip(normals).zip(&mesh.uvs);
+    for (v, ((p, n), uv)) in attributes.enumerate() {
         let key = [p.x, p.y, p.z, n.x, n.y, n.z, uv.x, uv.y].map(f32::to_bits);
         let first = *first_with.entry(key).or_insert(v);
         parts.union(first, v);
