@@ -29,6 +29,8 @@ enum Command {
     Bench(cmd::bench::Args),
     /// Print the graphics adapter relief would use.
     Info,
+    /// Generate tangents for a primitive or an OBJ model and report on them.
+    Tangents(cmd::tangents::Args),
 }
 
 /// Mesa's Vulkan driver complains on every start when XDG_RUNTIME_DIR is unset (common in
@@ -64,6 +66,7 @@ fn main() {
         Some(Command::Compare(args)) => cmd::compare::run(args, backend),
         Some(Command::Bench(args)) => cmd::bench::run(args, backend),
         Some(Command::Info) => cmd::info::run(backend),
+        Some(Command::Tangents(args)) => cmd::tangents::run(args),
     };
     if let Err(e) = result {
         // One line: the chain of causes joined, so scripts and people see the reason at once.

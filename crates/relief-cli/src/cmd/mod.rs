@@ -4,6 +4,7 @@ pub mod bench;
 pub mod compare;
 pub mod info;
 pub mod render;
+pub mod tangents;
 
 use anyhow::{Context, Result, bail};
 use clap::ValueEnum;
