@@ -35,6 +35,8 @@ enum Command {
     Doctor(cmd::doctor::Args),
     /// Generate a seamless material (albedo, height, normal) from a seed.
     Procedural(cmd::procedural::Args),
+    /// Generate tangents for a primitive or an OBJ model and report on them.
+    Tangents(cmd::tangents::Args),
 }
 
 /// Mesa's Vulkan driver complains on every start when XDG_RUNTIME_DIR is unset (common in
@@ -73,6 +75,7 @@ fn main() {
         Some(Command::Bake(args)) => cmd::bake::run(args),
         Some(Command::Doctor(args)) => cmd::doctor::run(args),
         Some(Command::Procedural(args)) => cmd::procedural::run(args),
+        Some(Command::Tangents(args)) => cmd::tangents::run(args),
     };
     if let Err(e) = result {
         // One line: the chain of causes joined, so scripts and people see the reason at once.

@@ -7,6 +7,7 @@ pub mod doctor;
 pub mod info;
 pub mod procedural;
 pub mod render;
+pub mod tangents;
 
 use anyhow::{Context, Result, bail};
 use clap::ValueEnum;

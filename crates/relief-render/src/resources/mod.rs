@@ -45,7 +45,6 @@ pub struct GpuMesh {
 #[derive(Debug)]
 pub struct GpuTexture {
     pub view: wgpu::TextureView,
-    pub format: wgpu::TextureFormat,
 }
 
 struct Cached<T, G> {

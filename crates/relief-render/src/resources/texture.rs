@@ -173,9 +173,11 @@ pub fn upload(
 mod tests {
     use super::*;
 
+    /// The format `upload` gives `tex` in `role` (uploading it too, so the path is exercised).
     fn upload_as(tex: &Texture, role: TextureRole) -> wgpu::TextureFormat {
         let ctx = crate::GpuContext::headless(None).unwrap_or_else(|e| panic!("{e}"));
-        upload(&ctx.device, &ctx.queue, tex, role).format
+        upload(&ctx.device, &ctx.queue, tex, role);
+        layout_for(&ctx.device, tex, sampled_space(tex, role)).format()
     }
 
     #[test]
