@@ -163,9 +163,14 @@ pub fn upload(
             },
         );
     }
+    log::debug!(
+        "uploaded {} as {:?} with {} mip levels",
+        tex.name,
+        layout.format(),
+        levels.len()
+    );
     GpuTexture {
         view: texture.create_view(&wgpu::TextureViewDescriptor::default()),
-        format: layout.format(),
     }
 }
 
