@@ -27,6 +27,9 @@ fn pipeline_key(
     }
 }
 
+/// Addresses of the (albedo, normal, height) views, and the anisotropy of the sampler.
+type DrawGroupKey = ([usize; 3], u16);
+
 /// Depth and multisample buffers matching the last target.
 #[derive(Debug)]
 struct Attachments {
@@ -54,7 +57,7 @@ pub struct Renderer {
     /// Bind groups for (albedo, normal, height) views and anisotropy; cleared when the draw
     /// buffer grows.
     /// The values hold the views too, so an address is never reused while its group lives.
-    draw_groups: HashMap<([usize; 3], u16), (wgpu::BindGroup, [Arc<GpuTexture>; 3])>,
+    draw_groups: HashMap<DrawGroupKey, (wgpu::BindGroup, [Arc<GpuTexture>; 3])>,
     attachments: Option<Attachments>,
     timer: Option<FrameTimer>,
 }
@@ -328,7 +331,7 @@ impl Renderer {
         })
     }
 
-    fn draw_group(&mut self, views: [Arc<GpuTexture>; 3], anisotropy: u16) -> ([usize; 3], u16) {
+    fn draw_group(&mut self, views: [Arc<GpuTexture>; 3], anisotropy: u16) -> DrawGroupKey {
         let key = (
             views.each_ref().map(|v| Arc::as_ptr(v) as usize),
             anisotropy,
