@@ -204,3 +204,35 @@ fn bench_prints_min_median_max() {
         "{out}"
     );
 }
+
+#[test]
+fn compare_parallax_writes_the_three_panel_course_figure() {
+    let dir = tempfile::tempdir().unwrap();
+    let o = relief(
+        dir.path(),
+        &["compare", "--parallax", "--size", "96x72", "-o", "p.png"],
+    );
+    assert!(o.status.success(), "{}", stderr(&o));
+    let img = image::open(dir.path().join("p.png")).unwrap().into_rgba8();
+    assert_eq!(img.width(), 96 * 3 + 2 * 4);
+    // Each panel differs from the next: the normal map and then the displacement change pixels.
+    let panel =
+        |i: u32| image::imageops::crop_imm(&img, i * 100, img.height() - 72, 96, 72).to_image();
+    assert_ne!(panel(0), panel(1));
+    assert_ne!(panel(1), panel(2));
+}
+
+#[test]
+fn compare_needs_a_figure_and_takes_only_one() {
+    let dir = tempfile::tempdir().unwrap();
+    let o = relief(dir.path(), &["compare"]);
+    assert_eq!(o.status.code(), Some(1));
+    assert!(
+        stderr(&o).contains("choose a comparison: --lighting, --parallax or --parallax-all"),
+        "{}",
+        stderr(&o)
+    );
+    let o = relief(dir.path(), &["compare", "--lighting", "--parallax"]);
+    assert!(!o.status.success());
+    assert!(files_in(dir.path()).is_empty());
+}

@@ -14,6 +14,7 @@ use crate::material::{
     EdgeMode, HeightKind, HeightMap, LightingModel, Material, NormalMap, Parallax, ParallaxMethod,
 };
 use crate::primitives;
+use crate::procedural::{self, ProceduralKind};
 use crate::scene::{Object, OutputEncoding, RenderSettings, Scene, TbnStrategy};
 use crate::texture::{ColorSpace, Texture, TextureError, VOrigin};
 
@@ -35,6 +36,7 @@ pub enum PresetError {
 pub const NAMES: &[&str] = &[
     "default",
     "phong-cutoff",
+    "parallax-wall",
     "learnopengl-blinn",
     "learnopengl-phong",
 ];
@@ -43,6 +45,7 @@ pub fn by_name(name: &str) -> Result<Scene, PresetError> {
     match name {
         "default" => Ok(default_scene()),
         "phong-cutoff" => Ok(phong_cutoff(LightingModel::BlinnPhong)),
+        "parallax-wall" => Ok(parallax_wall(ParallaxMethod::Occlusion, WallView::Oblique)),
         "learnopengl-blinn" => learnopengl_floor(LightingModel::BlinnPhong),
         "learnopengl-phong" => learnopengl_floor(LightingModel::Phong),
         "learnopengl-normal" => learnopengl_normal(),
@@ -55,8 +58,37 @@ pub fn by_name(name: &str) -> Result<Scene, PresetError> {
     }
 }
 
-/// relief's built-in scene: a glossy sphere, a cube and a floor under a warm key light, a spot
-/// and a cool fill, chosen so that diffuse falloff, highlights and the spot's cone all show.
+/// A generated material with all three maps: albedo, the normals baked from its heights, and
+/// the heights themselves at the depth the normals were baked for.
+pub fn procedural_material(
+    kind: ProceduralKind,
+    size: u32,
+    seed: u64,
+    method: ParallaxMethod,
+) -> Material {
+    let m = procedural::generate(kind, size, seed);
+    Material {
+        albedo: Vec3::ONE,
+        albedo_map: Some(Arc::new(m.albedo)),
+        normal_map: Some(NormalMap::new(Arc::new(m.normal))),
+        height_map: Some(HeightMap {
+            texture: Arc::new(m.height),
+            kind: HeightKind::Height,
+            channel: Default::default(),
+            scale: kind.depth(),
+            bias: 0.0,
+        }),
+        parallax: Parallax {
+            method,
+            ..Parallax::default()
+        },
+        ..Material::default()
+    }
+}
+
+/// relief's built-in scene: a riveted sphere, a brick cube with parallax occlusion and a
+/// cobblestone floor, under a warm key light, a spot and a cool fill, chosen so that diffuse
+/// falloff, highlights, normal maps, parallax and the spot's cone all show.
 pub fn default_scene() -> Scene {
     let mut scene = Scene::new(Camera::look_at(
         Vec3::new(0.0, 2.4, 5.6),
@@ -67,35 +99,47 @@ pub fn default_scene() -> Scene {
             far: 50.0,
         },
     ));
+    let floor = Material {
+        shininess: 24.0,
+        specular_strength: 0.25,
+        ..procedural_material(
+            ProceduralKind::Cobblestones,
+            512,
+            7,
+            ParallaxMethod::Occlusion,
+        )
+    };
     scene.objects.push(Object::new(
         "floor",
-        primitives::plane(12.0, 6.0),
+        primitives::plane(12.0, 4.0),
         Mat4::IDENTITY,
-        Material {
-            shininess: 16.0,
-            specular_strength: 0.15,
-            ..Material::colored(Vec3::new(0.55, 0.55, 0.52))
-        },
+        floor,
     ));
+    let sphere = Material {
+        shininess: 96.0,
+        specular_strength: 0.9,
+        albedo: Vec3::new(0.95, 0.9, 0.85),
+        ..procedural_material(ProceduralKind::Rivets, 512, 3, ParallaxMethod::None)
+    };
     scene.objects.push(Object::new(
         "sphere",
-        primitives::uv_sphere(0.85, 64, 32),
+        primitives::uv_sphere(0.85, 96, 48),
         Mat4::from_translation(Vec3::new(-1.25, 0.85, 0.0)),
         Material {
-            shininess: 96.0,
-            specular_strength: 0.8,
-            ..Material::colored(Vec3::new(0.70, 0.12, 0.08))
+            height_map: None,
+            ..sphere
         },
     ));
+    let cube = Material {
+        shininess: 16.0,
+        specular_strength: 0.2,
+        ..procedural_material(ProceduralKind::Bricks, 512, 1, ParallaxMethod::Occlusion)
+    };
     scene.objects.push(Object::new(
         "cube",
         primitives::cube(1.2),
         Mat4::from_translation(Vec3::new(1.35, 0.6, -0.2)) * Mat4::from_rotation_y(FRAC_PI_6),
-        Material {
-            shininess: 24.0,
-            specular_strength: 0.4,
-            ..Material::colored(Vec3::new(0.10, 0.28, 0.65))
-        },
+        cube,
     ));
     let falloff = Attenuation {
         constant: 1.0,
@@ -115,6 +159,57 @@ pub fn default_scene() -> Scene {
         Light::directional(Vec3::new(0.4, -1.0, -0.6), Vec3::new(0.22, 0.27, 0.38)),
     ];
     scene.settings.clear_color = Vec4::new(0.015, 0.017, 0.022, 1.0);
+    scene
+}
+
+/// How the parallax wall is seen.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum WallView {
+    /// 40° off the wall's normal: parallax is plain to see and every method stays stable.
+    Oblique,
+    /// 75° off the normal, where the methods part ways.
+    Grazing,
+}
+
+/// A procedural brick wall lit from the side, for the course's figure (diffuse only | + normal
+/// map | + normal map and displacement) and the method ladder.
+pub fn parallax_wall(method: ParallaxMethod, view: WallView) -> Scene {
+    // Closer and wider at the grazing angle, so the foreshortened wall still fills the view.
+    let (angle, distance, fov): (f32, f32, f32) = match view {
+        WallView::Oblique => (40f32.to_radians(), 2.6, 45f32.to_radians()),
+        WallView::Grazing => (72f32.to_radians(), 1.35, 70f32.to_radians()),
+    };
+    let eye = Vec3::new(angle.sin(), 0.0, angle.cos()) * distance;
+    let mut scene = Scene::new(Camera::look_at(
+        eye,
+        Vec3::new(-0.35, 0.0, 0.0),
+        Projection::Perspective {
+            fov_y: fov,
+            near: 0.05,
+            far: 20.0,
+        },
+    ));
+    let material = Material {
+        shininess: 24.0,
+        specular_strength: 0.3,
+        ambient: 0.08,
+        parallax: Parallax {
+            method,
+            edge: EdgeMode::Repeat,
+            min_layers: 8.0,
+            max_layers: 48.0,
+            ..Parallax::default()
+        },
+        ..procedural_material(ProceduralKind::Bricks, 512, 1, method)
+    };
+    scene.objects.push(Object::new(
+        "wall",
+        primitives::quad(2.0, 2.0),
+        Mat4::IDENTITY,
+        material,
+    ));
+    scene.lights = vec![Light::point(Vec3::new(-1.6, 0.9, 0.9), Vec3::splat(1.4))];
+    scene.settings.size = UVec2::new(640, 480);
     scene
 }
 

@@ -30,6 +30,11 @@ fn phong_cutoff() {
 }
 
 #[test]
+fn parallax_wall() {
+    check_preset("parallax-wall", 320, 240);
+}
+
+#[test]
 fn learnopengl_blinn() {
     check_preset("learnopengl-blinn", 320, 240);
 }

@@ -47,8 +47,9 @@ impl ProceduralKind {
         }
     }
 
-    /// Depth of the relief (height 0 to 1) in uv units: sets the bake strength at every size.
-    fn depth(self) -> f32 {
+    /// Depth of the relief (height 0 to 1) in uv units: sets the bake strength at every size,
+    /// and is the parallax height scale that matches the baked normals.
+    pub fn depth(self) -> f32 {
         match self {
             Self::Bricks => 0.03,
             Self::Tiles => 0.015,
