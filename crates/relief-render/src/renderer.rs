@@ -144,7 +144,12 @@ impl Renderer {
         let oom = self.device.push_error_scope(wgpu::ErrorFilter::OutOfMemory);
 
         let transfer = Self::output_transfer(scene.settings.output, format);
-        let frame = FrameUniform::new(scene, width as f32 / height.max(1) as f32, transfer);
+        let frame = FrameUniform::new(
+            scene,
+            width as f32 / height.max(1) as f32,
+            transfer,
+            format.is_srgb(),
+        );
         self.queue
             .write_buffer(&self.frame_buffer, 0, bytemuck::bytes_of(&frame));
         self.ensure_attachments(width, height, format, scene.settings.msaa);

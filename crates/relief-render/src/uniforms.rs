@@ -101,9 +101,10 @@ pub struct FrameUniform {
 }
 
 pub const FRAME_GRAM_SCHMIDT: u32 = 1;
+pub const FRAME_TARGET_SRGB: u32 = 2;
 
 impl FrameUniform {
-    pub fn new(scene: &Scene, aspect: f32, transfer: OutputTransfer) -> Self {
+    pub fn new(scene: &Scene, aspect: f32, transfer: OutputTransfer, target_srgb: bool) -> Self {
         let mut lights = [LightUniform::zeroed(); MAX_LIGHTS];
         for (slot, light) in lights.iter_mut().zip(&scene.lights) {
             *slot = light.into();
@@ -123,7 +124,7 @@ impl FrameUniform {
                 FRAME_GRAM_SCHMIDT
             } else {
                 0
-            },
+            } | if target_srgb { FRAME_TARGET_SRGB } else { 0 },
             lights,
         }
     }
@@ -374,6 +375,7 @@ mod tests {
             ("TRANSFER_ENCODE_SRGB", OutputTransfer::EncodeSrgb as u32),
             ("TRANSFER_DECODE_SRGB", OutputTransfer::DecodeSrgb as u32),
             ("FRAME_GRAM_SCHMIDT", FRAME_GRAM_SCHMIDT),
+            ("FRAME_TARGET_SRGB", FRAME_TARGET_SRGB),
             ("MAT_NORMAL_MAP", MAT_NORMAL_MAP),
             ("MAT_NORMAL_DIRECTX", MAT_NORMAL_DIRECTX),
             ("MAT_NORMAL_XY", MAT_NORMAL_XY),

@@ -38,12 +38,14 @@ struct FrameUniform {
     output_transfer: u32,
     debug_view: u32,
     tbn_mode: u32,
-    // Bit 0: Gram-Schmidt re-orthogonalisation of T against N.
+    // FRAME_* bits.
     frame_flags: u32,
     lights: array<LightUniform, 8>,
 }
 
 const FRAME_GRAM_SCHMIDT: u32 = 1u;
+// The target encodes to sRGB on write (debug views undo that so their values are stored raw).
+const FRAME_TARGET_SRGB: u32 = 2u;
 
 struct DrawUniform {
     model: mat4x4<f32>,

@@ -194,12 +194,17 @@ fn shade(in: VertexOut, front: bool) -> Shaded {
         }
         default: {}
     }
+    var stored = output_transfer(color);
+    if frame.debug_view != DEBUG_NONE {
+        // False colours mean their raw values: store them as computed, whatever the target.
+        stored = select(color, srgb_to_linear(color), has_flag(frame.frame_flags, FRAME_TARGET_SRGB));
+    }
 
     // The hit lies below the surface along the view ray; converting the depth from UV units to
     // world units uses the local UV density, so the offset follows the material's scale.
     let world_per_uv = length(dpdx(in.world_pos)) / max(length(g.dx), 1e-8);
     let along = p.depth * draw.height_scale * world_per_uv / max(v_tangent.z, 1e-3);
-    return Shaded(vec4<f32>(output_transfer(color), 1.0), in.world_pos - v_world * along);
+    return Shaded(vec4<f32>(stored, 1.0), in.world_pos - v_world * along);
 }
 
 @fragment
