@@ -37,6 +37,8 @@ enum Command {
     Procedural(cmd::procedural::Args),
     /// Generate tangents for a primitive or an OBJ model and report on them.
     Tangents(cmd::tangents::Args),
+    /// Open a window on a preset: orbit camera, light editing, settings panel, wipe compare.
+    View(cmd::view::Args),
 }
 
 /// Mesa's Vulkan driver complains on every start when XDG_RUNTIME_DIR is unset (common in
@@ -76,6 +78,7 @@ fn main() {
         Some(Command::Doctor(args)) => cmd::doctor::run(args),
         Some(Command::Procedural(args)) => cmd::procedural::run(args),
         Some(Command::Tangents(args)) => cmd::tangents::run(args),
+        Some(Command::View(args)) => cmd::view::run(args, backend),
     };
     if let Err(e) = result {
         // One line: the chain of causes joined, so scripts and people see the reason at once.

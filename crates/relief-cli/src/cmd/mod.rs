@@ -8,6 +8,7 @@ pub mod info;
 pub mod procedural;
 pub mod render;
 pub mod tangents;
+pub mod view;
 
 use anyhow::{Context, Result, bail};
 use clap::ValueEnum;

@@ -1,0 +1,107 @@
+//! `relief view`: the interactive window.
+
+use std::path::PathBuf;
+
+use anyhow::{Result, bail};
+use clap::ValueEnum;
+use relief_render::Backend;
+use relief_viewer::{ViewerEvent, ViewerOptions, ViewerReport, WipePreset};
+
+use super::{SceneArgs, Size};
+
+#[derive(Debug, Clone, Copy, ValueEnum)]
+pub enum WipeArg {
+    /// Phong left, Blinn-Phong right.
+    Lighting,
+    /// Normal maps off left, on right.
+    NormalMap,
+}
+
+#[derive(Debug, Clone, clap::Args)]
+pub struct Args {
+    #[command(flatten)]
+    pub scene: SceneArgs,
+    /// Window size in pixels (the 3D view is what the panel leaves).
+    #[arg(long, default_value = "1280x800")]
+    pub size: Size,
+    /// Draw this many frames without input (vsync off), then close.
+    #[arg(long)]
+    pub frames: Option<u32>,
+    /// Print min/median/max frame times when the window closes.
+    #[arg(long)]
+    pub report: bool,
+    /// Where the screenshot key (P, F12) writes; with --frames, one is also taken at the end.
+    #[arg(long)]
+    pub screenshot: Option<PathBuf>,
+    /// Hide the spheres drawn at point and spot lights.
+    #[arg(long)]
+    pub no_light_markers: bool,
+    /// Start with the settings panel hidden (H shows it).
+    #[arg(long)]
+    pub no_panel: bool,
+    /// Start in wipe-compare mode.
+    #[arg(long, value_enum)]
+    pub wipe: Option<WipeArg>,
+}
+
+pub fn run(args: Args, backend: Option<Backend>) -> Result<()> {
+    if args.frames == Some(0) {
+        bail!("--frames must be at least 1");
+    }
+    let scene = args.scene.scene()?;
+    let options = ViewerOptions {
+        backend,
+        title: format!("relief: {}", args.scene.preset),
+        window_size: (args.size.width, args.size.height),
+        frames: args.frames,
+        screenshot: args.screenshot.clone(),
+        light_markers: !args.no_light_markers,
+        panel: !args.no_panel,
+        wipe: args.wipe.map(|w| match w {
+            WipeArg::Lighting => WipePreset::Lighting,
+            WipeArg::NormalMap => WipePreset::NormalMapping,
+        }),
+        on_event: Some(Box::new(announce)),
+    };
+    let report = relief_viewer::run(scene, options)?;
+    if args.report {
+        print_report(&args, &report);
+    }
+    Ok(())
+}
+
+/// One line per event on stdout, so scripts and tests can follow the window.
+fn announce(event: &ViewerEvent) {
+    match event {
+        ViewerEvent::Ready {
+            adapter,
+            window_id,
+            view,
+        } => {
+            let id = window_id.map_or_else(|| "-".to_owned(), |id| id.to_string());
+            println!(
+                "ready: window {id}, view at {},{} size {}x{}, {adapter}",
+                view[0], view[1], view[2], view[3]
+            );
+        }
+        ViewerEvent::Screenshot { path, size } => {
+            println!("screenshot: {} {}x{}", path.display(), size.0, size.1);
+        }
+    }
+}
+
+fn print_report(args: &Args, report: &ViewerReport) {
+    let (w, h) = report.view_size;
+    println!(
+        "view {} window {} (3D view {w}x{h}) on {}, {}",
+        args.scene.preset, args.size, report.adapter, report.present_mode
+    );
+    match &report.frame_ms {
+        Some(s) => println!("frame (wall): {s}"),
+        None => println!("frame (wall): no frames measured"),
+    }
+    match &report.gpu_ms {
+        Some(s) => println!("3D pass (GPU timestamps): {s}"),
+        None => println!("3D pass (GPU timestamps): not available on this adapter"),
+    }
+}
