@@ -382,6 +382,30 @@ fn window_follows_keys_and_drags_and_its_screenshots_match_render() {
     let reset = viewer.screenshot(&shot);
     assert_same(&reset, &phong, "reset view vs unmoved view");
 
+    // C turns the wipe on (B gets the other lighting model, here Blinn-Phong); dragging the
+    // split line, with no pause between the events, moves it to where the pointer let go.
+    viewer.key("c");
+    let wiped = viewer.screenshot(&shot);
+    let middle = viewer.view[0] + viewer.view[2] / 2;
+    let to = viewer.view[0] + viewer.view[2] / 4;
+    let (from, to_s) = (middle.to_string(), to.to_string());
+    viewer.xdotool(&["mousemove", &from, &y, "mousedown", "1"]);
+    viewer.xdotool(&["mousemove", &to_s, &y, "mouseup", "1"]);
+    let dragged = viewer.screenshot(&shot);
+    let compose = |split: u32| {
+        let mut img = want_phong.clone();
+        for (x, y, p) in img.enumerate_pixels_mut() {
+            if x >= split {
+                *p = *want_blinn.get_pixel(x, y);
+            }
+        }
+        img
+    };
+    assert_same(&wiped, &compose(size[0] / 2), "wipe at the middle");
+    assert_same(&dragged, &compose(to - viewer.view[0]), "wipe after the drag");
+    assert_same(&viewer.on_screen(), &dragged, "wiped window vs screenshot");
+    viewer.key("c");
+
     // M shows the light's marker: a small white sphere, and nothing else changes.
     viewer.key("m");
     let marked = viewer.screenshot(&shot);

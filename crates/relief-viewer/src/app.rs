@@ -56,6 +56,7 @@ struct App {
     gpu_ms: Vec<f64>,
     screenshots: Vec<PathBuf>,
     view: ViewRect,
+    pointer: view::Pointer,
     info: FrameInfo,
     ready_sent: bool,
     minimised: bool,
@@ -81,6 +82,7 @@ impl App {
             gpu_ms: Vec::new(),
             screenshots: Vec::new(),
             view: ViewRect::default(),
+            pointer: view::Pointer::default(),
             info: FrameInfo::default(),
             ready_sent: false,
             minimised: false,
@@ -183,6 +185,7 @@ impl App {
         let ctx = run.egui.egui_ctx().clone();
         let state = &mut self.state;
         let info = &self.info;
+        let pointer = &mut self.pointer;
         let mut rect = ViewRect::default();
         let out = ctx.run_ui(raw, |ui| {
             if state.panel_visible {
@@ -191,7 +194,7 @@ impl App {
                     .show(ui, |ui| panel::show(ui, state, info));
             }
             egui::CentralPanel::no_frame().show(ui, |ui| {
-                rect = view::show(ui, state, ids);
+                rect = view::show(ui, state, pointer, ids);
             });
         });
         run.egui

@@ -1,7 +1,7 @@
 //! The 3D view inside the window: shows the offscreen images, turns pointer and keys into
 //! [`Action`]s, and draws the wipe's split line.
 
-use egui::{Color32, Key, PointerButton, Rect, Sense, Stroke, pos2, vec2};
+use egui::{Color32, Key, PointerButton, Rect, Sense, Stroke, pos2};
 
 use crate::lights::LightKey;
 use crate::state::{Action, ViewState};
@@ -10,6 +10,8 @@ use crate::state::{Action, ViewState};
 const ORBIT_PER_PIXEL: f32 = 0.008;
 /// Radians of orbit per arrow key press.
 const ORBIT_PER_KEY: f32 = 5.0 * std::f32::consts::PI / 180.0;
+/// How close to the split line, in points, a press grabs it.
+const GRAB_HALF_WIDTH: f32 = 7.0;
 /// Zoom factor per point of wheel scroll (a wheel notch is about 50 points).
 const ZOOM_PER_SCROLL_POINT: f32 = 0.004;
 
@@ -59,46 +61,35 @@ pub fn key_action(key: Key, aspect: f32) -> Option<Action> {
     }
 }
 
+/// The pointer between frames: drags are followed event by event, so a press and the motion
+/// after it are told apart even when slow frames deliver them together.
+#[derive(Debug, Default)]
+pub struct Pointer {
+    last: Option<egui::Pos2>,
+    /// The button of a drag that began in the view.
+    held: Option<PointerButton>,
+    /// That drag began on the wipe's split line and moves it.
+    on_split: bool,
+}
+
 /// Lays out the view over all of `ui`, paints the images `ids` (side A, side B) and applies
 /// this frame's input to `state`. Returns the view's rectangle in pixels.
-pub fn show(ui: &mut egui::Ui, state: &mut ViewState, ids: [egui::TextureId; 2]) -> ViewRect {
+pub fn show(
+    ui: &mut egui::Ui,
+    state: &mut ViewState,
+    pointer: &mut Pointer,
+    ids: [egui::TextureId; 2],
+) -> ViewRect {
     let ppp = ui.ctx().pixels_per_point();
     let rect = ui.available_rect_before_wrap();
-    let response = ui.allocate_rect(rect, Sense::click_and_drag());
+    let response = ui.allocate_rect(rect, Sense::hover());
     let px = ViewRect {
         x: (rect.left() * ppp).round().max(0.0) as u32,
         y: (rect.top() * ppp).round().max(0.0) as u32,
         width: (rect.width() * ppp).round().max(0.0) as u32,
         height: (rect.height() * ppp).round().max(0.0) as u32,
     };
-    let mut actions = Vec::new();
-    let (dx, dy) = (response.drag_delta().x * ppp, response.drag_delta().y * ppp);
-    let shift = ui.input(|i| i.modifiers.shift);
-    if (dx, dy) != (0.0, 0.0) {
-        let view_height = px.height as f32;
-        if response.dragged_by(PointerButton::Primary) {
-            actions.push(if shift {
-                Action::DragLight {
-                    dx,
-                    dy,
-                    view_height,
-                }
-            } else {
-                Action::Orbit {
-                    yaw: -dx * ORBIT_PER_PIXEL,
-                    pitch: dy * ORBIT_PER_PIXEL,
-                }
-            });
-        } else if response.dragged_by(PointerButton::Secondary)
-            || response.dragged_by(PointerButton::Middle)
-        {
-            actions.push(Action::Pan {
-                dx,
-                dy,
-                view_height,
-            });
-        }
-    }
+    let mut actions = pointer_actions(ui, state, pointer, rect, px);
     if response.hovered() {
         let scroll: f32 = ui.input(|i| {
             i.events
@@ -132,6 +123,7 @@ pub fn show(ui: &mut egui::Ui, state: &mut ViewState, ids: [egui::TextureId; 2])
         });
     }
     for a in actions {
+        log::trace!("input: {a:?}");
         state.apply(a);
     }
 
@@ -139,14 +131,7 @@ pub fn show(ui: &mut egui::Ui, state: &mut ViewState, ids: [egui::TextureId; 2])
     let full = Rect::from_min_max(pos2(0.0, 0.0), pos2(1.0, 1.0));
     painter.image(ids[0], rect, full, Color32::WHITE);
     if let Some(split) = state.wipe {
-        // Snap the split to a whole pixel so the screen matches the screenshot's columns.
-        let column = crate::capture::split_column(split, px.width);
-        let frac = if px.width == 0 {
-            split
-        } else {
-            column as f32 / px.width as f32
-        };
-        let x = rect.left() + rect.width() * frac;
+        let (x, frac) = split_x(rect, px.width, split);
         let right = Rect::from_min_max(pos2(x, rect.top()), rect.max);
         painter.image(
             ids[1],
@@ -154,16 +139,6 @@ pub fn show(ui: &mut egui::Ui, state: &mut ViewState, ids: [egui::TextureId; 2])
             Rect::from_min_max(pos2(frac, 0.0), pos2(1.0, 1.0)),
             Color32::WHITE,
         );
-        let handle = Rect::from_center_size(pos2(x, rect.center().y), vec2(14.0, rect.height()));
-        let drag = ui.interact(handle, ui.scope_id().with("wipe handle"), Sense::drag());
-        if drag.dragged()
-            && let Some(p) = drag.interact_pointer_pos()
-        {
-            state.wipe = Some(((p.x - rect.left()) / rect.width().max(1.0)).clamp(0.0, 1.0));
-        }
-        if drag.hovered() || drag.dragged() {
-            ui.ctx().set_cursor_icon(egui::CursorIcon::ResizeHorizontal);
-        }
         painter.line_segment(
             [pos2(x, rect.top()), pos2(x, rect.bottom())],
             Stroke::new(2.0, Color32::from_white_alpha(220)),
@@ -189,6 +164,99 @@ pub fn show(ui: &mut egui::Ui, state: &mut ViewState, ids: [egui::TextureId; 2])
         );
     }
     px
+}
+
+/// Where the split line is drawn, in points, and as a fraction of the view: snapped to a whole
+/// pixel so the screen shows the same columns as the screenshot.
+fn split_x(rect: Rect, width_px: u32, split: f32) -> (f32, f32) {
+    let frac = if width_px == 0 {
+        split
+    } else {
+        crate::capture::split_column(split, width_px) as f32 / width_px as f32
+    };
+    (rect.left() + rect.width() * frac, frac)
+}
+
+/// Turns this frame's pointer events, in order, into orbit, pan and light drags, and moves
+/// the wipe's split line when a press lands on it. egui's own drag tracking is not used: it
+/// decides from where the pointer is at the end of a frame, and with slow frames a press, the
+/// motion after it and the release all arrive in one.
+fn pointer_actions(
+    ui: &egui::Ui,
+    state: &mut ViewState,
+    pointer: &mut Pointer,
+    rect: Rect,
+    px: ViewRect,
+) -> Vec<Action> {
+    let ppp = ui.ctx().pixels_per_point();
+    let view_layer = ui.layer_id();
+    let split_line = state.wipe.map(|s| split_x(rect, px.width, s).0);
+    let on_line = |p: egui::Pos2| {
+        split_line.is_some_and(|x| rect.contains(p) && (p.x - x).abs() <= GRAB_HALF_WIDTH)
+    };
+    let to_split = |p: egui::Pos2| ((p.x - rect.left()) / rect.width().max(1.0)).clamp(0.0, 1.0);
+    // A press counts only where the view is the topmost layer, not under a popup or menu.
+    let in_view = |p: egui::Pos2| rect.contains(p) && ui.ctx().layer_id_at(p) == Some(view_layer);
+    let view_height = px.height as f32;
+    let mut actions = Vec::new();
+    let mut hovering_line = false;
+    let events = ui.input(|i| i.events.clone());
+    let shift = ui.input(|i| i.modifiers.shift);
+    for event in events {
+        match event {
+            egui::Event::PointerButton {
+                pos,
+                button,
+                pressed: true,
+                ..
+            } if pointer.held.is_none() && in_view(pos) => {
+                pointer.held = Some(button);
+                pointer.on_split = button == PointerButton::Primary && on_line(pos);
+                pointer.last = Some(pos);
+            }
+            egui::Event::PointerButton {
+                button,
+                pressed: false,
+                ..
+            } if pointer.held == Some(button) => {
+                pointer.held = None;
+                pointer.on_split = false;
+            }
+            egui::Event::PointerMoved(pos) => {
+                hovering_line = on_line(pos);
+                if let (Some(last), Some(button)) = (pointer.last, pointer.held) {
+                    let (dx, dy) = ((pos.x - last.x) * ppp, (pos.y - last.y) * ppp);
+                    if pointer.on_split {
+                        state.wipe = Some(to_split(pos));
+                    } else {
+                        actions.push(match (button, shift) {
+                            (PointerButton::Primary, true) => Action::DragLight {
+                                dx,
+                                dy,
+                                view_height,
+                            },
+                            (PointerButton::Primary, false) => Action::Orbit {
+                                yaw: -dx * ORBIT_PER_PIXEL,
+                                pitch: dy * ORBIT_PER_PIXEL,
+                            },
+                            _ => Action::Pan {
+                                dx,
+                                dy,
+                                view_height,
+                            },
+                        });
+                    }
+                }
+                pointer.last = Some(pos);
+            }
+            egui::Event::PointerGone => pointer.last = None,
+            _ => {}
+        }
+    }
+    if pointer.on_split || hovering_line {
+        ui.ctx().set_cursor_icon(egui::CursorIcon::ResizeHorizontal);
+    }
+    actions
 }
 
 /// A few words on what a side shows, for the wipe's labels.
