@@ -402,7 +402,11 @@ fn window_follows_keys_and_drags_and_its_screenshots_match_render() {
         img
     };
     assert_same(&wiped, &compose(size[0] / 2), "wipe at the middle");
-    assert_same(&dragged, &compose(to - viewer.view[0]), "wipe after the drag");
+    assert_same(
+        &dragged,
+        &compose(to - viewer.view[0]),
+        "wipe after the drag",
+    );
     assert_same(&viewer.on_screen(), &dragged, "wiped window vs screenshot");
     viewer.key("c");
 
