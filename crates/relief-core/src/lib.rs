@@ -10,6 +10,7 @@ pub mod camera;
 pub mod doctor;
 pub mod files;
 pub mod light;
+pub mod load;
 pub mod material;
 pub mod mesh;
 pub mod presets;

@@ -1,0 +1,547 @@
+//! glTF 2.0 (`.gltf` with external or embedded data, `.glb`): meshes, node hierarchy,
+//! materials, `KHR_lights_punctual` lights and cameras.
+//!
+//! # Conventions converted on load
+//! * **UVs.** glTF's `v` runs down the image (origin top-left), relief's up (origin bottom-left,
+//!   textures with `VOrigin::Bottom`), so every UV becomes `(u, 1 − v)` and
+//!   `KHR_texture_transform` matrices are conjugated by that flip (see
+//!   [`super::gltf_material`]).
+//! * **Tangents keep their `w`.** glTF defines `bitangent = cross(normal, tangent.xyz) · w` and
+//!   reads the normal texture's green channel as pointing *up the image*, i.e. towards −v in
+//!   glTF's coordinates. Up the image is +v in relief's flipped coordinates, and relief's
+//!   bitangent `B = w · cross(N, T)` must point towards +v, up the image, for a green-up map.
+//!   Both conventions therefore name the same geometric vector, and `T` (towards +u) is
+//!   untouched by the flip: `w` is copied as is. (Flipping `w` would be right only for
+//!   tangents generated from the *unflipped* UVs, whose bitangent runs down the image.) The
+//!   test `supplied_tangents_light_a_bump_from_the_right_side` checks this with the CPU shading.
+//! * **Mirrored nodes.** A node whose world matrix has a negative determinant gets a mesh with
+//!   the mirror baked in (x negated, winding reversed, tangent `w` negated) and a transform
+//!   with a positive determinant, so renderers and tangent generators never see a mirror.
+//! * **Lights.** glTF lights are photometric and meant for a BRDF with a Lambert term of
+//!   `albedo / π`; relief's diffuse term has no `1/π`, so colours are `color · intensity / π`.
+//!   Point and spot lights fall off with the inverse square of distance, as glTF specifies;
+//!   `range` is ignored.
+//! * **Missing data.** Missing normals are generated (smooth, split at the crease angle);
+//!   missing indices become `0..n`; strips and fans become lists; points and lines are skipped.
+
+use std::collections::HashMap;
+use std::path::Path;
+use std::sync::Arc;
+
+use glam::{Mat4, Quat, Vec2, Vec3, Vec4};
+use gltf::mesh::Mode;
+
+use super::gltf_data::{read_floats, read_indices, read_uri, split_glb};
+use super::gltf_material::{GltfMaterial, convert_material, used_images};
+use super::images::Decoded;
+use super::normals::generate_normals;
+use super::paths::AssetRoot;
+use super::{LoadError, LoadOptions, LoadedScene, Warnings, bake_mirror, read_file};
+use crate::camera::{Camera, Projection};
+use crate::light::{Attenuation, Light};
+use crate::mesh::Mesh;
+use crate::scene::Object;
+use crate::texture::{ColorSpace, Texture};
+
+/// Extensions relief reads; any other in `extensionsRequired` refuses the file.
+const SUPPORTED_REQUIRED: &[&str] = &[
+    "KHR_lights_punctual",
+    "KHR_texture_transform",
+    "KHR_materials_emissive_strength",
+    "KHR_mesh_quantization",
+];
+
+/// glTF lights assume a Lambert BRDF of `albedo / π`; relief's diffuse has no `1/π`.
+const LIGHT_SCALE: f32 = std::f32::consts::FRAC_1_PI;
+
+/// Shared state of one glTF load.
+pub(crate) struct Ctx<'a> {
+    pub path: &'a Path,
+    pub file: String,
+    pub root: &'a AssetRoot,
+    pub opts: &'a LoadOptions,
+    pub doc: &'a gltf::Document,
+    pub buffers: Vec<Vec<u8>>,
+    pub warnings: Warnings,
+    pub images: HashMap<usize, Decoded>,
+    pub textures: HashMap<(usize, ColorSpace), Arc<Texture>>,
+    materials: HashMap<Option<usize>, GltfMaterial>,
+    meshes: HashMap<(usize, usize, bool), Arc<Mesh>>,
+}
+
+impl Ctx<'_> {
+    pub(crate) fn invalid(&self, element: impl Into<String>, message: impl Into<String>) -> LoadError {
+        LoadError::Invalid { file: self.file.clone(), element: element.into(), message: message.into() }
+    }
+}
+
+pub(crate) fn load(path: &Path, root: &AssetRoot, opts: &LoadOptions) -> Result<LoadedScene, LoadError> {
+    let file = path.display().to_string();
+    let bytes = read_file(path)?;
+    let format_err = |message: String| LoadError::Format { file: file.clone(), message };
+    let (json, bin) =
+        if bytes.starts_with(b"glTF") { split_glb(&bytes).map_err(format_err)? } else { (&bytes[..], None) };
+    let doc = parse_document(json, &file)?;
+    let buffers = load_buffers(&doc, bin, path, root, &file)?;
+    let mut ctx = Ctx {
+        path,
+        file,
+        root,
+        opts,
+        doc: &doc,
+        buffers,
+        warnings: Warnings::default(),
+        images: HashMap::new(),
+        textures: HashMap::new(),
+        materials: HashMap::new(),
+        meshes: HashMap::new(),
+    };
+    warn_ignored_features(&mut ctx);
+    let nodes = scene_nodes(&mut ctx)?;
+    decode_images(&mut ctx, &nodes)?;
+
+    let mut out = LoadedScene::default();
+    for (node, world) in &nodes {
+        if let Some(mesh) = node.mesh() {
+            node_objects(&mut ctx, node, &mesh, *world, &mut out.objects)?;
+        }
+        if let Some(light) = node.light() {
+            node_light(&mut ctx, node, &light, *world, &mut out.lights);
+        }
+        if let Some(camera) = node.camera() {
+            match (out.camera.is_some(), node_camera(&camera, *world)) {
+                (false, Some(c)) => out.camera = Some(c),
+                (true, _) => ctx.warnings.push(format!(
+                    "{}: node {}: more cameras than one; the first is used",
+                    ctx.file,
+                    node.index()
+                )),
+                (false, None) => ctx.warnings.push(format!(
+                    "{}: node {}: camera with a degenerate transform or projection ignored",
+                    ctx.file,
+                    node.index()
+                )),
+            }
+        }
+    }
+    if out.lights.len() > crate::light::MAX_LIGHTS {
+        ctx.warnings.push(format!(
+            "{}: {} lights, but relief shades with at most {}",
+            ctx.file,
+            out.lights.len(),
+            crate::light::MAX_LIGHTS
+        ));
+    }
+    out.warnings = ctx.warnings.into_vec();
+    Ok(out)
+}
+
+fn parse_document(json: &[u8], file: &str) -> Result<gltf::Document, LoadError> {
+    let format = |message: String| LoadError::Format { file: file.to_owned(), message };
+    let mut root = gltf::json::Root::from_slice(json).map_err(|e| format(format!("invalid glTF JSON: {e}")))?;
+    if let Some(ext) =
+        root.extensions_required.iter().find(|e| !SUPPORTED_REQUIRED.contains(&e.as_str()))
+    {
+        return Err(LoadError::Unsupported {
+            file: file.to_owned(),
+            what: format!("the glTF extension {ext}, which the file requires,"),
+        });
+    }
+    // The gltf crate does not know KHR_mesh_quantization; the accessor readers here do.
+    root.extensions_required.retain(|e| e != "KHR_mesh_quantization");
+    // gltf-json's validation indexes the accessors with the POSITION attribute unchecked.
+    let positions = gltf::json::validation::Checked::Valid(gltf::json::mesh::Semantic::Positions);
+    for (m, mesh) in root.meshes.iter().enumerate() {
+        for (p, prim) in mesh.primitives.iter().enumerate() {
+            if prim.attributes.get(&positions).is_some_and(|a| a.value() >= root.accessors.len()) {
+                return Err(format(format!(
+                    "invalid glTF: meshes[{m}].primitives[{p}].attributes[\"POSITION\"]: Index out of bounds"
+                )));
+            }
+        }
+    }
+    gltf::Document::from_json(root).map_err(|e| match e {
+        gltf::Error::Validation(errors) => {
+            let (path, err) = &errors[0];
+            let more = match errors.len() {
+                1 => String::new(),
+                n => format!(" (and {} more)", n - 1),
+            };
+            format(format!("invalid glTF: {path}: {err}{more}"))
+        }
+        other => format(format!("invalid glTF: {other}")),
+    })
+}
+
+fn load_buffers(
+    doc: &gltf::Document,
+    bin: Option<&[u8]>,
+    path: &Path,
+    root: &AssetRoot,
+    file: &str,
+) -> Result<Vec<Vec<u8>>, LoadError> {
+    doc.buffers()
+        .map(|buffer| {
+            let element = format!("buffer {}", buffer.index());
+            let data = match buffer.source() {
+                gltf::buffer::Source::Bin => bin.map(<[u8]>::to_vec).ok_or_else(|| LoadError::Invalid {
+                    file: file.to_owned(),
+                    element: element.clone(),
+                    message: "refers to the GLB binary chunk, which the file lacks".to_owned(),
+                })?,
+                gltf::buffer::Source::Uri(uri) => read_uri(uri, path, root, "buffer", &element)?,
+            };
+            if data.len() < buffer.length() {
+                return Err(LoadError::Invalid {
+                    file: file.to_owned(),
+                    element,
+                    message: format!("has {} bytes but declares {}", data.len(), buffer.length()),
+                });
+            }
+            Ok(data)
+        })
+        .collect()
+}
+
+fn warn_ignored_features(ctx: &mut Ctx) {
+    let file = ctx.file.clone();
+    for ext in ctx.doc.extensions_used() {
+        if !SUPPORTED_REQUIRED.contains(&ext) {
+            ctx.warnings.push(format!("{file}: extension {ext} is ignored"));
+        }
+    }
+    if ctx.doc.animations().next().is_some() {
+        ctx.warnings.push(format!("{file}: animations are ignored (the rest pose is shown)"));
+    }
+    if ctx.doc.skins().next().is_some() {
+        ctx.warnings.push(format!("{file}: skins are ignored (meshes are shown unskinned)"));
+    }
+}
+
+/// Every node of the shown scene with its world matrix, parents before children. Checks the
+/// hierarchy first: a node may have one parent and no cycle, so the walk always ends.
+fn scene_nodes<'d>(ctx: &mut Ctx<'d>) -> Result<Vec<(gltf::Node<'d>, Mat4)>, LoadError> {
+    let doc = ctx.doc;
+    let n = doc.nodes().len();
+    let mut parent: Vec<Option<usize>> = vec![None; n];
+    for node in doc.nodes() {
+        for child in node.children() {
+            let c = child.index();
+            if let Some(p) = parent[c] {
+                let message = if p == node.index() {
+                    "is listed twice as a child of the same node".to_owned()
+                } else {
+                    format!("has two parents (nodes {p} and {})", node.index())
+                };
+                return Err(ctx.invalid(format!("node {c}"), message));
+            }
+            parent[c] = Some(node.index());
+        }
+    }
+    // Walk up from every node; meeting a node of the current walk again is a cycle.
+    let mut state = vec![0u8; n];
+    for start in 0..n {
+        let mut walk = Vec::new();
+        let mut cur = Some(start);
+        while let Some(c) = cur {
+            match state[c] {
+                2 => break,
+                1 => return Err(ctx.invalid(format!("node {c}"), "is part of a cycle in the node hierarchy")),
+                _ => {}
+            }
+            state[c] = 1;
+            walk.push(c);
+            cur = parent[c];
+        }
+        walk.into_iter().for_each(|w| state[w] = 2);
+    }
+
+    let roots: Vec<gltf::Node> = match doc.default_scene().or_else(|| doc.scenes().next()) {
+        Some(scene) => {
+            let mut roots: Vec<gltf::Node> = Vec::new();
+            for node in scene.nodes() {
+                if let Some(p) = parent[node.index()] {
+                    ctx.warnings.push(format!(
+                        "{}: scene {}: root node {} is also a child of node {p}; shown once, under its parent",
+                        ctx.file,
+                        scene.index(),
+                        node.index()
+                    ));
+                } else if !roots.iter().any(|r| r.index() == node.index()) {
+                    roots.push(node);
+                }
+            }
+            roots
+        }
+        None => {
+            if n > 0 {
+                ctx.warnings.push(format!("{}: no scene defined; showing every root node", ctx.file));
+            }
+            doc.nodes().filter(|node| parent[node.index()].is_none()).collect()
+        }
+    };
+
+    let mut out = Vec::new();
+    let mut stack: Vec<(gltf::Node, Mat4)> = roots.into_iter().rev().map(|r| (r, Mat4::IDENTITY)).collect();
+    while let Some((node, parent_world)) = stack.pop() {
+        let local = local_matrix(&node);
+        if !local.is_finite() {
+            return Err(ctx.invalid(format!("node {}", node.index()), "transform is not finite"));
+        }
+        let world = parent_world * local;
+        let children: Vec<gltf::Node> = node.children().collect();
+        stack.extend(children.into_iter().rev().map(|c| (c, world)));
+        out.push((node, world));
+    }
+    Ok(out)
+}
+
+fn local_matrix(node: &gltf::Node) -> Mat4 {
+    match node.transform() {
+        gltf::scene::Transform::Matrix { matrix } => Mat4::from_cols_array_2d(&matrix),
+        gltf::scene::Transform::Decomposed { translation, rotation, scale } => {
+            let q = Quat::from_array(rotation);
+            // A zero quaternion cannot be normalised: leave it NaN so it is reported.
+            let q = if q.length_squared() > 0.0 { q.normalize() } else { Quat::from_array([f32::NAN; 4]) };
+            Mat4::from_scale_rotation_translation(scale.into(), q, translation.into())
+        }
+    }
+}
+
+fn decode_images(ctx: &mut Ctx, nodes: &[(gltf::Node, Mat4)]) -> Result<(), LoadError> {
+    use rayon::prelude::*;
+    let wanted = used_images(nodes.iter().filter_map(|(n, _)| n.mesh()));
+    let mut encoded = Vec::with_capacity(wanted.len());
+    for index in wanted {
+        let Some(image) = ctx.doc.images().nth(index) else { continue };
+        let element = image_name(&image);
+        let bytes = match image.source() {
+            gltf::image::Source::View { view, .. } => {
+                let start = view.offset();
+                let data = ctx.buffers.get(view.buffer().index());
+                let slice = data.and_then(|d| d.get(start..start.checked_add(view.length())?));
+                slice.map(<[u8]>::to_vec).ok_or_else(|| {
+                    ctx.invalid(format!("image {element}"), "its buffer view overruns its buffer")
+                })?
+            }
+            gltf::image::Source::Uri { uri, .. } => {
+                read_uri(uri, ctx.path, ctx.root, "texture", &format!("image {element}"))?
+            }
+        };
+        encoded.push((index, element, bytes));
+    }
+    let opts = ctx.opts;
+    let decoded: Vec<Result<(usize, Decoded), (String, String)>> = encoded
+        .par_iter()
+        .map(|(index, element, bytes)| {
+            super::images::decode(bytes, opts).map(|d| (*index, d)).map_err(|e| (element.clone(), e))
+        })
+        .collect();
+    for d in decoded {
+        let (index, image) = d.map_err(|(image, message)| LoadError::Image {
+            file: ctx.file.clone(),
+            image,
+            message,
+        })?;
+        ctx.images.insert(index, image);
+    }
+    Ok(())
+}
+
+/// How an image is named in messages: its name, else its file, else its index.
+pub(crate) fn image_name(image: &gltf::Image) -> String {
+    match (image.name(), image.source()) {
+        (Some(name), _) => format!("{} ({name})", image.index()),
+        (None, gltf::image::Source::Uri { uri, .. }) if !uri.starts_with("data:") => {
+            format!("{} ({uri})", image.index())
+        }
+        _ => image.index().to_string(),
+    }
+}
+
+fn mesh_element(mesh: &gltf::Mesh, primitive: usize) -> String {
+    match mesh.name() {
+        Some(name) => format!("mesh {} ({name}) primitive {primitive}", mesh.index()),
+        None => format!("mesh {} primitive {primitive}", mesh.index()),
+    }
+}
+
+fn node_objects(
+    ctx: &mut Ctx,
+    node: &gltf::Node,
+    mesh: &gltf::Mesh,
+    world: Mat4,
+    objects: &mut Vec<Object>,
+) -> Result<(), LoadError> {
+    let mirrored = world.determinant() < 0.0;
+    let transform = if mirrored { world * Mat4::from_scale(Vec3::new(-1.0, 1.0, 1.0)) } else { world };
+    let base_name = node.name().or(mesh.name()).map_or_else(|| format!("node {}", node.index()), str::to_owned);
+    let count = mesh.primitives().len();
+    for prim in mesh.primitives() {
+        let element = mesh_element(mesh, prim.index());
+        if !matches!(prim.mode(), Mode::Triangles | Mode::TriangleStrip | Mode::TriangleFan) {
+            ctx.warnings.push(format!("{}: {element}: {:?} are not drawn", ctx.file, prim.mode()));
+            continue;
+        }
+        if prim.morph_targets().next().is_some() {
+            ctx.warnings.push(format!("{}: {element}: morph targets are ignored", ctx.file));
+        }
+        let gm = material_for(ctx, &prim)?;
+        let has_uvs = prim.get(&gltf::Semantic::TexCoords(gm.uv_set)).is_some();
+        let mut material = gm.material.clone();
+        if !has_uvs && (material.normal_map.is_some() || material.albedo_map.is_some()) {
+            ctx.warnings.push(format!(
+                "{}: {element}: no TEXCOORD_{} for its material's textures; textures ignored",
+                ctx.file, gm.uv_set
+            ));
+            material.normal_map = None;
+            material.albedo_map = None;
+        }
+        let key = (mesh.index(), prim.index(), mirrored);
+        let mesh_arc = match ctx.meshes.get(&key) {
+            Some(m) => m.clone(),
+            None => {
+                let m = Arc::new(build_mesh(ctx, &prim, gm.uv_set, mirrored, &element)?);
+                ctx.meshes.insert(key, m.clone());
+                m
+            }
+        };
+        let name = if count > 1 { format!("{base_name} #{}", prim.index()) } else { base_name.clone() };
+        objects.push(Object { name, mesh: mesh_arc, transform, material });
+    }
+    Ok(())
+}
+
+fn material_for(ctx: &mut Ctx, prim: &gltf::Primitive) -> Result<GltfMaterial, LoadError> {
+    let m = prim.material();
+    if let Some(gm) = ctx.materials.get(&m.index()) {
+        return Ok(gm.clone());
+    }
+    let gm = convert_material(ctx, &m)?;
+    ctx.materials.insert(m.index(), gm.clone());
+    Ok(gm)
+}
+
+fn build_mesh(
+    ctx: &mut Ctx,
+    prim: &gltf::Primitive,
+    uv_set: u32,
+    mirrored: bool,
+    element: &str,
+) -> Result<Mesh, LoadError> {
+    let buffers = &ctx.buffers;
+    let read_err = |message: String| ctx.invalid(element, message);
+    let positions = match prim.get(&gltf::Semantic::Positions) {
+        Some(acc) => read_floats::<3>(&acc, buffers).map_err(|e| read_err(format!("POSITION: {e}")))?,
+        None => return Err(read_err("has no POSITION attribute".to_owned())),
+    };
+    let n = positions.len();
+    let normals = match prim.get(&gltf::Semantic::Normals) {
+        Some(acc) => Some(read_floats::<3>(&acc, buffers).map_err(|e| read_err(format!("NORMAL: {e}")))?),
+        None => None,
+    };
+    let uvs = match prim.get(&gltf::Semantic::TexCoords(uv_set)) {
+        Some(acc) => read_floats::<2>(&acc, buffers)
+            .map_err(|e| read_err(format!("TEXCOORD_{uv_set}: {e}")))?
+            .into_iter()
+            .map(|[u, v]| Vec2::new(u, 1.0 - v))
+            .collect(),
+        None => vec![Vec2::ZERO; n],
+    };
+    let mut odd_w = false;
+    let tangents = match prim.get(&gltf::Semantic::Tangents) {
+        Some(acc) => Some(
+            read_floats::<4>(&acc, buffers)
+                .map_err(|e| read_err(format!("TANGENT: {e}")))?
+                .into_iter()
+                .map(|t| {
+                    odd_w |= (t[3].abs() - 1.0).abs() > 1e-3;
+                    Vec4::new(t[0], t[1], t[2], if t[3] < 0.0 { -1.0 } else { 1.0 })
+                })
+                .collect(),
+        ),
+        None => None,
+    };
+    let raw_indices = match prim.indices() {
+        Some(acc) => read_indices(&acc, buffers).map_err(|e| read_err(format!("indices: {e}")))?,
+        None => (0..n as u32).collect(),
+    };
+    let indices = match prim.mode() {
+        Mode::TriangleStrip => (0..raw_indices.len().saturating_sub(2))
+            .flat_map(|i| {
+                let odd = i % 2;
+                [raw_indices[i], raw_indices[i + 1 + odd], raw_indices[i + 2 - odd]]
+            })
+            .collect(),
+        Mode::TriangleFan => (1..raw_indices.len().saturating_sub(1))
+            .flat_map(|i| [raw_indices[i], raw_indices[i + 1], raw_indices[0]])
+            .collect(),
+        _ => raw_indices,
+    };
+    let generate = normals.is_none();
+    let mut mesh = Mesh {
+        positions: positions.into_iter().map(Vec3::from).collect(),
+        normals: normals.map_or_else(|| vec![Vec3::Z; n], |v| v.into_iter().map(Vec3::from).collect()),
+        uvs,
+        tangents,
+        indices,
+    };
+    let mesh_err = |source| LoadError::Mesh { file: ctx.file.clone(), element: element.to_owned(), source };
+    // Validate before generating normals: that indexes positions with the mesh's indices.
+    mesh.validate().map_err(mesh_err)?;
+    if generate {
+        generate_normals(&mut mesh, ctx.opts.crease_angle_deg);
+    }
+    if mirrored {
+        bake_mirror(&mut mesh);
+    }
+    mesh.validate().map_err(mesh_err)?;
+    if odd_w {
+        ctx.warnings.push(format!("{}: {element}: tangent w not ±1; its sign is used", ctx.file));
+    }
+    Ok(mesh)
+}
+
+fn node_light(ctx: &mut Ctx, node: &gltf::Node, light: &gltf::khr_lights_punctual::Light, world: Mat4, lights: &mut Vec<Light>) {
+    use gltf::khr_lights_punctual::Kind;
+    let position = world.transform_point3(Vec3::ZERO);
+    let direction = world.transform_vector3(Vec3::NEG_Z).normalize_or_zero();
+    let color = Vec3::from(light.color()) * light.intensity() * LIGHT_SCALE;
+    if light.range().is_some() {
+        ctx.warnings.push(format!("{}: light {}: range is ignored (inverse-square falloff everywhere)", ctx.file, light.index()));
+    }
+    if !position.is_finite() || !color.is_finite() || direction == Vec3::ZERO {
+        ctx.warnings.push(format!("{}: node {}: light with a degenerate transform ignored", ctx.file, node.index()));
+        return;
+    }
+    let inverse_square = Attenuation { constant: 0.0, linear: 0.0, quadratic: 1.0 };
+    lights.push(match light.kind() {
+        Kind::Directional => Light::directional(direction, color),
+        Kind::Point => Light::point(position, color).with_attenuation(inverse_square),
+        Kind::Spot { inner_cone_angle, outer_cone_angle } => {
+            Light::spot(position, direction, inner_cone_angle, outer_cone_angle, color)
+                .with_attenuation(inverse_square)
+        }
+    });
+}
+
+fn node_camera(camera: &gltf::Camera, world: Mat4) -> Option<Camera> {
+    let position = world.transform_point3(Vec3::ZERO);
+    let forward = world.transform_vector3(Vec3::NEG_Z).try_normalize()?;
+    let up = world.transform_vector3(Vec3::Y).try_normalize()?;
+    let projection = match camera.projection() {
+        gltf::camera::Projection::Perspective(p) => Projection::Perspective {
+            fov_y: p.yfov(),
+            near: p.znear(),
+            far: p.zfar().unwrap_or(1000.0_f32.max(p.znear() * 1000.0)),
+        },
+        gltf::camera::Projection::Orthographic(o) => {
+            Projection::Orthographic { height: 2.0 * o.ymag().abs(), near: o.znear(), far: o.zfar() }
+        }
+    };
+    let ok = match projection {
+        Projection::Perspective { fov_y, near, far } => fov_y > 0.0 && fov_y < 3.14 && near > 0.0 && far > near,
+        Projection::Orthographic { height, near, far } => height > 0.0 && far > near,
+    };
+    (ok && position.is_finite()).then(|| Camera { position, target: position + forward, up, projection })
+}

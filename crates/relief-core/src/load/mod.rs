@@ -1,0 +1,232 @@
+//! Loading models (glTF 2.0, Wavefront OBJ/MTL) and relief's TOML scene files.
+//!
+//! * [`load_model`] reads `.gltf`, `.glb` or `.obj` into a [`LoadedScene`]: objects with world
+//!   transforms and materials, and the file's lights and camera where it has them.
+//! * [`load_scene_file`] reads a `.toml` scene (see `examples/scenes/showcase.toml`) into a
+//!   [`Scene`].
+//! * [`open`] takes either and always gives a [`Scene`].
+//!
+//! Every file is untrusted: paths inside it may not leave the folder of the file that was
+//! opened (see [`LoadOptions::allow_outside_paths`]), images are decoded under size limits, and
+//! no input makes a loader panic; each error names the file and, where there is one, the mesh,
+//! primitive, node or line.
+//!
+//! UVs come out in relief's convention (`v` up, textures with `VOrigin::Bottom`), whatever the
+//! file's convention. Meshes whose file carries no tangents have `tangents: None`; a normal or
+//! height map needs them generated before rendering ([`LoadedScene::needing_tangents`]).
+
+mod gltf;
+mod gltf_data;
+mod gltf_material;
+mod images;
+mod mtl;
+mod normals;
+mod obj;
+mod paths;
+mod scene_file;
+mod scene_schema;
+
+use std::path::Path;
+
+use glam::{Mat4, Vec3, Vec4};
+use thiserror::Error;
+
+use crate::camera::{Camera, Projection};
+use crate::light::Light;
+use crate::mesh::{Mesh, MeshError};
+use crate::scene::{Object, Scene};
+
+pub use scene_file::{MapSource, load_scene_file};
+
+/// Limits and permissions of a load.
+#[derive(Debug, Clone, PartialEq)]
+pub struct LoadOptions {
+    /// Let models and scenes name files outside the folder of the file opened (absolute paths,
+    /// `..`). Off by default: a downloaded model must not read arbitrary files.
+    pub allow_outside_paths: bool,
+    /// Largest width or height of an image, in pixels.
+    pub max_texture_dim: u32,
+    /// Most bytes one image may take while it is decoded.
+    pub max_texture_bytes: u64,
+    /// Where a file has no normals, faces meeting at more than this angle keep a hard edge.
+    pub crease_angle_deg: f32,
+}
+
+impl Default for LoadOptions {
+    fn default() -> Self {
+        Self {
+            allow_outside_paths: false,
+            max_texture_dim: 16384,
+            max_texture_bytes: 1 << 30,
+            crease_angle_deg: 60.0,
+        }
+    }
+}
+
+/// Why a file could not be loaded. Each message is one line naming the file.
+#[derive(Debug, Error)]
+pub enum LoadError {
+    #[error("cannot read {path}: {source}")]
+    Io { path: String, source: std::io::Error },
+    #[error("{path}: unknown file type (expected .gltf, .glb, .obj or .toml)")]
+    UnknownFormat { path: String },
+    #[error(
+        "{file}: {reference} is outside the asset folder {root} (allow outside paths to load it)"
+    )]
+    OutsideAssetFolder { file: String, reference: String, root: String },
+    #[error("{file}: missing {what} {reference} (looked for {path})")]
+    Missing { file: String, what: &'static str, reference: String, path: String },
+    #[error("{file}: {message}")]
+    Format { file: String, message: String },
+    #[error("{file}: {element}: {message}")]
+    Invalid { file: String, element: String, message: String },
+    #[error("{file}: {element}: {source}")]
+    Mesh { file: String, element: String, source: MeshError },
+    #[error("{file}: image {image}: {message}")]
+    Image { file: String, image: String, message: String },
+    #[error("{file}: not supported yet: {what}")]
+    Unsupported { file: String, what: String },
+}
+
+/// What a model file holds, in world space.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct LoadedScene {
+    pub objects: Vec<Object>,
+    pub lights: Vec<Light>,
+    pub camera: Option<Camera>,
+    /// Everything that was ignored or approximated, one line each (also logged).
+    pub warnings: Vec<String>,
+}
+
+impl LoadedScene {
+    /// Objects whose material reads a normal or height map but whose mesh has no tangents:
+    /// these need tangents generated (MikkTSpace) before they are rendered.
+    pub fn needing_tangents(&self) -> impl Iterator<Item = usize> + '_ {
+        self.objects.iter().enumerate().filter_map(|(i, o)| {
+            let mapped = o.material.normal_map.is_some() || o.material.height_map.is_some();
+            (mapped && o.mesh.tangents.is_none()).then_some(i)
+        })
+    }
+
+    /// A scene showing everything loaded: the file's camera or one framing the objects, and
+    /// the file's lights or, when it has none, a light from behind the camera.
+    pub fn into_scene(self) -> Scene {
+        let mut scene = Scene::new(Camera::learnopengl());
+        scene.objects = self.objects;
+        scene.camera = self.camera.unwrap_or_else(|| framing_camera(&scene));
+        scene.lights = self.lights;
+        if scene.lights.is_empty() {
+            let cam = &scene.camera;
+            let over_shoulder = cam.position + (cam.up - cam.forward()) * cam_distance(cam) * 0.5;
+            log::warn!("the model has no lights: adding a point light behind the camera");
+            scene.lights.push(Light::point(over_shoulder, Vec3::ONE));
+        }
+        scene
+    }
+}
+
+fn cam_distance(cam: &Camera) -> f32 {
+    (cam.target - cam.position).length().max(1e-3)
+}
+
+/// A 45° camera in front of (+Z) and a little above the scene, far enough to see all of it.
+pub(crate) fn framing_camera(scene: &Scene) -> Camera {
+    let Some((lo, hi)) = scene.bounds() else {
+        return Camera::learnopengl();
+    };
+    let centre = (lo + hi) * 0.5;
+    let radius = ((hi - lo).length() * 0.5).max(1e-3);
+    let fov_y = 45f32.to_radians();
+    let distance = radius / (fov_y * 0.5).sin();
+    let position = centre + Vec3::new(0.0, 0.35, 1.0).normalize() * distance;
+    Camera::look_at(
+        position,
+        centre,
+        Projection::Perspective {
+            fov_y,
+            near: (distance - radius).max(distance * 1e-3),
+            far: distance + radius * 2.0,
+        },
+    )
+}
+
+/// Reads a `.gltf`, `.glb` or `.obj` model.
+pub fn load_model(path: &Path, opts: &LoadOptions) -> Result<LoadedScene, LoadError> {
+    let root = paths::AssetRoot::for_file(path, opts.allow_outside_paths)?;
+    load_model_in(path, &root, opts)
+}
+
+/// Reads a scene file or a model, whichever `path` names.
+pub fn open(path: &Path, opts: &LoadOptions) -> Result<Scene, LoadError> {
+    match extension(path).as_deref() {
+        Some("toml") => load_scene_file(path, opts),
+        _ => Ok(load_model(path, opts)?.into_scene()),
+    }
+}
+
+fn extension(path: &Path) -> Option<String> {
+    path.extension().and_then(|e| e.to_str()).map(str::to_ascii_lowercase)
+}
+
+pub(crate) fn load_model_in(
+    path: &Path,
+    root: &paths::AssetRoot,
+    opts: &LoadOptions,
+) -> Result<LoadedScene, LoadError> {
+    match extension(path).as_deref() {
+        Some("gltf") | Some("glb") => self::gltf::load(path, root, opts),
+        Some("obj") => obj::load(path, root, opts),
+        _ => Err(LoadError::UnknownFormat { path: path.display().to_string() }),
+    }
+}
+
+/// Reads a whole file, naming it in the error.
+pub(crate) fn read_file(path: &Path) -> Result<Vec<u8>, LoadError> {
+    std::fs::read(path).map_err(|source| LoadError::Io { path: path.display().to_string(), source })
+}
+
+/// Warnings of one load: each logged once and kept for the caller.
+#[derive(Debug, Default)]
+pub(crate) struct Warnings {
+    list: Vec<String>,
+    seen: std::collections::HashSet<String>,
+}
+
+impl Warnings {
+    pub(crate) fn push(&mut self, message: String) {
+        if self.seen.insert(message.clone()) {
+            log::warn!("{message}");
+            self.list.push(message);
+        }
+    }
+
+    pub(crate) fn into_vec(self) -> Vec<String> {
+        self.list
+    }
+}
+
+/// Applies `x → −x` to a mesh. Paired with multiplying its transform by the same mirror, the
+/// world is unchanged and the transform loses its negative determinant.
+pub(crate) fn bake_mirror(mesh: &mut Mesh) {
+    let flip = |v: &mut Vec3| v.x = -v.x;
+    mesh.positions.iter_mut().for_each(flip);
+    mesh.normals.iter_mut().for_each(flip);
+    if let Some(t) = mesh.tangents.as_mut() {
+        // Wanted: B' = S·B. But w'·cross(S·N, S·T) = −w'·S·cross(N, T) for the mirror S, so w' = −w.
+        t.iter_mut().for_each(|t| *t = Vec4::new(-t.x, t.y, t.z, -t.w));
+    }
+    // Mirroring turns counter-clockwise triangles clockwise.
+    for tri in mesh.indices.chunks_exact_mut(3) {
+        tri.swap(1, 2);
+    }
+}
+
+/// Gives a mirrored object (negative determinant) an unmirrored transform and a mirrored mesh,
+/// so that front faces stay counter-clockwise and `B = w · cross(N, T)` stays right in world
+/// space, for renderers and tangent generators alike.
+pub(crate) fn unmirror(object: &mut Object) {
+    if object.transform.determinant() < 0.0 {
+        bake_mirror(std::sync::Arc::make_mut(&mut object.mesh));
+        object.transform *= Mat4::from_scale(Vec3::new(-1.0, 1.0, 1.0));
+    }
+}

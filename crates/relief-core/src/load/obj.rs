@@ -1,0 +1,385 @@
+//! Wavefront OBJ with MTL materials.
+//!
+//! Faces are triangulated (quads and convex n-gons as fans) and given one index per vertex by
+//! `tobj`; negative (relative) indices and CRLF line ends are accepted. A pass over the face
+//! lines first checks every index, so that a bad one is an error naming its line (and never
+//! reaches `tobj`, whose index arithmetic overflows on some).
+//!
+//! # MTL → relief
+//! * `Kd` → albedo, taken as linear: MTL has no colour space, and exporters (Blender among them)
+//!   write the linear factors their renderer multiplies with. `map_Kd` → sRGB albedo map.
+//! * `Ks` → `specular_strength` = mean of its components; `illum 0`/`1` (no highlight) → 0.
+//! * `Ns` → `shininess`, clamped to [1, 1024].
+//! * `norm` → tangent-space normal map (OpenGL convention), `-bm` as its strength.
+//! * `bump`/`map_Bump` → a height map with `scale = -bm · 0.05` (relief's height scale is in
+//!   UV units; 0.05 is a moderate relief), as the MTL specification defines it. Exporters
+//!   (Blender's among them) also write tangent-space *normal maps* here, so an image that is
+//!   plainly one (bluish: mean blue > 0.7, red and green near 0.5) is used as a normal map
+//!   instead, with a warning.
+//! * `disp` → height map (it wins over a `bump` height map). `-imfchan m` reads alpha.
+//! * `-o` / `-s` → the material's UV transform (from the normal map's statement, else the
+//!   albedo's). `d`/`Tr` below opaque, `map_d` and the other maps are warned about and ignored.
+//! * `Ka` is ignored: exporters write 1 there, which as an ambient fraction would wash
+//!   everything out; relief's default ambient is kept.
+//!
+//! Texture paths are relative to the MTL file; backslashes are read as separators.
+
+use std::cell::RefCell;
+use std::io::Cursor;
+use std::path::{Path, PathBuf};
+
+use glam::{Mat3, Vec2, Vec3};
+
+use super::images::FileImages;
+use super::mtl::{self, MapKind, MapRef, MtlMaterial};
+use super::normals::generate_normals;
+use super::paths::AssetRoot;
+use super::{LoadError, LoadOptions, LoadedScene, Warnings, read_file};
+use crate::material::{Channel, HeightKind, HeightMap, Material, NormalMap};
+use crate::mesh::Mesh;
+use crate::scene::Object;
+use crate::texture::ColorSpace;
+
+/// Height (UV units) of a `bump` map at `-bm 1`.
+pub(crate) const BUMP_HEIGHT_SCALE: f32 = 0.05;
+
+/// A material library as loaded: its path and its materials.
+struct Library {
+    path: PathBuf,
+    materials: Vec<MtlMaterial>,
+}
+
+pub(crate) fn load(path: &Path, root: &AssetRoot, opts: &LoadOptions) -> Result<LoadedScene, LoadError> {
+    let file = path.display().to_string();
+    let bytes = read_file(path)?;
+    let text = String::from_utf8_lossy(&bytes);
+    let usemtl = check_faces(&text, &file)?;
+
+    let mut warnings = Warnings::default();
+    let libs: RefCell<Vec<Library>> = RefCell::new(Vec::new());
+    let failure: RefCell<Option<LoadError>> = RefCell::new(None);
+    let lib_warnings: RefCell<Vec<String>> = RefCell::new(Vec::new());
+    let load_options = tobj::LoadOptions {
+        triangulate: true,
+        single_index: true,
+        ignore_points: true,
+        ignore_lines: true,
+    };
+    let loaded = tobj::load_obj_buf(&mut Cursor::new(text.as_bytes()), &load_options, |mtl_ref| {
+        let reference = mtl_ref.to_string_lossy().replace('\\', "/");
+        match load_library(path, root, &reference) {
+            Ok((lib, w)) => {
+                lib_warnings.borrow_mut().extend(w);
+                // tobj only needs the names, to number the materials `usemtl` picks.
+                let names =
+                    lib.materials.iter().map(|m| tobj::Material { name: m.name.clone(), ..Default::default() }).collect();
+                let map = lib.materials.iter().enumerate().map(|(i, m)| (m.name.clone(), i)).collect();
+                libs.borrow_mut().push(lib);
+                Ok((names, map))
+            }
+            Err(LoadError::Missing { reference, path: looked, .. }) => {
+                lib_warnings.borrow_mut().push(format!(
+                    "{file}: material library {reference} not found (looked for {looked}); default materials used"
+                ));
+                Err(tobj::LoadError::OpenFileFailed)
+            }
+            Err(e) => {
+                failure.borrow_mut().get_or_insert(e);
+                Err(tobj::LoadError::OpenFileFailed)
+            }
+        }
+    });
+    if let Some(e) = failure.into_inner() {
+        return Err(e);
+    }
+    let (models, _) = loaded.map_err(|e| match first_bad_vertex_line(&text) {
+        Some(line) => LoadError::Invalid {
+            file: file.clone(),
+            element: format!("line {line}"),
+            message: format!("invalid OBJ: {e}"),
+        },
+        None => LoadError::Format { file: file.clone(), message: format!("invalid OBJ: {e}") },
+    })?;
+    lib_warnings.into_inner().into_iter().for_each(|w| warnings.push(w));
+    let libs = libs.into_inner();
+    let flat: Vec<(&Path, &MtlMaterial)> =
+        libs.iter().flat_map(|l| l.materials.iter().map(move |m| (l.path.as_path(), m))).collect();
+    for (line, name) in usemtl {
+        if !flat.iter().any(|(_, m)| m.name == name) {
+            warnings.push(format!("{file}: line {line}: usemtl {name}: no such material; default used"));
+        }
+    }
+
+    let mut images = FileImages::default();
+    let mut wanted = Vec::new();
+    for (mtl_path, m) in &flat {
+        for map in m.maps.iter().filter(|m| m.kind != MapKind::Unsupported) {
+            let p = root.resolve(mtl_path, &map.file.replace('\\', "/"), "texture")?;
+            wanted.push((p, mtl_path.display().to_string()));
+        }
+    }
+    images.decode_all(&wanted, opts)?;
+    let materials: Vec<Material> = flat
+        .iter()
+        .map(|(mtl_path, m)| convert(m, mtl_path, root, &mut images, &mut warnings))
+        .collect::<Result<_, _>>()?;
+
+    let mut out = LoadedScene::default();
+    // tobj closes a model at every `o`/`g`, faces or not.
+    for (index, model) in models.into_iter().enumerate().filter(|(_, m)| !m.mesh.indices.is_empty()) {
+        let element = format!("object {index} ({})", model.name);
+        let mut material = model.mesh.material_id.and_then(|i| materials.get(i)).cloned().unwrap_or_default();
+        let (mesh, had_uvs) = build_mesh(model.mesh, opts).map_err(|source| LoadError::Mesh {
+            file: file.clone(),
+            element: element.clone(),
+            source,
+        })?;
+        let textured = material.albedo_map.is_some() || material.normal_map.is_some() || material.height_map.is_some();
+        if !had_uvs && textured {
+            warnings.push(format!("{file}: {element} has no texture coordinates; its material's textures are ignored"));
+            material.albedo_map = None;
+            material.normal_map = None;
+            material.height_map = None;
+        }
+        out.objects.push(Object::new(model.name, mesh, glam::Mat4::IDENTITY, material));
+    }
+    if out.objects.is_empty() {
+        return Err(LoadError::Format { file, message: "no faces".to_owned() });
+    }
+    out.warnings = warnings.into_vec();
+    Ok(out)
+}
+
+fn load_library(obj: &Path, root: &AssetRoot, reference: &str) -> Result<(Library, Vec<String>), LoadError> {
+    let path = root.resolve(obj, reference, "material library")?;
+    let shown = path.display().to_string();
+    let text = String::from_utf8_lossy(&read_file(&path)?).into_owned();
+    let (materials, warnings) = mtl::parse(&text).map_err(|(line, message)| LoadError::Invalid {
+        file: shown.clone(),
+        element: format!("line {line}"),
+        message,
+    })?;
+    let warnings = warnings.into_iter().map(|w| format!("{shown}: {w}")).collect();
+    Ok((Library { path, materials }, warnings))
+}
+
+/// Checks every face index against the vertices defined (relative indices against those
+/// defined so far), and lists the `usemtl` statements with their lines.
+fn check_faces(text: &str, file: &str) -> Result<Vec<(usize, String)>, LoadError> {
+    let mut counts = [0usize; 3];
+    // Highest absolute index of each kind, and its line: checked once the totals are known.
+    let mut highest = [(0usize, 0usize); 3];
+    let mut usemtl = Vec::new();
+    let names = ["position", "texture coordinate", "normal"];
+    let err = |line: usize, message: String| LoadError::Invalid {
+        file: file.to_owned(),
+        element: format!("line {line}"),
+        message,
+    };
+    for (i, raw) in text.lines().enumerate() {
+        let line = i + 1;
+        let mut words = raw.split_whitespace();
+        match words.next() {
+            Some("v") => counts[0] += 1,
+            Some("vt") => counts[1] += 1,
+            Some("vn") => counts[2] += 1,
+            Some("usemtl") => usemtl.push((line, raw.trim_start()[6..].trim().to_owned())),
+            Some("f") => {
+                let mut corners = 0;
+                for corner in words {
+                    corners += 1;
+                    for (k, part) in corner.split('/').enumerate() {
+                        if k > 2 {
+                            return Err(err(line, format!("face vertex '{corner}' has more than 3 parts")));
+                        }
+                        if part.is_empty() {
+                            if k == 0 {
+                                return Err(err(line, format!("face vertex '{corner}' has no position")));
+                            }
+                            continue;
+                        }
+                        let v: i64 = part
+                            .parse()
+                            .map_err(|_| err(line, format!("face vertex '{corner}': '{part}' is not an index")))?;
+                        let n = counts[k] as i64;
+                        if v == 0 || -v > n {
+                            return Err(err(
+                                line,
+                                format!("{} index {v} is out of range ({n} defined so far)", names[k]),
+                            ));
+                        }
+                        if v > 0 && v as usize > highest[k].0 {
+                            highest[k] = (v as usize, line);
+                        }
+                    }
+                }
+                if corners < 3 {
+                    return Err(err(line, format!("face with {corners} vertices")));
+                }
+            }
+            _ => {}
+        }
+    }
+    for k in 0..3 {
+        let (v, line) = highest[k];
+        if v > counts[k] {
+            return Err(err(line, format!("{} index {v} is out of range ({} defined)", names[k], counts[k])));
+        }
+    }
+    Ok(usemtl)
+}
+
+/// The first `v`/`vt`/`vn` line tobj would reject, to give its error a line number.
+fn first_bad_vertex_line(text: &str) -> Option<usize> {
+    text.lines().enumerate().find_map(|(i, raw)| {
+        let mut words = raw.split_whitespace();
+        let need = match words.next()? {
+            "v" | "vn" => 3,
+            "vt" => 2,
+            _ => return None,
+        };
+        let ok = words.take(need).filter(|w| w.parse::<f32>().is_ok()).count() == need;
+        (!ok).then_some(i + 1)
+    })
+}
+
+/// A relief mesh from a tobj mesh; normals generated where the file has none for it.
+fn build_mesh(m: tobj::Mesh, opts: &LoadOptions) -> Result<(Mesh, bool), crate::mesh::MeshError> {
+    let positions: Vec<Vec3> = m.positions.chunks_exact(3).map(Vec3::from_slice).collect();
+    let n = positions.len();
+    let normals: Vec<Vec3> = m.normals.chunks_exact(3).map(Vec3::from_slice).collect();
+    let uvs: Vec<Vec2> = m.texcoords.chunks_exact(2).map(Vec2::from_slice).collect();
+    // A file may give normals or UVs to some faces only: then they are treated as missing.
+    let has_normals = normals.len() == n;
+    let has_uvs = uvs.len() == n;
+    let mut mesh = Mesh {
+        positions,
+        normals: if has_normals { normals } else { vec![Vec3::Z; n] },
+        uvs: if has_uvs { uvs } else { vec![Vec2::ZERO; n] },
+        tangents: None,
+        indices: m.indices,
+    };
+    mesh.validate()?;
+    if !has_normals {
+        generate_normals(&mut mesh, opts.crease_angle_deg);
+    }
+    Ok((mesh, has_uvs))
+}
+
+fn convert(
+    m: &MtlMaterial,
+    mtl_path: &Path,
+    root: &AssetRoot,
+    images: &mut FileImages,
+    warnings: &mut Warnings,
+) -> Result<Material, LoadError> {
+    let label = format!("{}: material {}", mtl_path.display(), m.name);
+    let mut material = Material::default();
+    if let Some(kd) = m.kd {
+        material.albedo = kd;
+    }
+    if let Some(ks) = m.ks {
+        material.specular_strength = ks.element_sum() / 3.0;
+    }
+    if matches!(m.illum, Some(0 | 1)) {
+        material.specular_strength = 0.0;
+    }
+    if let Some(ns) = m.ns {
+        material.shininess = ns.clamp(1.0, 1024.0);
+    }
+    if m.opacity.is_some_and(|d| d < 1.0) {
+        warnings.push(format!("{label}: transparency (d/Tr) ignored"));
+    }
+    let mut albedo_uv = None;
+    let mut normal_uv = None;
+    let mut bump_height = None;
+    for map in &m.maps {
+        let at = |what: &str| format!("{label}: line {}: {} {}: {what}", map.line, map.keyword, map.file);
+        if map.kind == MapKind::Unsupported {
+            warnings.push(at("map not supported, ignored"));
+            continue;
+        }
+        let path = root.resolve(mtl_path, &map.file.replace('\\', "/"), "texture")?;
+        let uv = uv_matrix(map);
+        match map.kind {
+            MapKind::Diffuse => {
+                material.albedo_map = images.texture(&path, ColorSpace::Srgb);
+                albedo_uv = Some(uv);
+            }
+            MapKind::Normal => {
+                material.normal_map = normal_map(images, &path, map);
+                normal_uv = Some(uv);
+            }
+            MapKind::Bump => {
+                let looks_normal = images.decoded(&path).is_some_and(|d| {
+                    let [r, g, b, _] = d.mean();
+                    b > 0.7 && (r - 0.5).abs() < 0.15 && (g - 0.5).abs() < 0.15
+                });
+                if looks_normal && material.normal_map.is_none() {
+                    warnings.push(at("looks like a tangent-space normal map (bluish); used as one"));
+                    material.normal_map = normal_map(images, &path, map);
+                    normal_uv = Some(uv);
+                } else {
+                    bump_height = height_map(images, &path, map, BUMP_HEIGHT_SCALE * map.bump_multiplier.unwrap_or(1.0));
+                }
+            }
+            MapKind::Displacement => {
+                material.height_map = height_map(images, &path, map, BUMP_HEIGHT_SCALE);
+            }
+            MapKind::Unsupported => {}
+        }
+    }
+    if material.height_map.is_none() {
+        material.height_map = bump_height;
+    }
+    material.uv_transform = match (normal_uv, albedo_uv) {
+        (Some(n), Some(a)) if n != a => {
+            warnings.push(format!("{label}: albedo and normal maps have different -o/-s; the normal map's are used"));
+            n
+        }
+        (Some(one), _) | (None, Some(one)) => one,
+        (None, None) => Mat3::IDENTITY,
+    };
+    Ok(material)
+}
+
+fn uv_matrix(map: &MapRef) -> Mat3 {
+    Mat3::from_translation(map.offset) * Mat3::from_scale(map.scale)
+}
+
+fn normal_map(images: &mut FileImages, path: &Path, map: &MapRef) -> Option<NormalMap> {
+    let mut n = NormalMap::new(images.texture(path, ColorSpace::Linear)?);
+    n.strength = map.bump_multiplier.unwrap_or(1.0);
+    Some(n)
+}
+
+fn height_map(images: &mut FileImages, path: &Path, map: &MapRef, scale: f32) -> Option<HeightMap> {
+    Some(HeightMap {
+        texture: images.texture(path, ColorSpace::Linear)?,
+        kind: HeightKind::Height,
+        channel: if map.channel == Some('m') { Channel::A } else { Channel::R },
+        scale,
+        bias: 0.0,
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn face_indices_are_checked_with_their_line() {
+        let ok = "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\nf -3 -2 -1\n";
+        assert!(check_faces(ok, "a.obj").is_ok());
+        let e = check_faces("v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 4\n", "a.obj").unwrap_err();
+        assert_eq!(e.to_string(), "a.obj: line 4: position index 4 is out of range (3 defined)");
+        let e = check_faces("v 0 0 0\nf -2 1 1\nv 1 0 0\n", "a.obj").unwrap_err();
+        assert_eq!(e.to_string(), "a.obj: line 2: position index -2 is out of range (1 defined so far)");
+        let e = check_faces("v 0 0 0\nf 1/1 1 1\n", "a.obj").unwrap_err();
+        assert!(e.to_string().contains("texture coordinate index 1 is out of range"), "{e}");
+        let e = check_faces("v 0 0 0\nf 0 1 1\n", "a.obj").unwrap_err();
+        assert!(e.to_string().starts_with("a.obj: line 2: position index 0"), "{e}");
+        let e = check_faces("v 0 0 0\nf 1 1\n", "a.obj").unwrap_err();
+        assert!(e.to_string().contains("face with 2 vertices"), "{e}");
+    }
+}

@@ -1,0 +1,560 @@
+//! relief's TOML scene files: camera, lights, materials, objects (primitives or models) and
+//! render settings. `examples/scenes/showcase.toml` documents every key.
+//!
+//! Relative paths resolve from the scene file's folder and may not leave it (unless outside
+//! paths are allowed); models referenced by the scene share that folder as their root.
+//! Colours are linear RGB. `rotate_deg = [x, y, z]` rotates about the fixed X, then Y, then Z
+//! axes (`R = Rz · Ry · Rx`), as Blender's "XYZ Euler"; an object's transform is `T · R · S`.
+
+use std::collections::HashMap;
+use std::path::{Path, PathBuf};
+use std::sync::Arc;
+
+use glam::{Mat3, Mat4, Quat, UVec2, Vec2, Vec3, Vec4};
+
+use super::images::FileImages;
+use super::paths::AssetRoot;
+use super::scene_schema::*;
+use super::{LoadError, LoadOptions, framing_camera, load_model_in, read_file, unmirror};
+use crate::camera::{Camera, Projection};
+use crate::light::{Attenuation, Light, LightKind};
+use crate::material::{
+    Channel, EdgeMode, HeightKind, HeightMap, LightingModel, Material, NormalConvention, NormalEncoding,
+    NormalMap, ParallaxMethod,
+};
+use crate::mesh::Mesh;
+use crate::primitives;
+use crate::scene::{Object, OutputEncoding, Scene};
+use crate::texture::{ColorSpace, Texture, VOrigin};
+
+/// Where a material map's texels come from.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub enum MapSource {
+    /// An image file (already resolved against the scene's folder).
+    File(PathBuf),
+    /// A generated map: `procedural = { kind = "bricks", size = 512, seed = 1 }`.
+    Procedural { kind: String, size: u32, seed: u64 },
+}
+
+/// Default depth of a height map, in UV units.
+const DEFAULT_HEIGHT_SCALE: f32 = 0.05;
+/// Largest segment count of a built-in primitive, which bounds its vertex count.
+const MAX_SEGMENTS: u32 = 2048;
+
+struct Ctx<'a> {
+    path: &'a Path,
+    file: String,
+    root: AssetRoot,
+    opts: &'a LoadOptions,
+    images: FileImages,
+}
+
+impl Ctx<'_> {
+    fn invalid(&self, element: impl Into<String>, message: impl Into<String>) -> LoadError {
+        LoadError::Invalid { file: self.file.clone(), element: element.into(), message: message.into() }
+    }
+}
+
+/// Reads a scene file into a [`Scene`], loading the models and textures it names.
+pub fn load_scene_file(path: &Path, opts: &LoadOptions) -> Result<Scene, LoadError> {
+    let file = path.display().to_string();
+    let text = String::from_utf8(read_file(path)?)
+        .map_err(|_| LoadError::Format { file: file.clone(), message: "not UTF-8 text".to_owned() })?;
+    let spec: SceneFile = toml::from_str(&text).map_err(|e| toml_error(&file, &text, &e))?;
+    let root = AssetRoot::for_file(path, opts.allow_outside_paths)?;
+    let mut ctx = Ctx { path, file, root, opts, images: FileImages::default() };
+    build(&mut ctx, spec)
+}
+
+fn toml_error(file: &str, text: &str, e: &toml::de::Error) -> LoadError {
+    let message = e.message().trim().replace('\n', " ");
+    match e.span() {
+        Some(span) => {
+            let before = &text[..span.start.min(text.len())];
+            let line = before.matches('\n').count() + 1;
+            let column = before.chars().rev().take_while(|&c| c != '\n').count() + 1;
+            LoadError::Invalid {
+                file: file.to_owned(),
+                element: format!("line {line}, column {column}"),
+                message,
+            }
+        }
+        None => LoadError::Format { file: file.to_owned(), message },
+    }
+}
+
+fn build(ctx: &mut Ctx, spec: SceneFile) -> Result<Scene, LoadError> {
+    let mut materials = HashMap::new();
+    for (name, m) in &spec.materials {
+        let built = material(ctx, m, &format!("material {name}"))?;
+        materials.insert(name.clone(), built);
+    }
+    let mut scene = Scene::new(Camera::learnopengl());
+    let mut model_camera = None;
+    for (index, o) in spec.objects.iter().enumerate() {
+        object(ctx, index, o, &materials, &mut scene, &mut model_camera)?;
+    }
+    for (index, l) in spec.lights.iter().enumerate() {
+        scene.lights.push(light(ctx, index, l)?);
+    }
+    scene.camera = match &spec.camera {
+        Some(c) => camera(ctx, c)?,
+        None => model_camera.unwrap_or_else(|| framing_camera(&scene)),
+    };
+    if let Some(r) = &spec.render {
+        render(ctx, r, &mut scene)?;
+    }
+    scene.validate().map_err(|e| LoadError::Format { file: ctx.file.clone(), message: e.to_string() })?;
+    Ok(scene)
+}
+
+fn finite<const N: usize>(ctx: &Ctx, element: &str, key: &str, v: [f32; N]) -> Result<[f32; N], LoadError> {
+    if v.iter().all(|x| x.is_finite()) {
+        Ok(v)
+    } else {
+        Err(ctx.invalid(element, format!("{key} must be finite")))
+    }
+}
+
+fn positive(ctx: &Ctx, element: &str, key: &str, v: f32) -> Result<f32, LoadError> {
+    if v.is_finite() && v > 0.0 {
+        Ok(v)
+    } else {
+        Err(ctx.invalid(element, format!("{key} must be a positive number, not {v}")))
+    }
+}
+
+fn camera(ctx: &Ctx, c: &CameraSpec) -> Result<Camera, LoadError> {
+    let el = "camera";
+    let position = Vec3::from(finite(ctx, el, "position", c.position)?);
+    let target = Vec3::from(finite(ctx, el, "target", c.target)?);
+    let up = Vec3::from(finite(ctx, el, "up", c.up.unwrap_or([0.0, 1.0, 0.0]))?);
+    if (target - position).length() < 1e-6 {
+        return Err(ctx.invalid(el, "position and target coincide"));
+    }
+    if up.cross(target - position).length() < 1e-6 {
+        return Err(ctx.invalid(el, "up is parallel to the view direction"));
+    }
+    let near = positive(ctx, el, "near", c.near.unwrap_or(0.1))?;
+    let far = positive(ctx, el, "far", c.far.unwrap_or(100.0))?;
+    if far <= near {
+        return Err(ctx.invalid(el, format!("far ({far}) must be beyond near ({near})")));
+    }
+    let projection = match (c.fov_deg, c.ortho_height) {
+        (Some(_), Some(_)) => return Err(ctx.invalid(el, "give fov_deg or ortho_height, not both")),
+        (None, Some(h)) => Projection::Orthographic { height: positive(ctx, el, "ortho_height", h)?, near, far },
+        (fov, None) => {
+            let fov = fov.unwrap_or(45.0);
+            if !(fov > 0.0 && fov < 180.0) {
+                return Err(ctx.invalid(el, format!("fov_deg must be between 0 and 180, not {fov}")));
+            }
+            Projection::Perspective { fov_y: fov.to_radians(), near, far }
+        }
+    };
+    Ok(Camera { position, target, up: up.normalize(), projection })
+}
+
+fn render(ctx: &Ctx, r: &RenderSpec, scene: &mut Scene) -> Result<(), LoadError> {
+    let s = &mut scene.settings;
+    if let Some([w, h]) = r.size {
+        if w == 0 || h == 0 || w > 16384 || h > 16384 {
+            return Err(ctx.invalid("render", format!("size {w}×{h} must be within 1..=16384")));
+        }
+        s.size = UVec2::new(w, h);
+    }
+    if let Some(m) = r.msaa {
+        s.msaa = m;
+    }
+    if let Some(o) = r.output {
+        s.output = match o {
+            OutputSpec::Srgb => OutputEncoding::Srgb,
+            OutputSpec::Linear => OutputEncoding::Linear,
+        };
+    }
+    if let Some(c) = &r.clear_color {
+        s.clear_color = match c.as_slice() {
+            [r, g, b] => Vec4::new(*r, *g, *b, 1.0),
+            [r, g, b, a] => Vec4::new(*r, *g, *b, *a),
+            _ => return Err(ctx.invalid("render", "clear_color needs 3 or 4 numbers")),
+        };
+        finite(ctx, "render", "clear_color", s.clear_color.to_array())?;
+    }
+    s.lighting_override = r.lighting.map(lighting);
+    Ok(())
+}
+
+fn lighting(l: LightingSpec) -> LightingModel {
+    match l {
+        LightingSpec::Phong => LightingModel::Phong,
+        LightingSpec::BlinnPhong => LightingModel::BlinnPhong,
+    }
+}
+
+fn light(ctx: &Ctx, index: usize, l: &LightSpec) -> Result<Light, LoadError> {
+    let el = format!("light {index}");
+    let colour = |c: [f32; 3], i: f32| -> Result<Vec3, LoadError> {
+        let c = Vec3::from(finite(ctx, &el, "color", c)?) * i;
+        if c.is_finite() && c.min_element() >= 0.0 {
+            Ok(c)
+        } else {
+            Err(ctx.invalid(&el, "color and intensity must be finite and not negative"))
+        }
+    };
+    let atten = |a: &Option<AttenuationSpec>| -> Result<Attenuation, LoadError> {
+        let a = a.map_or(Attenuation::NONE, |a| Attenuation { constant: a.constant, linear: a.linear, quadratic: a.quadratic });
+        let ok = [a.constant, a.linear, a.quadratic].iter().all(|x| x.is_finite() && *x >= 0.0)
+            && a.constant + a.linear + a.quadratic > 0.0;
+        if ok { Ok(a) } else { Err(ctx.invalid(&el, "attenuation terms must be non-negative and not all zero")) }
+    };
+    let direction = |d: [f32; 3]| -> Result<Vec3, LoadError> {
+        Vec3::from(finite(ctx, &el, "direction", d)?)
+            .try_normalize()
+            .ok_or_else(|| ctx.invalid(&el, "direction is zero"))
+    };
+    Ok(match l {
+        LightSpec::Point { position, color, intensity, attenuation } => {
+            Light::point(finite(ctx, &el, "position", *position)?.into(), colour(*color, *intensity)?)
+                .with_attenuation(atten(attenuation)?)
+        }
+        LightSpec::Directional { direction: d, color, intensity } => {
+            Light::directional(direction(*d)?, colour(*color, *intensity)?)
+        }
+        LightSpec::Spot { position, direction: d, target, inner_deg, outer_deg, color, intensity, attenuation } => {
+            let p = Vec3::from(finite(ctx, &el, "position", *position)?);
+            let dir = match (d, target) {
+                (Some(d), None) => direction(*d)?,
+                (None, Some(t)) => direction((Vec3::from(*t) - p).to_array())?,
+                _ => return Err(ctx.invalid(&el, "a spot light needs direction or target (one of them)")),
+            };
+            if !(0.0 <= *inner_deg && inner_deg <= outer_deg && *outer_deg < 90.0) {
+                return Err(ctx.invalid(&el, format!("cone angles need 0 ≤ inner_deg ({inner_deg}) ≤ outer_deg ({outer_deg}) < 90")));
+            }
+            Light::spot(p, dir, inner_deg.to_radians(), outer_deg.to_radians(), colour(*color, *intensity)?)
+                .with_attenuation(atten(attenuation)?)
+        }
+    })
+}
+
+fn transform(ctx: &Ctx, el: &str, o: &ObjectSpec) -> Result<Mat4, LoadError> {
+    let t = Vec3::from(finite(ctx, el, "translate", o.translate.unwrap_or_default())?);
+    let [rx, ry, rz] = finite(ctx, el, "rotate_deg", o.rotate_deg.unwrap_or_default())?.map(f32::to_radians);
+    let s = match o.scale.unwrap_or(ScaleSpec::Uniform(1.0)) {
+        ScaleSpec::Uniform(s) => Vec3::splat(s),
+        ScaleSpec::Axes(a) => Vec3::from(a),
+    };
+    if !s.is_finite() || s.abs().min_element() < 1e-6 {
+        return Err(ctx.invalid(el, "scale must be finite and not zero"));
+    }
+    let r = Quat::from_rotation_z(rz) * Quat::from_rotation_y(ry) * Quat::from_rotation_x(rx);
+    Ok(Mat4::from_scale_rotation_translation(s, r, t))
+}
+
+fn object(
+    ctx: &mut Ctx,
+    index: usize,
+    o: &ObjectSpec,
+    materials: &HashMap<String, Material>,
+    scene: &mut Scene,
+    model_camera: &mut Option<Camera>,
+) -> Result<(), LoadError> {
+    let mut el = format!("object {index}");
+    if let Some(name) = &o.name {
+        el = format!("{el} ({name})");
+    }
+    let m = transform(ctx, &el, o)?;
+    match (o.primitive, &o.model) {
+        (Some(_), Some(_)) => Err(ctx.invalid(&el, "give primitive or model, not both")),
+        (None, None) => Err(ctx.invalid(&el, "needs a primitive or a model")),
+        (Some(p), None) => {
+            let mesh = primitive(ctx, &el, p, o)?;
+            let material = match &o.material {
+                None => Material::default(),
+                Some(StrOr::Str(name)) => materials.get(name).cloned().ok_or_else(|| {
+                    let known: Vec<&str> = materials.keys().map(String::as_str).collect();
+                    ctx.invalid(&el, format!("unknown material '{name}' (defined: {})", known.join(", ")))
+                })?,
+                Some(StrOr::Table(spec)) => material(ctx, spec, &format!("{el} material"))?,
+            };
+            let name = o.name.clone().unwrap_or_else(|| format!("{} {index}", p.name()));
+            let mut obj = Object::new(name, mesh, m, material);
+            unmirror(&mut obj);
+            scene.objects.push(obj);
+            Ok(())
+        }
+        (None, Some(model)) => {
+            if let Some(p) = o.given_parameters().first() {
+                return Err(ctx.invalid(&el, format!("{p} applies to primitives, not to a model")));
+            }
+            if o.material.is_some() {
+                return Err(ctx.invalid(&el, "a model brings its own materials: material cannot be set"));
+            }
+            let path = ctx.root.resolve(ctx.path, model, "model")?;
+            let loaded = load_model_in(&path, &ctx.root, ctx.opts)?;
+            let stem = o.name.clone().unwrap_or_else(|| model.clone());
+            for mut obj in loaded.objects {
+                obj.name = format!("{stem}/{}", obj.name);
+                obj.transform = m * obj.transform;
+                unmirror(&mut obj);
+                scene.objects.push(obj);
+            }
+            scene.lights.extend(loaded.lights.iter().map(|l| transform_light(l, m)));
+            if model_camera.is_none() {
+                *model_camera = loaded.camera.map(|c| Camera {
+                    position: m.transform_point3(c.position),
+                    target: m.transform_point3(c.target),
+                    up: m.transform_vector3(c.up).normalize_or(Vec3::Y),
+                    projection: c.projection,
+                });
+            }
+            Ok(())
+        }
+    }
+}
+
+fn transform_light(l: &Light, m: Mat4) -> Light {
+    let mut l = *l;
+    let dir = |d: Vec3| m.transform_vector3(d).normalize_or(d);
+    l.kind = match l.kind {
+        LightKind::Point { position, attenuation } => LightKind::Point { position: m.transform_point3(position), attenuation },
+        LightKind::Directional { direction } => LightKind::Directional { direction: dir(direction) },
+        LightKind::Spot { position, direction, inner, outer, attenuation } => LightKind::Spot {
+            position: m.transform_point3(position),
+            direction: dir(direction),
+            inner,
+            outer,
+            attenuation,
+        },
+    };
+    l
+}
+
+fn primitive(ctx: &Ctx, el: &str, p: PrimitiveSpec, o: &ObjectSpec) -> Result<Mesh, LoadError> {
+    let allowed = p.parameters();
+    if let Some(bad) = o.given_parameters().into_iter().find(|g| !allowed.contains(g)) {
+        return Err(ctx.invalid(
+            el,
+            format!("{bad} does not apply to a {} (it takes {})", p.name(), allowed.join(", ")),
+        ));
+    }
+    let len = |key: &str, v: Option<f32>, default: f32| positive(ctx, el, key, v.unwrap_or(default));
+    let count = |key: &str, v: Option<u32>, default: u32| -> Result<u32, LoadError> {
+        let v = v.unwrap_or(default);
+        if (3..=MAX_SEGMENTS).contains(&v) {
+            Ok(v)
+        } else {
+            Err(ctx.invalid(el, format!("{key} must be within 3..={MAX_SEGMENTS}, not {v}")))
+        }
+    };
+    Ok(match p {
+        PrimitiveSpec::Quad => primitives::quad(len("width", o.width, 1.0)?, len("height", o.height, 1.0)?),
+        PrimitiveSpec::Plane => primitives::plane(len("size", o.size, 10.0)?, len("repeat", o.repeat, 1.0)?),
+        PrimitiveSpec::Cube => primitives::cube(len("size", o.size, 1.0)?),
+        PrimitiveSpec::Sphere => primitives::uv_sphere(
+            len("radius", o.radius, 1.0)?,
+            count("segments", o.segments, 64)?,
+            count("rings", o.rings, 32)?,
+        ),
+        PrimitiveSpec::Torus => primitives::torus(
+            len("major_radius", o.major_radius, 1.0)?,
+            len("minor_radius", o.minor_radius, 0.25)?,
+            count("segments", o.segments, 64)?,
+            count("sides", o.sides, 32)?,
+        ),
+    })
+}
+
+fn material(ctx: &mut Ctx, m: &MaterialSpec, el: &str) -> Result<Material, LoadError> {
+    let mut out = Material::default();
+    if let Some(a) = m.albedo {
+        out.albedo = finite(ctx, el, "albedo", a)?.into();
+    }
+    if let Some(s) = m.shininess {
+        out.shininess = positive(ctx, el, "shininess", s)?;
+    }
+    if let Some(s) = m.specular {
+        out.specular_strength = unit(ctx, el, "specular", s, f32::MAX)?;
+    }
+    if let Some(a) = m.ambient {
+        out.ambient = unit(ctx, el, "ambient", a, 1.0)?;
+    }
+    if let Some(l) = m.lighting {
+        out.lighting = lighting(l);
+    }
+    if let Some(d) = m.double_sided {
+        out.double_sided = d;
+    }
+    if let Some(uv) = &m.uv {
+        let scale = Vec2::from(finite(ctx, el, "uv.scale", uv.scale.unwrap_or([1.0, 1.0]))?);
+        let offset = Vec2::from(finite(ctx, el, "uv.offset", uv.offset.unwrap_or([0.0, 0.0]))?);
+        let [angle] = finite(ctx, el, "uv.rotate_deg", [uv.rotate_deg.unwrap_or(0.0)])?;
+        out.uv_transform =
+            Mat3::from_translation(offset) * Mat3::from_angle(angle.to_radians()) * Mat3::from_scale(scale);
+    }
+    if let Some(spec) = &m.albedo_map {
+        let (source, s) = map_source(ctx, el, "albedo_map", spec)?;
+        let cs = match s.color_space {
+            Some(ColorSpaceSpec::Linear) => ColorSpace::Linear,
+            _ => ColorSpace::Srgb,
+        };
+        out.albedo_map = Some(texture(ctx, el, &source, cs, s.v_origin)?);
+    }
+    if let Some(spec) = &m.normal_map {
+        let (source, s) = map_source(ctx, el, "normal_map", spec)?;
+        let mut n = NormalMap::new(texture(ctx, el, &source, ColorSpace::Linear, s.v_origin)?);
+        if let Some(strength) = s.strength {
+            n.strength = finite(ctx, el, "normal_map.strength", [strength])?[0];
+        }
+        n.convention = match s.convention {
+            Some(ConventionSpec::Directx) => NormalConvention::DirectX,
+            _ => NormalConvention::OpenGl,
+        };
+        n.encoding = match s.encoding {
+            Some(EncodingSpec::Xy) => NormalEncoding::Xy,
+            _ => NormalEncoding::Xyz,
+        };
+        out.normal_map = Some(n);
+    }
+    if let Some(spec) = &m.height_map {
+        let (source, s) = map_source(ctx, el, "height_map", spec)?;
+        out.height_map = Some(HeightMap {
+            texture: texture(ctx, el, &source, ColorSpace::Linear, s.v_origin)?,
+            kind: match s.kind {
+                Some(HeightKindSpec::Depth) => HeightKind::Depth,
+                _ => HeightKind::Height,
+            },
+            channel: match s.channel {
+                Some(ChannelSpec::A) => Channel::A,
+                _ => Channel::R,
+            },
+            scale: finite(ctx, el, "height_map.scale", [s.scale.unwrap_or(DEFAULT_HEIGHT_SCALE)])?[0],
+            bias: finite(ctx, el, "height_map.bias", [s.bias.unwrap_or(0.0)])?[0],
+        });
+    }
+    if let Some(p) = &m.parallax {
+        parallax(ctx, el, p, &mut out)?;
+    }
+    Ok(out)
+}
+
+fn unit(ctx: &Ctx, el: &str, key: &str, v: f32, max: f32) -> Result<f32, LoadError> {
+    if v.is_finite() && (0.0..=max).contains(&v) {
+        Ok(v)
+    } else {
+        Err(ctx.invalid(el, format!("{key} must be within 0..={max}, not {v}")))
+    }
+}
+
+fn parallax(ctx: &Ctx, el: &str, p: &ParallaxSpec, out: &mut Material) -> Result<(), LoadError> {
+    let x = &mut out.parallax;
+    if let Some(m) = p.method {
+        x.method = match m {
+            MethodSpec::None => ParallaxMethod::None,
+            MethodSpec::Offset => ParallaxMethod::Offset,
+            MethodSpec::OffsetLimited => ParallaxMethod::OffsetLimited,
+            MethodSpec::Steep => ParallaxMethod::Steep,
+            MethodSpec::Occlusion => ParallaxMethod::Occlusion,
+            MethodSpec::Relief => ParallaxMethod::Relief,
+        };
+    }
+    x.min_layers = p.min_layers.unwrap_or(x.min_layers);
+    x.max_layers = p.max_layers.unwrap_or(x.max_layers);
+    if !(x.min_layers >= 1.0 && x.min_layers <= x.max_layers && x.max_layers <= 256.0) {
+        return Err(ctx.invalid(
+            el,
+            format!("parallax layers need 1 ≤ min_layers ({}) ≤ max_layers ({}) ≤ 256", x.min_layers, x.max_layers),
+        ));
+    }
+    x.refine_steps = p.refine_steps.unwrap_or(x.refine_steps);
+    if x.refine_steps > 32 {
+        return Err(ctx.invalid(el, format!("parallax refine_steps {} is over 32", x.refine_steps)));
+    }
+    x.shadows = p.shadows.unwrap_or(x.shadows);
+    x.depth_offset = p.depth_offset.unwrap_or(x.depth_offset);
+    if let Some(e) = p.edge {
+        x.edge = match e {
+            EdgeSpec::Repeat => EdgeMode::Repeat,
+            EdgeSpec::Clamp => EdgeMode::Clamp,
+        };
+    }
+    if x.method != ParallaxMethod::None && out.height_map.is_none() {
+        return Err(ctx.invalid(el, "a parallax method needs a height_map"));
+    }
+    Ok(())
+}
+
+/// The fields every map table shares.
+struct MapCommon<'s> {
+    file: Option<&'s String>,
+    procedural: Option<&'s ProceduralSpec>,
+}
+
+trait MapSpec: Default {
+    fn common(&self) -> MapCommon<'_>;
+}
+
+impl MapSpec for AlbedoMapSpec {
+    fn common(&self) -> MapCommon<'_> {
+        MapCommon { file: self.file.as_ref(), procedural: self.procedural.as_ref() }
+    }
+}
+impl MapSpec for NormalMapSpec {
+    fn common(&self) -> MapCommon<'_> {
+        MapCommon { file: self.file.as_ref(), procedural: self.procedural.as_ref() }
+    }
+}
+impl MapSpec for HeightMapSpec {
+    fn common(&self) -> MapCommon<'_> {
+        MapCommon { file: self.file.as_ref(), procedural: self.procedural.as_ref() }
+    }
+}
+
+/// The source of a map and its table (a bare string is a file with default settings).
+fn map_source<'s, T: MapSpec>(
+    ctx: &Ctx,
+    el: &str,
+    key: &str,
+    spec: &'s StrOr<T>,
+) -> Result<(MapSource, std::borrow::Cow<'s, T>), LoadError>
+where
+    T: Clone,
+{
+    let (file, table) = match spec {
+        StrOr::Str(f) => (Some(f.as_str()), std::borrow::Cow::Owned(T::default())),
+        StrOr::Table(t) => (t.common().file.map(String::as_str), std::borrow::Cow::Borrowed(t)),
+    };
+    let procedural = table.common().procedural.map(|p| (p.kind.clone(), p.size, p.seed));
+    let source = match (file, procedural) {
+        (Some(f), None) => MapSource::File(ctx.root.resolve(ctx.path, f, "texture")?),
+        (None, Some((kind, size, seed))) => MapSource::Procedural { kind, size, seed },
+        (Some(_), Some(_)) => return Err(ctx.invalid(el, format!("{key}: give file or procedural, not both"))),
+        (None, None) => return Err(ctx.invalid(el, format!("{key} needs a file or a procedural source"))),
+    };
+    Ok((source, table))
+}
+
+fn texture(
+    ctx: &mut Ctx,
+    el: &str,
+    source: &MapSource,
+    color_space: ColorSpace,
+    v_origin: Option<VOriginSpec>,
+) -> Result<Arc<Texture>, LoadError> {
+    let tex = match source {
+        MapSource::File(path) => {
+            ctx.images.decode_all(&[(path.clone(), ctx.file.clone())], ctx.opts)?;
+            ctx.images.texture(path, color_space).ok_or_else(|| ctx.invalid(el, "texture was not decoded"))?
+        }
+        // Wire the procedural generator here once it exists:
+        // `Arc::new(crate::procedural::generate(kind, *size, *seed)?)` with `color_space`.
+        MapSource::Procedural { kind, .. } => {
+            return Err(LoadError::Unsupported {
+                file: ctx.file.clone(),
+                what: format!("{el}: procedural maps (kind \"{kind}\")"),
+            });
+        }
+    };
+    Ok(match v_origin {
+        Some(VOriginSpec::Top) => Arc::new((*tex).clone().with_v_origin(VOrigin::Top)),
+        _ => tex,
+    })
+}

@@ -1,0 +1,26 @@
+//! Loader tests: every model and scene file is written into a temporary folder by the test.
+
+mod bad_input;
+mod builders;
+mod gltf;
+mod obj;
+mod scene;
+
+use std::path::Path;
+
+use relief_core::load::{LoadError, LoadOptions, LoadedScene, load_model};
+
+pub fn load(path: &Path) -> LoadedScene {
+    load_model(path, &LoadOptions::default()).unwrap_or_else(|e| panic!("{e}"))
+}
+
+pub fn load_err(path: &Path) -> LoadError {
+    match load_model(path, &LoadOptions::default()) {
+        Ok(_) => panic!("{} loaded but should not", path.display()),
+        Err(e) => e,
+    }
+}
+
+pub fn tempdir() -> tempfile::TempDir {
+    tempfile::tempdir().expect("temp dir")
+}
