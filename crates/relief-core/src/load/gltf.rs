@@ -70,17 +70,35 @@ pub(crate) struct Ctx<'a> {
 }
 
 impl Ctx<'_> {
-    pub(crate) fn invalid(&self, element: impl Into<String>, message: impl Into<String>) -> LoadError {
-        LoadError::Invalid { file: self.file.clone(), element: element.into(), message: message.into() }
+    pub(crate) fn invalid(
+        &self,
+        element: impl Into<String>,
+        message: impl Into<String>,
+    ) -> LoadError {
+        LoadError::Invalid {
+            file: self.file.clone(),
+            element: element.into(),
+            message: message.into(),
+        }
     }
 }
 
-pub(crate) fn load(path: &Path, root: &AssetRoot, opts: &LoadOptions) -> Result<LoadedScene, LoadError> {
+pub(crate) fn load(
+    path: &Path,
+    root: &AssetRoot,
+    opts: &LoadOptions,
+) -> Result<LoadedScene, LoadError> {
     let file = path.display().to_string();
     let bytes = read_file(path)?;
-    let format_err = |message: String| LoadError::Format { file: file.clone(), message };
-    let (json, bin) =
-        if bytes.starts_with(b"glTF") { split_glb(&bytes).map_err(format_err)? } else { (&bytes[..], None) };
+    let format_err = |message: String| LoadError::Format {
+        file: file.clone(),
+        message,
+    };
+    let (json, bin) = if bytes.starts_with(b"glTF") {
+        split_glb(&bytes).map_err(format_err)?
+    } else {
+        (&bytes[..], None)
+    };
     let doc = parse_document(json, &file)?;
     let buffers = load_buffers(&doc, bin, path, root, &file)?;
     let mut ctx = Ctx {
@@ -137,10 +155,16 @@ pub(crate) fn load(path: &Path, root: &AssetRoot, opts: &LoadOptions) -> Result<
 }
 
 fn parse_document(json: &[u8], file: &str) -> Result<gltf::Document, LoadError> {
-    let format = |message: String| LoadError::Format { file: file.to_owned(), message };
-    let mut root = gltf::json::Root::from_slice(json).map_err(|e| format(format!("invalid glTF JSON: {e}")))?;
-    if let Some(ext) =
-        root.extensions_required.iter().find(|e| !SUPPORTED_REQUIRED.contains(&e.as_str()))
+    let format = |message: String| LoadError::Format {
+        file: file.to_owned(),
+        message,
+    };
+    let mut root = gltf::json::Root::from_slice(json)
+        .map_err(|e| format(format!("invalid glTF JSON: {e}")))?;
+    if let Some(ext) = root
+        .extensions_required
+        .iter()
+        .find(|e| !SUPPORTED_REQUIRED.contains(&e.as_str()))
     {
         return Err(LoadError::Unsupported {
             file: file.to_owned(),
@@ -148,12 +172,17 @@ fn parse_document(json: &[u8], file: &str) -> Result<gltf::Document, LoadError> 
         });
     }
     // The gltf crate does not know KHR_mesh_quantization; the accessor readers here do.
-    root.extensions_required.retain(|e| e != "KHR_mesh_quantization");
+    root.extensions_required
+        .retain(|e| e != "KHR_mesh_quantization");
     // gltf-json's validation indexes the accessors with the POSITION attribute unchecked.
     let positions = gltf::json::validation::Checked::Valid(gltf::json::mesh::Semantic::Positions);
     for (m, mesh) in root.meshes.iter().enumerate() {
         for (p, prim) in mesh.primitives.iter().enumerate() {
-            if prim.attributes.get(&positions).is_some_and(|a| a.value() >= root.accessors.len()) {
+            if prim
+                .attributes
+                .get(&positions)
+                .is_some_and(|a| a.value() >= root.accessors.len())
+            {
                 return Err(format(format!(
                     "invalid glTF: meshes[{m}].primitives[{p}].attributes[\"POSITION\"]: Index out of bounds"
                 )));
@@ -184,11 +213,13 @@ fn load_buffers(
         .map(|buffer| {
             let element = format!("buffer {}", buffer.index());
             let data = match buffer.source() {
-                gltf::buffer::Source::Bin => bin.map(<[u8]>::to_vec).ok_or_else(|| LoadError::Invalid {
-                    file: file.to_owned(),
-                    element: element.clone(),
-                    message: "refers to the GLB binary chunk, which the file lacks".to_owned(),
-                })?,
+                gltf::buffer::Source::Bin => {
+                    bin.map(<[u8]>::to_vec).ok_or_else(|| LoadError::Invalid {
+                        file: file.to_owned(),
+                        element: element.clone(),
+                        message: "refers to the GLB binary chunk, which the file lacks".to_owned(),
+                    })?
+                }
                 gltf::buffer::Source::Uri(uri) => read_uri(uri, path, root, "buffer", &element)?,
             };
             if data.len() < buffer.length() {
@@ -207,14 +238,19 @@ fn warn_ignored_features(ctx: &mut Ctx) {
     let file = ctx.file.clone();
     for ext in ctx.doc.extensions_used() {
         if !SUPPORTED_REQUIRED.contains(&ext) {
-            ctx.warnings.push(format!("{file}: extension {ext} is ignored"));
+            ctx.warnings
+                .push(format!("{file}: extension {ext} is ignored"));
         }
     }
     if ctx.doc.animations().next().is_some() {
-        ctx.warnings.push(format!("{file}: animations are ignored (the rest pose is shown)"));
+        ctx.warnings.push(format!(
+            "{file}: animations are ignored (the rest pose is shown)"
+        ));
     }
     if ctx.doc.skins().next().is_some() {
-        ctx.warnings.push(format!("{file}: skins are ignored (meshes are shown unskinned)"));
+        ctx.warnings.push(format!(
+            "{file}: skins are ignored (meshes are shown unskinned)"
+        ));
     }
 }
 
@@ -246,7 +282,12 @@ fn scene_nodes<'d>(ctx: &mut Ctx<'d>) -> Result<Vec<(gltf::Node<'d>, Mat4)>, Loa
         while let Some(c) = cur {
             match state[c] {
                 2 => break,
-                1 => return Err(ctx.invalid(format!("node {c}"), "is part of a cycle in the node hierarchy")),
+                1 => {
+                    return Err(ctx.invalid(
+                        format!("node {c}"),
+                        "is part of a cycle in the node hierarchy",
+                    ));
+                }
                 _ => {}
             }
             state[c] = 1;
@@ -275,14 +316,23 @@ fn scene_nodes<'d>(ctx: &mut Ctx<'d>) -> Result<Vec<(gltf::Node<'d>, Mat4)>, Loa
         }
         None => {
             if n > 0 {
-                ctx.warnings.push(format!("{}: no scene defined; showing every root node", ctx.file));
+                ctx.warnings.push(format!(
+                    "{}: no scene defined; showing every root node",
+                    ctx.file
+                ));
             }
-            doc.nodes().filter(|node| parent[node.index()].is_none()).collect()
+            doc.nodes()
+                .filter(|node| parent[node.index()].is_none())
+                .collect()
         }
     };
 
     let mut out = Vec::new();
-    let mut stack: Vec<(gltf::Node, Mat4)> = roots.into_iter().rev().map(|r| (r, Mat4::IDENTITY)).collect();
+    let mut stack: Vec<(gltf::Node, Mat4)> = roots
+        .into_iter()
+        .rev()
+        .map(|r| (r, Mat4::IDENTITY))
+        .collect();
     while let Some((node, parent_world)) = stack.pop() {
         let local = local_matrix(&node);
         if !local.is_finite() {
@@ -299,10 +349,18 @@ fn scene_nodes<'d>(ctx: &mut Ctx<'d>) -> Result<Vec<(gltf::Node<'d>, Mat4)>, Loa
 fn local_matrix(node: &gltf::Node) -> Mat4 {
     match node.transform() {
         gltf::scene::Transform::Matrix { matrix } => Mat4::from_cols_array_2d(&matrix),
-        gltf::scene::Transform::Decomposed { translation, rotation, scale } => {
+        gltf::scene::Transform::Decomposed {
+            translation,
+            rotation,
+            scale,
+        } => {
             let q = Quat::from_array(rotation);
             // A zero quaternion cannot be normalised: leave it NaN so it is reported.
-            let q = if q.length_squared() > 0.0 { q.normalize() } else { Quat::from_array([f32::NAN; 4]) };
+            let q = if q.length_squared() > 0.0 {
+                q.normalize()
+            } else {
+                Quat::from_array([f32::NAN; 4])
+            };
             Mat4::from_scale_rotation_translation(scale.into(), q, translation.into())
         }
     }
@@ -313,7 +371,9 @@ fn decode_images(ctx: &mut Ctx, nodes: &[(gltf::Node, Mat4)]) -> Result<(), Load
     let wanted = used_images(nodes.iter().filter_map(|(n, _)| n.mesh()));
     let mut encoded = Vec::with_capacity(wanted.len());
     for index in wanted {
-        let Some(image) = ctx.doc.images().nth(index) else { continue };
+        let Some(image) = ctx.doc.images().nth(index) else {
+            continue;
+        };
         let element = image_name(&image);
         let bytes = match image.source() {
             gltf::image::Source::View { view, .. } => {
@@ -321,12 +381,19 @@ fn decode_images(ctx: &mut Ctx, nodes: &[(gltf::Node, Mat4)]) -> Result<(), Load
                 let data = ctx.buffers.get(view.buffer().index());
                 let slice = data.and_then(|d| d.get(start..start.checked_add(view.length())?));
                 slice.map(<[u8]>::to_vec).ok_or_else(|| {
-                    ctx.invalid(format!("image {element}"), "its buffer view overruns its buffer")
+                    ctx.invalid(
+                        format!("image {element}"),
+                        "its buffer view overruns its buffer",
+                    )
                 })?
             }
-            gltf::image::Source::Uri { uri, .. } => {
-                read_uri(uri, ctx.path, ctx.root, "texture", &format!("image {element}"))?
-            }
+            gltf::image::Source::Uri { uri, .. } => read_uri(
+                uri,
+                ctx.path,
+                ctx.root,
+                "texture",
+                &format!("image {element}"),
+            )?,
         };
         encoded.push((index, element, bytes));
     }
@@ -334,7 +401,9 @@ fn decode_images(ctx: &mut Ctx, nodes: &[(gltf::Node, Mat4)]) -> Result<(), Load
     let decoded: Vec<Result<(usize, Decoded), (String, String)>> = encoded
         .par_iter()
         .map(|(index, element, bytes)| {
-            super::images::decode(bytes, opts).map(|d| (*index, d)).map_err(|e| (element.clone(), e))
+            super::images::decode(bytes, opts)
+                .map(|d| (*index, d))
+                .map_err(|e| (element.clone(), e))
         })
         .collect();
     for d in decoded {
@@ -374,17 +443,34 @@ fn node_objects(
     objects: &mut Vec<Object>,
 ) -> Result<(), LoadError> {
     let mirrored = world.determinant() < 0.0;
-    let transform = if mirrored { world * Mat4::from_scale(Vec3::new(-1.0, 1.0, 1.0)) } else { world };
-    let base_name = node.name().or(mesh.name()).map_or_else(|| format!("node {}", node.index()), str::to_owned);
+    let transform = if mirrored {
+        world * Mat4::from_scale(Vec3::new(-1.0, 1.0, 1.0))
+    } else {
+        world
+    };
+    let base_name = node
+        .name()
+        .or(mesh.name())
+        .map_or_else(|| format!("node {}", node.index()), str::to_owned);
     let count = mesh.primitives().len();
     for prim in mesh.primitives() {
         let element = mesh_element(mesh, prim.index());
-        if !matches!(prim.mode(), Mode::Triangles | Mode::TriangleStrip | Mode::TriangleFan) {
-            ctx.warnings.push(format!("{}: {element}: {:?} are not drawn", ctx.file, prim.mode()));
+        if !matches!(
+            prim.mode(),
+            Mode::Triangles | Mode::TriangleStrip | Mode::TriangleFan
+        ) {
+            ctx.warnings.push(format!(
+                "{}: {element}: {:?} are not drawn",
+                ctx.file,
+                prim.mode()
+            ));
             continue;
         }
         if prim.morph_targets().next().is_some() {
-            ctx.warnings.push(format!("{}: {element}: morph targets are ignored", ctx.file));
+            ctx.warnings.push(format!(
+                "{}: {element}: morph targets are ignored",
+                ctx.file
+            ));
         }
         let gm = material_for(ctx, &prim)?;
         let has_uvs = prim.get(&gltf::Semantic::TexCoords(gm.uv_set)).is_some();
@@ -406,8 +492,17 @@ fn node_objects(
                 m
             }
         };
-        let name = if count > 1 { format!("{base_name} #{}", prim.index()) } else { base_name.clone() };
-        objects.push(Object { name, mesh: mesh_arc, transform, material });
+        let name = if count > 1 {
+            format!("{base_name} #{}", prim.index())
+        } else {
+            base_name.clone()
+        };
+        objects.push(Object {
+            name,
+            mesh: mesh_arc,
+            transform,
+            material,
+        });
     }
     Ok(())
 }
@@ -432,12 +527,16 @@ fn build_mesh(
     let buffers = &ctx.buffers;
     let read_err = |message: String| ctx.invalid(element, message);
     let positions = match prim.get(&gltf::Semantic::Positions) {
-        Some(acc) => read_floats::<3>(&acc, buffers).map_err(|e| read_err(format!("POSITION: {e}")))?,
+        Some(acc) => {
+            read_floats::<3>(&acc, buffers).map_err(|e| read_err(format!("POSITION: {e}")))?
+        }
         None => return Err(read_err("has no POSITION attribute".to_owned())),
     };
     let n = positions.len();
     let normals = match prim.get(&gltf::Semantic::Normals) {
-        Some(acc) => Some(read_floats::<3>(&acc, buffers).map_err(|e| read_err(format!("NORMAL: {e}")))?),
+        Some(acc) => {
+            Some(read_floats::<3>(&acc, buffers).map_err(|e| read_err(format!("NORMAL: {e}")))?)
+        }
         None => None,
     };
     let uvs = match prim.get(&gltf::Semantic::TexCoords(uv_set)) {
@@ -470,7 +569,11 @@ fn build_mesh(
         Mode::TriangleStrip => (0..raw_indices.len().saturating_sub(2))
             .flat_map(|i| {
                 let odd = i % 2;
-                [raw_indices[i], raw_indices[i + 1 + odd], raw_indices[i + 2 - odd]]
+                [
+                    raw_indices[i],
+                    raw_indices[i + 1 + odd],
+                    raw_indices[i + 2 - odd],
+                ]
             })
             .collect(),
         Mode::TriangleFan => (1..raw_indices.len().saturating_sub(1))
@@ -481,12 +584,19 @@ fn build_mesh(
     let generate = normals.is_none();
     let mut mesh = Mesh {
         positions: positions.into_iter().map(Vec3::from).collect(),
-        normals: normals.map_or_else(|| vec![Vec3::Z; n], |v| v.into_iter().map(Vec3::from).collect()),
+        normals: normals.map_or_else(
+            || vec![Vec3::Z; n],
+            |v| v.into_iter().map(Vec3::from).collect(),
+        ),
         uvs,
         tangents,
         indices,
     };
-    let mesh_err = |source| LoadError::Mesh { file: ctx.file.clone(), element: element.to_owned(), source };
+    let mesh_err = |source| LoadError::Mesh {
+        file: ctx.file.clone(),
+        element: element.to_owned(),
+        source,
+    };
     // Validate before generating normals: that indexes positions with the mesh's indices.
     mesh.validate().map_err(mesh_err)?;
     if generate {
@@ -497,31 +607,59 @@ fn build_mesh(
     }
     mesh.validate().map_err(mesh_err)?;
     if odd_w {
-        ctx.warnings.push(format!("{}: {element}: tangent w not ±1; its sign is used", ctx.file));
+        ctx.warnings.push(format!(
+            "{}: {element}: tangent w not ±1; its sign is used",
+            ctx.file
+        ));
     }
     Ok(mesh)
 }
 
-fn node_light(ctx: &mut Ctx, node: &gltf::Node, light: &gltf::khr_lights_punctual::Light, world: Mat4, lights: &mut Vec<Light>) {
+fn node_light(
+    ctx: &mut Ctx,
+    node: &gltf::Node,
+    light: &gltf::khr_lights_punctual::Light,
+    world: Mat4,
+    lights: &mut Vec<Light>,
+) {
     use gltf::khr_lights_punctual::Kind;
     let position = world.transform_point3(Vec3::ZERO);
     let direction = world.transform_vector3(Vec3::NEG_Z).normalize_or_zero();
     let color = Vec3::from(light.color()) * light.intensity() * LIGHT_SCALE;
     if light.range().is_some() {
-        ctx.warnings.push(format!("{}: light {}: range is ignored (inverse-square falloff everywhere)", ctx.file, light.index()));
+        ctx.warnings.push(format!(
+            "{}: light {}: range is ignored (inverse-square falloff everywhere)",
+            ctx.file,
+            light.index()
+        ));
     }
     if !position.is_finite() || !color.is_finite() || direction == Vec3::ZERO {
-        ctx.warnings.push(format!("{}: node {}: light with a degenerate transform ignored", ctx.file, node.index()));
+        ctx.warnings.push(format!(
+            "{}: node {}: light with a degenerate transform ignored",
+            ctx.file,
+            node.index()
+        ));
         return;
     }
-    let inverse_square = Attenuation { constant: 0.0, linear: 0.0, quadratic: 1.0 };
+    let inverse_square = Attenuation {
+        constant: 0.0,
+        linear: 0.0,
+        quadratic: 1.0,
+    };
     lights.push(match light.kind() {
         Kind::Directional => Light::directional(direction, color),
         Kind::Point => Light::point(position, color).with_attenuation(inverse_square),
-        Kind::Spot { inner_cone_angle, outer_cone_angle } => {
-            Light::spot(position, direction, inner_cone_angle, outer_cone_angle, color)
-                .with_attenuation(inverse_square)
-        }
+        Kind::Spot {
+            inner_cone_angle,
+            outer_cone_angle,
+        } => Light::spot(
+            position,
+            direction,
+            inner_cone_angle,
+            outer_cone_angle,
+            color,
+        )
+        .with_attenuation(inverse_square),
     });
 }
 
@@ -535,13 +673,22 @@ fn node_camera(camera: &gltf::Camera, world: Mat4) -> Option<Camera> {
             near: p.znear(),
             far: p.zfar().unwrap_or(1000.0_f32.max(p.znear() * 1000.0)),
         },
-        gltf::camera::Projection::Orthographic(o) => {
-            Projection::Orthographic { height: 2.0 * o.ymag().abs(), near: o.znear(), far: o.zfar() }
-        }
+        gltf::camera::Projection::Orthographic(o) => Projection::Orthographic {
+            height: 2.0 * o.ymag().abs(),
+            near: o.znear(),
+            far: o.zfar(),
+        },
     };
     let ok = match projection {
-        Projection::Perspective { fov_y, near, far } => fov_y > 0.0 && fov_y < 3.14 && near > 0.0 && far > near,
+        Projection::Perspective { fov_y, near, far } => {
+            fov_y > 0.0 && fov_y < std::f32::consts::PI && near > 0.0 && far > near
+        }
         Projection::Orthographic { height, near, far } => height > 0.0 && far > near,
     };
-    (ok && position.is_finite()).then(|| Camera { position, target: position + forward, up, projection })
+    (ok && position.is_finite()).then(|| Camera {
+        position,
+        target: position + forward,
+        up,
+        projection,
+    })
 }

@@ -19,14 +19,21 @@ const MAX_ZERO_ELEMENTS: usize = 1 << 26;
 /// Splits a `.glb` into its JSON chunk and its optional BIN chunk.
 pub(crate) fn split_glb(bytes: &[u8]) -> Result<(&[u8], Option<&[u8]>), String> {
     let word = |at: usize| -> Option<u32> {
-        bytes.get(at..at + 4).map(|b| u32::from_le_bytes([b[0], b[1], b[2], b[3]]))
+        bytes
+            .get(at..at + 4)
+            .map(|b| u32::from_le_bytes([b[0], b[1], b[2], b[3]]))
     };
     if bytes.len() < 12 || &bytes[..4] != GLB_MAGIC {
-        return Err(format!("not a binary glTF file ({} bytes, no glTF header)", bytes.len()));
+        return Err(format!(
+            "not a binary glTF file ({} bytes, no glTF header)",
+            bytes.len()
+        ));
     }
     let version = word(4).unwrap_or(0);
     if version != 2 {
-        return Err(format!("binary glTF version {version} is not supported (only 2)"));
+        return Err(format!(
+            "binary glTF version {version} is not supported (only 2)"
+        ));
     }
     let declared = word(8).unwrap_or(0) as usize;
     if declared > bytes.len() {
@@ -41,15 +48,20 @@ pub(crate) fn split_glb(bytes: &[u8]) -> Result<(&[u8], Option<&[u8]>), String> 
     let mut bin = None;
     while at < bytes.len() {
         let (Some(len), Some(kind)) = (word(at), word(at + 4)) else {
-            return Err(format!("truncated .glb: chunk header at byte {at} is cut off"));
+            return Err(format!(
+                "truncated .glb: chunk header at byte {at} is cut off"
+            ));
         };
         let start = at + 8;
-        let end = start.checked_add(len as usize).filter(|&e| e <= bytes.len()).ok_or_else(|| {
-            format!(
-                "truncated .glb: chunk at byte {at} declares {len} bytes, only {} remain",
-                bytes.len().saturating_sub(start)
-            )
-        })?;
+        let end = start
+            .checked_add(len as usize)
+            .filter(|&e| e <= bytes.len())
+            .ok_or_else(|| {
+                format!(
+                    "truncated .glb: chunk at byte {at} declares {len} bytes, only {} remain",
+                    bytes.len().saturating_sub(start)
+                )
+            })?;
         match kind {
             CHUNK_JSON if json.is_none() && at == 12 => json = Some(&bytes[start..end]),
             CHUNK_BIN if bin.is_none() && json.is_some() => bin = Some(&bytes[start..end]),
@@ -126,13 +138,17 @@ pub(crate) fn read_uri(
         });
     }
     let scheme = uri.split_once(':').map(|(s, _)| s).filter(|s| {
-        s.len() > 1 && s.chars().all(|c| c.is_ascii_alphanumeric() || "+-.".contains(c))
+        s.len() > 1
+            && s.chars()
+                .all(|c| c.is_ascii_alphanumeric() || "+-.".contains(c))
     });
     if let Some(scheme) = scheme {
         return Err(LoadError::Invalid {
             file: shown(),
             element: element.to_owned(),
-            message: format!("URI scheme {scheme}: is not supported (only relative paths and data URIs)"),
+            message: format!(
+                "URI scheme {scheme}: is not supported (only relative paths and data URIs)"
+            ),
         });
     }
     let decoded = percent_decode(uri).map_err(|message| LoadError::Invalid {
@@ -147,7 +163,9 @@ pub(crate) fn read_uri(
 /// The bytes of one buffer view, checked against the buffer's data.
 fn view_bytes<'b>(view: &gltf::buffer::View, buffers: &'b [Vec<u8>]) -> Result<&'b [u8], String> {
     let b = view.buffer().index();
-    let data = buffers.get(b).ok_or_else(|| format!("buffer {b} is not loaded"))?;
+    let data = buffers
+        .get(b)
+        .ok_or_else(|| format!("buffer {b} is not loaded"))?;
     let (offset, length) = (view.offset(), view.length());
     offset
         .checked_add(length)
@@ -197,7 +215,9 @@ fn component(data: &[u8], ty: DataType, normalized: bool) -> f32 {
         (DataType::U16, false) => u16::from_le_bytes([data[0], data[1]]) as f32,
         (DataType::U16, true) => u16::from_le_bytes([data[0], data[1]]) as f32 / 65535.0,
         (DataType::I16, false) => i16::from_le_bytes([data[0], data[1]]) as f32,
-        (DataType::I16, true) => (i16::from_le_bytes([data[0], data[1]]) as f32 / 32767.0).max(-1.0),
+        (DataType::I16, true) => {
+            (i16::from_le_bytes([data[0], data[1]]) as f32 / 32767.0).max(-1.0)
+        }
         (DataType::U32, _) => u32::from_le_bytes([data[0], data[1], data[2], data[3]]) as f32,
     }
 }
@@ -220,7 +240,10 @@ pub(crate) fn read_floats<const N: usize>(
 ) -> Result<Vec<[f32; N]>, String> {
     let name = format!("accessor {}", acc.index());
     if dims_len(acc.dimensions()) != Some(N) {
-        return Err(format!("{name} is {:?}, expected {N} components", acc.dimensions()));
+        return Err(format!(
+            "{name} is {:?}, expected {N} components",
+            acc.dimensions()
+        ));
     }
     let (ty, normalized) = (acc.data_type(), acc.normalized());
     let csize = ty.size();
@@ -234,7 +257,9 @@ pub(crate) fn read_floats<const N: usize>(
             let data = view_bytes(&view, buffers).map_err(|e| format!("{name}: {e}"))?;
             let stride = view.stride().unwrap_or(elem);
             if stride < elem {
-                return Err(format!("{name}: stride {stride} is shorter than its {elem}-byte elements"));
+                return Err(format!(
+                    "{name}: stride {stride} is shorter than its {elem}-byte elements"
+                ));
             }
             check_span(&name, data.len(), acc.offset(), stride, count, elem)?;
             (0..count)
@@ -248,7 +273,14 @@ pub(crate) fn read_floats<const N: usize>(
         let targets = sparse_indices(&name, &sparse, buffers, count)?;
         let values = sparse.values();
         let data = view_bytes(&values.view(), buffers).map_err(|e| format!("{name}: {e}"))?;
-        check_span(&name, data.len(), values.offset(), elem, targets.len(), elem)?;
+        check_span(
+            &name,
+            data.len(),
+            values.offset(),
+            elem,
+            targets.len(),
+            elem,
+        )?;
         for (k, &t) in targets.iter().enumerate() {
             out[t as usize] = decode(&data[values.offset() + k * elem..]);
         }
@@ -278,7 +310,9 @@ fn sparse_indices(
             if (i as usize) < count {
                 Ok(i)
             } else {
-                Err(format!("{name}: sparse index {i} is out of range (count {count})"))
+                Err(format!(
+                    "{name}: sparse index {i} is out of range (count {count})"
+                ))
             }
         })
         .collect()
@@ -288,11 +322,16 @@ fn sparse_indices(
 pub(crate) fn read_indices(acc: &gltf::Accessor, buffers: &[Vec<u8>]) -> Result<Vec<u32>, String> {
     let name = format!("index accessor {}", acc.index());
     if acc.dimensions() != Dimensions::Scalar {
-        return Err(format!("{name} is {:?}, expected scalars", acc.dimensions()));
+        return Err(format!(
+            "{name} is {:?}, expected scalars",
+            acc.dimensions()
+        ));
     }
     let ty = acc.data_type();
     if !matches!(ty, DataType::U8 | DataType::U16 | DataType::U32) {
-        return Err(format!("{name} has component type {ty:?}, expected an unsigned integer"));
+        return Err(format!(
+            "{name} has component type {ty:?}, expected an unsigned integer"
+        ));
     }
     if acc.sparse().is_some() {
         // Sparse index buffers are legal but never written in practice; reading them as
@@ -311,7 +350,9 @@ pub(crate) fn read_indices(acc: &gltf::Accessor, buffers: &[Vec<u8>]) -> Result<
     let at = |i: usize| &data[acc.offset() + i * stride..];
     Ok(match ty {
         DataType::U8 => (0..count).map(|i| at(i)[0] as u32).collect(),
-        DataType::U16 => (0..count).map(|i| u16::from_le_bytes([at(i)[0], at(i)[1]]) as u32).collect(),
+        DataType::U16 => (0..count)
+            .map(|i| u16::from_le_bytes([at(i)[0], at(i)[1]]) as u32)
+            .collect(),
         _ => (0..count)
             .map(|i| {
                 let b = at(i);

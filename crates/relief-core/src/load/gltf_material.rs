@@ -81,7 +81,11 @@ pub(crate) struct UvTransform {
 }
 
 impl UvTransform {
-    const IDENTITY: Self = Self { offset: Vec2::ZERO, rotation: 0.0, scale: Vec2::ONE };
+    const IDENTITY: Self = Self {
+        offset: Vec2::ZERO,
+        rotation: 0.0,
+        scale: Vec2::ONE,
+    };
 
     /// The same mapping in relief's UV space. Relief's `(u, v)` is glTF's `F(u, v) = (u, 1 − v)`
     /// and `F` is its own inverse, so the matrix is `F · M · F`.
@@ -97,7 +101,9 @@ impl UvTransform {
 
 /// `KHR_texture_transform` of a texture reference, and the UV set it overrides to.
 fn transform_of(ext: Option<&gltf::json::Value>) -> (UvTransform, Option<u32>) {
-    let Some(v) = ext else { return (UvTransform::IDENTITY, None) };
+    let Some(v) = ext else {
+        return (UvTransform::IDENTITY, None);
+    };
     let pair = |key: &str, default: Vec2| {
         v.get(key)
             .and_then(|a| a.as_array())
@@ -110,12 +116,21 @@ fn transform_of(ext: Option<&gltf::json::Value>) -> (UvTransform, Option<u32>) {
         rotation: v.get("rotation").and_then(|r| r.as_f64()).unwrap_or(0.0) as f32,
         scale: pair("scale", Vec2::ONE),
     };
-    (t, v.get("texCoord").and_then(|c| c.as_u64()).map(|c| c as u32))
+    (
+        t,
+        v.get("texCoord").and_then(|c| c.as_u64()).map(|c| c as u32),
+    )
 }
 
-pub(crate) fn convert_material(ctx: &mut Ctx, m: &gltf::Material) -> Result<GltfMaterial, LoadError> {
+pub(crate) fn convert_material(
+    ctx: &mut Ctx,
+    m: &gltf::Material,
+) -> Result<GltfMaterial, LoadError> {
     let Some(index) = m.index() else {
-        return Ok(GltfMaterial { material: Material::default(), uv_set: 0 });
+        return Ok(GltfMaterial {
+            material: Material::default(),
+            uv_set: 0,
+        });
     };
     let file = ctx.file.clone();
     let label = match m.name() {
@@ -146,7 +161,10 @@ pub(crate) fn convert_material(ctx: &mut Ctx, m: &gltf::Material) -> Result<Gltf
             scale: t.scale().into(),
         });
         let over = info.texture_transform().and_then(|t| t.tex_coord());
-        albedo_uv = Some((ext.unwrap_or(UvTransform::IDENTITY), over.unwrap_or(info.tex_coord())));
+        albedo_uv = Some((
+            ext.unwrap_or(UvTransform::IDENTITY),
+            over.unwrap_or(info.tex_coord()),
+        ));
     }
     let mut normal_uv = None;
     if let Some(nt) = m.normal_texture() {
@@ -178,17 +196,22 @@ pub(crate) fn convert_material(ctx: &mut Ctx, m: &gltf::Material) -> Result<Gltf
         ));
     }
     if m.occlusion_texture().is_some() {
-        ctx.warnings.push(format!("{label}: occlusion texture ignored"));
+        ctx.warnings
+            .push(format!("{label}: occlusion texture ignored"));
     }
     if m.emissive_texture().is_some() || m.emissive_factor() != [0.0; 3] {
         ctx.warnings.push(format!("{label}: emission ignored"));
     }
     if m.alpha_mode() != gltf::material::AlphaMode::Opaque {
-        ctx.warnings.push(format!("{label}: alpha mode {:?} drawn opaque", m.alpha_mode()));
+        ctx.warnings.push(format!(
+            "{label}: alpha mode {:?} drawn opaque",
+            m.alpha_mode()
+        ));
     }
     if let Some(ext) = m.extensions() {
         for key in ext.keys() {
-            ctx.warnings.push(format!("{label}: extension {key} ignored"));
+            ctx.warnings
+                .push(format!("{label}: extension {key} ignored"));
         }
     }
     Ok(GltfMaterial { material, uv_set })
@@ -202,7 +225,9 @@ fn texture(
 ) -> Result<Arc<Texture>, LoadError> {
     let sampler = tex.sampler();
     let wraps = [sampler.wrap_s(), sampler.wrap_t()];
-    if wraps.iter().any(|w| *w != WrappingMode::Repeat) || sampler.mag_filter() == Some(MagFilter::Nearest) {
+    if wraps.iter().any(|w| *w != WrappingMode::Repeat)
+        || sampler.mag_filter() == Some(MagFilter::Nearest)
+    {
         ctx.warnings.push(format!(
             "{label}: texture {} samples with {:?}/{:?} wrapping and {:?} magnification; \
              relief repeats and filters linearly",
@@ -218,12 +243,19 @@ fn texture(
         return Ok(t.clone());
     }
     let name = image_name(&image);
-    let decoded = ctx.images.get(&image.index()).ok_or_else(|| LoadError::Image {
-        file: ctx.file.clone(),
-        image: name.clone(),
-        message: "was not decoded".to_owned(),
-    })?;
-    let t = Arc::new(decoded.texture(&format!("{} image {name}", ctx.file), color_space).with_v_origin(VOrigin::Bottom));
+    let decoded = ctx
+        .images
+        .get(&image.index())
+        .ok_or_else(|| LoadError::Image {
+            file: ctx.file.clone(),
+            image: name.clone(),
+            message: "was not decoded".to_owned(),
+        })?;
+    let t = Arc::new(
+        decoded
+            .texture(&format!("{} image {name}", ctx.file), color_space)
+            .with_v_origin(VOrigin::Bottom),
+    );
     ctx.textures.insert(key, t.clone());
     Ok(t)
 }
@@ -244,14 +276,25 @@ mod tests {
 
     #[test]
     fn texture_transform_is_conjugated_by_the_v_flip() {
-        let t = UvTransform { offset: Vec2::new(0.5, 0.0), rotation: 0.0, scale: Vec2::splat(2.0) };
+        let t = UvTransform {
+            offset: Vec2::new(0.5, 0.0),
+            rotation: 0.0,
+            scale: Vec2::splat(2.0),
+        };
         // glTF uv (0.25, 0.25) maps to (1.0, 0.5); in relief's space that is (0.25, 0.75) → (1.0, 0.5).
         let out = t.to_relief().transform_point2(Vec2::new(0.25, 0.75));
         assert!(out.abs_diff_eq(Vec2::new(1.0, 0.5), 1e-6), "{out}");
         // A rotation: glTF's (u, v) → (cos·u + sin·v, −sin·u + cos·v), checked through the flip.
-        let r = UvTransform { offset: Vec2::ZERO, rotation: 0.3, scale: Vec2::ONE };
+        let r = UvTransform {
+            offset: Vec2::ZERO,
+            rotation: 0.3,
+            scale: Vec2::ONE,
+        };
         let g = Vec2::new(0.2, 0.7);
-        let want = Vec2::new(0.3f32.cos() * g.x + 0.3f32.sin() * g.y, -0.3f32.sin() * g.x + 0.3f32.cos() * g.y);
+        let want = Vec2::new(
+            0.3f32.cos() * g.x + 0.3f32.sin() * g.y,
+            -0.3f32.sin() * g.x + 0.3f32.cos() * g.y,
+        );
         let flip = |p: Vec2| Vec2::new(p.x, 1.0 - p.y);
         let got = flip(r.to_relief().transform_point2(flip(g)));
         assert!(got.abs_diff_eq(want, 1e-6), "{got} vs {want}");

@@ -26,8 +26,14 @@ impl Decoded {
     pub(crate) fn texture(&self, name: &str, color_space: ColorSpace) -> Texture {
         // The size was checked when decoding, so this cannot fail; a 1×1 magenta stands in if
         // it ever did, rather than a panic.
-        Texture::from_rgba8(name, self.width, self.height, self.rgba8.to_vec(), color_space)
-            .unwrap_or_else(|_| Texture::solid(name, [255, 0, 255, 255], color_space))
+        Texture::from_rgba8(
+            name,
+            self.width,
+            self.height,
+            self.rgba8.to_vec(),
+            color_space,
+        )
+        .unwrap_or_else(|_| Texture::solid(name, [255, 0, 255, 255], color_space))
     }
 
     /// Mean of each channel in [0, 1], over at most ~4096 evenly spread texels.
@@ -60,7 +66,11 @@ pub(crate) fn decode(bytes: &[u8], opts: &LoadOptions) -> Result<Decoded, String
     if width == 0 || height == 0 {
         return Err(format!("image is empty ({width}×{height})"));
     }
-    Ok(Decoded { width, height, rgba8: Arc::new(img.into_raw()) })
+    Ok(Decoded {
+        width,
+        height,
+        rgba8: Arc::new(img.into_raw()),
+    })
 }
 
 fn limits_of(opts: &LoadOptions) -> image::Limits {
@@ -86,8 +96,10 @@ impl FileImages {
         paths: &[(PathBuf, String)],
         opts: &LoadOptions,
     ) -> Result<(), LoadError> {
-        let mut todo: Vec<&(PathBuf, String)> =
-            paths.iter().filter(|(p, _)| !self.decoded.contains_key(p)).collect();
+        let mut todo: Vec<&(PathBuf, String)> = paths
+            .iter()
+            .filter(|(p, _)| !self.decoded.contains_key(p))
+            .collect();
         todo.sort_by(|a, b| a.0.cmp(&b.0));
         todo.dedup_by(|a, b| a.0 == b.0);
         let results: Vec<Result<(PathBuf, Decoded), LoadError>> = todo

@@ -67,23 +67,47 @@ impl Default for LoadOptions {
 #[derive(Debug, Error)]
 pub enum LoadError {
     #[error("cannot read {path}: {source}")]
-    Io { path: String, source: std::io::Error },
+    Io {
+        path: String,
+        source: std::io::Error,
+    },
     #[error("{path}: unknown file type (expected .gltf, .glb, .obj or .toml)")]
     UnknownFormat { path: String },
     #[error(
         "{file}: {reference} is outside the asset folder {root} (allow outside paths to load it)"
     )]
-    OutsideAssetFolder { file: String, reference: String, root: String },
+    OutsideAssetFolder {
+        file: String,
+        reference: String,
+        root: String,
+    },
     #[error("{file}: missing {what} {reference} (looked for {path})")]
-    Missing { file: String, what: &'static str, reference: String, path: String },
+    Missing {
+        file: String,
+        what: &'static str,
+        reference: String,
+        path: String,
+    },
     #[error("{file}: {message}")]
     Format { file: String, message: String },
     #[error("{file}: {element}: {message}")]
-    Invalid { file: String, element: String, message: String },
+    Invalid {
+        file: String,
+        element: String,
+        message: String,
+    },
     #[error("{file}: {element}: {source}")]
-    Mesh { file: String, element: String, source: MeshError },
+    Mesh {
+        file: String,
+        element: String,
+        source: MeshError,
+    },
     #[error("{file}: image {image}: {message}")]
-    Image { file: String, image: String, message: String },
+    Image {
+        file: String,
+        image: String,
+        message: String,
+    },
     #[error("{file}: not supported yet: {what}")]
     Unsupported { file: String, what: String },
 }
@@ -165,7 +189,9 @@ pub fn open(path: &Path, opts: &LoadOptions) -> Result<Scene, LoadError> {
 }
 
 fn extension(path: &Path) -> Option<String> {
-    path.extension().and_then(|e| e.to_str()).map(str::to_ascii_lowercase)
+    path.extension()
+        .and_then(|e| e.to_str())
+        .map(str::to_ascii_lowercase)
 }
 
 pub(crate) fn load_model_in(
@@ -176,13 +202,18 @@ pub(crate) fn load_model_in(
     match extension(path).as_deref() {
         Some("gltf") | Some("glb") => self::gltf::load(path, root, opts),
         Some("obj") => obj::load(path, root, opts),
-        _ => Err(LoadError::UnknownFormat { path: path.display().to_string() }),
+        _ => Err(LoadError::UnknownFormat {
+            path: path.display().to_string(),
+        }),
     }
 }
 
 /// Reads a whole file, naming it in the error.
 pub(crate) fn read_file(path: &Path) -> Result<Vec<u8>, LoadError> {
-    std::fs::read(path).map_err(|source| LoadError::Io { path: path.display().to_string(), source })
+    std::fs::read(path).map_err(|source| LoadError::Io {
+        path: path.display().to_string(),
+        source,
+    })
 }
 
 /// Warnings of one load: each logged once and kept for the caller.
@@ -213,7 +244,8 @@ pub(crate) fn bake_mirror(mesh: &mut Mesh) {
     mesh.normals.iter_mut().for_each(flip);
     if let Some(t) = mesh.tangents.as_mut() {
         // Wanted: B' = S·B. But w'·cross(S·N, S·T) = −w'·S·cross(N, T) for the mirror S, so w' = −w.
-        t.iter_mut().for_each(|t| *t = Vec4::new(-t.x, t.y, t.z, -t.w));
+        t.iter_mut()
+            .for_each(|t| *t = Vec4::new(-t.x, t.y, t.z, -t.w));
     }
     // Mirroring turns counter-clockwise triangles clockwise.
     for tri in mesh.indices.chunks_exact_mut(3) {

@@ -58,13 +58,19 @@ pub(crate) fn parse(text: &str) -> Result<(Vec<MtlMaterial>, Vec<String>), (usiz
     for (i, raw) in text.lines().enumerate() {
         let line = i + 1;
         let content = raw.split('#').next().unwrap_or("").trim();
-        let Some(keyword) = content.split_whitespace().next() else { continue };
+        let Some(keyword) = content.split_whitespace().next() else {
+            continue;
+        };
         let rest = content[keyword.len()..].trim_start();
         if keyword == "newmtl" {
             if rest.is_empty() {
                 return Err((line, "newmtl without a name".to_owned()));
             }
-            out.push(MtlMaterial { name: rest.to_owned(), line, ..Default::default() });
+            out.push(MtlMaterial {
+                name: rest.to_owned(),
+                line,
+                ..Default::default()
+            });
             continue;
         }
         let Some(mat) = out.last_mut() else {
@@ -91,7 +97,12 @@ pub(crate) fn parse(text: &str) -> Result<(Vec<MtlMaterial>, Vec<String>), (usiz
                 let c = match words.as_slice() {
                     [r] => Vec3::splat(number(r)?),
                     [r, g, b] => Vec3::new(number(r)?, number(g)?, number(b)?),
-                    _ => return Err((line, format!("{keyword} needs 1 or 3 numbers, found '{rest}'"))),
+                    _ => {
+                        return Err((
+                            line,
+                            format!("{keyword} needs 1 or 3 numbers, found '{rest}'"),
+                        ));
+                    }
                 };
                 match keyword {
                     "Kd" => mat.kd = Some(c),
@@ -106,7 +117,10 @@ pub(crate) fn parse(text: &str) -> Result<(Vec<MtlMaterial>, Vec<String>), (usiz
             }
             "Tr" => mat.opacity = Some(1.0 - number(rest)?),
             "illum" => {
-                mat.illum = Some(rest.parse().map_err(|_| (line, format!("illum: '{rest}' is not an integer")))?);
+                mat.illum = Some(
+                    rest.parse()
+                        .map_err(|_| (line, format!("illum: '{rest}' is not an integer")))?,
+                );
             }
             "Ni" | "sharpness" | "Pr" | "Pm" | "Ps" | "Pc" | "Pcr" | "aniso" | "anisor" => {}
             k if is_map(k) => {
@@ -181,8 +195,10 @@ fn parse_map(
         match opt.as_str() {
             "-bm" => {
                 let v = numbers(1, &mut s);
-                map.bump_multiplier =
-                    Some(*v.first().ok_or((line, format!("{keyword}: -bm needs a number")))?);
+                map.bump_multiplier = Some(
+                    *v.first()
+                        .ok_or((line, format!("{keyword}: -bm needs a number")))?,
+                );
             }
             "-o" | "-s" => {
                 let v = numbers(3, &mut s);
@@ -191,7 +207,11 @@ fn parse_map(
                     [u, v, ..] => Vec2::new(*u, *v),
                     [] => return Err((line, format!("{keyword}: {opt} needs numbers"))),
                 };
-                if opt == "-o" { map.offset = uv } else { map.scale = uv }
+                if opt == "-o" {
+                    map.offset = uv
+                } else {
+                    map.scale = uv
+                }
             }
             "-t" => {
                 numbers(3, &mut s);
@@ -210,11 +230,15 @@ fn parse_map(
             "-blendu" | "-blendv" | "-cc" | "-clamp" | "-type" => {
                 let v = next_word(&mut s).unwrap_or_default();
                 if opt == "-clamp" && v == "on" {
-                    warnings.push(format!("line {line}: {keyword} -clamp on ignored (textures repeat)"));
+                    warnings.push(format!(
+                        "line {line}: {keyword} -clamp on ignored (textures repeat)"
+                    ));
                 }
             }
             other => {
-                warnings.push(format!("line {line}: {keyword}: unknown option {other} ignored"));
+                warnings.push(format!(
+                    "line {line}: {keyword}: unknown option {other} ignored"
+                ));
             }
         }
     }
@@ -255,7 +279,10 @@ mod tests {
 
     #[test]
     fn errors_name_the_line() {
-        assert_eq!(parse("Kd 1 1 1").unwrap_err(), (1, "Kd before any newmtl".to_owned()));
+        assert_eq!(
+            parse("Kd 1 1 1").unwrap_err(),
+            (1, "Kd before any newmtl".to_owned())
+        );
         let e = parse("newmtl a\nKd 1 x 1\n").unwrap_err();
         assert_eq!(e, (2, "Kd: 'x' is not a number".to_owned()));
         let e = parse("newmtl a\nKd 1 1\n").unwrap_err();

@@ -35,8 +35,15 @@ pub(crate) fn generate_normals(mesh: &mut Mesh, crease_deg: f32) {
         .zip(&face)
         .map(|(&[a, b, c], f)| {
             let p = &mesh.positions;
-            let longest = (p[b] - p[a]).length_squared().max((p[c] - p[b]).length_squared()).max((p[a] - p[c]).length_squared());
-            if f.length() > 1e-6 * longest { f.normalize_or_zero() } else { Vec3::ZERO }
+            let longest = (p[b] - p[a])
+                .length_squared()
+                .max((p[c] - p[b]).length_squared())
+                .max((p[a] - p[c]).length_squared());
+            if f.length() > 1e-6 * longest {
+                f.normalize_or_zero()
+            } else {
+                Vec3::ZERO
+            }
         })
         .collect();
 
@@ -76,13 +83,23 @@ pub(crate) fn generate_normals(mesh: &mut Mesh, crease_deg: f32) {
     // fan) gets bit for bit the normal of its neighbours and does not split the vertex.
     let group_sum: Vec<Vec3> = (0..groups)
         .map(|g| {
-            let solid = fan_of(g).iter().filter(|&&t| unit[t as usize] != Vec3::ZERO);
+            let solid = fan_of(g)
+                .iter()
+                .filter(|&&t| unit[t as usize] != Vec3::ZERO);
             let sum: Vec3 = solid.map(|&t| face[t as usize]).sum();
-            if sum == Vec3::ZERO { fan_of(g).iter().map(|&t| face[t as usize]).sum() } else { sum }
+            if sum == Vec3::ZERO {
+                fan_of(g).iter().map(|&t| face[t as usize]).sum()
+            } else {
+                sum
+            }
         })
         .collect();
 
-    let cos_crease = if crease_deg >= 180.0 { -2.0 } else { crease_deg.to_radians().cos() };
+    let cos_crease = if crease_deg >= 180.0 {
+        -2.0
+    } else {
+        crease_deg.to_radians().cos()
+    };
     let corner_normal = |ti: usize, v: usize| -> Vec3 {
         let g = group[v] as usize;
         let around = fan_of(g);
@@ -110,15 +127,22 @@ pub(crate) fn generate_normals(mesh: &mut Mesh, crease_deg: f32) {
         for &v in t {
             let n = corner_normal(ti, v);
             let next = out.positions.len() as u32;
-            let i = *remap.entry((v as u32, n.to_array().map(f32::to_bits))).or_insert_with(|| {
-                out.positions.push(mesh.positions[v]);
-                out.uvs.push(mesh.uvs.get(v).copied().unwrap_or_default());
-                out.normals.push(n);
-                if let (Some(dst), Some(src)) = (out.tangents.as_mut(), mesh.tangents.as_ref()) {
-                    dst.push(src.get(v).copied().unwrap_or(glam::Vec4::new(1.0, 0.0, 0.0, 1.0)));
-                }
-                next
-            });
+            let i = *remap
+                .entry((v as u32, n.to_array().map(f32::to_bits)))
+                .or_insert_with(|| {
+                    out.positions.push(mesh.positions[v]);
+                    out.uvs.push(mesh.uvs.get(v).copied().unwrap_or_default());
+                    out.normals.push(n);
+                    if let (Some(dst), Some(src)) = (out.tangents.as_mut(), mesh.tangents.as_ref())
+                    {
+                        dst.push(
+                            src.get(v)
+                                .copied()
+                                .unwrap_or(glam::Vec4::new(1.0, 0.0, 0.0, 1.0)),
+                        );
+                    }
+                    next
+                });
             out.indices.push(i);
         }
     }
@@ -150,7 +174,11 @@ mod tests {
         let mut sphere = primitives::uv_sphere(1.0, 32, 16);
         let before = sphere.vertex_count();
         generate_normals(&mut sphere, 60.0);
-        assert_eq!(sphere.vertex_count(), before, "no splits on a smooth surface");
+        assert_eq!(
+            sphere.vertex_count(),
+            before,
+            "no splits on a smooth surface"
+        );
         // Vertices only touched by collapsed pole triangles have no meaningful normal.
         let mut solid = vec![false; sphere.vertex_count()];
         for [a, b, c] in sphere.triangles() {
@@ -160,11 +188,15 @@ mod tests {
             }
         }
         for (i, (p, n)) in sphere.positions.iter().zip(&sphere.normals).enumerate() {
-            assert!(!solid[i] || n.dot(p.normalize()) > 0.99, "normal {n} at {p}");
+            assert!(
+                !solid[i] || n.dot(p.normalize()) > 0.99,
+                "normal {n} at {p}"
+            );
         }
         // The seam's duplicated vertices get the same normal.
-        let seam: Vec<usize> =
-            (0..sphere.vertex_count()).filter(|&i| sphere.positions[i].x.abs() < 1e-6).collect();
+        let seam: Vec<usize> = (0..sphere.vertex_count())
+            .filter(|&i| sphere.positions[i].x.abs() < 1e-6)
+            .collect();
         for &i in &seam {
             for &j in &seam {
                 if sphere.positions[i].abs_diff_eq(sphere.positions[j], 0.0) {
@@ -194,12 +226,19 @@ mod tests {
         assert_eq!(shared.vertex_count(), 8);
         let mut flat = shared.clone();
         generate_normals(&mut flat, 60.0);
-        assert_eq!(flat.vertex_count(), 24, "each corner splits into its three faces");
+        assert_eq!(
+            flat.vertex_count(),
+            24,
+            "each corner splits into its three faces"
+        );
         generate_normals(&mut shared, 180.0);
         assert_eq!(shared.vertex_count(), 8);
         for (p, n) in shared.positions.iter().zip(&shared.normals) {
             // Area weights differ with each face's diagonal, so only roughly along the corner.
-            assert!(n.dot(p.normalize()) > 0.9, "smooth corner normal {n} at {p}");
+            assert!(
+                n.dot(p.normalize()) > 0.9,
+                "smooth corner normal {n} at {p}"
+            );
         }
     }
 }

@@ -49,7 +49,11 @@ struct Library {
     materials: Vec<MtlMaterial>,
 }
 
-pub(crate) fn load(path: &Path, root: &AssetRoot, opts: &LoadOptions) -> Result<LoadedScene, LoadError> {
+pub(crate) fn load(
+    path: &Path,
+    root: &AssetRoot,
+    opts: &LoadOptions,
+) -> Result<LoadedScene, LoadError> {
     let file = path.display().to_string();
     let bytes = read_file(path)?;
     let text = String::from_utf8_lossy(&bytes);
@@ -65,30 +69,49 @@ pub(crate) fn load(path: &Path, root: &AssetRoot, opts: &LoadOptions) -> Result<
         ignore_points: true,
         ignore_lines: true,
     };
-    let loaded = tobj::load_obj_buf(&mut Cursor::new(text.as_bytes()), &load_options, |mtl_ref| {
-        let reference = mtl_ref.to_string_lossy().replace('\\', "/");
-        match load_library(path, root, &reference) {
-            Ok((lib, w)) => {
-                lib_warnings.borrow_mut().extend(w);
-                // tobj only needs the names, to number the materials `usemtl` picks.
-                let names =
-                    lib.materials.iter().map(|m| tobj::Material { name: m.name.clone(), ..Default::default() }).collect();
-                let map = lib.materials.iter().enumerate().map(|(i, m)| (m.name.clone(), i)).collect();
-                libs.borrow_mut().push(lib);
-                Ok((names, map))
-            }
-            Err(LoadError::Missing { reference, path: looked, .. }) => {
-                lib_warnings.borrow_mut().push(format!(
+    let loaded = tobj::load_obj_buf(
+        &mut Cursor::new(text.as_bytes()),
+        &load_options,
+        |mtl_ref| {
+            let reference = mtl_ref.to_string_lossy().replace('\\', "/");
+            match load_library(path, root, &reference) {
+                Ok((lib, w)) => {
+                    lib_warnings.borrow_mut().extend(w);
+                    // tobj only needs the names, to number the materials `usemtl` picks.
+                    let names = lib
+                        .materials
+                        .iter()
+                        .map(|m| tobj::Material {
+                            name: m.name.clone(),
+                            ..Default::default()
+                        })
+                        .collect();
+                    let map = lib
+                        .materials
+                        .iter()
+                        .enumerate()
+                        .map(|(i, m)| (m.name.clone(), i))
+                        .collect();
+                    libs.borrow_mut().push(lib);
+                    Ok((names, map))
+                }
+                Err(LoadError::Missing {
+                    reference,
+                    path: looked,
+                    ..
+                }) => {
+                    lib_warnings.borrow_mut().push(format!(
                     "{file}: material library {reference} not found (looked for {looked}); default materials used"
                 ));
-                Err(tobj::LoadError::OpenFileFailed)
+                    Err(tobj::LoadError::OpenFileFailed)
+                }
+                Err(e) => {
+                    failure.borrow_mut().get_or_insert(e);
+                    Err(tobj::LoadError::OpenFileFailed)
+                }
             }
-            Err(e) => {
-                failure.borrow_mut().get_or_insert(e);
-                Err(tobj::LoadError::OpenFileFailed)
-            }
-        }
-    });
+        },
+    );
     if let Some(e) = failure.into_inner() {
         return Err(e);
     }
@@ -98,15 +121,25 @@ pub(crate) fn load(path: &Path, root: &AssetRoot, opts: &LoadOptions) -> Result<
             element: format!("line {line}"),
             message: format!("invalid OBJ: {e}"),
         },
-        None => LoadError::Format { file: file.clone(), message: format!("invalid OBJ: {e}") },
+        None => LoadError::Format {
+            file: file.clone(),
+            message: format!("invalid OBJ: {e}"),
+        },
     })?;
-    lib_warnings.into_inner().into_iter().for_each(|w| warnings.push(w));
+    lib_warnings
+        .into_inner()
+        .into_iter()
+        .for_each(|w| warnings.push(w));
     let libs = libs.into_inner();
-    let flat: Vec<(&Path, &MtlMaterial)> =
-        libs.iter().flat_map(|l| l.materials.iter().map(move |m| (l.path.as_path(), m))).collect();
+    let flat: Vec<(&Path, &MtlMaterial)> = libs
+        .iter()
+        .flat_map(|l| l.materials.iter().map(move |m| (l.path.as_path(), m)))
+        .collect();
     for (line, name) in usemtl {
         if !flat.iter().any(|(_, m)| m.name == name) {
-            warnings.push(format!("{file}: line {line}: usemtl {name}: no such material; default used"));
+            warnings.push(format!(
+                "{file}: line {line}: usemtl {name}: no such material; default used"
+            ));
         }
     }
 
@@ -126,40 +159,69 @@ pub(crate) fn load(path: &Path, root: &AssetRoot, opts: &LoadOptions) -> Result<
 
     let mut out = LoadedScene::default();
     // tobj closes a model at every `o`/`g`, faces or not.
-    for (index, model) in models.into_iter().enumerate().filter(|(_, m)| !m.mesh.indices.is_empty()) {
+    for (index, model) in models
+        .into_iter()
+        .enumerate()
+        .filter(|(_, m)| !m.mesh.indices.is_empty())
+    {
         let element = format!("object {index} ({})", model.name);
-        let mut material = model.mesh.material_id.and_then(|i| materials.get(i)).cloned().unwrap_or_default();
+        let mut material = model
+            .mesh
+            .material_id
+            .and_then(|i| materials.get(i))
+            .cloned()
+            .unwrap_or_default();
         let (mesh, had_uvs) = build_mesh(model.mesh, opts).map_err(|source| LoadError::Mesh {
             file: file.clone(),
             element: element.clone(),
             source,
         })?;
-        let textured = material.albedo_map.is_some() || material.normal_map.is_some() || material.height_map.is_some();
+        let textured = material.albedo_map.is_some()
+            || material.normal_map.is_some()
+            || material.height_map.is_some();
         if !had_uvs && textured {
-            warnings.push(format!("{file}: {element} has no texture coordinates; its material's textures are ignored"));
+            warnings.push(format!(
+                "{file}: {element} has no texture coordinates; its material's textures are ignored"
+            ));
             material.albedo_map = None;
             material.normal_map = None;
             material.height_map = None;
         }
-        out.objects.push(Object::new(model.name, mesh, glam::Mat4::IDENTITY, material));
+        out.objects.push(Object::new(
+            model.name,
+            mesh,
+            glam::Mat4::IDENTITY,
+            material,
+        ));
     }
     if out.objects.is_empty() {
-        return Err(LoadError::Format { file, message: "no faces".to_owned() });
+        return Err(LoadError::Format {
+            file,
+            message: "no faces".to_owned(),
+        });
     }
     out.warnings = warnings.into_vec();
     Ok(out)
 }
 
-fn load_library(obj: &Path, root: &AssetRoot, reference: &str) -> Result<(Library, Vec<String>), LoadError> {
+fn load_library(
+    obj: &Path,
+    root: &AssetRoot,
+    reference: &str,
+) -> Result<(Library, Vec<String>), LoadError> {
     let path = root.resolve(obj, reference, "material library")?;
     let shown = path.display().to_string();
     let text = String::from_utf8_lossy(&read_file(&path)?).into_owned();
-    let (materials, warnings) = mtl::parse(&text).map_err(|(line, message)| LoadError::Invalid {
-        file: shown.clone(),
-        element: format!("line {line}"),
-        message,
-    })?;
-    let warnings = warnings.into_iter().map(|w| format!("{shown}: {w}")).collect();
+    let (materials, warnings) =
+        mtl::parse(&text).map_err(|(line, message)| LoadError::Invalid {
+            file: shown.clone(),
+            element: format!("line {line}"),
+            message,
+        })?;
+    let warnings = warnings
+        .into_iter()
+        .map(|w| format!("{shown}: {w}"))
+        .collect();
     Ok((Library { path, materials }, warnings))
 }
 
@@ -190,22 +252,34 @@ fn check_faces(text: &str, file: &str) -> Result<Vec<(usize, String)>, LoadError
                     corners += 1;
                     for (k, part) in corner.split('/').enumerate() {
                         if k > 2 {
-                            return Err(err(line, format!("face vertex '{corner}' has more than 3 parts")));
+                            return Err(err(
+                                line,
+                                format!("face vertex '{corner}' has more than 3 parts"),
+                            ));
                         }
                         if part.is_empty() {
                             if k == 0 {
-                                return Err(err(line, format!("face vertex '{corner}' has no position")));
+                                return Err(err(
+                                    line,
+                                    format!("face vertex '{corner}' has no position"),
+                                ));
                             }
                             continue;
                         }
-                        let v: i64 = part
-                            .parse()
-                            .map_err(|_| err(line, format!("face vertex '{corner}': '{part}' is not an index")))?;
+                        let v: i64 = part.parse().map_err(|_| {
+                            err(
+                                line,
+                                format!("face vertex '{corner}': '{part}' is not an index"),
+                            )
+                        })?;
                         let n = counts[k] as i64;
-                        if v == 0 || -v > n {
+                        if v == 0 || (v < 0 && v.unsigned_abs() > n as u64) {
                             return Err(err(
                                 line,
-                                format!("{} index {v} is out of range ({n} defined so far)", names[k]),
+                                format!(
+                                    "{} index {v} is out of range ({n} defined so far)",
+                                    names[k]
+                                ),
                             ));
                         }
                         if v > 0 && v as usize > highest[k].0 {
@@ -223,7 +297,13 @@ fn check_faces(text: &str, file: &str) -> Result<Vec<(usize, String)>, LoadError
     for k in 0..3 {
         let (v, line) = highest[k];
         if v > counts[k] {
-            return Err(err(line, format!("{} index {v} is out of range ({} defined)", names[k], counts[k])));
+            return Err(err(
+                line,
+                format!(
+                    "{} index {v} is out of range ({} defined)",
+                    names[k], counts[k]
+                ),
+            ));
         }
     }
     Ok(usemtl)
@@ -238,7 +318,11 @@ fn first_bad_vertex_line(text: &str) -> Option<usize> {
             "vt" => 2,
             _ => return None,
         };
-        let ok = words.take(need).filter(|w| w.parse::<f32>().is_ok()).count() == need;
+        let ok = words
+            .take(need)
+            .filter(|w| w.parse::<f32>().is_ok())
+            .count()
+            == need;
         (!ok).then_some(i + 1)
     })
 }
@@ -254,7 +338,11 @@ fn build_mesh(m: tobj::Mesh, opts: &LoadOptions) -> Result<(Mesh, bool), crate::
     let has_uvs = uvs.len() == n;
     let mut mesh = Mesh {
         positions,
-        normals: if has_normals { normals } else { vec![Vec3::Z; n] },
+        normals: if has_normals {
+            normals
+        } else {
+            vec![Vec3::Z; n]
+        },
         uvs: if has_uvs { uvs } else { vec![Vec2::ZERO; n] },
         tangents: None,
         indices: m.indices,
@@ -294,7 +382,12 @@ fn convert(
     let mut normal_uv = None;
     let mut bump_height = None;
     for map in &m.maps {
-        let at = |what: &str| format!("{label}: line {}: {} {}: {what}", map.line, map.keyword, map.file);
+        let at = |what: &str| {
+            format!(
+                "{label}: line {}: {} {}: {what}",
+                map.line, map.keyword, map.file
+            )
+        };
         if map.kind == MapKind::Unsupported {
             warnings.push(at("map not supported, ignored"));
             continue;
@@ -316,11 +409,18 @@ fn convert(
                     b > 0.7 && (r - 0.5).abs() < 0.15 && (g - 0.5).abs() < 0.15
                 });
                 if looks_normal && material.normal_map.is_none() {
-                    warnings.push(at("looks like a tangent-space normal map (bluish); used as one"));
+                    warnings.push(at(
+                        "looks like a tangent-space normal map (bluish); used as one",
+                    ));
                     material.normal_map = normal_map(images, &path, map);
                     normal_uv = Some(uv);
                 } else {
-                    bump_height = height_map(images, &path, map, BUMP_HEIGHT_SCALE * map.bump_multiplier.unwrap_or(1.0));
+                    bump_height = height_map(
+                        images,
+                        &path,
+                        map,
+                        BUMP_HEIGHT_SCALE * map.bump_multiplier.unwrap_or(1.0),
+                    );
                 }
             }
             MapKind::Displacement => {
@@ -334,7 +434,9 @@ fn convert(
     }
     material.uv_transform = match (normal_uv, albedo_uv) {
         (Some(n), Some(a)) if n != a => {
-            warnings.push(format!("{label}: albedo and normal maps have different -o/-s; the normal map's are used"));
+            warnings.push(format!(
+                "{label}: albedo and normal maps have different -o/-s; the normal map's are used"
+            ));
             n
         }
         (Some(one), _) | (None, Some(one)) => one,
@@ -357,7 +459,11 @@ fn height_map(images: &mut FileImages, path: &Path, map: &MapRef, scale: f32) ->
     Some(HeightMap {
         texture: images.texture(path, ColorSpace::Linear)?,
         kind: HeightKind::Height,
-        channel: if map.channel == Some('m') { Channel::A } else { Channel::R },
+        channel: if map.channel == Some('m') {
+            Channel::A
+        } else {
+            Channel::R
+        },
         scale,
         bias: 0.0,
     })
@@ -372,13 +478,32 @@ mod tests {
         let ok = "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\nf -3 -2 -1\n";
         assert!(check_faces(ok, "a.obj").is_ok());
         let e = check_faces("v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 4\n", "a.obj").unwrap_err();
-        assert_eq!(e.to_string(), "a.obj: line 4: position index 4 is out of range (3 defined)");
+        assert_eq!(
+            e.to_string(),
+            "a.obj: line 4: position index 4 is out of range (3 defined)"
+        );
         let e = check_faces("v 0 0 0\nf -2 1 1\nv 1 0 0\n", "a.obj").unwrap_err();
-        assert_eq!(e.to_string(), "a.obj: line 2: position index -2 is out of range (1 defined so far)");
+        assert_eq!(
+            e.to_string(),
+            "a.obj: line 2: position index -2 is out of range (1 defined so far)"
+        );
         let e = check_faces("v 0 0 0\nf 1/1 1 1\n", "a.obj").unwrap_err();
-        assert!(e.to_string().contains("texture coordinate index 1 is out of range"), "{e}");
+        assert!(
+            e.to_string()
+                .contains("texture coordinate index 1 is out of range"),
+            "{e}"
+        );
         let e = check_faces("v 0 0 0\nf 0 1 1\n", "a.obj").unwrap_err();
-        assert!(e.to_string().starts_with("a.obj: line 2: position index 0"), "{e}");
+        assert!(
+            e.to_string().starts_with("a.obj: line 2: position index 0"),
+            "{e}"
+        );
+        let e = check_faces("v 0 0 0\nf 1 1 -9223372036854775808\n", "a.obj").unwrap_err();
+        assert!(
+            e.to_string()
+                .contains("position index -9223372036854775808 is out of range"),
+            "{e}"
+        );
         let e = check_faces("v 0 0 0\nf 1 1\n", "a.obj").unwrap_err();
         assert!(e.to_string().contains("face with 2 vertices"), "{e}");
     }

@@ -27,7 +27,11 @@ impl AssetRoot {
             path: dir.display().to_string(),
             source,
         })?;
-        Ok(Self { lexical: normalize(&dir), canonical, allow_outside })
+        Ok(Self {
+            lexical: normalize(&dir),
+            canonical,
+            allow_outside,
+        })
     }
 
     /// Resolves `reference`, written in `referencing_file`, to an existing file. The path
@@ -75,7 +79,10 @@ impl AssetRoot {
                 });
             }
             Err(source) => {
-                return Err(LoadError::Io { path: joined.display().to_string(), source });
+                return Err(LoadError::Io {
+                    path: joined.display().to_string(),
+                    source,
+                });
             }
         };
         if !self.allow_outside && !canonical.starts_with(&self.canonical) {
@@ -93,7 +100,11 @@ impl AssetRoot {
 }
 
 fn absolute(path: &Path) -> PathBuf {
-    let path = if path.as_os_str().is_empty() { Path::new(".") } else { path };
+    let path = if path.as_os_str().is_empty() {
+        Path::new(".")
+    } else {
+        path
+    };
     std::path::absolute(path).unwrap_or_else(|_| path.to_path_buf())
 }
 
@@ -144,7 +155,10 @@ mod tests {
 
     #[test]
     fn normalize_resolves_dots() {
-        assert_eq!(normalize(Path::new("/a/b/../c/./d")), PathBuf::from("/a/c/d"));
+        assert_eq!(
+            normalize(Path::new("/a/b/../c/./d")),
+            PathBuf::from("/a/c/d")
+        );
         assert_eq!(normalize(Path::new("/a/../../x")), PathBuf::from("/x"));
     }
 
@@ -170,13 +184,23 @@ mod tests {
         assert!(ok.ends_with("tex/a.png"));
         for bad in ["../secret.png", "tex/../../secret.png"] {
             let e = root.resolve(&model, bad, "texture").unwrap_err();
-            assert!(matches!(e, LoadError::OutsideAssetFolder { .. }), "{bad}: {e}");
+            assert!(
+                matches!(e, LoadError::OutsideAssetFolder { .. }),
+                "{bad}: {e}"
+            );
         }
         let abs = dir.path().join("secret.png");
-        let e = root.resolve(&model, abs.to_str().unwrap(), "texture").unwrap_err();
+        let e = root
+            .resolve(&model, abs.to_str().unwrap(), "texture")
+            .unwrap_err();
         assert!(matches!(e, LoadError::OutsideAssetFolder { .. }), "{e}");
-        let e = root.resolve(&model, "tex/missing.png", "texture").unwrap_err();
-        assert!(e.to_string().contains("missing texture tex/missing.png"), "{e}");
+        let e = root
+            .resolve(&model, "tex/missing.png", "texture")
+            .unwrap_err();
+        assert!(
+            e.to_string().contains("missing texture tex/missing.png"),
+            "{e}"
+        );
 
         let open = AssetRoot::for_file(&model, true).unwrap();
         assert!(open.resolve(&model, "../secret.png", "texture").is_ok());

@@ -19,8 +19,8 @@ use super::{LoadError, LoadOptions, framing_camera, load_model_in, read_file, un
 use crate::camera::{Camera, Projection};
 use crate::light::{Attenuation, Light, LightKind};
 use crate::material::{
-    Channel, EdgeMode, HeightKind, HeightMap, LightingModel, Material, NormalConvention, NormalEncoding,
-    NormalMap, ParallaxMethod,
+    Channel, EdgeMode, HeightKind, HeightMap, LightingModel, Material, NormalConvention,
+    NormalEncoding, NormalMap, ParallaxMethod,
 };
 use crate::mesh::Mesh;
 use crate::primitives;
@@ -51,18 +51,30 @@ struct Ctx<'a> {
 
 impl Ctx<'_> {
     fn invalid(&self, element: impl Into<String>, message: impl Into<String>) -> LoadError {
-        LoadError::Invalid { file: self.file.clone(), element: element.into(), message: message.into() }
+        LoadError::Invalid {
+            file: self.file.clone(),
+            element: element.into(),
+            message: message.into(),
+        }
     }
 }
 
 /// Reads a scene file into a [`Scene`], loading the models and textures it names.
 pub fn load_scene_file(path: &Path, opts: &LoadOptions) -> Result<Scene, LoadError> {
     let file = path.display().to_string();
-    let text = String::from_utf8(read_file(path)?)
-        .map_err(|_| LoadError::Format { file: file.clone(), message: "not UTF-8 text".to_owned() })?;
+    let text = String::from_utf8(read_file(path)?).map_err(|_| LoadError::Format {
+        file: file.clone(),
+        message: "not UTF-8 text".to_owned(),
+    })?;
     let spec: SceneFile = toml::from_str(&text).map_err(|e| toml_error(&file, &text, &e))?;
     let root = AssetRoot::for_file(path, opts.allow_outside_paths)?;
-    let mut ctx = Ctx { path, file, root, opts, images: FileImages::default() };
+    let mut ctx = Ctx {
+        path,
+        file,
+        root,
+        opts,
+        images: FileImages::default(),
+    };
     build(&mut ctx, spec)
 }
 
@@ -79,7 +91,10 @@ fn toml_error(file: &str, text: &str, e: &toml::de::Error) -> LoadError {
                 message,
             }
         }
-        None => LoadError::Format { file: file.to_owned(), message },
+        None => LoadError::Format {
+            file: file.to_owned(),
+            message,
+        },
     }
 }
 
@@ -104,11 +119,19 @@ fn build(ctx: &mut Ctx, spec: SceneFile) -> Result<Scene, LoadError> {
     if let Some(r) = &spec.render {
         render(ctx, r, &mut scene)?;
     }
-    scene.validate().map_err(|e| LoadError::Format { file: ctx.file.clone(), message: e.to_string() })?;
+    scene.validate().map_err(|e| LoadError::Format {
+        file: ctx.file.clone(),
+        message: e.to_string(),
+    })?;
     Ok(scene)
 }
 
-fn finite<const N: usize>(ctx: &Ctx, element: &str, key: &str, v: [f32; N]) -> Result<[f32; N], LoadError> {
+fn finite<const N: usize>(
+    ctx: &Ctx,
+    element: &str,
+    key: &str,
+    v: [f32; N],
+) -> Result<[f32; N], LoadError> {
     if v.iter().all(|x| x.is_finite()) {
         Ok(v)
     } else {
@@ -142,16 +165,31 @@ fn camera(ctx: &Ctx, c: &CameraSpec) -> Result<Camera, LoadError> {
     }
     let projection = match (c.fov_deg, c.ortho_height) {
         (Some(_), Some(_)) => return Err(ctx.invalid(el, "give fov_deg or ortho_height, not both")),
-        (None, Some(h)) => Projection::Orthographic { height: positive(ctx, el, "ortho_height", h)?, near, far },
+        (None, Some(h)) => Projection::Orthographic {
+            height: positive(ctx, el, "ortho_height", h)?,
+            near,
+            far,
+        },
         (fov, None) => {
             let fov = fov.unwrap_or(45.0);
             if !(fov > 0.0 && fov < 180.0) {
-                return Err(ctx.invalid(el, format!("fov_deg must be between 0 and 180, not {fov}")));
+                return Err(
+                    ctx.invalid(el, format!("fov_deg must be between 0 and 180, not {fov}"))
+                );
             }
-            Projection::Perspective { fov_y: fov.to_radians(), near, far }
+            Projection::Perspective {
+                fov_y: fov.to_radians(),
+                near,
+                far,
+            }
         }
     };
-    Ok(Camera { position, target, up: up.normalize(), projection })
+    Ok(Camera {
+        position,
+        target,
+        up: up.normalize(),
+        projection,
+    })
 }
 
 fn render(ctx: &Ctx, r: &RenderSpec, scene: &mut Scene) -> Result<(), LoadError> {
@@ -201,10 +239,23 @@ fn light(ctx: &Ctx, index: usize, l: &LightSpec) -> Result<Light, LoadError> {
         }
     };
     let atten = |a: &Option<AttenuationSpec>| -> Result<Attenuation, LoadError> {
-        let a = a.map_or(Attenuation::NONE, |a| Attenuation { constant: a.constant, linear: a.linear, quadratic: a.quadratic });
-        let ok = [a.constant, a.linear, a.quadratic].iter().all(|x| x.is_finite() && *x >= 0.0)
+        let a = a.map_or(Attenuation::NONE, |a| Attenuation {
+            constant: a.constant,
+            linear: a.linear,
+            quadratic: a.quadratic,
+        });
+        let ok = [a.constant, a.linear, a.quadratic]
+            .iter()
+            .all(|x| x.is_finite() && *x >= 0.0)
             && a.constant + a.linear + a.quadratic > 0.0;
-        if ok { Ok(a) } else { Err(ctx.invalid(&el, "attenuation terms must be non-negative and not all zero")) }
+        if ok {
+            Ok(a)
+        } else {
+            Err(ctx.invalid(
+                &el,
+                "attenuation terms must be non-negative and not all zero",
+            ))
+        }
     };
     let direction = |d: [f32; 3]| -> Result<Vec3, LoadError> {
         Vec3::from(finite(ctx, &el, "direction", d)?)
@@ -212,32 +263,65 @@ fn light(ctx: &Ctx, index: usize, l: &LightSpec) -> Result<Light, LoadError> {
             .ok_or_else(|| ctx.invalid(&el, "direction is zero"))
     };
     Ok(match l {
-        LightSpec::Point { position, color, intensity, attenuation } => {
-            Light::point(finite(ctx, &el, "position", *position)?.into(), colour(*color, *intensity)?)
-                .with_attenuation(atten(attenuation)?)
-        }
-        LightSpec::Directional { direction: d, color, intensity } => {
-            Light::directional(direction(*d)?, colour(*color, *intensity)?)
-        }
-        LightSpec::Spot { position, direction: d, target, inner_deg, outer_deg, color, intensity, attenuation } => {
+        LightSpec::Point {
+            position,
+            color,
+            intensity,
+            attenuation,
+        } => Light::point(
+            finite(ctx, &el, "position", *position)?.into(),
+            colour(*color, *intensity)?,
+        )
+        .with_attenuation(atten(attenuation)?),
+        LightSpec::Directional {
+            direction: d,
+            color,
+            intensity,
+        } => Light::directional(direction(*d)?, colour(*color, *intensity)?),
+        LightSpec::Spot {
+            position,
+            direction: d,
+            target,
+            inner_deg,
+            outer_deg,
+            color,
+            intensity,
+            attenuation,
+        } => {
             let p = Vec3::from(finite(ctx, &el, "position", *position)?);
             let dir = match (d, target) {
                 (Some(d), None) => direction(*d)?,
                 (None, Some(t)) => direction((Vec3::from(*t) - p).to_array())?,
-                _ => return Err(ctx.invalid(&el, "a spot light needs direction or target (one of them)")),
+                _ => {
+                    return Err(
+                        ctx.invalid(&el, "a spot light needs direction or target (one of them)")
+                    );
+                }
             };
             if !(0.0 <= *inner_deg && inner_deg <= outer_deg && *outer_deg < 90.0) {
                 return Err(ctx.invalid(&el, format!("cone angles need 0 ≤ inner_deg ({inner_deg}) ≤ outer_deg ({outer_deg}) < 90")));
             }
-            Light::spot(p, dir, inner_deg.to_radians(), outer_deg.to_radians(), colour(*color, *intensity)?)
-                .with_attenuation(atten(attenuation)?)
+            Light::spot(
+                p,
+                dir,
+                inner_deg.to_radians(),
+                outer_deg.to_radians(),
+                colour(*color, *intensity)?,
+            )
+            .with_attenuation(atten(attenuation)?)
         }
     })
 }
 
 fn transform(ctx: &Ctx, el: &str, o: &ObjectSpec) -> Result<Mat4, LoadError> {
-    let t = Vec3::from(finite(ctx, el, "translate", o.translate.unwrap_or_default())?);
-    let [rx, ry, rz] = finite(ctx, el, "rotate_deg", o.rotate_deg.unwrap_or_default())?.map(f32::to_radians);
+    let t = Vec3::from(finite(
+        ctx,
+        el,
+        "translate",
+        o.translate.unwrap_or_default(),
+    )?);
+    let [rx, ry, rz] =
+        finite(ctx, el, "rotate_deg", o.rotate_deg.unwrap_or_default())?.map(f32::to_radians);
     let s = match o.scale.unwrap_or(ScaleSpec::Uniform(1.0)) {
         ScaleSpec::Uniform(s) => Vec3::splat(s),
         ScaleSpec::Axes(a) => Vec3::from(a),
@@ -271,11 +355,17 @@ fn object(
                 None => Material::default(),
                 Some(StrOr::Str(name)) => materials.get(name).cloned().ok_or_else(|| {
                     let known: Vec<&str> = materials.keys().map(String::as_str).collect();
-                    ctx.invalid(&el, format!("unknown material '{name}' (defined: {})", known.join(", ")))
+                    ctx.invalid(
+                        &el,
+                        format!("unknown material '{name}' (defined: {})", known.join(", ")),
+                    )
                 })?,
                 Some(StrOr::Table(spec)) => material(ctx, spec, &format!("{el} material"))?,
             };
-            let name = o.name.clone().unwrap_or_else(|| format!("{} {index}", p.name()));
+            let name = o
+                .name
+                .clone()
+                .unwrap_or_else(|| format!("{} {index}", p.name()));
             let mut obj = Object::new(name, mesh, m, material);
             unmirror(&mut obj);
             scene.objects.push(obj);
@@ -286,7 +376,10 @@ fn object(
                 return Err(ctx.invalid(&el, format!("{p} applies to primitives, not to a model")));
             }
             if o.material.is_some() {
-                return Err(ctx.invalid(&el, "a model brings its own materials: material cannot be set"));
+                return Err(ctx.invalid(
+                    &el,
+                    "a model brings its own materials: material cannot be set",
+                ));
             }
             let path = ctx.root.resolve(ctx.path, model, "model")?;
             let loaded = load_model_in(&path, &ctx.root, ctx.opts)?;
@@ -297,7 +390,9 @@ fn object(
                 unmirror(&mut obj);
                 scene.objects.push(obj);
             }
-            scene.lights.extend(loaded.lights.iter().map(|l| transform_light(l, m)));
+            scene
+                .lights
+                .extend(loaded.lights.iter().map(|l| transform_light(l, m)));
             if model_camera.is_none() {
                 *model_camera = loaded.camera.map(|c| Camera {
                     position: m.transform_point3(c.position),
@@ -315,9 +410,23 @@ fn transform_light(l: &Light, m: Mat4) -> Light {
     let mut l = *l;
     let dir = |d: Vec3| m.transform_vector3(d).normalize_or(d);
     l.kind = match l.kind {
-        LightKind::Point { position, attenuation } => LightKind::Point { position: m.transform_point3(position), attenuation },
-        LightKind::Directional { direction } => LightKind::Directional { direction: dir(direction) },
-        LightKind::Spot { position, direction, inner, outer, attenuation } => LightKind::Spot {
+        LightKind::Point {
+            position,
+            attenuation,
+        } => LightKind::Point {
+            position: m.transform_point3(position),
+            attenuation,
+        },
+        LightKind::Directional { direction } => LightKind::Directional {
+            direction: dir(direction),
+        },
+        LightKind::Spot {
+            position,
+            direction,
+            inner,
+            outer,
+            attenuation,
+        } => LightKind::Spot {
             position: m.transform_point3(position),
             direction: dir(direction),
             inner,
@@ -330,24 +439,40 @@ fn transform_light(l: &Light, m: Mat4) -> Light {
 
 fn primitive(ctx: &Ctx, el: &str, p: PrimitiveSpec, o: &ObjectSpec) -> Result<Mesh, LoadError> {
     let allowed = p.parameters();
-    if let Some(bad) = o.given_parameters().into_iter().find(|g| !allowed.contains(g)) {
+    if let Some(bad) = o
+        .given_parameters()
+        .into_iter()
+        .find(|g| !allowed.contains(g))
+    {
         return Err(ctx.invalid(
             el,
-            format!("{bad} does not apply to a {} (it takes {})", p.name(), allowed.join(", ")),
+            format!(
+                "{bad} does not apply to a {} (it takes {})",
+                p.name(),
+                allowed.join(", ")
+            ),
         ));
     }
-    let len = |key: &str, v: Option<f32>, default: f32| positive(ctx, el, key, v.unwrap_or(default));
+    let len =
+        |key: &str, v: Option<f32>, default: f32| positive(ctx, el, key, v.unwrap_or(default));
     let count = |key: &str, v: Option<u32>, default: u32| -> Result<u32, LoadError> {
         let v = v.unwrap_or(default);
         if (3..=MAX_SEGMENTS).contains(&v) {
             Ok(v)
         } else {
-            Err(ctx.invalid(el, format!("{key} must be within 3..={MAX_SEGMENTS}, not {v}")))
+            Err(ctx.invalid(
+                el,
+                format!("{key} must be within 3..={MAX_SEGMENTS}, not {v}"),
+            ))
         }
     };
     Ok(match p {
-        PrimitiveSpec::Quad => primitives::quad(len("width", o.width, 1.0)?, len("height", o.height, 1.0)?),
-        PrimitiveSpec::Plane => primitives::plane(len("size", o.size, 10.0)?, len("repeat", o.repeat, 1.0)?),
+        PrimitiveSpec::Quad => {
+            primitives::quad(len("width", o.width, 1.0)?, len("height", o.height, 1.0)?)
+        }
+        PrimitiveSpec::Plane => {
+            primitives::plane(len("size", o.size, 10.0)?, len("repeat", o.repeat, 1.0)?)
+        }
         PrimitiveSpec::Cube => primitives::cube(len("size", o.size, 1.0)?),
         PrimitiveSpec::Sphere => primitives::uv_sphere(
             len("radius", o.radius, 1.0)?,
@@ -385,10 +510,16 @@ fn material(ctx: &mut Ctx, m: &MaterialSpec, el: &str) -> Result<Material, LoadE
     }
     if let Some(uv) = &m.uv {
         let scale = Vec2::from(finite(ctx, el, "uv.scale", uv.scale.unwrap_or([1.0, 1.0]))?);
-        let offset = Vec2::from(finite(ctx, el, "uv.offset", uv.offset.unwrap_or([0.0, 0.0]))?);
+        let offset = Vec2::from(finite(
+            ctx,
+            el,
+            "uv.offset",
+            uv.offset.unwrap_or([0.0, 0.0]),
+        )?);
         let [angle] = finite(ctx, el, "uv.rotate_deg", [uv.rotate_deg.unwrap_or(0.0)])?;
-        out.uv_transform =
-            Mat3::from_translation(offset) * Mat3::from_angle(angle.to_radians()) * Mat3::from_scale(scale);
+        out.uv_transform = Mat3::from_translation(offset)
+            * Mat3::from_angle(angle.to_radians())
+            * Mat3::from_scale(scale);
     }
     if let Some(spec) = &m.albedo_map {
         let (source, s) = map_source(ctx, el, "albedo_map", spec)?;
@@ -426,7 +557,12 @@ fn material(ctx: &mut Ctx, m: &MaterialSpec, el: &str) -> Result<Material, LoadE
                 Some(ChannelSpec::A) => Channel::A,
                 _ => Channel::R,
             },
-            scale: finite(ctx, el, "height_map.scale", [s.scale.unwrap_or(DEFAULT_HEIGHT_SCALE)])?[0],
+            scale: finite(
+                ctx,
+                el,
+                "height_map.scale",
+                [s.scale.unwrap_or(DEFAULT_HEIGHT_SCALE)],
+            )?[0],
             bias: finite(ctx, el, "height_map.bias", [s.bias.unwrap_or(0.0)])?[0],
         });
     }
@@ -461,12 +597,18 @@ fn parallax(ctx: &Ctx, el: &str, p: &ParallaxSpec, out: &mut Material) -> Result
     if !(x.min_layers >= 1.0 && x.min_layers <= x.max_layers && x.max_layers <= 256.0) {
         return Err(ctx.invalid(
             el,
-            format!("parallax layers need 1 ≤ min_layers ({}) ≤ max_layers ({}) ≤ 256", x.min_layers, x.max_layers),
+            format!(
+                "parallax layers need 1 ≤ min_layers ({}) ≤ max_layers ({}) ≤ 256",
+                x.min_layers, x.max_layers
+            ),
         ));
     }
     x.refine_steps = p.refine_steps.unwrap_or(x.refine_steps);
     if x.refine_steps > 32 {
-        return Err(ctx.invalid(el, format!("parallax refine_steps {} is over 32", x.refine_steps)));
+        return Err(ctx.invalid(
+            el,
+            format!("parallax refine_steps {} is over 32", x.refine_steps),
+        ));
     }
     x.shadows = p.shadows.unwrap_or(x.shadows);
     x.depth_offset = p.depth_offset.unwrap_or(x.depth_offset);
@@ -494,40 +636,56 @@ trait MapSpec: Default {
 
 impl MapSpec for AlbedoMapSpec {
     fn common(&self) -> MapCommon<'_> {
-        MapCommon { file: self.file.as_ref(), procedural: self.procedural.as_ref() }
+        MapCommon {
+            file: self.file.as_ref(),
+            procedural: self.procedural.as_ref(),
+        }
     }
 }
 impl MapSpec for NormalMapSpec {
     fn common(&self) -> MapCommon<'_> {
-        MapCommon { file: self.file.as_ref(), procedural: self.procedural.as_ref() }
+        MapCommon {
+            file: self.file.as_ref(),
+            procedural: self.procedural.as_ref(),
+        }
     }
 }
 impl MapSpec for HeightMapSpec {
     fn common(&self) -> MapCommon<'_> {
-        MapCommon { file: self.file.as_ref(), procedural: self.procedural.as_ref() }
+        MapCommon {
+            file: self.file.as_ref(),
+            procedural: self.procedural.as_ref(),
+        }
     }
 }
 
 /// The source of a map and its table (a bare string is a file with default settings).
-fn map_source<'s, T: MapSpec>(
+fn map_source<'s, T: MapSpec + Clone>(
     ctx: &Ctx,
     el: &str,
     key: &str,
     spec: &'s StrOr<T>,
-) -> Result<(MapSource, std::borrow::Cow<'s, T>), LoadError>
-where
-    T: Clone,
-{
+) -> Result<(MapSource, std::borrow::Cow<'s, T>), LoadError> {
     let (file, table) = match spec {
         StrOr::Str(f) => (Some(f.as_str()), std::borrow::Cow::Owned(T::default())),
-        StrOr::Table(t) => (t.common().file.map(String::as_str), std::borrow::Cow::Borrowed(t)),
+        StrOr::Table(t) => (
+            t.common().file.map(String::as_str),
+            std::borrow::Cow::Borrowed(t),
+        ),
     };
-    let procedural = table.common().procedural.map(|p| (p.kind.clone(), p.size, p.seed));
+    let procedural = table
+        .common()
+        .procedural
+        .map(|p| (p.kind.clone(), p.size, p.seed));
     let source = match (file, procedural) {
         (Some(f), None) => MapSource::File(ctx.root.resolve(ctx.path, f, "texture")?),
         (None, Some((kind, size, seed))) => MapSource::Procedural { kind, size, seed },
-        (Some(_), Some(_)) => return Err(ctx.invalid(el, format!("{key}: give file or procedural, not both"))),
-        (None, None) => return Err(ctx.invalid(el, format!("{key} needs a file or a procedural source"))),
+        (Some(_), Some(_)) => {
+            return Err(ctx.invalid(el, format!("{key}: give file or procedural, not both")));
+        }
+        (None, None) => {
+            return Err(ctx.invalid(el, format!("{key} needs a file or a procedural source")));
+        }
     };
     Ok((source, table))
 }
@@ -541,8 +699,11 @@ fn texture(
 ) -> Result<Arc<Texture>, LoadError> {
     let tex = match source {
         MapSource::File(path) => {
-            ctx.images.decode_all(&[(path.clone(), ctx.file.clone())], ctx.opts)?;
-            ctx.images.texture(path, color_space).ok_or_else(|| ctx.invalid(el, "texture was not decoded"))?
+            ctx.images
+                .decode_all(&[(path.clone(), ctx.file.clone())], ctx.opts)?;
+            ctx.images
+                .texture(path, color_space)
+                .ok_or_else(|| ctx.invalid(el, "texture was not decoded"))?
         }
         // Wire the procedural generator here once it exists:
         // `Arc::new(crate::procedural::generate(kind, *size, *seed)?)` with `color_space`.

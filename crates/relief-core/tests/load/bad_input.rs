@@ -30,7 +30,13 @@ fn truncated_glb() {
         let m = message(&load_err(&path));
         assert!(m.starts_with(&path.display().to_string()), "{m}");
         if cut > 12 {
-            assert!(m.contains(&format!("truncated .glb: its header declares {} bytes but the file has {cut}", bytes.len())), "{m}");
+            assert!(
+                m.contains(&format!(
+                    "truncated .glb: its header declares {} bytes but the file has {cut}",
+                    bytes.len()
+                )),
+                "{m}"
+            );
         } else if cut < 12 {
             assert!(m.contains("not a binary glTF file (7 bytes"), "{m}");
         }
@@ -44,7 +50,10 @@ fn buffer_shorter_than_its_accessors() {
     // The POSITION accessor (0) claims 40 vertices; its view holds 4.
     g.json["accessors"][0]["count"] = json!(40);
     let m = message(&load_err(&g.write_glb(dir.path(), "short")));
-    assert!(m.contains("mesh 0 primitive 0: POSITION: accessor 0: 40 elements of 12 bytes"), "{m}");
+    assert!(
+        m.contains("mesh 0 primitive 0: POSITION: accessor 0: 40 elements of 12 bytes"),
+        "{m}"
+    );
     assert!(m.contains("overrun its buffer view of 48 bytes"), "{m}");
 
     // A buffer whose data is shorter than its declared length.
@@ -54,15 +63,29 @@ fn buffer_shorter_than_its_accessors() {
     let data = std::fs::read(&bin).unwrap();
     std::fs::write(&bin, &data[..20]).unwrap();
     let m = message(&load_err(&path));
-    assert!(m.contains(&format!("buffer 0: has 20 bytes but declares {}", data.len())), "{m}");
+    assert!(
+        m.contains(&format!(
+            "buffer 0: has 20 bytes but declares {}",
+            data.len()
+        )),
+        "{m}"
+    );
 }
 
 #[test]
 fn indices_out_of_range() {
     let dir = tempdir();
-    let prim = Prim { indices: Some(vec![0, 1, 7]), ..Prim::quad() };
+    let prim = Prim {
+        indices: Some(vec![0, 1, 7]),
+        ..Prim::quad()
+    };
     let m = message(&load_err(&quad_doc(prim).write_glb(dir.path(), "idx")));
-    assert!(m.ends_with("mesh 0 primitive 0: index 7 at position 2 is out of range (mesh has 4 vertices)"), "{m}");
+    assert!(
+        m.ends_with(
+            "mesh 0 primitive 0: index 7 at position 2 is out of range (mesh has 4 vertices)"
+        ),
+        "{m}"
+    );
 }
 
 #[test]
@@ -71,7 +94,10 @@ fn nan_positions() {
     let mut prim = Prim::quad();
     prim.positions[1][1] = f32::NAN;
     let m = message(&load_err(&quad_doc(prim).write_glb(dir.path(), "nan")));
-    assert!(m.ends_with("mesh 0 primitive 0: position of vertex 1 is not finite"), "{m}");
+    assert!(
+        m.ends_with("mesh 0 primitive 0: position of vertex 1 is not finite"),
+        "{m}"
+    );
 }
 
 #[test]
@@ -82,19 +108,26 @@ fn uri_escaping_the_asset_folder() {
     let g = quad_doc(Prim::quad());
     let path = g.write_gltf(&inner, "esc", BufferMode::External);
     std::fs::rename(inner.join("esc.bin"), dir.path().join("esc.bin")).unwrap();
-    let mut json: serde_json::Value = serde_json::from_slice(&std::fs::read(&path).unwrap()).unwrap();
+    let mut json: serde_json::Value =
+        serde_json::from_slice(&std::fs::read(&path).unwrap()).unwrap();
     json["buffers"][0]["uri"] = json!("../esc.bin");
     std::fs::write(&path, serde_json::to_vec(&json).unwrap()).unwrap();
     let m = message(&load_err(&path));
     assert!(m.contains("../esc.bin is outside the asset folder"), "{m}");
     // Allowed explicitly, the same file loads.
-    let opts = LoadOptions { allow_outside_paths: true, ..LoadOptions::default() };
+    let opts = LoadOptions {
+        allow_outside_paths: true,
+        ..LoadOptions::default()
+    };
     assert_eq!(load_model(&path, &opts).unwrap().objects.len(), 1);
 
     json["buffers"][0]["uri"] = json!("file:///etc/passwd");
     std::fs::write(&path, serde_json::to_vec(&json).unwrap()).unwrap();
     let m = message(&load_err(&path));
-    assert!(m.contains("buffer 0: URI scheme file: is not supported"), "{m}");
+    assert!(
+        m.contains("buffer 0: URI scheme file: is not supported"),
+        "{m}"
+    );
 }
 
 #[test]
@@ -103,13 +136,21 @@ fn missing_texture_is_named() {
     let mut g = Gltf::new();
     let img = g.image_uri("tex/none.png");
     let tex = g.texture(img);
-    let mat = g.material(json!({ "pbrMetallicRoughness": { "baseColorTexture": { "index": tex } } }));
-    let p = Prim { material: Some(mat), ..Prim::quad() }.write(&mut g);
+    let mat =
+        g.material(json!({ "pbrMetallicRoughness": { "baseColorTexture": { "index": tex } } }));
+    let p = Prim {
+        material: Some(mat),
+        ..Prim::quad()
+    }
+    .write(&mut g);
     let m = g.mesh(vec![p]);
     g.node(json!({ "mesh": m }), true);
     let path = g.write_gltf(dir.path(), "notex", BufferMode::External);
     let m = message(&load_err(&path));
-    assert!(m.contains("missing texture tex/none.png (looked for "), "{m}");
+    assert!(
+        m.contains("missing texture tex/none.png (looked for "),
+        "{m}"
+    );
     // An undecodable one names the image too.
     std::fs::create_dir(dir.path().join("tex")).unwrap();
     std::fs::write(dir.path().join("tex/none.png"), b"\x89PNG\r\n\x1a\nbroken").unwrap();
@@ -123,12 +164,20 @@ fn oversized_images_are_refused_before_decoding() {
     let mut g = Gltf::new();
     let img = g.image_in_buffer(&png(64, 2, &[200; 64 * 2 * 4]));
     let tex = g.texture(img);
-    let mat = g.material(json!({ "pbrMetallicRoughness": { "baseColorTexture": { "index": tex } } }));
-    let p = Prim { material: Some(mat), ..Prim::quad() }.write(&mut g);
+    let mat =
+        g.material(json!({ "pbrMetallicRoughness": { "baseColorTexture": { "index": tex } } }));
+    let p = Prim {
+        material: Some(mat),
+        ..Prim::quad()
+    }
+    .write(&mut g);
     let m = g.mesh(vec![p]);
     g.node(json!({ "mesh": m }), true);
     let path = g.write_glb(dir.path(), "big");
-    let opts = LoadOptions { max_texture_dim: 32, ..LoadOptions::default() };
+    let opts = LoadOptions {
+        max_texture_dim: 32,
+        ..LoadOptions::default()
+    };
     let m = message(&load_model(&path, &opts).unwrap_err());
     assert!(m.contains("image 0:") && m.contains("limit"), "{m}");
 }
@@ -140,7 +189,10 @@ fn cyclic_and_doubly_parented_nodes() {
     g.node(json!({ "children": [2] }), false);
     g.node(json!({ "children": [1] }), false);
     let m = message(&load_err(&g.write_glb(dir.path(), "cycle")));
-    assert!(m.ends_with("node 1: is part of a cycle in the node hierarchy"), "{m}");
+    assert!(
+        m.ends_with("node 1: is part of a cycle in the node hierarchy"),
+        "{m}"
+    );
 
     let mut g = quad_doc(Prim::quad());
     g.json["nodes"][0]["children"] = json!([0]);
@@ -151,7 +203,10 @@ fn cyclic_and_doubly_parented_nodes() {
     g.node(json!({ "children": [0] }), true);
     g.node(json!({ "children": [0] }), true);
     let m = message(&load_err(&g.write_glb(dir.path(), "two")));
-    assert!(m.ends_with("node 0: has two parents (nodes 1 and 2)"), "{m}");
+    assert!(
+        m.ends_with("node 0: has two parents (nodes 1 and 2)"),
+        "{m}"
+    );
 }
 
 #[test]
@@ -164,19 +219,28 @@ fn invalid_documents() {
     let mut g = quad_doc(Prim::quad());
     g.json["meshes"][0]["primitives"][0]["attributes"]["POSITION"] = json!(99);
     let m = message(&load_err(&g.write_glb(dir.path(), "ref")));
-    assert!(m.contains("invalid glTF: meshes[0].primitives[0].attributes"), "{m}");
+    assert!(
+        m.contains("invalid glTF: meshes[0].primitives[0].attributes"),
+        "{m}"
+    );
 
     let mut g = quad_doc(Prim::quad());
     g.json["extensionsRequired"] = json!(["KHR_draco_mesh_compression"]);
     let m = message(&load_err(&g.write_glb(dir.path(), "draco")));
-    assert!(m.contains("not supported yet: the glTF extension KHR_draco_mesh_compression"), "{m}");
+    assert!(
+        m.contains("not supported yet: the glTF extension KHR_draco_mesh_compression"),
+        "{m}"
+    );
 
     let mut g = quad_doc(Prim::quad());
     g.json["accessors"][0]["type"] = json!("VEC2");
     g.json["accessors"][0]["min"] = json!([0, 0]);
     g.json["accessors"][0]["max"] = json!([0, 0]);
     let m = message(&load_err(&g.write_glb(dir.path(), "dims")));
-    assert!(m.contains("invalid glTF") || m.contains("expected 3 components"), "{m}");
+    assert!(
+        m.contains("invalid glTF") || m.contains("expected 3 components"),
+        "{m}"
+    );
 }
 
 #[test]
@@ -187,7 +251,11 @@ fn garbage_never_panics() {
     let img = g.image_in_buffer(&png(2, 2, &[90; 16]));
     let tex = g.texture(img);
     let mat = g.material(json!({ "normalTexture": { "index": tex } }));
-    let p = Prim { material: Some(mat), ..Prim::quad() }.write(&mut g);
+    let p = Prim {
+        material: Some(mat),
+        ..Prim::quad()
+    }
+    .write(&mut g);
     let m = g.mesh(vec![p]);
     g.node(json!({ "mesh": m }), true);
     let bytes = g.glb_bytes();
@@ -217,7 +285,12 @@ fn unknown_extension_is_refused_by_type() {
     let dir = tempdir();
     let path = dir.path().join("model.fbx");
     std::fs::write(&path, b"whatever").unwrap();
-    assert!(message(&load_err(&path)).ends_with("unknown file type (expected .gltf, .glb, .obj or .toml)"));
+    assert!(
+        message(&load_err(&path))
+            .ends_with("unknown file type (expected .gltf, .glb, .obj or .toml)")
+    );
     let missing = dir.path().join("none.glb");
-    assert!(message(&load_err(&missing)).starts_with(&format!("cannot read {}", missing.display())));
+    assert!(
+        message(&load_err(&missing)).starts_with(&format!("cannot read {}", missing.display()))
+    );
 }

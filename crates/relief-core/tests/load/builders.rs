@@ -55,7 +55,10 @@ impl Gltf {
         }
         let offset = self.bin.len();
         self.bin.extend_from_slice(bytes);
-        self.push("bufferViews", json!({ "buffer": 0, "byteOffset": offset, "byteLength": bytes.len() }))
+        self.push(
+            "bufferViews",
+            json!({ "buffer": 0, "byteOffset": offset, "byteLength": bytes.len() }),
+        )
     }
 
     /// A float accessor of `ty` ("SCALAR", "VEC2", "VEC3", "VEC4") with min/max.
@@ -77,7 +80,11 @@ impl Gltf {
             }
         }
         // JSON has no NaN: a NaN input gets 0 bounds (the loader must catch the data itself).
-        let clean = |v: Vec<f32>| v.into_iter().map(|x| if x.is_finite() { x } else { 0.0 }).collect::<Vec<_>>();
+        let clean = |v: Vec<f32>| {
+            v.into_iter()
+                .map(|x| if x.is_finite() { x } else { 0.0 })
+                .collect::<Vec<_>>()
+        };
         self.push(
             "accessors",
             json!({ "bufferView": view, "componentType": 5126, "count": data.len() / n, "type": ty,
@@ -105,7 +112,10 @@ impl Gltf {
     pub fn node(&mut self, v: Value, root: bool) -> usize {
         let i = self.push("nodes", v);
         if root {
-            self.json["scenes"][0]["nodes"].as_array_mut().expect("array").push(json!(i));
+            self.json["scenes"][0]["nodes"]
+                .as_array_mut()
+                .expect("array")
+                .push(json!(i));
         }
         i
     }
@@ -117,7 +127,10 @@ impl Gltf {
     /// A PNG image stored in the binary buffer.
     pub fn image_in_buffer(&mut self, png: &[u8]) -> usize {
         let view = self.view(png);
-        self.push("images", json!({ "bufferView": view, "mimeType": "image/png" }))
+        self.push(
+            "images",
+            json!({ "bufferView": view, "mimeType": "image/png" }),
+        )
     }
 
     /// An image referenced by URI (a file name or a data URI).
@@ -134,7 +147,12 @@ impl Gltf {
     }
 
     pub fn extension_used(&mut self, name: &str) {
-        let used = self.json.as_object_mut().expect("object").entry("extensionsUsed").or_insert(json!([]));
+        let used = self
+            .json
+            .as_object_mut()
+            .expect("object")
+            .entry("extensionsUsed")
+            .or_insert(json!([]));
         used.as_array_mut().expect("array").push(json!(name));
     }
 
@@ -146,7 +164,9 @@ impl Gltf {
                 std::fs::write(dir.join(format!("{name}.bin")), &self.bin).expect("write bin");
                 format!("{name}.bin")
             }
-            BufferMode::DataUri => format!("data:application/octet-stream;base64,{}", base64(&self.bin)),
+            BufferMode::DataUri => {
+                format!("data:application/octet-stream;base64,{}", base64(&self.bin))
+            }
         };
         json["buffers"] = json!([{ "uri": uri, "byteLength": self.bin.len() }]);
         let path = dir.join(format!("{name}.gltf"));
@@ -204,7 +224,12 @@ impl Prim {
     /// top edge, y = +0.5).
     pub fn quad() -> Self {
         Self {
-            positions: vec![[-0.5, -0.5, 0.0], [0.5, -0.5, 0.0], [0.5, 0.5, 0.0], [-0.5, 0.5, 0.0]],
+            positions: vec![
+                [-0.5, -0.5, 0.0],
+                [0.5, -0.5, 0.0],
+                [0.5, 0.5, 0.0],
+                [-0.5, 0.5, 0.0],
+            ],
             normals: Some(vec![[0.0, 0.0, 1.0]; 4]),
             uv0: Some(vec![[0.0, 1.0], [1.0, 1.0], [1.0, 0.0], [0.0, 0.0]]),
             uv1: None,
@@ -218,7 +243,10 @@ impl Prim {
     pub fn write(&self, g: &mut Gltf) -> Value {
         let flat3 = |v: &Vec<[f32; 3]>| v.iter().flatten().copied().collect::<Vec<f32>>();
         let mut attributes = serde_json::Map::new();
-        attributes.insert("POSITION".into(), json!(g.floats(&flat3(&self.positions), "VEC3")));
+        attributes.insert(
+            "POSITION".into(),
+            json!(g.floats(&flat3(&self.positions), "VEC3")),
+        );
         if let Some(n) = &self.normals {
             attributes.insert("NORMAL".into(), json!(g.floats(&flat3(n), "VEC3")));
         }
@@ -249,7 +277,8 @@ impl Prim {
 pub fn png(width: u32, height: u32, rgba: &[u8]) -> Vec<u8> {
     let img = image::RgbaImage::from_raw(width, height, rgba.to_vec()).expect("pixel count");
     let mut out = std::io::Cursor::new(Vec::new());
-    img.write_to(&mut out, image::ImageFormat::Png).expect("png");
+    img.write_to(&mut out, image::ImageFormat::Png)
+        .expect("png");
     out.into_inner()
 }
 
@@ -257,7 +286,9 @@ pub fn base64(bytes: &[u8]) -> String {
     const A: &[u8; 64] = b"ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
     let mut s = String::new();
     for c in bytes.chunks(3) {
-        let n = (c[0] as u32) << 16 | (*c.get(1).unwrap_or(&0) as u32) << 8 | *c.get(2).unwrap_or(&0) as u32;
+        let n = (c[0] as u32) << 16
+            | (*c.get(1).unwrap_or(&0) as u32) << 8
+            | *c.get(2).unwrap_or(&0) as u32;
         for k in 0..4 {
             if k <= c.len() {
                 s.push(A[(n >> (18 - 6 * k) & 63) as usize] as char);

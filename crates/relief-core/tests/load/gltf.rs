@@ -35,7 +35,11 @@ fn check_quad(scene: &relief_core::load::LoadedScene) {
 fn external_buffer_data_uri_and_glb_load_the_same_quad() {
     let dir = tempdir();
     let g = one_quad(Prim::quad());
-    check_quad(&load(&g.write_gltf(dir.path(), "ext", BufferMode::External)));
+    check_quad(&load(&g.write_gltf(
+        dir.path(),
+        "ext",
+        BufferMode::External,
+    )));
     check_quad(&load(&g.write_gltf(dir.path(), "uri", BufferMode::DataUri)));
     check_quad(&load(&g.write_glb(dir.path(), "bin")));
 }
@@ -46,10 +50,16 @@ fn child_transforms_compose_with_their_parents() {
     let mut g = Gltf::new();
     let p = Prim::quad().write(&mut g);
     let m = g.mesh(vec![p]);
-    let child = g.node(json!({ "mesh": m, "translation": [0.0, 2.0, 0.0], "scale": [2.0, 2.0, 2.0] }), false);
+    let child = g.node(
+        json!({ "mesh": m, "translation": [0.0, 2.0, 0.0], "scale": [2.0, 2.0, 2.0] }),
+        false,
+    );
     // Parent: a quarter turn about +Z, then moved 10 along +X.
     let q = Quat::from_rotation_z(FRAC_PI_2);
-    g.node(json!({ "children": [child], "translation": [10.0, 0.0, 0.0], "rotation": q.to_array() }), true);
+    g.node(
+        json!({ "children": [child], "translation": [10.0, 0.0, 0.0], "rotation": q.to_array() }),
+        true,
+    );
     let scene = load(&g.write_glb(dir.path(), "h"));
     let o = &scene.objects[0];
     // Corner (0.5, 0.5, 0): child scale 2 → (1, 1), +2 y → (1, 3); rotate 90° → (−3, 1); +10 x → (7, 1).
@@ -61,12 +71,24 @@ fn child_transforms_compose_with_their_parents() {
 fn two_primitives_get_two_materials_and_pbr_maps_to_blinn_phong() {
     let dir = tempdir();
     let mut g = Gltf::new();
-    let red = g.material(json!({ "pbrMetallicRoughness": { "baseColorFactor": [1.0, 0.0, 0.0, 1.0],
-        "metallicFactor": 0.0, "roughnessFactor": 0.5 } }));
-    let gold = g.material(json!({ "pbrMetallicRoughness": { "baseColorFactor": [1.0, 0.8, 0.4, 1.0],
-        "metallicFactor": 1.0, "roughnessFactor": 0.3 }, "doubleSided": true }));
-    let a = Prim { material: Some(red), ..Prim::quad() }.write(&mut g);
-    let b = Prim { material: Some(gold), ..Prim::quad() }.write(&mut g);
+    let red = g.material(
+        json!({ "pbrMetallicRoughness": { "baseColorFactor": [1.0, 0.0, 0.0, 1.0],
+        "metallicFactor": 0.0, "roughnessFactor": 0.5 } }),
+    );
+    let gold = g.material(
+        json!({ "pbrMetallicRoughness": { "baseColorFactor": [1.0, 0.8, 0.4, 1.0],
+        "metallicFactor": 1.0, "roughnessFactor": 0.3 }, "doubleSided": true }),
+    );
+    let a = Prim {
+        material: Some(red),
+        ..Prim::quad()
+    }
+    .write(&mut g);
+    let b = Prim {
+        material: Some(gold),
+        ..Prim::quad()
+    }
+    .write(&mut g);
     let m = g.mesh(vec![a, b]);
     g.node(json!({ "mesh": m, "name": "pair" }), true);
     let scene = load(&g.write_gltf(dir.path(), "two", BufferMode::External));
@@ -74,7 +96,11 @@ fn two_primitives_get_two_materials_and_pbr_maps_to_blinn_phong() {
     let (r, au) = (&scene.objects[0].material, &scene.objects[1].material);
     assert_eq!(scene.objects[0].name, "pair #0");
     assert_eq!(r.albedo, Vec3::new(1.0, 0.0, 0.0));
-    assert!((r.shininess - 30.0).abs() < 1e-3, "2/0.5⁴ − 2 = 30, got {}", r.shininess);
+    assert!(
+        (r.shininess - 30.0).abs() < 1e-3,
+        "2/0.5⁴ − 2 = 30, got {}",
+        r.shininess
+    );
     assert!((r.specular_strength - 0.04 * 38.0 / 8.0).abs() < 1e-5);
     assert!(!r.double_sided);
     // Metallic: half the base colour stays diffuse; F0 = mean(base) drives the highlight.
@@ -86,7 +112,13 @@ fn two_primitives_get_two_materials_and_pbr_maps_to_blinn_phong() {
 
 /// A 2×2 image: top-left red, top-right green, bottom-left blue, bottom-right white.
 fn four_colours() -> Vec<u8> {
-    png(2, 2, &[255, 0, 0, 255, 0, 255, 0, 255, 0, 0, 255, 255, 255, 255, 255, 255])
+    png(
+        2,
+        2,
+        &[
+            255, 0, 0, 255, 0, 255, 0, 255, 0, 0, 255, 255, 255, 255, 255, 255,
+        ],
+    )
 }
 
 #[test]
@@ -99,7 +131,10 @@ fn base_colour_texture_and_factor_and_the_v_flip() {
         "baseColorFactor": [0.5, 0.5, 0.5, 1.0], "metallicFactor": 0.0,
         "baseColorTexture": { "index": tex } } }));
     // One vertex at glTF uv (0.25, 0.25): the centre of the top-left (red) texel.
-    let mut p = Prim { material: Some(mat), ..Prim::quad() };
+    let mut p = Prim {
+        material: Some(mat),
+        ..Prim::quad()
+    };
     p.uv0.as_mut().unwrap()[3] = [0.25, 0.25];
     let prim = p.write(&mut g);
     let m = g.mesh(vec![prim]);
@@ -113,7 +148,10 @@ fn base_colour_texture_and_factor_and_the_v_flip() {
     let uv = o.mesh.uvs[3];
     assert_eq!(uv, Vec2::new(0.25, 0.75));
     let c = map.sample_bilinear(uv);
-    assert!(c.truncate().abs_diff_eq(Vec3::X, 1e-6), "the texel glTF puts at (0.25, 0.25) is red, got {c}");
+    assert!(
+        c.truncate().abs_diff_eq(Vec3::X, 1e-6),
+        "the texel glTF puts at (0.25, 0.25) is red, got {c}"
+    );
 }
 
 #[test]
@@ -161,14 +199,24 @@ fn texture_transform_tex_coord_override_picks_the_set() {
     g.extension_used("KHR_texture_transform");
     let img = g.image_in_buffer(&four_colours());
     let tex = g.texture(img);
-    let mat = g.material(json!({ "pbrMetallicRoughness": { "baseColorTexture": { "index": tex,
-        "extensions": { "KHR_texture_transform": { "texCoord": 1, "rotation": FRAC_PI_2 } } } } }));
-    let p = Prim { material: Some(mat), uv1: Some(vec![[0.1, 0.2]; 4]), ..Prim::quad() };
+    let mat = g.material(
+        json!({ "pbrMetallicRoughness": { "baseColorTexture": { "index": tex,
+        "extensions": { "KHR_texture_transform": { "texCoord": 1, "rotation": FRAC_PI_2 } } } } }),
+    );
+    let p = Prim {
+        material: Some(mat),
+        uv1: Some(vec![[0.1, 0.2]; 4]),
+        ..Prim::quad()
+    };
     let prim = p.write(&mut g);
     let m = g.mesh(vec![prim]);
     g.node(json!({ "mesh": m }), true);
     let o = &load(&g.write_glb(dir.path(), "tt")).objects[0];
-    assert!(o.mesh.uvs[0].abs_diff_eq(Vec2::new(0.1, 0.8), 1e-6), "{}", o.mesh.uvs[0]);
+    assert!(
+        o.mesh.uvs[0].abs_diff_eq(Vec2::new(0.1, 0.8), 1e-6),
+        "{}",
+        o.mesh.uvs[0]
+    );
     // Rotation by π/2 in glTF's space: (u, v) → (v, −u). Through the flip: relief (0.1, 0.8)
     // is glTF (0.1, 0.2) → (0.2, −0.1) → relief (0.2, 1.1).
     let out = o.material.uv_transform.transform_point2(o.mesh.uvs[0]);
@@ -187,27 +235,82 @@ fn lights_point_spot_and_directional_follow_their_nodes() {
     ] } });
     let down = Quat::from_rotation_x(-FRAC_PI_2); // −Z turned to −Y
     let light = |i: usize| json!({ "KHR_lights_punctual": { "light": i } });
-    g.node(json!({ "translation": [1.0, 2.0, 3.0], "extensions": light(0) }), true);
-    let spot = g.node(json!({ "rotation": down.to_array(), "extensions": light(1) }), false);
-    g.node(json!({ "translation": [0.0, 5.0, 0.0], "children": [spot] }), true);
-    g.node(json!({ "rotation": Quat::from_rotation_y(FRAC_PI_2).to_array(), "extensions": light(2) }), true);
+    g.node(
+        json!({ "translation": [1.0, 2.0, 3.0], "extensions": light(0) }),
+        true,
+    );
+    let spot = g.node(
+        json!({ "rotation": down.to_array(), "extensions": light(1) }),
+        false,
+    );
+    g.node(
+        json!({ "translation": [0.0, 5.0, 0.0], "children": [spot] }),
+        true,
+    );
+    g.node(
+        json!({ "rotation": Quat::from_rotation_y(FRAC_PI_2).to_array(), "extensions": light(2) }),
+        true,
+    );
     let scene = load(&g.write_glb(dir.path(), "lights"));
     assert_eq!(scene.lights.len(), 3, "{:?}", scene.lights);
-    let point = scene.lights.iter().find(|l| matches!(l.kind, LightKind::Point { .. })).unwrap();
-    let LightKind::Point { position, attenuation } = point.kind else { unreachable!() };
+    let point = scene
+        .lights
+        .iter()
+        .find(|l| matches!(l.kind, LightKind::Point { .. }))
+        .unwrap();
+    let LightKind::Point {
+        position,
+        attenuation,
+    } = point.kind
+    else {
+        unreachable!()
+    };
     assert_eq!(position, Vec3::new(1.0, 2.0, 3.0));
-    assert_eq!(attenuation, Attenuation { constant: 0.0, linear: 0.0, quadratic: 1.0 });
-    assert!(point.color.abs_diff_eq(Vec3::new(2.0, 1.0, 0.5) * FRAC_1_PI, 1e-6));
+    assert_eq!(
+        attenuation,
+        Attenuation {
+            constant: 0.0,
+            linear: 0.0,
+            quadratic: 1.0
+        }
+    );
+    assert!(
+        point
+            .color
+            .abs_diff_eq(Vec3::new(2.0, 1.0, 0.5) * FRAC_1_PI, 1e-6)
+    );
 
-    let spot = scene.lights.iter().find(|l| matches!(l.kind, LightKind::Spot { .. })).unwrap();
-    let LightKind::Spot { position, direction, inner, outer, .. } = spot.kind else { unreachable!() };
+    let spot = scene
+        .lights
+        .iter()
+        .find(|l| matches!(l.kind, LightKind::Spot { .. }))
+        .unwrap();
+    let LightKind::Spot {
+        position,
+        direction,
+        inner,
+        outer,
+        ..
+    } = spot.kind
+    else {
+        unreachable!()
+    };
     assert!(position.abs_diff_eq(Vec3::new(0.0, 5.0, 0.0), 1e-6));
-    assert!(direction.abs_diff_eq(Vec3::NEG_Y, 1e-6), "spot points along its node's −Z: {direction}");
+    assert!(
+        direction.abs_diff_eq(Vec3::NEG_Y, 1e-6),
+        "spot points along its node's −Z: {direction}"
+    );
     assert_eq!((inner, outer), (0.2, 0.5));
     assert!(spot.color.abs_diff_eq(Vec3::splat(3.0 * FRAC_1_PI), 1e-6));
 
-    let sun = scene.lights.iter().find(|l| matches!(l.kind, LightKind::Directional { .. })).unwrap();
-    let LightKind::Directional { direction } = sun.kind else { unreachable!() };
+    let sun = scene
+        .lights
+        .iter()
+        .find(|l| matches!(l.kind, LightKind::Directional { .. }))
+        .unwrap();
+    let LightKind::Directional { direction } = sun.kind else {
+        unreachable!()
+    };
     // −Z turned a quarter about +Y is −X.
     assert!(direction.abs_diff_eq(Vec3::NEG_X, 1e-6), "{direction}");
 }
@@ -221,19 +324,42 @@ fn cameras_perspective_and_orthographic() {
         { "type": "orthographic", "orthographic": { "xmag": 3.0, "ymag": 2.0, "znear": 0.0, "zfar": 10.0 } }
     ]);
     let turn = Quat::from_rotation_y(FRAC_PI_2); // looks along −X
-    g.node(json!({ "camera": 0, "translation": [4.0, 1.0, 0.0], "rotation": turn.to_array() }), true);
+    g.node(
+        json!({ "camera": 0, "translation": [4.0, 1.0, 0.0], "rotation": turn.to_array() }),
+        true,
+    );
     let scene = load(&g.write_glb(dir.path(), "cam"));
     let cam = scene.camera.expect("camera");
     assert_eq!(cam.position, Vec3::new(4.0, 1.0, 0.0));
-    assert!(cam.forward().abs_diff_eq(Vec3::NEG_X, 1e-6), "{}", cam.forward());
+    assert!(
+        cam.forward().abs_diff_eq(Vec3::NEG_X, 1e-6),
+        "{}",
+        cam.forward()
+    );
     assert!(cam.up.abs_diff_eq(Vec3::Y, 1e-6));
-    assert_eq!(cam.projection, Projection::Perspective { fov_y: 0.8, near: 0.05, far: 50.0 });
+    assert_eq!(
+        cam.projection,
+        Projection::Perspective {
+            fov_y: 0.8,
+            near: 0.05,
+            far: 50.0
+        }
+    );
 
     let mut g2 = Gltf::new();
     g2.json["cameras"] = g.json["cameras"].clone();
     g2.node(json!({ "camera": 1 }), true);
-    let cam = load(&g2.write_glb(dir.path(), "ortho")).camera.expect("camera");
-    assert_eq!(cam.projection, Projection::Orthographic { height: 4.0, near: 0.0, far: 10.0 });
+    let cam = load(&g2.write_glb(dir.path(), "ortho"))
+        .camera
+        .expect("camera");
+    assert_eq!(
+        cam.projection,
+        Projection::Orthographic {
+            height: 4.0,
+            near: 0.0,
+            far: 10.0
+        }
+    );
     assert!(cam.forward().abs_diff_eq(Vec3::NEG_Z, 1e-6));
 }
 
@@ -246,9 +372,13 @@ fn grid(w: f32) -> Prim {
         for i in 0..5 {
             let (x, y) = (i as f32 / 2.0 - 1.0, j as f32 / 2.0 - 1.0);
             p.positions.push([x, y, 0.0]);
-            p.uv0.get_or_insert_with(Vec::new).push([(x + 1.0) / 2.0, (1.0 - y) / 2.0]);
+            p.uv0
+                .get_or_insert_with(Vec::new)
+                .push([(x + 1.0) / 2.0, (1.0 - y) / 2.0]);
             p.normals.get_or_insert_with(Vec::new).push([0.0, 0.0, 1.0]);
-            p.tangents.get_or_insert_with(Vec::new).push([1.0, 0.0, 0.0, w]);
+            p.tangents
+                .get_or_insert_with(Vec::new)
+                .push([1.0, 0.0, 0.0, w]);
         }
     }
     for j in 0..4 {
@@ -299,21 +429,40 @@ fn supplied_tangents_light_a_bump_from_the_right_side() {
     let img = g.image_in_buffer(&dome());
     let tex = g.texture(img);
     let mat = g.material(json!({ "normalTexture": { "index": tex } }));
-    let p = Prim { material: Some(mat), ..grid(1.0) };
+    let p = Prim {
+        material: Some(mat),
+        ..grid(1.0)
+    };
     let prim = p.write(&mut g);
     let m = g.mesh(vec![prim]);
     g.node(json!({ "mesh": m }), true);
     let scene = load(&g.write_glb(dir.path(), "dome"));
     let o = &scene.objects[0];
-    assert_eq!(scene.needing_tangents().count(), 0, "the file supplies tangents");
-    let at = |x: f32, y: f32| o.mesh.positions.iter().position(|p| p.abs_diff_eq(Vec3::new(x, y, 0.0), 1e-6)).unwrap();
+    assert_eq!(
+        scene.needing_tangents().count(),
+        0,
+        "the file supplies tangents"
+    );
+    let at = |x: f32, y: f32| {
+        o.mesh
+            .positions
+            .iter()
+            .position(|p| p.abs_diff_eq(Vec3::new(x, y, 0.0), 1e-6))
+            .unwrap()
+    };
     let (top, right) = (at(0.0, 0.5), at(0.5, 0.0));
 
     // On the upper half of the dome the surface leans up, on the right half to the right.
     let n_top = mapped_normal(o, top, false);
     let n_right = mapped_normal(o, right, false);
-    assert!(n_top.y > 0.2 && n_top.x.abs() < 0.1, "top of the bump must lean up: {n_top}");
-    assert!(n_right.x > 0.2 && n_right.y.abs() < 0.1, "right of the bump must lean right: {n_right}");
+    assert!(
+        n_top.y > 0.2 && n_top.x.abs() < 0.1,
+        "top of the bump must lean up: {n_top}"
+    );
+    assert!(
+        n_right.x > 0.2 && n_right.y.abs() < 0.1,
+        "right of the bump must lean right: {n_right}"
+    );
     // Negating w (the mistake the flip invites) would turn the top of the bump downwards.
     assert!(mapped_normal(o, top, true).y < -0.2);
 
@@ -331,7 +480,10 @@ fn supplied_tangents_light_a_bump_from_the_right_side() {
     let from_below = Light::point(Vec3::new(0.0, -3.0, 1.0), Vec3::ONE);
     let lit_above = shade_light(&surface(n_top), &from_above, eye).x;
     let lit_below = shade_light(&surface(n_top), &from_below, eye).x;
-    assert!(lit_above > lit_below * 1.5, "the upper slope faces the light above: {lit_above} vs {lit_below}");
+    assert!(
+        lit_above > lit_below * 1.5,
+        "the upper slope faces the light above: {lit_above} vs {lit_below}"
+    );
 }
 
 #[test]
@@ -341,28 +493,53 @@ fn mirrored_nodes_are_unmirrored_into_the_mesh() {
     let img = g.image_in_buffer(&dome());
     let tex = g.texture(img);
     let mat = g.material(json!({ "normalTexture": { "index": tex } }));
-    let p = Prim { material: Some(mat), ..grid(1.0) };
+    let p = Prim {
+        material: Some(mat),
+        ..grid(1.0)
+    };
     let prim = p.write(&mut g);
     let m = g.mesh(vec![prim]);
-    g.node(json!({ "mesh": m, "scale": [-1.0, 1.0, 1.0], "translation": [3.0, 0.0, 0.0] }), true);
+    g.node(
+        json!({ "mesh": m, "scale": [-1.0, 1.0, 1.0], "translation": [3.0, 0.0, 0.0] }),
+        true,
+    );
     g.node(json!({ "mesh": m, "translation": [-3.0, 0.0, 0.0] }), true);
     let scene = load(&g.write_glb(dir.path(), "mirror"));
     let (mirrored, plain) = (&scene.objects[0], &scene.objects[1]);
     assert!(mirrored.transform.determinant() > 0.0);
     assert!(!std::sync::Arc::ptr_eq(&mirrored.mesh, &plain.mesh));
-    let world = |o: &relief_core::Object, i: usize| o.transform.transform_point3(o.mesh.positions[i]);
+    let world =
+        |o: &relief_core::Object, i: usize| o.transform.transform_point3(o.mesh.positions[i]);
     // Same world positions as the file describes: x mirrored about the node's origin.
-    let i = mirrored.mesh.positions.iter().position(|p| *p == Vec3::new(-1.0, 1.0, 0.0)).unwrap();
+    let i = mirrored
+        .mesh
+        .positions
+        .iter()
+        .position(|p| *p == Vec3::new(-1.0, 1.0, 0.0))
+        .unwrap();
     // The file's (1, 1, 0) under scale (−1, 1, 1) and +3 x.
-    assert!(world(mirrored, i).abs_diff_eq(Vec3::new(2.0, 1.0, 0.0), 1e-6), "{}", world(mirrored, i));
+    assert!(
+        world(mirrored, i).abs_diff_eq(Vec3::new(2.0, 1.0, 0.0), 1e-6),
+        "{}",
+        world(mirrored, i)
+    );
     for o in [mirrored, plain] {
         for [a, b, c] in o.mesh.triangles() {
             let f = (world(o, b) - world(o, a)).cross(world(o, c) - world(o, a));
             let n = o.normal_matrix() * o.mesh.normals[a];
-            assert!(f.dot(n) > 0.0, "{}: front faces stay counter-clockwise", o.name);
+            assert!(
+                f.dot(n) > 0.0,
+                "{}: front faces stay counter-clockwise",
+                o.name
+            );
         }
         // The bump's right-hand slope (in the mirrored world: the left) still leans outwards.
-        let top = o.mesh.positions.iter().position(|p| p.abs_diff_eq(Vec3::new(0.0, 0.5, 0.0), 1e-6)).unwrap();
+        let top = o
+            .mesh
+            .positions
+            .iter()
+            .position(|p| p.abs_diff_eq(Vec3::new(0.0, 0.5, 0.0), 1e-6))
+            .unwrap();
         assert!(mapped_normal(o, top, false).y > 0.2, "{}", o.name);
     }
 }
@@ -385,10 +562,17 @@ fn missing_normals_and_indices_are_generated_and_no_uvs_drop_the_normal_map() {
     let scene = load(&g.write_glb(dir.path(), "bare"));
     let o = &scene.objects[0];
     assert_eq!(o.mesh.indices, [0, 1, 2]);
-    assert!(o.mesh.normals.iter().all(|n| n.abs_diff_eq(Vec3::Y, 1e-6)), "{:?}", o.mesh.normals);
+    assert!(
+        o.mesh.normals.iter().all(|n| n.abs_diff_eq(Vec3::Y, 1e-6)),
+        "{:?}",
+        o.mesh.normals
+    );
     assert!(o.material.normal_map.is_none());
     assert!(
-        scene.warnings.iter().any(|w| w.contains("mesh 0 primitive 0: no TEXCOORD_0")),
+        scene
+            .warnings
+            .iter()
+            .any(|w| w.contains("mesh 0 primitive 0: no TEXCOORD_0")),
         "{:?}",
         scene.warnings
     );
@@ -401,7 +585,11 @@ fn without_tangents_the_mesh_is_reported_as_needing_them() {
     let img = g.image_in_buffer(&dome());
     let tex = g.texture(img);
     let mat = g.material(json!({ "normalTexture": { "index": tex } }));
-    let prim = Prim { material: Some(mat), ..Prim::quad() }.write(&mut g);
+    let prim = Prim {
+        material: Some(mat),
+        ..Prim::quad()
+    }
+    .write(&mut g);
     let m = g.mesh(vec![prim]);
     g.node(json!({ "mesh": m }), true);
     let scene = load(&g.write_glb(dir.path(), "notan"));
@@ -415,14 +603,23 @@ fn unsupported_sampler_and_ignored_features_are_warned_about() {
     let img = g.image_in_buffer(&four_colours());
     let s = g.sampler(json!({ "magFilter": 9728, "wrapS": 33071 }));
     g.json["textures"] = json!([{ "source": img, "sampler": s }]);
-    let mat = g.material(json!({ "name": "painted", "pbrMetallicRoughness": { "baseColorTexture": { "index": 0 } },
-        "emissiveFactor": [1.0, 1.0, 1.0], "alphaMode": "BLEND" }));
-    let prim = Prim { material: Some(mat), ..Prim::quad() }.write(&mut g);
+    let mat = g.material(
+        json!({ "name": "painted", "pbrMetallicRoughness": { "baseColorTexture": { "index": 0 } },
+        "emissiveFactor": [1.0, 1.0, 1.0], "alphaMode": "BLEND" }),
+    );
+    let prim = Prim {
+        material: Some(mat),
+        ..Prim::quad()
+    }
+    .write(&mut g);
     let m = g.mesh(vec![prim]);
     g.node(json!({ "mesh": m }), true);
     let scene = load(&g.write_glb(dir.path(), "warn"));
     let all = scene.warnings.join("\n");
-    assert!(all.contains("material 0 (painted): texture 0 samples with ClampToEdge/Repeat"), "{all}");
+    assert!(
+        all.contains("material 0 (painted): texture 0 samples with ClampToEdge/Repeat"),
+        "{all}"
+    );
     assert!(all.contains("emission ignored"), "{all}");
     assert!(all.contains("alpha mode Blend drawn opaque"), "{all}");
     assert!(scene.objects[0].material.albedo_map.is_some());
@@ -435,8 +632,17 @@ fn mesh_instances_share_one_mesh() {
     let prim = Prim::quad().write(&mut g);
     let m = g.mesh(vec![prim]);
     g.node(json!({ "mesh": m, "translation": [1.0, 0.0, 0.0] }), true);
-    g.node(json!({ "mesh": m, "matrix": Mat4::from_translation(Vec3::Y).to_cols_array() }), true);
+    g.node(
+        json!({ "mesh": m, "matrix": Mat4::from_translation(Vec3::Y).to_cols_array() }),
+        true,
+    );
     let scene = load(&g.write_glb(dir.path(), "inst"));
-    assert!(std::sync::Arc::ptr_eq(&scene.objects[0].mesh, &scene.objects[1].mesh));
-    assert_eq!(scene.objects[1].transform.w_axis, Vec4::new(0.0, 1.0, 0.0, 1.0));
+    assert!(std::sync::Arc::ptr_eq(
+        &scene.objects[0].mesh,
+        &scene.objects[1].mesh
+    ));
+    assert_eq!(
+        scene.objects[1].transform.w_axis,
+        Vec4::new(0.0, 1.0, 0.0, 1.0)
+    );
 }

@@ -29,14 +29,29 @@ fn quads_ngons_negative_indices_and_crlf() {
     let scene = load(&write(dir.path(), "shapes.obj", obj));
     let names: Vec<&str> = scene.objects.iter().map(|o| o.name.as_str()).collect();
     assert_eq!(names, ["quad", "penta", "tri"]);
-    let (quad, penta, tri) = (&scene.objects[0].mesh, &scene.objects[1].mesh, &scene.objects[2].mesh);
+    let (quad, penta, tri) = (
+        &scene.objects[0].mesh,
+        &scene.objects[1].mesh,
+        &scene.objects[2].mesh,
+    );
     assert_eq!((quad.triangle_count(), quad.vertex_count()), (2, 4));
     assert_eq!((penta.triangle_count(), penta.vertex_count()), (3, 5));
     assert_eq!(quad.uvs[2], Vec2::new(1.0, 1.0), "OBJ UVs are already v-up");
     assert!(quad.normals.iter().all(|n| *n == Vec3::Z));
     // The relative triangle is the pentagon's last three vertices.
-    let pts: Vec<Vec3> = tri.indices.iter().map(|&i| tri.positions[i as usize]).collect();
-    assert_eq!(pts, [Vec3::new(3.5, 1.0, 0.0), Vec3::new(2.5, 2.0, 0.0), Vec3::new(1.5, 1.0, 0.0)]);
+    let pts: Vec<Vec3> = tri
+        .indices
+        .iter()
+        .map(|&i| tri.positions[i as usize])
+        .collect();
+    assert_eq!(
+        pts,
+        [
+            Vec3::new(3.5, 1.0, 0.0),
+            Vec3::new(2.5, 2.0, 0.0),
+            Vec3::new(1.5, 1.0, 0.0)
+        ]
+    );
     for o in &scene.objects {
         o.mesh.validate().unwrap();
         for [a, b, c] in o.mesh.triangles() {
@@ -51,7 +66,16 @@ fn quads_ngons_negative_indices_and_crlf() {
 fn missing_normals_are_generated_with_hard_edges() {
     let dir = tempdir();
     let mut obj = String::new();
-    for p in [[-1, -1, -1], [1, -1, -1], [1, 1, -1], [-1, 1, -1], [-1, -1, 1], [1, -1, 1], [1, 1, 1], [-1, 1, 1]] {
+    for p in [
+        [-1, -1, -1],
+        [1, -1, -1],
+        [1, 1, -1],
+        [-1, 1, -1],
+        [-1, -1, 1],
+        [1, -1, 1],
+        [1, 1, 1],
+        [-1, 1, 1],
+    ] {
         obj += &format!("v {} {} {}\n", p[0], p[1], p[2]);
     }
     obj += "f 1 4 3 2\nf 5 6 7 8\nf 1 2 6 5\nf 3 4 8 7\nf 2 3 7 6\nf 1 5 8 4\n";
@@ -59,9 +83,15 @@ fn missing_normals_are_generated_with_hard_edges() {
     let m = &scene.objects[0].mesh;
     assert_eq!(m.vertex_count(), 24, "8 corners split into 3 faces each");
     for [a, b, c] in m.triangles() {
-        let f = (m.positions[b] - m.positions[a]).cross(m.positions[c] - m.positions[a]).normalize();
+        let f = (m.positions[b] - m.positions[a])
+            .cross(m.positions[c] - m.positions[a])
+            .normalize();
         for v in [a, b, c] {
-            assert!(m.normals[v].abs_diff_eq(f, 1e-6), "flat normal {} on face {f}", m.normals[v]);
+            assert!(
+                m.normals[v].abs_diff_eq(f, 1e-6),
+                "flat normal {} on face {f}",
+                m.normals[v]
+            );
         }
         assert!(f.dot(m.positions[a]) > 0.0, "outward");
     }
@@ -70,9 +100,17 @@ fn missing_normals_are_generated_with_hard_edges() {
 /// 4×4 grey (a height map) and 4×4 bluish (a normal map) images.
 fn textures(dir: &Path) {
     std::fs::create_dir_all(dir.join("textures")).unwrap();
-    std::fs::write(dir.join("textures/albedo.png"), png(1, 1, &[255, 0, 0, 255])).unwrap();
+    std::fs::write(
+        dir.join("textures/albedo.png"),
+        png(1, 1, &[255, 0, 0, 255]),
+    )
+    .unwrap();
     std::fs::write(dir.join("textures/height.png"), png(4, 4, &[120; 64])).unwrap();
-    std::fs::write(dir.join("textures/normal.png"), png(4, 4, &[128, 128, 255, 255].repeat(16))).unwrap();
+    std::fs::write(
+        dir.join("textures/normal.png"),
+        png(4, 4, &[128, 128, 255, 255].repeat(16)),
+    )
+    .unwrap();
     std::fs::write(dir.join("textures/alpha.png"), png(1, 1, &[0; 4])).unwrap();
 }
 
@@ -111,7 +149,10 @@ fn mtl_colours_and_every_map() {
     assert_eq!(normal.strength, 0.7);
     assert_eq!(normal.texture.color_space, ColorSpace::Linear);
     let height = brick.height_map.as_ref().expect("disp");
-    assert_eq!((height.kind, height.channel, height.scale), (HeightKind::Height, Channel::A, 0.05));
+    assert_eq!(
+        (height.kind, height.channel, height.scale),
+        (HeightKind::Height, Channel::A, 0.05)
+    );
     // -s 2 3 on map_Kd; the normal map has none and takes precedence: identity.
     assert_eq!(brick.uv_transform, Mat3::IDENTITY);
 
@@ -123,24 +164,43 @@ fn mtl_colours_and_every_map() {
     assert!(bumpy.normal_map.is_none());
 
     let blender = mat(2);
-    let n = blender.normal_map.as_ref().expect("a bluish map_Bump is a normal map");
+    let n = blender
+        .normal_map
+        .as_ref()
+        .expect("a bluish map_Bump is a normal map");
     assert_eq!(n.strength, 0.5);
     assert!(blender.height_map.is_none());
 
     assert_eq!(*mat(3), relief_core::Material::default());
     let all = scene.warnings.join("\n");
     assert!(all.contains("transparency (d/Tr) ignored"), "{all}");
-    assert!(all.contains("map_d ../textures/alpha.png: map not supported"), "{all}");
-    assert!(all.contains("map_Bump ../textures/normal.png: looks like a tangent-space normal map"), "{all}");
-    assert!(all.contains("line 20: usemtl nothing: no such material"), "{all}");
-    assert!(all.contains("albedo and normal maps have different -o/-s"), "{all}");
+    assert!(
+        all.contains("map_d ../textures/alpha.png: map not supported"),
+        "{all}"
+    );
+    assert!(
+        all.contains("map_Bump ../textures/normal.png: looks like a tangent-space normal map"),
+        "{all}"
+    );
+    assert!(
+        all.contains("line 20: usemtl nothing: no such material"),
+        "{all}"
+    );
+    assert!(
+        all.contains("albedo and normal maps have different -o/-s"),
+        "{all}"
+    );
 }
 
 #[test]
 fn map_options_set_the_uv_transform() {
     let dir = tempdir();
     textures(dir.path());
-    write(dir.path(), "t.mtl", "newmtl t\nmap_Kd -o 0.5 0.25 -s 2 4 textures/albedo.png\n");
+    write(
+        dir.path(),
+        "t.mtl",
+        "newmtl t\nmap_Kd -o 0.5 0.25 -s 2 4 textures/albedo.png\n",
+    );
     let obj = format!("mtllib t.mtl\n{QUAD}usemtl t\nf 1/1 2/2 3/3 4/4\n");
     let m = &load(&write(dir.path(), "t.obj", &obj)).objects[0].material;
     let p = m.uv_transform.transform_point2(Vec2::new(1.0, 1.0));
@@ -157,7 +217,14 @@ fn missing_uvs_with_a_normal_map_warn_and_drop_the_maps() {
     let o = &scene.objects[0];
     assert!(o.mesh.uvs.iter().all(|uv| *uv == Vec2::ZERO));
     assert!(o.material.normal_map.is_none());
-    assert!(scene.warnings.iter().any(|w| w.contains("object 0 (unnamed_object) has no texture coordinates")), "{:?}", scene.warnings);
+    assert!(
+        scene
+            .warnings
+            .iter()
+            .any(|w| w.contains("object 0 (unnamed_object) has no texture coordinates")),
+        "{:?}",
+        scene.warnings
+    );
 }
 
 #[test]
@@ -165,7 +232,12 @@ fn missing_library_is_a_warning_but_a_missing_texture_an_error() {
     let dir = tempdir();
     let obj = format!("mtllib none.mtl\n{QUAD}f 1 2 3\n");
     let scene = load(&write(dir.path(), "a.obj", &obj));
-    assert!(scene.warnings.iter().any(|w| w.contains("material library none.mtl not found")));
+    assert!(
+        scene
+            .warnings
+            .iter()
+            .any(|w| w.contains("material library none.mtl not found"))
+    );
 
     write(dir.path(), "b.mtl", "newmtl b\nmap_Kd gone.png\n");
     let obj = format!("mtllib b.mtl\n{QUAD}usemtl b\nf 1/1 2/2 3/3\n");
@@ -175,29 +247,54 @@ fn missing_library_is_a_warning_but_a_missing_texture_an_error() {
     write(dir.path(), "c.mtl", "newmtl c\nmap_Kd ../../etc/passwd\n");
     let obj = format!("mtllib c.mtl\n{QUAD}usemtl c\nf 1/1 2/2 3/3\n");
     let e = load_err(&write(dir.path(), "c.obj", &obj)).to_string();
-    assert!(e.contains("../../etc/passwd is outside the asset folder"), "{e}");
+    assert!(
+        e.contains("../../etc/passwd is outside the asset folder"),
+        "{e}"
+    );
 }
 
 #[test]
 fn bad_obj_files_name_the_line() {
     let dir = tempdir();
     let cases = [
-        ("v 0 0 0\nv 1 0 0\nf 1 2 3\n", "line 3: position index 3 is out of range (2 defined)"),
-        ("v 0 0 0\nf 1 -5 1\n", "line 2: position index -5 is out of range (1 defined so far)"),
-        ("v 0 0 0\nf 1/x 1 1\n", "line 2: face vertex '1/x': 'x' is not an index"),
+        (
+            "v 0 0 0\nv 1 0 0\nf 1 2 3\n",
+            "line 3: position index 3 is out of range (2 defined)",
+        ),
+        (
+            "v 0 0 0\nf 1 -5 1\n",
+            "line 2: position index -5 is out of range (1 defined so far)",
+        ),
+        (
+            "v 0 0 0\nf 1/x 1 1\n",
+            "line 2: face vertex '1/x': 'x' is not an index",
+        ),
         ("v 0 0 0\nv 0 0\nf 1 1 1\n", "line 2: invalid OBJ"),
-        ("v 0 nan 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n", "object 0 (unnamed_object): position of vertex 0 is not finite"),
+        (
+            "v 0 nan 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n",
+            "object 0 (unnamed_object): position of vertex 0 is not finite",
+        ),
         ("# nothing\n", "no faces"),
     ];
     for (i, (text, want)) in cases.iter().enumerate() {
         let path = write(dir.path(), &format!("bad{i}.obj"), text);
         let e = load_err(&path).to_string();
-        assert!(e.starts_with(&path.display().to_string()) && e.contains(want), "case {i}: {e}");
+        assert!(
+            e.starts_with(&path.display().to_string()) && e.contains(want),
+            "case {i}: {e}"
+        );
     }
     write(dir.path(), "bad.mtl", "newmtl x\nNs many\n");
-    let path = write(dir.path(), "badmtl.obj", &format!("mtllib bad.mtl\n{QUAD}f 1 2 3\n"));
+    let path = write(
+        dir.path(),
+        "badmtl.obj",
+        &format!("mtllib bad.mtl\n{QUAD}f 1 2 3\n"),
+    );
     let e = load_err(&path).to_string();
-    assert!(e.contains("bad.mtl: line 2: Ns: 'many' is not a number"), "{e}");
+    assert!(
+        e.contains("bad.mtl: line 2: Ns: 'many' is not a number"),
+        "{e}"
+    );
 }
 
 #[test]

@@ -25,7 +25,10 @@ fn scene_err(path: &Path) -> String {
     let e = load_scene_file(path, &LoadOptions::default()).expect_err("must not load");
     let s = e.to_string();
     assert!(!s.contains('\n'), "one line: {s}");
-    assert!(s.starts_with(&path.display().to_string()), "names the file: {s}");
+    assert!(
+        s.starts_with(&path.display().to_string()),
+        "names the file: {s}"
+    );
     s
 }
 
@@ -47,9 +50,21 @@ fn the_showcase_example_loads() {
 fn a_full_scene_parses_to_the_expected_values() {
     let dir = tempdir();
     std::fs::create_dir_all(dir.path().join("tex")).unwrap();
-    std::fs::write(dir.path().join("tex/albedo.png"), png(1, 1, &[255, 128, 0, 255])).unwrap();
-    std::fs::write(dir.path().join("tex/normal.png"), png(1, 1, &[128, 128, 255, 255])).unwrap();
-    std::fs::write(dir.path().join("tex/depth.png"), png(1, 1, &[40, 40, 40, 255])).unwrap();
+    std::fs::write(
+        dir.path().join("tex/albedo.png"),
+        png(1, 1, &[255, 128, 0, 255]),
+    )
+    .unwrap();
+    std::fs::write(
+        dir.path().join("tex/normal.png"),
+        png(1, 1, &[128, 128, 255, 255]),
+    )
+    .unwrap();
+    std::fs::write(
+        dir.path().join("tex/depth.png"),
+        png(1, 1, &[40, 40, 40, 255]),
+    )
+    .unwrap();
     let text = r#"
 [camera]
 position = [1, 2, 3]
@@ -114,44 +129,104 @@ segments = 8
 sides = 6
 material = { albedo = [0.5, 0.5, 0.5] }
 "#;
-    let scene = load_scene_file(&write(dir.path(), "full.toml", text), &LoadOptions::default())
-        .unwrap_or_else(|e| panic!("{e}"));
+    let scene = load_scene_file(
+        &write(dir.path(), "full.toml", text),
+        &LoadOptions::default(),
+    )
+    .unwrap_or_else(|e| panic!("{e}"));
     let c = &scene.camera;
-    assert_eq!((c.position, c.target, c.up), (Vec3::new(1.0, 2.0, 3.0), Vec3::Y, Vec3::Y));
-    assert_eq!(c.projection, Projection::Orthographic { height: 5.0, near: 0.5, far: 20.0 });
+    assert_eq!(
+        (c.position, c.target, c.up),
+        (Vec3::new(1.0, 2.0, 3.0), Vec3::Y, Vec3::Y)
+    );
+    assert_eq!(
+        c.projection,
+        Projection::Orthographic {
+            height: 5.0,
+            near: 0.5,
+            far: 20.0
+        }
+    );
     let s = &scene.settings;
-    assert_eq!((s.size, s.msaa, s.output), (UVec2::new(640, 480), 1, OutputEncoding::Linear));
+    assert_eq!(
+        (s.size, s.msaa, s.output),
+        (UVec2::new(640, 480), 1, OutputEncoding::Linear)
+    );
     assert_eq!(s.clear_color, Vec4::new(0.1, 0.2, 0.3, 0.5));
     assert_eq!(s.lighting_override, Some(LightingModel::Phong));
 
-    let LightKind::Point { position, attenuation } = scene.lights[0].kind else { panic!() };
+    let LightKind::Point {
+        position,
+        attenuation,
+    } = scene.lights[0].kind
+    else {
+        panic!()
+    };
     assert_eq!(position, Vec3::new(0.0, 4.0, 0.0));
-    assert_eq!(attenuation, Attenuation { constant: 1.0, linear: 0.09, quadratic: 0.032 });
+    assert_eq!(
+        attenuation,
+        Attenuation {
+            constant: 1.0,
+            linear: 0.09,
+            quadratic: 0.032
+        }
+    );
     assert_eq!(scene.lights[0].color, Vec3::new(2.0, 1.0, 0.5));
-    let LightKind::Spot { direction, inner, outer, .. } = scene.lights[1].kind else { panic!() };
+    let LightKind::Spot {
+        direction,
+        inner,
+        outer,
+        ..
+    } = scene.lights[1].kind
+    else {
+        panic!()
+    };
     assert_eq!(direction, Vec3::NEG_Y);
     assert!((inner - 10f32.to_radians()).abs() < 1e-6 && (outer - 15f32.to_radians()).abs() < 1e-6);
-    let LightKind::Directional { direction } = scene.lights[2].kind else { panic!() };
-    assert_eq!((direction, scene.lights[2].color), (Vec3::NEG_Y, Vec3::splat(0.5)));
+    let LightKind::Directional { direction } = scene.lights[2].kind else {
+        panic!()
+    };
+    assert_eq!(
+        (direction, scene.lights[2].color),
+        (Vec3::NEG_Y, Vec3::splat(0.5))
+    );
 
     let wall = &scene.objects[0];
     assert_eq!(wall.name, "wall");
     // quad corner (1, 0.5, 0) → scale (2, 0.5, 0) → +90° about X (y → z) (2, 0, 0.5) → +1 x.
     let corner = wall.transform.transform_point3(Vec3::new(1.0, 0.5, 0.0));
-    assert!(corner.abs_diff_eq(Vec3::new(3.0, 0.0, 0.5), 1e-6), "{corner}");
+    assert!(
+        corner.abs_diff_eq(Vec3::new(3.0, 0.0, 0.5), 1e-6),
+        "{corner}"
+    );
     let m = &wall.material;
     let albedo = m.albedo_map.as_ref().unwrap();
-    assert_eq!((albedo.color_space, albedo.v_origin), (ColorSpace::Srgb, VOrigin::Bottom));
+    assert_eq!(
+        (albedo.color_space, albedo.v_origin),
+        (ColorSpace::Srgb, VOrigin::Bottom)
+    );
     let n = m.normal_map.as_ref().unwrap();
-    assert_eq!((n.convention, n.encoding, n.strength), (NormalConvention::DirectX, NormalEncoding::Xy, 0.8));
+    assert_eq!(
+        (n.convention, n.encoding, n.strength),
+        (NormalConvention::DirectX, NormalEncoding::Xy, 0.8)
+    );
     assert_eq!(n.texture.color_space, ColorSpace::Linear);
     let h = m.height_map.as_ref().unwrap();
-    assert_eq!((h.kind, h.channel, h.scale, h.bias), (HeightKind::Depth, Channel::A, 0.1, -0.5));
+    assert_eq!(
+        (h.kind, h.channel, h.scale, h.bias),
+        (HeightKind::Depth, Channel::A, 0.1, -0.5)
+    );
     assert_eq!(h.texture.v_origin, VOrigin::Top);
     let p = &m.parallax;
-    assert_eq!((p.method, p.min_layers, p.max_layers, p.refine_steps), (ParallaxMethod::Relief, 4.0, 16.0, 3));
+    assert_eq!(
+        (p.method, p.min_layers, p.max_layers, p.refine_steps),
+        (ParallaxMethod::Relief, 4.0, 16.0, 3)
+    );
     assert!(p.shadows && p.depth_offset && p.edge == EdgeMode::Clamp);
-    assert_eq!((m.lighting, m.shininess, m.specular_strength, m.ambient), (LightingModel::Phong, 64.0, 0.3, 0.1));
+    assert_eq!(
+        (m.lighting, m.shininess, m.specular_strength, m.ambient),
+        (LightingModel::Phong, 64.0, 0.3, 0.1)
+    );
     assert!(m.double_sided);
     // uv = T(0.5, 0) · R(90°) · S(2): (1, 0) → (2, 0) → (0, 2) → (0.5, 2).
     let uv = m.uv_transform.transform_point2(Vec2::X);
@@ -168,12 +243,30 @@ material = { albedo = [0.5, 0.5, 0.5] }
 fn unknown_keys_are_errors_naming_the_key_and_line() {
     let dir = tempdir();
     let cases = [
-        ("[camera]\nposition = [0, 0, 1]\nfov = 45\n", "line 3, column 1: unknown field `fov`"),
-        ("[[objects]]\nprimitive = \"cube\"\nmaterial = { albedo = [1, 1, 1], shinyness = 3 }\n", "unknown field `shinyness`"),
-        ("[[lights]]\nkind = \"point\"\nposition = [0, 0, 0]\ncolour = [1, 1, 1]\n", "unknown field `colour`"),
-        ("[render]\nsize = [1, 1]\nvsync = true\n", "unknown field `vsync`"),
-        ("[materials.a]\nnormal_map = { file = \"n.png\", flip_green = true }\n", "unknown field `flip_green`"),
-        ("[[objects]]\nprimitive = \"cone\"\n", "unknown variant `cone`"),
+        (
+            "[camera]\nposition = [0, 0, 1]\nfov = 45\n",
+            "line 3, column 1: unknown field `fov`",
+        ),
+        (
+            "[[objects]]\nprimitive = \"cube\"\nmaterial = { albedo = [1, 1, 1], shinyness = 3 }\n",
+            "unknown field `shinyness`",
+        ),
+        (
+            "[[lights]]\nkind = \"point\"\nposition = [0, 0, 0]\ncolour = [1, 1, 1]\n",
+            "unknown field `colour`",
+        ),
+        (
+            "[render]\nsize = [1, 1]\nvsync = true\n",
+            "unknown field `vsync`",
+        ),
+        (
+            "[materials.a]\nnormal_map = { file = \"n.png\", flip_green = true }\n",
+            "unknown field `flip_green`",
+        ),
+        (
+            "[[objects]]\nprimitive = \"cone\"\n",
+            "unknown variant `cone`",
+        ),
         ("title = \"x\"\n", "line 1, column 1: unknown field `title`"),
     ];
     for (i, (text, want)) in cases.iter().enumerate() {
@@ -186,18 +279,50 @@ fn unknown_keys_are_errors_naming_the_key_and_line() {
 fn bad_values_are_errors_naming_the_element() {
     let dir = tempdir();
     let cases = [
-        ("[[objects]]\nprimitive = \"cube\"\nradius = 2\n", "object 0: radius does not apply to a cube (it takes size)"),
-        ("[[objects]]\nname = \"x\"\nprimitive = \"sphere\"\nmaterial = \"nope\"\n", "object 0 (x): unknown material 'nope'"),
-        ("[[objects]]\nscale = 2\n", "object 0: needs a primitive or a model"),
-        ("[[objects]]\nprimitive = \"sphere\"\nsegments = 100000\n", "segments must be within 3..=2048"),
-        ("[[lights]]\nkind = \"spot\"\nposition = [0, 1, 0]\ndirection = [0, -1, 0]\ninner_deg = 30\nouter_deg = 20\n", "light 0: cone angles"),
-        ("[camera]\nposition = [0, 0, 0]\n", "camera: position and target coincide"),
-        ("[render]\nmsaa = 3\n", "MSAA sample count 3 is not supported"),
-        ("[materials.m]\nparallax = { method = \"steep\" }\n", "material m: a parallax method needs a height_map"),
-        ("[materials.m]\nalbedo_map = { procedural = { kind = \"bricks\", size = 512, seed = 1 } }\n",
-            "not supported yet: material m: procedural maps (kind \"bricks\")"),
-        ("[materials.m]\nalbedo_map = \"../outside.png\"\n", "../outside.png is outside the asset folder"),
-        ("[materials.m]\nalbedo_map = \"missing.png\"\n", "missing texture missing.png"),
+        (
+            "[[objects]]\nprimitive = \"cube\"\nradius = 2\n",
+            "object 0: radius does not apply to a cube (it takes size)",
+        ),
+        (
+            "[[objects]]\nname = \"x\"\nprimitive = \"sphere\"\nmaterial = \"nope\"\n",
+            "object 0 (x): unknown material 'nope'",
+        ),
+        (
+            "[[objects]]\nscale = 2\n",
+            "object 0: needs a primitive or a model",
+        ),
+        (
+            "[[objects]]\nprimitive = \"sphere\"\nsegments = 100000\n",
+            "segments must be within 3..=2048",
+        ),
+        (
+            "[[lights]]\nkind = \"spot\"\nposition = [0, 1, 0]\ndirection = [0, -1, 0]\ninner_deg = 30\nouter_deg = 20\n",
+            "light 0: cone angles",
+        ),
+        (
+            "[camera]\nposition = [0, 0, 0]\n",
+            "camera: position and target coincide",
+        ),
+        (
+            "[render]\nmsaa = 3\n",
+            "MSAA sample count 3 is not supported",
+        ),
+        (
+            "[materials.m]\nparallax = { method = \"steep\" }\n",
+            "material m: a parallax method needs a height_map",
+        ),
+        (
+            "[materials.m]\nalbedo_map = { procedural = { kind = \"bricks\", size = 512, seed = 1 } }\n",
+            "not supported yet: material m: procedural maps (kind \"bricks\")",
+        ),
+        (
+            "[materials.m]\nalbedo_map = \"../outside.png\"\n",
+            "../outside.png is outside the asset folder",
+        ),
+        (
+            "[materials.m]\nalbedo_map = \"missing.png\"\n",
+            "missing texture missing.png",
+        ),
     ];
     for (i, (text, want)) in cases.iter().enumerate() {
         let m = scene_err(&write(dir.path(), &format!("b{i}.toml"), text));
@@ -210,16 +335,25 @@ fn relative_paths_resolve_from_the_scene_folder_and_models_come_along() {
     let dir = tempdir();
     let scenes = dir.path().join("scenes");
     std::fs::create_dir_all(scenes.join("models/tex")).unwrap();
-    std::fs::write(scenes.join("models/tex/n.png"), png(1, 1, &[128, 128, 255, 255])).unwrap();
+    std::fs::write(
+        scenes.join("models/tex/n.png"),
+        png(1, 1, &[128, 128, 255, 255]),
+    )
+    .unwrap();
     // A model with a light, a camera and a normal-mapped quad whose texture sits beside it.
     let mut g = Gltf::new();
     g.extension_used("KHR_lights_punctual");
     g.json["extensions"] = json!({ "KHR_lights_punctual": { "lights": [{ "type": "point" }] } });
-    g.json["cameras"] = json!([{ "type": "perspective", "perspective": { "yfov": 0.5, "znear": 0.1 } }]);
+    g.json["cameras"] =
+        json!([{ "type": "perspective", "perspective": { "yfov": 0.5, "znear": 0.1 } }]);
     let img = g.image_uri("tex/n.png");
     let tex = g.texture(img);
     let mat = g.material(json!({ "normalTexture": { "index": tex } }));
-    let p = Prim { material: Some(mat), ..Prim::quad() }.write(&mut g);
+    let p = Prim {
+        material: Some(mat),
+        ..Prim::quad()
+    }
+    .write(&mut g);
     let m = g.mesh(vec![p]);
     g.node(json!({ "mesh": m, "name": "q" }), true);
     g.node(json!({ "translation": [0.0, 1.0, 0.0], "extensions": { "KHR_lights_punctual": { "light": 0 } } }), true);
@@ -233,21 +367,55 @@ fn relative_paths_resolve_from_the_scene_folder_and_models_come_along() {
     let path = write(&scenes, "s.toml", text);
     let scene = load_scene_file(&path, &LoadOptions::default()).unwrap_or_else(|e| panic!("{e}"));
     assert_eq!(scene.objects[0].name, "models/thing.glb/q");
-    assert_eq!(scene.objects[0].transform.w_axis.truncate(), Vec3::new(10.0, 0.0, 0.0));
-    assert!(scene.objects[0].material.normal_map.as_ref().unwrap().texture.name.contains("n.png"));
-    assert!(scene.objects[1].material.albedo_map.as_ref().unwrap().name.ends_with("a.png"));
-    assert!(scene.objects[1].transform.determinant() > 0.0, "mirrored primitives are unmirrored too");
+    assert_eq!(
+        scene.objects[0].transform.w_axis.truncate(),
+        Vec3::new(10.0, 0.0, 0.0)
+    );
+    assert!(
+        scene.objects[0]
+            .material
+            .normal_map
+            .as_ref()
+            .unwrap()
+            .texture
+            .name
+            .contains("n.png")
+    );
+    assert!(
+        scene.objects[1]
+            .material
+            .albedo_map
+            .as_ref()
+            .unwrap()
+            .name
+            .ends_with("a.png")
+    );
+    assert!(
+        scene.objects[1].transform.determinant() > 0.0,
+        "mirrored primitives are unmirrored too"
+    );
     assert_eq!(scene.lights[0].position(), Some(Vec3::new(10.0, 1.0, 0.0)));
-    assert_eq!(scene.camera.position, Vec3::new(10.0, 0.0, 4.0), "the model's camera, moved with it");
+    assert_eq!(
+        scene.camera.position,
+        Vec3::new(10.0, 0.0, 4.0),
+        "the model's camera, moved with it"
+    );
 
     // `open` takes scene files and models alike.
-    assert_eq!(open(&path, &LoadOptions::default()).unwrap().objects.len(), 2);
+    assert_eq!(
+        open(&path, &LoadOptions::default()).unwrap().objects.len(),
+        2
+    );
     let model = open(&scenes.join("models/thing.glb"), &LoadOptions::default()).unwrap();
     assert_eq!(model.camera.position, Vec3::new(0.0, 0.0, 4.0));
 
     // The scene's folder bounds the model's references too: a scene in models/ may not
     // reach back up to scenes/.
-    let inner = write(&scenes.join("models"), "inner.toml", "[materials.m]\nalbedo_map = \"../s.toml\"\n");
+    let inner = write(
+        &scenes.join("models"),
+        "inner.toml",
+        "[materials.m]\nalbedo_map = \"../s.toml\"\n",
+    );
     assert!(matches!(
         load_scene_file(&inner, &LoadOptions::default()),
         Err(LoadError::OutsideAssetFolder { .. })
@@ -263,11 +431,19 @@ fn a_model_without_lights_or_camera_is_framed_and_lit() {
     g.node(json!({ "mesh": m, "translation": [5.0, 0.0, 0.0] }), true);
     let scene = open(&g.write_glb(dir.path(), "plain"), &LoadOptions::default()).unwrap();
     assert_eq!(scene.lights.len(), 1);
-    assert!(scene.camera.target.abs_diff_eq(Vec3::new(5.0, 0.0, 0.0), 1e-5));
+    assert!(
+        scene
+            .camera
+            .target
+            .abs_diff_eq(Vec3::new(5.0, 0.0, 0.0), 1e-5)
+    );
     let vp = scene.camera.view_projection(1.0);
     for corner in [Vec3::new(4.5, -0.5, 0.0), Vec3::new(5.5, 0.5, 0.0)] {
         let c = vp * corner.extend(1.0);
         let ndc = c.truncate() / c.w;
-        assert!(ndc.x.abs() < 1.0 && ndc.y.abs() < 1.0 && (0.0..1.0).contains(&ndc.z), "{ndc} off screen");
+        assert!(
+            ndc.x.abs() < 1.0 && ndc.y.abs() < 1.0 && (0.0..1.0).contains(&ndc.z),
+            "{ndc} off screen"
+        );
     }
 }
