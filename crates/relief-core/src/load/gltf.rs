@@ -28,17 +28,16 @@ use std::collections::HashMap;
 use std::path::Path;
 use std::sync::Arc;
 
-use glam::{Mat4, Quat, Vec2, Vec3, Vec4};
+use glam::{Mat4, Vec2, Vec3, Vec4};
 use gltf::mesh::Mode;
 
 use super::gltf_data::{read_floats, read_indices, read_uri, split_glb};
 use super::gltf_material::{GltfMaterial, convert_material, used_images};
+use super::gltf_nodes::{node_camera, node_light, scene_nodes};
 use super::images::Decoded;
 use super::normals::generate_normals;
 use super::paths::AssetRoot;
 use super::{LoadError, LoadOptions, LoadedScene, Warnings, bake_mirror, read_file};
-use crate::camera::{Camera, Projection};
-use crate::light::{Attenuation, Light};
 use crate::mesh::Mesh;
 use crate::scene::Object;
 use crate::texture::{ColorSpace, Texture};
@@ -50,9 +49,6 @@ const SUPPORTED_REQUIRED: &[&str] = &[
     "KHR_materials_emissive_strength",
     "KHR_mesh_quantization",
 ];
-
-/// glTF lights assume a Lambert BRDF of `albedo / π`; relief's diffuse has no `1/π`.
-const LIGHT_SCALE: f32 = std::f32::consts::FRAC_1_PI;
 
 /// Shared state of one glTF load.
 pub(crate) struct Ctx<'a> {
@@ -251,118 +247,6 @@ fn warn_ignored_features(ctx: &mut Ctx) {
         ctx.warnings.push(format!(
             "{file}: skins are ignored (meshes are shown unskinned)"
         ));
-    }
-}
-
-/// Every node of the shown scene with its world matrix, parents before children. Checks the
-/// hierarchy first: a node may have one parent and no cycle, so the walk always ends.
-fn scene_nodes<'d>(ctx: &mut Ctx<'d>) -> Result<Vec<(gltf::Node<'d>, Mat4)>, LoadError> {
-    let doc = ctx.doc;
-    let n = doc.nodes().len();
-    let mut parent: Vec<Option<usize>> = vec![None; n];
-    for node in doc.nodes() {
-        for child in node.children() {
-            let c = child.index();
-            if let Some(p) = parent[c] {
-                let message = if p == node.index() {
-                    "is listed twice as a child of the same node".to_owned()
-                } else {
-                    format!("has two parents (nodes {p} and {})", node.index())
-                };
-                return Err(ctx.invalid(format!("node {c}"), message));
-            }
-            parent[c] = Some(node.index());
-        }
-    }
-    // Walk up from every node; meeting a node of the current walk again is a cycle.
-    let mut state = vec![0u8; n];
-    for start in 0..n {
-        let mut walk = Vec::new();
-        let mut cur = Some(start);
-        while let Some(c) = cur {
-            match state[c] {
-                2 => break,
-                1 => {
-                    return Err(ctx.invalid(
-                        format!("node {c}"),
-                        "is part of a cycle in the node hierarchy",
-                    ));
-                }
-                _ => {}
-            }
-            state[c] = 1;
-            walk.push(c);
-            cur = parent[c];
-        }
-        walk.into_iter().for_each(|w| state[w] = 2);
-    }
-
-    let roots: Vec<gltf::Node> = match doc.default_scene().or_else(|| doc.scenes().next()) {
-        Some(scene) => {
-            let mut roots: Vec<gltf::Node> = Vec::new();
-            for node in scene.nodes() {
-                if let Some(p) = parent[node.index()] {
-                    ctx.warnings.push(format!(
-                        "{}: scene {}: root node {} is also a child of node {p}; shown once, under its parent",
-                        ctx.file,
-                        scene.index(),
-                        node.index()
-                    ));
-                } else if !roots.iter().any(|r| r.index() == node.index()) {
-                    roots.push(node);
-                }
-            }
-            roots
-        }
-        None => {
-            if n > 0 {
-                ctx.warnings.push(format!(
-                    "{}: no scene defined; showing every root node",
-                    ctx.file
-                ));
-            }
-            doc.nodes()
-                .filter(|node| parent[node.index()].is_none())
-                .collect()
-        }
-    };
-
-    let mut out = Vec::new();
-    let mut stack: Vec<(gltf::Node, Mat4)> = roots
-        .into_iter()
-        .rev()
-        .map(|r| (r, Mat4::IDENTITY))
-        .collect();
-    while let Some((node, parent_world)) = stack.pop() {
-        let local = local_matrix(&node);
-        if !local.is_finite() {
-            return Err(ctx.invalid(format!("node {}", node.index()), "transform is not finite"));
-        }
-        let world = parent_world * local;
-        let children: Vec<gltf::Node> = node.children().collect();
-        stack.extend(children.into_iter().rev().map(|c| (c, world)));
-        out.push((node, world));
-    }
-    Ok(out)
-}
-
-fn local_matrix(node: &gltf::Node) -> Mat4 {
-    match node.transform() {
-        gltf::scene::Transform::Matrix { matrix } => Mat4::from_cols_array_2d(&matrix),
-        gltf::scene::Transform::Decomposed {
-            translation,
-            rotation,
-            scale,
-        } => {
-            let q = Quat::from_array(rotation);
-            // A zero quaternion cannot be normalised: leave it NaN so it is reported.
-            let q = if q.length_squared() > 0.0 {
-                q.normalize()
-            } else {
-                Quat::from_array([f32::NAN; 4])
-            };
-            Mat4::from_scale_rotation_translation(scale.into(), q, translation.into())
-        }
     }
 }
 
@@ -613,82 +497,4 @@ fn build_mesh(
         ));
     }
     Ok(mesh)
-}
-
-fn node_light(
-    ctx: &mut Ctx,
-    node: &gltf::Node,
-    light: &gltf::khr_lights_punctual::Light,
-    world: Mat4,
-    lights: &mut Vec<Light>,
-) {
-    use gltf::khr_lights_punctual::Kind;
-    let position = world.transform_point3(Vec3::ZERO);
-    let direction = world.transform_vector3(Vec3::NEG_Z).normalize_or_zero();
-    let color = Vec3::from(light.color()) * light.intensity() * LIGHT_SCALE;
-    if light.range().is_some() {
-        ctx.warnings.push(format!(
-            "{}: light {}: range is ignored (inverse-square falloff everywhere)",
-            ctx.file,
-            light.index()
-        ));
-    }
-    if !position.is_finite() || !color.is_finite() || direction == Vec3::ZERO {
-        ctx.warnings.push(format!(
-            "{}: node {}: light with a degenerate transform ignored",
-            ctx.file,
-            node.index()
-        ));
-        return;
-    }
-    let inverse_square = Attenuation {
-        constant: 0.0,
-        linear: 0.0,
-        quadratic: 1.0,
-    };
-    lights.push(match light.kind() {
-        Kind::Directional => Light::directional(direction, color),
-        Kind::Point => Light::point(position, color).with_attenuation(inverse_square),
-        Kind::Spot {
-            inner_cone_angle,
-            outer_cone_angle,
-        } => Light::spot(
-            position,
-            direction,
-            inner_cone_angle,
-            outer_cone_angle,
-            color,
-        )
-        .with_attenuation(inverse_square),
-    });
-}
-
-fn node_camera(camera: &gltf::Camera, world: Mat4) -> Option<Camera> {
-    let position = world.transform_point3(Vec3::ZERO);
-    let forward = world.transform_vector3(Vec3::NEG_Z).try_normalize()?;
-    let up = world.transform_vector3(Vec3::Y).try_normalize()?;
-    let projection = match camera.projection() {
-        gltf::camera::Projection::Perspective(p) => Projection::Perspective {
-            fov_y: p.yfov(),
-            near: p.znear(),
-            far: p.zfar().unwrap_or(1000.0_f32.max(p.znear() * 1000.0)),
-        },
-        gltf::camera::Projection::Orthographic(o) => Projection::Orthographic {
-            height: 2.0 * o.ymag().abs(),
-            near: o.znear(),
-            far: o.zfar(),
-        },
-    };
-    let ok = match projection {
-        Projection::Perspective { fov_y, near, far } => {
-            fov_y > 0.0 && fov_y < std::f32::consts::PI && near > 0.0 && far > near
-        }
-        Projection::Orthographic { height, near, far } => height > 0.0 && far > near,
-    };
-    (ok && position.is_finite()).then(|| Camera {
-        position,
-        target: position + forward,
-        up,
-        projection,
-    })
 }

@@ -18,12 +18,15 @@
 mod gltf;
 mod gltf_data;
 mod gltf_material;
+mod gltf_nodes;
 mod images;
 mod mtl;
 mod normals;
 mod obj;
+mod obj_check;
 mod paths;
 mod scene_file;
+mod scene_material;
 mod scene_schema;
 
 use std::path::Path;
@@ -36,7 +39,8 @@ use crate::light::Light;
 use crate::mesh::{Mesh, MeshError};
 use crate::scene::{Object, Scene};
 
-pub use scene_file::{MapSource, load_scene_file};
+pub use scene_file::load_scene_file;
+pub use scene_material::MapSource;
 
 /// Limits and permissions of a load.
 #[derive(Debug, Clone, PartialEq)]

@@ -1,9 +1,8 @@
 //! Wavefront OBJ with MTL materials.
 //!
 //! Faces are triangulated (quads and convex n-gons as fans) and given one index per vertex by
-//! `tobj`; negative (relative) indices and CRLF line ends are accepted. A pass over the face
-//! lines first checks every index, so that a bad one is an error naming its line (and never
-//! reaches `tobj`, whose index arithmetic overflows on some).
+//! `tobj`; negative (relative) indices and CRLF line ends are accepted. Every face index is
+//! checked first ([`super::obj_check`]), so that a bad one is an error naming its line.
 //!
 //! # MTL → relief
 //! * `Kd` → albedo, taken as linear: MTL has no colour space, and exporters (Blender among them)
@@ -33,6 +32,7 @@ use glam::{Mat3, Vec2, Vec3};
 use super::images::FileImages;
 use super::mtl::{self, MapKind, MapRef, MtlMaterial};
 use super::normals::generate_normals;
+use super::obj_check::check_faces;
 use super::paths::AssetRoot;
 use super::{LoadError, LoadOptions, LoadedScene, Warnings, read_file};
 use crate::material::{Channel, HeightKind, HeightMap, Material, NormalMap};
@@ -225,90 +225,6 @@ fn load_library(
     Ok((Library { path, materials }, warnings))
 }
 
-/// Checks every face index against the vertices defined (relative indices against those
-/// defined so far), and lists the `usemtl` statements with their lines.
-fn check_faces(text: &str, file: &str) -> Result<Vec<(usize, String)>, LoadError> {
-    let mut counts = [0usize; 3];
-    // Highest absolute index of each kind, and its line: checked once the totals are known.
-    let mut highest = [(0usize, 0usize); 3];
-    let mut usemtl = Vec::new();
-    let names = ["position", "texture coordinate", "normal"];
-    let err = |line: usize, message: String| LoadError::Invalid {
-        file: file.to_owned(),
-        element: format!("line {line}"),
-        message,
-    };
-    for (i, raw) in text.lines().enumerate() {
-        let line = i + 1;
-        let mut words = raw.split_whitespace();
-        match words.next() {
-            Some("v") => counts[0] += 1,
-            Some("vt") => counts[1] += 1,
-            Some("vn") => counts[2] += 1,
-            Some("usemtl") => usemtl.push((line, raw.trim_start()[6..].trim().to_owned())),
-            Some("f") => {
-                let mut corners = 0;
-                for corner in words {
-                    corners += 1;
-                    for (k, part) in corner.split('/').enumerate() {
-                        if k > 2 {
-                            return Err(err(
-                                line,
-                                format!("face vertex '{corner}' has more than 3 parts"),
-                            ));
-                        }
-                        if part.is_empty() {
-                            if k == 0 {
-                                return Err(err(
-                                    line,
-                                    format!("face vertex '{corner}' has no position"),
-                                ));
-                            }
-                            continue;
-                        }
-                        let v: i64 = part.parse().map_err(|_| {
-                            err(
-                                line,
-                                format!("face vertex '{corner}': '{part}' is not an index"),
-                            )
-                        })?;
-                        let n = counts[k] as i64;
-                        if v == 0 || (v < 0 && v.unsigned_abs() > n as u64) {
-                            return Err(err(
-                                line,
-                                format!(
-                                    "{} index {v} is out of range ({n} defined so far)",
-                                    names[k]
-                                ),
-                            ));
-                        }
-                        if v > 0 && v as usize > highest[k].0 {
-                            highest[k] = (v as usize, line);
-                        }
-                    }
-                }
-                if corners < 3 {
-                    return Err(err(line, format!("face with {corners} vertices")));
-                }
-            }
-            _ => {}
-        }
-    }
-    for k in 0..3 {
-        let (v, line) = highest[k];
-        if v > counts[k] {
-            return Err(err(
-                line,
-                format!(
-                    "{} index {v} is out of range ({} defined)",
-                    names[k], counts[k]
-                ),
-            ));
-        }
-    }
-    Ok(usemtl)
-}
-
 /// The first `v`/`vt`/`vn` line tobj would reject, to give its error a line number.
 fn first_bad_vertex_line(text: &str) -> Option<usize> {
     text.lines().enumerate().find_map(|(i, raw)| {
@@ -467,44 +383,4 @@ fn height_map(images: &mut FileImages, path: &Path, map: &MapRef, scale: f32) ->
         scale,
         bias: 0.0,
     })
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn face_indices_are_checked_with_their_line() {
-        let ok = "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\nf -3 -2 -1\n";
-        assert!(check_faces(ok, "a.obj").is_ok());
-        let e = check_faces("v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 4\n", "a.obj").unwrap_err();
-        assert_eq!(
-            e.to_string(),
-            "a.obj: line 4: position index 4 is out of range (3 defined)"
-        );
-        let e = check_faces("v 0 0 0\nf -2 1 1\nv 1 0 0\n", "a.obj").unwrap_err();
-        assert_eq!(
-            e.to_string(),
-            "a.obj: line 2: position index -2 is out of range (1 defined so far)"
-        );
-        let e = check_faces("v 0 0 0\nf 1/1 1 1\n", "a.obj").unwrap_err();
-        assert!(
-            e.to_string()
-                .contains("texture coordinate index 1 is out of range"),
-            "{e}"
-        );
-        let e = check_faces("v 0 0 0\nf 0 1 1\n", "a.obj").unwrap_err();
-        assert!(
-            e.to_string().starts_with("a.obj: line 2: position index 0"),
-            "{e}"
-        );
-        let e = check_faces("v 0 0 0\nf 1 1 -9223372036854775808\n", "a.obj").unwrap_err();
-        assert!(
-            e.to_string()
-                .contains("position index -9223372036854775808 is out of range"),
-            "{e}"
-        );
-        let e = check_faces("v 0 0 0\nf 1 1\n", "a.obj").unwrap_err();
-        assert!(e.to_string().contains("face with 2 vertices"), "{e}");
-    }
 }

@@ -1,0 +1,258 @@
+//! Materials of scene files: colours, maps (files or procedural), parallax settings.
+
+use std::path::PathBuf;
+use std::sync::Arc;
+
+use glam::{Mat3, Vec2};
+
+use super::LoadError;
+use super::scene_file::{Ctx, finite, lighting, positive};
+use super::scene_schema::*;
+use crate::material::{
+    Channel, EdgeMode, HeightKind, HeightMap, Material, NormalConvention, NormalEncoding,
+    NormalMap, ParallaxMethod,
+};
+use crate::texture::{ColorSpace, Texture, VOrigin};
+
+/// Where a material map's texels come from.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub enum MapSource {
+    /// An image file (already resolved against the scene's folder).
+    File(PathBuf),
+    /// A generated map: `procedural = { kind = "bricks", size = 512, seed = 1 }`.
+    Procedural { kind: String, size: u32, seed: u64 },
+}
+
+/// Default depth of a height map, in UV units.
+const DEFAULT_HEIGHT_SCALE: f32 = 0.05;
+pub(crate) fn material(ctx: &mut Ctx, m: &MaterialSpec, el: &str) -> Result<Material, LoadError> {
+    let mut out = Material::default();
+    if let Some(a) = m.albedo {
+        out.albedo = finite(ctx, el, "albedo", a)?.into();
+    }
+    if let Some(s) = m.shininess {
+        out.shininess = positive(ctx, el, "shininess", s)?;
+    }
+    if let Some(s) = m.specular {
+        out.specular_strength = unit(ctx, el, "specular", s, f32::MAX)?;
+    }
+    if let Some(a) = m.ambient {
+        out.ambient = unit(ctx, el, "ambient", a, 1.0)?;
+    }
+    if let Some(l) = m.lighting {
+        out.lighting = lighting(l);
+    }
+    if let Some(d) = m.double_sided {
+        out.double_sided = d;
+    }
+    if let Some(uv) = &m.uv {
+        let scale = Vec2::from(finite(ctx, el, "uv.scale", uv.scale.unwrap_or([1.0, 1.0]))?);
+        let offset = Vec2::from(finite(
+            ctx,
+            el,
+            "uv.offset",
+            uv.offset.unwrap_or([0.0, 0.0]),
+        )?);
+        let [angle] = finite(ctx, el, "uv.rotate_deg", [uv.rotate_deg.unwrap_or(0.0)])?;
+        out.uv_transform = Mat3::from_translation(offset)
+            * Mat3::from_angle(angle.to_radians())
+            * Mat3::from_scale(scale);
+    }
+    if let Some(spec) = &m.albedo_map {
+        let (source, s) = map_source(ctx, el, "albedo_map", spec)?;
+        let cs = match s.color_space {
+            Some(ColorSpaceSpec::Linear) => ColorSpace::Linear,
+            _ => ColorSpace::Srgb,
+        };
+        out.albedo_map = Some(texture(ctx, el, &source, cs, s.v_origin)?);
+    }
+    if let Some(spec) = &m.normal_map {
+        let (source, s) = map_source(ctx, el, "normal_map", spec)?;
+        let mut n = NormalMap::new(texture(ctx, el, &source, ColorSpace::Linear, s.v_origin)?);
+        if let Some(strength) = s.strength {
+            n.strength = finite(ctx, el, "normal_map.strength", [strength])?[0];
+        }
+        n.convention = match s.convention {
+            Some(ConventionSpec::Directx) => NormalConvention::DirectX,
+            _ => NormalConvention::OpenGl,
+        };
+        n.encoding = match s.encoding {
+            Some(EncodingSpec::Xy) => NormalEncoding::Xy,
+            _ => NormalEncoding::Xyz,
+        };
+        out.normal_map = Some(n);
+    }
+    if let Some(spec) = &m.height_map {
+        let (source, s) = map_source(ctx, el, "height_map", spec)?;
+        out.height_map = Some(HeightMap {
+            texture: texture(ctx, el, &source, ColorSpace::Linear, s.v_origin)?,
+            kind: match s.kind {
+                Some(HeightKindSpec::Depth) => HeightKind::Depth,
+                _ => HeightKind::Height,
+            },
+            channel: match s.channel {
+                Some(ChannelSpec::A) => Channel::A,
+                _ => Channel::R,
+            },
+            scale: finite(
+                ctx,
+                el,
+                "height_map.scale",
+                [s.scale.unwrap_or(DEFAULT_HEIGHT_SCALE)],
+            )?[0],
+            bias: finite(ctx, el, "height_map.bias", [s.bias.unwrap_or(0.0)])?[0],
+        });
+    }
+    if let Some(p) = &m.parallax {
+        parallax(ctx, el, p, &mut out)?;
+    }
+    Ok(out)
+}
+
+fn unit(ctx: &Ctx, el: &str, key: &str, v: f32, max: f32) -> Result<f32, LoadError> {
+    if v.is_finite() && (0.0..=max).contains(&v) {
+        Ok(v)
+    } else {
+        Err(ctx.invalid(el, format!("{key} must be within 0..={max}, not {v}")))
+    }
+}
+
+fn parallax(ctx: &Ctx, el: &str, p: &ParallaxSpec, out: &mut Material) -> Result<(), LoadError> {
+    let x = &mut out.parallax;
+    if let Some(m) = p.method {
+        x.method = match m {
+            MethodSpec::None => ParallaxMethod::None,
+            MethodSpec::Offset => ParallaxMethod::Offset,
+            MethodSpec::OffsetLimited => ParallaxMethod::OffsetLimited,
+            MethodSpec::Steep => ParallaxMethod::Steep,
+            MethodSpec::Occlusion => ParallaxMethod::Occlusion,
+            MethodSpec::Relief => ParallaxMethod::Relief,
+        };
+    }
+    x.min_layers = p.min_layers.unwrap_or(x.min_layers);
+    x.max_layers = p.max_layers.unwrap_or(x.max_layers);
+    if !(x.min_layers >= 1.0 && x.min_layers <= x.max_layers && x.max_layers <= 256.0) {
+        return Err(ctx.invalid(
+            el,
+            format!(
+                "parallax layers need 1 ≤ min_layers ({}) ≤ max_layers ({}) ≤ 256",
+                x.min_layers, x.max_layers
+            ),
+        ));
+    }
+    x.refine_steps = p.refine_steps.unwrap_or(x.refine_steps);
+    if x.refine_steps > 32 {
+        return Err(ctx.invalid(
+            el,
+            format!("parallax refine_steps {} is over 32", x.refine_steps),
+        ));
+    }
+    x.shadows = p.shadows.unwrap_or(x.shadows);
+    x.depth_offset = p.depth_offset.unwrap_or(x.depth_offset);
+    if let Some(e) = p.edge {
+        x.edge = match e {
+            EdgeSpec::Repeat => EdgeMode::Repeat,
+            EdgeSpec::Clamp => EdgeMode::Clamp,
+        };
+    }
+    if x.method != ParallaxMethod::None && out.height_map.is_none() {
+        return Err(ctx.invalid(el, "a parallax method needs a height_map"));
+    }
+    Ok(())
+}
+
+/// The fields every map table shares.
+struct MapCommon<'s> {
+    file: Option<&'s String>,
+    procedural: Option<&'s ProceduralSpec>,
+}
+
+trait MapSpec: Default {
+    fn common(&self) -> MapCommon<'_>;
+}
+
+impl MapSpec for AlbedoMapSpec {
+    fn common(&self) -> MapCommon<'_> {
+        MapCommon {
+            file: self.file.as_ref(),
+            procedural: self.procedural.as_ref(),
+        }
+    }
+}
+impl MapSpec for NormalMapSpec {
+    fn common(&self) -> MapCommon<'_> {
+        MapCommon {
+            file: self.file.as_ref(),
+            procedural: self.procedural.as_ref(),
+        }
+    }
+}
+impl MapSpec for HeightMapSpec {
+    fn common(&self) -> MapCommon<'_> {
+        MapCommon {
+            file: self.file.as_ref(),
+            procedural: self.procedural.as_ref(),
+        }
+    }
+}
+
+/// The source of a map and its table (a bare string is a file with default settings).
+fn map_source<'s, T: MapSpec + Clone>(
+    ctx: &Ctx,
+    el: &str,
+    key: &str,
+    spec: &'s StrOr<T>,
+) -> Result<(MapSource, std::borrow::Cow<'s, T>), LoadError> {
+    let (file, table) = match spec {
+        StrOr::Str(f) => (Some(f.as_str()), std::borrow::Cow::Owned(T::default())),
+        StrOr::Table(t) => (
+            t.common().file.map(String::as_str),
+            std::borrow::Cow::Borrowed(t),
+        ),
+    };
+    let procedural = table
+        .common()
+        .procedural
+        .map(|p| (p.kind.clone(), p.size, p.seed));
+    let source = match (file, procedural) {
+        (Some(f), None) => MapSource::File(ctx.root.resolve(ctx.path, f, "texture")?),
+        (None, Some((kind, size, seed))) => MapSource::Procedural { kind, size, seed },
+        (Some(_), Some(_)) => {
+            return Err(ctx.invalid(el, format!("{key}: give file or procedural, not both")));
+        }
+        (None, None) => {
+            return Err(ctx.invalid(el, format!("{key} needs a file or a procedural source")));
+        }
+    };
+    Ok((source, table))
+}
+
+fn texture(
+    ctx: &mut Ctx,
+    el: &str,
+    source: &MapSource,
+    color_space: ColorSpace,
+    v_origin: Option<VOriginSpec>,
+) -> Result<Arc<Texture>, LoadError> {
+    let tex = match source {
+        MapSource::File(path) => {
+            ctx.images
+                .decode_all(&[(path.clone(), ctx.file.clone())], ctx.opts)?;
+            ctx.images
+                .texture(path, color_space)
+                .ok_or_else(|| ctx.invalid(el, "texture was not decoded"))?
+        }
+        // Wire the procedural generator here once it exists:
+        // `Arc::new(crate::procedural::generate(kind, *size, *seed)?)` with `color_space`.
+        MapSource::Procedural { kind, .. } => {
+            return Err(LoadError::Unsupported {
+                file: ctx.file.clone(),
+                what: format!("{el}: procedural maps (kind \"{kind}\")"),
+            });
+        }
+    };
+    Ok(match v_origin {
+        Some(VOriginSpec::Top) => Arc::new((*tex).clone().with_v_origin(VOrigin::Top)),
+        _ => tex,
+    })
+}
