@@ -38,6 +38,45 @@ fn parse_index(s: &[u8]) -> Option<i64> {
     Some(if negative { -v } else { v })
 }
 
+/// Checks one `v/vt/vn` corner of a face against the counts so far.
+fn check_corner(
+    corner: &[u8],
+    counts: &[usize; 3],
+    highest: &mut [(usize, usize); 3],
+    line: usize,
+) -> Result<(), String> {
+    let shown = || String::from_utf8_lossy(corner).into_owned();
+    for (k, part) in corner.split(|&b| b == b'/').enumerate() {
+        if k > 2 {
+            return Err(format!("face vertex '{}' has more than 3 parts", shown()));
+        }
+        if part.is_empty() {
+            if k == 0 {
+                return Err(format!("face vertex '{}' has no position", shown()));
+            }
+            continue;
+        }
+        let Some(v) = parse_index(part) else {
+            let part = String::from_utf8_lossy(part);
+            return Err(format!(
+                "face vertex '{}': '{part}' is not an index",
+                shown()
+            ));
+        };
+        let n = counts[k];
+        if v == 0 || (v < 0 && v.unsigned_abs() > n as u64) {
+            return Err(format!(
+                "{} index {v} is out of range ({n} defined so far)",
+                KINDS[k]
+            ));
+        }
+        if v > 0 && v as usize > highest[k].0 {
+            highest[k] = (v as usize, line);
+        }
+    }
+    Ok(())
+}
+
 /// Checks the indices of every `f` and `l` line, and lists the `usemtl` statements with their
 /// lines (for warnings about materials that do not exist).
 pub(crate) fn check_faces(text: &str, file: &str) -> Result<Vec<(usize, String)>, LoadError> {
@@ -50,8 +89,19 @@ pub(crate) fn check_faces(text: &str, file: &str) -> Result<Vec<(usize, String)>
         element: format!("line {line}"),
         message,
     };
-    for (i, raw) in text.as_bytes().split(|&b| b == b'\n').enumerate() {
+    // `str::split` finds line ends with memchr; a byte predicate was the slowest part here.
+    for (i, raw) in text.split('\n').map(str::as_bytes).enumerate() {
         let line = i + 1;
+        // Vertex lines are most of a file: count them without splitting them into words.
+        if let [b'v', second, ..] = raw {
+            match second {
+                b if is_space(*b) => counts[0] += 1,
+                b't' if raw.get(2).is_none_or(|&b| is_space(b)) => counts[1] += 1,
+                b'n' if raw.get(2).is_none_or(|&b| is_space(b)) => counts[2] += 1,
+                _ => {}
+            }
+            continue;
+        }
         let mut w = words(raw);
         let keyword = w.next().unwrap_or(b"");
         match keyword {
@@ -71,44 +121,7 @@ pub(crate) fn check_faces(text: &str, file: &str) -> Result<Vec<(usize, String)>
                 let mut corners = 0;
                 for corner in w {
                     corners += 1;
-                    let shown = || String::from_utf8_lossy(corner).into_owned();
-                    for (k, part) in corner.split(|&b| b == b'/').enumerate() {
-                        if k > 2 {
-                            return Err(err(
-                                line,
-                                format!("face vertex '{}' has more than 3 parts", shown()),
-                            ));
-                        }
-                        if part.is_empty() {
-                            if k == 0 {
-                                return Err(err(
-                                    line,
-                                    format!("face vertex '{}' has no position", shown()),
-                                ));
-                            }
-                            continue;
-                        }
-                        let Some(v) = parse_index(part) else {
-                            let part = String::from_utf8_lossy(part);
-                            return Err(err(
-                                line,
-                                format!("face vertex '{}': '{part}' is not an index", shown()),
-                            ));
-                        };
-                        let n = counts[k];
-                        if v == 0 || (v < 0 && v.unsigned_abs() > n as u64) {
-                            return Err(err(
-                                line,
-                                format!(
-                                    "{} index {v} is out of range ({n} defined so far)",
-                                    KINDS[k]
-                                ),
-                            ));
-                        }
-                        if v > 0 && v as usize > highest[k].0 {
-                            highest[k] = (v as usize, line);
-                        }
-                    }
+                    check_corner(corner, &counts, &mut highest, line).map_err(|m| err(line, m))?;
                 }
                 if keyword == b"f" && corners < 3 {
                     return Err(err(line, format!("face with {corners} vertices")));
