@@ -326,7 +326,17 @@ fn node_objects(
     world: Mat4,
     objects: &mut Vec<Object>,
 ) -> Result<(), LoadError> {
-    let mirrored = world.determinant() < 0.0;
+    let det = world.determinant();
+    if det.abs() < 1e-12 {
+        // Exporters hide nodes with a zero scale; a singular matrix has no normal matrix.
+        ctx.warnings.push(format!(
+            "{}: node {}: zero scale, not drawn",
+            ctx.file,
+            node.index()
+        ));
+        return Ok(());
+    }
+    let mirrored = det < 0.0;
     let transform = if mirrored {
         world * Mat4::from_scale(Vec3::new(-1.0, 1.0, 1.0))
     } else {

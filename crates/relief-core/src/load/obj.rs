@@ -74,42 +74,59 @@ pub(crate) fn load(
         &load_options,
         |mtl_ref| {
             let reference = mtl_ref.to_string_lossy().replace('\\', "/");
-            match load_library(path, root, &reference) {
-                Ok((lib, w)) => {
-                    lib_warnings.borrow_mut().extend(w);
-                    // tobj only needs the names, to number the materials `usemtl` picks.
-                    let names = lib
-                        .materials
-                        .iter()
-                        .map(|m| tobj::Material {
-                            name: m.name.clone(),
-                            ..Default::default()
-                        })
-                        .collect();
-                    let map = lib
-                        .materials
-                        .iter()
-                        .enumerate()
-                        .map(|(i, m)| (m.name.clone(), i))
-                        .collect();
-                    libs.borrow_mut().push(lib);
-                    Ok((names, map))
+            // `mtllib a.mtl b.mtl` names two libraries, unless one file has that name.
+            let whole = load_library(path, root, &reference);
+            let results = match whole {
+                Err(LoadError::Missing { .. }) if reference.contains(char::is_whitespace) => {
+                    reference
+                        .split_whitespace()
+                        .map(|r| load_library(path, root, r))
+                        .collect()
                 }
-                Err(LoadError::Missing {
-                    reference,
-                    path: looked,
-                    ..
-                }) => {
-                    lib_warnings.borrow_mut().push(format!(
-                    "{file}: material library {reference} not found (looked for {looked}); default materials used"
-                ));
-                    Err(tobj::LoadError::OpenFileFailed)
-                }
-                Err(e) => {
-                    failure.borrow_mut().get_or_insert(e);
-                    Err(tobj::LoadError::OpenFileFailed)
+                other => vec![other],
+            };
+            let mut names = Vec::new();
+            let mut loaded_any = false;
+            for result in results {
+                match result {
+                    Ok((lib, w)) => {
+                        lib_warnings.borrow_mut().extend(w);
+                        // tobj only needs the names, to number the materials `usemtl` picks.
+                        names.extend(lib.materials.iter().map(|m| m.name.clone()));
+                        libs.borrow_mut().push(lib);
+                        loaded_any = true;
+                    }
+                    Err(LoadError::Missing {
+                        reference,
+                        path: looked,
+                        ..
+                    }) => {
+                        lib_warnings.borrow_mut().push(format!(
+                            "{file}: material library {reference} not found (looked for {looked}); \
+                             default materials used"
+                        ));
+                    }
+                    Err(e) => {
+                        failure.borrow_mut().get_or_insert(e);
+                    }
                 }
             }
+            if !loaded_any {
+                return Err(tobj::LoadError::OpenFileFailed);
+            }
+            let map = names
+                .iter()
+                .enumerate()
+                .map(|(i, n)| (n.clone(), i))
+                .collect();
+            let materials = names
+                .into_iter()
+                .map(|name| tobj::Material {
+                    name,
+                    ..Default::default()
+                })
+                .collect();
+            Ok((materials, map))
         },
     );
     if let Some(e) = failure.into_inner() {
@@ -143,19 +160,28 @@ pub(crate) fn load(
         }
     }
 
+    // Only the materials some object uses: a shared library may name textures this model
+    // does not ship.
+    let used: std::collections::BTreeSet<usize> =
+        models.iter().filter_map(|m| m.mesh.material_id).collect();
     let mut images = FileImages::default();
     let mut wanted = Vec::new();
-    for (mtl_path, m) in &flat {
+    for &i in &used {
+        let Some((mtl_path, m)) = flat.get(i) else {
+            continue;
+        };
         for map in m.maps.iter().filter(|m| m.kind != MapKind::Unsupported) {
             let p = root.resolve(mtl_path, &map.file.replace('\\', "/"), "texture")?;
             wanted.push((p, mtl_path.display().to_string()));
         }
     }
     images.decode_all(&wanted, opts)?;
-    let materials: Vec<Material> = flat
-        .iter()
-        .map(|(mtl_path, m)| convert(m, mtl_path, root, &mut images, &mut warnings))
-        .collect::<Result<_, _>>()?;
+    let mut materials: Vec<Option<Material>> = vec![None; flat.len()];
+    for &i in &used {
+        if let Some((mtl_path, m)) = flat.get(i) {
+            materials[i] = Some(convert(m, mtl_path, root, &mut images, &mut warnings)?);
+        }
+    }
 
     let mut out = LoadedScene::default();
     // tobj closes a model at every `o`/`g`, faces or not.
@@ -168,8 +194,7 @@ pub(crate) fn load(
         let mut material = model
             .mesh
             .material_id
-            .and_then(|i| materials.get(i))
-            .cloned()
+            .and_then(|i| materials.get(i).cloned().flatten())
             .unwrap_or_default();
         let (mesh, had_uvs) = build_mesh(model.mesh, opts).map_err(|source| LoadError::Mesh {
             file: file.clone(),

@@ -21,7 +21,7 @@ use crate::light::{Attenuation, Light, LightKind};
 use crate::material::{LightingModel, Material};
 use crate::mesh::Mesh;
 use crate::primitives;
-use crate::scene::{Object, OutputEncoding, Scene};
+use crate::scene::{DebugView, Object, OutputEncoding, Scene, TbnStrategy};
 
 /// Largest segment count of a built-in primitive, which bounds its vertex count.
 const MAX_SEGMENTS: u32 = 2048;
@@ -71,9 +71,16 @@ fn toml_error(file: &str, text: &str, e: &toml::de::Error) -> LoadError {
     let message = e.message().trim().replace('\n', " ");
     match e.span() {
         Some(span) => {
-            let before = &text[..span.start.min(text.len())];
-            let line = before.matches('\n').count() + 1;
-            let column = before.chars().rev().take_while(|&c| c != '\n').count() + 1;
+            let before = &text.as_bytes()[..span.start.min(text.len())];
+            let line = before.iter().filter(|&&b| b == b'\n').count() + 1;
+            let line_start = before
+                .iter()
+                .rposition(|&b| b == b'\n')
+                .map_or(0, |p| p + 1);
+            let column = String::from_utf8_lossy(&before[line_start..])
+                .chars()
+                .count()
+                + 1;
             LoadError::Invalid {
                 file: file.to_owned(),
                 element: format!("line {line}, column {column}"),
@@ -94,12 +101,13 @@ fn build(ctx: &mut Ctx, spec: SceneFile) -> Result<Scene, LoadError> {
         materials.insert(name.clone(), built);
     }
     let mut scene = Scene::new(Camera::learnopengl());
+    for (index, l) in spec.lights.iter().enumerate() {
+        scene.lights.push(light(ctx, index, l)?);
+    }
+    // Models add their own lights after the scene's, and may bring a camera.
     let mut model_camera = None;
     for (index, o) in spec.objects.iter().enumerate() {
         object(ctx, index, o, &materials, &mut scene, &mut model_camera)?;
-    }
-    for (index, l) in spec.lights.iter().enumerate() {
-        scene.lights.push(light(ctx, index, l)?);
     }
     scene.camera = match &spec.camera {
         Some(c) => camera(ctx, c)?,
@@ -207,6 +215,26 @@ fn render(ctx: &Ctx, r: &RenderSpec, scene: &mut Scene) -> Result<(), LoadError>
         finite(ctx, "render", "clear_color", s.clear_color.to_array())?;
     }
     s.lighting_override = r.lighting.map(lighting);
+    if let Some(t) = r.tbn {
+        s.tbn = match t {
+            TbnSpec::World => TbnStrategy::World,
+            TbnSpec::Tangent => TbnStrategy::Tangent,
+        };
+    }
+    s.gram_schmidt = r.gram_schmidt.unwrap_or(s.gram_schmidt);
+    if let Some(d) = r.debug {
+        s.debug = match d {
+            DebugSpec::None => DebugView::None,
+            DebugSpec::Normals => DebugView::Normals,
+            DebugSpec::Tangents => DebugView::Tangents,
+            DebugSpec::Bitangents => DebugView::Bitangents,
+            DebugSpec::Handedness => DebugView::Handedness,
+            DebugSpec::Uv => DebugView::Uv,
+            DebugSpec::Tbn => DebugView::Tbn,
+            DebugSpec::ParallaxOffset => DebugView::ParallaxOffset,
+            DebugSpec::ParallaxLayers => DebugView::ParallaxLayers,
+        };
+    }
     Ok(())
 }
 

@@ -43,6 +43,30 @@ pub(crate) struct RenderSpec {
     pub output: Option<OutputSpec>,
     pub clear_color: Option<Vec<f32>>,
     pub lighting: Option<LightingSpec>,
+    pub tbn: Option<TbnSpec>,
+    pub gram_schmidt: Option<bool>,
+    pub debug: Option<DebugSpec>,
+}
+
+#[derive(Debug, Clone, Copy, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub(crate) enum TbnSpec {
+    World,
+    Tangent,
+}
+
+#[derive(Debug, Clone, Copy, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub(crate) enum DebugSpec {
+    None,
+    Normals,
+    Tangents,
+    Bitangents,
+    Handedness,
+    Uv,
+    Tbn,
+    ParallaxOffset,
+    ParallaxLayers,
 }
 
 #[derive(Debug, Clone, Copy, Deserialize)]

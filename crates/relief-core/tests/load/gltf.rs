@@ -438,7 +438,15 @@ fn mesh_instances_share_one_mesh() {
         json!({ "mesh": m, "matrix": Mat4::from_translation(Vec3::Y).to_cols_array() }),
         true,
     );
+    g.node(json!({ "mesh": m, "scale": [0.0, 0.0, 0.0] }), true);
     let scene = load(&g.write_glb(dir.path(), "inst"));
+    assert_eq!(scene.objects.len(), 2, "the zero-scaled instance is hidden");
+    assert!(
+        scene
+            .warnings
+            .iter()
+            .any(|w| w.ends_with("node 2: zero scale, not drawn"))
+    );
     assert!(std::sync::Arc::ptr_eq(
         &scene.objects[0].mesh,
         &scene.objects[1].mesh

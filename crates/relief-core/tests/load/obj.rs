@@ -239,6 +239,18 @@ fn missing_library_is_a_warning_but_a_missing_texture_an_error() {
             .any(|w| w.contains("material library none.mtl not found"))
     );
 
+    // Two libraries on one line; the unused material's missing texture does not matter.
+    write(dir.path(), "two1.mtl", "newmtl one\nKd 1 0 0\n");
+    write(
+        dir.path(),
+        "two2.mtl",
+        "newmtl two\nKd 0 1 0\nnewmtl unused\nmap_Kd gone.png\n",
+    );
+    let obj = format!("mtllib two1.mtl two2.mtl\n{QUAD}usemtl two\nf 1 2 3\nusemtl one\nf 1 3 4\n");
+    let scene = load(&write(dir.path(), "two.obj", &obj));
+    assert_eq!(scene.objects[0].material.albedo, Vec3::Y);
+    assert_eq!(scene.objects[1].material.albedo, Vec3::X);
+
     write(dir.path(), "b.mtl", "newmtl b\nmap_Kd gone.png\n");
     let obj = format!("mtllib b.mtl\n{QUAD}usemtl b\nf 1/1 2/2 3/3\n");
     let e = load_err(&write(dir.path(), "b.obj", &obj)).to_string();

@@ -7,7 +7,7 @@ use relief_core::load::{LoadError, LoadOptions, load_scene_file, open};
 use relief_core::material::{
     Channel, EdgeMode, HeightKind, LightingModel, NormalConvention, NormalEncoding, ParallaxMethod,
 };
-use relief_core::scene::OutputEncoding;
+use relief_core::scene::{DebugView, OutputEncoding, TbnStrategy};
 use relief_core::texture::{ColorSpace, VOrigin};
 use serde_json::json;
 
@@ -79,6 +79,9 @@ msaa = 1
 output = "linear"
 clear_color = [0.1, 0.2, 0.3, 0.5]
 lighting = "phong"
+tbn = "tangent"
+gram_schmidt = false
+debug = "parallax-layers"
 
 [[lights]]
 kind = "point"
@@ -154,6 +157,10 @@ material = { albedo = [0.5, 0.5, 0.5] }
     );
     assert_eq!(s.clear_color, Vec4::new(0.1, 0.2, 0.3, 0.5));
     assert_eq!(s.lighting_override, Some(LightingModel::Phong));
+    assert_eq!(
+        (s.tbn, s.gram_schmidt, s.debug),
+        (TbnStrategy::Tangent, false, DebugView::ParallaxLayers)
+    );
 
     let LightKind::Point {
         position,
