@@ -259,6 +259,19 @@ fn decode_images(ctx: &mut Ctx, nodes: &[(gltf::Node, Mat4)]) -> Result<(), Load
             continue;
         };
         let element = image_name(&image);
+        // A name with an extension tells the decoder the format where the bytes cannot (TGA).
+        let hint = match image.source() {
+            gltf::image::Source::Uri { uri, .. } if !uri.starts_with("data:") => {
+                Some(uri.to_owned())
+            }
+            gltf::image::Source::Uri {
+                mime_type: Some(m), ..
+            }
+            | gltf::image::Source::View { mime_type: m, .. } => {
+                m.strip_prefix("image/").map(|ext| format!("image.{ext}"))
+            }
+            _ => None,
+        };
         let bytes = match image.source() {
             gltf::image::Source::View { view, .. } => {
                 let start = view.offset();
@@ -279,13 +292,13 @@ fn decode_images(ctx: &mut Ctx, nodes: &[(gltf::Node, Mat4)]) -> Result<(), Load
                 &format!("image {element}"),
             )?,
         };
-        encoded.push((index, element, bytes));
+        encoded.push((index, element, hint, bytes));
     }
     let opts = ctx.opts;
     let decoded: Vec<Result<(usize, Decoded), (String, String)>> = encoded
         .par_iter()
-        .map(|(index, element, bytes)| {
-            super::images::decode(bytes, opts)
+        .map(|(index, element, hint, bytes)| {
+            super::images::decode(bytes, hint.as_deref().map(Path::new), opts)
                 .map(|d| (*index, d))
                 .map_err(|e| (element.clone(), e))
         })

@@ -1,75 +1,100 @@
 //! Image decoding under size limits, shared by every loader.
 //!
 //! A 100-byte PNG can declare a 100 000 × 100 000 image; decoding it unchecked would try to
-//! allocate 40 GB. The decoder is given [`image::Limits`] from [`LoadOptions`], so such a file
-//! is an error naming it instead of an abort.
+//! allocate 40 GB. The header's size is checked against [`LoadOptions`] before decoding, and
+//! the decoder runs under the same [`image::Limits`], so such a file is an error naming it
+//! instead of an abort. Texels keep their file's precision ([`Texture::from_image`]).
 
 use std::collections::HashMap;
 use std::io::Cursor;
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
 
+use image::{DynamicImage, GenericImageView, ImageFormat, ImageReader};
 use rayon::prelude::*;
 
 use super::{LoadError, LoadOptions};
-use crate::texture::{ColorSpace, Texture};
+use crate::texture::{ColorSpace, Texels, Texture};
 
-/// A decoded RGBA8 image, before it is given a role (and so a colour space).
+/// A decoded image at its file's precision, before it is given a role (and so a colour space).
 #[derive(Debug, Clone)]
 pub(crate) struct Decoded {
-    pub width: u32,
-    pub height: u32,
-    pub rgba8: Arc<Vec<u8>>,
+    image: Arc<DynamicImage>,
 }
 
 impl Decoded {
     pub(crate) fn texture(&self, name: &str, color_space: ColorSpace) -> Texture {
         // The size was checked when decoding, so this cannot fail; a 1×1 magenta stands in if
         // it ever did, rather than a panic.
-        Texture::from_rgba8(
-            name,
-            self.width,
-            self.height,
-            self.rgba8.to_vec(),
-            color_space,
-        )
-        .unwrap_or_else(|_| Texture::solid(name, [255, 0, 255, 255], color_space))
+        let mut t = Texture::from_image((*self.image).clone(), name, color_space)
+            .unwrap_or_else(|_| Texture::solid(name, [255, 0, 255, 255], color_space));
+        // HDR and EXR files hold linear values whatever their role (as `Texture::load_for`).
+        if matches!(t.texels, Texels::RgbaF32(_)) {
+            t.color_space = ColorSpace::Linear;
+        }
+        t
     }
 
-    /// Mean of each channel in [0, 1], over at most ~4096 evenly spread texels.
+    /// Mean of each channel in [0, 1] (8-bit scale), over at most 64 × 64 evenly spread texels.
     pub(crate) fn mean(&self) -> [f32; 4] {
-        let n = (self.width as usize) * (self.height as usize);
-        let step = (n / 4096).max(1);
+        let (w, h) = self.image.dimensions();
+        let (sx, sy) = ((w / 64).max(1), (h / 64).max(1));
         let mut sum = [0f64; 4];
         let mut count = 0f64;
-        for px in self.rgba8.chunks_exact(4).step_by(step) {
-            for (s, &c) in sum.iter_mut().zip(px) {
-                *s += c as f64 / 255.0;
+        for y in (0..h).step_by(sy as usize) {
+            for x in (0..w).step_by(sx as usize) {
+                let px = self.image.get_pixel(x, y).0;
+                for (s, c) in sum.iter_mut().zip(px) {
+                    *s += c as f64 / 255.0;
+                }
+                count += 1.0;
             }
-            count += 1.0;
         }
         sum.map(|s| (s / count.max(1.0)) as f32)
     }
 }
 
-/// Decodes an encoded image (PNG, JPEG, TGA, HDR, EXR) with the option's limits.
-pub(crate) fn decode(bytes: &[u8], opts: &LoadOptions) -> Result<Decoded, String> {
-    let mut reader = image::ImageReader::new(Cursor::new(bytes))
-        .with_guessed_format()
+/// Decodes an encoded image (PNG, JPEG, TGA, HDR, EXR; 8-bit, 16-bit or float) under the
+/// option's limits. `name` (a file name or URI) supplies the format when the content cannot:
+/// TGA has no magic number.
+pub(crate) fn decode(
+    bytes: &[u8],
+    name: Option<&Path>,
+    opts: &LoadOptions,
+) -> Result<Decoded, String> {
+    let reader = |limited: bool| -> Result<ImageReader<Cursor<&[u8]>>, String> {
+        let mut r = ImageReader::new(Cursor::new(bytes));
+        if let Some(format) = name.and_then(|n| ImageFormat::from_path(n).ok()) {
+            r.set_format(format);
+        }
+        let mut r = r.with_guessed_format().map_err(|e| e.to_string())?;
+        if r.format().is_none() {
+            return Err("unknown image format (supported: PNG, JPEG, TGA, HDR, EXR)".to_owned());
+        }
+        if limited {
+            r.limits(limits_of(opts));
+        } else {
+            r.no_limits();
+        }
+        Ok(r)
+    };
+    // The header alone gives the size (reading it allocates nothing): refuse before decoding.
+    let (w, h) = reader(false)?
+        .into_dimensions()
         .map_err(|e| e.to_string())?;
-    if reader.format().is_none() {
-        return Err("unknown image format (supported: PNG, JPEG, TGA, HDR, EXR)".to_owned());
+    let max = opts.max_texture_dim;
+    if w == 0 || h == 0 {
+        return Err(format!("image is empty ({w}×{h})"));
     }
-    reader.limits(limits_of(opts));
-    let img = reader.decode().map_err(|e| e.to_string())?.into_rgba8();
-    let (width, height) = img.dimensions();
-    if width == 0 || height == 0 {
-        return Err(format!("image is empty ({width}×{height})"));
+    if w > max || h > max || w as u64 * h as u64 * 4 > opts.max_texture_bytes {
+        return Err(format!(
+            "{w}×{h} is over the limit of {max}×{max} pixels and {} bytes",
+            opts.max_texture_bytes
+        ));
     }
+    let image = reader(true)?.decode().map_err(|e| e.to_string())?;
     Ok(Decoded {
-        width,
-        height,
-        rgba8: Arc::new(img.into_raw()),
+        image: Arc::new(image),
     })
 }
 
@@ -109,7 +134,7 @@ impl FileImages {
                     path: path.display().to_string(),
                     source,
                 })?;
-                let d = decode(&bytes, opts).map_err(|message| LoadError::Image {
+                let d = decode(&bytes, Some(path), opts).map_err(|message| LoadError::Image {
                     file: referenced_by.clone(),
                     image: path.display().to_string(),
                     message,

@@ -8,6 +8,7 @@
 
 use std::collections::HashMap;
 use std::path::Path;
+use std::sync::Arc;
 
 use glam::{Mat4, Quat, UVec2, Vec3, Vec4};
 
@@ -21,6 +22,7 @@ use crate::light::{Attenuation, Light, LightKind};
 use crate::material::{LightingModel, Material};
 use crate::mesh::Mesh;
 use crate::primitives;
+use crate::procedural::{ProceduralKind, ProceduralMaterial};
 use crate::scene::{DebugView, Object, OutputEncoding, Scene, TbnStrategy};
 
 /// Largest segment count of a built-in primitive, which bounds its vertex count.
@@ -32,6 +34,8 @@ pub(crate) struct Ctx<'a> {
     pub root: AssetRoot,
     pub opts: &'a LoadOptions,
     pub images: FileImages,
+    /// Generated materials by `(kind, size, seed)`.
+    pub procedural: HashMap<(ProceduralKind, u32, u64), Arc<ProceduralMaterial>>,
 }
 
 impl Ctx<'_> {
@@ -63,6 +67,7 @@ pub fn load_scene_file(path: &Path, opts: &LoadOptions) -> Result<Scene, LoadErr
         root,
         opts,
         images: FileImages::default(),
+        procedural: HashMap::new(),
     };
     build(&mut ctx, spec)
 }

@@ -12,6 +12,7 @@ use crate::material::{
     Channel, EdgeMode, HeightKind, HeightMap, Material, NormalConvention, NormalEncoding,
     NormalMap, ParallaxMethod,
 };
+use crate::procedural::{self, ProceduralKind};
 use crate::texture::{ColorSpace, Texture, VOrigin};
 
 /// Where a material map's texels come from.
@@ -20,7 +21,11 @@ pub enum MapSource {
     /// An image file (already resolved against the scene's folder).
     File(PathBuf),
     /// A generated map: `procedural = { kind = "bricks", size = 512, seed = 1 }`.
-    Procedural { kind: String, size: u32, seed: u64 },
+    Procedural {
+        kind: ProceduralKind,
+        size: u32,
+        seed: u64,
+    },
 }
 
 /// Default depth of a height map, in UV units.
@@ -64,11 +69,18 @@ pub(crate) fn material(ctx: &mut Ctx, m: &MaterialSpec, el: &str) -> Result<Mate
             Some(ColorSpaceSpec::Linear) => ColorSpace::Linear,
             _ => ColorSpace::Srgb,
         };
-        out.albedo_map = Some(texture(ctx, el, &source, cs, s.v_origin)?);
+        out.albedo_map = Some(texture(ctx, el, &source, Slot::Albedo, cs, s.v_origin)?);
     }
     if let Some(spec) = &m.normal_map {
         let (source, s) = map_source(ctx, el, "normal_map", spec)?;
-        let mut n = NormalMap::new(texture(ctx, el, &source, ColorSpace::Linear, s.v_origin)?);
+        let mut n = NormalMap::new(texture(
+            ctx,
+            el,
+            &source,
+            Slot::Normal,
+            ColorSpace::Linear,
+            s.v_origin,
+        )?);
         if let Some(strength) = s.strength {
             n.strength = finite(ctx, el, "normal_map.strength", [strength])?[0];
         }
@@ -85,7 +97,14 @@ pub(crate) fn material(ctx: &mut Ctx, m: &MaterialSpec, el: &str) -> Result<Mate
     if let Some(spec) = &m.height_map {
         let (source, s) = map_source(ctx, el, "height_map", spec)?;
         out.height_map = Some(HeightMap {
-            texture: texture(ctx, el, &source, ColorSpace::Linear, s.v_origin)?,
+            texture: texture(
+                ctx,
+                el,
+                &source,
+                Slot::Height,
+                ColorSpace::Linear,
+                s.v_origin,
+            )?,
             kind: match s.kind {
                 Some(HeightKindSpec::Depth) => HeightKind::Depth,
                 _ => HeightKind::Height,
@@ -210,10 +229,25 @@ fn map_source<'s, T: MapSpec + Clone>(
             std::borrow::Cow::Borrowed(t),
         ),
     };
-    let procedural = table
-        .common()
-        .procedural
-        .map(|p| (p.kind.clone(), p.size, p.seed));
+    let procedural = match table.common().procedural {
+        Some(p) => {
+            let kind: ProceduralKind = p
+                .kind
+                .parse()
+                .map_err(|e| ctx.invalid(el, format!("{key}: {e}")))?;
+            if p.size == 0 || p.size > ctx.opts.max_texture_dim {
+                return Err(ctx.invalid(
+                    el,
+                    format!(
+                        "{key}: procedural size {} must be within 1..={}",
+                        p.size, ctx.opts.max_texture_dim
+                    ),
+                ));
+            }
+            Some((kind, p.size, p.seed))
+        }
+        None => None,
+    };
     let source = match (file, procedural) {
         (Some(f), None) => MapSource::File(ctx.root.resolve(ctx.path, f, "texture")?),
         (None, Some((kind, size, seed))) => MapSource::Procedural { kind, size, seed },
@@ -227,10 +261,19 @@ fn map_source<'s, T: MapSpec + Clone>(
     Ok((source, table))
 }
 
+/// Which of a procedural material's maps a material slot takes.
+#[derive(Debug, Clone, Copy)]
+enum Slot {
+    Albedo,
+    Normal,
+    Height,
+}
+
 fn texture(
     ctx: &mut Ctx,
     el: &str,
     source: &MapSource,
+    slot: Slot,
     color_space: ColorSpace,
     v_origin: Option<VOriginSpec>,
 ) -> Result<Arc<Texture>, LoadError> {
@@ -242,13 +285,17 @@ fn texture(
                 .texture(path, color_space)
                 .ok_or_else(|| ctx.invalid(el, "texture was not decoded"))?
         }
-        // Wire the procedural generator here once it exists:
-        // `Arc::new(crate::procedural::generate(kind, *size, *seed)?)` with `color_space`.
-        MapSource::Procedural { kind, .. } => {
-            return Err(LoadError::Unsupported {
-                file: ctx.file.clone(),
-                what: format!("{el}: procedural maps (kind \"{kind}\")"),
-            });
+        &MapSource::Procedural { kind, size, seed } => {
+            // One generation serves the albedo, normal and height slots that name it.
+            let generated = ctx
+                .procedural
+                .entry((kind, size, seed))
+                .or_insert_with(|| Arc::new(procedural::generate(kind, size, seed)));
+            Arc::new(match slot {
+                Slot::Albedo => generated.albedo.clone(),
+                Slot::Normal => generated.normal.clone(),
+                Slot::Height => generated.height.clone(),
+            })
         }
     };
     Ok(match v_origin {

@@ -37,12 +37,15 @@ fn the_showcase_example_loads() {
     let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../examples/scenes/showcase.toml");
     let scene = load_scene_file(&path, &LoadOptions::default()).unwrap_or_else(|e| panic!("{e}"));
     let names: Vec<&str> = scene.objects.iter().map(|o| o.name.as_str()).collect();
-    assert_eq!(names, ["floor", "ball", "box", "ring", "card"]);
+    assert_eq!(names, ["floor", "ball", "box", "ring", "wall", "card"]);
     assert_eq!(scene.lights.len(), 3);
     assert_eq!(scene.settings.size, UVec2::new(1280, 720));
     assert_eq!(scene.camera.position, Vec3::new(0.0, 2.6, 6.5));
     assert_eq!(scene.objects[2].material.lighting, LightingModel::Phong);
-    assert!(scene.objects[4].material.double_sided);
+    let wall = &scene.objects[4].material;
+    assert!(wall.normal_map.is_some() && wall.height_map.is_some());
+    assert_eq!(wall.parallax.method, ParallaxMethod::Occlusion);
+    assert!(scene.objects[5].material.double_sided);
     scene.validate().unwrap();
 }
 
@@ -319,8 +322,16 @@ fn bad_values_are_errors_naming_the_element() {
             "material m: a parallax method needs a height_map",
         ),
         (
-            "[materials.m]\nalbedo_map = { procedural = { kind = \"bricks\", size = 512, seed = 1 } }\n",
-            "not supported yet: material m: procedural maps (kind \"bricks\")",
+            "[materials.m]\nalbedo_map = { procedural = { kind = \"marble\" } }\n",
+            "material m: albedo_map: unknown procedural material \"marble\": expected one of bricks",
+        ),
+        (
+            "[materials.m]\nnormal_map = { procedural = { kind = \"tiles\", size = 0 } }\n",
+            "material m: normal_map: procedural size 0 must be within 1..=16384",
+        ),
+        (
+            "[materials.m]\nnormal_map = { file = \"n.png\", procedural = { kind = \"tiles\" } }\n",
+            "material m: normal_map: give file or procedural, not both",
         ),
         (
             "[materials.m]\nalbedo_map = \"../outside.png\"\n",
@@ -453,4 +464,60 @@ fn a_model_without_lights_or_camera_is_framed_and_lit() {
             "{ndc} off screen"
         );
     }
+}
+
+#[test]
+fn procedural_maps_are_generated_once_per_material() {
+    let dir = tempdir();
+    let text = r#"
+[materials.wall]
+albedo_map = { procedural = { kind = "bricks", size = 32, seed = 7 } }
+normal_map = { procedural = { kind = "bricks", size = 32, seed = 7 }, strength = 0.5 }
+height_map = { procedural = { kind = "bricks", size = 32, seed = 7 }, scale = 0.03 }
+parallax = { method = "occlusion" }
+
+[[objects]]
+primitive = "quad"
+material = "wall"
+"#;
+    let scene = load_scene_file(&write(dir.path(), "p.toml", text), &LoadOptions::default())
+        .unwrap_or_else(|e| panic!("{e}"));
+    let m = &scene.objects[0].material;
+    let want =
+        relief_core::procedural::generate(relief_core::procedural::ProceduralKind::Bricks, 32, 7);
+    assert_eq!(**m.albedo_map.as_ref().unwrap(), want.albedo);
+    let n = m.normal_map.as_ref().unwrap();
+    assert_eq!((&*n.texture, n.strength), (&want.normal, 0.5));
+    let h = m.height_map.as_ref().unwrap();
+    assert_eq!(
+        (&*h.texture, h.scale, h.kind),
+        (&want.height, 0.03, HeightKind::Height)
+    );
+    assert_eq!(h.texture.color_space, ColorSpace::Linear);
+    assert_eq!(m.parallax.method, ParallaxMethod::Occlusion);
+}
+
+#[test]
+fn textures_keep_their_precision_and_tga_is_read_by_its_extension() {
+    let dir = tempdir();
+    let grey16 = image::ImageBuffer::<image::Luma<u16>, _>::from_fn(4, 4, |x, _| {
+        image::Luma([x as u16 * 1000 + 7])
+    });
+    grey16.save(dir.path().join("h16.png")).unwrap();
+    let tga = image::RgbaImage::from_pixel(2, 2, image::Rgba([10, 20, 30, 255]));
+    tga.save(dir.path().join("a.tga")).unwrap();
+    let text = "[materials.m]\nalbedo_map = \"a.tga\"\nheight_map = \"h16.png\"\n\n[[objects]]\nprimitive = \"cube\"\nmaterial = \"m\"\n";
+    let scene = load_scene_file(&write(dir.path(), "t.toml", text), &LoadOptions::default())
+        .unwrap_or_else(|e| panic!("{e}"));
+    let m = &scene.objects[0].material;
+    let h = &m.height_map.as_ref().unwrap().texture;
+    assert!(
+        matches!(h.texels, relief_core::texture::Texels::Rgba16(_)),
+        "16-bit heights stay 16-bit"
+    );
+    assert_eq!(h.texel_raw(3, 0).x, 3007.0 / 65535.0);
+    assert_eq!(
+        m.albedo_map.as_ref().unwrap().texel(0, 0),
+        [10, 20, 30, 255]
+    );
 }
