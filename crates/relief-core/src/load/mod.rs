@@ -12,8 +12,10 @@
 //! primitive, node or line.
 //!
 //! UVs come out in relief's convention (`v` up, textures with `VOrigin::Bottom`), whatever the
-//! file's convention. Meshes whose file carries no tangents have `tangents: None`; a normal or
-//! height map needs them generated before rendering ([`LoadedScene::needing_tangents`]).
+//! file's convention. Every object whose material has a normal or height map gets tangents
+//! (kept from the file or generated, per [`LoadOptions::tangents`]); other meshes may have
+//! `tangents: None`. No object's transform has a negative determinant (mirrors are baked into
+//! their meshes), so `B = w · cross(N, T)` holds in world space as it does in the file.
 
 mod gltf;
 mod gltf_data;
@@ -30,6 +32,7 @@ mod scene_material;
 mod scene_schema;
 
 use std::path::Path;
+use std::sync::Arc;
 
 use glam::{Mat4, Vec3, Vec4};
 use thiserror::Error;
@@ -38,6 +41,7 @@ use crate::camera::{Camera, Projection};
 use crate::light::Light;
 use crate::mesh::{Mesh, MeshError};
 use crate::scene::{Object, Scene};
+use crate::tangents::{TangentPolicy, ensure_tangents};
 
 pub use scene_file::load_scene_file;
 pub use scene_material::MapSource;
@@ -54,6 +58,9 @@ pub struct LoadOptions {
     pub max_texture_bytes: u64,
     /// Where a file has no normals, faces meeting at more than this angle keep a hard edge.
     pub crease_angle_deg: f32,
+    /// Tangents of normal- or height-mapped meshes: the file's kept where it has them
+    /// (MikkTSpace ones generated where not), or always regenerated.
+    pub tangents: TangentPolicy,
 }
 
 impl Default for LoadOptions {
@@ -63,6 +70,7 @@ impl Default for LoadOptions {
             max_texture_dim: 16384,
             max_texture_bytes: 1 << 30,
             crease_angle_deg: 60.0,
+            tangents: TangentPolicy::UseSupplied,
         }
     }
 }
@@ -127,15 +135,6 @@ pub struct LoadedScene {
 }
 
 impl LoadedScene {
-    /// Objects whose material reads a normal or height map but whose mesh has no tangents:
-    /// these need tangents generated (MikkTSpace) before they are rendered.
-    pub fn needing_tangents(&self) -> impl Iterator<Item = usize> + '_ {
-        self.objects.iter().enumerate().filter_map(|(i, o)| {
-            let mapped = o.material.normal_map.is_some() || o.material.height_map.is_some();
-            (mapped && o.mesh.tangents.is_none()).then_some(i)
-        })
-    }
-
     /// A scene showing everything loaded: the file's camera or one framing the objects, and
     /// the file's lights or, when it has none, a light from behind the camera.
     pub fn into_scene(self) -> Scene {
@@ -203,13 +202,53 @@ pub(crate) fn load_model_in(
     root: &paths::AssetRoot,
     opts: &LoadOptions,
 ) -> Result<LoadedScene, LoadError> {
-    match extension(path).as_deref() {
+    let mut scene = match extension(path).as_deref() {
         Some("gltf") | Some("glb") => self::gltf::load(path, root, opts),
         Some("obj") => obj::load(path, root, opts),
         _ => Err(LoadError::UnknownFormat {
             path: path.display().to_string(),
         }),
+    }?;
+    ensure_mapped_tangents(&mut scene.objects, opts.tangents, path)?;
+    Ok(scene)
+}
+
+/// Gives every normal- or height-mapped object tangents, once per shared mesh, in parallel.
+fn ensure_mapped_tangents(
+    objects: &mut [Object],
+    policy: TangentPolicy,
+    path: &Path,
+) -> Result<(), LoadError> {
+    use rayon::prelude::*;
+    let mapped = |o: &Object| o.material.normal_map.is_some() || o.material.height_map.is_some();
+    let mut todo: Vec<(usize, Arc<Mesh>)> = Vec::new();
+    for (i, o) in objects.iter().enumerate().filter(|(_, o)| mapped(o)) {
+        let needed = o.mesh.tangents.is_none() || matches!(policy, TangentPolicy::Regenerate(_));
+        if needed && !todo.iter().any(|(_, m)| Arc::ptr_eq(m, &o.mesh)) {
+            todo.push((i, o.mesh.clone()));
+        }
     }
+    // (mesh before, mesh with tangents)
+    type Replaced = (Arc<Mesh>, Arc<Mesh>);
+    let done: Vec<Result<Replaced, LoadError>> = todo
+        .par_iter()
+        .map(|(i, old)| {
+            let mut mesh = (**old).clone();
+            ensure_tangents(&mut mesh, policy).map_err(|e| LoadError::Invalid {
+                file: path.display().to_string(),
+                element: format!("object {i} ({})", objects[*i].name),
+                message: format!("tangents: {e}"),
+            })?;
+            Ok((old.clone(), Arc::new(mesh)))
+        })
+        .collect();
+    for d in done {
+        let (old, new) = d?;
+        for o in objects.iter_mut().filter(|o| Arc::ptr_eq(&o.mesh, &old)) {
+            o.mesh = new.clone();
+        }
+    }
+    Ok(())
 }
 
 /// Reads a whole file, naming it in the error.
@@ -262,7 +301,7 @@ pub(crate) fn bake_mirror(mesh: &mut Mesh) {
 /// space, for renderers and tangent generators alike.
 pub(crate) fn unmirror(object: &mut Object) {
     if object.transform.determinant() < 0.0 {
-        bake_mirror(std::sync::Arc::make_mut(&mut object.mesh));
+        bake_mirror(Arc::make_mut(&mut object.mesh));
         object.transform *= Mat4::from_scale(Vec3::new(-1.0, 1.0, 1.0));
     }
 }

@@ -81,10 +81,14 @@ fn supplied_tangents_light_a_bump_from_the_right_side() {
     g.node(json!({ "mesh": m }), true);
     let scene = load(&g.write_glb(dir.path(), "dome"));
     let o = &scene.objects[0];
-    assert_eq!(
-        scene.needing_tangents().count(),
-        0,
-        "the file supplies tangents"
+    assert!(
+        o.mesh
+            .tangents
+            .as_ref()
+            .unwrap()
+            .iter()
+            .all(|t| *t == glam::Vec4::new(1.0, 0.0, 0.0, 1.0)),
+        "the file's tangents are kept as supplied"
     );
     let at = |x: f32, y: f32| {
         o.mesh
@@ -187,20 +191,50 @@ fn mirrored_nodes_are_unmirrored_into_the_mesh() {
     }
 }
 
+/// The dome without TANGENT: MikkTSpace frames generated on the flipped UVs must light it
+/// exactly as the supplied ones do.
 #[test]
-fn without_tangents_the_mesh_is_reported_as_needing_them() {
-    let dir = tempdir();
-    let mut g = Gltf::new();
-    let img = g.image_in_buffer(&dome());
-    let tex = g.texture(img);
-    let mat = g.material(json!({ "normalTexture": { "index": tex } }));
-    let prim = Prim {
-        material: Some(mat),
-        ..Prim::quad()
+fn without_tangents_generated_ones_light_the_bump_the_same_way() {
+    use relief_core::TangentMethod;
+    use relief_core::load::{LoadOptions, load_model};
+    for policy in [
+        relief_core::TangentPolicy::UseSupplied,
+        relief_core::TangentPolicy::Regenerate(TangentMethod::PerTriangle),
+    ] {
+        let dir = tempdir();
+        let mut g = Gltf::new();
+        let img = g.image_in_buffer(&dome());
+        let tex = g.texture(img);
+        let mat = g.material(json!({ "normalTexture": { "index": tex } }));
+        // Without TANGENT, or (for Regenerate) with deliberately wrong ones.
+        let mut p = Prim {
+            material: Some(mat),
+            ..grid(-1.0)
+        };
+        if policy == relief_core::TangentPolicy::UseSupplied {
+            p.tangents = None;
+        }
+        let prim = p.write(&mut g);
+        let m = g.mesh(vec![prim]);
+        g.node(json!({ "mesh": m }), true);
+        let opts = LoadOptions {
+            tangents: policy,
+            ..LoadOptions::default()
+        };
+        let scene = load_model(&g.write_glb(dir.path(), "gen"), &opts).unwrap();
+        let o = &scene.objects[0];
+        let t = o.mesh.tangents.as_ref().expect("generated");
+        assert!(
+            t.iter()
+                .all(|t| t.w == 1.0 && t.truncate().abs_diff_eq(Vec3::X, 1e-5)),
+            "{policy:?}: {t:?}"
+        );
+        let top = o
+            .mesh
+            .positions
+            .iter()
+            .position(|p| p.abs_diff_eq(Vec3::new(0.0, 0.5, 0.0), 1e-6))
+            .unwrap();
+        assert!(mapped_normal(o, top, false).y > 0.2, "{policy:?}");
     }
-    .write(&mut g);
-    let m = g.mesh(vec![prim]);
-    g.node(json!({ "mesh": m }), true);
-    let scene = load(&g.write_glb(dir.path(), "notan"));
-    assert_eq!(scene.needing_tangents().collect::<Vec<_>>(), [0]);
 }
