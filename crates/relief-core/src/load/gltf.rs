@@ -1,0 +1,523 @@
+//! glTF 2.0 (`.gltf` with external or embedded data, `.glb`): meshes, node hierarchy,
+//! materials, `KHR_lights_punctual` lights and cameras.
+//!
+//! # Conventions converted on load
+//! * **UVs.** glTF's `v` runs down the image (origin top-left), relief's up (origin bottom-left,
+//!   textures with `VOrigin::Bottom`), so every UV becomes `(u, 1 − v)` and
+//!   `KHR_texture_transform` matrices are conjugated by that flip (see
+//!   [`super::gltf_material`]).
+//! * **Tangents keep their `w`.** glTF defines `bitangent = cross(normal, tangent.xyz) · w` and
+//!   reads the normal texture's green channel as pointing *up the image*, i.e. towards −v in
+//!   glTF's coordinates. Up the image is +v in relief's flipped coordinates, and relief's
+//!   bitangent `B = w · cross(N, T)` must point towards +v, up the image, for a green-up map.
+//!   Both conventions therefore name the same geometric vector, and `T` (towards +u) is
+//!   untouched by the flip: `w` is copied as is. (Flipping `w` would be right only for
+//!   tangents generated from the *unflipped* UVs, whose bitangent runs down the image.) The
+//!   test `supplied_tangents_light_a_bump_from_the_right_side` checks this with the CPU shading.
+//! * **Mirrored nodes.** A node whose world matrix has a negative determinant gets a mesh with
+//!   the mirror baked in (x negated, winding reversed, tangent `w` negated) and a transform
+//!   with a positive determinant, so renderers and tangent generators never see a mirror.
+//! * **Lights.** glTF lights are photometric and meant for a BRDF with a Lambert term of
+//!   `albedo / π`; relief's diffuse term has no `1/π`, so colours are `color · intensity / π`.
+//!   Point and spot lights fall off with the inverse square of distance, as glTF specifies;
+//!   `range` is ignored.
+//! * **Missing data.** Missing normals are generated (smooth, split at the crease angle);
+//!   missing indices become `0..n`; strips and fans become lists; points and lines are skipped.
+
+use std::collections::HashMap;
+use std::path::Path;
+use std::sync::Arc;
+
+use glam::{Mat4, Vec2, Vec3, Vec4};
+use gltf::mesh::Mode;
+
+use super::gltf_data::{read_floats, read_indices, read_uri, split_glb};
+use super::gltf_material::{GltfMaterial, convert_material, used_images};
+use super::gltf_nodes::{node_camera, node_light, scene_nodes};
+use super::images::Decoded;
+use super::normals::generate_normals;
+use super::paths::AssetRoot;
+use super::{LoadError, LoadOptions, LoadedScene, Warnings, bake_mirror, read_file};
+use crate::mesh::Mesh;
+use crate::scene::Object;
+use crate::texture::{ColorSpace, Texture};
+
+/// Extensions relief reads; any other in `extensionsRequired` refuses the file.
+const SUPPORTED_REQUIRED: &[&str] = &[
+    "KHR_lights_punctual",
+    "KHR_texture_transform",
+    "KHR_materials_emissive_strength",
+    "KHR_mesh_quantization",
+];
+
+/// Shared state of one glTF load.
+pub(crate) struct Ctx<'a> {
+    pub path: &'a Path,
+    pub file: String,
+    pub root: &'a AssetRoot,
+    pub opts: &'a LoadOptions,
+    pub doc: &'a gltf::Document,
+    pub buffers: Vec<Vec<u8>>,
+    pub warnings: Warnings,
+    pub images: HashMap<usize, Decoded>,
+    pub textures: HashMap<(usize, ColorSpace), Arc<Texture>>,
+    materials: HashMap<Option<usize>, GltfMaterial>,
+    meshes: HashMap<(usize, usize, bool), Arc<Mesh>>,
+}
+
+impl Ctx<'_> {
+    pub(crate) fn invalid(
+        &self,
+        element: impl Into<String>,
+        message: impl Into<String>,
+    ) -> LoadError {
+        LoadError::Invalid {
+            file: self.file.clone(),
+            element: element.into(),
+            message: message.into(),
+        }
+    }
+}
+
+pub(crate) fn load(
+    path: &Path,
+    root: &AssetRoot,
+    opts: &LoadOptions,
+) -> Result<LoadedScene, LoadError> {
+    let file = path.display().to_string();
+    let bytes = read_file(path)?;
+    let format_err = |message: String| LoadError::Format {
+        file: file.clone(),
+        message,
+    };
+    let (json, bin) = if bytes.starts_with(b"glTF") {
+        split_glb(&bytes).map_err(format_err)?
+    } else {
+        (&bytes[..], None)
+    };
+    let doc = parse_document(json, &file)?;
+    let buffers = load_buffers(&doc, bin, path, root, &file)?;
+    let mut ctx = Ctx {
+        path,
+        file,
+        root,
+        opts,
+        doc: &doc,
+        buffers,
+        warnings: Warnings::default(),
+        images: HashMap::new(),
+        textures: HashMap::new(),
+        materials: HashMap::new(),
+        meshes: HashMap::new(),
+    };
+    warn_ignored_features(&mut ctx);
+    let nodes = scene_nodes(&mut ctx)?;
+    decode_images(&mut ctx, &nodes)?;
+
+    let mut out = LoadedScene::default();
+    for (node, world) in &nodes {
+        if let Some(mesh) = node.mesh() {
+            node_objects(&mut ctx, node, &mesh, *world, &mut out.objects)?;
+        }
+        if let Some(light) = node.light() {
+            node_light(&mut ctx, node, &light, *world, &mut out.lights);
+        }
+        if let Some(camera) = node.camera() {
+            match (out.camera.is_some(), node_camera(&camera, *world)) {
+                (false, Some(c)) => out.camera = Some(c),
+                (true, _) => ctx.warnings.push(format!(
+                    "{}: node {}: more cameras than one; the first is used",
+                    ctx.file,
+                    node.index()
+                )),
+                (false, None) => ctx.warnings.push(format!(
+                    "{}: node {}: camera with a degenerate transform or projection ignored",
+                    ctx.file,
+                    node.index()
+                )),
+            }
+        }
+    }
+    if out.lights.len() > crate::light::MAX_LIGHTS {
+        ctx.warnings.push(format!(
+            "{}: {} lights, but relief shades with at most {}",
+            ctx.file,
+            out.lights.len(),
+            crate::light::MAX_LIGHTS
+        ));
+    }
+    out.warnings = ctx.warnings.into_vec();
+    Ok(out)
+}
+
+fn parse_document(json: &[u8], file: &str) -> Result<gltf::Document, LoadError> {
+    let format = |message: String| LoadError::Format {
+        file: file.to_owned(),
+        message,
+    };
+    let mut root = gltf::json::Root::from_slice(json)
+        .map_err(|e| format(format!("invalid glTF JSON: {e}")))?;
+    if let Some(ext) = root
+        .extensions_required
+        .iter()
+        .find(|e| !SUPPORTED_REQUIRED.contains(&e.as_str()))
+    {
+        return Err(LoadError::Unsupported {
+            file: file.to_owned(),
+            what: format!("the glTF extension {ext}, which the file requires,"),
+        });
+    }
+    // The gltf crate does not know KHR_mesh_quantization; the accessor readers here do.
+    root.extensions_required
+        .retain(|e| e != "KHR_mesh_quantization");
+    // gltf-json's validation indexes the accessors with the POSITION attribute unchecked.
+    let positions = gltf::json::validation::Checked::Valid(gltf::json::mesh::Semantic::Positions);
+    for (m, mesh) in root.meshes.iter().enumerate() {
+        for (p, prim) in mesh.primitives.iter().enumerate() {
+            if prim
+                .attributes
+                .get(&positions)
+                .is_some_and(|a| a.value() >= root.accessors.len())
+            {
+                return Err(format(format!(
+                    "invalid glTF: meshes[{m}].primitives[{p}].attributes[\"POSITION\"]: Index out of bounds"
+                )));
+            }
+        }
+    }
+    gltf::Document::from_json(root).map_err(|e| match e {
+        gltf::Error::Validation(errors) => {
+            let (path, err) = &errors[0];
+            let more = match errors.len() {
+                1 => String::new(),
+                n => format!(" (and {} more)", n - 1),
+            };
+            format(format!("invalid glTF: {path}: {err}{more}"))
+        }
+        other => format(format!("invalid glTF: {other}")),
+    })
+}
+
+fn load_buffers(
+    doc: &gltf::Document,
+    bin: Option<&[u8]>,
+    path: &Path,
+    root: &AssetRoot,
+    file: &str,
+) -> Result<Vec<Vec<u8>>, LoadError> {
+    doc.buffers()
+        .map(|buffer| {
+            let element = format!("buffer {}", buffer.index());
+            let data = match buffer.source() {
+                gltf::buffer::Source::Bin => {
+                    bin.map(<[u8]>::to_vec).ok_or_else(|| LoadError::Invalid {
+                        file: file.to_owned(),
+                        element: element.clone(),
+                        message: "refers to the GLB binary chunk, which the file lacks".to_owned(),
+                    })?
+                }
+                gltf::buffer::Source::Uri(uri) => read_uri(uri, path, root, "buffer", &element)?,
+            };
+            if data.len() < buffer.length() {
+                return Err(LoadError::Invalid {
+                    file: file.to_owned(),
+                    element,
+                    message: format!("has {} bytes but declares {}", data.len(), buffer.length()),
+                });
+            }
+            Ok(data)
+        })
+        .collect()
+}
+
+fn warn_ignored_features(ctx: &mut Ctx) {
+    let file = ctx.file.clone();
+    for ext in ctx.doc.extensions_used() {
+        if !SUPPORTED_REQUIRED.contains(&ext) {
+            ctx.warnings
+                .push(format!("{file}: extension {ext} is ignored"));
+        }
+    }
+    if ctx.doc.animations().next().is_some() {
+        ctx.warnings.push(format!(
+            "{file}: animations are ignored (the rest pose is shown)"
+        ));
+    }
+    if ctx.doc.skins().next().is_some() {
+        ctx.warnings.push(format!(
+            "{file}: skins are ignored (meshes are shown unskinned)"
+        ));
+    }
+}
+
+fn decode_images(ctx: &mut Ctx, nodes: &[(gltf::Node, Mat4)]) -> Result<(), LoadError> {
+    use rayon::prelude::*;
+    let wanted = used_images(nodes.iter().filter_map(|(n, _)| n.mesh()));
+    let mut encoded = Vec::with_capacity(wanted.len());
+    for index in wanted {
+        let Some(image) = ctx.doc.images().nth(index) else {
+            continue;
+        };
+        let element = image_name(&image);
+        // A name with an extension tells the decoder the format where the bytes cannot (TGA).
+        let hint = match image.source() {
+            gltf::image::Source::Uri { uri, .. } if !uri.starts_with("data:") => {
+                Some(uri.to_owned())
+            }
+            gltf::image::Source::Uri {
+                mime_type: Some(m), ..
+            }
+            | gltf::image::Source::View { mime_type: m, .. } => {
+                m.strip_prefix("image/").map(|ext| format!("image.{ext}"))
+            }
+            _ => None,
+        };
+        let bytes = match image.source() {
+            gltf::image::Source::View { view, .. } => {
+                let start = view.offset();
+                let data = ctx.buffers.get(view.buffer().index());
+                let slice = data.and_then(|d| d.get(start..start.checked_add(view.length())?));
+                slice.map(<[u8]>::to_vec).ok_or_else(|| {
+                    ctx.invalid(
+                        format!("image {element}"),
+                        "its buffer view overruns its buffer",
+                    )
+                })?
+            }
+            gltf::image::Source::Uri { uri, .. } => read_uri(
+                uri,
+                ctx.path,
+                ctx.root,
+                "texture",
+                &format!("image {element}"),
+            )?,
+        };
+        encoded.push((index, element, hint, bytes));
+    }
+    let opts = ctx.opts;
+    let decoded: Vec<Result<(usize, Decoded), (String, String)>> = encoded
+        .par_iter()
+        .map(|(index, element, hint, bytes)| {
+            super::images::decode(bytes, hint.as_deref().map(Path::new), opts)
+                .map(|d| (*index, d))
+                .map_err(|e| (element.clone(), e))
+        })
+        .collect();
+    for d in decoded {
+        let (index, image) = d.map_err(|(image, message)| LoadError::Image {
+            file: ctx.file.clone(),
+            image,
+            message,
+        })?;
+        ctx.images.insert(index, image);
+    }
+    Ok(())
+}
+
+/// How an image is named in messages: its name, else its file, else its index.
+pub(crate) fn image_name(image: &gltf::Image) -> String {
+    match (image.name(), image.source()) {
+        (Some(name), _) => format!("{} ({name})", image.index()),
+        (None, gltf::image::Source::Uri { uri, .. }) if !uri.starts_with("data:") => {
+            format!("{} ({uri})", image.index())
+        }
+        _ => image.index().to_string(),
+    }
+}
+
+fn mesh_element(mesh: &gltf::Mesh, primitive: usize) -> String {
+    match mesh.name() {
+        Some(name) => format!("mesh {} ({name}) primitive {primitive}", mesh.index()),
+        None => format!("mesh {} primitive {primitive}", mesh.index()),
+    }
+}
+
+fn node_objects(
+    ctx: &mut Ctx,
+    node: &gltf::Node,
+    mesh: &gltf::Mesh,
+    world: Mat4,
+    objects: &mut Vec<Object>,
+) -> Result<(), LoadError> {
+    let det = world.determinant();
+    if det.abs() < 1e-12 {
+        // Exporters hide nodes with a zero scale; a singular matrix has no normal matrix.
+        ctx.warnings.push(format!(
+            "{}: node {}: zero scale, not drawn",
+            ctx.file,
+            node.index()
+        ));
+        return Ok(());
+    }
+    let mirrored = det < 0.0;
+    let transform = if mirrored {
+        world * Mat4::from_scale(Vec3::new(-1.0, 1.0, 1.0))
+    } else {
+        world
+    };
+    let base_name = node
+        .name()
+        .or(mesh.name())
+        .map_or_else(|| format!("node {}", node.index()), str::to_owned);
+    let count = mesh.primitives().len();
+    for prim in mesh.primitives() {
+        let element = mesh_element(mesh, prim.index());
+        if !matches!(
+            prim.mode(),
+            Mode::Triangles | Mode::TriangleStrip | Mode::TriangleFan
+        ) {
+            ctx.warnings.push(format!(
+                "{}: {element}: {:?} are not drawn",
+                ctx.file,
+                prim.mode()
+            ));
+            continue;
+        }
+        if prim.morph_targets().next().is_some() {
+            ctx.warnings.push(format!(
+                "{}: {element}: morph targets are ignored",
+                ctx.file
+            ));
+        }
+        let gm = material_for(ctx, &prim)?;
+        let has_uvs = prim.get(&gltf::Semantic::TexCoords(gm.uv_set)).is_some();
+        let mut material = gm.material.clone();
+        if !has_uvs && (material.normal_map.is_some() || material.albedo_map.is_some()) {
+            ctx.warnings.push(format!(
+                "{}: {element}: no TEXCOORD_{} for its material's textures; textures ignored",
+                ctx.file, gm.uv_set
+            ));
+            material.normal_map = None;
+            material.albedo_map = None;
+        }
+        let key = (mesh.index(), prim.index(), mirrored);
+        let mesh_arc = match ctx.meshes.get(&key) {
+            Some(m) => m.clone(),
+            None => {
+                let m = Arc::new(build_mesh(ctx, &prim, gm.uv_set, mirrored, &element)?);
+                ctx.meshes.insert(key, m.clone());
+                m
+            }
+        };
+        let name = if count > 1 {
+            format!("{base_name} #{}", prim.index())
+        } else {
+            base_name.clone()
+        };
+        objects.push(Object {
+            name,
+            mesh: mesh_arc,
+            transform,
+            material,
+        });
+    }
+    Ok(())
+}
+
+fn material_for(ctx: &mut Ctx, prim: &gltf::Primitive) -> Result<GltfMaterial, LoadError> {
+    let m = prim.material();
+    if let Some(gm) = ctx.materials.get(&m.index()) {
+        return Ok(gm.clone());
+    }
+    let gm = convert_material(ctx, &m)?;
+    ctx.materials.insert(m.index(), gm.clone());
+    Ok(gm)
+}
+
+fn build_mesh(
+    ctx: &mut Ctx,
+    prim: &gltf::Primitive,
+    uv_set: u32,
+    mirrored: bool,
+    element: &str,
+) -> Result<Mesh, LoadError> {
+    let buffers = &ctx.buffers;
+    let read_err = |message: String| ctx.invalid(element, message);
+    let positions = match prim.get(&gltf::Semantic::Positions) {
+        Some(acc) => {
+            read_floats::<3>(&acc, buffers).map_err(|e| read_err(format!("POSITION: {e}")))?
+        }
+        None => return Err(read_err("has no POSITION attribute".to_owned())),
+    };
+    let n = positions.len();
+    let normals = match prim.get(&gltf::Semantic::Normals) {
+        Some(acc) => {
+            Some(read_floats::<3>(&acc, buffers).map_err(|e| read_err(format!("NORMAL: {e}")))?)
+        }
+        None => None,
+    };
+    let uvs = match prim.get(&gltf::Semantic::TexCoords(uv_set)) {
+        Some(acc) => read_floats::<2>(&acc, buffers)
+            .map_err(|e| read_err(format!("TEXCOORD_{uv_set}: {e}")))?
+            .into_iter()
+            .map(|[u, v]| Vec2::new(u, 1.0 - v))
+            .collect(),
+        None => vec![Vec2::ZERO; n],
+    };
+    let mut odd_w = false;
+    let tangents = match prim.get(&gltf::Semantic::Tangents) {
+        Some(acc) => Some(
+            read_floats::<4>(&acc, buffers)
+                .map_err(|e| read_err(format!("TANGENT: {e}")))?
+                .into_iter()
+                .map(|t| {
+                    odd_w |= (t[3].abs() - 1.0).abs() > 1e-3;
+                    Vec4::new(t[0], t[1], t[2], if t[3] < 0.0 { -1.0 } else { 1.0 })
+                })
+                .collect(),
+        ),
+        None => None,
+    };
+    let raw_indices = match prim.indices() {
+        Some(acc) => read_indices(&acc, buffers).map_err(|e| read_err(format!("indices: {e}")))?,
+        None => (0..n as u32).collect(),
+    };
+    let indices = match prim.mode() {
+        Mode::TriangleStrip => (0..raw_indices.len().saturating_sub(2))
+            .flat_map(|i| {
+                let odd = i % 2;
+                [
+                    raw_indices[i],
+                    raw_indices[i + 1 + odd],
+                    raw_indices[i + 2 - odd],
+                ]
+            })
+            .collect(),
+        Mode::TriangleFan => (1..raw_indices.len().saturating_sub(1))
+            .flat_map(|i| [raw_indices[i], raw_indices[i + 1], raw_indices[0]])
+            .collect(),
+        _ => raw_indices,
+    };
+    let generate = normals.is_none();
+    let mut mesh = Mesh {
+        positions: positions.into_iter().map(Vec3::from).collect(),
+        normals: normals.map_or_else(
+            || vec![Vec3::Z; n],
+            |v| v.into_iter().map(Vec3::from).collect(),
+        ),
+        uvs,
+        tangents,
+        indices,
+    };
+    let mesh_err = |source| LoadError::Mesh {
+        file: ctx.file.clone(),
+        element: element.to_owned(),
+        source,
+    };
+    // Validate before generating normals: that indexes positions with the mesh's indices.
+    mesh.validate().map_err(mesh_err)?;
+    if generate {
+        generate_normals(&mut mesh, ctx.opts.crease_angle_deg);
+    }
+    if mirrored {
+        bake_mirror(&mut mesh);
+    }
+    mesh.validate().map_err(mesh_err)?;
+    if odd_w {
+        ctx.warnings.push(format!(
+            "{}: {element}: tangent w not ±1; its sign is used",
+            ctx.file
+        ));
+    }
+    Ok(mesh)
+}

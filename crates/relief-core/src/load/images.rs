@@ -1,0 +1,168 @@
+//! Image decoding under size limits, shared by every loader.
+//!
+//! A 100-byte PNG can declare a 100 000 × 100 000 image; decoding it unchecked would try to
+//! allocate 40 GB. The header's size is checked against [`LoadOptions`] before decoding, and
+//! the decoder runs under the same [`image::Limits`], so such a file is an error naming it
+//! instead of an abort. Texels keep their file's precision ([`Texture::from_image`]).
+
+use std::collections::HashMap;
+use std::io::Cursor;
+use std::path::{Path, PathBuf};
+use std::sync::Arc;
+
+use image::{DynamicImage, GenericImageView, ImageFormat, ImageReader};
+use rayon::prelude::*;
+
+use super::{LoadError, LoadOptions};
+use crate::texture::{ColorSpace, Texels, Texture};
+
+/// A decoded image at its file's precision, before it is given a role (and so a colour space).
+#[derive(Debug, Clone)]
+pub(crate) struct Decoded {
+    image: Arc<DynamicImage>,
+}
+
+impl Decoded {
+    pub(crate) fn texture(&self, name: &str, color_space: ColorSpace) -> Texture {
+        // The size was checked when decoding, so this cannot fail; a 1×1 magenta stands in if
+        // it ever did, rather than a panic.
+        let mut t = Texture::from_image((*self.image).clone(), name, color_space)
+            .unwrap_or_else(|_| Texture::solid(name, [255, 0, 255, 255], color_space));
+        // HDR and EXR files hold linear values whatever their role (as `Texture::load_for`).
+        if matches!(t.texels, Texels::RgbaF32(_)) {
+            t.color_space = ColorSpace::Linear;
+        }
+        t
+    }
+
+    /// Mean of each channel in [0, 1] (8-bit scale), over at most 64 × 64 evenly spread texels.
+    pub(crate) fn mean(&self) -> [f32; 4] {
+        let (w, h) = self.image.dimensions();
+        let (sx, sy) = ((w / 64).max(1), (h / 64).max(1));
+        let mut sum = [0f64; 4];
+        let mut count = 0f64;
+        for y in (0..h).step_by(sy as usize) {
+            for x in (0..w).step_by(sx as usize) {
+                let px = self.image.get_pixel(x, y).0;
+                for (s, c) in sum.iter_mut().zip(px) {
+                    *s += c as f64 / 255.0;
+                }
+                count += 1.0;
+            }
+        }
+        sum.map(|s| (s / count.max(1.0)) as f32)
+    }
+}
+
+/// Decodes an encoded image (PNG, JPEG, TGA, HDR, EXR; 8-bit, 16-bit or float) under the
+/// option's limits. `name` (a file name or URI) supplies the format when the content cannot:
+/// TGA has no magic number.
+pub(crate) fn decode(
+    bytes: &[u8],
+    name: Option<&Path>,
+    opts: &LoadOptions,
+) -> Result<Decoded, String> {
+    let reader = |limited: bool| -> Result<ImageReader<Cursor<&[u8]>>, String> {
+        let mut r = ImageReader::new(Cursor::new(bytes));
+        if let Some(format) = name.and_then(|n| ImageFormat::from_path(n).ok()) {
+            r.set_format(format);
+        }
+        let mut r = r.with_guessed_format().map_err(|e| e.to_string())?;
+        if r.format().is_none() {
+            return Err("unknown image format (supported: PNG, JPEG, TGA, HDR, EXR)".to_owned());
+        }
+        if limited {
+            r.limits(limits_of(opts));
+        } else {
+            r.no_limits();
+        }
+        Ok(r)
+    };
+    // The header alone gives the size (reading it allocates nothing): refuse before decoding.
+    let (w, h) = reader(false)?
+        .into_dimensions()
+        .map_err(|e| e.to_string())?;
+    let max = opts.max_texture_dim;
+    if w == 0 || h == 0 {
+        return Err(format!("image is empty ({w}×{h})"));
+    }
+    if w > max || h > max || w as u64 * h as u64 * 4 > opts.max_texture_bytes {
+        return Err(format!(
+            "{w}×{h} is over the limit of {max}×{max} pixels and {} bytes",
+            opts.max_texture_bytes
+        ));
+    }
+    let image = reader(true)?.decode().map_err(|e| e.to_string())?;
+    Ok(Decoded {
+        image: Arc::new(image),
+    })
+}
+
+fn limits_of(opts: &LoadOptions) -> image::Limits {
+    let mut limits = image::Limits::default();
+    limits.max_image_width = Some(opts.max_texture_dim);
+    limits.max_image_height = Some(opts.max_texture_dim);
+    limits.max_alloc = Some(opts.max_texture_bytes);
+    limits
+}
+
+/// Image files decoded once each, whatever number of materials use them.
+#[derive(Debug, Default)]
+pub(crate) struct FileImages {
+    decoded: HashMap<PathBuf, Decoded>,
+    textures: HashMap<(PathBuf, ColorSpace), Arc<Texture>>,
+}
+
+impl FileImages {
+    /// Reads and decodes every file in `paths` not decoded yet, in parallel. `referenced_by`
+    /// names, for each path, the file that referenced it, for the error message.
+    pub(crate) fn decode_all(
+        &mut self,
+        paths: &[(PathBuf, String)],
+        opts: &LoadOptions,
+    ) -> Result<(), LoadError> {
+        let mut todo: Vec<&(PathBuf, String)> = paths
+            .iter()
+            .filter(|(p, _)| !self.decoded.contains_key(p))
+            .collect();
+        todo.sort_by(|a, b| a.0.cmp(&b.0));
+        todo.dedup_by(|a, b| a.0 == b.0);
+        let results: Vec<Result<(PathBuf, Decoded), LoadError>> = todo
+            .par_iter()
+            .map(|(path, referenced_by)| {
+                let bytes = std::fs::read(path).map_err(|source| LoadError::Io {
+                    path: path.display().to_string(),
+                    source,
+                })?;
+                let d = decode(&bytes, Some(path), opts).map_err(|message| LoadError::Image {
+                    file: referenced_by.clone(),
+                    image: path.display().to_string(),
+                    message,
+                })?;
+                Ok((path.clone(), d))
+            })
+            .collect();
+        for r in results {
+            let (p, d) = r?;
+            self.decoded.insert(p, d);
+        }
+        Ok(())
+    }
+
+    /// The texture of a decoded file in one colour space; [`decode_all`](Self::decode_all)
+    /// must have seen the path.
+    pub(crate) fn texture(&mut self, path: &Path, color_space: ColorSpace) -> Option<Arc<Texture>> {
+        let key = (path.to_path_buf(), color_space);
+        if let Some(t) = self.textures.get(&key) {
+            return Some(t.clone());
+        }
+        let decoded = self.decoded.get(path)?;
+        let t = Arc::new(decoded.texture(&path.display().to_string(), color_space));
+        self.textures.insert(key, t.clone());
+        Some(t)
+    }
+
+    pub(crate) fn decoded(&self, path: &Path) -> Option<&Decoded> {
+        self.decoded.get(path)
+    }
+}
