@@ -123,7 +123,7 @@ pub fn run(args: Args, backend: Option<Backend>) -> Result<()> {
     let r = measure(
         &ctx,
         &mut renderer,
-        &args.scene.preset,
+        &args.scene.name(),
         &scene,
         args.size,
         args.frames,

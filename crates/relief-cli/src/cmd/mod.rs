@@ -182,8 +182,17 @@ pub enum EncodingArg {
 /// Settings that every rendering subcommand accepts; each overrides the scene's own.
 #[derive(Debug, Clone, Default, clap::Args)]
 pub struct SceneArgs {
-    /// Built-in scene.
-    #[arg(long, default_value = "default")]
+    /// A scene file (.toml) or a model (.gltf, .glb, .obj) to render instead of a preset.
+    #[arg(value_name = "SCENE_OR_MODEL", conflicts_with = "scene_file")]
+    pub input: Option<std::path::PathBuf>,
+    /// The same as the positional SCENE_OR_MODEL.
+    #[arg(long = "scene", value_name = "FILE")]
+    pub scene_file: Option<std::path::PathBuf>,
+    /// Let a scene or model read files outside its own folder (absolute paths, `..`).
+    #[arg(long)]
+    pub allow_outside_paths: bool,
+    /// Built-in scene, used when no scene or model is given.
+    #[arg(long, default_value = "default", conflicts_with_all = ["input", "scene_file"])]
     pub preset: String,
     /// Specular model for every material.
     #[arg(long, value_enum)]
@@ -209,11 +218,36 @@ pub struct SceneArgs {
 }
 
 impl SceneArgs {
-    /// The preset with every given override applied.
+    /// The scene file, model or preset, with every given override applied.
     pub fn scene(&self) -> Result<relief_core::Scene> {
-        let mut scene = preset(&self.preset)?;
+        let mut scene = match self.file() {
+            Some(path) => {
+                let opts = relief_core::load::LoadOptions {
+                    allow_outside_paths: self.allow_outside_paths,
+                    ..Default::default()
+                };
+                relief_core::load::open(path, &opts)?
+            }
+            None => preset(&self.preset)?,
+        };
         self.apply(&mut scene);
         Ok(scene)
+    }
+
+    /// The scene or model file given, if any.
+    pub fn file(&self) -> Option<&std::path::Path> {
+        self.input.as_deref().or(self.scene_file.as_deref())
+    }
+
+    /// What is being rendered, for messages and titles: the file's name or the preset's.
+    pub fn name(&self) -> String {
+        match self.file() {
+            Some(p) => p.file_name().map_or_else(
+                || p.display().to_string(),
+                |n| n.to_string_lossy().into_owned(),
+            ),
+            None => self.preset.clone(),
+        }
     }
 
     pub fn apply(&self, scene: &mut relief_core::Scene) {
@@ -254,8 +288,12 @@ fn parse_msaa(s: &str) -> Result<u32, String> {
 }
 
 /// Files a scene reads, so an output path can be checked against them.
-pub fn scene_inputs(scene: &relief_core::Scene) -> Vec<std::path::PathBuf> {
-    let mut paths = Vec::new();
+pub fn scene_inputs(args: &SceneArgs, scene: &relief_core::Scene) -> Vec<std::path::PathBuf> {
+    let mut paths: Vec<_> = args
+        .file()
+        .map(std::path::Path::to_path_buf)
+        .into_iter()
+        .collect();
     for o in &scene.objects {
         let m = &o.material;
         let maps = [

@@ -54,7 +54,7 @@ pub fn run(args: Args, backend: Option<Backend>) -> Result<()> {
     let mut t = Instant::now();
     let mut phases = Phases::default();
     let scene = args.scene.scene()?;
-    check_not_input(&args.output, &scene_inputs(&scene))?;
+    check_not_input(&args.output, &scene_inputs(&args.scene, &scene))?;
     let size = args.size.unwrap_or(Size {
         width: scene.settings.size.x,
         height: scene.settings.size.y,

@@ -51,7 +51,7 @@ pub fn run(args: Args, backend: Option<Backend>) -> Result<()> {
     let scene = args.scene.scene()?;
     let options = ViewerOptions {
         backend,
-        title: format!("relief: {}", args.scene.preset),
+        title: format!("relief: {}", args.scene.name()),
         window_size: (args.size.width, args.size.height),
         frames: args.frames,
         screenshot: args.screenshot.clone(),
@@ -94,7 +94,10 @@ fn print_report(args: &Args, report: &ViewerReport) {
     let (w, h) = report.view_size;
     println!(
         "view {} window {} (3D view {w}x{h}) on {}, {}",
-        args.scene.preset, args.size, report.adapter, report.present_mode
+        args.scene.name(),
+        args.size,
+        report.adapter,
+        report.present_mode
     );
     match &report.frame_ms {
         Some(s) => println!("frame (wall): {s}"),
