@@ -86,7 +86,7 @@ pub enum LoadError {
     #[error("{path}: unknown file type (expected .gltf, .glb, .obj or .toml)")]
     UnknownFormat { path: String },
     #[error(
-        "{file}: {reference} is outside the asset folder {root} (allow outside paths to load it)"
+        "{file}: {reference} is outside the asset folder {root} (use --allow-outside-paths to load it)"
     )]
     OutsideAssetFolder {
         file: String,
