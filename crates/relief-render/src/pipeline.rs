@@ -17,6 +17,32 @@ pub struct PipelineKey {
     pub double_sided: bool,
     /// Writes the parallax hit's depth (`fs_depth_offset`) instead of the polygon's.
     pub depth_offset: bool,
+    pub spec: ShaderSpec,
+}
+
+/// Values of the shader's `override SPEC_*` constants: the code paths a pipeline keeps.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub struct ShaderSpec {
+    pub parallax: u32,
+    pub normal_map: bool,
+    pub shadows: bool,
+    pub debug: u32,
+    pub tbn: u32,
+    pub lights: u32,
+}
+
+impl ShaderSpec {
+    fn constants(&self) -> [(&'static str, f64); 6] {
+        let flag = |b: bool| if b { 1.0 } else { 0.0 };
+        [
+            ("SPEC_PARALLAX", self.parallax as f64),
+            ("SPEC_NORMAL_MAP", flag(self.normal_map)),
+            ("SPEC_SHADOWS", flag(self.shadows)),
+            ("SPEC_DEBUG", self.debug as f64),
+            ("SPEC_TBN", self.tbn as f64),
+            ("SPEC_LIGHTS", self.lights as f64),
+        ]
+    }
 }
 
 #[derive(Debug)]
@@ -96,13 +122,18 @@ impl Pipelines {
     pub fn get(&mut self, device: &wgpu::Device, key: PipelineKey) -> &wgpu::RenderPipeline {
         let (layout, shader) = (&self.layout, &self.shader);
         self.cache.entry(key).or_insert_with(|| {
+            let constants = key.spec.constants();
+            let options = wgpu::PipelineCompilationOptions {
+                constants: &constants,
+                ..Default::default()
+            };
             device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
                 label: Some("mesh"),
                 layout: Some(layout),
                 vertex: wgpu::VertexState {
                     module: shader,
                     entry_point: Some("vs_main"),
-                    compilation_options: Default::default(),
+                    compilation_options: options.clone(),
                     buffers: &[Some(Vertex::layout())],
                 },
                 primitive: wgpu::PrimitiveState {
@@ -133,7 +164,7 @@ impl Pipelines {
                     } else {
                         "fs_main"
                     }),
-                    compilation_options: Default::default(),
+                    compilation_options: options,
                     targets: &[Some(wgpu::ColorTargetState {
                         format: key.format,
                         blend: None,

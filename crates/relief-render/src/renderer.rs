@@ -7,23 +7,39 @@ use relief_core::texture::TextureRole;
 use relief_core::{OutputEncoding, Scene};
 
 use crate::context::RenderError;
-use crate::pipeline::{DEPTH_FORMAT, PipelineKey, Pipelines};
+use crate::pipeline::{DEPTH_FORMAT, PipelineKey, Pipelines, ShaderSpec};
 use crate::resources::{GpuTexture, Resources};
 use crate::timing::FrameTimer;
-use crate::uniforms::{DrawUniform, FrameUniform, OutputTransfer};
+use crate::uniforms::{DrawUniform, FrameUniform, OutputTransfer, debug_view_code, parallax_code};
 
 fn pipeline_key(
     format: wgpu::TextureFormat,
-    samples: u32,
+    scene: &Scene,
     m: &relief_core::Material,
 ) -> PipelineKey {
+    use relief_core::material::ParallaxMethod;
+    let parallax = m.height_map.is_some() && m.parallax.method != ParallaxMethod::None;
+    let s = &scene.settings;
     PipelineKey {
         format,
-        samples,
+        samples: s.msaa,
         double_sided: m.double_sided,
-        depth_offset: m.parallax.depth_offset
-            && m.height_map.is_some()
-            && m.parallax.method != relief_core::material::ParallaxMethod::None,
+        depth_offset: m.parallax.depth_offset && parallax,
+        spec: ShaderSpec {
+            parallax: if parallax {
+                parallax_code(m.parallax.method)
+            } else {
+                0
+            },
+            normal_map: m.normal_map.is_some(),
+            shadows: m.parallax.shadows && parallax,
+            debug: debug_view_code(s.debug),
+            tbn: match s.tbn {
+                relief_core::TbnStrategy::World => 0,
+                relief_core::TbnStrategy::Tangent => 1,
+            },
+            lights: scene.lights.len().min(relief_core::MAX_LIGHTS) as u32,
+        },
     }
 }
 
@@ -178,7 +194,7 @@ impl Renderer {
                 |r| r.zero_height.clone(),
             );
             let group_key = self.draw_group([albedo, normal, height], scene.settings.anisotropy);
-            let key = pipeline_key(format, scene.settings.msaa, m);
+            let key = pipeline_key(format, scene, m);
             self.pipelines.get(&self.device, key);
             draws.push((mesh, group_key, (i as u64 * self.draw_stride) as u32, key));
         }
@@ -274,10 +290,8 @@ impl Renderer {
     ) -> Result<(), RenderError> {
         scene.validate()?;
         for o in &scene.objects {
-            self.pipelines.get(
-                &self.device,
-                pipeline_key(format, scene.settings.msaa, &o.material),
-            );
+            self.pipelines
+                .get(&self.device, pipeline_key(format, scene, &o.material));
         }
         Ok(())
     }

@@ -80,6 +80,17 @@ const MAT_EDGE_CLAMP: u32 = 128u;
 const MAT_DEPTH_OFFSET: u32 = 256u;
 const MAT_DOUBLE_SIDED: u32 = 512u;
 
+// Pipeline-overridable constants: each pipeline is specialised for what its draws use, so a
+// software rasteriser's JIT (and any GPU compiler) drops the code paths a material does not
+// take, instead of branching on uniforms per fragment. The uniforms carry the same values for
+// the CPU twins and the layout tests.
+override SPEC_PARALLAX: u32 = 0u;
+override SPEC_NORMAL_MAP: bool = true;
+override SPEC_SHADOWS: bool = false;
+override SPEC_DEBUG: u32 = 0u;
+override SPEC_TBN: u32 = 0u;
+override SPEC_LIGHTS: u32 = 8u;
+
 @group(0) @binding(0) var<uniform> frame: FrameUniform;
 @group(1) @binding(0) var<uniform> draw: DrawUniform;
 @group(1) @binding(1) var albedo_map: texture_2d<f32>;

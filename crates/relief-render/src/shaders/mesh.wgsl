@@ -65,13 +65,13 @@ fn vs_main(v: VertexIn) -> VertexOut {
     out.world_normal = draw.normal_matrix * v.normal;
     out.world_tangent = vec4<f32>((draw.model * vec4<f32>(v.tangent.xyz, 0.0)).xyz, v.tangent.w);
     out.uv = v.uv;
-    if frame.tbn_mode == TBN_TANGENT {
+    if SPEC_TBN == TBN_TANGENT {
         // The inverse of an orthonormal TBN is its transpose: one matrix per vertex instead of
         // a matrix-vector product per fragment.
         let to_tangent = transpose(tangent_frame(out.world_normal, out.world_tangent));
         out.t_frag = to_tangent * out.world_pos;
         out.t_view = to_tangent * frame.camera_position;
-        let n = frame.light_count;
+        let n = min(frame.light_count, SPEC_LIGHTS);
         if n > 0u { out.t_light0 = tangent_space_light(frame.lights[0], to_tangent); }
         if n > 1u { out.t_light1 = tangent_space_light(frame.lights[1], to_tangent); }
         if n > 2u { out.t_light2 = tangent_space_light(frame.lights[2], to_tangent); }
@@ -121,7 +121,7 @@ fn shade(in: VertexOut, front: bool) -> Shaded {
         tbn = mat3x3<f32>(tbn[0], -tbn[1], -tbn[2]);
     }
     let world_to_tangent = transpose(tbn);
-    let tangent_mode = frame.tbn_mode == TBN_TANGENT;
+    let tangent_mode = SPEC_TBN == TBN_TANGENT;
     let v_world = normalize(frame.camera_position - in.world_pos);
     var v_tangent = world_to_tangent * v_world;
     if tangent_mode {
@@ -132,7 +132,7 @@ fn shade(in: VertexOut, front: bool) -> Shaded {
     }
 
     var p = ParallaxResult(uv0, 0.0, 0.0);
-    if draw.parallax_method != PARALLAX_NONE {
+    if SPEC_PARALLAX != PARALLAX_NONE {
         p = parallax_uv(uv0, v_tangent, g);
         let outside = any(p.uv < vec2<f32>(0.0)) || any(p.uv > vec2<f32>(1.0));
         if has_flag(draw.material_flags, MAT_EDGE_CLAMP) && outside {
@@ -142,15 +142,15 @@ fn shade(in: VertexOut, front: bool) -> Shaded {
     let uv = p.uv;
 
     var n_tangent = vec3<f32>(0.0, 0.0, 1.0);
-    if has_flag(draw.material_flags, MAT_NORMAL_MAP) {
+    if SPEC_NORMAL_MAP {
         n_tangent = decode_normal(textureSampleGrad(normal_map, material_sampler, uv, g.dx, g.dy), draw.material_flags, draw.normal_strength);
     }
     let albedo = draw.albedo.rgb * textureSampleGrad(albedo_map, material_sampler, uv, g.dx, g.dy).rgb;
-    let shadows = has_flag(draw.material_flags, MAT_PARALLAX_SHADOWS) && draw.parallax_method != PARALLAX_NONE;
+    let shadows = SPEC_SHADOWS && SPEC_PARALLAX != PARALLAX_NONE;
 
     var color = draw.ambient * albedo;
     let n_world = normalize(tbn * n_tangent);
-    for (var i = 0u; i < frame.light_count; i++) {
+    for (var i = 0u; i < min(frame.light_count, SPEC_LIGHTS); i++) {
         let light = frame.lights[i];
         var n = n_world;
         var l = light_vector(light, in.world_pos).xyz;
@@ -173,7 +173,7 @@ fn shade(in: VertexOut, front: bool) -> Shaded {
         color += shade_light(n, l, v, albedo, light, lit);
     }
 
-    switch frame.debug_view {
+    switch SPEC_DEBUG {
         case DEBUG_NORMALS: { color = debug_color(n_world); }
         case DEBUG_TANGENTS: { color = debug_color(tbn[0]); }
         case DEBUG_BITANGENTS: { color = debug_color(tbn[1]); }
@@ -195,7 +195,7 @@ fn shade(in: VertexOut, front: bool) -> Shaded {
         default: {}
     }
     var stored = output_transfer(color);
-    if frame.debug_view != DEBUG_NONE {
+    if SPEC_DEBUG != DEBUG_NONE {
         // False colours mean their raw values: store them as computed, whatever the target.
         stored = select(color, srgb_to_linear(color), has_flag(frame.frame_flags, FRAME_TARGET_SRGB));
     }

@@ -107,10 +107,10 @@ fn parallax_march(uv: vec2<f32>, v: vec3<f32>, g: UvGrad, method: u32) -> Parall
 }
 
 fn parallax_uv(uv: vec2<f32>, v: vec3<f32>, g: UvGrad) -> ParallaxResult {
-    switch draw.parallax_method {
+    switch SPEC_PARALLAX {
         case PARALLAX_OFFSET: { return parallax_offset(uv, v, g); }
         case PARALLAX_OFFSET_LIMITED: { return parallax_offset_limited(uv, v, g); }
-        case PARALLAX_STEEP, PARALLAX_OCCLUSION, PARALLAX_RELIEF: { return parallax_march(uv, v, g, draw.parallax_method); }
+        case PARALLAX_STEEP, PARALLAX_OCCLUSION, PARALLAX_RELIEF: { return parallax_march(uv, v, g, SPEC_PARALLAX); }
         default: { return ParallaxResult(uv, 0.0, 0.0); }
     }
 }
