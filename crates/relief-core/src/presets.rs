@@ -264,8 +264,6 @@ fn learnopengl_settings() -> RenderSettings {
         output: OutputEncoding::Linear,
         msaa: 1,
         size: UVec2::new(800, 600),
-        // LearnOpenGL's samplers: trilinear, no anisotropy.
-        anisotropy: 1,
         ..RenderSettings::default()
     }
 }

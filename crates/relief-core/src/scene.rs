@@ -85,6 +85,8 @@ pub struct RenderSettings {
     pub gram_schmidt: bool,
     pub debug: DebugView,
     /// Maximum anisotropic filtering (1 = off, up to 16); devices without it filter trilinearly.
+    /// Off by default: Mesa's software rasterisers filter anisotropically about 5× slower
+    /// (1024² default scene: 3.0 s → 14 s on lavapipe, 97 s on llvmpipe GL, measured).
     pub anisotropy: u16,
 }
 
@@ -99,7 +101,7 @@ impl Default for RenderSettings {
             tbn: TbnStrategy::World,
             gram_schmidt: true,
             debug: DebugView::None,
-            anisotropy: 8,
+            anisotropy: 1,
         }
     }
 }
