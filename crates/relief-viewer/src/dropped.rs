@@ -109,7 +109,9 @@ mod tests {
         let dir = std::env::temp_dir().join(format!("relief-viewer-drop-{}", std::process::id()));
         std::fs::create_dir_all(&dir).unwrap();
         let path = png(&dir, "bricks.png");
-        let mut state = ViewState::new(presets::default_scene());
+        let scene = presets::default_scene();
+        let floor_before = scene.objects[0].material.normal_map.clone();
+        let mut state = ViewState::new(scene);
         state.target = Target::Object(2);
         state.role = TextureRole::Normal;
         let msg = handle(&mut state, &path);
@@ -118,7 +120,10 @@ mod tests {
             let m = &side.scene.objects[2].material;
             let n = m.normal_map.as_ref().expect("normal map on both sides");
             assert_eq!(n.texture.color_space, ColorSpace::Linear);
-            assert!(side.scene.objects[0].material.normal_map.is_none());
+            assert_eq!(
+                side.scene.objects[0].material.normal_map, floor_before,
+                "other objects keep their maps"
+            );
         }
         state.role = TextureRole::Albedo;
         state.target = Target::All;

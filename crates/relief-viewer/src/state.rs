@@ -389,7 +389,10 @@ mod tests {
 
     #[test]
     fn material_edits_reach_the_target_only() {
-        let mut state = ViewState::new(presets::default_scene());
+        let scene = presets::default_scene();
+        let mut expected: Vec<f32> = scene.objects.iter().map(|o| o.material.shininess).collect();
+        expected[1] = 7.0;
+        let mut state = ViewState::new(scene);
         state.target = Target::Object(1);
         state.edit_materials(|m| m.shininess = 7.0);
         let s: Vec<f32> = state.sides[0]
@@ -398,7 +401,7 @@ mod tests {
             .iter()
             .map(|o| o.material.shininess)
             .collect();
-        assert_eq!(s, vec![16.0, 7.0, 24.0]);
+        assert_eq!(s, expected);
         state.target = Target::All;
         state.edit_materials(|m| m.ambient = 0.5);
         assert!(
