@@ -59,8 +59,38 @@ fn ensure_runtime_dir() {
     }
 }
 
+/// On SIGINT, SIGTERM or SIGHUP: delete every output still being written, say so, and exit
+/// with 128 + the signal's number (130 for SIGINT, 143 for SIGTERM), as a shell would report.
+/// Outputs already renamed into place are complete and stay.
+fn install_signal_handler() {
+    use signal_hook::consts::{SIGHUP, SIGINT, SIGTERM};
+    let mut signals = match signal_hook::iterator::Signals::new([SIGINT, SIGTERM, SIGHUP]) {
+        Ok(s) => s,
+        Err(e) => {
+            log::warn!("cannot install signal handlers: {e}");
+            return;
+        }
+    };
+    std::thread::spawn(move || {
+        if let Some(signal) = signals.forever().next() {
+            let removed = relief_core::files::abandon_in_flight();
+            let name = signal_hook::low_level::signal_name(signal).unwrap_or("a signal");
+            let what = match removed {
+                0 => String::new(),
+                1 => "; removed 1 unfinished output".to_owned(),
+                n => format!("; removed {n} unfinished outputs"),
+            };
+            eprintln!("error: interrupted by {name}{what}");
+            // _exit: the GPU driver's threads may be mid-call, and exit handlers could wait
+            // on them.
+            signal_hook::low_level::exit(128 + signal);
+        }
+    });
+}
+
 fn main() {
     ensure_runtime_dir();
+    install_signal_handler();
     // EGL logs an error for each driver it probes before the one that works; that is noise.
     env_logger::Builder::from_env(
         env_logger::Env::default().default_filter_or("warn,wgpu_hal::gles::egl=off"),

@@ -1,6 +1,5 @@
 //! Writing results: PNGs written atomically, and labelled side-by-side figures.
 
-use std::io::Write;
 use std::path::{Path, PathBuf};
 
 use anyhow::{Context, Result, bail};
@@ -45,35 +44,11 @@ pub fn encode_png(image: &RgbaImage) -> Result<Vec<u8>> {
     Ok(bytes)
 }
 
-/// Writes `bytes` to `path` via a temporary sibling file and a rename.
+/// Writes `bytes` to `path` with relief-core's one atomic writer (temporary sibling file and
+/// a rename; removed by the signal handler if interrupted).
 pub fn write_atomically(path: &Path, bytes: &[u8]) -> Result<()> {
-    let shown = path.display();
-    if path.is_dir() {
-        bail!("cannot write {shown}: it is a directory");
-    }
-    let dir = match path.parent() {
-        Some(d) if !d.as_os_str().is_empty() => d,
-        _ => Path::new("."),
-    };
-    let name = path
-        .file_name()
-        .with_context(|| format!("cannot write {shown}: no file name"))?;
-    let tmp = dir.join(format!(
-        ".{}.{}.tmp",
-        name.to_string_lossy(),
-        std::process::id()
-    ));
-    let result = (|| -> std::io::Result<()> {
-        let mut f = std::fs::File::create(&tmp)?;
-        f.write_all(bytes)?;
-        f.sync_all()?;
-        std::fs::rename(&tmp, path)
-    })();
-    if let Err(e) = result {
-        let _ = std::fs::remove_file(&tmp);
-        bail!("cannot write {shown}: {e}");
-    }
-    Ok(())
+    relief_core::files::write_atomic(path, bytes)
+        .with_context(|| format!("cannot write {}", path.display()))
 }
 
 const LABEL_SCALE: u32 = 2;
@@ -144,7 +119,7 @@ mod tests {
         write_atomically(&target, b"second").unwrap();
         assert_eq!(std::fs::read(&target).unwrap(), b"second");
         let missing = dir.path().join("no/such/dir/out.png");
-        let e = write_atomically(&missing, b"x").unwrap_err().to_string();
+        let e = format!("{:#}", write_atomically(&missing, b"x").unwrap_err());
         assert!(
             e.starts_with("cannot write ") && e.contains("No such file"),
             "{e}"
