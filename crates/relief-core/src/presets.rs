@@ -23,7 +23,7 @@ pub enum PresetError {
     #[error("unknown preset '{name}'; known presets: {}", NAMES.join(", "))]
     Unknown { name: String },
     #[error(
-        "preset '{preset}' needs {path}: {source} (set RELIEF_SHARED to the folder holding assets/learnopengl/)"
+        "preset '{preset}' needs {path} (set RELIEF_SHARED to the folder holding assets/learnopengl/)"
     )]
     Asset {
         preset: String,

@@ -14,7 +14,7 @@ use crate::mesh::{Mesh, MeshError};
 pub enum SceneError {
     #[error("scene has {0} lights; at most {MAX_LIGHTS} are supported")]
     TooManyLights(usize),
-    #[error("object {index} ({name}): {source}")]
+    #[error("object {index} ({name})")]
     Mesh {
         index: usize,
         name: String,
@@ -238,9 +238,10 @@ mod tests {
             Material::default(),
         ));
         let e = s.validate().unwrap_err();
+        assert_eq!(e.to_string(), "object 0 (wall)");
         assert_eq!(
-            e.to_string(),
-            "object 0 (wall): index 7 at position 0 is out of range (mesh has 4 vertices)"
+            std::error::Error::source(&e).map(|s| s.to_string()),
+            Some("index 7 at position 0 is out of range (mesh has 4 vertices)".to_owned())
         );
         s.objects[0].transform = Mat4::from_scale(Vec3::ZERO);
         s.objects[0].mesh = Arc::new(primitives::quad(1.0, 1.0));

@@ -22,7 +22,15 @@ fn save(dir: &Path, name: &str, img: DynamicImage) -> PathBuf {
 /// Asserts a load error is one line naming the file, and returns its text.
 fn one_line_error(path: &Path, role: TextureRole) -> String {
     let e = Texture::load_for(path, role).expect_err("loading must fail");
-    let text = e.to_string();
+    // The message and its causes, as the binary prints them: each cause exactly once.
+    let mut text = e.to_string();
+    let mut cause = std::error::Error::source(&e);
+    while let Some(c) = cause {
+        let line = c.to_string();
+        assert!(!text.contains(&line), "cause repeated: {text} / {line}");
+        text = format!("{text}: {line}");
+        cause = c.source();
+    }
     assert!(!text.contains('\n'), "not one line: {text:?}");
     assert!(
         text.contains(&path.display().to_string()),

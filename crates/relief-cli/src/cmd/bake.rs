@@ -5,6 +5,7 @@ use std::time::Duration;
 
 use clap::builder::{PossibleValuesParser, TypedValueParser};
 use indicatif::{ProgressBar, ProgressStyle};
+use anyhow::Context;
 use relief_core::bake::io::{BakeFileOptions, BakeStage, bake_file};
 use relief_core::bake::{BakeOptions, BitDepth, Kernel, Wrap, parse_convention};
 use relief_core::material::NormalConvention;
@@ -87,10 +88,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         bar.set_message(stage.name());
     });
     bar.finish_and_clear();
-    // The error's message already names its cause: rebuilt from the message, so that a
-    // `{:#}` chain does not print the cause twice.
-    let report =
-        report.map_err(|e| anyhow::anyhow!("relief bake {}: {e}", args.input.display()))?;
+    let report = report.with_context(|| format!("relief bake {}", args.input.display()))?;
     let bits = match args.bits {
         BitDepth::Eight => 8,
         BitDepth::Sixteen => 16,

@@ -4,6 +4,7 @@ use std::path::PathBuf;
 
 use clap::builder::{PossibleValuesParser, TypedValueParser};
 use relief_core::doctor::{MapKind, diagnose_file};
+use anyhow::Context;
 
 #[derive(Debug, clap::Args)]
 pub struct Args {
@@ -18,10 +19,8 @@ pub struct Args {
 
 /// Prints one line per finding and succeeds whatever they say: only an unreadable file fails.
 pub fn run(args: Args) -> anyhow::Result<()> {
-    // The error's message already names its cause: rebuilt from the message, so that a
-    // `{:#}` chain does not print the cause twice.
     let (kind, findings) = diagnose_file(&args.map, args.role)
-        .map_err(|e| anyhow::anyhow!("relief doctor {}: {e}", args.map.display()))?;
+        .with_context(|| format!("relief doctor {}", args.map.display()))?;
     let kind = match kind {
         MapKind::Normal => "normal map",
         MapKind::Height => "height map",

@@ -29,7 +29,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     let material = generate(args.kind, args.size, args.seed);
     let paths = material
         .save(&args.output, args.kind.name())
-        .map_err(|e| anyhow::anyhow!("relief procedural {}: {e}", args.kind))?;
+        .with_context(|| format!("relief procedural {}", args.kind))?;
     for p in paths {
         println!("wrote {}", p.display());
     }

@@ -19,12 +19,12 @@ pub enum BakeError {
     Texture(#[from] TextureError),
     #[error("refusing to overwrite the input {path} with the output")]
     SameFile { path: String },
-    #[error("cannot encode {path} as PNG: {source}")]
+    #[error("cannot encode {path} as PNG")]
     Encode {
         path: String,
-        source: image::ImageError,
+        source: crate::texture::ImageFault,
     },
-    #[error("cannot write {path}: {source}")]
+    #[error("cannot write {path}")]
     Write {
         path: String,
         source: std::io::Error,
@@ -116,7 +116,7 @@ pub fn encode_normals(n: &NormalField, bits: BitDepth, shown: &str) -> Result<Ve
     };
     r.map_err(|source| BakeError::Encode {
         path: shown.to_owned(),
-        source,
+        source: source.into(),
     })
 }
 
@@ -134,7 +134,7 @@ pub fn encode_height(h: &HeightField, bits: BitDepth, shown: &str) -> Result<Vec
     };
     r.map_err(|source| BakeError::Encode {
         path: shown.to_owned(),
-        source,
+        source: source.into(),
     })
 }
 

@@ -106,7 +106,7 @@ pub enum TangentPolicy {
 
 #[derive(Debug, Error, PartialEq)]
 pub enum TangentError {
-    #[error("invalid mesh: {0}")]
+    #[error("invalid mesh")]
     Mesh(#[from] MeshError),
     #[error("unknown tangent method {0:?} (use mikktspace or per-triangle)")]
     UnknownMethod(String),

@@ -6,7 +6,7 @@ use std::path::Path;
 
 use image::{DynamicImage, ImageFormat, ImageReader, Limits};
 
-use super::{ColorSpace, Texels, Texture, TextureError, TextureRole};
+use super::{ColorSpace, ImageFault, Texels, Texture, TextureError, TextureRole};
 
 /// The largest width or height relief decodes (the common GPU limit).
 pub const MAX_DIMENSION: u32 = 16384;
@@ -61,7 +61,7 @@ impl Texture {
 /// messages.
 pub fn decode_file(path: &Path) -> Result<(DynamicImage, String), TextureError> {
     let shown = path.display().to_string();
-    let bytes = std::fs::read(path).map_err(|source| TextureError::Io {
+    let bytes = crate::files::read_input(path).map_err(|source| TextureError::Io {
         path: shown.clone(),
         source,
     })?;
@@ -72,6 +72,10 @@ pub fn decode_file(path: &Path) -> Result<(DynamicImage, String), TextureError> 
 /// Width and height from the file's header alone, without decoding it.
 pub fn dimensions(path: &Path) -> Result<(u32, u32), TextureError> {
     let shown = path.display().to_string();
+    crate::files::check_input_file(path).map_err(|source| TextureError::Io {
+        path: shown.clone(),
+        source,
+    })?;
     let mut r = ImageReader::open(path)
         .map_err(|source| TextureError::Io {
             path: shown.clone(),
@@ -85,7 +89,7 @@ pub fn dimensions(path: &Path) -> Result<(u32, u32), TextureError> {
     r.no_limits();
     r.into_dimensions().map_err(|source| TextureError::Decode {
         path: shown,
-        source,
+        source: source.into(),
     })
 }
 
@@ -114,7 +118,7 @@ fn decode_limited(bytes: &[u8], path: &Path, shown: &str) -> Result<DynamicImage
     };
     let decode_err = |source| TextureError::Decode {
         path: shown.to_owned(),
-        source,
+        source: ImageFault(source),
     };
     // The header alone tells the size (reading it allocates nothing): refuse before decoding.
     let (width, height) = reader(false)?.into_dimensions().map_err(decode_err)?;

@@ -24,17 +24,18 @@ pub use mip::MipLevel;
 pub use png::PngLayout;
 pub(crate) use png::{encode_png8, encode_png16};
 
+/// Messages never repeat their `source`: error chains (`{:#}` in the binary) print it once.
 #[derive(Debug, Error)]
 pub enum TextureError {
-    #[error("cannot read texture {path}: {source}")]
+    #[error("cannot read texture {path}")]
     Io {
         path: String,
         source: std::io::Error,
     },
-    #[error("cannot decode texture {path}: {source}")]
+    #[error("cannot decode texture {path}")]
     Decode {
         path: String,
-        source: image::ImageError,
+        source: ImageFault,
     },
     #[error("cannot decode texture {path}: not a PNG, JPEG, TGA, HDR or EXR image")]
     UnknownFormat { path: String },
@@ -62,11 +63,31 @@ pub enum TextureError {
         found: usize,
         expected: usize,
     },
-    #[error("cannot encode texture {name} as PNG: {source}")]
+    #[error("cannot encode texture {name} as PNG")]
     Encode {
         name: String,
-        source: image::ImageError,
+        source: ImageFault,
     },
+}
+
+/// An `image` crate error as one cause. Its message already ends with its own cause
+/// ("Format error decoding Png: Invalid PNG signature."), so it reports no further source: an
+/// error chain would print that cause a second time.
+#[derive(Debug)]
+pub struct ImageFault(pub image::ImageError);
+
+impl std::fmt::Display for ImageFault {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        self.0.fmt(f)
+    }
+}
+
+impl std::error::Error for ImageFault {}
+
+impl From<image::ImageError> for ImageFault {
+    fn from(e: image::ImageError) -> Self {
+        Self(e)
+    }
 }
 
 /// How stored values map to shading values.

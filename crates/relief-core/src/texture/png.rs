@@ -94,7 +94,7 @@ impl Texture {
         };
         encoded.map_err(|source| TextureError::Encode {
             name: self.name.clone(),
-            source,
+            source: source.into(),
         })
     }
 
