@@ -1,6 +1,10 @@
 //! The wgpu instance, adapter, device and queue, headless or for a window.
 
+use std::sync::Arc;
+
 use thiserror::Error;
+
+use crate::health::DeviceHealth;
 
 /// Graphics backends relief is tested on.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -25,9 +29,9 @@ pub enum RenderError {
          (Debian/Ubuntu: apt-get install mesa-vulkan-drivers libegl-mesa0 libgl1-mesa-dri)"
     )]
     NoAdapter { backends: String },
-    #[error("cannot open the graphics device: {0}")]
+    #[error("cannot open the graphics device")]
     Device(#[from] wgpu::RequestDeviceError),
-    #[error("invalid scene: {0}")]
+    #[error("invalid scene")]
     Scene(#[from] relief_core::SceneError),
     #[error("render target {width}×{height} exceeds the device limit of {limit} pixels per side")]
     TargetTooLarge { width: u32, height: u32, limit: u32 },
@@ -37,6 +41,10 @@ pub enum RenderError {
     Readback(String),
     #[error("GPU error: {0}")]
     Gpu(String),
+    #[error("GPU out of memory: {0}")]
+    OutOfMemory(String),
+    #[error("the graphics device was lost: {0}")]
+    DeviceLost(String),
 }
 
 /// Everything needed to talk to one GPU.
@@ -46,6 +54,8 @@ pub struct GpuContext {
     pub adapter: wgpu::Adapter,
     pub device: wgpu::Device,
     pub queue: wgpu::Queue,
+    /// Errors raised outside any error scope, and device loss: recorded, never a panic.
+    pub health: Arc<DeviceHealth>,
 }
 
 impl GpuContext {
@@ -88,11 +98,13 @@ impl GpuContext {
             })
             .await?;
         log::info!("adapter: {}", describe(&adapter.get_info()));
+        let health = DeviceHealth::watch(&device);
         Ok(Self {
             instance,
             adapter,
             device,
             queue,
+            health,
         })
     }
 

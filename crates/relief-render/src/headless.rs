@@ -4,6 +4,7 @@ use image::RgbaImage;
 use relief_core::{OutputEncoding, Scene};
 
 use crate::context::RenderError;
+use crate::health::{DeviceHealth, scoped};
 use crate::renderer::Renderer;
 
 /// An offscreen colour texture that can be rendered into and read back.
@@ -36,6 +37,11 @@ impl HeadlessTarget {
             OutputEncoding::Srgb => wgpu::TextureFormat::Rgba8UnormSrgb,
             OutputEncoding::Linear => wgpu::TextureFormat::Rgba8Unorm,
         };
+        let health = DeviceHealth::watch(device);
+        scoped(device, &health, || Self::create(device, width, height, format))
+    }
+
+    fn create(device: &wgpu::Device, width: u32, height: u32, format: wgpu::TextureFormat) -> Self {
         let texture = device.create_texture(&wgpu::TextureDescriptor {
             label: Some("headless target"),
             size: wgpu::Extent3d {
@@ -59,12 +65,12 @@ impl HeadlessTarget {
             mapped_at_creation: false,
         });
         let view = texture.create_view(&Default::default());
-        Ok(Self {
+        Self {
             texture,
             view,
             readback,
             padded_row,
-        })
+        }
     }
 
     pub fn size(&self) -> (u32, u32) {
@@ -78,6 +84,20 @@ impl HeadlessTarget {
         queue: &wgpu::Queue,
     ) -> Result<RgbaImage, RenderError> {
         let (width, height) = self.size();
+        let health = DeviceHealth::watch(device);
+        scoped(device, &health, || self.copy_to_readback(device, queue))?;
+        let padded = map_and_read(device, &self.readback)?;
+        let row = width as usize * 4;
+        let mut pixels = Vec::with_capacity(row * height as usize);
+        for r in padded.chunks_exact(self.padded_row as usize) {
+            pixels.extend_from_slice(&r[..row]);
+        }
+        RgbaImage::from_raw(width, height, pixels)
+            .ok_or_else(|| RenderError::Readback("pixel buffer has the wrong size".into()))
+    }
+
+    fn copy_to_readback(&self, device: &wgpu::Device, queue: &wgpu::Queue) {
+        let height = self.size().1;
         let mut encoder = device.create_command_encoder(&Default::default());
         encoder.copy_texture_to_buffer(
             self.texture.as_image_copy(),
@@ -92,14 +112,6 @@ impl HeadlessTarget {
             self.texture.size(),
         );
         queue.submit([encoder.finish()]);
-        let padded = map_and_read(device, &self.readback)?;
-        let row = width as usize * 4;
-        let mut pixels = Vec::with_capacity(row * height as usize);
-        for r in padded.chunks_exact(self.padded_row as usize) {
-            pixels.extend_from_slice(&r[..row]);
-        }
-        RgbaImage::from_raw(width, height, pixels)
-            .ok_or_else(|| RenderError::Readback("pixel buffer has the wrong size".into()))
     }
 }
 
@@ -108,6 +120,13 @@ pub(crate) fn map_and_read(
     device: &wgpu::Device,
     buffer: &wgpu::Buffer,
 ) -> Result<Vec<u8>, RenderError> {
+    let health = DeviceHealth::watch(device);
+    health.check()?;
+    // A failed wait on a lost device says only that it failed: report the loss instead.
+    let failed = |e: String| match health.lost() {
+        Some(why) => RenderError::DeviceLost(why),
+        None => RenderError::Readback(e),
+    };
     let (tx, rx) = std::sync::mpsc::channel();
     let slice = buffer.slice(..);
     slice.map_async(wgpu::MapMode::Read, move |r| {
@@ -120,15 +139,15 @@ pub(crate) fn map_and_read(
         match device.poll(wgpu::PollType::wait_indefinitely()) {
             Ok(_) => break,
             Err(wgpu::PollError::Timeout) if started.elapsed().as_secs() < 600 => continue,
-            Err(e) => return Err(RenderError::Readback(e.to_string())),
+            Err(e) => return Err(failed(e.to_string())),
         }
     }
     rx.recv()
-        .map_err(|e| RenderError::Readback(e.to_string()))?
-        .map_err(|e| RenderError::Readback(e.to_string()))?;
+        .map_err(|e| failed(e.to_string()))?
+        .map_err(|e| failed(e.to_string()))?;
     let data = slice
         .get_mapped_range()
-        .map_err(|e| RenderError::Readback(e.to_string()))?
+        .map_err(|e| failed(e.to_string()))?
         .to_vec();
     buffer.unmap();
     Ok(data)

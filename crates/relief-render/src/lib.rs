@@ -5,6 +5,7 @@
 
 mod context;
 pub mod headless;
+pub mod health;
 mod pipeline;
 mod resources;
 pub mod shaders;
@@ -15,6 +16,7 @@ mod renderer;
 
 pub use context::{Backend, GpuContext, RenderError};
 pub use headless::{HeadlessTarget, render_to_image};
+pub use health::DeviceHealth;
 pub use renderer::Renderer;
 pub use timing::FrameTimer;
 /// The wgpu this crate was built against, so callers need not pin their own.

@@ -7,6 +7,7 @@ use relief_core::texture::TextureRole;
 use relief_core::{OutputEncoding, Scene};
 
 use crate::context::RenderError;
+use crate::health::{DeviceHealth, scoped};
 use crate::pipeline::{DEPTH_FORMAT, PipelineKey, Pipelines, ShaderSpec};
 use crate::resources::{GpuTexture, Resources};
 use crate::timing::FrameTimer;
@@ -76,10 +77,12 @@ pub struct Renderer {
     draw_groups: HashMap<DrawGroupKey, (wgpu::BindGroup, [Arc<GpuTexture>; 3])>,
     attachments: Option<Attachments>,
     timer: Option<FrameTimer>,
+    health: Arc<DeviceHealth>,
 }
 
 impl Renderer {
     pub fn new(device: &wgpu::Device, queue: &wgpu::Queue) -> Self {
+        let health = DeviceHealth::watch(device);
         let pipelines = Pipelines::new(device);
         let frame_buffer = device.create_buffer(&wgpu::BufferDescriptor {
             label: Some("frame uniform"),
@@ -116,6 +119,7 @@ impl Renderer {
             draw_groups: HashMap::new(),
             attachments: None,
             timer: None,
+            health,
         };
         renderer.ensure_draw_capacity(16);
         renderer
@@ -145,20 +149,27 @@ impl Renderer {
 
     /// Draws `scene` into `target`, a view of a whole 2D texture with `RENDER_ATTACHMENT`
     /// usage. The view's texture decides size and format; MSAA is resolved into it.
+    ///
+    /// GPU faults are errors: validation and out-of-memory errors of the frame, errors raised
+    /// outside any frame since the last one, and a lost device ([`RenderError::DeviceLost`],
+    /// for this and every later frame).
     pub fn render(&mut self, scene: &Scene, target: &wgpu::TextureView) -> Result<(), RenderError> {
         scene.validate()?;
-        let texture = target.texture();
-        let (width, height) = (texture.width(), texture.height());
-        let format = texture.format();
+        let format = target.texture().format();
         if !matches!(
             format.remove_srgb_suffix(),
             wgpu::TextureFormat::Rgba8Unorm | wgpu::TextureFormat::Bgra8Unorm
         ) {
             return Err(RenderError::TargetFormat(format));
         }
-        let errors = self.device.push_error_scope(wgpu::ErrorFilter::Validation);
-        let oom = self.device.push_error_scope(wgpu::ErrorFilter::OutOfMemory);
+        let (device, health) = (self.device.clone(), self.health.clone());
+        scoped(&device, &health, || self.draw(scene, target))
+    }
 
+    fn draw(&mut self, scene: &Scene, target: &wgpu::TextureView) {
+        let texture = target.texture();
+        let (width, height) = (texture.width(), texture.height());
+        let format = texture.format();
         let transfer = Self::output_transfer(scene.settings.output, format);
         let frame = FrameUniform::new(
             scene,
@@ -271,14 +282,6 @@ impl Renderer {
         // A group whose views only it still holds belongs to textures the scene dropped.
         self.draw_groups
             .retain(|_, (_, views)| views.iter().all(|v| Arc::strong_count(v) > 1));
-
-        if let Some(e) = pollster::block_on(oom.pop()) {
-            return Err(RenderError::Gpu(format!("out of memory: {e}")));
-        }
-        if let Some(e) = pollster::block_on(errors.pop()) {
-            return Err(RenderError::Gpu(e.to_string()));
-        }
-        Ok(())
     }
 
     /// Builds every pipeline `scene` needs on a target of `format`, so the first frame does
@@ -289,16 +292,23 @@ impl Renderer {
         format: wgpu::TextureFormat,
     ) -> Result<(), RenderError> {
         scene.validate()?;
-        for o in &scene.objects {
-            self.pipelines
-                .get(&self.device, pipeline_key(format, scene, &o.material));
-        }
-        Ok(())
+        let (device, health) = (self.device.clone(), self.health.clone());
+        scoped(&device, &health, || {
+            for o in &scene.objects {
+                self.pipelines
+                    .get(&self.device, pipeline_key(format, scene, &o.material));
+            }
+        })
     }
 
     /// Uploads every mesh and texture of `scene` that is not on the GPU yet.
     pub fn upload(&mut self, scene: &Scene) -> Result<(), RenderError> {
         scene.validate()?;
+        let (device, health) = (self.device.clone(), self.health.clone());
+        scoped(&device, &health, || self.upload_all(scene))
+    }
+
+    fn upload_all(&mut self, scene: &Scene) {
         for o in &scene.objects {
             let m = &o.material;
             self.resources.mesh(&self.device, &o.mesh);
@@ -319,7 +329,6 @@ impl Renderer {
                 }
             }
         }
-        Ok(())
     }
 
     fn texture_or(
