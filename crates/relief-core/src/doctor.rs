@@ -27,6 +27,7 @@
 //! stored. A map sampled with `v = 0` at its top row (LearnOpenGL's loader) has its bitangent
 //! pointing down the image, and is therefore a DirectX map in these terms.
 
+use std::borrow::Cow;
 use std::fmt;
 use std::path::Path;
 
@@ -71,6 +72,8 @@ pub enum Finding {
     ColourHeight,
     /// A height map whose texels look like a tangent-space normal map.
     LooksLikeNormalMap,
+    /// A floating-point map holds NaN or infinite values (`count` of them), read as 0.
+    NonFinite { count: usize },
 }
 
 impl Finding {
@@ -84,7 +87,11 @@ impl Finding {
                 within,
             } => (mean_length - 1.0).abs() > 0.03 || *within < 0.5,
             Self::Encoding { srgb, .. } => *srgb,
-            Self::TaggedSrgb | Self::Grey | Self::ColourHeight | Self::LooksLikeNormalMap => true,
+            Self::TaggedSrgb
+            | Self::Grey
+            | Self::ColourHeight
+            | Self::LooksLikeNormalMap
+            | Self::NonFinite { .. } => true,
             Self::HeightRange { min, max, .. } => max - min < 0.5,
         }
     }
@@ -154,6 +161,10 @@ impl fmt::Display for Finding {
             Self::LooksLikeNormalMap => f.write_str(
                 "texels look like a tangent-space normal map (blue high, red and green around half), not heights",
             ),
+            Self::NonFinite { count } => write!(
+                f,
+                "{count} values are NaN or infinite (read as 0): the file was written from a broken computation"
+            ),
         }
     }
 }
@@ -196,6 +207,11 @@ const CURL_SCALE: usize = 4;
 /// (two-channel, sRGB), and whether its vectors are unit length.
 pub fn diagnose_normal_map(texture: &Texture) -> Vec<Finding> {
     let mut findings = Vec::new();
+    let (texture, non_finite) = finite(texture);
+    let texture = &*texture;
+    if non_finite > 0 {
+        findings.push(Finding::NonFinite { count: non_finite });
+    }
     let stats = channel_stats(texture);
     if texture.color_space == ColorSpace::Srgb {
         findings.push(Finding::TaggedSrgb);
@@ -245,6 +261,7 @@ pub fn diagnose_normal_map(texture: &Texture) -> Vec<Finding> {
 
 /// Only the convention finding of [`diagnose_normal_map`].
 pub fn detect_convention(texture: &Texture) -> Finding {
+    let texture = &*finite(texture).0;
     let two_channel = channel_stats(texture).mean_b < 0.1;
     let encoding = if two_channel {
         NormalEncoding::Xy
@@ -259,6 +276,11 @@ pub fn detect_convention(texture: &Texture) -> Finding {
 /// a normal map.
 pub fn diagnose_height_map(texture: &Texture) -> Vec<Finding> {
     let mut findings = Vec::new();
+    let (texture, non_finite) = finite(texture);
+    let texture = &*texture;
+    if non_finite > 0 {
+        findings.push(Finding::NonFinite { count: non_finite });
+    }
     let stats = channel_stats(texture);
     if stats.looks_normal {
         findings.push(Finding::LooksLikeNormalMap);
@@ -280,6 +302,33 @@ pub fn diagnose_height_map(texture: &Texture) -> Vec<Finding> {
     let levels = distinct_levels(texture);
     findings.push(Finding::HeightRange { min, max, levels });
     findings
+}
+
+/// Float values beyond this are capped: squared in the curl sums, larger ones would overflow
+/// `f32` and turn every statistic into NaN.
+const MAX_FLOAT_VALUE: f32 = 1e6;
+
+/// `t` with NaN and infinities read as 0 and float magnitudes capped at [`MAX_FLOAT_VALUE`], and
+/// how many values were not finite. Integer maps are borrowed as they are.
+fn finite(t: &Texture) -> (Cow<'_, Texture>, usize) {
+    let Texels::RgbaF32(v) = &t.texels else {
+        return (Cow::Borrowed(t), 0);
+    };
+    let non_finite = v.par_iter().filter(|x| !x.is_finite()).count();
+    if non_finite == 0 && v.par_iter().all(|x| x.abs() <= MAX_FLOAT_VALUE) {
+        return (Cow::Borrowed(t), 0);
+    }
+    let mut owned = t.clone();
+    if let Texels::RgbaF32(v) = &mut owned.texels {
+        v.par_iter_mut().for_each(|x| {
+            *x = if x.is_finite() {
+                x.clamp(-MAX_FLOAT_VALUE, MAX_FLOAT_VALUE)
+            } else {
+                0.0
+            }
+        });
+    }
+    (Cow::Owned(owned), non_finite)
 }
 
 fn distinct_levels(t: &Texture) -> u32 {

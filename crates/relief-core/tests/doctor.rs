@@ -271,3 +271,57 @@ fn every_finding_is_one_line() {
         }
     }
 }
+
+/// Every number a finding reports, for checking that none is NaN or infinite.
+fn numbers(f: &Finding) -> Vec<f32> {
+    match *f {
+        Finding::Convention {
+            confidence,
+            curl_gl,
+            curl_dx,
+            ..
+        } => vec![confidence, curl_gl, curl_dx],
+        Finding::ConventionUnclear { curl_gl, curl_dx } => vec![curl_gl, curl_dx],
+        Finding::Normalisation {
+            mean_length,
+            within,
+        } => vec![mean_length, within],
+        Finding::Encoding {
+            error_linear,
+            error_srgb,
+            ..
+        } => vec![error_linear, error_srgb],
+        Finding::HeightRange { min, max, .. } => vec![min, max],
+        _ => vec![],
+    }
+}
+
+/// Found by fuzzing: a float map with values near `f32::MAX` overflowed the curl sums and the
+/// doctor reported a NaN confidence; NaN and infinite texels did the same.
+#[test]
+fn huge_and_non_finite_float_texels_keep_every_statistic_finite() {
+    let base = noise_normals(OpenGl);
+    let mut values: Vec<f32> = base
+        .to_rgba8()
+        .iter()
+        .map(|&c| c as f32 / 255.0)
+        .collect();
+    for (i, v) in values.iter_mut().enumerate().skip(226).step_by(2).take(40) {
+        *v = -1.08e37 * (1 + i % 3) as f32;
+    }
+    values[3] = f32::NAN;
+    values[10] = f32::INFINITY;
+    values[11] = f32::NEG_INFINITY;
+    let t = Texture::from_rgba_f32("huge", base.width, base.height, values, ColorSpace::Linear)
+        .unwrap();
+    for findings in [diagnose_normal_map(&t), diagnose_height_map(&t)] {
+        assert_eq!(findings[0], Finding::NonFinite { count: 3 }, "{findings:?}");
+        assert!(findings[0].is_problem());
+        for f in &findings[1..] {
+            assert!(numbers(f).iter().all(|x| x.is_finite()), "{f:?}");
+            assert!(!f.to_string().contains("NaN"), "{f}");
+        }
+    }
+    let c = detect_convention(&t);
+    assert!(numbers(&c).iter().all(|x| x.is_finite()), "{c:?}");
+}
