@@ -3,6 +3,8 @@
 //! is a straight loop over slices the compiler vectorises; only the two edge texels go
 //! through the wrap logic.
 
+use std::borrow::Cow;
+
 use rayon::prelude::*;
 
 use super::{BakeOptions, HeightField, NormalField, Wrap};
@@ -38,11 +40,8 @@ pub fn height_to_normal_into(height: &HeightField, opts: &BakeOptions, out: &mut
     }
     (out.width, out.height) = (height.width, height.height);
     let NormalField { x, y, z, .. } = out;
-    let s = if opts.invert {
-        -opts.strength
-    } else {
-        opts.strength
-    };
+    let strength = finite_within(opts.strength, MAX_STRENGTH);
+    let s = if opts.invert { -strength } else { strength };
     let params = Params {
         weights: opts.kernel.weights(),
         sx: -s,
@@ -52,7 +51,18 @@ pub fn height_to_normal_into(height: &HeightField, opts: &BakeOptions, out: &mut
         },
         wrap: opts.wrap,
     };
-    let rows = &height.data;
+    // One read pass decides whether the heights need capping; real maps never do.
+    let rows: Cow<'_, [f32]> = if height.data.par_iter().all(|v| v.abs() <= MAX_HEIGHT) {
+        Cow::Borrowed(&height.data)
+    } else {
+        Cow::Owned(
+            height
+                .data
+                .par_iter()
+                .map(|&v| finite_within(v, MAX_HEIGHT))
+                .collect(),
+        )
+    };
     x.par_chunks_mut(w)
         .zip(y.par_chunks_mut(w))
         .zip(z.par_chunks_mut(w))
@@ -62,6 +72,16 @@ pub fn height_to_normal_into(height: &HeightField, opts: &BakeOptions, out: &mut
             let row = |i: usize| &rows[i * w..(i + 1) * w];
             bake_row(row(ru), row(r), row(rd), ox, oy, oz, &params);
         });
+}
+
+/// Heights and strengths are capped at these (NaN read as 0): within them the squares of the
+/// normalisation cannot overflow `f32` (|s·∂h| ≤ 1e18), so every normal comes out unit length,
+/// and no real map or strength comes near them.
+const MAX_HEIGHT: f32 = 1e9;
+const MAX_STRENGTH: f32 = 1e9;
+
+fn finite_within(v: f32, max: f32) -> f32 {
+    if v.is_nan() { 0.0 } else { v.clamp(-max, max) }
 }
 
 struct Params {
@@ -225,6 +245,25 @@ mod tests {
             );
             assert_eq!(n.x.len(), (w * h) as usize);
             assert!(n.z.iter().all(|z| z.is_finite() && *z > 0.0));
+        }
+    }
+
+    /// Found by the property tests: heights of 1e20 overflowed the squared length and baked
+    /// (0, 0, 0); NaN heights and strengths baked NaN.
+    #[test]
+    fn huge_and_nan_inputs_still_bake_unit_normals() {
+        let data = vec![0.0, 1e20, f32::NAN, -3e38, 0.5, f32::INFINITY, 0.0, 1.0, 2.0];
+        let field = HeightField::new(3, 3, data).unwrap();
+        for strength in [1.0, 1e30, f32::NAN, f32::NEG_INFINITY] {
+            let opts = BakeOptions {
+                strength,
+                ..BakeOptions::default()
+            };
+            let n = height_to_normal(&field, &opts);
+            for i in 0..9 {
+                let v = glam::Vec3::new(n.x[i], n.y[i], n.z[i]);
+                assert!((v.length() - 1.0).abs() < 1e-5, "strength {strength}: {i} = {v}");
+            }
         }
     }
 }

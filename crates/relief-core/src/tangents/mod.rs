@@ -211,7 +211,10 @@ pub fn try_orthonormalize(t: Vec3, n: Vec3) -> Option<Vec3> {
     let p = t - t.dot(n) * n;
     // Below ~1e-5 rad from N what is left is rounding noise, not a direction.
     if p.length_squared() > 1e-10 * t.length_squared() {
-        p.try_normalize()
+        // Close to N, one pass leaves up to ~1e-4 of N's direction in the result (t·n rounds
+        // to 1): a second pass on the unit vector removes it.
+        let p = p.try_normalize()?;
+        (p - p.dot(n) * n).try_normalize()
     } else {
         None
     }
@@ -279,6 +282,11 @@ mod tests {
         assert!(orthonormalize(n, n).abs_diff_eq(Vec3::new(0.64, -0.48, 0.0) / 0.8, 1e-6));
         assert_eq!(try_orthonormalize(Vec3::Y * 3.0, Vec3::Y), None);
         assert!(try_orthonormalize(Vec3::ZERO, Vec3::Y).is_none());
+        // Found by the property tests: 6e-5 rad from N, a single Gram-Schmidt pass left the
+        // tangent 6e-5 off perpendicular.
+        let n = Vec3::new(0.0, 5.7504127e-5, 1.0).normalize();
+        let t = try_orthonormalize(Vec3::Z, n).unwrap();
+        assert!(t.dot(n).abs() < 1e-6, "{t} · {n} = {}", t.dot(n));
     }
 
     #[test]
