@@ -1,6 +1,5 @@
 //! Screenshots of the 3D view and frame-time statistics.
 
-use std::io::Write;
 use std::path::{Path, PathBuf};
 
 use image::RgbaImage;
@@ -34,28 +33,7 @@ pub fn write_png_atomically(image: &RgbaImage, path: &Path) -> std::io::Result<(
             image::ImageFormat::Png,
         )
         .map_err(std::io::Error::other)?;
-    let dir = match path.parent() {
-        Some(d) if !d.as_os_str().is_empty() => d,
-        _ => Path::new("."),
-    };
-    let name = path
-        .file_name()
-        .ok_or_else(|| std::io::Error::other("no file name"))?;
-    let tmp = dir.join(format!(
-        ".{}.{}.tmp",
-        name.to_string_lossy(),
-        std::process::id()
-    ));
-    let result = (|| {
-        let mut f = std::fs::File::create(&tmp)?;
-        f.write_all(&bytes)?;
-        f.sync_all()?;
-        std::fs::rename(&tmp, path)
-    })();
-    if result.is_err() {
-        let _ = std::fs::remove_file(&tmp);
-    }
-    result
+    relief_core::files::write_atomic(path, &bytes)
 }
 
 /// `relief-view-N.png` in the working folder, with the first N not taken.

@@ -130,7 +130,7 @@ impl FileImages {
         let results: Vec<Result<(PathBuf, Decoded), LoadError>> = todo
             .par_iter()
             .map(|(path, referenced_by)| {
-                let bytes = std::fs::read(path).map_err(|source| LoadError::Io {
+                let bytes = crate::files::read_input(path).map_err(|source| LoadError::Io {
                     path: path.display().to_string(),
                     source,
                 })?;

@@ -75,10 +75,11 @@ impl Default for LoadOptions {
     }
 }
 
-/// Why a file could not be loaded. Each message is one line naming the file.
+/// Why a file could not be loaded. Each message is one line naming the file; a `source` is
+/// not repeated in it (error chains print it after the message).
 #[derive(Debug, Error)]
 pub enum LoadError {
-    #[error("cannot read {path}: {source}")]
+    #[error("cannot read {path}")]
     Io {
         path: String,
         source: std::io::Error,
@@ -108,7 +109,7 @@ pub enum LoadError {
         element: String,
         message: String,
     },
-    #[error("{file}: {element}: {source}")]
+    #[error("{file}: {element}")]
     Mesh {
         file: String,
         element: String,
@@ -253,7 +254,7 @@ fn ensure_mapped_tangents(
 
 /// Reads a whole file, naming it in the error.
 pub(crate) fn read_file(path: &Path) -> Result<Vec<u8>, LoadError> {
-    std::fs::read(path).map_err(|source| LoadError::Io {
+    crate::files::read_input(path).map_err(|source| LoadError::Io {
         path: path.display().to_string(),
         source,
     })

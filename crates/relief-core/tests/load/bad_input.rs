@@ -15,7 +15,7 @@ fn quad_doc(prim: Prim) -> Gltf {
 }
 
 fn message(e: &LoadError) -> String {
-    let s = e.to_string();
+    let s = crate::chain(e);
     assert!(!s.contains('\n'), "one line: {s}");
     s
 }

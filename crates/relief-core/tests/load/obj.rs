@@ -253,12 +253,12 @@ fn missing_library_is_a_warning_but_a_missing_texture_an_error() {
 
     write(dir.path(), "b.mtl", "newmtl b\nmap_Kd gone.png\n");
     let obj = format!("mtllib b.mtl\n{QUAD}usemtl b\nf 1/1 2/2 3/3\n");
-    let e = load_err(&write(dir.path(), "b.obj", &obj)).to_string();
+    let e = crate::chain(&load_err(&write(dir.path(), "b.obj", &obj)));
     assert!(e.contains("b.mtl: missing texture gone.png"), "{e}");
 
     write(dir.path(), "c.mtl", "newmtl c\nmap_Kd ../../etc/passwd\n");
     let obj = format!("mtllib c.mtl\n{QUAD}usemtl c\nf 1/1 2/2 3/3\n");
-    let e = load_err(&write(dir.path(), "c.obj", &obj)).to_string();
+    let e = crate::chain(&load_err(&write(dir.path(), "c.obj", &obj)));
     assert!(
         e.contains("../../etc/passwd is outside the asset folder"),
         "{e}"
@@ -290,7 +290,7 @@ fn bad_obj_files_name_the_line() {
     ];
     for (i, (text, want)) in cases.iter().enumerate() {
         let path = write(dir.path(), &format!("bad{i}.obj"), text);
-        let e = load_err(&path).to_string();
+        let e = crate::chain(&load_err(&path));
         assert!(
             e.starts_with(&path.display().to_string()) && e.contains(want),
             "case {i}: {e}"
@@ -302,7 +302,7 @@ fn bad_obj_files_name_the_line() {
         "badmtl.obj",
         &format!("mtllib bad.mtl\n{QUAD}f 1 2 3\n"),
     );
-    let e = load_err(&path).to_string();
+    let e = crate::chain(&load_err(&path));
     assert!(
         e.contains("bad.mtl: line 2: Ns: 'many' is not a number"),
         "{e}"

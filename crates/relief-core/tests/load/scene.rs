@@ -23,7 +23,7 @@ fn write(dir: &Path, name: &str, text: &str) -> PathBuf {
 
 fn scene_err(path: &Path) -> String {
     let e = load_scene_file(path, &LoadOptions::default()).expect_err("must not load");
-    let s = e.to_string();
+    let s = crate::chain(&e);
     assert!(!s.contains('\n'), "one line: {s}");
     assert!(
         s.starts_with(&path.display().to_string()),
