@@ -259,7 +259,10 @@ mod tests {
         assert_eq!(e.raw_os_error(), Some(28), "{e}");
         use std::os::unix::fs::FileTypeExt;
         let kind = std::fs::metadata("/dev/full").unwrap().file_type();
-        assert!(kind.is_char_device(), "the device itself must not be replaced");
+        assert!(
+            kind.is_char_device(),
+            "the device itself must not be replaced"
+        );
         write_atomic(Path::new("/dev/null"), b"x").unwrap();
     }
 

@@ -301,11 +301,7 @@ fn numbers(f: &Finding) -> Vec<f32> {
 #[test]
 fn huge_and_non_finite_float_texels_keep_every_statistic_finite() {
     let base = noise_normals(OpenGl);
-    let mut values: Vec<f32> = base
-        .to_rgba8()
-        .iter()
-        .map(|&c| c as f32 / 255.0)
-        .collect();
+    let mut values: Vec<f32> = base.to_rgba8().iter().map(|&c| c as f32 / 255.0).collect();
     for (i, v) in values.iter_mut().enumerate().skip(226).step_by(2).take(40) {
         *v = -1.08e37 * (1 + i % 3) as f32;
     }

@@ -112,9 +112,16 @@ fn height_field() -> impl Strategy<Value = HeightField> {
 fn bake_options() -> impl Strategy<Value = BakeOptions> {
     (
         prop_oneof![4 => -50.0f32..50.0, 1 => prop::num::f32::ANY],
-        prop_oneof![Just(Kernel::Central), Just(Kernel::Sobel), Just(Kernel::Scharr)],
+        prop_oneof![
+            Just(Kernel::Central),
+            Just(Kernel::Sobel),
+            Just(Kernel::Scharr)
+        ],
         prop_oneof![Just(Wrap::Repeat), Just(Wrap::Clamp)],
-        prop_oneof![Just(NormalConvention::OpenGl), Just(NormalConvention::DirectX)],
+        prop_oneof![
+            Just(NormalConvention::OpenGl),
+            Just(NormalConvention::DirectX)
+        ],
         any::<bool>(),
     )
         .prop_map(|(strength, kernel, wrap, convention, invert)| BakeOptions {

@@ -38,7 +38,9 @@ impl HeadlessTarget {
             OutputEncoding::Linear => wgpu::TextureFormat::Rgba8Unorm,
         };
         let health = DeviceHealth::watch(device);
-        scoped(device, &health, || Self::create(device, width, height, format))
+        scoped(device, &health, || {
+            Self::create(device, width, height, format)
+        })
     }
 
     fn create(device: &wgpu::Device, width: u32, height: u32, format: wgpu::TextureFormat) -> Self {

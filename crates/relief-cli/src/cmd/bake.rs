@@ -3,9 +3,9 @@
 use std::path::PathBuf;
 use std::time::Duration;
 
+use anyhow::Context;
 use clap::builder::{PossibleValuesParser, TypedValueParser};
 use indicatif::{ProgressBar, ProgressStyle};
-use anyhow::Context;
 use relief_core::bake::io::{BakeFileOptions, BakeStage, bake_file};
 use relief_core::bake::{BakeOptions, BitDepth, Kernel, Wrap, parse_convention};
 use relief_core::material::NormalConvention;
@@ -21,7 +21,7 @@ pub struct Args {
     #[arg(short, long)]
     pub output: PathBuf,
     /// Slope scale: n = normalize(−s·∂h/∂x, −s·∂h/∂y, 1), derivatives in height units per texel.
-    #[arg(long, default_value_t = 1.0)]
+    #[arg(long, default_value_t = 1.0, value_parser = parse_strength)]
     pub strength: f32,
     /// Derivative estimate.
     #[arg(long, default_value = "central",
@@ -49,6 +49,14 @@ pub struct Args {
     /// Integrate a normal map into a height map (Frankot–Chellappa) instead.
     #[arg(long)]
     pub to_height: bool,
+}
+
+/// A finite number: `nan` and `inf` parse as `f32` but would bake nothing meaningful.
+fn parse_strength(s: &str) -> Result<f32, String> {
+    match s.trim().parse::<f32>() {
+        Ok(v) if v.is_finite() => Ok(v),
+        _ => Err(format!("invalid strength '{s}': expected a finite number")),
+    }
 }
 
 pub fn run(args: Args) -> anyhow::Result<()> {

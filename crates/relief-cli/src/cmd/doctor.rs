@@ -2,9 +2,9 @@
 
 use std::path::PathBuf;
 
+use anyhow::Context;
 use clap::builder::{PossibleValuesParser, TypedValueParser};
 use relief_core::doctor::{MapKind, diagnose_file};
-use anyhow::Context;
 
 #[derive(Debug, clap::Args)]
 pub struct Args {

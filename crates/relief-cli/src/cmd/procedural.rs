@@ -24,6 +24,12 @@ pub struct Args {
 }
 
 pub fn run(args: Args) -> anyhow::Result<()> {
+    if args.output.exists() && !args.output.is_dir() {
+        anyhow::bail!(
+            "cannot write into {}: it is not a directory",
+            args.output.display()
+        );
+    }
     std::fs::create_dir_all(&args.output)
         .with_context(|| format!("cannot create {}", args.output.display()))?;
     let material = generate(args.kind, args.size, args.seed);

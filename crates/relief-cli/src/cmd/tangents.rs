@@ -66,6 +66,9 @@ fn load_mesh(name: &str) -> Result<Mesh> {
 /// Every object of an OBJ file as one mesh. OBJ's `vt` already has v growing upwards, which is
 /// relief's convention; OBJ has no tangents, so the report compares nothing.
 fn load_obj(path: &Path) -> Result<Mesh> {
+    // tobj opens whatever it is given: a FIFO would block and a device never end.
+    relief_core::files::check_input_file(path)
+        .with_context(|| format!("cannot load model {}", path.display()))?;
     let (models, _materials) = tobj::load_obj(path, &tobj::GPU_LOAD_OPTIONS)
         .with_context(|| format!("cannot load model {}", path.display()))?;
     let mut mesh = Mesh::default();

@@ -252,7 +252,17 @@ mod tests {
     /// (0, 0, 0); NaN heights and strengths baked NaN.
     #[test]
     fn huge_and_nan_inputs_still_bake_unit_normals() {
-        let data = vec![0.0, 1e20, f32::NAN, -3e38, 0.5, f32::INFINITY, 0.0, 1.0, 2.0];
+        let data = vec![
+            0.0,
+            1e20,
+            f32::NAN,
+            -3e38,
+            0.5,
+            f32::INFINITY,
+            0.0,
+            1.0,
+            2.0,
+        ];
         let field = HeightField::new(3, 3, data).unwrap();
         for strength in [1.0, 1e30, f32::NAN, f32::NEG_INFINITY] {
             let opts = BakeOptions {
@@ -262,7 +272,10 @@ mod tests {
             let n = height_to_normal(&field, &opts);
             for i in 0..9 {
                 let v = glam::Vec3::new(n.x[i], n.y[i], n.z[i]);
-                assert!((v.length() - 1.0).abs() < 1e-5, "strength {strength}: {i} = {v}");
+                assert!(
+                    (v.length() - 1.0).abs() < 1e-5,
+                    "strength {strength}: {i} = {v}"
+                );
             }
         }
     }

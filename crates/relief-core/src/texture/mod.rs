@@ -33,10 +33,7 @@ pub enum TextureError {
         source: std::io::Error,
     },
     #[error("cannot decode texture {path}")]
-    Decode {
-        path: String,
-        source: ImageFault,
-    },
+    Decode { path: String, source: ImageFault },
     #[error("cannot decode texture {path}: not a PNG, JPEG, TGA, HDR or EXR image")]
     UnknownFormat { path: String },
     #[error("texture {name} is empty ({width}×{height})")]
@@ -64,10 +61,7 @@ pub enum TextureError {
         expected: usize,
     },
     #[error("cannot encode texture {name} as PNG")]
-    Encode {
-        name: String,
-        source: ImageFault,
-    },
+    Encode { name: String, source: ImageFault },
 }
 
 /// An `image` crate error as one cause. Its message already ends with its own cause

@@ -1,0 +1,484 @@
+//! The bad-input catalogue (`docs/bad-inputs.md`): every broken file, argument and output the
+//! `relief` binary is known to meet, run through the real binary. Each must fail with exit
+//! status 1 (2 for argument errors), print exactly one `error:` line containing the expected
+//! text, never panic, and leave no output or temporary file behind.
+//!
+//! The inputs are made by `fixtures` at test time (see `bad_inputs/README.md`).
+
+#[path = "bad_inputs/fixtures.rs"]
+mod fixtures;
+
+use std::ffi::OsString;
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+use fixtures::Fixtures;
+
+/// One catalogue entry.
+struct Case {
+    /// Its name in `docs/bad-inputs.md`.
+    id: &'static str,
+    args: Vec<OsString>,
+    /// Text the one error line must contain.
+    want: String,
+    /// 1 for a failed run, 2 for arguments clap refuses.
+    code: i32,
+    /// Outputs that must not exist afterwards (relative to the fixture folder).
+    outputs: Vec<PathBuf>,
+}
+
+fn case(id: &'static str, args: &[&str], want: &str) -> Case {
+    Case {
+        id,
+        args: args.iter().map(OsString::from).collect(),
+        want: want.to_owned(),
+        code: 1,
+        outputs: args
+            .windows(2)
+            .filter(|w| w[0] == "-o" && w[1].starts_with("out"))
+            .map(|w| PathBuf::from(w[1]))
+            .collect(),
+    }
+}
+
+fn usage(id: &'static str, args: &[&str], want: &str) -> Case {
+    Case {
+        code: 2,
+        ..case(id, args, want)
+    }
+}
+
+/// Runs every case and reports all failures at once.
+fn run_all(fx: &Fixtures, cases: Vec<Case>) {
+    let mut failures = Vec::new();
+    for c in &cases {
+        if let Err(e) = run(fx.dir(), c) {
+            failures.push(format!("{}: {e}", c.id));
+        }
+    }
+    assert!(failures.is_empty(), "\n{}", failures.join("\n"));
+}
+
+fn run(dir: &Path, c: &Case) -> Result<(), String> {
+    let o = Command::new(env!("CARGO_BIN_EXE_relief"))
+        .args(&c.args)
+        .current_dir(dir)
+        .env("RUST_BACKTRACE", "0")
+        .output()
+        .map_err(|e| format!("cannot run relief: {e}"))?;
+    let err = String::from_utf8_lossy(&o.stderr);
+    if err.contains("panicked") {
+        return Err(format!("panicked: {err}"));
+    }
+    if o.status.code() != Some(c.code) {
+        return Err(format!(
+            "exit status {:?}, expected {}: {err}",
+            o.status, c.code
+        ));
+    }
+    let errors: Vec<&str> = err.lines().filter(|l| l.starts_with("error:")).collect();
+    if errors.len() != 1 {
+        return Err(format!("expected one error line, got: {err}"));
+    }
+    if !errors[0].contains(&c.want) {
+        return Err(format!("{:?} does not contain {:?}", errors[0], c.want));
+    }
+    for out in &c.outputs {
+        if dir.join(out).exists() {
+            return Err(format!("left {} behind", out.display()));
+        }
+    }
+    let leftovers = fixtures::temporaries(dir);
+    if !leftovers.is_empty() {
+        return Err(format!("left temporary files: {leftovers:?}"));
+    }
+    Ok(())
+}
+
+fn image_cases(fx: &Fixtures) -> Vec<Case> {
+    let unreadable = fx.unreadable();
+    let mut cases = vec![
+        case(
+            "image-empty",
+            &["bake", "empty.png", "-o", "out-a.png"],
+            "cannot decode texture empty.png: unexpected end of file",
+        ),
+        case(
+            "image-truncated",
+            &["bake", "cut.png", "-o", "out-b.png"],
+            "cannot decode texture cut.png: unexpected end of file",
+        ),
+        case(
+            "image-wrong-magic",
+            &["bake", "text.png", "-o", "out-c.png"],
+            "cannot decode texture text.png: Format error decoding Png: Invalid PNG signature.",
+        ),
+        case(
+            "image-unknown-format",
+            &["doctor", "notes.bin"],
+            "cannot decode texture notes.bin: not a PNG, JPEG, TGA, HDR or EXR image",
+        ),
+        case(
+            "image-zero-size",
+            &["bake", "zero.png", "-o", "out-d.png"],
+            "cannot decode texture zero.png: Format error decoding Png: Invalid image dimensions",
+        ),
+        case(
+            "image-giant",
+            &["doctor", "giant.png"],
+            "texture giant.png is too large: 100000×100000 exceeds the limit of 16384×16384",
+        ),
+        case(
+            "image-missing",
+            &["bake", "missing.png", "-o", "out-e.png"],
+            "cannot read texture missing.png: No such file or directory",
+        ),
+        case(
+            "image-directory",
+            &["bake", "dir.png", "-o", "out-f.png"],
+            "cannot read texture dir.png: it is a directory",
+        ),
+        case(
+            "image-fifo",
+            &["doctor", "fifo.png"],
+            "cannot read texture fifo.png: it is not a regular file",
+        ),
+        case(
+            "image-device",
+            &["doctor", "/dev/zero"],
+            "cannot read texture /dev/zero: it is not a regular file",
+        ),
+        case(
+            "image-truncated-doctor",
+            &["doctor", "cut.png"],
+            "relief doctor cut.png: cannot decode texture cut.png: unexpected end of file",
+        ),
+        case(
+            "image-unreadable",
+            &["doctor", unreadable.name],
+            &unreadable.want_texture,
+        ),
+        case(
+            "image-normal-map-truncated",
+            &["bake", "--to-height", "cut.png", "-o", "out-g.png"],
+            "cannot decode texture cut.png: unexpected end of file",
+        ),
+    ];
+    let mut non_utf8 = case(
+        "image-non-utf8-path",
+        &["bake"],
+        "cannot decode texture \u{fffd}\u{fffd}.png: Format error decoding Png",
+    );
+    non_utf8.args.push(fixtures::non_utf8_name());
+    non_utf8
+        .args
+        .extend(["-o", "out-h.png"].map(OsString::from));
+    non_utf8.outputs.push("out-h.png".into());
+    cases.push(non_utf8);
+    cases
+}
+
+fn model_cases() -> Vec<Case> {
+    let r = |file: &'static str| -> Vec<&'static str> {
+        vec!["render", file, "--size", "16x16", "-o", "out.png"]
+    };
+    vec![
+        case(
+            "scene-missing",
+            &["render", "--scene", "missing.toml"],
+            "cannot read missing.toml: No such file or directory",
+        ),
+        case(
+            "scene-syntax",
+            &r("syntax.toml"),
+            "syntax.toml: line 1, column 8: unclosed table",
+        ),
+        case(
+            "scene-unknown-key",
+            &r("unknown.toml"),
+            "unknown.toml: line 2, column 1: unknown field `sizee`",
+        ),
+        case(
+            "scene-not-utf8",
+            &r("latin1.toml"),
+            "latin1.toml: not UTF-8 text",
+        ),
+        case(
+            "scene-giant-procedural",
+            &r("giant.toml"),
+            "giant.toml: object 0 material: albedo_map: procedural size 100000 must be within 1..=16384",
+        ),
+        case(
+            "scene-giant-mesh",
+            &r("segments.toml"),
+            "segments.toml: object 0: segments must be within 3..=2048, not 4000000000",
+        ),
+        case(
+            "scene-nan",
+            &r("nan.toml"),
+            "nan.toml: object 0: translate must be finite",
+        ),
+        case(
+            "scene-missing-texture",
+            &r("missing-texture.toml"),
+            "missing-texture.toml: missing texture gone.png",
+        ),
+        case(
+            "scene-outside-folder",
+            &r("outside.toml"),
+            "is outside the asset folder",
+        ),
+        case(
+            "scene-texture-truncated",
+            &r("cut-texture.toml"),
+            "cut.png: unexpected end of file",
+        ),
+        case(
+            "model-unknown-type",
+            &r("model.fbx"),
+            "model.fbx: unknown file type (expected .gltf, .glb, .obj or .toml)",
+        ),
+        case(
+            "obj-index-out-of-range",
+            &r("oob.obj"),
+            "oob.obj: line 3: position index 3 is out of range (2 defined)",
+        ),
+        case(
+            "obj-nan",
+            &r("nan.obj"),
+            "nan.obj: object 0 (unnamed_object): position of vertex 0 is not finite",
+        ),
+        case("obj-empty", &r("empty.obj"), "empty.obj: no faces"),
+        case(
+            "gltf-cyclic-nodes",
+            &r("cyclic.gltf"),
+            "cyclic.gltf: node 0: is part of a cycle in the node hierarchy",
+        ),
+        case(
+            "gltf-index-out-of-range",
+            &r("oob.gltf"),
+            "oob.gltf: mesh 0 primitive 0: index 7 at position 2 is out of range (mesh has 3 vertices)",
+        ),
+        case(
+            "gltf-nan",
+            &r("nan.gltf"),
+            "nan.gltf: mesh 0 primitive 0: position of vertex 1 is not finite",
+        ),
+        case(
+            "gltf-giant-accessor",
+            &r("huge.gltf"),
+            "huge.gltf: mesh 0 primitive 0: POSITION: accessor 0: 1000000000 elements",
+        ),
+        case(
+            "glb-truncated",
+            &r("cut.glb"),
+            "cut.glb: truncated .glb: its header declares 255 bytes but the file has 12",
+        ),
+        case(
+            "glb-wrong-magic",
+            &r("magic.glb"),
+            "magic.glb: invalid glTF JSON",
+        ),
+        case(
+            "bench-bad-model",
+            &["bench", "oob.obj", "--frames", "1"],
+            "oob.obj: line 3: position index 3 is out of range",
+        ),
+        case(
+            "tangents-index-out-of-range",
+            &["tangents", "oob.obj"],
+            "cannot load model oob.obj: face vertex index out of bounds",
+        ),
+        case(
+            "tangents-nan",
+            &["tangents", "nan.obj"],
+            "model nan.obj: position of vertex 0 is not finite",
+        ),
+        case(
+            "tangents-fifo",
+            &["tangents", "fifo.obj"],
+            "cannot load model fifo.obj: it is not a regular file",
+        ),
+        case(
+            "tangents-unknown",
+            &["tangents", "nope"],
+            "\"nope\" is neither a primitive (quad, plane, cube, sphere, torus) nor an .obj file",
+        ),
+    ]
+}
+
+fn argument_cases() -> Vec<Case> {
+    vec![
+        case(
+            "preset-unknown",
+            &["render", "--preset", "nope"],
+            "unknown preset 'nope'; known presets: default,",
+        ),
+        usage(
+            "size-zero",
+            &["render", "--size", "0x10"],
+            "invalid size '0x10': expected WIDTHxHEIGHT with each side 1 to 16384",
+        ),
+        usage(
+            "size-giant",
+            &["compare", "--lighting", "--size", "99999x99999"],
+            "invalid size '99999x99999'",
+        ),
+        usage(
+            "msaa-unsupported",
+            &["render", "--msaa", "3"],
+            "invalid MSAA sample count '3': use 1 or 4",
+        ),
+        usage(
+            "strength-nan",
+            &["bake", "h.png", "--strength", "nan", "-o", "out-s.png"],
+            "invalid strength 'nan': expected a finite number",
+        ),
+        usage(
+            "procedural-size-zero",
+            &["procedural", "bricks", "--size", "0", "-o", "out-p"],
+            "0 is not in 1..=16384",
+        ),
+        usage(
+            "procedural-size-giant",
+            &["procedural", "bricks", "--size", "100000", "-o", "out-p"],
+            "100000 is not in 1..=16384",
+        ),
+        case(
+            "compare-no-figure",
+            &["compare", "-o", "out-c.png"],
+            "choose a comparison: --lighting, --parallax or --parallax-all",
+        ),
+        case(
+            "bench-zero-frames",
+            &["bench", "--frames", "0"],
+            "--frames must be at least 1",
+        ),
+    ]
+}
+
+fn output_cases() -> Vec<Case> {
+    vec![
+        case(
+            "output-disk-full-bake",
+            &["bake", "h.png", "-o", "/dev/full"],
+            "cannot write /dev/full: No space left on device",
+        ),
+        case(
+            "output-disk-full-render",
+            &[
+                "render",
+                "--preset",
+                "phong-cutoff",
+                "--size",
+                "16x16",
+                "-o",
+                "/dev/full",
+            ],
+            "cannot write /dev/full: No space left on device",
+        ),
+        case(
+            "output-disk-full-compare",
+            &[
+                "compare",
+                "--lighting",
+                "--size",
+                "16x16",
+                "-o",
+                "/dev/full",
+            ],
+            "cannot write /dev/full: No space left on device",
+        ),
+        case(
+            "output-directory",
+            &["render", "--size", "16x16", "-o", "dir.png"],
+            "cannot write dir.png: it is a directory",
+        ),
+        case(
+            "output-missing-folder",
+            &["bake", "h.png", "-o", "no/such/out.png"],
+            "cannot write no/such/out.png: No such file or directory",
+        ),
+        case(
+            "output-under-a-file",
+            &["bake", "h.png", "-o", "notes.bin/out.png"],
+            "cannot write notes.bin/out.png: Not a directory",
+        ),
+        case(
+            "output-is-input-bake",
+            &["bake", "h.png", "-o", "./h.png"],
+            "refusing to overwrite the input ./h.png with the output",
+        ),
+        case(
+            "output-is-input-render",
+            &["render", "ok.toml", "--size", "16x16", "-o", "ok.toml"],
+            "output ok.toml is also an input; refusing to overwrite it",
+        ),
+        case(
+            "output-folder-is-a-file",
+            &["procedural", "bricks", "--size", "8", "-o", "notes.bin"],
+            "cannot write into notes.bin: it is not a directory",
+        ),
+    ]
+}
+
+#[test]
+fn broken_images() {
+    let fx = Fixtures::new();
+    run_all(&fx, image_cases(&fx));
+}
+
+#[test]
+fn broken_models_and_scenes() {
+    run_all(&Fixtures::new(), model_cases());
+}
+
+#[test]
+fn bad_arguments() {
+    run_all(&Fixtures::new(), argument_cases());
+}
+
+#[test]
+fn bad_outputs() {
+    let fx = Fixtures::new();
+    run_all(&fx, output_cases());
+    assert_eq!(
+        std::fs::read(fx.dir().join("ok.toml")).unwrap(),
+        fixtures::OK_SCENE.as_bytes(),
+        "the input must be untouched"
+    );
+    assert!(fixtures::is_char_device(Path::new("/dev/full")));
+}
+
+/// Every case above has a row in the catalogue, and every row a case.
+#[test]
+fn the_catalogue_lists_every_case() {
+    let doc = std::fs::read_to_string(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../../docs/bad-inputs.md"
+    ))
+    .expect("docs/bad-inputs.md");
+    let rows: Vec<&str> = doc
+        .lines()
+        .filter_map(|l| l.strip_prefix("| `"))
+        .filter_map(|l| l.split('`').next())
+        .collect();
+    let fx = Fixtures::new();
+    let all = [
+        image_cases(&fx),
+        model_cases(),
+        argument_cases(),
+        output_cases(),
+    ];
+    let ids: Vec<&str> = all.iter().flatten().map(|c| c.id).collect();
+    assert!(ids.len() >= 50, "only {} cases", ids.len());
+    for id in &ids {
+        assert!(rows.contains(id), "docs/bad-inputs.md has no row for {id}");
+    }
+    for row in &rows {
+        assert!(
+            ids.contains(row),
+            "docs/bad-inputs.md lists {row}, which no test runs"
+        );
+    }
+}
