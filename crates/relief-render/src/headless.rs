@@ -4,7 +4,7 @@ use image::RgbaImage;
 use relief_core::{OutputEncoding, Scene};
 
 use crate::context::RenderError;
-use crate::health::{DeviceHealth, scoped};
+use crate::health::scoped;
 use crate::renderer::Renderer;
 
 /// An offscreen colour texture that can be rendered into and read back.
@@ -37,10 +37,7 @@ impl HeadlessTarget {
             OutputEncoding::Srgb => wgpu::TextureFormat::Rgba8UnormSrgb,
             OutputEncoding::Linear => wgpu::TextureFormat::Rgba8Unorm,
         };
-        let health = DeviceHealth::watch(device);
-        scoped(device, &health, || {
-            Self::create(device, width, height, format)
-        })
+        scoped(device, None, || Self::create(device, width, height, format))
     }
 
     fn create(device: &wgpu::Device, width: u32, height: u32, format: wgpu::TextureFormat) -> Self {
@@ -86,8 +83,7 @@ impl HeadlessTarget {
         queue: &wgpu::Queue,
     ) -> Result<RgbaImage, RenderError> {
         let (width, height) = self.size();
-        let health = DeviceHealth::watch(device);
-        scoped(device, &health, || self.copy_to_readback(device, queue))?;
+        scoped(device, None, || self.copy_to_readback(device, queue))?;
         let padded = map_and_read(device, &self.readback)?;
         let row = width as usize * 4;
         let mut pixels = Vec::with_capacity(row * height as usize);
@@ -122,13 +118,7 @@ pub(crate) fn map_and_read(
     device: &wgpu::Device,
     buffer: &wgpu::Buffer,
 ) -> Result<Vec<u8>, RenderError> {
-    let health = DeviceHealth::watch(device);
-    health.check()?;
-    // A failed wait on a lost device says only that it failed: report the loss instead.
-    let failed = |e: String| match health.lost() {
-        Some(why) => RenderError::DeviceLost(why),
-        None => RenderError::Readback(e),
-    };
+    let failed = RenderError::Readback;
     let (tx, rx) = std::sync::mpsc::channel();
     let slice = buffer.slice(..);
     slice.map_async(wgpu::MapMode::Read, move |r| {

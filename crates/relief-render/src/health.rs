@@ -2,9 +2,7 @@
 //! lost device would fail every later call in its own way. [`DeviceHealth`] replaces the handler
 //! with one that logs and records, watches for loss, and is asked before each frame.
 
-use std::collections::HashMap;
-use std::hash::{Hash, Hasher};
-use std::sync::{Arc, Mutex, Weak};
+use std::sync::{Arc, Mutex};
 
 use crate::context::RenderError;
 
@@ -15,31 +13,14 @@ pub struct DeviceHealth {
     uncaptured: Mutex<Option<String>>,
 }
 
-/// Watched devices, by their hash (wgpu hashes a device by identity); entries die with the
-/// device, whose callbacks hold the only strong references.
-static WATCHED: Mutex<Option<HashMap<u64, Weak<DeviceHealth>>>> = Mutex::new(None);
-
-fn key(device: &wgpu::Device) -> u64 {
-    let mut h = std::collections::hash_map::DefaultHasher::new();
-    device.hash(&mut h);
-    h.finish()
-}
-
 fn lock<T>(m: &Mutex<T>) -> std::sync::MutexGuard<'_, T> {
     m.lock().unwrap_or_else(|e| e.into_inner())
 }
 
 impl DeviceHealth {
-    /// The health record of `device`, installing its error and device-lost handlers the first
-    /// time (later calls share the record, so a context and its renderers see the same faults).
+    /// Installs `device`'s error and device-lost handlers, recording into a new record. They
+    /// replace any installed before: from now on this record sees the device's faults.
     pub fn watch(device: &wgpu::Device) -> Arc<Self> {
-        let mut watched = lock(&WATCHED);
-        let map = watched.get_or_insert_with(HashMap::new);
-        map.retain(|_, w| w.strong_count() > 0);
-        let k = key(device);
-        if let Some(h) = map.get(&k).and_then(Weak::upgrade) {
-            return h;
-        }
         let health = Arc::new(Self::default());
         let on_error = health.clone();
         device.on_uncaptured_error(Arc::new(move |e: wgpu::Error| {
@@ -56,7 +37,6 @@ impl DeviceHealth {
             log::error!("GPU device lost: {text}");
             lock(&on_lost.lost).get_or_insert(text);
         });
-        map.insert(k, Arc::downgrade(&health));
         health
     }
 
@@ -93,13 +73,15 @@ pub fn one_line(e: &wgpu::Error) -> String {
 }
 
 /// Runs `f` inside out-of-memory, validation and internal error scopes, and returns what it
-/// returned or the first error it raised (then [`DeviceHealth::check`]'s verdict).
+/// returned or the first error it raised (after `health`'s verdict, where there is one).
 pub fn scoped<T>(
     device: &wgpu::Device,
-    health: &DeviceHealth,
+    health: Option<&DeviceHealth>,
     f: impl FnOnce() -> T,
 ) -> Result<T, RenderError> {
-    health.check()?;
+    if let Some(h) = health {
+        h.check()?;
+    }
     let internal = device.push_error_scope(wgpu::ErrorFilter::Internal);
     let validation = device.push_error_scope(wgpu::ErrorFilter::Validation);
     let oom = device.push_error_scope(wgpu::ErrorFilter::OutOfMemory);
@@ -108,7 +90,9 @@ pub fn scoped<T>(
     let oom = pollster::block_on(oom.pop());
     let validation = pollster::block_on(validation.pop());
     let internal = pollster::block_on(internal.pop());
-    health.check()?;
+    if let Some(h) = health {
+        h.check()?;
+    }
     if let Some(e) = oom {
         return Err(RenderError::OutOfMemory(one_line(&e)));
     }

@@ -81,8 +81,23 @@ pub struct Renderer {
 }
 
 impl Renderer {
+    /// A renderer that installs the device's error and device-lost handlers for itself (see
+    /// [`DeviceHealth::watch`]); [`Renderer::for_context`] shares the context's instead.
     pub fn new(device: &wgpu::Device, queue: &wgpu::Queue) -> Self {
-        let health = DeviceHealth::watch(device);
+        Self::with_health(device, queue, DeviceHealth::watch(device))
+    }
+
+    /// A renderer on `ctx`'s device, reporting the faults its handlers record.
+    pub fn for_context(ctx: &crate::GpuContext) -> Self {
+        Self::with_health(&ctx.device, &ctx.queue, ctx.health.clone())
+    }
+
+    /// A renderer whose frames report the faults `health` records (it must watch `device`).
+    pub fn with_health(
+        device: &wgpu::Device,
+        queue: &wgpu::Queue,
+        health: Arc<DeviceHealth>,
+    ) -> Self {
         let pipelines = Pipelines::new(device);
         let frame_buffer = device.create_buffer(&wgpu::BufferDescriptor {
             label: Some("frame uniform"),
@@ -163,7 +178,7 @@ impl Renderer {
             return Err(RenderError::TargetFormat(format));
         }
         let (device, health) = (self.device.clone(), self.health.clone());
-        scoped(&device, &health, || self.draw(scene, target))
+        scoped(&device, Some(&health), || self.draw(scene, target))
     }
 
     fn draw(&mut self, scene: &Scene, target: &wgpu::TextureView) {
@@ -293,7 +308,7 @@ impl Renderer {
     ) -> Result<(), RenderError> {
         scene.validate()?;
         let (device, health) = (self.device.clone(), self.health.clone());
-        scoped(&device, &health, || {
+        scoped(&device, Some(&health), || {
             for o in &scene.objects {
                 self.pipelines
                     .get(&self.device, pipeline_key(format, scene, &o.material));
@@ -305,7 +320,7 @@ impl Renderer {
     pub fn upload(&mut self, scene: &Scene) -> Result<(), RenderError> {
         scene.validate()?;
         let (device, health) = (self.device.clone(), self.health.clone());
-        scoped(&device, &health, || self.upload_all(scene))
+        scoped(&device, Some(&health), || self.upload_all(scene))
     }
 
     fn upload_all(&mut self, scene: &Scene) {

@@ -92,10 +92,7 @@ impl WindowGpu {
             .unwrap_or(wgpu::CompositeAlphaMode::Auto);
         surface.configure(&ctx.device, &config);
 
-        let mut renderers = [
-            Renderer::new(&ctx.device, &ctx.queue),
-            Renderer::new(&ctx.device, &ctx.queue),
-        ];
+        let mut renderers = [Renderer::for_context(&ctx), Renderer::for_context(&ctx)];
         let timing = renderers.iter_mut().all(|r| r.enable_timing());
         let mut egui = egui_wgpu::Renderer::new(
             &ctx.device,

@@ -126,7 +126,7 @@ impl std::fmt::Display for Size {
 /// Opens the GPU and a renderer on it.
 pub fn open_renderer(backend: Option<Backend>) -> Result<(GpuContext, Renderer)> {
     let ctx = GpuContext::headless(backend)?;
-    let renderer = Renderer::new(&ctx.device, &ctx.queue);
+    let renderer = Renderer::for_context(&ctx);
     Ok((ctx, renderer))
 }
 

@@ -63,7 +63,7 @@ pub fn run(args: Args, backend: Option<Backend>) -> Result<()> {
     let ctx = GpuContext::headless(backend)?;
     check_size(&ctx, size)?;
     phases.mark("device", &mut t);
-    let mut renderer = Renderer::new(&ctx.device, &ctx.queue);
+    let mut renderer = Renderer::for_context(&ctx);
     let target = HeadlessTarget::new(&ctx.device, size.width, size.height, scene.settings.output)?;
     renderer.prepare(&scene, target.texture.format())?;
     phases.mark("shaders and pipelines", &mut t);

@@ -10,7 +10,7 @@ use relief_render::{GpuContext, Renderer};
 /// A renderer on the backend named by `WGPU_BACKEND` (CI runs every test on vulkan and on gl).
 pub fn gpu() -> (GpuContext, Renderer) {
     let ctx = GpuContext::headless(None).unwrap_or_else(|e| panic!("{e}"));
-    let renderer = Renderer::new(&ctx.device, &ctx.queue);
+    let renderer = Renderer::for_context(&ctx);
     (ctx, renderer)
 }
 
