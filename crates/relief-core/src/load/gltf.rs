@@ -185,6 +185,16 @@ fn parse_document(json: &[u8], file: &str) -> Result<gltf::Document, LoadError> 
             }
         }
     }
+    // gltf's Image::source unwraps an image's mimeType (buffer view images) and uri (the rest);
+    // its validation checks neither.
+    for (i, image) in root.images.iter().enumerate() {
+        let problem = match (&image.buffer_view, &image.uri, &image.mime_type) {
+            (Some(_), _, None) => "an image in a buffer view needs a mimeType",
+            (None, None, _) => "has neither a uri nor a bufferView",
+            _ => continue,
+        };
+        return Err(format(format!("invalid glTF: images[{i}]: {problem}")));
+    }
     gltf::Document::from_json(root).map_err(|e| match e {
         gltf::Error::Validation(errors) => {
             let (path, err) = &errors[0];

@@ -294,3 +294,45 @@ fn unknown_extension_is_refused_by_type() {
         message(&load_err(&missing)).starts_with(&format!("cannot read {}", missing.display()))
     );
 }
+
+/// Found by fuzzing: the gltf crate unwraps an image's mimeType (for a buffer view image) and
+/// its uri (for any other) without its validation checking that they are there.
+#[test]
+fn images_without_a_mime_type_or_a_source_are_errors() {
+    let dir = tempdir();
+    let cases = [
+        (
+            "nomime",
+            json!({ "bufferView": 0 }),
+            "images[0]: an image in a buffer view needs a mimeType",
+        ),
+        (
+            "nosource",
+            json!({ "name": "lost" }),
+            "images[0]: has neither a uri nor a bufferView",
+        ),
+    ];
+    for (name, image, want) in cases {
+        let mut g = Gltf::new();
+        let img = g.image_in_buffer(&png(1, 1, &[255; 4]));
+        g.json["images"][img] = image;
+        let t = g.texture(img);
+        let mat =
+            g.material(json!({ "pbrMetallicRoughness": { "baseColorTexture": { "index": t } } }));
+        let mut prim = Prim::quad();
+        prim.material = Some(mat);
+        let p = prim.write(&mut g);
+        let m = g.mesh(vec![p]);
+        g.node(json!({ "mesh": m }), true);
+        for path in [
+            g.write_glb(dir.path(), name),
+            g.write_gltf(dir.path(), name, BufferMode::DataUri),
+        ] {
+            let m = message(&load_err(&path));
+            assert!(
+                m.starts_with(&path.display().to_string()) && m.ends_with(want),
+                "{m}"
+            );
+        }
+    }
+}
