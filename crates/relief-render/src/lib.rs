@@ -17,7 +17,7 @@ mod renderer;
 pub use context::{Backend, GpuContext, RenderError};
 pub use headless::{HeadlessTarget, render_to_image};
 pub use health::DeviceHealth;
-pub use renderer::Renderer;
+pub use renderer::{CacheCounts, Renderer};
 pub use timing::FrameTimer;
 /// The wgpu this crate was built against, so callers need not pin their own.
 pub use wgpu;

@@ -57,6 +57,14 @@ struct Attachments {
     msaa: Option<wgpu::TextureView>,
 }
 
+/// How many GPU copies and bind groups a [`Renderer`] holds (see [`Renderer::cached`]).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct CacheCounts {
+    pub meshes: usize,
+    pub textures: usize,
+    pub bind_groups: usize,
+}
+
 /// Draws scenes with one device. Caches pipelines, uploaded meshes and textures between frames.
 #[derive(Debug)]
 pub struct Renderer {
@@ -472,6 +480,17 @@ impl Renderer {
             depth: make("depth", DEPTH_FORMAT, samples),
             msaa: (samples > 1).then(|| make("msaa colour", format, samples)),
         });
+    }
+
+    /// What the caches hold after the last frame: GPU copies of meshes and textures whose CPU
+    /// data still lives, and bind groups of those textures. Long sessions stay bounded by it.
+    pub fn cached(&self) -> CacheCounts {
+        let (meshes, textures) = self.resources.counts();
+        CacheCounts {
+            meshes,
+            textures,
+            bind_groups: self.draw_groups.len(),
+        }
     }
 
     pub fn device(&self) -> &wgpu::Device {

@@ -133,6 +133,11 @@ impl Resources {
         gpu
     }
 
+    /// Cached meshes and textures.
+    pub fn counts(&self) -> (usize, usize) {
+        (self.meshes.len(), self.textures.len())
+    }
+
     /// Drops GPU copies whose CPU data is gone, so long sessions do not grow without bound.
     pub fn prune(&mut self) {
         self.meshes.retain(|_, c| c.source.strong_count() > 0);
