@@ -40,7 +40,8 @@ fuzz_target!(|data: &[u8]| {
     let chain = t.mip_chain(role);
     let last = chain.last().expect("a chain has a base level");
     assert_eq!((last.width, last.height), (1, 1));
-    t.encode_png(PngLayout::Rgba).expect("a decoded texture encodes");
+    t.encode_png(PngLayout::Rgba)
+        .expect("a decoded texture encodes");
     let field = HeightField::from_texture(&t, HeightKind::Height, Channel::R);
     let normals = height_to_normal(&field, &BakeOptions::default());
     assert_eq!(normals.x.len(), field.data.len());
