@@ -43,7 +43,7 @@ const METHODS: [ParallaxMethod; 6] = [
 fn scene(i: usize) -> Scene {
     let mut s = match i % 3 {
         0 => presets::default_scene(),
-        1 => presets::phong_cutoff(if i % 2 == 0 {
+        1 => presets::phong_cutoff(if i.is_multiple_of(2) {
             LightingModel::Phong
         } else {
             LightingModel::BlinnPhong
@@ -53,7 +53,7 @@ fn scene(i: usize) -> Scene {
     let kind = ProceduralKind::ALL[i % ProceduralKind::ALL.len()];
     for (k, o) in s.objects.iter_mut().enumerate() {
         o.mesh = Arc::new((*o.mesh).clone());
-        if (i + k) % 2 == 0 {
+        if (i + k).is_multiple_of(2) {
             let mut m = presets::procedural_material(
                 kind,
                 16 + 8 * (i % 4) as u32,
@@ -61,7 +61,7 @@ fn scene(i: usize) -> Scene {
                 METHODS[(i + k) % METHODS.len()],
             );
             m.shininess = 4.0 + (i * 13 % 120) as f32;
-            m.lighting = if k % 2 == 0 {
+            m.lighting = if k.is_multiple_of(2) {
                 LightingModel::Phong
             } else {
                 LightingModel::BlinnPhong
@@ -88,9 +88,9 @@ fn scene(i: usize) -> Scene {
         })
         .collect();
     let st = &mut s.settings;
-    st.msaa = if i % 5 == 0 { 4 } else { 1 };
+    st.msaa = if i.is_multiple_of(5) { 4 } else { 1 };
     st.anisotropy = [1, 4, 16][i % 3];
-    st.tbn = if i % 2 == 0 {
+    st.tbn = if i.is_multiple_of(2) {
         TbnStrategy::World
     } else {
         TbnStrategy::Tangent
