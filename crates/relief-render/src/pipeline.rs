@@ -119,6 +119,11 @@ impl Pipelines {
         }
     }
 
+    /// Pipelines built so far.
+    pub fn len(&self) -> usize {
+        self.cache.len()
+    }
+
     pub fn get(&mut self, device: &wgpu::Device, key: PipelineKey) -> &wgpu::RenderPipeline {
         let (layout, shader) = (&self.layout, &self.shader);
         self.cache.entry(key).or_insert_with(|| {

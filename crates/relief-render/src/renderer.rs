@@ -63,6 +63,9 @@ pub struct CacheCounts {
     pub meshes: usize,
     pub textures: usize,
     pub bind_groups: usize,
+    /// One per distinct [`PipelineKey`] drawn: bounded by the combinations of settings used,
+    /// never freed.
+    pub pipelines: usize,
 }
 
 /// Draws scenes with one device. Caches pipelines, uploaded meshes and textures between frames.
@@ -490,6 +493,7 @@ impl Renderer {
             meshes,
             textures,
             bind_groups: self.draw_groups.len(),
+            pipelines: self.pipelines.len(),
         }
     }
 

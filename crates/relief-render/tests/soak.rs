@@ -1,7 +1,10 @@
 //! One renderer, 1000 frames, 50 different scenes: every scene brings new meshes and textures
-//! (new `Arc`s, so the renderer's caches fill and must be pruned), other lights, materials,
-//! parallax methods, MSAA and anisotropy. Resident memory may not grow by 5% or more between
-//! frame 200 and frame 1000, and the caches hold only what the last scene uses.
+//! (new `Arc`s, so the renderer's caches fill and must be pruned), other lights and materials.
+//! What selects a pipeline (preset, parallax methods, light count, MSAA, TBN, debug view)
+//! cycles every 5 scenes (100 frames), so that by frame 200 every pipeline is built and the
+//! allocator has seen every transition twice: later growth can only be a leak. Resident memory
+//! may not grow by 5% or more from frames 101–200 to frames 901–1000, no pipeline may be built
+//! after frame 200, and the caches hold only what the last scene uses.
 
 mod common;
 
@@ -38,27 +41,31 @@ const METHODS: [ParallaxMethod; 6] = [
     ParallaxMethod::Relief,
 ];
 
+/// Scenes whose pipelines repeat: `i % PIPELINE_PERIOD` alone decides them.
+const PIPELINE_PERIOD: usize = 5;
+
 /// Scene `i`: a preset with every mesh copied into a new `Arc`, procedural maps generated for
-/// it alone, and its own lights and settings.
+/// it alone, its own lights, and the pipeline-selecting settings of variant `i % 5`.
 fn scene(i: usize) -> Scene {
-    let mut s = match i % 3 {
+    let v = i % PIPELINE_PERIOD;
+    let mut s = match v % 3 {
         0 => presets::default_scene(),
-        1 => presets::phong_cutoff(if i.is_multiple_of(2) {
+        1 => presets::phong_cutoff(if v.is_multiple_of(2) {
             LightingModel::Phong
         } else {
             LightingModel::BlinnPhong
         }),
-        _ => presets::parallax_wall(METHODS[i % METHODS.len()], presets::WallView::Oblique),
+        _ => presets::parallax_wall(METHODS[v % METHODS.len()], presets::WallView::Oblique),
     };
     let kind = ProceduralKind::ALL[i % ProceduralKind::ALL.len()];
     for (k, o) in s.objects.iter_mut().enumerate() {
         o.mesh = Arc::new((*o.mesh).clone());
-        if (i + k).is_multiple_of(2) {
+        if (v + k).is_multiple_of(2) {
             let mut m = presets::procedural_material(
                 kind,
                 16 + 8 * (i % 4) as u32,
                 (i * 7 + k) as u64,
-                METHODS[(i + k) % METHODS.len()],
+                METHODS[(v + k) % METHODS.len()],
             );
             m.shininess = 4.0 + (i * 13 % 120) as f32;
             m.lighting = if k.is_multiple_of(2) {
@@ -69,7 +76,7 @@ fn scene(i: usize) -> Scene {
             o.material = m;
         }
     }
-    let n = 1 + i % 4;
+    let n = 1 + v % 4;
     s.lights = (0..n)
         .map(|l| {
             let a = (i * 3 + l) as f32;
@@ -88,14 +95,14 @@ fn scene(i: usize) -> Scene {
         })
         .collect();
     let st = &mut s.settings;
-    st.msaa = if i.is_multiple_of(5) { 4 } else { 1 };
-    st.anisotropy = [1, 4, 16][i % 3];
-    st.tbn = if i.is_multiple_of(2) {
+    st.msaa = if v.is_multiple_of(5) { 4 } else { 1 };
+    st.anisotropy = [1, 4, 16][v % 3];
+    st.tbn = if v.is_multiple_of(2) {
         TbnStrategy::World
     } else {
         TbnStrategy::Tangent
     };
-    if i % 10 == 9 {
+    if v == 4 {
         st.debug = DebugView::Normals;
     }
     s
@@ -105,7 +112,8 @@ fn scene(i: usize) -> Scene {
 fn a_thousand_frames_over_fifty_scenes_do_not_grow_memory() {
     let (ctx, mut renderer) = common::gpu();
     let mut frame = 0;
-    let mut at_200 = 0;
+    let mut samples = Vec::with_capacity(SCENES);
+    let mut pipelines_at_200 = 0;
     for i in 0..SCENES {
         let scene = scene(i);
         let target = HeadlessTarget::new(&ctx.device, SIZE, SIZE, scene.settings.output).unwrap();
@@ -113,10 +121,11 @@ fn a_thousand_frames_over_fifty_scenes_do_not_grow_memory() {
             renderer.render(&scene, &target.view).unwrap();
             frame += 1;
             if frame == 200 {
-                at_200 = rss_bytes();
+                pipelines_at_200 = renderer.cached().pipelines;
             }
         }
         let image = target.read(&ctx.device, &ctx.queue).unwrap();
+        samples.push(rss_bytes());
         let first = image.get_pixel(0, 0);
         assert!(
             image.pixels().any(|p| p != first),
@@ -131,10 +140,19 @@ fn a_thousand_frames_over_fifty_scenes_do_not_grow_memory() {
     assert!(cached.meshes <= last.objects.len(), "{cached:?}");
     assert!(cached.textures <= 3 * last.objects.len(), "{cached:?}");
     assert!(cached.bind_groups <= last.objects.len() + 3, "{cached:?}");
-    let at_1000 = rss_bytes();
+    assert_eq!(
+        cached.pipelines, pipelines_at_200,
+        "pipelines were built after every variant had been drawn"
+    );
+    // Resident memory after each scene swings by ±10% with the allocator's mood; a leak grows
+    // it steadily. So compare the peaks of the windows ending at frame 200 (the second cycle
+    // of variants) and at frame 1000 (the last), which draw the same variants.
+    let window = PIPELINE_PERIOD;
+    let at_200 = *samples[window..2 * window].iter().max().unwrap();
+    let at_1000 = *samples[SCENES - window..].iter().max().unwrap();
     let growth = at_1000 as f64 / at_200 as f64 - 1.0;
     eprintln!(
-        "resident memory on {}: {:.1} MiB at frame 200, {:.1} MiB at frame 1000 ({:+.2}%)",
+        "resident memory on {}: peak {:.1} MiB over frames 101–200, {:.1} MiB over frames 901–1000 ({:+.2}%)",
         ctx.describe(),
         at_200 as f64 / 1048576.0,
         at_1000 as f64 / 1048576.0,
@@ -143,16 +161,17 @@ fn a_thousand_frames_over_fifty_scenes_do_not_grow_memory() {
     if leaks_jit_code(&ctx) {
         eprintln!(
             "not asserting memory growth: this Vulkan driver (lavapipe before Mesa 23) keeps \
-             about 1 MiB of compiled code per frame of relief's shader; the GL driver of the \
-             same Mesa does not"
+             about 0.35 MiB of compiled code per draw of relief's pipelines; the GL driver of \
+             the same Mesa does not"
         );
         return;
     }
     assert!(growth < 0.05, "memory grew by {:.1}%", growth * 100.0);
 }
 
-/// Mesa 22's lavapipe: every frame of relief's main pipeline leaves a new mapping of JIT code
-/// behind (raw wgpu draws do not), so the process grows whatever relief frees.
+/// Mesa 22's lavapipe: every draw with relief's pipelines leaves new mappings of JIT code
+/// behind (raw wgpu draws with a trivial shader do not), so the process grows whatever relief
+/// frees.
 fn leaks_jit_code(ctx: &relief_render::GpuContext) -> bool {
     let info = ctx.adapter.get_info();
     let mesa_major = info
