@@ -1,28 +1,10 @@
 //! The `relief` binary as a user runs it: outputs, messages and exit codes.
 
-use std::path::Path;
-use std::process::{Command, Output};
+mod common;
 
-fn relief(dir: &Path, args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_relief"))
-        .args(args)
-        .current_dir(dir)
-        .output()
-        .expect("run relief")
-}
+use common::{files_in, relief, stderr};
 
-fn stderr(o: &Output) -> String {
-    String::from_utf8_lossy(&o.stderr).into_owned()
-}
-
-fn files_in(dir: &Path) -> Vec<String> {
-    let mut v: Vec<_> = std::fs::read_dir(dir)
-        .unwrap()
-        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
-        .collect();
-    v.sort();
-    v
-}
+use std::process::Command;
 
 #[test]
 fn no_arguments_renders_the_default_scene_and_says_where() {

@@ -1,6 +1,10 @@
 //! SIGINT and SIGTERM in the middle of a long job: relief exits with 128 + the signal's number
 //! and leaves neither its output nor a temporary file.
 
+mod common;
+
+use common::files_in;
+
 use std::path::Path;
 use std::process::{Child, Command, Stdio};
 use std::time::{Duration, Instant};
@@ -58,15 +62,6 @@ fn interrupt(mut child: Child, busy_mib: u64, signal: &str) -> (Option<i32>, Str
     )
 }
 
-fn names(dir: &Path) -> Vec<String> {
-    let mut v: Vec<String> = std::fs::read_dir(dir)
-        .unwrap()
-        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
-        .collect();
-    v.sort();
-    v
-}
-
 #[test]
 fn sigint_during_procedural_generation_leaves_nothing() {
     let dir = tempfile::tempdir().unwrap();
@@ -80,9 +75,9 @@ fn sigint_during_procedural_generation_leaves_nothing() {
     assert!(err.starts_with("error: interrupted by SIGINT"), "{err}");
     assert!(!err.contains("panicked"), "{err}");
     assert!(
-        names(&dir.path().join("out")).is_empty(),
+        files_in(&dir.path().join("out")).is_empty(),
         "{:?}",
-        names(&dir.path().join("out"))
+        files_in(&dir.path().join("out"))
     );
 }
 
@@ -99,5 +94,5 @@ fn sigterm_during_a_bake_leaves_nothing() {
     let (code, err) = interrupt(child, 400, "-TERM");
     assert_eq!(code, Some(143), "{err}");
     assert!(err.starts_with("error: interrupted by SIGTERM"), "{err}");
-    assert_eq!(names(dir.path()), ["n.png"]);
+    assert_eq!(files_in(dir.path()), ["n.png"]);
 }

@@ -1,19 +1,10 @@
 //! Scene files and models rendered through the binary, checked by their pixels.
 
+mod common;
+
+use common::{ok, relief};
+
 use std::path::Path;
-use std::process::{Command, Output};
-
-fn relief(dir: &Path, args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_relief"))
-        .args(args)
-        .current_dir(dir)
-        .output()
-        .expect("run relief")
-}
-
-fn ok(o: &Output) {
-    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
-}
 
 /// `phong-cutoff` written as a scene file renders the same pixels as the preset itself.
 #[test]

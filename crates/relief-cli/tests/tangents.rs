@@ -1,19 +1,8 @@
 //! `relief tangents` as a user runs it: reports on primitives and OBJ files, one-line errors.
 
-use std::path::Path;
-use std::process::{Command, Output};
+mod common;
 
-fn relief(dir: &Path, args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_relief"))
-        .args(args)
-        .current_dir(dir)
-        .output()
-        .expect("run relief")
-}
-
-fn text(bytes: &[u8]) -> String {
-    String::from_utf8_lossy(bytes).into_owned()
-}
+use common::{relief, text};
 
 /// Two quads sharing an edge, the right one with mirrored u and no normals.
 const MIRRORED_OBJ: &str = "\

@@ -1,19 +1,8 @@
 //! `relief procedural`, `relief bake` and `relief doctor` as a user runs them.
 
-use std::path::Path;
-use std::process::{Command, Output};
+mod common;
 
-fn relief(dir: &Path, args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_relief"))
-        .args(args)
-        .current_dir(dir)
-        .output()
-        .expect("run relief")
-}
-
-fn text(bytes: &[u8]) -> String {
-    String::from_utf8_lossy(bytes).into_owned()
-}
+use common::{relief, text};
 
 #[test]
 fn procedural_then_bake_then_doctor() {

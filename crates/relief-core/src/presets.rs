@@ -39,6 +39,10 @@ pub const NAMES: &[&str] = &[
     "parallax-wall",
     "learnopengl-blinn",
     "learnopengl-phong",
+    "learnopengl-normal",
+    "learnopengl-parallax",
+    "learnopengl-steep",
+    "learnopengl-pom",
 ];
 
 pub fn by_name(name: &str) -> Result<Scene, PresetError> {
@@ -397,6 +401,16 @@ mod tests {
             e.starts_with("unknown preset 'nope'; known presets: default, "),
             "{e}"
         );
+    }
+
+    #[test]
+    fn every_listed_name_resolves_and_unknown_names_list_them_all() {
+        for name in NAMES {
+            by_name(name).unwrap_or_else(|e| panic!("{name}: {e}"));
+        }
+        let msg = by_name("nope").unwrap_err().to_string();
+        assert!(msg.ends_with(&NAMES.join(", ")), "{msg}");
+        assert!(msg.contains("learnopengl-pom"), "{msg}");
     }
 
     #[test]

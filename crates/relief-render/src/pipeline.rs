@@ -4,7 +4,9 @@ use std::collections::HashMap;
 use std::num::NonZeroU64;
 
 use crate::resources::Vertex;
-use crate::uniforms::{DrawUniform, FrameUniform};
+use crate::uniforms::{
+    DrawUniform, FrameUniform, MAT_HEIGHT_MAP, MAT_NORMAL_MAP, MAT_PARALLAX_SHADOWS,
+};
 
 pub const DEPTH_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Depth32Float;
 
@@ -21,6 +23,11 @@ pub struct PipelineKey {
 }
 
 /// Values of the shader's `override SPEC_*` constants: the code paths a pipeline keeps.
+///
+/// Mesa's software rasterisers run both sides of a branch on a uniform value, masked, so every
+/// per-frame or per-material choice the shader would branch on is baked in here instead. The
+/// values are taken from the frame's and draw's uniforms ([`ShaderSpec::new`]), so the two
+/// cannot disagree.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
 pub struct ShaderSpec {
     pub parallax: u32,
@@ -29,10 +36,48 @@ pub struct ShaderSpec {
     pub debug: u32,
     pub tbn: u32,
     pub lights: u32,
+    /// `OutputTransfer` code.
+    pub transfer: u32,
+    /// `FRAME_*` bits.
+    pub frame_flags: u32,
+    /// `MAT_*` bits.
+    pub material_flags: u32,
+    pub lighting_model: u32,
+    /// Two bits per light slot: its `LIGHT_*` kind.
+    pub light_kinds: u32,
+    /// The material sampler filters anisotropically.
+    pub anisotropic: bool,
 }
 
 impl ShaderSpec {
-    fn constants(&self) -> [(&'static str, f64); 6] {
+    pub fn new(frame: &FrameUniform, draw: &DrawUniform, anisotropy: u16) -> Self {
+        let has = |flag: u32| draw.material_flags & flag != 0;
+        let lights = frame.light_count.min(relief_core::MAX_LIGHTS as u32);
+        let parallax = if has(MAT_HEIGHT_MAP) {
+            draw.parallax_method
+        } else {
+            0
+        };
+        Self {
+            parallax,
+            normal_map: has(MAT_NORMAL_MAP),
+            shadows: has(MAT_PARALLAX_SHADOWS) && parallax != 0,
+            debug: frame.debug_view,
+            tbn: frame.tbn_mode,
+            lights,
+            transfer: frame.output_transfer,
+            frame_flags: frame.frame_flags,
+            material_flags: draw.material_flags,
+            lighting_model: draw.lighting_model,
+            light_kinds: frame.lights[..lights as usize]
+                .iter()
+                .enumerate()
+                .fold(0, |bits, (i, l)| bits | (l.kind << (2 * i))),
+            anisotropic: anisotropy > 1,
+        }
+    }
+
+    fn constants(&self) -> [(&'static str, f64); 12] {
         let flag = |b: bool| if b { 1.0 } else { 0.0 };
         [
             ("SPEC_PARALLAX", self.parallax as f64),
@@ -41,6 +86,12 @@ impl ShaderSpec {
             ("SPEC_DEBUG", self.debug as f64),
             ("SPEC_TBN", self.tbn as f64),
             ("SPEC_LIGHTS", self.lights as f64),
+            ("SPEC_TRANSFER", self.transfer as f64),
+            ("SPEC_FRAME_FLAGS", self.frame_flags as f64),
+            ("SPEC_MATERIAL_FLAGS", self.material_flags as f64),
+            ("SPEC_LIGHTING_MODEL", self.lighting_model as f64),
+            ("SPEC_LIGHT_KINDS", self.light_kinds as f64),
+            ("SPEC_ANISOTROPIC", flag(self.anisotropic)),
         ]
     }
 }
@@ -180,5 +231,78 @@ impl Pipelines {
                 cache: None,
             })
         })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use glam::{Mat4, Vec3};
+    use relief_core::camera::{Camera, Projection};
+    use relief_core::{Light, LightingModel, Material, Scene};
+
+    fn scene() -> Scene {
+        let projection = Projection::Orthographic {
+            height: 2.0,
+            near: 0.1,
+            far: 10.0,
+        };
+        Scene::new(Camera::look_at(Vec3::Z, Vec3::ZERO, projection))
+    }
+
+    use crate::uniforms::{LIGHT_DIRECTIONAL, LIGHT_POINT, LIGHT_SPOT, OutputTransfer};
+
+    fn overrides() -> Vec<String> {
+        let module = naga::front::wgsl::parse_str(&crate::shaders::mesh_source())
+            .expect("mesh shader parses");
+        module
+            .overrides
+            .iter()
+            .filter_map(|(_, o)| o.name.clone())
+            .collect()
+    }
+
+    fn spec_of(scene: &Scene, material: &Material) -> ShaderSpec {
+        let frame = FrameUniform::new(scene, 1.0, OutputTransfer::EncodeSrgb, false);
+        let draw = DrawUniform::new(Mat4::IDENTITY, material, LightingModel::Phong);
+        ShaderSpec::new(&frame, &draw, 1)
+    }
+
+    #[test]
+    fn every_constant_is_an_override_of_the_shader_and_every_override_is_set() {
+        let spec = spec_of(&scene(), &Material::default());
+        let mut ours: Vec<String> = spec
+            .constants()
+            .iter()
+            .map(|(n, _)| n.to_string())
+            .collect();
+        let mut shader = overrides();
+        ours.sort();
+        shader.sort();
+        assert_eq!(ours, shader);
+    }
+
+    #[test]
+    fn constants_are_the_uniforms_values() {
+        let mut scene = scene();
+        scene.lights = vec![
+            Light::point(Vec3::ONE, Vec3::ONE),
+            Light::spot(Vec3::Y, -Vec3::Y, 0.2, 0.3, Vec3::ONE),
+            Light::directional(-Vec3::Y, Vec3::ONE),
+        ];
+        let material = Material::default();
+        let frame = FrameUniform::new(&scene, 1.0, OutputTransfer::EncodeSrgb, false);
+        let draw = DrawUniform::new(Mat4::IDENTITY, &material, LightingModel::Phong);
+        let spec = ShaderSpec::new(&frame, &draw, 4);
+        assert_eq!(spec.lights, 3);
+        // The shader unpacks slot i as (SPEC_LIGHT_KINDS >> 2i) & 3.
+        let kinds: Vec<u32> = (0..3).map(|i| (spec.light_kinds >> (2 * i)) & 3).collect();
+        assert_eq!(kinds, [LIGHT_POINT, LIGHT_SPOT, LIGHT_DIRECTIONAL]);
+        assert_eq!(spec.transfer, OutputTransfer::EncodeSrgb as u32);
+        assert_eq!(spec.frame_flags, frame.frame_flags);
+        assert_eq!(spec.material_flags, draw.material_flags);
+        assert_eq!(spec.lighting_model, draw.lighting_model);
+        assert!(spec.anisotropic);
+        assert!(!spec_of(&scene, &material).anisotropic);
     }
 }

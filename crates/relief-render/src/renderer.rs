@@ -11,37 +11,52 @@ use crate::health::{DeviceHealth, scoped};
 use crate::pipeline::{DEPTH_FORMAT, PipelineKey, Pipelines, ShaderSpec};
 use crate::resources::{GpuTexture, Resources};
 use crate::timing::FrameTimer;
-use crate::uniforms::{DrawUniform, FrameUniform, OutputTransfer, debug_view_code, parallax_code};
+use crate::uniforms::{DrawUniform, FrameUniform, OutputTransfer};
 
 fn pipeline_key(
     format: wgpu::TextureFormat,
     scene: &Scene,
     m: &relief_core::Material,
+    frame: &FrameUniform,
+    draw: &DrawUniform,
 ) -> PipelineKey {
-    use relief_core::material::ParallaxMethod;
-    let parallax = m.height_map.is_some() && m.parallax.method != ParallaxMethod::None;
-    let s = &scene.settings;
+    let spec = ShaderSpec::new(frame, draw, scene.settings.anisotropy);
     PipelineKey {
         format,
-        samples: s.msaa,
+        samples: scene.settings.msaa,
         double_sided: m.double_sided,
-        depth_offset: m.parallax.depth_offset && parallax,
-        spec: ShaderSpec {
-            parallax: if parallax {
-                parallax_code(m.parallax.method)
-            } else {
-                0
-            },
-            normal_map: m.normal_map.is_some(),
-            shadows: m.parallax.shadows && parallax,
-            debug: debug_view_code(s.debug),
-            tbn: match s.tbn {
-                relief_core::TbnStrategy::World => 0,
-                relief_core::TbnStrategy::Tangent => 1,
-            },
-            lights: scene.lights.len().min(relief_core::MAX_LIGHTS) as u32,
-        },
+        depth_offset: m.parallax.depth_offset && spec.parallax != 0,
+        spec,
     }
+}
+
+/// A map of a material: the texture, the role it is uploaded for and, for heights, the one
+/// channel that goes up (the shader reads it from R).
+type MaterialMap<'a> = (
+    Option<&'a Arc<relief_core::Texture>>,
+    TextureRole,
+    Option<usize>,
+);
+
+/// A material's albedo, normal and height maps.
+fn material_maps(m: &relief_core::Material) -> [MaterialMap<'_>; 3] {
+    use relief_core::material::Channel;
+    [
+        (m.albedo_map.as_ref(), TextureRole::Albedo, None),
+        (
+            m.normal_map.as_ref().map(|n| &n.texture),
+            TextureRole::Normal,
+            None,
+        ),
+        (
+            m.height_map.as_ref().map(|h| &h.texture),
+            TextureRole::Height,
+            m.height_map.as_ref().map(|h| match h.channel {
+                Channel::R => 0,
+                Channel::A => 3,
+            }),
+        ),
+    ]
 }
 
 /// Addresses of the (albedo, normal, height) views, and the anisotropy of the sampler.
@@ -217,21 +232,18 @@ impl Renderer {
             staging[at..at + size_of::<DrawUniform>()]
                 .copy_from_slice(bytemuck::bytes_of(&uniform));
             let mesh = self.resources.mesh(&self.device, &object.mesh);
-            let albedo = self.texture_or(m.albedo_map.as_ref(), TextureRole::Albedo, |r| {
-                r.white.clone()
+            let [albedo, normal, height] = material_maps(m).map(|(tex, role, channel)| match tex {
+                Some(t) => self
+                    .resources
+                    .texture(&self.device, &self.queue, t, role, channel),
+                None => match role {
+                    TextureRole::Albedo => self.resources.white.clone(),
+                    TextureRole::Normal => self.resources.flat_normal.clone(),
+                    _ => self.resources.zero_height.clone(),
+                },
             });
-            let normal = self.texture_or(
-                m.normal_map.as_ref().map(|n| &n.texture),
-                TextureRole::Normal,
-                |r| r.flat_normal.clone(),
-            );
-            let height = self.texture_or(
-                m.height_map.as_ref().map(|h| &h.texture),
-                TextureRole::Height,
-                |r| r.zero_height.clone(),
-            );
             let group_key = self.draw_group([albedo, normal, height], scene.settings.anisotropy);
-            let key = pipeline_key(format, scene, m);
+            let key = pipeline_key(format, scene, m, &frame, &uniform);
             self.pipelines.get(&self.device, key);
             draws.push((mesh, group_key, (i as u64 * self.draw_stride) as u32, key));
         }
@@ -319,10 +331,14 @@ impl Renderer {
     ) -> Result<(), RenderError> {
         scene.validate()?;
         let (device, health) = (self.device.clone(), self.health.clone());
+        let transfer = Self::output_transfer(scene.settings.output, format);
+        let frame = FrameUniform::new(scene, 1.0, transfer, format.is_srgb());
         scoped(&device, Some(&health), || {
             for o in &scene.objects {
+                let m = &o.material;
+                let draw = DrawUniform::new(o.transform, m, scene.lighting_for(m));
                 self.pipelines
-                    .get(&self.device, pipeline_key(format, scene, &o.material));
+                    .get(&self.device, pipeline_key(format, scene, m, &frame, &draw));
             }
         })
     }
@@ -336,36 +352,13 @@ impl Renderer {
 
     fn upload_all(&mut self, scene: &Scene) {
         for o in &scene.objects {
-            let m = &o.material;
             self.resources.mesh(&self.device, &o.mesh);
-            let maps = [
-                (m.albedo_map.as_ref(), TextureRole::Albedo),
-                (
-                    m.normal_map.as_ref().map(|n| &n.texture),
-                    TextureRole::Normal,
-                ),
-                (
-                    m.height_map.as_ref().map(|h| &h.texture),
-                    TextureRole::Height,
-                ),
-            ];
-            for (t, role) in maps {
-                if let Some(t) = t {
-                    self.resources.texture(&self.device, &self.queue, t, role);
+            for (tex, role, channel) in material_maps(&o.material) {
+                if let Some(t) = tex {
+                    self.resources
+                        .texture(&self.device, &self.queue, t, role, channel);
                 }
             }
-        }
-    }
-
-    fn texture_or(
-        &mut self,
-        tex: Option<&Arc<relief_core::Texture>>,
-        role: TextureRole,
-        fallback: impl Fn(&Resources) -> Arc<GpuTexture>,
-    ) -> Arc<GpuTexture> {
-        match tex {
-            Some(t) => self.resources.texture(&self.device, &self.queue, t, role),
-            None => fallback(&self.resources),
         }
     }
 

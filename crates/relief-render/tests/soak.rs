@@ -158,27 +158,5 @@ fn a_thousand_frames_over_fifty_scenes_do_not_grow_memory() {
         at_1000 as f64 / 1048576.0,
         growth * 100.0
     );
-    if leaks_jit_code(&ctx) {
-        eprintln!(
-            "not asserting memory growth: this Vulkan driver (lavapipe before Mesa 23) keeps \
-             about 0.35 MiB of compiled code per draw of relief's pipelines; the GL driver of \
-             the same Mesa does not"
-        );
-        return;
-    }
     assert!(growth < 0.05, "memory grew by {:.1}%", growth * 100.0);
-}
-
-/// Mesa 22's lavapipe: every draw with relief's pipelines leaves new mappings of JIT code
-/// behind (raw wgpu draws with a trivial shader do not), so the process grows whatever relief
-/// frees.
-fn leaks_jit_code(ctx: &relief_render::GpuContext) -> bool {
-    let info = ctx.adapter.get_info();
-    let mesa_major = info
-        .driver_info
-        .split_whitespace()
-        .find_map(|w| w.split('.').next()?.parse::<u32>().ok());
-    info.backend == relief_render::wgpu::Backend::Vulkan
-        && info.name.contains("llvmpipe")
-        && mesa_major.is_some_and(|m| m < 23)
 }

@@ -5,7 +5,7 @@ use std::time::Instant;
 
 use anyhow::{Result, bail};
 use relief_core::Scene;
-use relief_render::{Backend, GpuContext, HeadlessTarget, Renderer};
+use relief_render::{Backend, GpuContext, HeadlessTarget, Renderer, render_to_image};
 use serde::Serialize;
 
 use super::{SceneArgs, Size, check_size, open_renderer};
@@ -29,6 +29,21 @@ pub struct Args {
     /// Where `--suite` writes its figures.
     #[arg(long, default_value = "bench.json")]
     pub json: PathBuf,
+    /// Which time the min/median/max are of: `wall` (submit to finished, what a caller waits
+    /// for, and how LearnOpenGL's demos are timed with glFinish) or `gpu` (the pass's
+    /// timestamp queries, where the adapter has them).
+    #[arg(long, value_enum, default_value_t = Clock::Wall)]
+    pub clock: Clock,
+    /// Also measure image quality: mean FLIP of each frame against a 256-layer relief-mapped
+    /// render of the same view (scenes with parallax materials only).
+    #[arg(long)]
+    pub quality: bool,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub enum Clock {
+    Wall,
+    Gpu,
 }
 
 /// One measured configuration.
@@ -44,8 +59,53 @@ pub struct Row {
     pub median_ms: f64,
     pub max_ms: f64,
     pub ms_per_megapixel: f64,
-    /// "gpu-timestamps" or "wall-clock".
+    /// What min/median/max measure: "wall-clock" or "gpu-timestamps".
     pub timing: String,
+    /// Median of the pass's GPU timestamps, where the adapter has them. On a software
+    /// rasteriser this misses work the driver defers past the pass, so it can read lower
+    /// (or, with MSAA resolves, higher) than the wall clock.
+    pub gpu_median_ms: Option<f64>,
+    /// Mean FLIP against the 256-layer relief reference (`--quality`).
+    pub flip_vs_relief256: Option<f32>,
+}
+
+/// The view of `scene` with every parallax material relief-mapped through 256 layers and 8
+/// binary-search steps: the converged image the cheaper methods approximate. `None` when no
+/// material displaces anything.
+pub fn relief_reference(scene: &Scene) -> Option<Scene> {
+    use relief_core::material::ParallaxMethod;
+    let mut reference = scene.clone();
+    let mut any = false;
+    for o in &mut reference.objects {
+        let m = &mut o.material;
+        if m.height_map.is_some() && m.parallax.method != ParallaxMethod::None {
+            m.parallax.method = ParallaxMethod::Relief;
+            m.parallax.min_layers = 256.0;
+            m.parallax.max_layers = 256.0;
+            m.parallax.refine_steps = 8;
+            any = true;
+        }
+    }
+    any.then_some(reference)
+}
+
+/// Mean FLIP of `scene` against [`relief_reference`], both rendered at `size`.
+pub fn quality(renderer: &mut Renderer, scene: &Scene, size: Size) -> Result<Option<f32>> {
+    let Some(reference) = relief_reference(scene) else {
+        return Ok(None);
+    };
+    let render = |r: &mut Renderer, s: &Scene| -> Result<nv_flip::FlipImageRgb8> {
+        let img = render_to_image(r, s, size.width, size.height)?;
+        let rgb = image::DynamicImage::ImageRgba8(img).into_rgb8();
+        Ok(nv_flip::FlipImageRgb8::with_data(
+            size.width,
+            size.height,
+            rgb.as_raw(),
+        ))
+    };
+    let (test, reference) = (render(renderer, scene)?, render(renderer, &reference)?);
+    let map = nv_flip::flip(reference, test, nv_flip::DEFAULT_PIXELS_PER_DEGREE);
+    Ok(Some(nv_flip::FlipPool::from_image(&map).mean()))
 }
 
 /// min, median and max of `samples`.
@@ -61,6 +121,7 @@ pub fn summarize(samples: &mut [f64]) -> (f64, f64, f64) {
 }
 
 /// Renders `warmup + frames` frames of `scene`, each waited for, and times the last `frames`.
+#[allow(clippy::too_many_arguments)]
 pub fn measure(
     ctx: &GpuContext,
     renderer: &mut Renderer,
@@ -69,26 +130,36 @@ pub fn measure(
     size: Size,
     frames: usize,
     warmup: usize,
+    clock: Clock,
 ) -> Result<Row> {
     let gpu_timing = renderer.enable_timing();
+    if clock == Clock::Gpu && !gpu_timing {
+        bail!(
+            "--clock gpu: {} has no timestamp queries; use --clock wall",
+            ctx.describe()
+        );
+    }
     let target = HeadlessTarget::new(&ctx.device, size.width, size.height, scene.settings.output)?;
-    let mut samples = Vec::with_capacity(frames);
+    let mut wall = Vec::with_capacity(frames);
+    let mut gpu = Vec::with_capacity(frames);
     for i in 0..warmup + frames {
         let start = Instant::now();
         renderer.render(scene, &target.view)?;
-        // Waiting for the timestamps (or for an idle queue) makes each sample one whole frame.
-        let ms = match renderer.last_gpu_ms() {
-            Some(gpu) => gpu?,
-            None => {
-                wait_idle(&ctx.device)?;
-                start.elapsed().as_secs_f64() * 1e3
-            }
-        };
+        // Each sample is one whole frame: submitted, executed and waited for.
+        wait_idle(&ctx.device)?;
+        let wall_ms = start.elapsed().as_secs_f64() * 1e3;
+        let gpu_ms = renderer.last_gpu_ms().transpose()?;
         if i >= warmup {
-            samples.push(ms);
+            wall.push(wall_ms);
+            gpu.extend(gpu_ms);
         }
     }
-    let (min_ms, median_ms, max_ms) = summarize(&mut samples);
+    let gpu_median_ms = (!gpu.is_empty()).then(|| summarize(&mut gpu).1);
+    let samples = match clock {
+        Clock::Wall => &mut wall,
+        Clock::Gpu => &mut gpu,
+    };
+    let (min_ms, median_ms, max_ms) = summarize(samples);
     let mpx = size.width as f64 * size.height as f64 / 1e6;
     Ok(Row {
         preset: name.to_owned(),
@@ -101,13 +172,24 @@ pub fn measure(
         median_ms,
         max_ms,
         ms_per_megapixel: median_ms / mpx,
-        timing: if gpu_timing {
-            "gpu-timestamps"
-        } else {
-            "wall-clock"
+        timing: match clock {
+            Clock::Wall => "wall-clock",
+            Clock::Gpu => "gpu-timestamps",
         }
         .to_owned(),
+        gpu_median_ms,
+        flip_vs_relief256: None,
     })
+}
+
+fn gpu_column(r: &Row) -> String {
+    r.gpu_median_ms
+        .map_or_else(|| "-".to_owned(), |ms| format!("{ms:.2}"))
+}
+
+fn flip_column(r: &Row) -> String {
+    r.flip_vs_relief256
+        .map_or_else(|| "-".to_owned(), |f| format!("{f:.4}"))
 }
 
 pub fn run(args: Args, backend: Option<Backend>) -> Result<()> {
@@ -120,7 +202,7 @@ pub fn run(args: Args, backend: Option<Backend>) -> Result<()> {
     let scene = args.scene.scene()?;
     let (ctx, mut renderer) = open_renderer(backend)?;
     check_size(&ctx, args.size)?;
-    let r = measure(
+    let mut r = measure(
         &ctx,
         &mut renderer,
         &args.scene.name(),
@@ -128,9 +210,13 @@ pub fn run(args: Args, backend: Option<Backend>) -> Result<()> {
         args.size,
         args.frames,
         args.warmup,
+        args.clock,
     )?;
+    if args.quality {
+        r.flip_vs_relief256 = quality(&mut renderer, &scene, args.size)?;
+    }
     println!(
-        "{} {} on {}: min {:.2} / median {:.2} / max {:.2} ms per frame, {:.2} ms/Mpx ({} frames, {})",
+        "{} {} on {}: min {:.2} / median {:.2} / max {:.2} ms per frame, {:.2} ms/Mpx ({} frames, {}; GPU timestamps median {} ms; FLIP vs 256-layer relief {})",
         r.preset,
         args.size,
         ctx.describe(),
@@ -140,6 +226,8 @@ pub fn run(args: Args, backend: Option<Backend>) -> Result<()> {
         r.ms_per_megapixel,
         r.frames,
         r.timing,
+        gpu_column(&r),
+        flip_column(&r),
     );
     Ok(())
 }
@@ -160,8 +248,10 @@ fn suite(args: &Args, backend: Option<Backend>) -> Result<()> {
         },
     ];
     let mut rows = Vec::new();
-    println!("| preset | backend | size | min ms | median ms | max ms | ms/Mpx | timing |");
-    println!("|---|---|---|---|---|---|---|---|");
+    println!(
+        "| preset | backend | size | min ms | median ms | max ms | ms/Mpx | timing | GPU-timestamp median ms | FLIP vs 256-layer relief |"
+    );
+    println!("|---|---|---|---|---|---|---|---|---|---|");
     for b in backends {
         let (ctx, mut renderer) = match open_renderer(Some(b)) {
             Ok(r) => r,
@@ -174,7 +264,7 @@ fn suite(args: &Args, backend: Option<Backend>) -> Result<()> {
             let mut scene = super::preset(name)?;
             args.scene.apply(&mut scene);
             for size in sizes {
-                let r = measure(
+                let mut r = measure(
                     &ctx,
                     &mut renderer,
                     name,
@@ -182,16 +272,22 @@ fn suite(args: &Args, backend: Option<Backend>) -> Result<()> {
                     size,
                     args.frames,
                     args.warmup,
+                    args.clock,
                 )?;
+                if args.quality {
+                    r.flip_vs_relief256 = quality(&mut renderer, &scene, size)?;
+                }
                 println!(
-                    "| {} | {} | {size} | {:.2} | {:.2} | {:.2} | {:.2} | {} |",
+                    "| {} | {} | {size} | {:.2} | {:.2} | {:.2} | {:.2} | {} | {} | {} |",
                     r.preset,
                     r.backend,
                     r.min_ms,
                     r.median_ms,
                     r.max_ms,
                     r.ms_per_megapixel,
-                    r.timing
+                    r.timing,
+                    gpu_column(&r),
+                    flip_column(&r),
                 );
                 rows.push(r);
             }

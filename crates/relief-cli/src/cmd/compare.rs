@@ -8,7 +8,7 @@ use relief_core::presets::{self, WallView};
 use relief_core::{LightingModel, Scene};
 use relief_render::{Backend, GpuContext, Renderer, render_to_image};
 
-use super::bench::measure;
+use super::bench::{Clock, measure};
 use super::{Size, check_size, open_renderer};
 use crate::output::{labelled_row, write_png};
 
@@ -69,7 +69,7 @@ fn render_panels(
     for (label, scene) in panels {
         let label = match timed {
             Some(frames) => {
-                let row = measure(ctx, renderer, &label, &scene, size, frames, 3)?;
+                let row = measure(ctx, renderer, &label, &scene, size, frames, 3, Clock::Wall)?;
                 format!("{label} {:.1}ms", row.median_ms)
             }
             None => label,

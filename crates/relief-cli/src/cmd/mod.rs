@@ -12,6 +12,7 @@ pub mod view;
 
 use anyhow::{Context, Result, bail};
 use clap::ValueEnum;
+use relief_core::material::ParallaxMethod;
 use relief_core::{DebugView, LightingModel, TbnStrategy};
 use relief_render::{Backend, GpuContext, Renderer};
 
@@ -41,6 +42,29 @@ impl From<LightingArg> for LightingModel {
         match l {
             LightingArg::Phong => LightingModel::Phong,
             LightingArg::BlinnPhong => LightingModel::BlinnPhong,
+        }
+    }
+}
+
+#[derive(Debug, Clone, Copy, ValueEnum)]
+pub enum ParallaxArg {
+    None,
+    Offset,
+    OffsetLimited,
+    Steep,
+    Occlusion,
+    Relief,
+}
+
+impl From<ParallaxArg> for ParallaxMethod {
+    fn from(p: ParallaxArg) -> Self {
+        match p {
+            ParallaxArg::None => ParallaxMethod::None,
+            ParallaxArg::Offset => ParallaxMethod::Offset,
+            ParallaxArg::OffsetLimited => ParallaxMethod::OffsetLimited,
+            ParallaxArg::Steep => ParallaxMethod::Steep,
+            ParallaxArg::Occlusion => ParallaxMethod::Occlusion,
+            ParallaxArg::Relief => ParallaxMethod::Relief,
         }
     }
 }
@@ -215,6 +239,12 @@ pub struct SceneArgs {
     /// Anisotropic filtering, 1 (off) to 16, where the device supports it.
     #[arg(long, value_parser = clap::value_parser!(u16).range(1..=16))]
     pub anisotropy: Option<u16>,
+    /// Parallax method for every material with a height map.
+    #[arg(long, value_enum)]
+    pub parallax: Option<ParallaxArg>,
+    /// Parallax self-shadowing on or off for every material with a height map.
+    #[arg(long, value_name = "on|off", value_parser = parse_on_off)]
+    pub self_shadows: Option<bool>,
 }
 
 impl SceneArgs {
@@ -270,12 +300,30 @@ impl SceneArgs {
         if let Some(a) = self.anisotropy {
             s.anisotropy = a;
         }
+        for o in &mut scene.objects {
+            let p = &mut o.material.parallax;
+            if let Some(m) = self.parallax {
+                p.method = m.into();
+            }
+            if let Some(on) = self.self_shadows {
+                p.shadows = on;
+            }
+        }
+        let s = &mut scene.settings;
         if let Some(e) = self.encoding {
             s.output = match e {
                 EncodingArg::Srgb => relief_core::OutputEncoding::Srgb,
                 EncodingArg::Linear => relief_core::OutputEncoding::Linear,
             };
         }
+    }
+}
+
+fn parse_on_off(s: &str) -> Result<bool, String> {
+    match s {
+        "on" => Ok(true),
+        "off" => Ok(false),
+        _ => Err(format!("invalid value '{s}': use on or off")),
     }
 }
 

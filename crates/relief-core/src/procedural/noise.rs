@@ -32,18 +32,35 @@ pub fn value_noise(p: Vec2, periods: (u32, u32), seed: u64, salt: u64) -> f32 {
     let (x, y) = (p.x * px as f32, p.y * py as f32);
     let (x0, y0) = (x.floor(), y.floor());
     let (fx, fy) = (quintic(x - x0), quintic(y - y0));
-    let (ix, iy) = (x0 as i64, y0 as i64);
-    let at = |dx: i64, dy: i64| {
-        hash2(
-            (ix + dx).rem_euclid(px),
-            (iy + dy).rem_euclid(py),
-            seed,
-            salt,
-        )
-    };
-    let top = at(0, 0) + (at(1, 0) - at(0, 0)) * fx;
-    let bottom = at(0, 1) + (at(1, 1) - at(0, 1)) * fx;
+    // The lattice cell and its right and lower neighbours, modulo the period.
+    let (x0, x1) = wrapped_pair(x0 as i64, px);
+    let (y0, y1) = wrapped_pair(y0 as i64, py);
+    let at = |x: i64, y: i64| hash2(x, y, seed, salt);
+    let top = at(x0, y0) + (at(x1, y0) - at(x0, y0)) * fx;
+    let bottom = at(x0, y1) + (at(x1, y1) - at(x0, y1)) * fx;
     top + (bottom - top) * fy
+}
+
+/// `i mod period` in `0..period`; lattice indices are at most a period outside it, which
+/// needs no division (the generators' hot loops call this millions of times).
+#[inline]
+fn wrap(i: i64, period: i64) -> i64 {
+    if (0..period).contains(&i) {
+        i
+    } else if (-period..0).contains(&i) {
+        i + period
+    } else if (period..2 * period).contains(&i) {
+        i - period
+    } else {
+        i.rem_euclid(period)
+    }
+}
+
+/// `(i mod period, (i + 1) mod period)`.
+#[inline]
+fn wrapped_pair(i: i64, period: i64) -> (i64, i64) {
+    let i = wrap(i, period);
+    (i, if i + 1 == period { 0 } else { i + 1 })
 }
 
 /// Fractal sum of `octaves` layers of value noise, each with twice the cells of the one
@@ -82,7 +99,7 @@ pub fn voronoi(p: Vec2, cells: u32, jitter: f32, seed: u64) -> VoronoiHit {
     let n = cells.max(1) as i64;
     let size = 1.0 / n as f32;
     let site = |cx: i64, cy: i64| {
-        let (wx, wy) = (cx.rem_euclid(n), cy.rem_euclid(n));
+        let (wx, wy) = (wrap(cx, n), wrap(cy, n));
         let j = Vec2::new(hash2(wx, wy, seed, 11), hash2(wx, wy, seed, 12)) - 0.5;
         (
             (Vec2::new(wx as f32, wy as f32) + 0.5 + j * jitter) * size,

@@ -106,8 +106,11 @@ pub fn parallax_march(
     let delta = full / layers;
     let (mut cur_uv, mut cur_layer) = (uv, 0.0f32);
     let mut cur_depth = depth_at(cur_uv);
+    // Carried from the march so that occlusion's interpolation needs no extra fetch.
+    let mut prev_depth = cur_depth;
     let mut steps = 0u32;
     while !(cur_layer >= cur_depth || steps >= MAX_PARALLAX_STEPS || cur_layer >= 1.0) {
+        prev_depth = cur_depth;
         cur_uv -= delta;
         cur_depth = depth_at(cur_uv);
         cur_layer += layer_depth;
@@ -116,7 +119,7 @@ pub fn parallax_march(
     if p.method == ParallaxMethod::Occlusion && steps > 0 {
         let prev_uv = cur_uv + delta;
         let after = cur_depth - cur_layer;
-        let before = depth_at(prev_uv) - cur_layer + layer_depth;
+        let before = prev_depth - cur_layer + layer_depth;
         let denom = after - before;
         let w = if denom.abs() > 1e-6 {
             after / denom
@@ -190,16 +193,18 @@ pub fn parallax_shadow(
     if depth <= 1e-4 {
         return 1.0;
     }
-    let layers = layer_count(p, l.z);
-    let layer_depth = depth / layers;
-    let delta = l.truncate() / l.z * p.height_scale / layers * depth;
+    // Layers as thick as the view march's: a hit near the surface, as most are, is a step or
+    // two from leaving the height field.
+    let steps = (layer_count(p, l.z) * depth).ceil().max(1.0);
+    let layer_depth = depth / steps;
+    let delta = l.truncate() / l.z * p.height_scale * layer_depth;
     let (mut cur_uv, mut cur_layer) = (uv + delta, depth - layer_depth);
     let mut worst = 0.0f32;
     let mut i = 1.0;
-    while !(cur_layer <= 0.0 || i > layers) {
+    while !(cur_layer <= 0.0 || i > steps || worst >= 1.0) {
         let d = depth_at(cur_uv);
         if d < cur_layer {
-            worst = worst.max((cur_layer - d) * SHADOW_SHARPNESS * (1.0 - i / layers));
+            worst = worst.max((cur_layer - d) * SHADOW_SHARPNESS * (1.0 - i / steps));
         }
         cur_uv += delta;
         cur_layer -= layer_depth;

@@ -46,19 +46,36 @@ impl Texture {
     /// `role` chooses the filter: normal maps are renormalised, sRGB colour is averaged in
     /// linear space, anything else as stored.
     pub fn mip_chain(&self, role: TextureRole) -> Vec<MipLevel> {
+        let mut levels = Vec::new();
+        self.visit_mip_chain(role, |width, height, texels| {
+            levels.push(MipLevel {
+                width,
+                height,
+                texels: texels.clone(),
+            })
+        });
+        levels
+    }
+
+    /// Calls `visit(width, height, texels)` with each level of [`Texture::mip_chain`] in turn,
+    /// level 0 being this texture's own texels. Each level is computed from the one before and
+    /// dropped after the next, so an uploader holds two levels at a time instead of the chain
+    /// plus a copy of the base: for a 4096² RGBA8 texture, 85 MiB less at the peak.
+    pub fn visit_mip_chain(&self, role: TextureRole, mut visit: impl FnMut(u32, u32, &Texels)) {
         let filter = filter_for(self.color_space, role);
-        let mut levels = vec![MipLevel {
-            width: self.width,
-            height: self.height,
-            texels: self.texels.clone(),
-        }];
+        visit(self.width, self.height, &self.texels);
+        let mut prev: Option<MipLevel> = None;
         loop {
-            let last = levels.last().expect("level 0 is always there");
-            if last.width == 1 && last.height == 1 {
-                return levels;
+            let (texels, w, h) = match &prev {
+                Some(l) => (&l.texels, l.width, l.height),
+                None => (&self.texels, self.width, self.height),
+            };
+            if w == 1 && h == 1 {
+                return;
             }
-            let next = half(&last.texels, last.width, last.height, filter);
-            levels.push(next);
+            let next = half(texels, w, h, filter);
+            visit(next.width, next.height, &next.texels);
+            prev = Some(next);
         }
     }
 

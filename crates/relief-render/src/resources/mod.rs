@@ -52,11 +52,15 @@ struct Cached<T, G> {
     gpu: G,
 }
 
+/// A texture's address, the role it is sampled in, and the one channel uploaded (heights), if
+/// not all four.
+type TextureKey = (usize, TextureRole, Option<usize>);
+
 /// Uploads and caches the GPU side of scene data.
 pub struct Resources {
     meshes: HashMap<usize, Cached<Mesh, Arc<GpuMesh>>>,
     /// Keyed by role too: the same image filtered as colour and as normals gives other mips.
-    textures: HashMap<(usize, TextureRole), Cached<Texture, Arc<GpuTexture>>>,
+    textures: HashMap<TextureKey, Cached<Texture, Arc<GpuTexture>>>,
     /// 1×1 stand-ins bound where a material has no map: white albedo, flat normal, zero height.
     pub white: Arc<GpuTexture>,
     pub flat_normal: Arc<GpuTexture>,
@@ -80,6 +84,7 @@ impl Resources {
                 queue,
                 &Texture::solid(name, rgba, space),
                 TextureRole::Data,
+                None,
             ))
         };
         Self {
@@ -115,14 +120,15 @@ impl Resources {
         queue: &wgpu::Queue,
         tex: &Arc<Texture>,
         role: TextureRole,
+        channel: Option<usize>,
     ) -> Arc<GpuTexture> {
-        let key = (Arc::as_ptr(tex) as usize, role);
+        let key = (Arc::as_ptr(tex) as usize, role, channel);
         if let Some(c) = self.textures.get(&key)
             && c.source.upgrade().is_some_and(|t| Arc::ptr_eq(&t, tex))
         {
             return c.gpu.clone();
         }
-        let gpu = Arc::new(texture::upload(device, queue, tex, role));
+        let gpu = Arc::new(texture::upload(device, queue, tex, role, channel));
         self.textures.insert(
             key,
             Cached {

@@ -1,9 +1,7 @@
 //! Texture upload: the format each kind of texel data is sampled through, the full mip chain,
 //! and the row order that puts relief's `v = 0` where the texture says it is.
 
-use std::borrow::Cow;
-
-use relief_core::texture::{ColorSpace, MipLevel, Texels, Texture, TextureRole, VOrigin};
+use relief_core::texture::{ColorSpace, Texels, Texture, TextureRole, VOrigin};
 
 use super::GpuTexture;
 
@@ -23,6 +21,10 @@ enum Layout {
     Rgba16Unorm,
     /// Float data (HDR, EXR) and 16-bit data on devices without 16-bit normalised formats.
     Rgba16Float,
+    /// One channel (its index) of 8-bit data: height maps, which the shader reads from R.
+    R8(usize),
+    R16Unorm(usize),
+    R16Float(usize),
 }
 
 impl Layout {
@@ -31,6 +33,9 @@ impl Layout {
             Self::Rgba8(f) => f,
             Self::Rgba16Unorm => wgpu::TextureFormat::Rgba16Unorm,
             Self::Rgba16Float => wgpu::TextureFormat::Rgba16Float,
+            Self::R8(_) => wgpu::TextureFormat::R8Unorm,
+            Self::R16Unorm(_) => wgpu::TextureFormat::R16Unorm,
+            Self::R16Float(_) => wgpu::TextureFormat::R16Float,
         }
     }
 
@@ -38,6 +43,8 @@ impl Layout {
         match self {
             Self::Rgba8(_) => 4,
             Self::Rgba16Unorm | Self::Rgba16Float => 8,
+            Self::R8(_) => 1,
+            Self::R16Unorm(_) | Self::R16Float(_) => 2,
         }
     }
 }
@@ -60,59 +67,152 @@ fn sampled_space(tex: &Texture, role: TextureRole) -> ColorSpace {
     }
 }
 
-fn layout_for(device: &wgpu::Device, tex: &Texture, space: ColorSpace) -> Layout {
-    match &tex.texels {
-        Texels::Rgba8(_) => Layout::Rgba8(texture_format(space)),
+/// `channel`: upload only this channel (0–3), as a one-channel texture.
+fn layout_for(
+    device: &wgpu::Device,
+    tex: &Texture,
+    space: ColorSpace,
+    channel: Option<usize>,
+) -> Layout {
+    let unorm16 = device
+        .features()
+        .contains(wgpu::Features::TEXTURE_FORMAT_16BIT_NORM);
+    match (&tex.texels, channel) {
+        (Texels::Rgba8(_), Some(c)) => Layout::R8(c),
+        (Texels::Rgba16(_), Some(c)) if unorm16 => Layout::R16Unorm(c),
+        (Texels::Rgba16(_) | Texels::RgbaF32(_), Some(c)) => Layout::R16Float(c),
+        (Texels::Rgba8(_), None) => Layout::Rgba8(texture_format(space)),
         // There is no 16-bit sRGB format: 16-bit colour is rare enough to go through 8 bits.
-        Texels::Rgba16(_) if space == ColorSpace::Srgb => Layout::Rgba8(texture_format(space)),
-        Texels::Rgba16(_)
-            if device
-                .features()
-                .contains(wgpu::Features::TEXTURE_FORMAT_16BIT_NORM) =>
-        {
-            Layout::Rgba16Unorm
+        (Texels::Rgba16(_), None) if space == ColorSpace::Srgb => {
+            Layout::Rgba8(texture_format(space))
         }
-        Texels::Rgba16(_) | Texels::RgbaF32(_) => Layout::Rgba16Float,
+        (Texels::Rgba16(_), None) if unorm16 => Layout::Rgba16Unorm,
+        (Texels::Rgba16(_) | Texels::RgbaF32(_), None) => Layout::Rgba16Float,
     }
 }
 
-/// The bytes of one mip level in `layout`, rows in upload order.
-fn level_bytes(level: &MipLevel, layout: Layout, v_origin: VOrigin, space: ColorSpace) -> Vec<u8> {
-    let bytes: Cow<'_, [u8]> = match (&level.texels, layout) {
-        (Texels::Rgba8(b), Layout::Rgba8(_)) => Cow::Borrowed(b.as_slice()),
-        (Texels::Rgba16(v), Layout::Rgba16Unorm) => Cow::Borrowed(bytemuck::cast_slice(v)),
-        (Texels::Rgba16(v), Layout::Rgba16Float) => Cow::Owned(
-            v.iter()
-                .flat_map(|&x| half::f16::from_f32(x as f32 / 65535.0).to_le_bytes())
-                .collect(),
+fn f16_bytes(x: f32) -> [u8; 2] {
+    half::f16::from_f32(x).to_le_bytes()
+}
+
+/// Appends row `y` of a `width`-texel level to `out`, converted to `layout`; `false` where the
+/// layout does not take these texels directly (see [`rgba8_fallback`]).
+fn append_row(texels: &Texels, layout: Layout, width: usize, y: usize, out: &mut Vec<u8>) -> bool {
+    let span = 4 * width * y..4 * width * (y + 1);
+    match (texels, layout) {
+        (Texels::Rgba8(b), Layout::Rgba8(_)) => out.extend_from_slice(&b[span]),
+        (Texels::Rgba8(b), Layout::R8(c)) => out.extend(b[span].chunks_exact(4).map(|p| p[c])),
+        (Texels::Rgba16(v), Layout::Rgba16Unorm) => {
+            out.extend_from_slice(bytemuck::cast_slice(&v[span]))
+        }
+        (Texels::Rgba16(v), Layout::R16Unorm(c)) => {
+            out.extend(v[span].chunks_exact(4).flat_map(|p| p[c].to_le_bytes()))
+        }
+        (Texels::Rgba16(v), Layout::Rgba16Float) => {
+            out.extend(v[span].iter().flat_map(|&x| f16_bytes(x as f32 / 65535.0)))
+        }
+        (Texels::Rgba16(v), Layout::R16Float(c)) => out.extend(
+            v[span]
+                .chunks_exact(4)
+                .flat_map(|p| f16_bytes(p[c] as f32 / 65535.0)),
         ),
-        (Texels::RgbaF32(v), Layout::Rgba16Float) => Cow::Owned(
-            v.iter()
-                .flat_map(|&x| half::f16::from_f32(x).to_le_bytes())
-                .collect(),
-        ),
-        (texels, _) => Cow::Owned(
-            Texture::from_texels("level", level.width, level.height, texels.clone(), space)
-                .map(|t| t.to_rgba8().into_owned())
-                .unwrap_or_default(),
-        ),
-    };
-    let row = (level.width * layout.bytes_per_texel()) as usize;
-    match v_origin {
-        VOrigin::Top => bytes.into_owned(),
-        // wgpu samples v = 0 from the first row uploaded; relief's v = 0 is the image's
-        // bottom row, so rows go up bottom first.
-        VOrigin::Bottom => bytes.chunks_exact(row).rev().flatten().copied().collect(),
+        (Texels::RgbaF32(v), Layout::Rgba16Float) => {
+            out.extend(v[span].iter().flat_map(|&x| f16_bytes(x)))
+        }
+        (Texels::RgbaF32(v), Layout::R16Float(c)) => {
+            out.extend(v[span].chunks_exact(4).flat_map(|p| f16_bytes(p[c])))
+        }
+        _ => return false,
+    }
+    true
+}
+
+/// 16-bit colour sampled as sRGB goes through 8 bits: the level converted whole.
+fn rgba8_fallback(width: u32, height: u32, texels: &Texels, space: ColorSpace) -> Texels {
+    let bytes = Texture::from_texels("level", width, height, texels.clone(), space)
+        .map(|t| t.to_rgba8().into_owned())
+        .unwrap_or_else(|_| vec![0; 4 * width as usize * height as usize]);
+    Texels::Rgba8(bytes)
+}
+
+/// Rows are staged in bands of at most this many bytes, each submitted and waited for before
+/// the next, so that wgpu frees its staging memory: a large texture never has more than one
+/// band of itself in flight, whatever its size.
+const BAND_BYTES: usize = 8 << 20;
+
+/// Submits the staged writes and waits for them, which lets wgpu free their staging buffers.
+fn flush(device: &wgpu::Device, queue: &wgpu::Queue) {
+    queue.submit([]);
+    // A lost device fails the next frame with its own error; here there is nothing to wait for.
+    while let Err(wgpu::PollError::Timeout) = device.poll(wgpu::PollType::wait_indefinitely()) {}
+}
+
+/// Writes one mip level in bands of rows. wgpu samples v = 0 from the first row uploaded;
+/// relief's v = 0 is the image's bottom row when `v_origin` is `Bottom`, so rows then go up
+/// bottom first.
+fn write_level(
+    device: &wgpu::Device,
+    queue: &wgpu::Queue,
+    texture: &wgpu::Texture,
+    (mip_level, width, height): (u32, u32, u32),
+    texels: &Texels,
+    layout: Layout,
+    v_origin: VOrigin,
+) {
+    let row = (width * layout.bytes_per_texel()) as usize;
+    let band_rows = (BAND_BYTES / row).clamp(1, height as usize);
+    let mut band = Vec::with_capacity(band_rows * row);
+    for y0 in (0..height as usize).step_by(band_rows) {
+        let rows = band_rows.min(height as usize - y0);
+        band.clear();
+        for y in y0..y0 + rows {
+            let src = match v_origin {
+                VOrigin::Top => y,
+                VOrigin::Bottom => height as usize - 1 - y,
+            };
+            let converted = append_row(texels, layout, width as usize, src, &mut band);
+            debug_assert!(converted, "{layout:?} from these texels needs the fallback");
+        }
+        queue.write_texture(
+            wgpu::TexelCopyTextureInfo {
+                texture,
+                mip_level,
+                origin: wgpu::Origin3d {
+                    x: 0,
+                    y: y0 as u32,
+                    z: 0,
+                },
+                aspect: wgpu::TextureAspect::All,
+            },
+            &band,
+            wgpu::TexelCopyBufferLayout {
+                offset: 0,
+                bytes_per_row: Some(row as u32),
+                rows_per_image: Some(rows as u32),
+            },
+            wgpu::Extent3d {
+                width,
+                height: rows as u32,
+                depth_or_array_layers: 1,
+            },
+        );
+        flush(device, queue);
     }
 }
 
 /// Uploads `tex` with its whole mip chain, filtered for `role` (colour averaged in linear
 /// space, normals renormalised). Textures larger than the device allows are halved first.
+/// With `channel`, only that channel (0–3) goes up, into R of a one-channel texture: a
+/// quarter of the memory and of the bytes each parallax step fetches.
+///
+/// Peak memory is kept near the GPU texture's own size: levels are computed one at a time and
+/// rows are converted and staged one band ([`BAND_BYTES`]) at a time.
 pub fn upload(
     device: &wgpu::Device,
     queue: &wgpu::Queue,
     tex: &Texture,
     role: TextureRole,
+    channel: Option<usize>,
 ) -> GpuTexture {
     let limit = device.limits().max_texture_dimension_2d;
     let fitted;
@@ -125,8 +225,9 @@ pub fn upload(
         tex
     };
     let space = sampled_space(tex, role);
-    let layout = layout_for(device, tex, space);
-    let levels = tex.mip_chain(role);
+    let layout = layout_for(device, tex, space, channel);
+    // Each level halves (rounding down, at least 1) until 1×1.
+    let level_count = 32 - tex.width.max(tex.height).max(1).leading_zeros();
     let texture = device.create_texture(&wgpu::TextureDescriptor {
         label: Some(&tex.name),
         size: wgpu::Extent3d {
@@ -134,40 +235,30 @@ pub fn upload(
             height: tex.height,
             depth_or_array_layers: 1,
         },
-        mip_level_count: levels.len() as u32,
+        mip_level_count: level_count,
         sample_count: 1,
         dimension: wgpu::TextureDimension::D2,
         format: layout.format(),
         usage: wgpu::TextureUsages::TEXTURE_BINDING | wgpu::TextureUsages::COPY_DST,
         view_formats: &[],
     });
-    for (i, level) in levels.iter().enumerate() {
-        let data = level_bytes(level, layout, tex.v_origin, space);
-        queue.write_texture(
-            wgpu::TexelCopyTextureInfo {
-                texture: &texture,
-                mip_level: i as u32,
-                origin: wgpu::Origin3d::ZERO,
-                aspect: wgpu::TextureAspect::All,
-            },
-            &data,
-            wgpu::TexelCopyBufferLayout {
-                offset: 0,
-                bytes_per_row: Some(level.width * layout.bytes_per_texel()),
-                rows_per_image: Some(level.height),
-            },
-            wgpu::Extent3d {
-                width: level.width,
-                height: level.height,
-                depth_or_array_layers: 1,
-            },
-        );
-    }
+    let mut level = 0;
+    tex.visit_mip_chain(role, |width, height, texels| {
+        let fallback;
+        let mut texels = texels;
+        if !append_row(texels, layout, width as usize, 0, &mut Vec::new()) {
+            fallback = rgba8_fallback(width, height, texels, space);
+            texels = &fallback;
+        }
+        let at = (level, width, height);
+        write_level(device, queue, &texture, at, texels, layout, tex.v_origin);
+        level += 1;
+    });
+    debug_assert_eq!(level, level_count, "mip chain length");
     log::debug!(
-        "uploaded {} as {:?} with {} mip levels",
+        "uploaded {} as {:?} with {level_count} mip levels",
         tex.name,
         layout.format(),
-        levels.len()
     );
     GpuTexture {
         view: texture.create_view(&wgpu::TextureViewDescriptor::default()),
@@ -180,9 +271,45 @@ mod tests {
 
     /// The format `upload` gives `tex` in `role` (uploading it too, so the path is exercised).
     fn upload_as(tex: &Texture, role: TextureRole) -> wgpu::TextureFormat {
+        upload_channel_as(tex, role, None)
+    }
+
+    fn upload_channel_as(
+        tex: &Texture,
+        role: TextureRole,
+        channel: Option<usize>,
+    ) -> wgpu::TextureFormat {
         let ctx = crate::GpuContext::headless(None).unwrap_or_else(|e| panic!("{e}"));
-        upload(&ctx.device, &ctx.queue, tex, role);
-        layout_for(&ctx.device, tex, sampled_space(tex, role)).format()
+        upload(&ctx.device, &ctx.queue, tex, role, channel);
+        layout_for(&ctx.device, tex, sampled_space(tex, role), channel).format()
+    }
+
+    #[test]
+    fn one_channel_uploads_take_that_channel_at_its_depth() {
+        let t8 = Texture::solid("8", [1, 2, 3, 4], ColorSpace::Linear);
+        assert_eq!(
+            upload_channel_as(&t8, TextureRole::Height, Some(3)),
+            wgpu::TextureFormat::R8Unorm
+        );
+        let mut bytes = Vec::new();
+        assert!(append_row(&t8.texels, Layout::R8(3), 1, 0, &mut bytes));
+        assert_eq!(bytes, [4]);
+        let t16 =
+            Texture::from_rgba16("16", 1, 1, vec![1, 2, 3000, 4], ColorSpace::Linear).unwrap();
+        let f = upload_channel_as(&t16, TextureRole::Height, Some(2));
+        assert!(matches!(
+            f,
+            wgpu::TextureFormat::R16Unorm | wgpu::TextureFormat::R16Float
+        ));
+        let mut bytes = Vec::new();
+        assert!(append_row(
+            &t16.texels,
+            Layout::R16Unorm(2),
+            1,
+            0,
+            &mut bytes
+        ));
+        assert_eq!(bytes, 3000u16.to_le_bytes());
     }
 
     #[test]

@@ -82,14 +82,34 @@ const MAT_DOUBLE_SIDED: u32 = 512u;
 
 // Pipeline-overridable constants: each pipeline is specialised for what its draws use, so a
 // software rasteriser's JIT (and any GPU compiler) drops the code paths a material does not
-// take, instead of branching on uniforms per fragment. The uniforms carry the same values for
-// the CPU twins and the layout tests.
+// take, instead of branching on uniforms per fragment (Mesa's rasterisers run both sides of
+// such a branch). The uniforms still carry the same values, for the CPU twins and the layout
+// tests; the Rust side derives the constants from them (ShaderSpec::new).
 override SPEC_PARALLAX: u32 = 0u;
 override SPEC_NORMAL_MAP: bool = true;
 override SPEC_SHADOWS: bool = false;
 override SPEC_DEBUG: u32 = 0u;
 override SPEC_TBN: u32 = 0u;
 override SPEC_LIGHTS: u32 = 8u;
+// FrameUniform::output_transfer.
+override SPEC_TRANSFER: u32 = 0u;
+// FrameUniform::frame_flags.
+override SPEC_FRAME_FLAGS: u32 = 0u;
+// DrawUniform::material_flags.
+override SPEC_MATERIAL_FLAGS: u32 = 0u;
+// DrawUniform::lighting_model.
+override SPEC_LIGHTING_MODEL: u32 = 1u;
+// LightUniform::kind of each light, two bits per slot.
+override SPEC_LIGHT_KINDS: u32 = 0u;
+// The sampler filters anisotropically, which explicit mip levels would switch off.
+override SPEC_ANISOTROPIC: bool = false;
+
+// A light with its kind taken from the pipeline, so the kind's branches fold away.
+fn frame_light(i: u32) -> LightUniform {
+    var light = frame.lights[i];
+    light.kind = (SPEC_LIGHT_KINDS >> (2u * i)) & 3u;
+    return light;
+}
 
 @group(0) @binding(0) var<uniform> frame: FrameUniform;
 @group(1) @binding(0) var<uniform> draw: DrawUniform;

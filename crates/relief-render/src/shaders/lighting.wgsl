@@ -60,7 +60,7 @@ fn light_falloff(light: LightUniform, world_pos: vec3<f32>) -> f32 {
 // One light's contribution with L and V already in the space of `n`.
 fn shade_light(n: vec3<f32>, l: vec3<f32>, v: vec3<f32>, albedo: vec3<f32>, light: LightUniform, falloff: f32) -> vec3<f32> {
     let diffuse = diffuse_term(n, l) * albedo;
-    let spec = draw.specular_strength * specular_term(draw.lighting_model, n, l, v, draw.shininess);
+    let spec = draw.specular_strength * specular_term(SPEC_LIGHTING_MODEL, n, l, v, draw.shininess);
     return (diffuse + vec3<f32>(spec)) * light.color * falloff;
 }
 
@@ -77,7 +77,7 @@ fn srgb_to_linear(c: vec3<f32>) -> vec3<f32> {
 // Makes the stored pixel the same whatever the target's format: an sRGB target encodes on
 // write, so a linear-output frame rendered into one must be decoded first, and vice versa.
 fn output_transfer(c: vec3<f32>) -> vec3<f32> {
-    switch frame.output_transfer {
+    switch SPEC_TRANSFER {
         case TRANSFER_ENCODE_SRGB: { return linear_to_srgb(c); }
         case TRANSFER_DECODE_SRGB: { return srgb_to_linear(c); }
         default: { return c; }

@@ -42,7 +42,7 @@ struct VertexOut {
 fn tangent_frame(n_in: vec3<f32>, t_in: vec4<f32>) -> mat3x3<f32> {
     let n = normalize(n_in);
     var t = normalize(t_in.xyz);
-    if has_flag(frame.frame_flags, FRAME_GRAM_SCHMIDT) {
+    if has_flag(SPEC_FRAME_FLAGS, FRAME_GRAM_SCHMIDT) {
         t = orthonormalize(t, n);
     }
     let handedness = select(-1.0, 1.0, t_in.w >= 0.0);
@@ -71,15 +71,14 @@ fn vs_main(v: VertexIn) -> VertexOut {
         let to_tangent = transpose(tangent_frame(out.world_normal, out.world_tangent));
         out.t_frag = to_tangent * out.world_pos;
         out.t_view = to_tangent * frame.camera_position;
-        let n = min(frame.light_count, SPEC_LIGHTS);
-        if n > 0u { out.t_light0 = tangent_space_light(frame.lights[0], to_tangent); }
-        if n > 1u { out.t_light1 = tangent_space_light(frame.lights[1], to_tangent); }
-        if n > 2u { out.t_light2 = tangent_space_light(frame.lights[2], to_tangent); }
-        if n > 3u { out.t_light3 = tangent_space_light(frame.lights[3], to_tangent); }
-        if n > 4u { out.t_light4 = tangent_space_light(frame.lights[4], to_tangent); }
-        if n > 5u { out.t_light5 = tangent_space_light(frame.lights[5], to_tangent); }
-        if n > 6u { out.t_light6 = tangent_space_light(frame.lights[6], to_tangent); }
-        if n > 7u { out.t_light7 = tangent_space_light(frame.lights[7], to_tangent); }
+        if SPEC_LIGHTS > 0u { out.t_light0 = tangent_space_light(frame_light(0u), to_tangent); }
+        if SPEC_LIGHTS > 1u { out.t_light1 = tangent_space_light(frame_light(1u), to_tangent); }
+        if SPEC_LIGHTS > 2u { out.t_light2 = tangent_space_light(frame_light(2u), to_tangent); }
+        if SPEC_LIGHTS > 3u { out.t_light3 = tangent_space_light(frame_light(3u), to_tangent); }
+        if SPEC_LIGHTS > 4u { out.t_light4 = tangent_space_light(frame_light(4u), to_tangent); }
+        if SPEC_LIGHTS > 5u { out.t_light5 = tangent_space_light(frame_light(5u), to_tangent); }
+        if SPEC_LIGHTS > 6u { out.t_light6 = tangent_space_light(frame_light(6u), to_tangent); }
+        if SPEC_LIGHTS > 7u { out.t_light7 = tangent_space_light(frame_light(7u), to_tangent); }
     }
     return out;
 }
@@ -106,6 +105,17 @@ fn mirror_yz(v: vec3<f32>) -> vec3<f32> {
     return vec3<f32>(v.x, -v.y, -v.z);
 }
 
+// Samples a material map at the shaded UV. Undisplaced UVs take the hardware's own
+// derivatives (the cheapest path on software rasterisers). Displaced UVs jump where
+// neighbouring pixels hit different layers, so their own derivatives would pick wrong mips
+// along every step edge: they use the undisplaced UV's instead.
+fn sample_material(map: texture_2d<f32>, uv: vec2<f32>, g: UvGrad) -> vec4<f32> {
+    if SPEC_PARALLAX == PARALLAX_NONE {
+        return textureSample(map, material_sampler, uv);
+    }
+    return textureSampleGrad(map, material_sampler, uv, g.dx, g.dy);
+}
+
 struct Shaded {
     color: vec4<f32>,
     // World position of the point the parallax ray hit, for the depth-offset entry point.
@@ -114,8 +124,8 @@ struct Shaded {
 
 fn shade(in: VertexOut, front: bool) -> Shaded {
     let uv0 = (draw.uv_transform * vec3<f32>(in.uv, 1.0)).xy;
-    let g = UvGrad(dpdx(uv0), dpdy(uv0));
-    let back = !front && has_flag(draw.material_flags, MAT_DOUBLE_SIDED);
+    let g = uv_grad(dpdx(uv0), dpdy(uv0));
+    let back = !front && has_flag(SPEC_MATERIAL_FLAGS, MAT_DOUBLE_SIDED);
     var tbn = tangent_frame(in.world_normal, in.world_tangent);
     if back {
         tbn = mat3x3<f32>(tbn[0], -tbn[1], -tbn[2]);
@@ -135,7 +145,7 @@ fn shade(in: VertexOut, front: bool) -> Shaded {
     if SPEC_PARALLAX != PARALLAX_NONE {
         p = parallax_uv(uv0, v_tangent, g);
         let outside = any(p.uv < vec2<f32>(0.0)) || any(p.uv > vec2<f32>(1.0));
-        if has_flag(draw.material_flags, MAT_EDGE_CLAMP) && outside {
+        if has_flag(SPEC_MATERIAL_FLAGS, MAT_EDGE_CLAMP) && outside {
             discard;
         }
     }
@@ -143,15 +153,15 @@ fn shade(in: VertexOut, front: bool) -> Shaded {
 
     var n_tangent = vec3<f32>(0.0, 0.0, 1.0);
     if SPEC_NORMAL_MAP {
-        n_tangent = decode_normal(textureSampleGrad(normal_map, material_sampler, uv, g.dx, g.dy), draw.material_flags, draw.normal_strength);
+        n_tangent = decode_normal(sample_material(normal_map, uv, g), SPEC_MATERIAL_FLAGS, draw.normal_strength);
     }
-    let albedo = draw.albedo.rgb * textureSampleGrad(albedo_map, material_sampler, uv, g.dx, g.dy).rgb;
+    let albedo = draw.albedo.rgb * sample_material(albedo_map, uv, g).rgb;
     let shadows = SPEC_SHADOWS && SPEC_PARALLAX != PARALLAX_NONE;
 
     var color = draw.ambient * albedo;
     let n_world = normalize(tbn * n_tangent);
-    for (var i = 0u; i < min(frame.light_count, SPEC_LIGHTS); i++) {
-        let light = frame.lights[i];
+    for (var i = 0u; i < SPEC_LIGHTS; i++) {
+        let light = frame_light(i);
         var n = n_world;
         var l = light_vector(light, in.world_pos).xyz;
         var v = v_world;
@@ -197,7 +207,7 @@ fn shade(in: VertexOut, front: bool) -> Shaded {
     var stored = output_transfer(color);
     if SPEC_DEBUG != DEBUG_NONE {
         // False colours mean their raw values: store them as computed, whatever the target.
-        stored = select(color, srgb_to_linear(color), has_flag(frame.frame_flags, FRAME_TARGET_SRGB));
+        stored = select(color, srgb_to_linear(color), has_flag(SPEC_FRAME_FLAGS, FRAME_TARGET_SRGB));
     }
 
     // The hit lies below the surface along the view ray; converting the depth from UV units to

@@ -16,11 +16,26 @@ const PARALLAX_RELIEF: u32 = 5u;
 const MAX_PARALLAX_STEPS: u32 = 256u;
 
 // Derivatives of the undisplaced UVs, taken once in uniform control flow: sampling inside the
-// loops with these keeps mip selection stable (no aliasing when minified, no seams where
+// loops with these (or the mip level they give) keeps mip selection stable (no aliasing when minified, no seams where
 // neighbouring pixels took different numbers of steps).
 struct UvGrad {
     dx: vec2<f32>,
     dy: vec2<f32>,
+    // Mip level of the height map for these derivatives.
+    height_lod: f32,
+}
+
+// The mip level a sampler would pick for UV derivatives `dx`, `dy` on a texture of `size`
+// texels (isotropic: the longer footprint axis).
+fn mip_level(dx: vec2<f32>, dy: vec2<f32>, size: vec2<f32>) -> f32 {
+    let a = dx * size;
+    let b = dy * size;
+    return max(0.5 * log2(max(dot(a, a), dot(b, b))), 0.0);
+}
+
+fn uv_grad(dx: vec2<f32>, dy: vec2<f32>) -> UvGrad {
+    let size = vec2<f32>(textureDimensions(height_map));
+    return UvGrad(dx, dy, mip_level(dx, dy, size));
 }
 
 struct ParallaxResult {
@@ -32,9 +47,18 @@ struct ParallaxResult {
 }
 
 fn depth_at(uv: vec2<f32>, g: UvGrad) -> f32 {
-    let texel = textureSampleGrad(height_map, material_sampler, uv, g.dx, g.dy);
-    let v = select(texel.r, texel.a, has_flag(draw.material_flags, MAT_HEIGHT_IN_ALPHA));
-    return select(1.0 - v, v, has_flag(draw.material_flags, MAT_HEIGHT_IS_DEPTH));
+    var texel: vec4<f32>;
+    if SPEC_ANISOTROPIC {
+        texel = textureSampleGrad(height_map, material_sampler, uv, g.dx, g.dy);
+    } else {
+        // An explicit level: the same mip as the gradients would give (isotropically), without
+        // a software rasteriser working it out again at every step.
+        texel = textureSampleLevel(height_map, material_sampler, uv, g.height_lod);
+    }
+    // The uploader puts the material's height channel (R, or A of a packed normal map) into R
+    // of a one-channel texture.
+    let v = texel.r;
+    return select(1.0 - v, v, has_flag(SPEC_MATERIAL_FLAGS, MAT_HEIGHT_IS_DEPTH));
 }
 
 // The course's formula: uv − V.xy / V.z · (depth · scale + bias).
@@ -66,11 +90,14 @@ fn parallax_march(uv: vec2<f32>, v: vec3<f32>, g: UvGrad, method: u32) -> Parall
     var cur_uv = uv;
     var cur_layer = 0.0;
     var cur_depth = depth_at(cur_uv, g);
+    // Carried from the march so that occlusion's interpolation needs no extra fetch.
+    var prev_depth = cur_depth;
     var steps = 0u;
     loop {
         if cur_layer >= cur_depth || steps >= MAX_PARALLAX_STEPS || cur_layer >= 1.0 {
             break;
         }
+        prev_depth = cur_depth;
         cur_uv -= delta;
         cur_depth = depth_at(cur_uv, g);
         cur_layer += layer_depth;
@@ -79,7 +106,7 @@ fn parallax_march(uv: vec2<f32>, v: vec3<f32>, g: UvGrad, method: u32) -> Parall
     if method == PARALLAX_OCCLUSION && steps > 0u {
         let prev_uv = cur_uv + delta;
         let after = cur_depth - cur_layer;
-        let before = depth_at(prev_uv, g) - cur_layer + layer_depth;
+        let before = prev_depth - cur_layer + layer_depth;
         let denom = after - before;
         let w = select(0.0, after / denom, abs(denom) > 1e-6);
         return ParallaxResult(mix(cur_uv, prev_uv, w), mix(cur_layer, cur_layer - layer_depth, w), f32(steps));
@@ -129,20 +156,22 @@ fn parallax_shadow(uv: vec2<f32>, depth: f32, l: vec3<f32>, g: UvGrad) -> f32 {
     if depth <= 1e-4 {
         return 1.0;
     }
-    let layers = layer_count(l.z);
-    let layer_depth = depth / layers;
-    let delta = l.xy / l.z * draw.height_scale / layers * depth;
+    // Layers as thick as the view march's: a hit near the surface, as most are, is a step or
+    // two from leaving the height field.
+    let steps = max(ceil(layer_count(l.z) * depth), 1.0);
+    let layer_depth = depth / steps;
+    let delta = l.xy / l.z * draw.height_scale * layer_depth;
     var cur_uv = uv + delta;
     var cur_layer = depth - layer_depth;
     var worst = 0.0;
     var i = 1.0;
     loop {
-        if cur_layer <= 0.0 || i > layers {
+        if cur_layer <= 0.0 || i > steps || worst >= 1.0 {
             break;
         }
         let d = depth_at(cur_uv, g);
         if d < cur_layer {
-            worst = max(worst, (cur_layer - d) * SHADOW_SHARPNESS * (1.0 - i / layers));
+            worst = max(worst, (cur_layer - d) * SHADOW_SHARPNESS * (1.0 - i / steps));
         }
         cur_uv += delta;
         cur_layer -= layer_depth;
