@@ -187,6 +187,57 @@ fn bench_prints_min_median_max() {
     );
 }
 
+/// `--quality` scores a parallax scene against its 256-layer relief render: occlusion is close
+/// to it, plain offset mapping (`--parallax offset`) measurably further; scenes without
+/// parallax have no score.
+#[test]
+fn bench_quality_scores_parallax_methods_against_the_relief_reference() {
+    let dir = tempfile::tempdir().unwrap();
+    let flip = |args: &[&str]| -> Option<f64> {
+        let mut all = vec![
+            "bench",
+            "--size",
+            "96x72",
+            "--frames",
+            "2",
+            "--warmup",
+            "0",
+            "--quality",
+        ];
+        all.extend_from_slice(args);
+        let o = relief(dir.path(), &all);
+        assert!(o.status.success(), "{}", stderr(&o));
+        let out = String::from_utf8_lossy(&o.stdout).into_owned();
+        let value = out
+            .split("FLIP vs 256-layer relief ")
+            .nth(1)
+            .unwrap_or_else(|| panic!("no FLIP figure: {out}"))
+            .trim_end_matches(|c: char| c == ')' || c.is_whitespace());
+        value.parse().ok()
+    };
+    let occlusion = flip(&["--preset", "parallax-wall"]).expect("a score");
+    let offset = flip(&["--preset", "parallax-wall", "--parallax", "offset"]).expect("a score");
+    assert!(occlusion < 0.02, "occlusion FLIP {occlusion}");
+    assert!(
+        offset > 2.0 * occlusion,
+        "offset {offset} vs occlusion {occlusion}"
+    );
+    assert_eq!(flip(&["--preset", "phong-cutoff"]), None);
+}
+
+#[test]
+fn self_shadows_takes_on_or_off() {
+    let dir = tempfile::tempdir().unwrap();
+    let o = relief(dir.path(), &["render", "--self-shadows", "yes"]);
+    assert!(!o.status.success());
+    assert!(
+        stderr(&o).contains("invalid value 'yes': use on or off"),
+        "{}",
+        stderr(&o)
+    );
+    assert!(files_in(dir.path()).is_empty());
+}
+
 #[test]
 fn compare_parallax_writes_the_three_panel_course_figure() {
     let dir = tempfile::tempdir().unwrap();

@@ -105,12 +105,13 @@ fn mirror_yz(v: vec3<f32>) -> vec3<f32> {
     return vec3<f32>(v.x, -v.y, -v.z);
 }
 
-// Samples a material map at the shaded UV. Undisplaced UVs take the hardware's own
-// derivatives (the cheapest path on software rasterisers). Displaced UVs jump where
-// neighbouring pixels hit different layers, so their own derivatives would pick wrong mips
-// along every step edge: they use the undisplaced UV's instead.
+// Samples a material map at the shaded UV. UVs that vary smoothly across the screen (none or
+// a single offset) take the hardware's own derivatives, the cheapest path on software
+// rasterisers. A layered march's UVs jump where neighbouring pixels hit different layers, so
+// their own derivatives would pick wrong mips along every step edge: they use the undisplaced
+// UV's instead.
 fn sample_material(map: texture_2d<f32>, uv: vec2<f32>, g: UvGrad) -> vec4<f32> {
-    if SPEC_PARALLAX == PARALLAX_NONE {
+    if !parallax_marches() {
         return textureSample(map, material_sampler, uv);
     }
     return textureSampleGrad(map, material_sampler, uv, g.dx, g.dy);

@@ -55,22 +55,35 @@ fn depth_at(uv: vec2<f32>, g: UvGrad) -> f32 {
         // a software rasteriser working it out again at every step.
         texel = textureSampleLevel(height_map, material_sampler, uv, g.height_lod);
     }
-    // The uploader puts the material's height channel (R, or A of a packed normal map) into R
-    // of a one-channel texture.
-    let v = texel.r;
+    return texel_depth(texel.r);
+}
+
+// Depth from a height-map texel's R, where the uploader puts the material's height channel
+// (R, or A of a packed normal map).
+fn texel_depth(v: f32) -> f32 {
     return select(1.0 - v, v, has_flag(SPEC_MATERIAL_FLAGS, MAT_HEIGHT_IS_DEPTH));
+}
+
+fn parallax_marches() -> bool {
+    return SPEC_PARALLAX == PARALLAX_STEEP || SPEC_PARALLAX == PARALLAX_OCCLUSION || SPEC_PARALLAX == PARALLAX_RELIEF;
+}
+
+// The depth at the undisplaced UV, for the single-offset methods: in uniform control flow, so
+// the hardware's derivatives serve (cheaper than the march's explicit level).
+fn surface_depth(uv: vec2<f32>) -> f32 {
+    return texel_depth(textureSample(height_map, material_sampler, uv).r);
 }
 
 // The course's formula: uv − V.xy / V.z · (depth · scale + bias).
 fn parallax_offset(uv: vec2<f32>, v: vec3<f32>, g: UvGrad) -> ParallaxResult {
-    let d = depth_at(uv, g);
+    let d = surface_depth(uv);
     let p = v.xy / max(v.z, 1e-3) * (d * draw.height_scale + draw.height_bias);
     return ParallaxResult(uv - p, d, 1.0);
 }
 
 // Offset limiting: no division by V.z, so the offset never exceeds the depth at grazing angles.
 fn parallax_offset_limited(uv: vec2<f32>, v: vec3<f32>, g: UvGrad) -> ParallaxResult {
-    let d = depth_at(uv, g);
+    let d = surface_depth(uv);
     let p = v.xy * (d * draw.height_scale + draw.height_bias);
     return ParallaxResult(uv - p, d, 1.0);
 }
