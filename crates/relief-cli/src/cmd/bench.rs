@@ -61,9 +61,9 @@ pub struct Row {
     pub ms_per_megapixel: f64,
     /// What min/median/max measure: "wall-clock" or "gpu-timestamps".
     pub timing: String,
-    /// Median of the pass's GPU timestamps, where the adapter has them. On a software
-    /// rasteriser this misses work the driver defers past the pass, so it can read lower
-    /// (or, with MSAA resolves, higher) than the wall clock.
+    /// Median of the pass's GPU timestamps, where the adapter has them. A software rasteriser
+    /// may do work outside the timed span: llvmpipe GL with MSAA reads several times lower
+    /// than the wall clock.
     pub gpu_median_ms: Option<f64>,
     /// Mean FLIP against the 256-layer relief reference (`--quality`).
     pub flip_vs_relief256: Option<f32>,

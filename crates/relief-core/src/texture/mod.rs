@@ -354,12 +354,14 @@ impl Texture {
 }
 
 #[inline]
-fn u16_to_u8(c: u16) -> u8 {
+/// A 16-bit channel rounded to 8 bits, as [`Texture::to_rgba8`] does.
+pub fn u16_to_u8(c: u16) -> u8 {
     ((c as u32 * 255 + 32767) / 65535) as u8
 }
 
 #[inline]
-fn unit_to_u8(c: f32) -> u8 {
+/// A [0, 1] float channel rounded to 8 bits (clamped), as [`Texture::to_rgba8`] does.
+pub fn unit_to_u8(c: f32) -> u8 {
     (c.clamp(0.0, 1.0) * 255.0).round() as u8
 }
 

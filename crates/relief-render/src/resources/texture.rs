@@ -1,7 +1,9 @@
 //! Texture upload: the format each kind of texel data is sampled through, the full mip chain,
 //! and the row order that puts relief's `v = 0` where the texture says it is.
 
-use relief_core::texture::{ColorSpace, Texels, Texture, TextureRole, VOrigin};
+use relief_core::texture::{
+    ColorSpace, Texels, Texture, TextureRole, VOrigin, u16_to_u8, unit_to_u8,
+};
 
 use super::GpuTexture;
 
@@ -95,13 +97,15 @@ fn f16_bytes(x: f32) -> [u8; 2] {
     half::f16::from_f32(x).to_le_bytes()
 }
 
-/// Appends row `y` of a `width`-texel level to `out`, converted to `layout`; `false` where the
-/// layout does not take these texels directly (see [`rgba8_fallback`]).
-fn append_row(texels: &Texels, layout: Layout, width: usize, y: usize, out: &mut Vec<u8>) -> bool {
+/// Appends row `y` of a `width`-texel level to `out`, converted to `layout`. Converting row by
+/// row keeps what an upload holds to one band, whatever the texture's size.
+fn append_row(texels: &Texels, layout: Layout, width: usize, y: usize, out: &mut Vec<u8>) {
     let span = 4 * width * y..4 * width * (y + 1);
     match (texels, layout) {
         (Texels::Rgba8(b), Layout::Rgba8(_)) => out.extend_from_slice(&b[span]),
         (Texels::Rgba8(b), Layout::R8(c)) => out.extend(b[span].chunks_exact(4).map(|p| p[c])),
+        // 16-bit colour sampled as sRGB goes through 8 bits (there is no 16-bit sRGB format).
+        (Texels::Rgba16(v), Layout::Rgba8(_)) => out.extend(v[span].iter().map(|&x| u16_to_u8(x))),
         (Texels::Rgba16(v), Layout::Rgba16Unorm) => {
             out.extend_from_slice(bytemuck::cast_slice(&v[span]))
         }
@@ -116,23 +120,18 @@ fn append_row(texels: &Texels, layout: Layout, width: usize, y: usize, out: &mut
                 .chunks_exact(4)
                 .flat_map(|p| f16_bytes(p[c] as f32 / 65535.0)),
         ),
+        (Texels::RgbaF32(v), Layout::Rgba8(_)) => {
+            out.extend(v[span].iter().map(|&x| unit_to_u8(x)))
+        }
         (Texels::RgbaF32(v), Layout::Rgba16Float) => {
             out.extend(v[span].iter().flat_map(|&x| f16_bytes(x)))
         }
         (Texels::RgbaF32(v), Layout::R16Float(c)) => {
             out.extend(v[span].chunks_exact(4).flat_map(|p| f16_bytes(p[c])))
         }
-        _ => return false,
+        // `layout_for` picks the layout from these very texels.
+        _ => unreachable!("layout_for never gives {layout:?} to these texels"),
     }
-    true
-}
-
-/// 16-bit colour sampled as sRGB goes through 8 bits: the level converted whole.
-fn rgba8_fallback(width: u32, height: u32, texels: &Texels, space: ColorSpace) -> Texels {
-    let bytes = Texture::from_texels("level", width, height, texels.clone(), space)
-        .map(|t| t.to_rgba8().into_owned())
-        .unwrap_or_else(|_| vec![0; 4 * width as usize * height as usize]);
-    Texels::Rgba8(bytes)
 }
 
 /// Rows are staged in bands of at most this many bytes, each submitted and waited for before
@@ -170,8 +169,7 @@ fn write_level(
                 VOrigin::Top => y,
                 VOrigin::Bottom => height as usize - 1 - y,
             };
-            let converted = append_row(texels, layout, width as usize, src, &mut band);
-            debug_assert!(converted, "{layout:?} from these texels needs the fallback");
+            append_row(texels, layout, width as usize, src, &mut band);
         }
         queue.write_texture(
             wgpu::TexelCopyTextureInfo {
@@ -244,12 +242,6 @@ pub fn upload(
     });
     let mut level = 0;
     tex.visit_mip_chain(role, |width, height, texels| {
-        let fallback;
-        let mut texels = texels;
-        if !append_row(texels, layout, width as usize, 0, &mut Vec::new()) {
-            fallback = rgba8_fallback(width, height, texels, space);
-            texels = &fallback;
-        }
         let at = (level, width, height);
         write_level(device, queue, &texture, at, texels, layout, tex.v_origin);
         level += 1;
@@ -285,6 +277,26 @@ mod tests {
     }
 
     #[test]
+    fn sixteen_bit_colour_goes_through_eight_bit_srgb_row_by_row() {
+        let t = Texture::from_rgba16(
+            "16 srgb",
+            1,
+            1,
+            vec![0, 32896, 65535, 65535],
+            ColorSpace::Srgb,
+        )
+        .unwrap();
+        assert_eq!(
+            upload_as(&t, TextureRole::Albedo),
+            wgpu::TextureFormat::Rgba8UnormSrgb
+        );
+        let mut bytes = Vec::new();
+        let layout = Layout::Rgba8(wgpu::TextureFormat::Rgba8UnormSrgb);
+        append_row(&t.texels, layout, 1, 0, &mut bytes);
+        assert_eq!(bytes, [0, 128, 255, 255]);
+    }
+
+    #[test]
     fn one_channel_uploads_take_that_channel_at_its_depth() {
         let t8 = Texture::solid("8", [1, 2, 3, 4], ColorSpace::Linear);
         assert_eq!(
@@ -292,7 +304,7 @@ mod tests {
             wgpu::TextureFormat::R8Unorm
         );
         let mut bytes = Vec::new();
-        assert!(append_row(&t8.texels, Layout::R8(3), 1, 0, &mut bytes));
+        append_row(&t8.texels, Layout::R8(3), 1, 0, &mut bytes);
         assert_eq!(bytes, [4]);
         let t16 =
             Texture::from_rgba16("16", 1, 1, vec![1, 2, 3000, 4], ColorSpace::Linear).unwrap();
@@ -302,13 +314,7 @@ mod tests {
             wgpu::TextureFormat::R16Unorm | wgpu::TextureFormat::R16Float
         ));
         let mut bytes = Vec::new();
-        assert!(append_row(
-            &t16.texels,
-            Layout::R16Unorm(2),
-            1,
-            0,
-            &mut bytes
-        ));
+        append_row(&t16.texels, Layout::R16Unorm(2), 1, 0, &mut bytes);
         assert_eq!(bytes, 3000u16.to_le_bytes());
     }
 
