@@ -216,7 +216,7 @@ pub fn run(args: Args, backend: Option<Backend>) -> Result<()> {
         r.flip_vs_relief256 = quality(&mut renderer, &scene, args.size)?;
     }
     println!(
-        "{} {} on {}: min {:.2} / median {:.2} / max {:.2} ms per frame, {:.2} ms/Mpx ({} frames, {}; GPU timestamps median {} ms; FLIP vs 256-layer relief {})",
+        "{} {} on {}: min {:.2} / median {:.2} / max {:.2} ms per frame, {:.2} ms/Mpx ({} frames, {}; GPU timestamps median {} ms{})",
         r.preset,
         args.size,
         ctx.describe(),
@@ -227,7 +227,11 @@ pub fn run(args: Args, backend: Option<Backend>) -> Result<()> {
         r.frames,
         r.timing,
         gpu_column(&r),
-        flip_column(&r),
+        if args.quality {
+            format!("; FLIP vs 256-layer relief {}", flip_column(&r))
+        } else {
+            String::new()
+        },
     );
     Ok(())
 }
