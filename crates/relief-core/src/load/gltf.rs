@@ -150,7 +150,7 @@ pub(crate) fn load(
     Ok(out)
 }
 
-fn parse_document(json: &[u8], file: &str) -> Result<gltf::Document, LoadError> {
+pub(crate) fn parse_document(json: &[u8], file: &str) -> Result<gltf::Document, LoadError> {
     let format = |message: String| LoadError::Format {
         file: file.to_owned(),
         message,
@@ -208,7 +208,7 @@ fn parse_document(json: &[u8], file: &str) -> Result<gltf::Document, LoadError> 
     })
 }
 
-fn load_buffers(
+pub(crate) fn load_buffers(
     doc: &gltf::Document,
     bin: Option<&[u8]>,
     path: &Path,

@@ -232,6 +232,35 @@ fn dims_len(d: Dimensions) -> Option<usize> {
     }
 }
 
+/// An accessor's elements as raw bytes, tightly packed (`count × element size`), whatever
+/// their type; for copying attributes relief does not interpret. Sparse accessors are refused.
+pub(crate) fn read_elements(
+    acc: &gltf::Accessor,
+    buffers: &[Vec<u8>],
+) -> Result<(Vec<u8>, usize), String> {
+    let name = format!("accessor {}", acc.index());
+    let elem = acc.size();
+    let count = acc.count();
+    if acc.sparse().is_some() {
+        return Err(format!("{name} is sparse"));
+    }
+    let Some(view) = acc.view() else {
+        if count > MAX_ZERO_ELEMENTS {
+            return Err(format!("{name}: {count} elements without a buffer view"));
+        }
+        return Ok((vec![0; count * elem], elem));
+    };
+    let data = view_bytes(&view, buffers)?;
+    let stride = view.stride().unwrap_or(elem);
+    check_span(&name, data.len(), acc.offset(), stride, count, elem)?;
+    let mut out = Vec::with_capacity(count * elem);
+    for i in 0..count {
+        let at = acc.offset() + i * stride;
+        out.extend_from_slice(&data[at..at + elem]);
+    }
+    Ok((out, elem))
+}
+
 /// Reads a float accessor of `N` components (integer types are converted, normalised or not,
 /// as glTF and `KHR_mesh_quantization` define), sparse substitutions included.
 pub(crate) fn read_floats<const N: usize>(

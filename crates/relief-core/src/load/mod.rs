@@ -5,6 +5,7 @@
 //! * [`load_scene_file`] reads a `.toml` scene (see `examples/scenes/showcase.toml`) into a
 //!   [`Scene`].
 //! * [`open`] takes either and always gives a [`Scene`].
+//! * [`glb_with_tangents`] writes a glTF model back as GLB with generated tangents.
 //!
 //! Every file is untrusted: paths inside it may not leave the folder of the file that was
 //! opened (see [`LoadOptions::allow_outside_paths`]), images are decoded under size limits, and
@@ -21,6 +22,7 @@ mod gltf;
 mod gltf_data;
 mod gltf_material;
 mod gltf_nodes;
+mod gltf_write;
 mod images;
 mod mtl;
 mod normals;
@@ -43,6 +45,7 @@ use crate::mesh::{Mesh, MeshError};
 use crate::scene::{Object, Scene};
 use crate::tangents::{TangentPolicy, ensure_tangents};
 
+pub use gltf_write::{GlbWritten, glb_with_tangents};
 pub use scene_file::load_scene_file;
 pub use scene_material::MapSource;
 
@@ -221,6 +224,9 @@ fn ensure_mapped_tangents(
     path: &Path,
 ) -> Result<(), LoadError> {
     use rayon::prelude::*;
+    if policy == TangentPolicy::AsSupplied {
+        return Ok(());
+    }
     let mapped = |o: &Object| o.material.normal_map.is_some() || o.material.height_map.is_some();
     let mut todo: Vec<(usize, Arc<Mesh>)> = Vec::new();
     for (i, o) in objects.iter().enumerate().filter(|(_, o)| mapped(o)) {

@@ -1,36 +1,30 @@
-//! MikkTSpace through `bevy_mikktspace`, fed one face corner at a time, with independent parts
-//! of a mesh run in parallel.
+//! MikkTSpace through `bevy_mikktspace`, fed one face corner at a time, large meshes in chunks
+//! run in parallel.
 //!
-//! # Why parts may run separately
-//! MikkTSpace welds corners with bit-identical position, normal and UV across the whole mesh and
-//! then only ever relates faces through welded vertices and the edges between them. A part that
-//! shares no vertex with the rest — neither by index nor by identical attributes — therefore
-//! gets the same tangents whether it is processed alone or with everything else, provided its
-//! faces keep their relative order (groups are built and summed in face order). The edge sort
-//! must not depend on the rest of the array: that is why the workspace enables the crate's
+//! The library is single-threaded. A mesh of more than [`MIN_CHUNK_FACES`] faces per thread is
+//! cut into ranges of faces, each passed to its own call with the halo of neighbouring faces
+//! that makes its results exact ([`super::chunks`]): the tangents are bit for bit those of one
+//! call on the whole mesh, connected or not. That relies on the crate's
 //! `corrected-edge-sorting` feature (the legacy quicksort's bug makes results depend on the
-//! whole edge list). A single connected mesh, such as a torus, runs as one call.
-
-use std::collections::HashMap;
+//! whole edge list), which the workspace enables.
 
 use bevy_mikktspace::{Geometry, TangentSpace};
 use glam::{Vec3, Vec4};
 use rayon::prelude::*;
 
-use super::{TangentError, try_orthonormalize};
+use super::{TangentError, chunks, try_orthonormalize};
 use crate::mesh::Mesh;
 
-/// Parts smaller than this are batched together: a library call has a fixed cost.
-const MIN_BATCH_FACES: usize = 16_384;
+/// Below this many faces per chunk a library call's fixed cost and the halo outweigh the gain.
+const MIN_CHUNK_FACES: usize = 16_384;
 
-/// The faces one library call sees: the whole mesh, or a batch of whole parts in mesh order.
+/// The faces one library call sees: the whole mesh, or one chunk (ascending face indices).
 struct Corners<'a> {
     mesh: &'a Mesh,
     normals: &'a [Vec3],
     faces: Option<&'a [u32]>,
     out: Vec<Option<Vec4>>,
 }
-
 impl Corners<'_> {
     fn vertex(&self, face: usize, vert: usize) -> usize {
         let face = self.faces.map_or(face, |f| f[face] as usize);
@@ -89,36 +83,35 @@ pub(super) fn corner_tangents(
     mesh: &Mesh,
     normals: &[Vec3],
 ) -> Result<Vec<Option<Vec4>>, TangentError> {
-    let min_batch = MIN_BATCH_FACES.max(mesh.triangle_count() / (4 * rayon::current_num_threads()));
-    corner_tangents_in_batches(mesh, normals, min_batch)
+    let threads = rayon::current_num_threads();
+    let count = (2 * threads).min(mesh.triangle_count() / MIN_CHUNK_FACES);
+    let raw = library_tangents(mesh, normals, if threads > 1 { count } else { 1 })?;
+    Ok(finish(raw, &mesh.indices, normals))
 }
 
-fn corner_tangents_in_batches(
+/// The library's tangents for every corner, from `count` chunks run in parallel: bit for bit
+/// those of one call on the whole mesh (see [`super::chunks`]).
+fn library_tangents(
     mesh: &Mesh,
     normals: &[Vec3],
-    min_batch: usize,
+    count: usize,
 ) -> Result<Vec<Option<Vec4>>, TangentError> {
-    let batches = if rayon::current_num_threads() > 1 && mesh.triangle_count() >= 2 * min_batch {
-        independent_batches(mesh, normals, min_batch)
-    } else {
-        Vec::new()
-    };
-    let raw = if batches.len() < 2 {
+    Ok(if count < 2 {
         run(mesh, normals, None)?
     } else {
-        let results = batches
+        let chunks = chunks::chunks(mesh, normals, count);
+        let results = chunks
             .par_iter()
-            .map(|faces| run(mesh, normals, Some(faces)))
+            .map(|c| run(mesh, normals, Some(&c.faces)))
             .collect::<Result<Vec<_>, _>>()?;
         let mut raw = vec![None; mesh.indices.len()];
-        for (faces, out) in batches.iter().zip(results) {
-            for (&f, t) in faces.iter().zip(out.chunks_exact(3)) {
-                raw[f as usize * 3..][..3].copy_from_slice(t);
-            }
+        for (chunk, out) in chunks.iter().zip(results) {
+            let (lo, hi) = (chunk.core.0 as usize, chunk.core.1 as usize);
+            let first = chunk.faces.partition_point(|&f| (f as usize) < lo);
+            raw[lo * 3..hi * 3].copy_from_slice(&out[first * 3..(first + hi - lo) * 3]);
         }
         raw
-    };
-    Ok(finish(raw, &mesh.indices, normals))
+    })
 }
 
 /// `w` exactly ±1 and `T` exactly perpendicular to the unit normal; `None` where none is left.
@@ -131,92 +124,6 @@ fn finish(raw: Vec<Option<Vec4>>, indices: &[u32], normals: &[Vec3]) -> Vec<Opti
             try_orthonormalize(t.truncate(), normals[v as usize]).map(|t| t.extend(w))
         })
         .collect()
-}
-
-/// Faces grouped into batches of whole independent parts (at least `min_batch` faces each but
-/// the last), each batch in mesh order; empty when the mesh is one part.
-fn independent_batches(mesh: &Mesh, normals: &[Vec3], min_batch: usize) -> Vec<Vec<u32>> {
-    let mut parts = DisjointSets::new(mesh.vertex_count());
-    for [a, b, c] in mesh.triangles() {
-        parts.union(a, b);
-        parts.union(a, c);
-    }
-    if parts.count == 1 {
-        return Vec::new(); // connected by indices already: no attribute pass needed
-    }
-    // MikkTSpace also joins vertices that merely have identical attributes.
-    let mut first_with: HashMap<[u32; 8], usize> = HashMap::with_capacity(mesh.vertex_count());
-    let attributes = mesh.positions.iter().zip(normals).zip(&mesh.uvs);
-    for (v, ((p, n), uv)) in attributes.enumerate() {
-        let key = [p.x, p.y, p.z, n.x, n.y, n.z, uv.x, uv.y].map(f32::to_bits);
-        let first = *first_with.entry(key).or_insert(v);
-        parts.union(first, v);
-    }
-    let mut batch_of_root: HashMap<usize, usize> = HashMap::new();
-    let mut batch_sizes: Vec<usize> = Vec::new();
-    let mut face_batch = Vec::with_capacity(mesh.triangle_count());
-    // Parts are assigned to batches in order of their first face; a batch takes parts until full.
-    for [a, _, _] in mesh.triangles() {
-        let root = parts.find(a);
-        let batch = *batch_of_root
-            .entry(root)
-            .or_insert_with(|| match batch_sizes.last() {
-                Some(&size) if size < min_batch => batch_sizes.len() - 1,
-                _ => {
-                    batch_sizes.push(0);
-                    batch_sizes.len() - 1
-                }
-            });
-        batch_sizes[batch] += 1;
-        face_batch.push(batch);
-    }
-    if batch_sizes.len() < 2 {
-        return Vec::new();
-    }
-    let mut batches: Vec<Vec<u32>> = batch_sizes.iter().map(|&n| Vec::with_capacity(n)).collect();
-    for (f, &b) in face_batch.iter().enumerate() {
-        batches[b].push(f as u32);
-    }
-    batches
-}
-
-/// Union-find with path halving and union by size.
-struct DisjointSets {
-    parent: Vec<u32>,
-    size: Vec<u32>,
-    count: usize,
-}
-
-impl DisjointSets {
-    fn new(n: usize) -> Self {
-        Self {
-            parent: (0..n as u32).collect(),
-            size: vec![1; n],
-            count: n,
-        }
-    }
-
-    fn find(&mut self, mut x: usize) -> usize {
-        while self.parent[x] as usize != x {
-            let grandparent = self.parent[self.parent[x] as usize];
-            self.parent[x] = grandparent;
-            x = grandparent as usize;
-        }
-        x
-    }
-
-    fn union(&mut self, a: usize, b: usize) {
-        let (mut a, mut b) = (self.find(a), self.find(b));
-        if a == b {
-            return;
-        }
-        if self.size[a] < self.size[b] {
-            std::mem::swap(&mut a, &mut b);
-        }
-        self.parent[b] = a as u32;
-        self.size[a] += self.size[b];
-        self.count -= 1;
-    }
 }
 
 #[cfg(test)]
@@ -234,12 +141,62 @@ mod tests {
         mesh.indices.extend(part.indices.iter().map(|i| i + base));
     }
 
+    /// A grid of `n × n` quads over [-1, 1]², gently curved, UVs mirrored at x = 0 (u = |x|),
+    /// a seam of split vertices along y = 0, with faces collapsed in space (two corners at one
+    /// position), stripes of faces with zero UV area chained across the grid, and a fin: a
+    /// third face on one edge (non-manifold).
+    fn awkward_grid(n: usize) -> Mesh {
+        let mut mesh = Mesh::default();
+        let at = |i: usize| i as f32 / n as f32 * 2.0 - 1.0;
+        let mut id = vec![[0u32; 2]; (n + 1) * (n + 1)];
+        for j in 0..=n {
+            for i in 0..=n {
+                let (x, y) = (at(i), at(j));
+                let p = Vec3::new(x, y, 0.2 * (x * 3.0).sin() * (y * 2.0).cos());
+                // A zero-width band in v every 7th row, chained through the grid by index.
+                let v = if j % 7 == 3 { at(j - 1) } else { y };
+                for (side, uv) in [
+                    (0, glam::Vec2::new(x.abs(), v)),
+                    (1, glam::Vec2::new(x.abs(), v + 5.0)),
+                ] {
+                    id[j * (n + 1) + i][side] = mesh.vertex_count() as u32;
+                    mesh.positions.push(p);
+                    mesh.normals
+                        .push(Vec3::new(-0.3 * x, 0.1 * y, 1.0).normalize());
+                    mesh.uvs.push(uv);
+                }
+            }
+        }
+        for j in 0..n {
+            for i in 0..n {
+                // Upper half uses the second UV island: a seam at the middle row.
+                let side = usize::from(j >= n / 2);
+                let v = |i: usize, j: usize| id[j * (n + 1) + i][side];
+                let (a, b, c, d) = (v(i, j), v(i + 1, j), v(i + 1, j + 1), v(i, j + 1));
+                mesh.indices.extend([a, b, c, a, c, d]);
+            }
+        }
+        // Collapse some faces: their corners meet one position.
+        for f in (5..mesh.triangle_count()).step_by(97) {
+            let (a, b) = (
+                mesh.indices[f * 3] as usize,
+                mesh.indices[f * 3 + 1] as usize,
+            );
+            mesh.positions[b] = mesh.positions[a];
+        }
+        let (a, b) = (mesh.indices[30], mesh.indices[31]);
+        let tip = mesh.vertex_count() as u32;
+        mesh.positions.push(Vec3::new(0.0, 0.0, 1.0));
+        mesh.normals.push(Vec3::Y);
+        mesh.uvs.push(glam::Vec2::new(0.3, 0.7));
+        mesh.indices.extend([a, b, tip]);
+        mesh
+    }
+
     /// Several tori, a small torus whose every triangle has its own three vertices (joined only
     /// by identical attributes), and a cube exactly on top of another (joined the same way),
-    /// with parts interleaved in face order: the batched result must equal the single call's bit
-    /// for bit, and batching must really have happened.
-    #[test]
-    fn batches_of_independent_parts_give_identical_tangents() {
+    /// with parts interleaved in face order.
+    fn parts() -> Mesh {
         let mut mesh = Mesh::default();
         let torus = primitives::torus(1.0, 0.3, 24, 12);
         for k in 0..4 {
@@ -260,35 +217,85 @@ mod tests {
         let cube = primitives::cube(1.0);
         append(&mut mesh, &cube, Vec3::Y * -5.0);
         append(&mut mesh, &cube, Vec3::Y * -5.0);
-        // Interleave: move the last triangles to the front.
         let tail = mesh.indices.split_off(mesh.indices.len() - 3 * 300);
         mesh.indices.splice(0..0, tail);
-        let normals: Vec<Vec3> = mesh.normals.iter().map(|n| n.normalize()).collect();
+        mesh
+    }
 
-        let batches = independent_batches(&mesh, &normals, 1);
-        // A cube primitive is six separate faces: 4 + 1 tori and 6 pairs of stacked faces.
-        assert_eq!(batches.len(), 5 + 6);
-        let pool = rayon::ThreadPoolBuilder::new()
-            .num_threads(3)
-            .build()
-            .unwrap();
-        let batched = pool
-            .install(|| corner_tangents_in_batches(&mesh, &normals, 1))
-            .unwrap();
-        let single = finish(run(&mesh, &normals, None).unwrap(), &mesh.indices, &normals);
-        assert!(batched.iter().all(Option::is_some));
-        assert_eq!(batched.len(), single.len());
-        if let Some(c) = (0..single.len()).find(|&c| batched[c] != single[c]) {
-            panic!(
-                "corner {c}: batched {:?}, single call {:?}",
-                batched[c], single[c]
-            );
+    /// The faces of `mesh` in a scrambled but fixed order, so that chunks of consecutive faces
+    /// are scattered over the surface and their halos are large.
+    fn shuffled(mut mesh: Mesh) -> Mesh {
+        let faces: Vec<[u32; 3]> = mesh
+            .indices
+            .chunks_exact(3)
+            .map(|t| [t[0], t[1], t[2]])
+            .collect();
+        let n = faces.len();
+        mesh.indices = (0..n).flat_map(|k| faces[(k * 7919) % n]).collect();
+        mesh
+    }
+
+    fn bits(t: &[Option<Vec4>]) -> Vec<Option<[u32; 4]>> {
+        t.iter()
+            .map(|t| t.map(|t| t.to_array().map(f32::to_bits)))
+            .collect()
+    }
+
+    /// Chunked calls give the library's own output for one call, bit for bit, on meshes with
+    /// seams, mirrored UVs, degenerate and zero-UV-area faces, a non-manifold edge, separate
+    /// parts joined only by identical attributes, and a face order that scatters every chunk.
+    #[test]
+    fn chunks_give_bit_identical_tangents() {
+        let torus = primitives::torus(1.0, 0.3, 48, 24);
+        assert_eq!(7919 % torus.triangle_count() as u32 % 2, 1, "coprime step");
+        let sphere = primitives::uv_sphere(1.0, 32, 16);
+        let meshes = [
+            ("awkward grid", awkward_grid(40)),
+            ("parts", parts()),
+            ("sphere (pole faces)", sphere),
+            ("shuffled torus", shuffled(torus)),
+            ("shuffled awkward grid", shuffled(awkward_grid(41))),
+        ];
+        for (name, mesh) in meshes {
+            mesh.validate().unwrap();
+            let normals: Vec<Vec3> = mesh.normals.iter().map(|n| n.normalize()).collect();
+            let single = bits(&run(&mesh, &normals, None).unwrap());
+            assert!(single.iter().filter(|t| t.is_some()).count() > single.len() / 2);
+            for count in [2, 3, 8, 33] {
+                let chunked = bits(&library_tangents(&mesh, &normals, count).unwrap());
+                if let Some(c) = (0..single.len()).find(|&c| chunked[c] != single[c]) {
+                    panic!(
+                        "{name}, {count} chunks, corner {c}: {:?}, one call {:?}",
+                        chunked[c], single[c]
+                    );
+                }
+            }
         }
     }
 
+    /// Without the halo a chunk's border corners do differ, so the test above can fail.
     #[test]
-    fn one_connected_mesh_is_one_batch() {
-        let torus = primitives::torus(1.0, 0.3, 24, 12);
-        assert!(independent_batches(&torus, &torus.normals, 1).is_empty());
+    fn a_chunk_without_its_halo_differs() {
+        let mesh = primitives::torus(1.0, 0.3, 48, 24);
+        let half: Vec<u32> = (0..mesh.triangle_count() as u32 / 2).collect();
+        let alone = bits(&run(&mesh, &mesh.normals, Some(&half)).unwrap());
+        let whole = bits(&run(&mesh, &mesh.normals, None).unwrap());
+        assert_ne!(alone[..], whole[..alone.len()]);
+    }
+
+    #[test]
+    fn a_chunk_holds_its_core_and_one_ring() {
+        let grid = awkward_grid(20);
+        let normals: Vec<Vec3> = grid.normals.iter().map(|n| n.normalize()).collect();
+        let chunks = chunks::chunks(&grid, &normals, 4);
+        assert_eq!(chunks.len(), 4);
+        assert_eq!(chunks[0].core.0, 0);
+        assert_eq!(chunks[3].core.1 as usize, grid.triangle_count());
+        for c in &chunks {
+            assert!(c.faces.windows(2).all(|w| w[0] < w[1]));
+            assert!((c.core.0..c.core.1).all(|f| c.faces.binary_search(&f).is_ok()));
+            assert!(c.faces.len() > (c.core.1 - c.core.0) as usize);
+            assert!(c.faces.len() < grid.triangle_count());
+        }
     }
 }

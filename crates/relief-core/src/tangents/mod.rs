@@ -30,6 +30,7 @@
 //! and the pole vertices get tangents far from the analytic ones, where the per-triangle method
 //! is off by half a segment.
 
+mod chunks;
 mod mikktspace;
 mod per_triangle;
 mod report;
@@ -44,7 +45,8 @@ use thiserror::Error;
 use crate::mesh::{Mesh, MeshError};
 
 pub use report::{
-    AngleStats, TangentReport, TangentSummary, angle_deg, compare_tangents, report_for,
+    AngleStats, FaceAngle, TangentReport, TangentSummary, WORST_FACES, angle_deg, compare_tangents,
+    report_for, worst_faces,
 };
 
 /// Corners of one vertex whose tangents differ by more than this (or differ in `w`) split it.
@@ -102,6 +104,9 @@ pub enum TangentPolicy {
     UseSupplied,
     /// Always replace them.
     Regenerate(TangentMethod),
+    /// Keep supplied tangents and generate none: for tools that report on what a file holds,
+    /// such as `relief tangents`, which must tell supplied tangents from generated ones.
+    AsSupplied,
 }
 
 #[derive(Debug, Error, PartialEq)]
@@ -126,6 +131,15 @@ pub fn generate_tangents(
     mesh: &mut Mesh,
     method: TangentMethod,
 ) -> Result<TangentReport, TangentError> {
+    generate_tangents_tracked(mesh, method).map(|(report, _)| report)
+}
+
+/// [`generate_tangents`], also returning for every vertex of the result the vertex of the input
+/// it is (a copy of), so that attributes relief does not hold can follow the split.
+pub fn generate_tangents_tracked(
+    mesh: &mut Mesh,
+    method: TangentMethod,
+) -> Result<(TangentReport, Vec<u32>), TangentError> {
     let supplied = mesh.tangents.take();
     if let Err(e) = mesh.validate() {
         mesh.tangents = supplied;
@@ -153,10 +167,11 @@ pub fn generate_tangents(
     {
         face.fill(None);
     }
-    weld::weld_or_split(mesh, &normals, corners);
+    let copied_from = weld::weld_or_split(mesh, &normals, corners);
+    let origin = (0..vertices_before as u32).chain(copied_from).collect();
     let tangents = mesh.tangents.as_deref().unwrap_or_default();
     let positive_w = tangents.iter().filter(|t| t.w > 0.0).count();
-    Ok(TangentReport {
+    let report = TangentReport {
         method,
         vertices: mesh.vertex_count(),
         triangles: mesh.triangle_count(),
@@ -164,10 +179,12 @@ pub fn generate_tangents(
         split_vertices: mesh.vertex_count() - vertices_before,
         positive_w,
         negative_w: tangents.len() - positive_w,
-    })
+    };
+    Ok((report, origin))
 }
 
-/// Makes sure `mesh` has tangents, following `policy`.
+/// Makes sure `mesh` has tangents, following `policy` (which, as [`TangentPolicy::AsSupplied`],
+/// may leave a mesh without them).
 ///
 /// Returns the generation report, or `None` when supplied tangents were kept as they are.
 pub fn ensure_tangents(
@@ -175,7 +192,8 @@ pub fn ensure_tangents(
     policy: TangentPolicy,
 ) -> Result<Option<TangentReport>, TangentError> {
     let method = match (policy, &mesh.tangents) {
-        (TangentPolicy::UseSupplied, Some(_)) => {
+        (TangentPolicy::UseSupplied | TangentPolicy::AsSupplied, Some(_))
+        | (TangentPolicy::AsSupplied, None) => {
             mesh.validate()?;
             return Ok(None);
         }

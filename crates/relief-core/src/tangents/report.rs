@@ -51,6 +51,16 @@ pub struct AngleStats {
 }
 
 impl AngleStats {
+    /// Pairs whose `w` signs agree, in percent (100 when nothing was compared).
+    pub fn handedness_agreement_percent(&self) -> f64 {
+        if self.compared == 0 {
+            return 100.0;
+        }
+        100.0 * (self.compared - self.handedness_mismatches) as f64 / self.compared as f64
+    }
+}
+
+impl AngleStats {
     /// Statistics over `(a, b)` tangent pairs.
     pub fn from_pairs(pairs: impl IntoIterator<Item = (Vec4, Vec4)>) -> Self {
         let mut mismatches = 0;
@@ -81,8 +91,13 @@ impl fmt::Display for AngleStats {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         write!(
             f,
-            "median {:.3}°, p99 {:.3}°, max {:.3}°, handedness mismatches {} of {}",
-            self.median_deg, self.p99_deg, self.max_deg, self.handedness_mismatches, self.compared
+            "median {:.3}°, p99 {:.3}°, max {:.3}°, handedness mismatches {} of {} ({:.2}% agree)",
+            self.median_deg,
+            self.p99_deg,
+            self.max_deg,
+            self.handedness_mismatches,
+            self.compared,
+            self.handedness_agreement_percent()
         )
     }
 }
@@ -100,6 +115,64 @@ pub fn angle_deg(a: Vec4, b: Vec4) -> f32 {
 /// vertices, so indices changed) it is per face corner, which needs the same triangle count and
 /// the same corner positions.
 pub fn compare_tangents(a: &Mesh, b: &Mesh) -> Result<AngleStats, TangentError> {
+    let (ta, tb) = comparable(a, b)?;
+    if a.indices == b.indices && ta.len() == tb.len() {
+        return Ok(AngleStats::from_pairs(
+            ta.iter().copied().zip(tb.iter().copied()),
+        ));
+    }
+    Ok(AngleStats::from_pairs(corner_pairs(a, b, ta, tb)))
+}
+
+/// The `count` faces whose corners' tangents differ most between `a` and `b` (the largest angle
+/// of a face's three corners; a handedness flip counts as 180°), worst first.
+pub fn worst_faces(a: &Mesh, b: &Mesh, count: usize) -> Result<Vec<FaceAngle>, TangentError> {
+    let (ta, tb) = comparable(a, b)?;
+    let corners: Vec<f32> = corner_pairs(a, b, ta, tb)
+        .map(|(x, y)| {
+            if (x.w < 0.0) != (y.w < 0.0) {
+                180.0
+            } else {
+                angle_deg(x, y)
+            }
+        })
+        .collect();
+    let mut faces: Vec<FaceAngle> = corners
+        .chunks_exact(3)
+        .enumerate()
+        .map(|(face, c)| FaceAngle {
+            face,
+            max_deg: c[0].max(c[1]).max(c[2]),
+        })
+        .collect();
+    faces.sort_by(|x, y| y.max_deg.total_cmp(&x.max_deg).then(x.face.cmp(&y.face)));
+    faces.truncate(count);
+    Ok(faces)
+}
+
+/// One face of [`worst_faces`].
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct FaceAngle {
+    /// Index of the triangle in the mesh's index buffer.
+    pub face: usize,
+    /// The largest angle between its corners' tangents, in degrees.
+    pub max_deg: f32,
+}
+
+fn corner_pairs<'a>(
+    a: &'a Mesh,
+    b: &'a Mesh,
+    ta: &'a [Vec4],
+    tb: &'a [Vec4],
+) -> impl Iterator<Item = (Vec4, Vec4)> + 'a {
+    a.indices
+        .iter()
+        .zip(&b.indices)
+        .map(|(&i, &j)| (ta[i as usize], tb[j as usize]))
+}
+
+/// Both meshes' tangents, once they are known to describe the same corners.
+fn comparable<'a>(a: &'a Mesh, b: &'a Mesh) -> Result<(&'a [Vec4], &'a [Vec4]), TangentError> {
     let ta = a
         .tangents
         .as_deref()
@@ -113,11 +186,6 @@ pub fn compare_tangents(a: &Mesh, b: &Mesh) -> Result<AngleStats, TangentError> 
             return Err(TangentError::LayoutMismatch(format!("{which} mesh: {e}")));
         }
         debug_assert_eq!(t.len(), m.vertex_count());
-    }
-    if a.indices == b.indices && ta.len() == tb.len() {
-        return Ok(AngleStats::from_pairs(
-            ta.iter().copied().zip(tb.iter().copied()),
-        ));
     }
     if a.indices.len() != b.indices.len() {
         return Err(TangentError::LayoutMismatch(format!(
@@ -136,27 +204,36 @@ pub fn compare_tangents(a: &Mesh, b: &Mesh) -> Result<AngleStats, TangentError> 
             "face corner {corner} lies at different positions"
         )));
     }
-    Ok(AngleStats::from_pairs(
-        a.indices
-            .iter()
-            .zip(&b.indices)
-            .map(|(&i, &j)| (ta[i as usize], tb[j as usize])),
-    ))
+    Ok((ta, tb))
 }
 
+/// Faces listed as the worst in a [`TangentSummary`].
+pub const WORST_FACES: usize = 5;
+
 /// Regenerating a mesh's tangents, and how the regenerated ones compare with any it supplied.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, PartialEq)]
 pub struct TangentSummary {
     pub report: TangentReport,
     /// `None` when the mesh supplied no tangents.
     pub supplied_vs_regenerated: Option<AngleStats>,
+    /// The faces where supplied and regenerated differ most ([`WORST_FACES`] of them, worst
+    /// first); empty when the mesh supplied no tangents.
+    pub worst_faces: Vec<FaceAngle>,
 }
 
 impl fmt::Display for TangentSummary {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         writeln!(f, "{}", self.report)?;
         match &self.supplied_vs_regenerated {
-            Some(stats) => write!(f, "supplied vs regenerated  {stats}"),
+            Some(stats) => {
+                write!(f, "supplied vs regenerated  {stats}")?;
+                let worst: Vec<String> = self
+                    .worst_faces
+                    .iter()
+                    .map(|w| format!("{} ({:.2}°)", w.face, w.max_deg))
+                    .collect();
+                write!(f, "\nworst faces       {}", worst.join(", "))
+            }
             None => write!(
                 f,
                 "supplied vs regenerated  (the mesh supplied no tangents)"
@@ -170,13 +247,17 @@ impl fmt::Display for TangentSummary {
 pub fn report_for(mesh: &Mesh, method: TangentMethod) -> Result<TangentSummary, TangentError> {
     let mut regenerated = mesh.clone();
     let report = generate_tangents(&mut regenerated, method)?;
-    let supplied_vs_regenerated = match mesh.tangents {
-        Some(_) => Some(compare_tangents(mesh, &regenerated)?),
-        None => None,
+    let (supplied_vs_regenerated, worst_faces) = match mesh.tangents {
+        Some(_) => (
+            Some(compare_tangents(mesh, &regenerated)?),
+            worst_faces(mesh, &regenerated, WORST_FACES)?,
+        ),
+        None => (None, Vec::new()),
     };
     Ok(TangentSummary {
         report,
         supplied_vs_regenerated,
+        worst_faces,
     })
 }
 

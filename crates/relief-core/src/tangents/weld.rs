@@ -7,7 +7,12 @@ use crate::mesh::Mesh;
 
 /// Writes `mesh.tangents` from per-corner frames (`None`: no frame of its own, take the
 /// vertex's), appending a copy of a vertex for each further distinct frame among its corners.
-pub(super) fn weld_or_split(mesh: &mut Mesh, normals: &[Vec3], corners: Vec<Option<Vec4>>) {
+/// Returns, for each appended copy in order, the vertex it copies.
+pub(super) fn weld_or_split(
+    mesh: &mut Mesh,
+    normals: &[Vec3],
+    corners: Vec<Option<Vec4>>,
+) -> Vec<u32> {
     let n = mesh.vertex_count();
     let cos_limit = SPLIT_ANGLE_DEG.to_radians().cos();
 
@@ -29,6 +34,7 @@ pub(super) fn weld_or_split(mesh: &mut Mesh, normals: &[Vec3], corners: Vec<Opti
     // Copies are appended after the originals, so their tangents are pushed as they are made.
     let mut tangents = vec![Vec4::ZERO; n];
     let mut clusters: Vec<(Vec4, u32)> = Vec::new();
+    let mut copied_from = Vec::new();
     for v in 0..n {
         clusters.clear();
         for &c in &by_vertex[start[v] as usize..start[v + 1] as usize] {
@@ -48,6 +54,7 @@ pub(super) fn weld_or_split(mesh: &mut Mesh, normals: &[Vec3], corners: Vec<Opti
                         mesh.normals.push(mesh.normals[v]);
                         mesh.uvs.push(mesh.uvs[v]);
                         tangents.push(t);
+                        copied_from.push(v as u32);
                         (mesh.positions.len() - 1) as u32
                     };
                     clusters.push((t, index));
@@ -62,4 +69,5 @@ pub(super) fn weld_or_split(mesh: &mut Mesh, normals: &[Vec3], corners: Vec<Opti
             .map_or_else(|| fallback_tangent(normals[v]), |k| k.0);
     }
     mesh.tangents = Some(tangents);
+    copied_from
 }

@@ -239,6 +239,62 @@ impl Prim {
         }
     }
 
+    /// Content like Khronos' `NormalTangentMirrorTest`: the front half of a unit cylinder
+    /// around +Y (θ from −90° to 90°, `segments` columns each side, `rows` rows over y ∈ [−1, 1])
+    /// whose left half mirrors the right half's UVs (u = 0.5 + |θ|/π), with the tangents an
+    /// artist's baker would author: T = ∂P/∂u and w = −1 on the mirrored half, written as glTF
+    /// does (v down the image). `welded` shares the seam column at θ = 0 between both halves
+    /// (one vertex, two frames: generation must split it); otherwise each half is its own island.
+    pub fn mirror_islands(segments: usize, rows: usize, welded: bool) -> Self {
+        let mut p = Prim {
+            normals: Some(Vec::new()),
+            uv0: Some(Vec::new()),
+            tangents: Some(Vec::new()),
+            ..Default::default()
+        };
+        let mut indices = Vec::new();
+        let columns = segments + 1;
+        for side in [-1.0f32, 1.0] {
+            let base = p.positions.len() as u32;
+            for j in 0..=rows {
+                for i in 0..columns {
+                    let theta = side * i as f32 / segments as f32 * std::f32::consts::FRAC_PI_2;
+                    let y = j as f32 / rows as f32 * 2.0 - 1.0;
+                    let (s, c) = theta.sin_cos();
+                    p.positions.push([s, y, c]);
+                    p.normals.as_mut().unwrap().push([s, 0.0, c]);
+                    let u = 0.5 + theta.abs() / std::f32::consts::PI;
+                    p.uv0.as_mut().unwrap().push([u, (1.0 - y) / 2.0]);
+                    // ∂P/∂θ = (c, 0, −s); u grows with |θ|.
+                    p.tangents
+                        .as_mut()
+                        .unwrap()
+                        .push([side * c, 0.0, -side * s, side]);
+                }
+            }
+            let at = |i: usize, j: usize| -> u32 {
+                if welded && side > 0.0 && i == 0 {
+                    (j * columns) as u32 // the left half's seam vertex
+                } else {
+                    base + (j * columns + i) as u32
+                }
+            };
+            for j in 0..rows {
+                for i in 0..segments {
+                    let (a, b, c, d) = (at(i, j), at(i + 1, j), at(i + 1, j + 1), at(i, j + 1));
+                    // Counter-clockwise seen from outside: towards +θ on the right, −θ on the left.
+                    if side > 0.0 {
+                        indices.extend([a, b, c, a, c, d]);
+                    } else {
+                        indices.extend([b, a, d, b, d, c]);
+                    }
+                }
+            }
+        }
+        p.indices = Some(indices);
+        p
+    }
+
     /// Writes the accessors and returns the primitive's JSON.
     pub fn write(&self, g: &mut Gltf) -> Value {
         let flat3 = |v: &Vec<[f32; 3]>| v.iter().flatten().copied().collect::<Vec<f32>>();
