@@ -74,17 +74,26 @@ fn bench(name: &str, mesh: &Mesh) {
         mesh.triangle_count(),
         rayon::current_num_threads()
     );
+    let one_thread = rayon::ThreadPoolBuilder::new()
+        .num_threads(1)
+        .build()
+        .expect("thread pool");
     for method in TangentMethod::ALL {
-        let t = median(|| {
-            let mut m = mesh.clone();
-            let start = Instant::now();
-            black_box(generate_tangents(&mut m, method).expect("valid mesh"));
-            start.elapsed()
-        });
+        let time = || {
+            median(|| {
+                let mut m = mesh.clone();
+                let start = Instant::now();
+                black_box(generate_tangents(&mut m, method).expect("valid mesh"));
+                start.elapsed()
+            })
+        };
+        let all = time();
+        let one = one_thread.install(time);
         println!(
-            "  generate_tangents {:<14} {:>8.1} ms",
+            "  generate_tangents {:<14} {:>8.1} ms ({:.1} ms on one thread)",
             method.name(),
-            t.as_secs_f64() * 1e3
+            all.as_secs_f64() * 1e3,
+            one.as_secs_f64() * 1e3
         );
     }
     let t = median(|| {

@@ -25,6 +25,7 @@ impl Fixtures {
         fx.models();
         fx.scenes();
         fx.odd_files();
+        fx.tangent_models();
         fx
     }
 
@@ -113,6 +114,28 @@ impl Fixtures {
             "cut-texture.toml",
             "[[objects]]\nprimitive = \"quad\"\nmaterial = { normal_map = \"cut.png\" }\n",
         );
+    }
+
+    /// OBJ files whose material libraries or textures `relief tangents` must refuse to open.
+    fn tangent_models(&self) {
+        let quad = "v 0 0 0\nv 1 0 0\nv 0 1 0\nvt 0 0\nvt 1 0\nvt 0 1\nf 1/1 2/2 3/3\n";
+        for (name, mtllib) in [
+            ("mtl-device.obj", "/dev/zero"),
+            ("mtl-fifo.obj", "fifo.mtl"),
+            ("mtl-outside.obj", "../outside.mtl"),
+            ("mtl-absolute.obj", "/etc/hostname"),
+            ("mtl-short.obj", "short.mtl"),
+            ("mtl-word.obj", "word.mtl"),
+            ("map-fifo.obj", "map-fifo.mtl"),
+            ("map-outside.obj", "map-outside.mtl"),
+        ] {
+            self.write(name, format!("mtllib {mtllib}\nusemtl m\n{quad}"));
+        }
+        mkfifo(&self.dir().join("fifo.mtl"));
+        self.write("short.mtl", "newmtl m\nKd 0.5 0.5\n");
+        self.write("word.mtl", "newmtl m\nKd red green blue\n");
+        self.write("map-fifo.mtl", "newmtl m\nmap_Kd fifo.png\n");
+        self.write("map-outside.mtl", "newmtl m\nnorm ../h.png\n");
     }
 
     fn odd_files(&self) {
