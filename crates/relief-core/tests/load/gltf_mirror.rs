@@ -134,6 +134,7 @@ fn a_model_written_back_reloads_with_its_tangents_and_keeps_the_rest() {
     // authored tangents are laid out as the split mesh is (seam corners take their face's).
     let mut with_authored = prim.clone();
     with_authored.tangents = authored;
+    with_authored.material = None;
     let welded_path = mirror_model(&with_authored).write_glb(dir.path(), "authored");
     let authored_mesh = &load_model(&welded_path, &as_supplied()).unwrap().objects[0].mesh;
     let mut stats = Vec::new();
