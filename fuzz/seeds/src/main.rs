@@ -280,12 +280,50 @@ material = "p"
     ]
 }
 
+/// The `tangents` target's seeds (selector: bits 0–1 the format, bit 2 the method) and the
+/// `scene_models` target's (a scene naming `model.EXT`, then the model after the marker).
+fn model_seeds(tangents: &Path, scene_models: &Path) -> usize {
+    let mut count = 0;
+    let mut models: Vec<(String, u8, Vec<u8>)> = obj_seeds()
+        .into_iter()
+        .map(|(name, text)| (format!("{name}.obj"), 0, text.into_bytes()))
+        .collect();
+    // The gltf target's selector is 0 for .gltf and 1 for .glb; here they are 1 and 2.
+    models.extend(
+        gltf_seeds()
+            .into_iter()
+            .map(|(name, bytes)| (name, bytes[0] + 1, bytes[1..].to_vec())),
+    );
+    let ext = ["obj", "gltf", "glb"];
+    for (name, format, bytes) in &models {
+        for method in [0u8, 4] {
+            let mut seed = vec![format | method];
+            seed.extend_from_slice(bytes);
+            write(tangents, &format!("m{method}-{name}"), &seed);
+            count += 1;
+        }
+        let scene = format!(
+            "[materials.rock]\nnormal_map = \"tex.png\"\n\n[[objects]]\nmodel = \"model.{}\"\n\n\
+             [[objects]]\nmodel = \"model.{}\"\ntranslate = [2.0, 0.0, 0.0]\nscale = [1.0, -1.0, 1.0]\n",
+            ext[*format as usize], ext[*format as usize]
+        );
+        let mut seed = vec![*format];
+        seed.extend_from_slice(scene.as_bytes());
+        seed.extend_from_slice(COMPANION.as_bytes());
+        seed.extend_from_slice(bytes);
+        write(scene_models, name, &seed);
+        count += 1;
+    }
+    count
+}
+
 fn main() {
     let root = PathBuf::from(std::env::args().nth(1).unwrap_or_else(|| "corpus".into()));
     let texture = root.join("texture");
     let doctor = root.join("doctor");
     let (obj, gltf, scene) = (root.join("obj"), root.join("gltf"), root.join("scene"));
-    for d in [&texture, &doctor, &obj, &gltf, &scene] {
+    let (tangents, scene_models) = (root.join("tangents"), root.join("scene_models"));
+    for d in [&texture, &doctor, &obj, &gltf, &scene, &tangents, &scene_models] {
         std::fs::create_dir_all(d).unwrap_or_else(|e| panic!("{}: {e}", d.display()));
     }
     let mut count = 0;
@@ -332,5 +370,6 @@ fn main() {
         write(&scene, &format!("{name}.toml"), text.as_bytes());
         count += 1;
     }
+    count += model_seeds(&tangents, &scene_models);
     println!("wrote {count} seeds under {}", root.display());
 }
