@@ -1,5 +1,7 @@
 //! `relief`: render, compare, bench and inspect surface-detail lighting from the command line.
 
+#[cfg(test)]
+mod choices_test;
 mod cmd;
 mod output;
 
@@ -13,8 +15,8 @@ use clap::{Parser, Subcommand};
 )]
 struct Cli {
     /// Graphics backend (overrides WGPU_BACKEND).
-    #[arg(long, global = true, value_enum)]
-    backend: Option<cmd::BackendArg>,
+    #[arg(long, global = true, value_parser = cmd::choice::choice::<relief_core::Backend>())]
+    backend: Option<relief_core::Backend>,
     #[command(subcommand)]
     command: Option<Command>,
 }
@@ -97,7 +99,7 @@ fn main() {
     )
     .init();
     let cli = Cli::parse();
-    let backend = cli.backend.map(Into::into);
+    let backend = cli.backend;
     let result = match cli.command {
         None => cmd::render::run(cmd::render::Args::default(), backend),
         Some(Command::Render(args)) => cmd::render::run(args, backend),

@@ -28,7 +28,6 @@
 //! pointing down the image, and is therefore a DirectX map in these terms.
 
 use std::borrow::Cow;
-use std::fmt;
 use std::path::Path;
 
 use glam::Vec3;
@@ -38,136 +37,8 @@ use crate::material::{NormalConvention, NormalEncoding};
 use crate::shading::srgb_to_linear;
 use crate::texture::{ColorSpace, Texels, Texture, TextureError, TextureRole};
 
-/// One verdict about a map; [`fmt::Display`] renders it as one line.
-#[derive(Debug, Clone, PartialEq)]
-pub enum Finding {
-    /// The green convention the map's slopes agree with.
-    Convention {
-        convention: NormalConvention,
-        confidence: f32,
-        curl_gl: f32,
-        curl_dx: f32,
-    },
-    /// Neither reading is more consistent (flat map, or relief along the axes only).
-    ConventionUnclear { curl_gl: f32, curl_dx: f32 },
-    /// Lengths of the decoded vectors: `within` is the fraction within 5% of unit length.
-    /// Compression spreads lengths without shifting their mean, so the mean decides.
-    Normalisation { mean_length: f32, within: f32 },
-    /// Whether the stored values look like linear data or like an sRGB encoding of it.
-    Encoding {
-        srgb: bool,
-        flat_rgb: [u8; 3],
-        error_linear: f32,
-        error_srgb: f32,
-    },
-    /// Blue is (almost) empty: a two-channel map whose z must be reconstructed.
-    TwoChannel,
-    /// The texture is tagged sRGB: a sampler would decode it and bend every normal.
-    TaggedSrgb,
-    /// Red, green and blue are equal: a height map (or other grey data), not a normal map.
-    Grey,
-    /// The height values used.
-    HeightRange { min: f32, max: f32, levels: u32 },
-    /// Colour channels differ in a height map: only red is read.
-    ColourHeight,
-    /// A height map whose texels look like a tangent-space normal map.
-    LooksLikeNormalMap,
-    /// A floating-point map holds NaN or infinite values (`count` of them), read as 0.
-    NonFinite { count: usize },
-}
-
-impl Finding {
-    /// Whether the finding asks for action.
-    pub fn is_problem(&self) -> bool {
-        match self {
-            Self::Convention { .. } | Self::TwoChannel => false,
-            Self::ConventionUnclear { .. } => false,
-            Self::Normalisation {
-                mean_length,
-                within,
-            } => (mean_length - 1.0).abs() > 0.03 || *within < 0.5,
-            Self::Encoding { srgb, .. } => *srgb,
-            Self::TaggedSrgb
-            | Self::Grey
-            | Self::ColourHeight
-            | Self::LooksLikeNormalMap
-            | Self::NonFinite { .. } => true,
-            Self::HeightRange { min, max, .. } => max - min < 0.5,
-        }
-    }
-}
-
-fn convention_name(c: NormalConvention) -> &'static str {
-    match c {
-        NormalConvention::OpenGl => "OpenGL (green up)",
-        NormalConvention::DirectX => "DirectX (green down)",
-    }
-}
-
-impl fmt::Display for Finding {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        f.write_str(if self.is_problem() {
-            "warning: "
-        } else {
-            "ok: "
-        })?;
-        match *self {
-            Self::Convention { convention, confidence, curl_gl, curl_dx } => write!(
-                f,
-                "convention {}, confidence {:.0}% (mean |curl| {curl_gl:.4} read as OpenGL, {curl_dx:.4} as DirectX)",
-                convention_name(convention),
-                confidence * 100.0
-            ),
-            Self::ConventionUnclear { curl_gl, curl_dx } => write!(
-                f,
-                "convention unclear: the relief gives no evidence (mean |curl| {curl_gl:.4} read as OpenGL, {curl_dx:.4} as DirectX)"
-            ),
-            Self::Normalisation { mean_length, within } if self.is_problem() => write!(
-                f,
-                "not normalised: mean |n| {mean_length:.3}, {:.1}% of texels within 5% of unit length (renormalise before saving)",
-                within * 100.0
-            ),
-            Self::Normalisation { mean_length, within } => write!(
-                f,
-                "normalised: mean |n| {mean_length:.3}, {:.1}% of texels within 5% of unit length",
-                within * 100.0
-            ),
-            Self::Encoding { srgb: true, flat_rgb: [r, g, b], error_linear, error_srgb } => write!(
-                f,
-                "stored sRGB-encoded: flat texels read ({r}, {g}, {b}) instead of (128, 128, 255); vectors are unit only after an sRGB decode (mean length error {error_srgb:.3} vs {error_linear:.3}): re-save as linear data"
-            ),
-            Self::Encoding { srgb: false, flat_rgb: [r, g, b], error_linear, .. } => write!(
-                f,
-                "stored as linear data: flat texels read ({r}, {g}, {b}), mean length error {error_linear:.3}"
-            ),
-            Self::TwoChannel => f.write_str(
-                "two-channel map (blue empty): read it with z reconstructed from x and y (NormalEncoding::Xy)",
-            ),
-            Self::TaggedSrgb => f.write_str(
-                "texture is tagged sRGB: sampling would decode it and bend the normals; load it as linear data",
-            ),
-            Self::Grey => f.write_str("red, green and blue are equal: this is grey data (a height map?), not a normal map"),
-            Self::HeightRange { min, max, levels } if self.is_problem() => write!(
-                f,
-                "heights span only {min:.3}–{max:.3} ({:.0}% of the range, {levels} distinct levels): stretch to [0, 1] and lower the height scale to match",
-                (max - min) * 100.0
-            ),
-            Self::HeightRange { min, max, levels } => write!(
-                f,
-                "heights span {min:.3}–{max:.3} ({:.0}% of the range, {levels} distinct levels)",
-                (max - min) * 100.0
-            ),
-            Self::ColourHeight => f.write_str("colour image used as a height map: only its red channel is read"),
-            Self::LooksLikeNormalMap => f.write_str(
-                "texels look like a tangent-space normal map (blue high, red and green around half), not heights",
-            ),
-            Self::NonFinite { count } => write!(
-                f,
-                "{count} values are NaN or infinite (read as 0): the file was written from a broken computation"
-            ),
-        }
-    }
-}
+mod finding;
+pub use finding::Finding;
 
 /// What a map handed to the doctor is.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
@@ -175,6 +46,11 @@ pub enum MapKind {
     Normal,
     Height,
 }
+
+crate::choice!(MapKind, "map kind", {
+    Normal => "normal",
+    Height => "height",
+});
 
 /// Loads `path` as linear data and diagnoses it as `kind`, or, without one, as a height map
 /// when it is grey and as a normal map otherwise. Returns the kind used and the findings.

@@ -7,6 +7,8 @@
 pub mod assets;
 pub mod bake;
 pub mod camera;
+pub mod choice;
+pub mod color;
 pub mod doctor;
 pub mod files;
 pub mod light;
@@ -22,6 +24,7 @@ pub mod tangents;
 pub mod texture;
 
 pub use camera::{Camera, Projection};
+pub use choice::{Backend, Choice, ParseNameError, Toggle};
 pub use light::{Attenuation, Light, LightKind, MAX_LIGHTS};
 pub use material::{LightingModel, Material};
 pub use mesh::{Mesh, MeshError};

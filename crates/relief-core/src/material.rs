@@ -16,8 +16,14 @@ pub enum LightingModel {
     BlinnPhong,
 }
 
+crate::choice!(LightingModel, "lighting model", {
+    Phong => "phong",
+    BlinnPhong => "blinn-phong" | "blinn",
+});
+
 impl LightingModel {
-    pub fn name(self) -> &'static str {
+    /// The model's name as prose and figure labels write it.
+    pub fn label(self) -> &'static str {
         match self {
             Self::Phong => "Phong",
             Self::BlinnPhong => "Blinn-Phong",
@@ -35,6 +41,11 @@ pub enum NormalConvention {
     DirectX,
 }
 
+crate::choice!(NormalConvention, "normal convention", {
+    OpenGl => "opengl" | "gl",
+    DirectX => "directx" | "dx",
+});
+
 /// How a normal map stores its vectors.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Hash)]
 pub enum NormalEncoding {
@@ -44,6 +55,11 @@ pub enum NormalEncoding {
     /// RG holds XY; Z is reconstructed as `sqrt(1 − x² − y²)` (BC5-style maps).
     Xy,
 }
+
+crate::choice!(NormalEncoding, "normal encoding", {
+    Xyz => "xyz",
+    Xy => "xy",
+});
 
 #[derive(Debug, Clone, PartialEq)]
 pub struct NormalMap {
@@ -75,6 +91,11 @@ pub enum HeightKind {
     Depth,
 }
 
+crate::choice!(HeightKind, "height kind", {
+    Height => "height",
+    Depth => "depth",
+});
+
 /// The texture channel a height or depth value is read from.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Hash)]
 pub enum Channel {
@@ -83,6 +104,11 @@ pub enum Channel {
     /// Height packed in a normal map's alpha.
     A,
 }
+
+crate::choice!(Channel, "channel", {
+    R => "r",
+    A => "a",
+});
 
 #[derive(Debug, Clone, PartialEq)]
 pub struct HeightMap {
@@ -112,6 +138,15 @@ pub enum ParallaxMethod {
     Relief,
 }
 
+crate::choice!(ParallaxMethod, "parallax method", {
+    None => "none",
+    Offset => "offset",
+    OffsetLimited => "offset-limited",
+    Steep => "steep",
+    Occlusion => "occlusion",
+    Relief => "relief",
+});
+
 /// What happens where displaced coordinates leave the [0, 1]² square.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Hash)]
 pub enum EdgeMode {
@@ -121,6 +156,11 @@ pub enum EdgeMode {
     /// A non-tiling surface: discard the fragment, so the silhouette follows the relief.
     Clamp,
 }
+
+crate::choice!(EdgeMode, "edge mode", {
+    Repeat => "repeat",
+    Clamp => "clamp",
+});
 
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Parallax {

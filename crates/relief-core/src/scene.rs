@@ -36,6 +36,11 @@ pub enum TbnStrategy {
     Tangent,
 }
 
+crate::choice!(TbnStrategy, "TBN strategy", {
+    World => "world",
+    Tangent => "tangent",
+});
+
 /// A false-colour view of one shading input instead of the lit image.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Hash)]
 pub enum DebugView {
@@ -59,6 +64,18 @@ pub enum DebugView {
     ParallaxLayers,
 }
 
+crate::choice!(DebugView, "debug view", {
+    None => "none",
+    Normals => "normals",
+    Tangents => "tangents",
+    Bitangents => "bitangents",
+    Handedness => "handedness",
+    Uv => "uv",
+    Tbn => "tbn",
+    ParallaxOffset => "parallax-offset",
+    ParallaxLayers => "parallax-layers",
+});
+
 /// How shaded values become stored pixels.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Hash)]
 pub enum OutputEncoding {
@@ -68,6 +85,11 @@ pub enum OutputEncoding {
     /// Values written as computed, like LearnOpenGL's framebuffer without gamma correction.
     Linear,
 }
+
+crate::choice!(OutputEncoding, "output encoding", {
+    Srgb => "srgb",
+    Linear => "linear",
+});
 
 #[derive(Debug, Clone, PartialEq)]
 pub struct RenderSettings {

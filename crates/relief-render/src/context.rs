@@ -2,50 +2,8 @@
 
 use std::sync::Arc;
 
-use thiserror::Error;
-
+use crate::gpu::{Backend, RenderError, backend_names, instance_backends};
 use crate::health::DeviceHealth;
-
-/// Graphics backends relief is tested on.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum Backend {
-    Vulkan,
-    Gl,
-}
-
-impl Backend {
-    fn backends(self) -> wgpu::Backends {
-        match self {
-            Self::Vulkan => wgpu::Backends::VULKAN,
-            Self::Gl => wgpu::Backends::GL,
-        }
-    }
-}
-
-#[derive(Debug, Error)]
-pub enum RenderError {
-    #[error(
-        "no graphics adapter found for {backends}: install Mesa's drivers \
-         (Debian/Ubuntu: apt-get install mesa-vulkan-drivers libegl-mesa0 libgl1-mesa-dri)"
-    )]
-    NoAdapter { backends: String },
-    #[error("cannot open the graphics device")]
-    Device(#[from] wgpu::RequestDeviceError),
-    #[error("invalid scene")]
-    Scene(#[from] relief_core::SceneError),
-    #[error("render target {width}×{height} exceeds the device limit of {limit} pixels per side")]
-    TargetTooLarge { width: u32, height: u32, limit: u32 },
-    #[error("render target format {0:?} is not supported (use an RGBA8 or BGRA8 format)")]
-    TargetFormat(wgpu::TextureFormat),
-    #[error("GPU readback failed: {0}")]
-    Readback(String),
-    #[error("GPU error: {0}")]
-    Gpu(String),
-    #[error("GPU out of memory: {0}")]
-    OutOfMemory(String),
-    #[error("the graphics device was lost: {0}")]
-    DeviceLost(String),
-}
 
 /// Everything needed to talk to one GPU.
 #[derive(Debug)]
@@ -63,9 +21,7 @@ impl GpuContext {
     /// (Vulkan first when its driver is present).
     pub fn headless(backend: Option<Backend>) -> Result<Self, RenderError> {
         let mut desc = wgpu::InstanceDescriptor::new_without_display_handle_from_env();
-        if let Some(b) = backend {
-            desc.backends = b.backends();
-        }
+        desc.backends = instance_backends(backend, desc.backends);
         let backends = desc.backends;
         let instance = wgpu::Instance::new(desc);
         pollster::block_on(Self::for_surface(instance, backends, None))
@@ -123,19 +79,4 @@ fn describe(info: &wgpu::AdapterInfo) -> String {
         "{} ({:?}, {:?}, driver {} {})",
         info.name, info.backend, info.device_type, info.driver, info.driver_info
     )
-}
-
-fn backend_names(b: wgpu::Backends) -> String {
-    let mut names = Vec::new();
-    if b.contains(wgpu::Backends::VULKAN) {
-        names.push("Vulkan");
-    }
-    if b.contains(wgpu::Backends::GL) {
-        names.push("GL");
-    }
-    if names.is_empty() {
-        "the requested backends".to_owned()
-    } else {
-        names.join(" and ")
-    }
 }

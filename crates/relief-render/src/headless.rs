@@ -3,7 +3,7 @@
 use image::RgbaImage;
 use relief_core::{OutputEncoding, Scene};
 
-use crate::context::RenderError;
+use crate::gpu::{RenderError, map_and_read, target_format};
 use crate::health::scoped;
 use crate::renderer::Renderer;
 
@@ -33,10 +33,7 @@ impl HeadlessTarget {
                 limit,
             });
         }
-        let format = match output {
-            OutputEncoding::Srgb => wgpu::TextureFormat::Rgba8UnormSrgb,
-            OutputEncoding::Linear => wgpu::TextureFormat::Rgba8Unorm,
-        };
+        let format = target_format(output);
         scoped(device, None, || Self::create(device, width, height, format))
     }
 
@@ -111,38 +108,6 @@ impl HeadlessTarget {
         );
         queue.submit([encoder.finish()]);
     }
-}
-
-/// Maps `buffer` for reading, waits for the GPU and returns a copy of its contents.
-pub(crate) fn map_and_read(
-    device: &wgpu::Device,
-    buffer: &wgpu::Buffer,
-) -> Result<Vec<u8>, RenderError> {
-    let failed = RenderError::Readback;
-    let (tx, rx) = std::sync::mpsc::channel();
-    let slice = buffer.slice(..);
-    slice.map_async(wgpu::MapMode::Read, move |r| {
-        let _ = tx.send(r);
-    });
-    // GL gives up waiting after about two seconds with a timeout; a slow software frame can take
-    // longer, so keep polling until the map completes or the device reports a real error.
-    let started = std::time::Instant::now();
-    loop {
-        match device.poll(wgpu::PollType::wait_indefinitely()) {
-            Ok(_) => break,
-            Err(wgpu::PollError::Timeout) if started.elapsed().as_secs() < 600 => continue,
-            Err(e) => return Err(failed(e.to_string())),
-        }
-    }
-    rx.recv()
-        .map_err(|e| failed(e.to_string()))?
-        .map_err(|e| failed(e.to_string()))?;
-    let data = slice
-        .get_mapped_range()
-        .map_err(|e| failed(e.to_string()))?
-        .to_vec();
-    buffer.unmap();
-    Ok(data)
 }
 
 /// Renders `scene` at `width × height` offscreen and returns the image.

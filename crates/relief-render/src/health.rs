@@ -4,7 +4,7 @@
 
 use std::sync::{Arc, Mutex};
 
-use crate::context::RenderError;
+use crate::gpu::RenderError;
 
 /// What has gone wrong with one device since it was last asked.
 #[derive(Debug, Default)]

@@ -3,7 +3,9 @@
 //! One entry point, [`Renderer::render`], draws into any texture view: the headless PNG path
 //! ([`headless`]), the tests and the interactive viewer all go through it.
 
+mod attachments;
 mod context;
+pub mod gpu;
 pub mod headless;
 pub mod health;
 mod pipeline;
@@ -14,7 +16,8 @@ pub mod uniforms;
 
 mod renderer;
 
-pub use context::{Backend, GpuContext, RenderError};
+pub use context::GpuContext;
+pub use gpu::{Backend, RenderError};
 pub use headless::{HeadlessTarget, render_to_image};
 pub use health::DeviceHealth;
 pub use renderer::{CacheCounts, Renderer};

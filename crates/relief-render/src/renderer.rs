@@ -6,9 +6,10 @@ use std::sync::Arc;
 use relief_core::texture::TextureRole;
 use relief_core::{OutputEncoding, Scene};
 
-use crate::context::RenderError;
+use crate::gpu::RenderError;
 use crate::health::{DeviceHealth, scoped};
-use crate::pipeline::{DEPTH_FORMAT, PipelineKey, Pipelines, ShaderSpec};
+use crate::attachments::AttachmentCache;
+use crate::pipeline::{PipelineKey, Pipelines, ShaderSpec};
 use crate::resources::{GpuTexture, Resources};
 use crate::timing::FrameTimer;
 use crate::uniforms::{DrawUniform, FrameUniform, OutputTransfer};
@@ -62,16 +63,6 @@ fn material_maps(m: &relief_core::Material) -> [MaterialMap<'_>; 3] {
 /// Addresses of the (albedo, normal, height) views, and the anisotropy of the sampler.
 type DrawGroupKey = ([usize; 3], u16);
 
-/// Depth and multisample buffers matching the last target.
-#[derive(Debug)]
-struct Attachments {
-    size: (u32, u32),
-    format: wgpu::TextureFormat,
-    samples: u32,
-    depth: wgpu::TextureView,
-    msaa: Option<wgpu::TextureView>,
-}
-
 /// How many GPU copies and bind groups a [`Renderer`] holds (see [`Renderer::cached`]).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub struct CacheCounts {
@@ -101,7 +92,7 @@ pub struct Renderer {
     /// buffer grows.
     /// The values hold the views too, so an address is never reused while its group lives.
     draw_groups: HashMap<DrawGroupKey, (wgpu::BindGroup, [Arc<GpuTexture>; 3])>,
-    attachments: Option<Attachments>,
+    attachments: AttachmentCache,
     timer: Option<FrameTimer>,
     health: Arc<DeviceHealth>,
 }
@@ -158,7 +149,7 @@ impl Renderer {
             draw_stride,
             draw_capacity: 1,
             draw_groups: HashMap::new(),
-            attachments: None,
+            attachments: AttachmentCache::default(),
             timer: None,
             health,
         };
@@ -220,7 +211,8 @@ impl Renderer {
         );
         self.queue
             .write_buffer(&self.frame_buffer, 0, bytemuck::bytes_of(&frame));
-        self.ensure_attachments(width, height, format, scene.settings.msaa);
+        self.attachments
+            .ensure(&self.device, (width, height), format, scene.settings.msaa);
 
         self.ensure_draw_capacity(scene.objects.len() as u64);
         let mut draws = Vec::with_capacity(scene.objects.len());
@@ -251,7 +243,7 @@ impl Renderer {
             self.queue.write_buffer(&self.draw_buffer, 0, &staging);
         }
 
-        let attachments = self.attachments.as_ref().expect("ensured above");
+        let attachments = self.attachments.current();
         let c = scene.settings.clear_color.as_dvec4();
         // The clear colour is given in shading space; apply the same transfer the shader does.
         let clear = match transfer {
@@ -435,47 +427,6 @@ impl Renderer {
         self.draw_capacity = capacity;
         // Old groups point at the old buffer.
         self.draw_groups.clear();
-    }
-
-    fn ensure_attachments(
-        &mut self,
-        width: u32,
-        height: u32,
-        format: wgpu::TextureFormat,
-        samples: u32,
-    ) {
-        if let Some(a) = &self.attachments
-            && a.size == (width, height)
-            && a.format == format
-            && a.samples == samples
-        {
-            return;
-        }
-        let make = |label, format, samples| {
-            self.device
-                .create_texture(&wgpu::TextureDescriptor {
-                    label: Some(label),
-                    size: wgpu::Extent3d {
-                        width,
-                        height,
-                        depth_or_array_layers: 1,
-                    },
-                    mip_level_count: 1,
-                    sample_count: samples,
-                    dimension: wgpu::TextureDimension::D2,
-                    format,
-                    usage: wgpu::TextureUsages::RENDER_ATTACHMENT,
-                    view_formats: &[],
-                })
-                .create_view(&Default::default())
-        };
-        self.attachments = Some(Attachments {
-            size: (width, height),
-            format,
-            samples,
-            depth: make("depth", DEPTH_FORMAT, samples),
-            msaa: (samples > 1).then(|| make("msaa colour", format, samples)),
-        });
     }
 
     /// What the caches hold after the last frame: GPU copies of meshes and textures whose CPU

@@ -50,8 +50,8 @@ impl FrameTimer {
     }
 
     /// Waits for the last resolved frame and returns its pass time in milliseconds.
-    pub fn read_ms(&self, device: &wgpu::Device) -> Result<f64, crate::RenderError> {
-        let bytes = crate::headless::map_and_read(device, &self.readback)?;
+    pub fn read_ms(&self, device: &wgpu::Device) -> Result<f64, crate::gpu::RenderError> {
+        let bytes = crate::gpu::map_and_read(device, &self.readback)?;
         let t: &[u64] = bytemuck::cast_slice(&bytes);
         Ok(t[1].saturating_sub(t[0]) as f64 * self.period_ns as f64 / 1e6)
     }

@@ -272,10 +272,10 @@ impl App {
             self.state.message = "screenshot: the view is empty".into();
             return Ok(());
         }
-        let a = run.gpu.screenshot(0, &self.state.render_scene(0), size)?;
+        let a = run.gpu.screenshot(&self.state.render_scene(0), size)?;
         let image = match self.state.wipe {
             Some(split) => {
-                let b = run.gpu.screenshot(1, &self.state.render_scene(1), size)?;
+                let b = run.gpu.screenshot(&self.state.render_scene(1), size)?;
                 capture::compose_wipe(&a, &b, capture::split_column(split, size.0))
             }
             None => a,

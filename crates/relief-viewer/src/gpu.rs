@@ -1,9 +1,9 @@
-//! The window's GPU side: surface, the two scene renderers, the offscreen 3D views and egui.
+//! The window's GPU side: surface, the scene renderer, the offscreen 3D views and egui.
 
 use std::sync::Arc;
 
-use relief_core::{OutputEncoding, Scene};
-use relief_render::{Backend, GpuContext, RenderError, Renderer, render_to_image, wgpu};
+use relief_core::Scene;
+use relief_render::{Backend, GpuContext, RenderError, Renderer, gpu, render_to_image, wgpu};
 use winit::event_loop::ActiveEventLoop;
 use winit::window::Window;
 
@@ -36,22 +36,14 @@ pub struct WindowGpu {
     window: Arc<Window>,
     surface: wgpu::Surface<'static>,
     config: wgpu::SurfaceConfiguration,
-    /// One per wipe side, so each keeps its own attachments and caches.
-    pub renderers: [Renderer; 2],
+    /// Draws both wipe sides, so they share one cache of meshes, textures and pipelines.
+    pub renderer: Renderer,
     pub egui: egui_wgpu::Renderer,
     targets: [ViewTarget; 2],
     /// GPU timestamps are available for the 3D passes.
     pub timing: bool,
     /// The last image was suboptimal: reconfigure once it has been presented.
     stale: bool,
-}
-
-fn backends(b: Option<Backend>, from_env: wgpu::Backends) -> wgpu::Backends {
-    match b {
-        Some(Backend::Vulkan) => wgpu::Backends::VULKAN,
-        Some(Backend::Gl) => wgpu::Backends::GL,
-        None => from_env,
-    }
 }
 
 impl WindowGpu {
@@ -65,7 +57,7 @@ impl WindowGpu {
         let mut desc = wgpu::InstanceDescriptor::new_with_display_handle_from_env(Box::new(
             event_loop.owned_display_handle(),
         ));
-        desc.backends = backends(backend, desc.backends);
+        desc.backends = gpu::instance_backends(backend, desc.backends);
         let chosen = desc.backends;
         let instance = wgpu::Instance::new(desc);
         let surface = instance
@@ -77,13 +69,7 @@ impl WindowGpu {
             .get_default_config(&ctx.adapter, size.width.max(1), size.height.max(1))
             .ok_or_else(|| ViewerError::Surface("the adapter cannot present to it".into()))?;
         let caps = surface.get_capabilities(&ctx.adapter);
-        // egui blends in gamma space, so it prefers a non-sRGB surface.
-        config.format = caps
-            .formats
-            .iter()
-            .copied()
-            .find(|f| !f.is_srgb())
-            .unwrap_or(config.format);
+        config.format = gpu::surface_format(&caps.formats, config.format);
         config.present_mode = pick_present_mode(&caps.present_modes, vsync);
         config.alpha_mode = caps
             .alpha_modes
@@ -92,8 +78,8 @@ impl WindowGpu {
             .unwrap_or(wgpu::CompositeAlphaMode::Auto);
         surface.configure(&ctx.device, &config);
 
-        let mut renderers = [Renderer::for_context(&ctx), Renderer::for_context(&ctx)];
-        let timing = renderers.iter_mut().all(|r| r.enable_timing());
+        let mut renderer = Renderer::for_context(&ctx);
+        let timing = renderer.enable_timing();
         let mut egui = egui_wgpu::Renderer::new(
             &ctx.device,
             config.format,
@@ -123,7 +109,7 @@ impl WindowGpu {
             window,
             surface,
             config,
-            renderers,
+            renderer,
             egui,
             targets,
             timing,
@@ -158,10 +144,7 @@ impl WindowGpu {
     ) -> Result<Option<f64>, RenderError> {
         let limit = self.ctx.device.limits().max_texture_dimension_2d;
         let size = (size.0.clamp(1, limit), size.1.clamp(1, limit));
-        let format = match scene.settings.output {
-            OutputEncoding::Srgb => wgpu::TextureFormat::Rgba8UnormSrgb,
-            OutputEncoding::Linear => wgpu::TextureFormat::Rgba8Unorm,
-        };
+        let format = gpu::target_format(scene.settings.output);
         let device = &self.ctx.device;
         let t = &mut self.targets[side];
         if (t.render.width(), t.render.height()) != size || t.render.format() != format {
@@ -177,7 +160,7 @@ impl WindowGpu {
             );
             t.shown = shown;
         }
-        let renderer = &mut self.renderers[side];
+        let renderer = &mut self.renderer;
         renderer.render(scene, &t.render_view)?;
         let mut encoder = device.create_command_encoder(&Default::default());
         encoder.copy_texture_to_texture(
@@ -193,11 +176,10 @@ impl WindowGpu {
     /// headless target of the scene's own output format.
     pub fn screenshot(
         &mut self,
-        side: usize,
         scene: &Scene,
         size: (u32, u32),
     ) -> Result<image::RgbaImage, RenderError> {
-        render_to_image(&mut self.renderers[side], scene, size.0, size.1)
+        render_to_image(&mut self.renderer, scene, size.0, size.1)
     }
 
     /// Uploads egui's texture changes, draws its shapes over a cleared surface image and

@@ -7,6 +7,7 @@
 
 mod app;
 mod capture;
+pub mod choices;
 mod dropped;
 mod gpu;
 mod lights;

@@ -2,10 +2,10 @@
 
 use egui::{ComboBox, Slider, Ui};
 use glam::Vec3;
-use relief_core::material::{EdgeMode, NormalConvention, ParallaxMethod};
-use relief_core::{DebugView, LightKind, LightingModel, MAX_LIGHTS, OutputEncoding, TbnStrategy};
+use relief_core::{LightKind, LightingModel, MAX_LIGHTS};
 
-use crate::state::{Action, DEBUG_VIEWS, Target, TextureRole, ViewState, WipePreset};
+use crate::choices;
+use crate::state::{Action, Target, TextureRole, ViewState, WipePreset};
 
 /// Figures the panel shows but does not edit.
 #[derive(Debug, Clone, Default)]
@@ -106,48 +106,18 @@ fn lighting_section(ui: &mut Ui, state: &mut ViewState) {
                 })
                 .show_ui(ui, |ui| {
                     ui.selectable_value(&mut s.lighting_override, None, "per material");
-                    for m in [LightingModel::Phong, LightingModel::BlinnPhong] {
+                    for m in LightingModel::ALL {
                         ui.selectable_value(&mut s.lighting_override, Some(m), m.name());
                     }
                 });
-            let mut gamma = s.output == OutputEncoding::Srgb;
-            if ui
-                .checkbox(&mut gamma, "gamma-correct output (G)")
-                .changed()
-            {
-                s.output = if gamma {
-                    OutputEncoding::Srgb
-                } else {
-                    OutputEncoding::Linear
-                };
-            }
+            choices::radio(ui, "output (G)", &mut s.output);
             ui.horizontal(|ui| {
                 ui.label("MSAA");
                 ui.radio_value(&mut s.msaa, 1, "1");
                 ui.radio_value(&mut s.msaa, 4, "4");
             });
-            ComboBox::from_label("debug view (V)")
-                .selected_text(debug_name(s.debug))
-                .show_ui(ui, |ui| {
-                    for d in DEBUG_VIEWS {
-                        ui.selectable_value(&mut s.debug, d, debug_name(d));
-                    }
-                });
+            choices::combo(ui, "debug view (V)", &mut s.debug);
         });
-}
-
-fn debug_name(d: DebugView) -> &'static str {
-    match d {
-        DebugView::None => "off (lit)",
-        DebugView::Normals => "normals",
-        DebugView::Tangents => "tangents",
-        DebugView::Bitangents => "bitangents",
-        DebugView::Handedness => "handedness",
-        DebugView::Uv => "UV",
-        DebugView::Tbn => "TBN error",
-        DebugView::ParallaxOffset => "parallax offset",
-        DebugView::ParallaxLayers => "parallax layers",
-    }
 }
 
 fn target_selector(ui: &mut Ui, state: &mut ViewState) {
@@ -253,43 +223,22 @@ fn normal_section(ui: &mut Ui, state: &mut ViewState) {
                 edit(
                     ui,
                     state,
-                    |m| {
-                        m.normal_map
-                            .as_ref()
-                            .is_some_and(|n| n.convention == NormalConvention::DirectX)
-                    },
+                    |m| m.normal_map.as_ref().map_or_else(Default::default, |n| n.convention),
                     |m, v| {
                         if let Some(n) = &mut m.normal_map {
-                            n.convention = if v {
-                                NormalConvention::DirectX
-                            } else {
-                                NormalConvention::OpenGl
-                            };
+                            n.convention = v;
                         }
                     },
-                    |ui, v| ui.checkbox(v, "flip green (DirectX convention)"),
+                    |ui, v| choices::radio(ui, "green", v),
                 );
             } else {
                 ui.weak("no normal map here: drop one with role \"normal\"");
             }
             let s = &mut state.edited().scene.settings;
-            ui.horizontal(|ui| {
-                ui.label("TBN");
-                ui.radio_value(&mut s.tbn, TbnStrategy::World, "world (per fragment)");
-                ui.radio_value(&mut s.tbn, TbnStrategy::Tangent, "tangent (per vertex)");
-            });
+            choices::radio(ui, "TBN", &mut s.tbn);
             ui.checkbox(&mut s.gram_schmidt, "Gram-Schmidt re-orthogonalisation");
         });
 }
-
-const PARALLAX_METHODS: [(ParallaxMethod, &str); 6] = [
-    (ParallaxMethod::None, "none"),
-    (ParallaxMethod::Offset, "offset"),
-    (ParallaxMethod::OffsetLimited, "offset limited"),
-    (ParallaxMethod::Steep, "steep"),
-    (ParallaxMethod::Occlusion, "occlusion (POM)"),
-    (ParallaxMethod::Relief, "relief"),
-];
 
 fn parallax_section(ui: &mut Ui, state: &mut ViewState) {
     egui::CollapsingHeader::new("Parallax")
@@ -300,25 +249,7 @@ fn parallax_section(ui: &mut Ui, state: &mut ViewState) {
                 state,
                 |m| m.parallax.method,
                 |m, v| m.parallax.method = v,
-                |ui, v| {
-                    let name = PARALLAX_METHODS
-                        .iter()
-                        .find(|(m, _)| m == v)
-                        .map_or("?", |(_, n)| n);
-                    let mut changed = false;
-                    let mut r = ComboBox::from_label("method")
-                        .selected_text(name)
-                        .show_ui(ui, |ui| {
-                            for (m, n) in PARALLAX_METHODS {
-                                changed |= ui.selectable_value(v, m, n).changed();
-                            }
-                        })
-                        .response;
-                    if changed {
-                        r.mark_changed();
-                    }
-                    r
-                },
+                |ui, v| choices::combo(ui, "method", v),
             );
             if state
                 .shown_material()
@@ -369,9 +300,12 @@ fn parallax_section(ui: &mut Ui, state: &mut ViewState) {
             edit(
                 ui,
                 state,
-                |m| m.parallax.edge == EdgeMode::Clamp,
-                |m, v| m.parallax.edge = if v { EdgeMode::Clamp } else { EdgeMode::Repeat },
-                |ui, v| ui.checkbox(v, "clamp edges (discard outside [0,1]²)"),
+                |m| m.parallax.edge,
+                |m, v| m.parallax.edge = v,
+                |ui, v| {
+                    choices::radio(ui, "edges", v)
+                        .on_hover_text("clamp discards fragments whose UV leaves [0,1]²")
+                },
             );
             edit(
                 ui,

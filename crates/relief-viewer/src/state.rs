@@ -90,18 +90,6 @@ pub struct ViewState {
     marker_mesh: Arc<Mesh>,
 }
 
-pub const DEBUG_VIEWS: [DebugView; 9] = [
-    DebugView::None,
-    DebugView::Normals,
-    DebugView::Tangents,
-    DebugView::Bitangents,
-    DebugView::Handedness,
-    DebugView::Uv,
-    DebugView::Tbn,
-    DebugView::ParallaxOffset,
-    DebugView::ParallaxLayers,
-];
-
 impl ViewState {
     pub fn new(scene: Scene) -> Self {
         let (centre, radius) = match scene.bounds() {
@@ -348,8 +336,9 @@ impl ViewState {
             }
             Action::CycleDebug => {
                 let debug = &mut self.edited().scene.settings.debug;
-                let i = DEBUG_VIEWS.iter().position(|d| d == debug).unwrap_or(0);
-                *debug = DEBUG_VIEWS[(i + 1) % DEBUG_VIEWS.len()];
+                let all = DebugView::ALL;
+                let i = all.iter().position(|d| d == debug).unwrap_or(0);
+                *debug = all[(i + 1) % all.len()];
             }
             Action::ToggleNormalMapping => {
                 let side = self.edited();

@@ -261,7 +261,7 @@ fn pointer_actions(
 
 /// A few words on what a side shows, for the wipe's labels.
 fn describe(side: &crate::state::Side) -> String {
-    let mut parts = vec![ViewState::effective_lighting(side).name().to_owned()];
+    let mut parts = vec![ViewState::effective_lighting(side).label().to_owned()];
     if !side.normal_mapping {
         parts.push("no normal maps".into());
     }

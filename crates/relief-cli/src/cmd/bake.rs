@@ -5,9 +5,10 @@ use std::time::Duration;
 
 use anyhow::Context;
 use clap::builder::{PossibleValuesParser, TypedValueParser};
+use super::choice::choice;
 use indicatif::{ProgressBar, ProgressStyle};
 use relief_core::bake::io::{BakeFileOptions, BakeStage, bake_file};
-use relief_core::bake::{BakeOptions, BitDepth, Kernel, Wrap, parse_convention};
+use relief_core::bake::{BakeOptions, BitDepth, Kernel, Wrap};
 use relief_core::material::NormalConvention;
 
 /// Images at least this large (in texels) get a progress bar.
@@ -24,19 +25,13 @@ pub struct Args {
     #[arg(long, default_value_t = 1.0, value_parser = parse_strength)]
     pub strength: f32,
     /// Derivative estimate.
-    #[arg(long, default_value = "central",
-        value_parser = PossibleValuesParser::new(["central", "sobel", "scharr"])
-            .map(|s| s.parse::<Kernel>().expect("listed values parse")))]
+    #[arg(long, default_value = "central", value_parser = choice::<Kernel>())]
     pub kernel: Kernel,
     /// What lies beyond the edges: repeat for tiling maps, clamp otherwise.
-    #[arg(long, default_value = "repeat",
-        value_parser = PossibleValuesParser::new(["repeat", "clamp"])
-            .map(|s| s.parse::<Wrap>().expect("listed values parse")))]
+    #[arg(long, default_value = "repeat", value_parser = choice::<Wrap>())]
     pub wrap: Wrap,
-    /// Green channel convention of the normal map: gl (green up) or dx (green down).
-    #[arg(long, default_value = "gl",
-        value_parser = PossibleValuesParser::new(["gl", "dx"])
-            .map(|s| parse_convention(&s).expect("listed values parse")))]
+    /// Green channel convention of the normal map: opengl (green up) or directx (green down).
+    #[arg(long, default_value = "opengl", value_parser = choice::<NormalConvention>())]
     pub convention: NormalConvention,
     /// Bits per channel of the written PNG.
     #[arg(long, default_value = "8",

@@ -1,13 +1,13 @@
 //! `relief bench`: offscreen frame times of a preset, or of every preset on every backend.
 
 use std::path::PathBuf;
-use std::time::Instant;
 
 use anyhow::{Result, bail};
 use relief_core::Scene;
-use relief_render::{Backend, GpuContext, HeadlessTarget, Renderer, render_to_image};
+use relief_render::{Backend, Renderer, render_to_image};
 use serde::Serialize;
 
+use super::measure::{Clock, Row, measure};
 use super::{SceneArgs, Size, check_size, open_renderer};
 use crate::output::write_atomically;
 
@@ -38,35 +38,6 @@ pub struct Args {
     /// render of the same view (scenes with parallax materials only).
     #[arg(long)]
     pub quality: bool,
-}
-
-#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
-pub enum Clock {
-    Wall,
-    Gpu,
-}
-
-/// One measured configuration.
-#[derive(Debug, Clone, Serialize)]
-pub struct Row {
-    pub preset: String,
-    pub backend: String,
-    pub adapter: String,
-    pub width: u32,
-    pub height: u32,
-    pub frames: usize,
-    pub min_ms: f64,
-    pub median_ms: f64,
-    pub max_ms: f64,
-    pub ms_per_megapixel: f64,
-    /// What min/median/max measure: "wall-clock" or "gpu-timestamps".
-    pub timing: String,
-    /// Median of the pass's GPU timestamps, where the adapter has them. A software rasteriser
-    /// may do work outside the timed span: llvmpipe GL with MSAA reads several times lower
-    /// than the wall clock.
-    pub gpu_median_ms: Option<f64>,
-    /// Mean FLIP against the 256-layer relief reference (`--quality`).
-    pub flip_vs_relief256: Option<f32>,
 }
 
 /// The view of `scene` with every parallax material relief-mapped through 256 layers and 8
@@ -106,80 +77,6 @@ pub fn quality(renderer: &mut Renderer, scene: &Scene, size: Size) -> Result<Opt
     let (test, reference) = (render(renderer, scene)?, render(renderer, &reference)?);
     let map = nv_flip::flip(reference, test, nv_flip::DEFAULT_PIXELS_PER_DEGREE);
     Ok(Some(nv_flip::FlipPool::from_image(&map).mean()))
-}
-
-/// min, median and max of `samples`.
-pub fn summarize(samples: &mut [f64]) -> (f64, f64, f64) {
-    samples.sort_by(f64::total_cmp);
-    let n = samples.len();
-    let median = if n % 2 == 1 {
-        samples[n / 2]
-    } else {
-        (samples[n / 2 - 1] + samples[n / 2]) / 2.0
-    };
-    (samples[0], median, samples[n - 1])
-}
-
-/// Renders `warmup + frames` frames of `scene`, each waited for, and times the last `frames`.
-#[allow(clippy::too_many_arguments)]
-pub fn measure(
-    ctx: &GpuContext,
-    renderer: &mut Renderer,
-    name: &str,
-    scene: &Scene,
-    size: Size,
-    frames: usize,
-    warmup: usize,
-    clock: Clock,
-) -> Result<Row> {
-    let gpu_timing = renderer.enable_timing();
-    if clock == Clock::Gpu && !gpu_timing {
-        bail!(
-            "--clock gpu: {} has no timestamp queries; use --clock wall",
-            ctx.describe()
-        );
-    }
-    let target = HeadlessTarget::new(&ctx.device, size.width, size.height, scene.settings.output)?;
-    let mut wall = Vec::with_capacity(frames);
-    let mut gpu = Vec::with_capacity(frames);
-    for i in 0..warmup + frames {
-        let start = Instant::now();
-        renderer.render(scene, &target.view)?;
-        // Each sample is one whole frame: submitted, executed and waited for.
-        wait_idle(&ctx.device)?;
-        let wall_ms = start.elapsed().as_secs_f64() * 1e3;
-        let gpu_ms = renderer.last_gpu_ms().transpose()?;
-        if i >= warmup {
-            wall.push(wall_ms);
-            gpu.extend(gpu_ms);
-        }
-    }
-    let gpu_median_ms = (!gpu.is_empty()).then(|| summarize(&mut gpu).1);
-    let samples = match clock {
-        Clock::Wall => &mut wall,
-        Clock::Gpu => &mut gpu,
-    };
-    let (min_ms, median_ms, max_ms) = summarize(samples);
-    let mpx = size.width as f64 * size.height as f64 / 1e6;
-    Ok(Row {
-        preset: name.to_owned(),
-        backend: format!("{:?}", ctx.backend()),
-        adapter: ctx.adapter.get_info().name,
-        width: size.width,
-        height: size.height,
-        frames,
-        min_ms,
-        median_ms,
-        max_ms,
-        ms_per_megapixel: median_ms / mpx,
-        timing: match clock {
-            Clock::Wall => "wall-clock",
-            Clock::Gpu => "gpu-timestamps",
-        }
-        .to_owned(),
-        gpu_median_ms,
-        flip_vs_relief256: None,
-    })
 }
 
 fn gpu_column(r: &Row) -> String {
@@ -300,14 +197,4 @@ fn suite(args: &Args, backend: Option<Backend>) -> Result<()> {
     write_atomically(&args.json, serde_json::to_string_pretty(&rows)?.as_bytes())?;
     println!("wrote {}", args.json.display());
     Ok(())
-}
-
-fn wait_idle(device: &relief_render::wgpu::Device) -> Result<()> {
-    loop {
-        match device.poll(relief_render::wgpu::PollType::wait_indefinitely()) {
-            Ok(_) => return Ok(()),
-            Err(relief_render::wgpu::PollError::Timeout) => continue,
-            Err(e) => bail!("GPU wait failed: {e}"),
-        }
-    }
 }

@@ -8,7 +8,7 @@ use relief_core::presets::{self, WallView};
 use relief_core::{LightingModel, Scene};
 use relief_render::{Backend, GpuContext, Renderer, render_to_image};
 
-use super::bench::{Clock, measure};
+use super::measure::{Clock, measure};
 use super::{Size, check_size, open_renderer};
 use crate::output::{labelled_row, write_png};
 
@@ -33,15 +33,30 @@ pub struct Args {
     pub output: PathBuf,
 }
 
-fn method_name(m: ParallaxMethod) -> &'static str {
+/// A `--parallax-all` panel's label: the method's name, except that no method is just the
+/// normal map.
+fn method_label(m: ParallaxMethod) -> &'static str {
     match m {
         ParallaxMethod::None => "normal map",
-        ParallaxMethod::Offset => "offset",
-        ParallaxMethod::OffsetLimited => "offset-limited",
-        ParallaxMethod::Steep => "steep",
-        ParallaxMethod::Occlusion => "occlusion",
-        ParallaxMethod::Relief => "relief",
+        m => m.name(),
     }
+}
+
+/// The methods `--parallax-all` shows, one panel each, in order.
+pub fn parallax_all_methods() -> impl Iterator<Item = ParallaxMethod> {
+    ParallaxMethod::ALL.into_iter()
+}
+
+/// The panels of the `--parallax-all` figure.
+pub fn parallax_all_panels() -> Vec<(String, Scene)> {
+    parallax_all_methods()
+        .map(|m| {
+            (
+                method_label(m).to_owned(),
+                presets::parallax_wall(m, WallView::Grazing),
+            )
+        })
+        .collect()
 }
 
 /// The three panels of the course's displacement-mapping figure, same camera and light.
@@ -84,29 +99,14 @@ fn render_panels(
 
 pub fn run(args: Args, backend: Option<Backend>) -> Result<()> {
     let panels: Vec<(String, Scene)> = if args.lighting {
-        [LightingModel::Phong, LightingModel::BlinnPhong]
+        LightingModel::ALL
             .into_iter()
-            .map(|m| (m.name().to_owned(), presets::phong_cutoff(m)))
+            .map(|m| (m.label().to_owned(), presets::phong_cutoff(m)))
             .collect()
     } else if args.parallax {
         course_figure()
     } else if args.parallax_all {
-        [
-            ParallaxMethod::None,
-            ParallaxMethod::Offset,
-            ParallaxMethod::OffsetLimited,
-            ParallaxMethod::Steep,
-            ParallaxMethod::Occlusion,
-            ParallaxMethod::Relief,
-        ]
-        .into_iter()
-        .map(|m| {
-            (
-                method_name(m).to_owned(),
-                presets::parallax_wall(m, WallView::Grazing),
-            )
-        })
-        .collect()
+        parallax_all_panels()
     } else {
         bail!("choose a comparison: --lighting, --parallax or --parallax-all");
     };

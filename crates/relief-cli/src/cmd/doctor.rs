@@ -3,17 +3,16 @@
 use std::path::PathBuf;
 
 use anyhow::Context;
-use clap::builder::{PossibleValuesParser, TypedValueParser};
 use relief_core::doctor::{MapKind, diagnose_file};
+
+use super::choice::choice;
 
 #[derive(Debug, clap::Args)]
 pub struct Args {
     /// The map to examine.
     pub map: PathBuf,
     /// Examine it as a normal or a height map (default: height if grey, normal otherwise).
-    #[arg(long,
-        value_parser = PossibleValuesParser::new(["normal", "height"])
-            .map(|s| if s == "height" { MapKind::Height } else { MapKind::Normal }))]
+    #[arg(long, value_parser = choice::<MapKind>())]
     pub role: Option<MapKind>,
 }
 

@@ -2,114 +2,21 @@
 
 pub mod bake;
 pub mod bench;
+pub mod choice;
 pub mod compare;
 pub mod doctor;
 pub mod info;
+pub mod measure;
 pub mod procedural;
 pub mod render;
 pub mod tangents;
 pub mod view;
 
 use anyhow::{Context, Result, bail};
-use clap::ValueEnum;
+use choice::choice;
 use relief_core::material::ParallaxMethod;
-use relief_core::{DebugView, LightingModel, TbnStrategy};
+use relief_core::{DebugView, LightingModel, OutputEncoding, TbnStrategy, Toggle};
 use relief_render::{Backend, GpuContext, Renderer};
-
-#[derive(Debug, Clone, Copy, ValueEnum)]
-pub enum BackendArg {
-    Vulkan,
-    Gl,
-}
-
-impl From<BackendArg> for Backend {
-    fn from(b: BackendArg) -> Self {
-        match b {
-            BackendArg::Vulkan => Backend::Vulkan,
-            BackendArg::Gl => Backend::Gl,
-        }
-    }
-}
-
-#[derive(Debug, Clone, Copy, ValueEnum)]
-pub enum LightingArg {
-    Phong,
-    BlinnPhong,
-}
-
-impl From<LightingArg> for LightingModel {
-    fn from(l: LightingArg) -> Self {
-        match l {
-            LightingArg::Phong => LightingModel::Phong,
-            LightingArg::BlinnPhong => LightingModel::BlinnPhong,
-        }
-    }
-}
-
-#[derive(Debug, Clone, Copy, ValueEnum)]
-pub enum ParallaxArg {
-    None,
-    Offset,
-    OffsetLimited,
-    Steep,
-    Occlusion,
-    Relief,
-}
-
-impl From<ParallaxArg> for ParallaxMethod {
-    fn from(p: ParallaxArg) -> Self {
-        match p {
-            ParallaxArg::None => ParallaxMethod::None,
-            ParallaxArg::Offset => ParallaxMethod::Offset,
-            ParallaxArg::OffsetLimited => ParallaxMethod::OffsetLimited,
-            ParallaxArg::Steep => ParallaxMethod::Steep,
-            ParallaxArg::Occlusion => ParallaxMethod::Occlusion,
-            ParallaxArg::Relief => ParallaxMethod::Relief,
-        }
-    }
-}
-
-#[derive(Debug, Clone, Copy, ValueEnum)]
-pub enum TbnArg {
-    World,
-    Tangent,
-}
-
-impl From<TbnArg> for TbnStrategy {
-    fn from(t: TbnArg) -> Self {
-        match t {
-            TbnArg::World => TbnStrategy::World,
-            TbnArg::Tangent => TbnStrategy::Tangent,
-        }
-    }
-}
-
-#[derive(Debug, Clone, Copy, ValueEnum)]
-pub enum DebugArg {
-    Normals,
-    Tangents,
-    Bitangents,
-    Handedness,
-    Uv,
-    Tbn,
-    ParallaxOffset,
-    ParallaxLayers,
-}
-
-impl From<DebugArg> for DebugView {
-    fn from(d: DebugArg) -> Self {
-        match d {
-            DebugArg::Normals => DebugView::Normals,
-            DebugArg::Tangents => DebugView::Tangents,
-            DebugArg::Bitangents => DebugView::Bitangents,
-            DebugArg::Handedness => DebugView::Handedness,
-            DebugArg::Uv => DebugView::Uv,
-            DebugArg::Tbn => DebugView::Tbn,
-            DebugArg::ParallaxOffset => DebugView::ParallaxOffset,
-            DebugArg::ParallaxLayers => DebugView::ParallaxLayers,
-        }
-    }
-}
 
 /// `WIDTHxHEIGHT`, each 1..=16384.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -195,14 +102,6 @@ mod tests {
     }
 }
 
-#[derive(Debug, Clone, Copy, ValueEnum)]
-pub enum EncodingArg {
-    /// Gamma-correct sRGB output.
-    Srgb,
-    /// Values written as computed (LearnOpenGL without gamma correction).
-    Linear,
-}
-
 /// Settings that every rendering subcommand accepts; each overrides the scene's own.
 #[derive(Debug, Clone, Default, clap::Args)]
 pub struct SceneArgs {
@@ -219,32 +118,32 @@ pub struct SceneArgs {
     #[arg(long, default_value = "default", conflicts_with_all = ["input", "scene_file"])]
     pub preset: String,
     /// Specular model for every material.
-    #[arg(long, value_enum)]
-    pub lighting: Option<LightingArg>,
+    #[arg(long, value_parser = choice::<LightingModel>())]
+    pub lighting: Option<LightingModel>,
     /// Multisample anti-aliasing samples: 1 or 4.
     #[arg(long, value_parser = parse_msaa)]
     pub msaa: Option<u32>,
     /// Where normal mapping happens: per fragment in world space, or per vertex in tangent space.
-    #[arg(long, value_enum)]
-    pub tbn: Option<TbnArg>,
+    #[arg(long, value_parser = choice::<TbnStrategy>())]
+    pub tbn: Option<TbnStrategy>,
     /// Turn off Gram-Schmidt re-orthogonalisation of the tangent frame.
     #[arg(long)]
     pub no_gram_schmidt: bool,
     /// Show one shading input in false colour instead of the lit image.
-    #[arg(long, value_enum)]
-    pub debug: Option<DebugArg>,
+    #[arg(long, value_parser = choice::<DebugView>())]
+    pub debug: Option<DebugView>,
     /// Output encoding: sRGB (gamma-correct) or linear (no gamma).
-    #[arg(long, value_enum)]
-    pub encoding: Option<EncodingArg>,
+    #[arg(long, value_parser = choice::<OutputEncoding>())]
+    pub encoding: Option<OutputEncoding>,
     /// Anisotropic filtering, 1 (off) to 16, where the device supports it.
     #[arg(long, value_parser = clap::value_parser!(u16).range(1..=16))]
     pub anisotropy: Option<u16>,
     /// Parallax method for every material with a height map.
-    #[arg(long, value_enum)]
-    pub parallax: Option<ParallaxArg>,
+    #[arg(long, value_parser = choice::<ParallaxMethod>())]
+    pub parallax: Option<ParallaxMethod>,
     /// Parallax self-shadowing on or off for every material with a height map.
-    #[arg(long, value_name = "on|off", value_parser = parse_on_off)]
-    pub self_shadows: Option<bool>,
+    #[arg(long, value_name = "on|off", value_parser = choice::<Toggle>())]
+    pub self_shadows: Option<Toggle>,
 }
 
 impl SceneArgs {
@@ -283,19 +182,19 @@ impl SceneArgs {
     pub fn apply(&self, scene: &mut relief_core::Scene) {
         let s = &mut scene.settings;
         if let Some(l) = self.lighting {
-            s.lighting_override = Some(l.into());
+            s.lighting_override = Some(l);
         }
         if let Some(m) = self.msaa {
             s.msaa = m;
         }
         if let Some(t) = self.tbn {
-            s.tbn = t.into();
+            s.tbn = t;
         }
         if self.no_gram_schmidt {
             s.gram_schmidt = false;
         }
         if let Some(d) = self.debug {
-            s.debug = d.into();
+            s.debug = d;
         }
         if let Some(a) = self.anisotropy {
             s.anisotropy = a;
@@ -303,27 +202,15 @@ impl SceneArgs {
         for o in &mut scene.objects {
             let p = &mut o.material.parallax;
             if let Some(m) = self.parallax {
-                p.method = m.into();
+                p.method = m;
             }
             if let Some(on) = self.self_shadows {
-                p.shadows = on;
+                p.shadows = on.into();
             }
         }
-        let s = &mut scene.settings;
         if let Some(e) = self.encoding {
-            s.output = match e {
-                EncodingArg::Srgb => relief_core::OutputEncoding::Srgb,
-                EncodingArg::Linear => relief_core::OutputEncoding::Linear,
-            };
+            scene.settings.output = e;
         }
-    }
-}
-
-fn parse_on_off(s: &str) -> Result<bool, String> {
-    match s {
-        "on" => Ok(true),
-        "off" => Ok(false),
-        _ => Err(format!("invalid value '{s}': use on or off")),
     }
 }
 

@@ -3,14 +3,14 @@
 use std::path::PathBuf;
 
 use anyhow::Context;
-use clap::builder::{PossibleValuesParser, TypedValueParser};
 use relief_core::procedural::{ProceduralKind, generate};
+
+use super::choice::choice;
 
 #[derive(Debug, clap::Args)]
 pub struct Args {
     /// Which material.
-    #[arg(value_parser = PossibleValuesParser::new(ProceduralKind::ALL.map(|k| k.name()))
-        .map(|s| s.parse::<ProceduralKind>().expect("listed values parse")))]
+    #[arg(value_parser = choice::<ProceduralKind>())]
     pub kind: ProceduralKind,
     /// Width and height in texels.
     #[arg(long, default_value_t = 1024, value_parser = clap::value_parser!(u32).range(1..=16384))]

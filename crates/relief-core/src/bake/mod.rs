@@ -20,12 +20,11 @@ mod integrate;
 pub mod io;
 mod kernel;
 
-use std::fmt;
-use std::str::FromStr;
 
 use glam::Vec3;
 use rayon::prelude::*;
 
+pub use crate::choice::ParseNameError;
 use crate::material::{Channel, HeightKind, NormalConvention};
 use crate::shading::height_value;
 use crate::texture::{ColorSpace, Texels, Texture, TextureError};
@@ -281,15 +280,13 @@ impl Kernel {
             Self::Scharr => (3.0 / 32.0, 10.0 / 32.0),
         }
     }
-
-    pub fn name(self) -> &'static str {
-        match self {
-            Self::Central => "central",
-            Self::Sobel => "sobel",
-            Self::Scharr => "scharr",
-        }
-    }
 }
+
+crate::choice!(Kernel, "kernel", {
+    Central => "central",
+    Sobel => "sobel",
+    Scharr => "scharr",
+});
 
 /// What lies beyond the image's edges.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default)]
@@ -301,78 +298,14 @@ pub enum Wrap {
     Clamp,
 }
 
-impl Wrap {
-    pub fn name(self) -> &'static str {
-        match self {
-            Self::Repeat => "repeat",
-            Self::Clamp => "clamp",
-        }
-    }
-}
+crate::choice!(Wrap, "wrap mode", {
+    Repeat => "repeat",
+    Clamp => "clamp",
+});
 
-/// A name that is none of the accepted ones.
-#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
-#[error("unknown {what} {found:?}: expected one of {expected}")]
-pub struct ParseNameError {
-    pub what: &'static str,
-    pub found: String,
-    pub expected: &'static str,
-}
-
-impl FromStr for Kernel {
-    type Err = ParseNameError;
-    fn from_str(s: &str) -> Result<Self, Self::Err> {
-        match s.to_ascii_lowercase().as_str() {
-            "central" => Ok(Self::Central),
-            "sobel" => Ok(Self::Sobel),
-            "scharr" => Ok(Self::Scharr),
-            _ => Err(ParseNameError {
-                what: "kernel",
-                found: s.into(),
-                expected: "central, sobel, scharr",
-            }),
-        }
-    }
-}
-
-impl FromStr for Wrap {
-    type Err = ParseNameError;
-    fn from_str(s: &str) -> Result<Self, Self::Err> {
-        match s.to_ascii_lowercase().as_str() {
-            "repeat" => Ok(Self::Repeat),
-            "clamp" => Ok(Self::Clamp),
-            _ => Err(ParseNameError {
-                what: "wrap mode",
-                found: s.into(),
-                expected: "repeat, clamp",
-            }),
-        }
-    }
-}
-
-impl fmt::Display for Kernel {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        f.write_str(self.name())
-    }
-}
-
-impl fmt::Display for Wrap {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        f.write_str(self.name())
-    }
-}
-
-/// Parses `gl`/`opengl` and `dx`/`directx`.
+/// Parses `opengl`/`gl` and `directx`/`dx`.
 pub fn parse_convention(s: &str) -> Result<NormalConvention, ParseNameError> {
-    match s.to_ascii_lowercase().as_str() {
-        "gl" | "opengl" => Ok(NormalConvention::OpenGl),
-        "dx" | "directx" => Ok(NormalConvention::DirectX),
-        _ => Err(ParseNameError {
-            what: "normal convention",
-            found: s.into(),
-            expected: "gl, dx",
-        }),
-    }
+    s.parse()
 }
 
 /// Everything a height-to-normal bake depends on.

@@ -31,6 +31,7 @@ use std::sync::Arc;
 use glam::{Mat4, Vec2, Vec3, Vec4};
 use gltf::mesh::Mode;
 
+use super::gltf_ctx::{Ctx, image_name};
 use super::gltf_data::{read_floats, read_indices, read_uri, split_glb};
 use super::gltf_material::{GltfMaterial, convert_material, used_images};
 use super::gltf_nodes::{node_camera, node_light, scene_nodes};
@@ -40,7 +41,6 @@ use super::paths::AssetRoot;
 use super::{LoadError, LoadOptions, LoadedScene, Warnings, bake_mirror, read_file};
 use crate::mesh::Mesh;
 use crate::scene::Object;
-use crate::texture::{ColorSpace, Texture};
 
 /// Extensions relief reads; any other in `extensionsRequired` refuses the file.
 const SUPPORTED_REQUIRED: &[&str] = &[
@@ -49,35 +49,6 @@ const SUPPORTED_REQUIRED: &[&str] = &[
     "KHR_materials_emissive_strength",
     "KHR_mesh_quantization",
 ];
-
-/// Shared state of one glTF load.
-pub(crate) struct Ctx<'a> {
-    pub path: &'a Path,
-    pub file: String,
-    pub root: &'a AssetRoot,
-    pub opts: &'a LoadOptions,
-    pub doc: &'a gltf::Document,
-    pub buffers: Vec<Vec<u8>>,
-    pub warnings: Warnings,
-    pub images: HashMap<usize, Decoded>,
-    pub textures: HashMap<(usize, ColorSpace), Arc<Texture>>,
-    materials: HashMap<Option<usize>, GltfMaterial>,
-    meshes: HashMap<(usize, usize, bool), Arc<Mesh>>,
-}
-
-impl Ctx<'_> {
-    pub(crate) fn invalid(
-        &self,
-        element: impl Into<String>,
-        message: impl Into<String>,
-    ) -> LoadError {
-        LoadError::Invalid {
-            file: self.file.clone(),
-            element: element.into(),
-            message: message.into(),
-        }
-    }
-}
 
 pub(crate) fn load(
     path: &Path,
@@ -322,17 +293,6 @@ fn decode_images(ctx: &mut Ctx, nodes: &[(gltf::Node, Mat4)]) -> Result<(), Load
         ctx.images.insert(index, image);
     }
     Ok(())
-}
-
-/// How an image is named in messages: its name, else its file, else its index.
-pub(crate) fn image_name(image: &gltf::Image) -> String {
-    match (image.name(), image.source()) {
-        (Some(name), _) => format!("{} ({name})", image.index()),
-        (None, gltf::image::Source::Uri { uri, .. }) if !uri.starts_with("data:") => {
-            format!("{} ({uri})", image.index())
-        }
-        _ => image.index().to_string(),
-    }
 }
 
 fn mesh_element(mesh: &gltf::Mesh, primitive: usize) -> String {

@@ -32,16 +32,10 @@ use glam::{Mat3, Vec2, Vec3};
 use gltf::texture::{MagFilter, WrappingMode};
 
 use super::LoadError;
-use super::gltf::{Ctx, image_name};
+pub(crate) use super::gltf_ctx::GltfMaterial;
+use super::gltf_ctx::{Ctx, image_name};
 use crate::material::{LightingModel, Material, NormalMap};
 use crate::texture::{ColorSpace, Texture, VOrigin};
-
-/// A converted material with the UV set its textures read.
-#[derive(Debug, Clone)]
-pub(crate) struct GltfMaterial {
-    pub material: Material,
-    pub uv_set: u32,
-}
 
 /// Blinn-Phong exponent of a Beckmann lobe of perceptual roughness `r`.
 pub(crate) fn shininess_from_roughness(r: f32) -> f32 {

@@ -3,7 +3,7 @@
 use glam::{Mat4, Quat, Vec3};
 
 use super::LoadError;
-use super::gltf::Ctx;
+use super::gltf_ctx::Ctx;
 use crate::camera::{Camera, Projection};
 use crate::light::{Attenuation, Light};
 

@@ -18,6 +18,7 @@
 //! their meshes), so `B = w · cross(N, T)` holds in world space as it does in the file.
 
 mod gltf;
+mod gltf_ctx;
 mod gltf_data;
 mod gltf_material;
 mod gltf_nodes;
@@ -27,6 +28,7 @@ mod normals;
 mod obj;
 mod obj_check;
 mod paths;
+mod scene_ctx;
 mod scene_file;
 mod scene_material;
 mod scene_schema;

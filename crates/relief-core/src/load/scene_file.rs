@@ -8,49 +8,24 @@
 
 use std::collections::HashMap;
 use std::path::Path;
-use std::sync::Arc;
 
 use glam::{Mat4, Quat, UVec2, Vec3, Vec4};
 
 use super::images::FileImages;
 use super::paths::AssetRoot;
+use super::scene_ctx::{Ctx, finite, positive};
 use super::scene_material::material;
 use super::scene_schema::*;
 use super::{LoadError, LoadOptions, framing_camera, load_model_in, read_file, unmirror};
 use crate::camera::{Camera, Projection};
 use crate::light::{Attenuation, Light, LightKind};
-use crate::material::{LightingModel, Material};
+use crate::material::Material;
 use crate::mesh::Mesh;
 use crate::primitives;
-use crate::procedural::{ProceduralKind, ProceduralMaterial};
-use crate::scene::{DebugView, Object, OutputEncoding, Scene, TbnStrategy};
+use crate::scene::{Object, Scene};
 
 /// Largest segment count of a built-in primitive, which bounds its vertex count.
 const MAX_SEGMENTS: u32 = 2048;
-
-pub(crate) struct Ctx<'a> {
-    pub path: &'a Path,
-    pub file: String,
-    pub root: AssetRoot,
-    pub opts: &'a LoadOptions,
-    pub images: FileImages,
-    /// Generated materials by `(kind, size, seed)`.
-    pub procedural: HashMap<(ProceduralKind, u32, u64), Arc<ProceduralMaterial>>,
-}
-
-impl Ctx<'_> {
-    pub(crate) fn invalid(
-        &self,
-        element: impl Into<String>,
-        message: impl Into<String>,
-    ) -> LoadError {
-        LoadError::Invalid {
-            file: self.file.clone(),
-            element: element.into(),
-            message: message.into(),
-        }
-    }
-}
 
 /// Reads a scene file into a [`Scene`], loading the models and textures it names.
 pub fn load_scene_file(path: &Path, opts: &LoadOptions) -> Result<Scene, LoadError> {
@@ -128,27 +103,6 @@ fn build(ctx: &mut Ctx, spec: SceneFile) -> Result<Scene, LoadError> {
     Ok(scene)
 }
 
-pub(crate) fn finite<const N: usize>(
-    ctx: &Ctx,
-    element: &str,
-    key: &str,
-    v: [f32; N],
-) -> Result<[f32; N], LoadError> {
-    if v.iter().all(|x| x.is_finite()) {
-        Ok(v)
-    } else {
-        Err(ctx.invalid(element, format!("{key} must be finite")))
-    }
-}
-
-pub(crate) fn positive(ctx: &Ctx, element: &str, key: &str, v: f32) -> Result<f32, LoadError> {
-    if v.is_finite() && v > 0.0 {
-        Ok(v)
-    } else {
-        Err(ctx.invalid(element, format!("{key} must be a positive number, not {v}")))
-    }
-}
-
 fn camera(ctx: &Ctx, c: &CameraSpec) -> Result<Camera, LoadError> {
     let el = "camera";
     let position = Vec3::from(finite(ctx, el, "position", c.position)?);
@@ -205,12 +159,7 @@ fn render(ctx: &Ctx, r: &RenderSpec, scene: &mut Scene) -> Result<(), LoadError>
     if let Some(m) = r.msaa {
         s.msaa = m;
     }
-    if let Some(o) = r.output {
-        s.output = match o {
-            OutputSpec::Srgb => OutputEncoding::Srgb,
-            OutputSpec::Linear => OutputEncoding::Linear,
-        };
-    }
+    s.output = r.output.unwrap_or(s.output);
     if let Some(c) = &r.clear_color {
         s.clear_color = match c.as_slice() {
             [r, g, b] => Vec4::new(*r, *g, *b, 1.0),
@@ -219,35 +168,11 @@ fn render(ctx: &Ctx, r: &RenderSpec, scene: &mut Scene) -> Result<(), LoadError>
         };
         finite(ctx, "render", "clear_color", s.clear_color.to_array())?;
     }
-    s.lighting_override = r.lighting.map(lighting);
-    if let Some(t) = r.tbn {
-        s.tbn = match t {
-            TbnSpec::World => TbnStrategy::World,
-            TbnSpec::Tangent => TbnStrategy::Tangent,
-        };
-    }
+    s.lighting_override = r.lighting;
+    s.tbn = r.tbn.unwrap_or(s.tbn);
     s.gram_schmidt = r.gram_schmidt.unwrap_or(s.gram_schmidt);
-    if let Some(d) = r.debug {
-        s.debug = match d {
-            DebugSpec::None => DebugView::None,
-            DebugSpec::Normals => DebugView::Normals,
-            DebugSpec::Tangents => DebugView::Tangents,
-            DebugSpec::Bitangents => DebugView::Bitangents,
-            DebugSpec::Handedness => DebugView::Handedness,
-            DebugSpec::Uv => DebugView::Uv,
-            DebugSpec::Tbn => DebugView::Tbn,
-            DebugSpec::ParallaxOffset => DebugView::ParallaxOffset,
-            DebugSpec::ParallaxLayers => DebugView::ParallaxLayers,
-        };
-    }
+    s.debug = r.debug.unwrap_or(s.debug);
     Ok(())
-}
-
-pub(crate) fn lighting(l: LightingSpec) -> LightingModel {
-    match l {
-        LightingSpec::Phong => LightingModel::Phong,
-        LightingSpec::BlinnPhong => LightingModel::BlinnPhong,
-    }
 }
 
 fn light(ctx: &Ctx, index: usize, l: &LightSpec) -> Result<Light, LoadError> {

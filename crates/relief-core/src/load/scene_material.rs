@@ -6,12 +6,9 @@ use std::sync::Arc;
 use glam::{Mat3, Vec2};
 
 use super::LoadError;
-use super::scene_file::{Ctx, finite, lighting, positive};
+use super::scene_ctx::{Ctx, finite, positive};
 use super::scene_schema::*;
-use crate::material::{
-    Channel, EdgeMode, HeightKind, HeightMap, Material, NormalConvention, NormalEncoding,
-    NormalMap, ParallaxMethod,
-};
+use crate::material::{HeightMap, Material, NormalMap, ParallaxMethod};
 use crate::procedural::{self, ProceduralKind};
 use crate::texture::{ColorSpace, Texture, VOrigin};
 
@@ -45,7 +42,7 @@ pub(crate) fn material(ctx: &mut Ctx, m: &MaterialSpec, el: &str) -> Result<Mate
         out.ambient = unit(ctx, el, "ambient", a, 1.0)?;
     }
     if let Some(l) = m.lighting {
-        out.lighting = lighting(l);
+        out.lighting = l;
     }
     if let Some(d) = m.double_sided {
         out.double_sided = d;
@@ -65,10 +62,7 @@ pub(crate) fn material(ctx: &mut Ctx, m: &MaterialSpec, el: &str) -> Result<Mate
     }
     if let Some(spec) = &m.albedo_map {
         let (source, s) = map_source(ctx, el, "albedo_map", spec)?;
-        let cs = match s.color_space {
-            Some(ColorSpaceSpec::Linear) => ColorSpace::Linear,
-            _ => ColorSpace::Srgb,
-        };
+        let cs = s.color_space.unwrap_or(ColorSpace::Srgb);
         out.albedo_map = Some(texture(ctx, el, &source, Slot::Albedo, cs, s.v_origin)?);
     }
     if let Some(spec) = &m.normal_map {
@@ -84,14 +78,8 @@ pub(crate) fn material(ctx: &mut Ctx, m: &MaterialSpec, el: &str) -> Result<Mate
         if let Some(strength) = s.strength {
             n.strength = finite(ctx, el, "normal_map.strength", [strength])?[0];
         }
-        n.convention = match s.convention {
-            Some(ConventionSpec::Directx) => NormalConvention::DirectX,
-            _ => NormalConvention::OpenGl,
-        };
-        n.encoding = match s.encoding {
-            Some(EncodingSpec::Xy) => NormalEncoding::Xy,
-            _ => NormalEncoding::Xyz,
-        };
+        n.convention = s.convention.unwrap_or_default();
+        n.encoding = s.encoding.unwrap_or_default();
         out.normal_map = Some(n);
     }
     if let Some(spec) = &m.height_map {
@@ -105,14 +93,8 @@ pub(crate) fn material(ctx: &mut Ctx, m: &MaterialSpec, el: &str) -> Result<Mate
                 ColorSpace::Linear,
                 s.v_origin,
             )?,
-            kind: match s.kind {
-                Some(HeightKindSpec::Depth) => HeightKind::Depth,
-                _ => HeightKind::Height,
-            },
-            channel: match s.channel {
-                Some(ChannelSpec::A) => Channel::A,
-                _ => Channel::R,
-            },
+            kind: s.kind.unwrap_or_default(),
+            channel: s.channel.unwrap_or_default(),
             scale: finite(
                 ctx,
                 el,
@@ -138,16 +120,7 @@ fn unit(ctx: &Ctx, el: &str, key: &str, v: f32, max: f32) -> Result<f32, LoadErr
 
 fn parallax(ctx: &Ctx, el: &str, p: &ParallaxSpec, out: &mut Material) -> Result<(), LoadError> {
     let x = &mut out.parallax;
-    if let Some(m) = p.method {
-        x.method = match m {
-            MethodSpec::None => ParallaxMethod::None,
-            MethodSpec::Offset => ParallaxMethod::Offset,
-            MethodSpec::OffsetLimited => ParallaxMethod::OffsetLimited,
-            MethodSpec::Steep => ParallaxMethod::Steep,
-            MethodSpec::Occlusion => ParallaxMethod::Occlusion,
-            MethodSpec::Relief => ParallaxMethod::Relief,
-        };
-    }
+    x.method = p.method.unwrap_or(x.method);
     x.min_layers = p.min_layers.unwrap_or(x.min_layers);
     x.max_layers = p.max_layers.unwrap_or(x.max_layers);
     if !(x.min_layers >= 1.0 && x.min_layers <= x.max_layers && x.max_layers <= 256.0) {
@@ -166,14 +139,9 @@ fn parallax(ctx: &Ctx, el: &str, p: &ParallaxSpec, out: &mut Material) -> Result
             format!("parallax refine_steps {} is over 32", x.refine_steps),
         ));
     }
-    x.shadows = p.shadows.unwrap_or(x.shadows);
+    x.shadows = p.shadows.map_or(x.shadows, bool::from);
     x.depth_offset = p.depth_offset.unwrap_or(x.depth_offset);
-    if let Some(e) = p.edge {
-        x.edge = match e {
-            EdgeSpec::Repeat => EdgeMode::Repeat,
-            EdgeSpec::Clamp => EdgeMode::Clamp,
-        };
-    }
+    x.edge = p.edge.unwrap_or(x.edge);
     if x.method != ParallaxMethod::None && out.height_map.is_none() {
         return Err(ctx.invalid(el, "a parallax method needs a height_map"));
     }
@@ -275,7 +243,7 @@ fn texture(
     source: &MapSource,
     slot: Slot,
     color_space: ColorSpace,
-    v_origin: Option<VOriginSpec>,
+    v_origin: Option<VOrigin>,
 ) -> Result<Arc<Texture>, LoadError> {
     let tex = match source {
         MapSource::File(path) => {
@@ -299,7 +267,7 @@ fn texture(
         }
     };
     Ok(match v_origin {
-        Some(VOriginSpec::Top) => Arc::new((*tex).clone().with_v_origin(VOrigin::Top)),
+        Some(VOrigin::Top) => Arc::new((*tex).clone().with_v_origin(VOrigin::Top)),
         _ => tex,
     })
 }

@@ -9,6 +9,13 @@ use std::marker::PhantomData;
 use serde::de::{self, MapAccess, Visitor};
 use serde::{Deserialize, Deserializer};
 
+use crate::choice::Toggle;
+use crate::material::{
+    Channel, EdgeMode, HeightKind, LightingModel, NormalConvention, NormalEncoding, ParallaxMethod,
+};
+use crate::scene::{DebugView, OutputEncoding, TbnStrategy};
+use crate::texture::{ColorSpace, VOrigin};
+
 #[derive(Debug, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub(crate) struct SceneFile {
@@ -40,47 +47,12 @@ pub(crate) struct CameraSpec {
 pub(crate) struct RenderSpec {
     pub size: Option<[u32; 2]>,
     pub msaa: Option<u32>,
-    pub output: Option<OutputSpec>,
+    pub output: Option<OutputEncoding>,
     pub clear_color: Option<Vec<f32>>,
-    pub lighting: Option<LightingSpec>,
-    pub tbn: Option<TbnSpec>,
+    pub lighting: Option<LightingModel>,
+    pub tbn: Option<TbnStrategy>,
     pub gram_schmidt: Option<bool>,
-    pub debug: Option<DebugSpec>,
-}
-
-#[derive(Debug, Clone, Copy, Deserialize)]
-#[serde(rename_all = "kebab-case")]
-pub(crate) enum TbnSpec {
-    World,
-    Tangent,
-}
-
-#[derive(Debug, Clone, Copy, Deserialize)]
-#[serde(rename_all = "kebab-case")]
-pub(crate) enum DebugSpec {
-    None,
-    Normals,
-    Tangents,
-    Bitangents,
-    Handedness,
-    Uv,
-    Tbn,
-    ParallaxOffset,
-    ParallaxLayers,
-}
-
-#[derive(Debug, Clone, Copy, Deserialize)]
-#[serde(rename_all = "kebab-case")]
-pub(crate) enum OutputSpec {
-    Srgb,
-    Linear,
-}
-
-#[derive(Debug, Clone, Copy, Deserialize)]
-#[serde(rename_all = "kebab-case")]
-pub(crate) enum LightingSpec {
-    Phong,
-    BlinnPhong,
+    pub debug: Option<DebugView>,
 }
 
 fn one() -> f32 {
@@ -142,7 +114,7 @@ pub(crate) struct MaterialSpec {
     pub normal_map: Option<StrOr<NormalMapSpec>>,
     pub height_map: Option<StrOr<HeightMapSpec>>,
     pub parallax: Option<ParallaxSpec>,
-    pub lighting: Option<LightingSpec>,
+    pub lighting: Option<LightingModel>,
     pub shininess: Option<f32>,
     pub specular: Option<f32>,
     pub ambient: Option<f32>,
@@ -168,41 +140,13 @@ fn default_seed() -> u64 {
     1
 }
 
-#[derive(Debug, Clone, Copy, Deserialize)]
-#[serde(rename_all = "kebab-case")]
-pub(crate) enum ColorSpaceSpec {
-    Srgb,
-    Linear,
-}
-
-#[derive(Debug, Clone, Copy, Deserialize)]
-#[serde(rename_all = "kebab-case")]
-pub(crate) enum VOriginSpec {
-    Bottom,
-    Top,
-}
-
 #[derive(Debug, Clone, Default, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub(crate) struct AlbedoMapSpec {
     pub file: Option<String>,
     pub procedural: Option<ProceduralSpec>,
-    pub color_space: Option<ColorSpaceSpec>,
-    pub v_origin: Option<VOriginSpec>,
-}
-
-#[derive(Debug, Clone, Copy, Deserialize)]
-#[serde(rename_all = "kebab-case")]
-pub(crate) enum ConventionSpec {
-    Opengl,
-    Directx,
-}
-
-#[derive(Debug, Clone, Copy, Deserialize)]
-#[serde(rename_all = "kebab-case")]
-pub(crate) enum EncodingSpec {
-    Xyz,
-    Xy,
+    pub color_space: Option<ColorSpace>,
+    pub v_origin: Option<VOrigin>,
 }
 
 #[derive(Debug, Clone, Default, Deserialize)]
@@ -211,23 +155,9 @@ pub(crate) struct NormalMapSpec {
     pub file: Option<String>,
     pub procedural: Option<ProceduralSpec>,
     pub strength: Option<f32>,
-    pub convention: Option<ConventionSpec>,
-    pub encoding: Option<EncodingSpec>,
-    pub v_origin: Option<VOriginSpec>,
-}
-
-#[derive(Debug, Clone, Copy, Deserialize)]
-#[serde(rename_all = "kebab-case")]
-pub(crate) enum HeightKindSpec {
-    Height,
-    Depth,
-}
-
-#[derive(Debug, Clone, Copy, Deserialize)]
-#[serde(rename_all = "kebab-case")]
-pub(crate) enum ChannelSpec {
-    R,
-    A,
+    pub convention: Option<NormalConvention>,
+    pub encoding: Option<NormalEncoding>,
+    pub v_origin: Option<VOrigin>,
 }
 
 #[derive(Debug, Clone, Default, Deserialize)]
@@ -235,40 +165,22 @@ pub(crate) enum ChannelSpec {
 pub(crate) struct HeightMapSpec {
     pub file: Option<String>,
     pub procedural: Option<ProceduralSpec>,
-    pub kind: Option<HeightKindSpec>,
-    pub channel: Option<ChannelSpec>,
+    pub kind: Option<HeightKind>,
+    pub channel: Option<Channel>,
     pub scale: Option<f32>,
     pub bias: Option<f32>,
-    pub v_origin: Option<VOriginSpec>,
-}
-
-#[derive(Debug, Clone, Copy, Deserialize)]
-#[serde(rename_all = "kebab-case")]
-pub(crate) enum MethodSpec {
-    None,
-    Offset,
-    OffsetLimited,
-    Steep,
-    Occlusion,
-    Relief,
-}
-
-#[derive(Debug, Clone, Copy, Deserialize)]
-#[serde(rename_all = "kebab-case")]
-pub(crate) enum EdgeSpec {
-    Repeat,
-    Clamp,
+    pub v_origin: Option<VOrigin>,
 }
 
 #[derive(Debug, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub(crate) struct ParallaxSpec {
-    pub method: Option<MethodSpec>,
+    pub method: Option<ParallaxMethod>,
     pub min_layers: Option<f32>,
     pub max_layers: Option<f32>,
     pub refine_steps: Option<u32>,
-    pub shadows: Option<bool>,
-    pub edge: Option<EdgeSpec>,
+    pub shadows: Option<Toggle>,
+    pub edge: Option<EdgeMode>,
     pub depth_offset: Option<bool>,
 }
 

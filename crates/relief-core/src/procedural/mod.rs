@@ -9,15 +9,13 @@
 pub mod noise;
 mod patterns;
 
-use std::fmt;
 use std::path::{Path, PathBuf};
-use std::str::FromStr;
 
 use glam::{Vec2, Vec3};
 use rayon::prelude::*;
 
 use crate::bake::{
-    BakeOptions, BitDepth, HeightField, Kernel, ParseNameError, Wrap, height_to_normal,
+    BakeOptions, BitDepth, HeightField, Kernel, Wrap, height_to_normal,
 };
 use crate::shading::linear_to_srgb;
 use crate::texture::{ColorSpace, PngLayout, Texels, Texture, TextureError};
@@ -35,18 +33,14 @@ pub enum ProceduralKind {
     Rivets,
 }
 
+crate::choice!(ProceduralKind, "procedural material", {
+    Bricks => "bricks",
+    Tiles => "tiles",
+    Cobblestones => "cobblestones",
+    Rivets => "rivets",
+});
+
 impl ProceduralKind {
-    pub const ALL: [Self; 4] = [Self::Bricks, Self::Tiles, Self::Cobblestones, Self::Rivets];
-
-    pub fn name(self) -> &'static str {
-        match self {
-            Self::Bricks => "bricks",
-            Self::Tiles => "tiles",
-            Self::Cobblestones => "cobblestones",
-            Self::Rivets => "rivets",
-        }
-    }
-
     /// Depth of the relief (height 0 to 1) in uv units: sets the bake strength at every size,
     /// and is the parallax height scale that matches the baked normals.
     pub fn depth(self) -> f32 {
@@ -56,26 +50,6 @@ impl ProceduralKind {
             Self::Cobblestones => 0.04,
             Self::Rivets => 0.02,
         }
-    }
-}
-
-impl fmt::Display for ProceduralKind {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        f.write_str(self.name())
-    }
-}
-
-impl FromStr for ProceduralKind {
-    type Err = ParseNameError;
-    fn from_str(s: &str) -> Result<Self, Self::Err> {
-        Self::ALL
-            .into_iter()
-            .find(|k| k.name().eq_ignore_ascii_case(s))
-            .ok_or_else(|| ParseNameError {
-                what: "procedural material",
-                found: s.into(),
-                expected: "bricks, tiles, cobblestones, rivets",
-            })
     }
 }
 

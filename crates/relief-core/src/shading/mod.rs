@@ -18,6 +18,7 @@ pub mod parallax;
 
 pub use normal::{decode_normal, encode_normal, height_value};
 
+pub use crate::color::{linear_to_srgb, srgb_to_linear};
 use crate::light::{Attenuation, Light, LightKind};
 use crate::material::LightingModel;
 
@@ -116,26 +117,6 @@ pub fn shade_surface(s: &Surface, lights: &[Light], view_pos: Vec3) -> Vec3 {
     lights.iter().fold(s.ambient * s.albedo, |acc, light| {
         acc + shade_light(s, light, view_pos)
     })
-}
-
-/// The sRGB transfer function a `*UnormSrgb` render target applies on write.
-pub fn linear_to_srgb(c: f32) -> f32 {
-    let c = c.clamp(0.0, 1.0);
-    if c <= 0.003_130_8 {
-        c * 12.92
-    } else {
-        1.055 * c.powf(1.0 / 2.4) - 0.055
-    }
-}
-
-/// Its inverse, applied by the sampler when an albedo map is stored as sRGB.
-pub fn srgb_to_linear(c: f32) -> f32 {
-    let c = c.clamp(0.0, 1.0);
-    if c <= 0.040_45 {
-        c / 12.92
-    } else {
-        ((c + 0.055) / 1.055).powf(2.4)
-    }
 }
 
 /// A shaded colour as the 8-bit pixel the GPU would store, with or without sRGB encoding.

@@ -10,7 +10,7 @@ use glam::{Vec3, Vec4};
 use rayon::prelude::*;
 
 use super::{ColorSpace, Texels, Texture, TextureRole};
-use crate::shading::{linear_to_srgb, srgb_to_linear};
+use crate::color::{linear_to_srgb, srgb_to_linear};
 
 /// One level of a mip chain, in the storage format of the level above it.
 #[derive(Debug, Clone, PartialEq)]

@@ -17,7 +17,7 @@ use std::borrow::Cow;
 use glam::{Vec2, Vec4};
 use thiserror::Error;
 
-use crate::shading::srgb_to_linear;
+use crate::color::srgb_to_linear;
 
 pub use load::{MAX_DECODED_BYTES, MAX_DIMENSION, decode_file, dimensions};
 pub use mip::MipLevel;
@@ -94,6 +94,11 @@ pub enum ColorSpace {
     Linear,
 }
 
+crate::choice!(ColorSpace, "colour space", {
+    Srgb => "srgb",
+    Linear => "linear",
+});
+
 /// What a texture is used for; decides its colour space and how its mip levels are filtered.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
 pub enum TextureRole {
@@ -124,6 +129,11 @@ pub enum VOrigin {
     /// The file's first (top) row at `v = 0`, as LearnOpenGL's loader (no vertical flip) does.
     Top,
 }
+
+crate::choice!(VOrigin, "v origin", {
+    Bottom => "bottom",
+    Top => "top",
+});
 
 /// RGBA texel storage, four values per texel, rows top row first as in the file.
 #[derive(Debug, Clone, PartialEq)]

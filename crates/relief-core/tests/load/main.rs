@@ -6,6 +6,7 @@ mod gltf;
 mod gltf_tangents;
 mod obj;
 mod scene;
+mod scene_paths;
 
 use std::path::Path;
 

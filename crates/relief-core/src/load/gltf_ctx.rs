@@ -1,0 +1,60 @@
+//! What the parts of one glTF load share: the document, its buffers and decoded images, the
+//! textures, materials and meshes made so far, and how its elements are named in errors.
+
+use std::collections::HashMap;
+use std::path::Path;
+use std::sync::Arc;
+
+use super::images::Decoded;
+use super::paths::AssetRoot;
+use super::{LoadError, LoadOptions, Warnings};
+use crate::material::Material;
+use crate::mesh::Mesh;
+use crate::texture::{ColorSpace, Texture};
+
+/// Shared state of one glTF load.
+pub(crate) struct Ctx<'a> {
+    pub path: &'a Path,
+    pub file: String,
+    pub root: &'a AssetRoot,
+    pub opts: &'a LoadOptions,
+    pub doc: &'a gltf::Document,
+    pub buffers: Vec<Vec<u8>>,
+    pub warnings: Warnings,
+    pub images: HashMap<usize, Decoded>,
+    pub textures: HashMap<(usize, ColorSpace), Arc<Texture>>,
+    pub materials: HashMap<Option<usize>, GltfMaterial>,
+    pub meshes: HashMap<(usize, usize, bool), Arc<Mesh>>,
+}
+
+impl Ctx<'_> {
+    pub(crate) fn invalid(
+        &self,
+        element: impl Into<String>,
+        message: impl Into<String>,
+    ) -> LoadError {
+        LoadError::Invalid {
+            file: self.file.clone(),
+            element: element.into(),
+            message: message.into(),
+        }
+    }
+}
+
+/// How an image is named in messages: its name, else its file, else its index.
+pub(crate) fn image_name(image: &gltf::Image) -> String {
+    match (image.name(), image.source()) {
+        (Some(name), _) => format!("{} ({name})", image.index()),
+        (None, gltf::image::Source::Uri { uri, .. }) if !uri.starts_with("data:") => {
+            format!("{} ({uri})", image.index())
+        }
+        _ => image.index().to_string(),
+    }
+}
+
+/// A converted material with the UV set its textures read.
+#[derive(Debug, Clone)]
+pub(crate) struct GltfMaterial {
+    pub material: Material,
+    pub uv_set: u32,
+}
