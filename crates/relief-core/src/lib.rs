@@ -11,6 +11,7 @@ pub mod doctor;
 pub mod files;
 pub mod light;
 pub mod load;
+pub mod maps;
 pub mod material;
 pub mod mesh;
 pub mod presets;
@@ -23,6 +24,7 @@ pub mod texture;
 
 pub use camera::{Camera, Projection};
 pub use light::{Attenuation, Light, LightKind, MAX_LIGHTS};
+pub use maps::MapSlot;
 pub use material::{LightingModel, Material};
 pub use mesh::{Mesh, MeshError};
 pub use scene::{

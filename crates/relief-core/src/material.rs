@@ -1,4 +1,5 @@
-//! Surface descriptions. The GPU twin is `relief_render::uniforms::MaterialUniform`.
+//! Surface descriptions. The GPU twin of a material's numbers is
+//! `relief_render::uniforms::DrawUniform`; its maps are listed by [`crate::maps::MapSlot`].
 
 use std::sync::Arc;
 
@@ -150,6 +151,21 @@ impl Default for Parallax {
     }
 }
 
+/// The parameters a surface was described with. Loaders keep what their file says; shading
+/// maps them onto the lighting model when a draw is prepared
+/// ([`crate::shading::surface::blinn_phong_of`]), so another lighting model needs no loader
+/// change.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub enum SurfaceParams {
+    /// relief's own: `albedo`, `specular_strength` and `shininess` as they are.
+    #[default]
+    BlinnPhong,
+    /// glTF's metallic-roughness: `albedo` is the base colour factor; `specular_strength` and
+    /// `shininess` are unused until [`Material::make_blinn_phong`] turns the material into a
+    /// Blinn-Phong one (editors call it before changing them).
+    MetallicRoughness { metallic: f32, roughness: f32 },
+}
+
 #[derive(Debug, Clone, PartialEq)]
 pub struct Material {
     /// Linear RGB; multiplied with the albedo map when there is one.
@@ -167,6 +183,23 @@ pub struct Material {
     pub uv_transform: Mat3,
     /// Draw back faces too, lit with the flipped normal (glTF `doubleSided`); otherwise they are culled.
     pub double_sided: bool,
+    /// Ambient occlusion (glTF's `occlusionTexture`): darkens the ambient term only.
+    pub occlusion_map: Option<OcclusionMap>,
+    /// Light the surface gives off, linear RGB, added to the lit colour (glTF's
+    /// `emissiveFactor` × `KHR_materials_emissive_strength`); multiplied with the emissive map.
+    pub emissive: Vec3,
+    /// sRGB colour of the emission (glTF's `emissiveTexture`).
+    pub emissive_map: Option<Arc<Texture>>,
+    /// How `albedo`, `specular_strength` and `shininess` are to be read.
+    pub surface: SurfaceParams,
+}
+
+/// An ambient-occlusion map: R holds how much ambient light reaches the point (1 = all).
+#[derive(Debug, Clone, PartialEq)]
+pub struct OcclusionMap {
+    pub texture: Arc<Texture>,
+    /// glTF's `occlusionTexture.strength`: `1 + strength · (R − 1)`, so 0 turns the map off.
+    pub strength: f32,
 }
 
 impl Default for Material {
@@ -183,11 +216,29 @@ impl Default for Material {
             parallax: Parallax::default(),
             uv_transform: Mat3::IDENTITY,
             double_sided: false,
+            occlusion_map: None,
+            emissive: Vec3::ZERO,
+            emissive_map: None,
+            surface: SurfaceParams::BlinnPhong,
         }
     }
 }
 
 impl Material {
+    /// The parallax settings the surface is shaded with, decided here once: without a height
+    /// map there is nothing to march through, so no parallax, and self-shadows and the depth
+    /// offset need a parallax hit.
+    pub fn effective_parallax(&self) -> Parallax {
+        let mut p = self.parallax;
+        if self.height_map.is_none() {
+            p.method = ParallaxMethod::None;
+        }
+        let marching = p.method != ParallaxMethod::None;
+        p.shadows &= marching;
+        p.depth_offset &= marching;
+        p
+    }
+
     pub fn colored(albedo: Vec3) -> Self {
         Self {
             albedo,

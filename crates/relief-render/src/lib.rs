@@ -3,9 +3,11 @@
 //! One entry point, [`Renderer::render`], draws into any texture view: the headless PNG path
 //! ([`headless`]), the tests and the interactive viewer all go through it.
 
+pub mod codes;
 mod context;
 pub mod headless;
 pub mod health;
+pub mod keys;
 mod pipeline;
 mod resources;
 pub mod shaders;

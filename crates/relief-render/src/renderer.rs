@@ -3,64 +3,41 @@
 use std::collections::HashMap;
 use std::sync::Arc;
 
-use relief_core::texture::TextureRole;
-use relief_core::{OutputEncoding, Scene};
+use relief_core::{MapSlot, OutputEncoding, Scene};
 
+use crate::codes::{DRAW_BINDING, OutputTransfer, SAMPLER_BINDING};
 use crate::context::RenderError;
 use crate::health::{DeviceHealth, scoped};
-use crate::pipeline::{DEPTH_FORMAT, PipelineKey, Pipelines, ShaderSpec};
+use crate::keys::{FrameKey, MaterialKey, ShaderKey};
+use crate::pipeline::{DEPTH_FORMAT, PipelineKey, Pipelines};
 use crate::resources::{GpuTexture, Resources};
 use crate::timing::FrameTimer;
-use crate::uniforms::{DrawUniform, FrameUniform, OutputTransfer};
+use crate::uniforms::{DrawUniform, FrameUniform};
+
+/// The frame's part of every pipeline key of a draw into `format`.
+fn frame_key(scene: &Scene, format: wgpu::TextureFormat) -> FrameKey {
+    let transfer = Renderer::output_transfer(scene.settings.output, format);
+    FrameKey::new(scene, transfer, format.is_srgb())
+}
 
 fn pipeline_key(
     format: wgpu::TextureFormat,
     scene: &Scene,
+    frame: FrameKey,
     m: &relief_core::Material,
-    frame: &FrameUniform,
-    draw: &DrawUniform,
 ) -> PipelineKey {
-    let spec = ShaderSpec::new(frame, draw, scene.settings.anisotropy);
     PipelineKey {
         format,
         samples: scene.settings.msaa,
-        double_sided: m.double_sided,
-        depth_offset: m.parallax.depth_offset && spec.parallax != 0,
-        spec,
+        shader: ShaderKey {
+            frame,
+            material: MaterialKey::new(m, scene.lighting_for(m)),
+        },
     }
 }
 
-/// A map of a material: the texture, the role it is uploaded for and, for heights, the one
-/// channel that goes up (the shader reads it from R).
-type MaterialMap<'a> = (
-    Option<&'a Arc<relief_core::Texture>>,
-    TextureRole,
-    Option<usize>,
-);
-
-/// A material's albedo, normal and height maps.
-fn material_maps(m: &relief_core::Material) -> [MaterialMap<'_>; 3] {
-    use relief_core::material::Channel;
-    [
-        (m.albedo_map.as_ref(), TextureRole::Albedo, None),
-        (
-            m.normal_map.as_ref().map(|n| &n.texture),
-            TextureRole::Normal,
-            None,
-        ),
-        (
-            m.height_map.as_ref().map(|h| &h.texture),
-            TextureRole::Height,
-            m.height_map.as_ref().map(|h| match h.channel {
-                Channel::R => 0,
-                Channel::A => 3,
-            }),
-        ),
-    ]
-}
-
-/// Addresses of the (albedo, normal, height) views, and the anisotropy of the sampler.
-type DrawGroupKey = ([usize; 3], u16);
+/// Addresses of the views of every map slot, and the anisotropy of the sampler.
+type DrawGroupKey = ([usize; MapSlot::COUNT], u16);
 
 /// Depth and multisample buffers matching the last target.
 #[derive(Debug)]
@@ -97,10 +74,10 @@ pub struct Renderer {
     draw_buffer: wgpu::Buffer,
     draw_stride: u64,
     draw_capacity: u64,
-    /// Bind groups for (albedo, normal, height) views and anisotropy; cleared when the draw
-    /// buffer grows.
-    /// The values hold the views too, so an address is never reused while its group lives.
-    draw_groups: HashMap<DrawGroupKey, (wgpu::BindGroup, [Arc<GpuTexture>; 3])>,
+    /// Bind groups for the map slots' views and anisotropy; cleared when the draw buffer
+    /// grows. The values hold the views too, so an address is never reused while its group
+    /// lives.
+    draw_groups: HashMap<DrawGroupKey, (wgpu::BindGroup, [Arc<GpuTexture>; MapSlot::COUNT])>,
     attachments: Option<Attachments>,
     timer: Option<FrameTimer>,
     health: Arc<DeviceHealth>,
@@ -212,12 +189,8 @@ impl Renderer {
         let (width, height) = (texture.width(), texture.height());
         let format = texture.format();
         let transfer = Self::output_transfer(scene.settings.output, format);
-        let frame = FrameUniform::new(
-            scene,
-            width as f32 / height.max(1) as f32,
-            transfer,
-            format.is_srgb(),
-        );
+        let frame = FrameUniform::new(scene, width as f32 / height.max(1) as f32);
+        let frame_key = frame_key(scene, format);
         self.queue
             .write_buffer(&self.frame_buffer, 0, bytemuck::bytes_of(&frame));
         self.ensure_attachments(width, height, format, scene.settings.msaa);
@@ -227,23 +200,23 @@ impl Renderer {
         let mut staging = vec![0u8; (self.draw_stride * scene.objects.len() as u64) as usize];
         for (i, object) in scene.objects.iter().enumerate() {
             let m = &object.material;
-            let uniform = DrawUniform::new(object.transform, m, scene.lighting_for(m));
+            let uniform = DrawUniform::new(object.transform, m);
             let at = i * self.draw_stride as usize;
             staging[at..at + size_of::<DrawUniform>()]
                 .copy_from_slice(bytemuck::bytes_of(&uniform));
             let mesh = self.resources.mesh(&self.device, &object.mesh);
-            let [albedo, normal, height] = material_maps(m).map(|(tex, role, channel)| match tex {
-                Some(t) => self
-                    .resources
-                    .texture(&self.device, &self.queue, t, role, channel),
-                None => match role {
-                    TextureRole::Albedo => self.resources.white.clone(),
-                    TextureRole::Normal => self.resources.flat_normal.clone(),
-                    _ => self.resources.zero_height.clone(),
-                },
+            let views = MapSlot::ALL.map(|slot| match m.map(slot) {
+                Some(map) => self.resources.texture(
+                    &self.device,
+                    &self.queue,
+                    map.texture,
+                    slot.role(),
+                    map.channel,
+                ),
+                None => self.resources.fallback(slot),
             });
-            let group_key = self.draw_group([albedo, normal, height], scene.settings.anisotropy);
-            let key = pipeline_key(format, scene, m, &frame, &uniform);
+            let group_key = self.draw_group(views, scene.settings.anisotropy);
+            let key = pipeline_key(format, scene, frame_key, m);
             self.pipelines.get(&self.device, key);
             draws.push((mesh, group_key, (i as u64 * self.draw_stride) as u32, key));
         }
@@ -331,14 +304,11 @@ impl Renderer {
     ) -> Result<(), RenderError> {
         scene.validate()?;
         let (device, health) = (self.device.clone(), self.health.clone());
-        let transfer = Self::output_transfer(scene.settings.output, format);
-        let frame = FrameUniform::new(scene, 1.0, transfer, format.is_srgb());
+        let frame = frame_key(scene, format);
         scoped(&device, Some(&health), || {
             for o in &scene.objects {
-                let m = &o.material;
-                let draw = DrawUniform::new(o.transform, m, scene.lighting_for(m));
-                self.pipelines
-                    .get(&self.device, pipeline_key(format, scene, m, &frame, &draw));
+                let key = pipeline_key(format, scene, frame, &o.material);
+                self.pipelines.get(&self.device, key);
             }
         })
     }
@@ -353,10 +323,15 @@ impl Renderer {
     fn upload_all(&mut self, scene: &Scene) {
         for o in &scene.objects {
             self.resources.mesh(&self.device, &o.mesh);
-            for (tex, role, channel) in material_maps(&o.material) {
-                if let Some(t) = tex {
-                    self.resources
-                        .texture(&self.device, &self.queue, t, role, channel);
+            for (slot, map) in MapSlot::ALL.into_iter().zip(o.material.maps()) {
+                if let Some(map) = map {
+                    self.resources.texture(
+                        &self.device,
+                        &self.queue,
+                        map.texture,
+                        slot.role(),
+                        map.channel,
+                    );
                 }
             }
         }
@@ -378,43 +353,41 @@ impl Renderer {
         })
     }
 
-    fn draw_group(&mut self, views: [Arc<GpuTexture>; 3], anisotropy: u16) -> DrawGroupKey {
+    fn draw_group(
+        &mut self,
+        views: [Arc<GpuTexture>; MapSlot::COUNT],
+        anisotropy: u16,
+    ) -> DrawGroupKey {
         let key = (
             views.each_ref().map(|v| Arc::as_ptr(v) as usize),
             anisotropy,
         );
         if !self.draw_groups.contains_key(&key) {
             let sampler = self.sampler(anisotropy).clone();
-            let view = |i: usize| wgpu::BindingResource::TextureView(&views[i].view);
+            let mut entries = vec![
+                wgpu::BindGroupEntry {
+                    binding: DRAW_BINDING,
+                    resource: wgpu::BindingResource::Buffer(wgpu::BufferBinding {
+                        buffer: &self.draw_buffer,
+                        offset: 0,
+                        size: wgpu::BufferSize::new(size_of::<DrawUniform>() as u64),
+                    }),
+                },
+                wgpu::BindGroupEntry {
+                    binding: SAMPLER_BINDING,
+                    resource: wgpu::BindingResource::Sampler(&sampler),
+                },
+            ];
+            entries.extend(MapSlot::ALL.iter().zip(&views).map(|(slot, view)| {
+                wgpu::BindGroupEntry {
+                    binding: slot.binding(),
+                    resource: wgpu::BindingResource::TextureView(&view.view),
+                }
+            }));
             let group = self.device.create_bind_group(&wgpu::BindGroupDescriptor {
                 label: Some("draw"),
                 layout: &self.pipelines.draw_layout,
-                entries: &[
-                    wgpu::BindGroupEntry {
-                        binding: 0,
-                        resource: wgpu::BindingResource::Buffer(wgpu::BufferBinding {
-                            buffer: &self.draw_buffer,
-                            offset: 0,
-                            size: wgpu::BufferSize::new(size_of::<DrawUniform>() as u64),
-                        }),
-                    },
-                    wgpu::BindGroupEntry {
-                        binding: 1,
-                        resource: view(0),
-                    },
-                    wgpu::BindGroupEntry {
-                        binding: 2,
-                        resource: view(1),
-                    },
-                    wgpu::BindGroupEntry {
-                        binding: 3,
-                        resource: view(2),
-                    },
-                    wgpu::BindGroupEntry {
-                        binding: 4,
-                        resource: wgpu::BindingResource::Sampler(&sampler),
-                    },
-                ],
+                entries: &entries,
             });
             self.draw_groups.insert(key, (group, views));
         }

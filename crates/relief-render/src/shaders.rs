@@ -1,5 +1,6 @@
 //! WGSL sources. WGSL has no `#include`, so each shader module is the concatenation of the
-//! files it needs, in order: shared declarations first, entry points last.
+//! files it needs, in order: the prelude generated from Rust ([`crate::codes::prelude`]:
+//! constants and per-draw bindings), shared declarations, entry points last.
 
 /// The files of the surface shader, in the order they are concatenated.
 pub const MESH_FILES: &[(&str, &str)] = &[
@@ -12,10 +13,48 @@ pub const MESH_FILES: &[(&str, &str)] = &[
 
 /// The whole surface shader as one WGSL module.
 pub fn mesh_source() -> String {
-    MESH_FILES
+    let files: String = MESH_FILES
         .iter()
         .map(|(name, src)| format!("// ---- {name}\n{src}\n"))
-        .collect()
+        .collect();
+    format!("// ---- prelude\n{}\n{files}", crate::codes::prelude())
+}
+
+/// WGSL functions and their CPU twins in `relief_core` (which the test oracle calls): taking
+/// each twin's address makes one that is renamed or removed a compile error, and a test fails
+/// for a shader function that is.
+pub fn twins() -> Vec<(&'static str, *const ())> {
+    use relief_core::shading::parallax::{self as p, ParallaxParams, ParallaxResult};
+    use relief_core::shading::{self as s};
+    use relief_core::tangents as t;
+    type Depth = fn(glam::Vec2) -> f32;
+    type Uv = fn(glam::Vec2, glam::Vec3, &ParallaxParams, Depth) -> ParallaxResult;
+    type Shadow = fn(glam::Vec2, f32, glam::Vec3, &ParallaxParams, Depth) -> f32;
+    vec![
+        ("light_vector", s::light_vector as *const ()),
+        ("attenuation_factor", s::attenuation_factor as *const ()),
+        ("spot_factor", s::spot_factor as *const ()),
+        ("diffuse_term", s::diffuse_term as *const ()),
+        ("phong_specular", s::phong_specular as *const ()),
+        ("blinn_phong_specular", s::blinn_phong_specular as *const ()),
+        ("specular_term", s::specular_term as *const ()),
+        ("light_falloff", s::light_falloff as *const ()),
+        ("brdf", s::brdf as *const ()),
+        ("shade_light", s::shade_light as *const ()),
+        ("occlusion_factor", s::occlusion_factor as *const ()),
+        ("ambient_term", s::ambient_term as *const ()),
+        ("linear_to_srgb", s::linear_to_srgb as *const ()),
+        ("srgb_to_linear", s::srgb_to_linear as *const ()),
+        ("decode_normal", s::decode_normal as *const ()),
+        ("orthonormalize", t::orthonormalize as *const ()),
+        ("bitangent", t::bitangent as *const ()),
+        ("parallax_offset", p::parallax_offset as Uv as *const ()),
+        ("parallax_offset_limited", p::parallax_offset_limited as Uv as *const ()),
+        ("layer_count", p::layer_count as *const ()),
+        ("parallax_march", p::parallax_march as Uv as *const ()),
+        ("parallax_uv", p::parallax_uv as Uv as *const ()),
+        ("parallax_shadow", p::parallax_shadow as Shadow as *const ()),
+    ]
 }
 
 #[cfg(test)]
@@ -42,5 +81,27 @@ mod tests {
             .collect();
         names.sort();
         assert_eq!(names, ["fs_depth_offset", "fs_main", "vs_main"]);
+    }
+
+    #[test]
+    fn every_named_twin_is_a_shader_function() {
+        let module = naga::front::wgsl::parse_str(&mesh_source()).expect("mesh shader parses");
+        for (name, _) in twins() {
+            assert!(
+                module
+                    .functions
+                    .iter()
+                    .any(|(_, f)| f.name.as_deref() == Some(name)),
+                "{name} has a CPU twin but no shader function"
+            );
+        }
+    }
+
+    /// WebGPU guarantees 16 sampled textures per shader stage; every map slot is one.
+    #[test]
+    fn map_slots_fit_the_webgpu_texture_limit() {
+        let limit = wgpu::Limits::downlevel_webgl2_defaults().max_sampled_textures_per_shader_stage;
+        assert!(relief_core::MapSlot::COUNT as u32 <= limit);
+        assert!(relief_core::MapSlot::COUNT as u32 <= wgpu::Limits::default().max_sampled_textures_per_shader_stage);
     }
 }

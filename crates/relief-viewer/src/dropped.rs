@@ -3,10 +3,9 @@
 use std::path::Path;
 use std::sync::Arc;
 
-use relief_core::material::{HeightMap, NormalMap, ParallaxMethod};
-use relief_core::{ColorSpace, Texture};
+use relief_core::{ColorSpace, MapSlot, Texture};
 
-use crate::state::{Target, TextureRole, ViewState};
+use crate::state::{Target, ViewState};
 
 /// Model formats that `relief view FILE` is meant to open; the window cannot load them itself.
 const MODEL_EXTENSIONS: &[&str] = &["gltf", "glb", "obj", "toml"];
@@ -24,49 +23,14 @@ pub fn handle(state: &mut ViewState, path: &Path) -> String {
     if MODEL_EXTENSIONS.contains(&ext.as_str()) {
         return format!("{name}: model loading: use `relief view FILE`");
     }
-    // Albedo is colour (sRGB); normals and heights are data and must not be decoded.
-    let space = match state.role {
-        TextureRole::Albedo => ColorSpace::Srgb,
-        TextureRole::Normal | TextureRole::Height => ColorSpace::Linear,
-    };
-    let texture = match Texture::load(path, space) {
+    // Colour maps are sRGB; normals, heights and occlusion are data and must not be decoded.
+    let texture = match Texture::load(path, state.role.color_space()) {
         Ok(t) => Arc::new(t),
         Err(e) => return e.to_string(),
     };
     let role = state.role;
     let mut parallax_started = false;
-    state.edit_materials_both(|m| match role {
-        TextureRole::Albedo => m.albedo_map = Some(texture.clone()),
-        TextureRole::Normal => {
-            // Keep strength and convention when a map is replaced.
-            let mut map = m
-                .normal_map
-                .take()
-                .unwrap_or_else(|| NormalMap::new(texture.clone()));
-            map.texture = texture.clone();
-            m.normal_map = Some(map);
-        }
-        TextureRole::Height => {
-            m.height_map = Some(match m.height_map.take() {
-                Some(h) => HeightMap {
-                    texture: texture.clone(),
-                    ..h
-                },
-                None => HeightMap {
-                    texture: texture.clone(),
-                    kind: Default::default(),
-                    channel: Default::default(),
-                    scale: 0.05,
-                    bias: 0.0,
-                },
-            });
-            // A height map does nothing without a method; start with occlusion mapping.
-            if m.parallax.method == ParallaxMethod::None {
-                m.parallax.method = ParallaxMethod::Occlusion;
-                parallax_started = true;
-            }
-        }
-    });
+    state.edit_materials_both(|m| parallax_started |= m.set_map(role, texture.clone()));
     let on = match state.target {
         Target::All => "all objects".to_owned(),
         Target::Object(i) => state
@@ -76,9 +40,14 @@ pub fn handle(state: &mut ViewState, path: &Path) -> String {
             .unwrap_or_else(|| format!("object {i}")),
     };
     let role_name = match role {
-        TextureRole::Albedo => "albedo (sRGB)",
-        TextureRole::Normal => "normal map (linear)",
-        TextureRole::Height => "height map (linear)",
+        MapSlot::Albedo => "albedo (sRGB)".to_owned(),
+        slot => format!(
+            "{slot} map ({})",
+            match slot.color_space() {
+                ColorSpace::Srgb => "sRGB",
+                ColorSpace::Linear => "linear",
+            }
+        ),
     };
     let extra = if parallax_started {
         ", parallax occlusion on"
@@ -113,7 +82,7 @@ mod tests {
         let floor_before = scene.objects[0].material.normal_map.clone();
         let mut state = ViewState::new(scene);
         state.target = Target::Object(2);
-        state.role = TextureRole::Normal;
+        state.role = MapSlot::Normal;
         let msg = handle(&mut state, &path);
         assert_eq!(msg, "bricks.png (4×2): normal map (linear) on cube");
         for side in &state.sides {
@@ -125,7 +94,7 @@ mod tests {
                 "other objects keep their maps"
             );
         }
-        state.role = TextureRole::Albedo;
+        state.role = MapSlot::Albedo;
         state.target = Target::All;
         handle(&mut state, &path);
         assert!(state.sides[0].scene.objects.iter().all(|o| {
@@ -134,7 +103,7 @@ mod tests {
                 .as_ref()
                 .is_some_and(|t| t.color_space == ColorSpace::Srgb)
         }));
-        state.role = TextureRole::Height;
+        state.role = MapSlot::Height;
         let msg = handle(&mut state, &path);
         assert!(msg.ends_with("parallax occlusion on"), "{msg}");
         std::fs::remove_dir_all(&dir).unwrap();

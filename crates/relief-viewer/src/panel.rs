@@ -3,9 +3,11 @@
 use egui::{ComboBox, Slider, Ui};
 use glam::Vec3;
 use relief_core::material::{EdgeMode, NormalConvention, ParallaxMethod};
-use relief_core::{DebugView, LightKind, LightingModel, MAX_LIGHTS, OutputEncoding, TbnStrategy};
+use relief_core::{
+    DebugView, LightKind, LightingModel, MAX_LIGHTS, MapSlot, OutputEncoding, TbnStrategy,
+};
 
-use crate::state::{Action, DEBUG_VIEWS, Target, TextureRole, ViewState, WipePreset};
+use crate::state::{Action, DEBUG_VIEWS, Target, ViewState, WipePreset};
 
 /// Figures the panel shows but does not edit.
 #[derive(Debug, Clone, Default)]
@@ -190,8 +192,12 @@ fn material_section(ui: &mut Ui, state: &mut ViewState) {
             edit(
                 ui,
                 state,
-                |m| m.shininess,
-                |m, v| m.shininess = v,
+                |m| m.blinn_phong().shininess,
+                |m, v| {
+                    // A loaded material's own parameters give way to the edited ones.
+                    m.make_blinn_phong();
+                    m.shininess = v
+                },
                 |ui, v| {
                     ui.add(
                         Slider::new(v, 1.0..=512.0)
@@ -203,8 +209,11 @@ fn material_section(ui: &mut Ui, state: &mut ViewState) {
             edit(
                 ui,
                 state,
-                |m| m.specular_strength,
-                |m, v| m.specular_strength = v,
+                |m| m.blinn_phong().specular_strength,
+                |m, v| {
+                    m.make_blinn_phong();
+                    m.specular_strength = v
+                },
                 |ui, v| ui.add(Slider::new(v, 0.0..=2.0).text("specular")),
             );
             edit(
@@ -454,9 +463,9 @@ fn textures_section(ui: &mut Ui, state: &mut ViewState) {
         .show(ui, |ui| {
             ui.horizontal(|ui| {
                 ui.label("image becomes");
-                ui.radio_value(&mut state.role, TextureRole::Albedo, "albedo");
-                ui.radio_value(&mut state.role, TextureRole::Normal, "normal");
-                ui.radio_value(&mut state.role, TextureRole::Height, "height");
+                for slot in MapSlot::ALL {
+                    ui.radio_value(&mut state.role, slot, slot.name());
+                }
             });
             ui.weak("on the objects chosen under Material; model files: use `relief view FILE`");
         });

@@ -8,7 +8,7 @@ use std::sync::Arc;
 
 use glam::Vec3;
 use relief_core::{
-    Camera, DebugView, LightingModel, MAX_LIGHTS, Material, Mesh, OutputEncoding, Scene,
+    Camera, DebugView, LightingModel, MAX_LIGHTS, MapSlot, Material, Mesh, OutputEncoding, Scene,
 };
 
 use crate::lights::{self, LightKey};
@@ -19,14 +19,6 @@ use crate::orbit;
 pub enum Target {
     All,
     Object(usize),
-}
-
-/// What a dropped image becomes.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum TextureRole {
-    Albedo,
-    Normal,
-    Height,
 }
 
 /// Ready-made comparisons for the wipe.
@@ -77,7 +69,8 @@ pub struct ViewState {
     pub target: Target,
     /// The light that Shift-drag and W A S D Q E move.
     pub main_light: usize,
-    pub role: TextureRole,
+    /// What a dropped image becomes.
+    pub role: MapSlot,
     pub light_markers: bool,
     pub panel_visible: bool,
     pub screenshot_requested: bool,
@@ -120,7 +113,7 @@ impl ViewState {
             editing: 0,
             target: Target::All,
             main_light: 0,
-            role: TextureRole::Albedo,
+            role: MapSlot::Albedo,
             light_markers: true,
             panel_visible: true,
             screenshot_requested: false,

@@ -78,7 +78,7 @@ pub fn relief_reference(scene: &Scene) -> Option<Scene> {
     let mut any = false;
     for o in &mut reference.objects {
         let m = &mut o.material;
-        if m.height_map.is_some() && m.parallax.method != ParallaxMethod::None {
+        if m.effective_parallax().method != ParallaxMethod::None {
             m.parallax.method = ParallaxMethod::Relief;
             m.parallax.min_layers = 256.0;
             m.parallax.max_layers = 256.0;

@@ -343,14 +343,8 @@ pub fn scene_inputs(args: &SceneArgs, scene: &relief_core::Scene) -> Vec<std::pa
         .into_iter()
         .collect();
     for o in &scene.objects {
-        let m = &o.material;
-        let maps = [
-            m.albedo_map.as_ref(),
-            m.normal_map.as_ref().map(|n| &n.texture),
-            m.height_map.as_ref().map(|h| &h.texture),
-        ];
-        for t in maps.into_iter().flatten() {
-            let p = std::path::PathBuf::from(&t.name);
+        for map in o.material.maps().into_iter().flatten() {
+            let p = std::path::PathBuf::from(&map.texture.name);
             if p.is_file() {
                 paths.push(p);
             }

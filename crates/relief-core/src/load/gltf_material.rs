@@ -1,28 +1,23 @@
-//! glTF's metallic-roughness materials as relief's Blinn-Phong materials.
+//! glTF's metallic-roughness materials as relief materials.
 //!
-//! # PBR → Blinn-Phong
-//! relief shades with `albedo · N·L + specular_strength · (N·H)^shininess`. With
-//! `r` = roughness, `m` = metallic and `c` = base colour factor:
+//! # Parameters
+//! A material keeps glTF's own parameters: the base colour factor as `albedo` and
+//! `SurfaceParams::MetallicRoughness { metallic, roughness }`; they are mapped onto Blinn-Phong
+//! when drawn, as documented in [`crate::shading::surface`].
 //!
-//! * `shininess = clamp(2 / r⁴ − 2, 1, 1024)`: the Blinn-Phong exponent whose lobe matches a
-//!   Beckmann distribution of slope `α = r²` (Walter et al. 2007, `s = 2/α² − 2`).
-//! * `specular_strength = clamp(F0 · (shininess + 8) / 8, 0, 1)` with
-//!   `F0 = lerp(0.04, mean(c), m)`: normalised Blinn-Phong has a peak of `(s + 8) / 8π · F0`,
-//!   and relief's diffuse term, like its lights, already carries glTF's `1/π` (see the light
-//!   conversion), which leaves `(s + 8) / 8 · F0`. Smooth dielectrics thus get sharp, bright
-//!   highlights and rough ones faint, broad ones, as under a physically based renderer.
-//! * `albedo = c · (1 − m / 2)`: a metal has no diffuse reflection, but without the
-//!   environment lighting that gives metals their colour a black diffuse term reads as a hole;
-//!   half the base colour stands in for it.
-//! * The `metallicRoughnessTexture`, occlusion, emission and alpha are not represented: each
-//!   is reported in the warnings. A primitive without a material gets relief's default grey,
-//!   not glTF's default (fully metallic, fully rough), which Blinn-Phong shows as a flat wash.
+//! * `occlusionTexture` (R, with its `strength`) darkens the ambient term only, as glTF's
+//!   occlusion darkens indirect light only; `emissiveFactor` × `KHR_materials_emissive_strength`
+//!   × `emissiveTexture` (sRGB) is added to the lit colour.
+//! * The `metallicRoughnessTexture` and alpha are not represented: each is reported in the
+//!   warnings. A primitive without a material gets relief's default grey, not glTF's default
+//!   (fully metallic, fully rough), which Blinn-Phong shows as a flat wash.
 //!
 //! # Textures
 //! `baseColorTexture` becomes the sRGB albedo map (times the factor above), `normalTexture` a
-//! linear, OpenGL-convention normal map whose `scale` is the strength. relief's material has
-//! one UV set and one UV transform: both come from the normal texture when there is one, else
-//! from the base colour texture, and a disagreement is warned about. Samplers other than
+//! linear, OpenGL-convention normal map whose `scale` is the strength, `occlusionTexture` the
+//! occlusion map and `emissiveTexture` the sRGB emissive map. relief's material has one UV set
+//! and one UV transform: both come from the first of the normal, base colour, occlusion and
+//! emissive textures the material has, and a disagreement is warned about. Samplers other than
 //! repeat/linear are warned about (relief's renderer repeats and filters linearly).
 
 use std::collections::BTreeSet;
@@ -33,7 +28,7 @@ use gltf::texture::{MagFilter, WrappingMode};
 
 use super::LoadError;
 use super::gltf::{Ctx, image_name};
-use crate::material::{LightingModel, Material, NormalMap};
+use crate::material::{LightingModel, Material, NormalMap, OcclusionMap, SurfaceParams};
 use crate::texture::{ColorSpace, Texture, VOrigin};
 
 /// A converted material with the UV set its textures read.
@@ -43,19 +38,8 @@ pub(crate) struct GltfMaterial {
     pub uv_set: u32,
 }
 
-/// Blinn-Phong exponent of a Beckmann lobe of perceptual roughness `r`.
-pub(crate) fn shininess_from_roughness(r: f32) -> f32 {
-    let r = r.clamp(0.0, 1.0).max(0.05);
-    (2.0 / r.powi(4) - 2.0).clamp(1.0, 1024.0)
-}
-
-pub(crate) fn specular_from(base: Vec3, metallic: f32, shininess: f32) -> f32 {
-    let m = metallic.clamp(0.0, 1.0);
-    let f0 = 0.04 + (base.element_sum() / 3.0 - 0.04) * m;
-    (f0 * (shininess + 8.0) / 8.0).clamp(0.0, 1.0)
-}
-
-/// The images the given meshes' materials sample (base colour and normal textures).
+/// The images the given meshes' materials sample (base colour, normal, occlusion and emissive
+/// textures).
 pub(crate) fn used_images<'a>(meshes: impl Iterator<Item = gltf::Mesh<'a>>) -> BTreeSet<usize> {
     let mut out = BTreeSet::new();
     for mesh in meshes {
@@ -65,6 +49,12 @@ pub(crate) fn used_images<'a>(meshes: impl Iterator<Item = gltf::Mesh<'a>>) -> B
                 out.insert(t.texture().source().index());
             }
             if let Some(t) = m.normal_texture() {
+                out.insert(t.texture().source().index());
+            }
+            if let Some(t) = m.occlusion_texture() {
+                out.insert(t.texture().source().index());
+            }
+            if let Some(t) = m.emissive_texture() {
                 out.insert(t.texture().source().index());
             }
         }
@@ -122,6 +112,21 @@ fn transform_of(ext: Option<&gltf::json::Value>) -> (UvTransform, Option<u32>) {
     )
 }
 
+/// The UV transform and set of a texture reference whose `KHR_texture_transform` the gltf
+/// crate reads for us.
+fn info_uv(info: &gltf::texture::Info) -> (UvTransform, u32) {
+    let ext = info.texture_transform().map(|t| UvTransform {
+        offset: t.offset().into(),
+        rotation: t.rotation(),
+        scale: t.scale().into(),
+    });
+    let over = info.texture_transform().and_then(|t| t.tex_coord());
+    (
+        ext.unwrap_or(UvTransform::IDENTITY),
+        over.unwrap_or(info.tex_coord()),
+    )
+}
+
 pub(crate) fn convert_material(
     ctx: &mut Ctx,
     m: &gltf::Material,
@@ -140,12 +145,12 @@ pub(crate) fn convert_material(
     let pbr = m.pbr_metallic_roughness();
     let [r, g, b, _alpha] = pbr.base_color_factor();
     let base = Vec3::new(r, g, b);
-    let metallic = pbr.metallic_factor().clamp(0.0, 1.0);
-    let shininess = shininess_from_roughness(pbr.roughness_factor());
     let mut material = Material {
-        albedo: base * (1.0 - 0.5 * metallic),
-        specular_strength: specular_from(base, metallic, shininess),
-        shininess,
+        albedo: base,
+        surface: SurfaceParams::MetallicRoughness {
+            metallic: pbr.metallic_factor().clamp(0.0, 1.0),
+            roughness: pbr.roughness_factor().clamp(0.0, 1.0),
+        },
         lighting: LightingModel::BlinnPhong,
         double_sided: m.double_sided(),
         ..Material::default()
@@ -155,16 +160,7 @@ pub(crate) fn convert_material(
     if let Some(info) = pbr.base_color_texture() {
         let tex = texture(ctx, &info.texture(), ColorSpace::Srgb, &label)?;
         material.albedo_map = Some(tex);
-        let ext = info.texture_transform().map(|t| UvTransform {
-            offset: t.offset().into(),
-            rotation: t.rotation(),
-            scale: t.scale().into(),
-        });
-        let over = info.texture_transform().and_then(|t| t.tex_coord());
-        albedo_uv = Some((
-            ext.unwrap_or(UvTransform::IDENTITY),
-            over.unwrap_or(info.tex_coord()),
-        ));
+        albedo_uv = Some(info_uv(&info));
     }
     let mut normal_uv = None;
     if let Some(nt) = m.normal_texture() {
@@ -175,18 +171,51 @@ pub(crate) fn convert_material(
         let (t, over) = transform_of(nt.extension_value("KHR_texture_transform"));
         normal_uv = Some((t, over.unwrap_or(nt.tex_coord())));
     }
-    let (transform, uv_set) = match (normal_uv, albedo_uv) {
-        (Some(n), Some(a)) => {
-            if n != a {
-                ctx.warnings.push(format!(
-                    "{label}: base colour and normal textures use different UV sets or transforms; \
-                     the normal texture's are used for both"
-                ));
+    let mut occlusion_uv = None;
+    if let Some(ot) = m.occlusion_texture() {
+        let tex = texture(ctx, &ot.texture(), ColorSpace::Linear, &label)?;
+        material.occlusion_map = Some(OcclusionMap {
+            texture: tex,
+            strength: ot.strength().clamp(0.0, 1.0),
+        });
+        let (t, over) = transform_of(ot.extension_value("KHR_texture_transform"));
+        occlusion_uv = Some((t, over.unwrap_or(ot.tex_coord())));
+    }
+    let strength = m.emissive_strength().unwrap_or(1.0);
+    material.emissive = Vec3::from(m.emissive_factor()) * strength;
+    if !material.emissive.is_finite() || material.emissive.min_element() < 0.0 {
+        ctx.warnings.push(format!(
+            "{label}: emission {} is not a finite, non-negative colour: no emission",
+            material.emissive
+        ));
+        material.emissive = Vec3::ZERO;
+    }
+    let mut emissive_uv = None;
+    if let Some(info) = m.emissive_texture() {
+        let tex = texture(ctx, &info.texture(), ColorSpace::Srgb, &label)?;
+        material.emissive_map = Some(tex);
+        emissive_uv = Some(info_uv(&info));
+    }
+    let used = [
+        ("normal", normal_uv),
+        ("base colour", albedo_uv),
+        ("occlusion", occlusion_uv),
+        ("emissive", emissive_uv),
+    ];
+    let mut present = used.iter().filter_map(|(name, uv)| Some((*name, (*uv)?)));
+    let (transform, uv_set) = match present.next() {
+        Some((first, uv)) => {
+            for (other, o) in present {
+                if o != uv {
+                    ctx.warnings.push(format!(
+                        "{label}: {first} and {other} textures use different UV sets or \
+                         transforms; the {first} texture's are used for both"
+                    ));
+                }
             }
-            n
+            uv
         }
-        (Some(one), None) | (None, Some(one)) => one,
-        (None, None) => (UvTransform::IDENTITY, 0),
+        None => (UvTransform::IDENTITY, 0),
     };
     material.uv_transform = transform.to_relief();
 
@@ -194,13 +223,6 @@ pub(crate) fn convert_material(
         ctx.warnings.push(format!(
             "{label}: metallicRoughnessTexture ignored (its factors set shininess and specular)"
         ));
-    }
-    if m.occlusion_texture().is_some() {
-        ctx.warnings
-            .push(format!("{label}: occlusion texture ignored"));
-    }
-    if m.emissive_texture().is_some() || m.emissive_factor() != [0.0; 3] {
-        ctx.warnings.push(format!("{label}: emission ignored"));
     }
     if m.alpha_mode() != gltf::material::AlphaMode::Opaque {
         ctx.warnings.push(format!(
@@ -263,16 +285,6 @@ fn texture(
 #[cfg(test)]
 mod tests {
     use super::*;
-
-    #[test]
-    fn roughness_maps_to_beckmann_shininess() {
-        assert_eq!(shininess_from_roughness(1.0), 1.0);
-        assert!((shininess_from_roughness(0.5) - 30.0).abs() < 1e-4);
-        assert_eq!(shininess_from_roughness(0.0), 1024.0);
-        // Dielectric, roughness 0.5: F0 0.04 · 38 / 8.
-        assert!((specular_from(Vec3::ONE, 0.0, 30.0) - 0.19).abs() < 1e-6);
-        assert_eq!(specular_from(Vec3::ONE, 1.0, 1024.0), 1.0);
-    }
 
     #[test]
     fn texture_transform_is_conjugated_by_the_v_flip() {

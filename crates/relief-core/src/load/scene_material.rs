@@ -3,14 +3,14 @@
 use std::path::PathBuf;
 use std::sync::Arc;
 
-use glam::{Mat3, Vec2};
+use glam::{Mat3, Vec2, Vec3};
 
 use super::LoadError;
 use super::scene_file::{Ctx, finite, lighting, positive};
 use super::scene_schema::*;
 use crate::material::{
     Channel, EdgeMode, HeightKind, HeightMap, Material, NormalConvention, NormalEncoding,
-    NormalMap, ParallaxMethod,
+    NormalMap, OcclusionMap, ParallaxMethod,
 };
 use crate::procedural::{self, ProceduralKind};
 use crate::texture::{ColorSpace, Texture, VOrigin};
@@ -122,6 +122,38 @@ pub(crate) fn material(ctx: &mut Ctx, m: &MaterialSpec, el: &str) -> Result<Mate
             bias: finite(ctx, el, "height_map.bias", [s.bias.unwrap_or(0.0)])?[0],
         });
     }
+    if let Some(spec) = &m.occlusion_map {
+        let (source, s) = map_source(ctx, el, "occlusion_map", spec)?;
+        let strength = s.strength.unwrap_or(1.0);
+        out.occlusion_map = Some(OcclusionMap {
+            texture: texture(
+                ctx,
+                el,
+                &source,
+                Slot::Height,
+                ColorSpace::Linear,
+                s.v_origin,
+            )?,
+            strength: unit(ctx, el, "occlusion_map.strength", strength, 1.0)?,
+        });
+    }
+    if let Some(spec) = &m.emissive_map {
+        let (source, s) = map_source(ctx, el, "emissive_map", spec)?;
+        let cs = match s.color_space {
+            Some(ColorSpaceSpec::Linear) => ColorSpace::Linear,
+            _ => ColorSpace::Srgb,
+        };
+        out.emissive_map = Some(texture(ctx, el, &source, Slot::Albedo, cs, s.v_origin)?);
+        // A map alone glows with its own colour.
+        out.emissive = Vec3::ONE;
+    }
+    if let Some(e) = m.emissive {
+        let e = finite(ctx, el, "emissive", e)?;
+        if e.iter().any(|&c| c < 0.0) {
+            return Err(ctx.invalid(el, format!("emissive must not be negative, not {e:?}")));
+        }
+        out.emissive = e.into();
+    }
     if let Some(p) = &m.parallax {
         parallax(ctx, el, p, &mut out)?;
     }
@@ -206,6 +238,14 @@ impl MapSpec for NormalMapSpec {
         }
     }
 }
+impl MapSpec for OcclusionMapSpec {
+    fn common(&self) -> MapCommon<'_> {
+        MapCommon {
+            file: self.file.as_ref(),
+            procedural: self.procedural.as_ref(),
+        }
+    }
+}
 impl MapSpec for HeightMapSpec {
     fn common(&self) -> MapCommon<'_> {
         MapCommon {
@@ -261,7 +301,8 @@ fn map_source<'s, T: MapSpec + Clone>(
     Ok((source, table))
 }
 
-/// Which of a procedural material's maps a material slot takes.
+/// Which of a procedural material's maps a material slot takes: an emissive map takes the
+/// albedo, an occlusion map the height (low ground, where the light is occluded, is dark).
 #[derive(Debug, Clone, Copy)]
 enum Slot {
     Albedo,

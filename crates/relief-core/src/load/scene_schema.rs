@@ -141,6 +141,9 @@ pub(crate) struct MaterialSpec {
     pub albedo_map: Option<StrOr<AlbedoMapSpec>>,
     pub normal_map: Option<StrOr<NormalMapSpec>>,
     pub height_map: Option<StrOr<HeightMapSpec>>,
+    pub occlusion_map: Option<StrOr<OcclusionMapSpec>>,
+    pub emissive_map: Option<StrOr<AlbedoMapSpec>>,
+    pub emissive: Option<[f32; 3]>,
     pub parallax: Option<ParallaxSpec>,
     pub lighting: Option<LightingSpec>,
     pub shininess: Option<f32>,
@@ -239,6 +242,15 @@ pub(crate) struct HeightMapSpec {
     pub channel: Option<ChannelSpec>,
     pub scale: Option<f32>,
     pub bias: Option<f32>,
+    pub v_origin: Option<VOriginSpec>,
+}
+
+#[derive(Debug, Clone, Default, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(crate) struct OcclusionMapSpec {
+    pub file: Option<String>,
+    pub procedural: Option<ProceduralSpec>,
+    pub strength: Option<f32>,
     pub v_origin: Option<VOriginSpec>,
 }
 

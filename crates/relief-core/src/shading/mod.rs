@@ -15,6 +15,7 @@ mod normal;
 use glam::{Vec3, Vec4};
 
 pub mod parallax;
+pub mod surface;
 
 pub use normal::{decode_normal, encode_normal, height_value};
 
@@ -88,11 +89,40 @@ pub struct Surface {
     pub model: LightingModel,
 }
 
-/// The contribution of one light: `(diffuse · albedo + strength · specular) · colour · falloff`.
-pub fn shade_light(s: &Surface, light: &Light, view_pos: Vec3) -> Vec3 {
-    let (l, distance) = light_vector(light, s.position);
-    let v = (view_pos - s.position).normalize_or_zero();
-    let falloff = match light.kind {
+impl Surface {
+    /// What the BRDF needs of it.
+    pub fn brdf_inputs(&self) -> BlinnPhongInputs {
+        BlinnPhongInputs {
+            albedo: self.albedo,
+            specular_strength: self.specular_strength,
+            shininess: self.shininess,
+            model: self.model,
+        }
+    }
+}
+
+/// The inputs of the Blinn-Phong/Phong BRDF, all explicit: the twin of the shader's struct of
+/// the same name.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct BlinnPhongInputs {
+    pub albedo: Vec3,
+    pub specular_strength: f32,
+    pub shininess: f32,
+    pub model: LightingModel,
+}
+
+/// Reflected light for a unit light from `l` seen from `v`, the cosine term included:
+/// `diffuse · albedo + strength · specular`.
+pub fn brdf(n: Vec3, l: Vec3, v: Vec3, s: &BlinnPhongInputs) -> Vec3 {
+    let diffuse = diffuse_term(n, l) * s.albedo;
+    let specular = s.specular_strength * specular_term(s.model, n, l, v, s.shininess);
+    diffuse + Vec3::splat(specular)
+}
+
+/// Distance and cone falloff of `light` at `position`.
+pub fn light_falloff(light: &Light, position: Vec3) -> f32 {
+    let (l, distance) = light_vector(light, position);
+    match light.kind {
         LightKind::Point { attenuation, .. } => attenuation_factor(attenuation, distance),
         LightKind::Spot {
             direction,
@@ -105,17 +135,48 @@ pub fn shade_light(s: &Surface, light: &Light, view_pos: Vec3) -> Vec3 {
                 * spot_factor(direction.normalize_or_zero(), l, inner.cos(), outer.cos())
         }
         LightKind::Directional { .. } => 1.0,
-    };
-    let diffuse = diffuse_term(s.normal, l) * s.albedo;
-    let specular = s.specular_strength * specular_term(s.model, s.normal, l, v, s.shininess);
-    (diffuse + Vec3::splat(specular)) * light.color * falloff
+    }
 }
 
-/// Ambient plus every light: the twin of the fragment shader's `shade_surface`.
+/// The contribution of one light: `brdf · colour · falloff`.
+pub fn shade_light(s: &Surface, light: &Light, view_pos: Vec3) -> Vec3 {
+    let (l, _) = light_vector(light, s.position);
+    let v = (view_pos - s.position).normalize_or_zero();
+    brdf(s.normal, l, v, &s.brdf_inputs()) * light.color * light_falloff(light, s.position)
+}
+
+/// glTF's occlusion: `1 + strength · (r − 1)` for an occlusion texel's R, so strength 0
+/// leaves ambient light whole.
+pub fn occlusion_factor(r: f32, strength: f32) -> f32 {
+    1.0 + strength * (r - 1.0)
+}
+
+/// Ambient light, darkened by occlusion (which darkens nothing else).
+pub fn ambient_term(albedo: Vec3, ambient: f32, occlusion: f32) -> Vec3 {
+    ambient * albedo * occlusion
+}
+
+/// Ambient plus every light: what the fragment shader's `shade` sums for a surface without
+/// occlusion or emission maps (see [`shade_point`]).
 pub fn shade_surface(s: &Surface, lights: &[Light], view_pos: Vec3) -> Vec3 {
-    lights.iter().fold(s.ambient * s.albedo, |acc, light| {
-        acc + shade_light(s, light, view_pos)
-    })
+    shade_point(s, lights, view_pos, 1.0, Vec3::ZERO)
+}
+
+/// The fragment shader's sum in full: ambient darkened by `occlusion` ([`occlusion_factor`]),
+/// every light, and `emission` (the emissive factor times the emissive map's colour) added.
+pub fn shade_point(
+    s: &Surface,
+    lights: &[Light],
+    view_pos: Vec3,
+    occlusion: f32,
+    emission: Vec3,
+) -> Vec3 {
+    let lit = lights
+        .iter()
+        .fold(ambient_term(s.albedo, s.ambient, occlusion), |acc, light| {
+            acc + shade_light(s, light, view_pos)
+        });
+    lit + emission
 }
 
 /// The sRGB transfer function a `*UnormSrgb` render target applies on write.
@@ -243,6 +304,30 @@ mod tests {
         assert!(c.abs_diff_eq(Vec3::new(1.05 + 0.3, 0.525 + 0.3, 0.2625 + 0.3), 1e-5));
         let dark = shade_surface(&s, &[], Vec3::Y);
         assert!(dark.abs_diff_eq(s.albedo * 0.05, 1e-7));
+    }
+
+    #[test]
+    fn occlusion_darkens_ambient_only_and_emission_adds() {
+        let s = Surface {
+            position: Vec3::ZERO,
+            normal: N,
+            albedo: Vec3::new(1.0, 0.5, 0.25),
+            ambient: 0.2,
+            specular_strength: 0.3,
+            shininess: 32.0,
+            model: LightingModel::BlinnPhong,
+        };
+        assert_eq!(occlusion_factor(0.25, 1.0), 0.25);
+        assert_eq!(occlusion_factor(0.25, 0.0), 1.0);
+        assert_eq!(occlusion_factor(0.25, 0.5), 0.625);
+        let light = Light::point(Vec3::Y, Vec3::ONE);
+        let eye = Vec3::new(0.0, 5.0, 0.0);
+        let full = shade_surface(&s, &[light], eye);
+        let occluded = shade_point(&s, &[light], eye, 0.25, Vec3::ZERO);
+        // Only the ambient part (0.2 · albedo) loses three quarters.
+        assert!((full - occluded).abs_diff_eq(0.75 * 0.2 * s.albedo, 1e-6));
+        let glowing = shade_point(&s, &[light], eye, 1.0, Vec3::new(0.0, 0.5, 0.0));
+        assert!((glowing - full).abs_diff_eq(Vec3::new(0.0, 0.5, 0.0), 1e-6));
     }
 
     #[test]

@@ -1,5 +1,6 @@
-//! Reading normal and height maps: the CPU twins of `decode_normal` and `height_value` in the
-//! renderer's WGSL, with the same arguments and the same maths.
+//! Reading normal and height maps: [`decode_normal`] is the CPU twin of the shader's
+//! `decode_normal`, with the same maths; [`height_value`] is what the shader gets from the
+//! height texture's R (where the uploader puts the material's channel) after its `texel_depth`.
 
 use glam::{Vec3, Vec4};
 

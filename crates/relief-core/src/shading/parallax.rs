@@ -8,8 +8,12 @@ use glam::{Vec2, Vec3};
 
 use crate::material::{HeightMap, Material, ParallaxMethod};
 
+
 /// Ray marches never take more steps than this, whatever the material asks.
 pub const MAX_PARALLAX_STEPS: u32 = 256;
+
+/// Relief mapping's binary search never refines more often than this.
+pub const MAX_REFINE_STEPS: u32 = 32;
 
 /// How fast the self-shadow darkens with the light ray's penetration below the surface.
 pub const SHADOW_SHARPNESS: f32 = 8.0;
@@ -31,13 +35,9 @@ impl ParallaxParams {
             .height_map
             .as_ref()
             .map_or((0.0, 0.0), |h: &HeightMap| (h.scale, h.bias));
-        let p = &material.parallax;
+        let p = material.effective_parallax();
         Self {
-            method: if material.height_map.is_some() {
-                p.method
-            } else {
-                ParallaxMethod::None
-            },
+            method: p.method,
             height_scale: scale,
             height_bias: bias,
             min_layers: p.min_layers,
@@ -135,7 +135,7 @@ pub fn parallax_march(
     if p.method == ParallaxMethod::Relief && steps > 0 {
         let (mut lo_uv, mut lo_layer) = (cur_uv + delta, cur_layer - layer_depth);
         let (mut hi_uv, mut hi_layer) = (cur_uv, cur_layer);
-        for _ in 0..p.refine_steps.min(32) {
+        for _ in 0..p.refine_steps.min(MAX_REFINE_STEPS) {
             let mid_uv = 0.5 * (lo_uv + hi_uv);
             let mid_layer = 0.5 * (lo_layer + hi_layer);
             if mid_layer >= depth_at(mid_uv) {

@@ -94,7 +94,9 @@ fn two_primitives_get_two_materials_and_pbr_maps_to_blinn_phong() {
     g.node(json!({ "mesh": m, "name": "pair" }), true);
     let scene = load(&g.write_gltf(dir.path(), "two", BufferMode::External));
     assert_eq!(scene.objects.len(), 2);
-    let (r, au) = (&scene.objects[0].material, &scene.objects[1].material);
+    let (rm, aum) = (&scene.objects[0].material, &scene.objects[1].material);
+    // The source's parameters are kept; what they are shaded with is mapped per draw.
+    let (r, au) = (rm.blinn_phong(), aum.blinn_phong());
     assert_eq!(scene.objects[0].name, "pair #0");
     assert_eq!(r.albedo, Vec3::new(1.0, 0.0, 0.0));
     assert!(
@@ -103,12 +105,12 @@ fn two_primitives_get_two_materials_and_pbr_maps_to_blinn_phong() {
         r.shininess
     );
     assert!((r.specular_strength - 0.04 * 38.0 / 8.0).abs() < 1e-5);
-    assert!(!r.double_sided);
+    assert!(!rm.double_sided);
     // Metallic: half the base colour stays diffuse; F0 = mean(base) drives the highlight.
     assert!(au.albedo.abs_diff_eq(Vec3::new(0.5, 0.4, 0.2), 1e-6));
     assert_eq!(au.specular_strength, 1.0);
     assert!((au.shininess - (2.0 / 0.3f32.powi(4) - 2.0)).abs() < 1e-2);
-    assert!(au.double_sided);
+    assert!(aum.double_sided);
 }
 
 /// A 2×2 image: top-left red, top-right green, bottom-left blue, bottom-right white.
@@ -422,7 +424,9 @@ fn unsupported_sampler_and_ignored_features_are_warned_about() {
         all.contains("material 0 (painted): texture 0 samples with ClampToEdge/Repeat"),
         "{all}"
     );
-    assert!(all.contains("emission ignored"), "{all}");
+    // Emission is shaded now (emissiveFactor, no strength extension: × 1), not warned about.
+    assert!(!all.contains("emission"), "{all}");
+    assert_eq!(scene.objects[0].material.emissive, Vec3::ONE);
     assert!(all.contains("alpha mode Blend drawn opaque"), "{all}");
     assert!(scene.objects[0].material.albedo_map.is_some());
 }

@@ -3,6 +3,7 @@
 mod bad_input;
 mod builders;
 mod gltf;
+mod gltf_maps;
 mod gltf_tangents;
 mod obj;
 mod scene;

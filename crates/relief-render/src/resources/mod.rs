@@ -7,7 +7,7 @@ use std::collections::HashMap;
 use std::sync::{Arc, Weak};
 
 use bytemuck::{Pod, Zeroable};
-use relief_core::Mesh;
+use relief_core::{MapSlot, Mesh};
 use relief_core::texture::{ColorSpace, Texture, TextureRole};
 
 mod texture;
@@ -61,10 +61,9 @@ pub struct Resources {
     meshes: HashMap<usize, Cached<Mesh, Arc<GpuMesh>>>,
     /// Keyed by role too: the same image filtered as colour and as normals gives other mips.
     textures: HashMap<TextureKey, Cached<Texture, Arc<GpuTexture>>>,
-    /// 1×1 stand-ins bound where a material has no map: white albedo, flat normal, zero height.
-    pub white: Arc<GpuTexture>,
-    pub flat_normal: Arc<GpuTexture>,
-    pub zero_height: Arc<GpuTexture>,
+    /// 1×1 stand-ins bound where a material has no map, one per slot
+    /// ([`MapSlot::fallback_texel`]).
+    fallbacks: [Arc<GpuTexture>; MapSlot::COUNT],
 }
 
 impl std::fmt::Debug for Resources {
@@ -78,22 +77,22 @@ impl std::fmt::Debug for Resources {
 
 impl Resources {
     pub fn new(device: &wgpu::Device, queue: &wgpu::Queue) -> Self {
-        let solid = |name, rgba, space| {
-            Arc::new(texture::upload(
-                device,
-                queue,
-                &Texture::solid(name, rgba, space),
-                TextureRole::Data,
-                None,
-            ))
-        };
+        // Uploaded as linear data: the texel is the value the shader reads.
+        let fallbacks = MapSlot::ALL.map(|slot| {
+            let name = format!("no {slot} map");
+            let tex = Texture::solid(&name, slot.fallback_texel(), ColorSpace::Linear);
+            Arc::new(texture::upload(device, queue, &tex, TextureRole::Data, None))
+        });
         Self {
             meshes: HashMap::new(),
             textures: HashMap::new(),
-            white: solid("white", [255, 255, 255, 255], ColorSpace::Linear),
-            flat_normal: solid("flat normal", [128, 128, 255, 255], ColorSpace::Linear),
-            zero_height: solid("zero height", [0, 0, 0, 0], ColorSpace::Linear),
+            fallbacks,
         }
+    }
+
+    /// What is bound in `slot` for a material without such a map.
+    pub fn fallback(&self, slot: MapSlot) -> Arc<GpuTexture> {
+        self.fallbacks[slot.index()].clone()
     }
 
     pub fn mesh(&mut self, device: &wgpu::Device, mesh: &Arc<Mesh>) -> Arc<GpuMesh> {

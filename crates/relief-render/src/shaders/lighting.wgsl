@@ -1,6 +1,8 @@
-// Lighting functions. Each has a CPU twin of the same name in relief_core::shading, used as
-// the test oracle. L always points from the surface towards the light: the course's
-// `frag_pos - light_pos` points the other way and leaves lit surfaces black.
+// Lighting functions. All but output_transfer have a CPU twin of the same name in
+// relief_core::shading, used as the test oracle (relief-render/src/shaders.rs lists the twins
+// and a test checks that both sides exist). L always points from the surface towards the
+// light: the course's `frag_pos - light_pos` points the other way and leaves lit surfaces
+// black.
 
 fn light_vector(light: LightUniform, frag_pos: vec3<f32>) -> vec4<f32> {
     // xyz: unit direction towards the light, w: distance (-1 for a directional light).
@@ -57,11 +59,36 @@ fn light_falloff(light: LightUniform, world_pos: vec3<f32>) -> f32 {
     return f;
 }
 
+// What the lighting model needs of a surface point, all passed in: the BRDF reads no globals,
+// so its CPU twin (relief_core::shading::BlinnPhongInputs, brdf) is the same pure function.
+struct BlinnPhongInputs {
+    albedo: vec3<f32>,
+    specular_strength: f32,
+    shininess: f32,
+    // MODEL_* code.
+    model: u32,
+}
+
+// Reflected light for a unit light from `l` seen from `v`, the cosine term included.
+fn brdf(n: vec3<f32>, l: vec3<f32>, v: vec3<f32>, s: BlinnPhongInputs) -> vec3<f32> {
+    let diffuse = diffuse_term(n, l) * s.albedo;
+    let spec = s.specular_strength * specular_term(s.model, n, l, v, s.shininess);
+    return diffuse + vec3<f32>(spec);
+}
+
 // One light's contribution with L and V already in the space of `n`.
-fn shade_light(n: vec3<f32>, l: vec3<f32>, v: vec3<f32>, albedo: vec3<f32>, light: LightUniform, falloff: f32) -> vec3<f32> {
-    let diffuse = diffuse_term(n, l) * albedo;
-    let spec = draw.specular_strength * specular_term(SPEC_LIGHTING_MODEL, n, l, v, draw.shininess);
-    return (diffuse + vec3<f32>(spec)) * light.color * falloff;
+fn shade_light(n: vec3<f32>, l: vec3<f32>, v: vec3<f32>, s: BlinnPhongInputs, color: vec3<f32>, falloff: f32) -> vec3<f32> {
+    return brdf(n, l, v, s) * color * falloff;
+}
+
+// glTF's occlusion: 1 + strength · (R − 1), so strength 0 leaves ambient light whole.
+fn occlusion_factor(r: f32, strength: f32) -> f32 {
+    return 1.0 + strength * (r - 1.0);
+}
+
+// Ambient light, darkened by occlusion (which darkens nothing else).
+fn ambient_term(albedo: vec3<f32>, ambient: f32, occlusion: f32) -> vec3<f32> {
+    return ambient * albedo * occlusion;
 }
 
 fn linear_to_srgb(c: vec3<f32>) -> vec3<f32> {

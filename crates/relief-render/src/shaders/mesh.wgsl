@@ -1,16 +1,6 @@
 // The surface shader: Blinn-Phong/Phong lighting with optional normal and parallax mapping, in
 // either of the course's two tangent-space strategies.
 
-const DEBUG_NONE: u32 = 0u;
-const DEBUG_NORMALS: u32 = 1u;
-const DEBUG_TANGENTS: u32 = 2u;
-const DEBUG_BITANGENTS: u32 = 3u;
-const DEBUG_HANDEDNESS: u32 = 4u;
-const DEBUG_UV: u32 = 5u;
-const DEBUG_TBN: u32 = 6u;
-const DEBUG_PARALLAX_OFFSET: u32 = 7u;
-const DEBUG_PARALLAX_LAYERS: u32 = 8u;
-
 struct VertexIn {
     @location(0) position: vec3<f32>,
     @location(1) normal: vec3<f32>,
@@ -158,8 +148,13 @@ fn shade(in: VertexOut, front: bool) -> Shaded {
     }
     let albedo = draw.albedo.rgb * sample_material(albedo_map, uv, g).rgb;
     let shadows = SPEC_SHADOWS && SPEC_PARALLAX != PARALLAX_NONE;
+    let surface = BlinnPhongInputs(albedo, draw.specular_strength, draw.shininess, SPEC_LIGHTING_MODEL);
 
-    var color = draw.ambient * albedo;
+    var occlusion = 1.0;
+    if SPEC_OCCLUSION_MAP {
+        occlusion = occlusion_factor(sample_material(occlusion_map, uv, g).r, draw.occlusion_strength);
+    }
+    var color = ambient_term(albedo, draw.ambient, occlusion);
     let n_world = normalize(tbn * n_tangent);
     for (var i = 0u; i < SPEC_LIGHTS; i++) {
         let light = frame_light(i);
@@ -181,7 +176,10 @@ fn shade(in: VertexOut, front: bool) -> Shaded {
         if shadows {
             lit *= parallax_shadow(uv, p.depth, l_tangent, g);
         }
-        color += shade_light(n, l, v, albedo, light, lit);
+        color += shade_light(n, l, v, surface, light.color, lit);
+    }
+    if SPEC_EMISSIVE {
+        color += draw.emissive * sample_material(emissive_map, uv, g).rgb;
     }
 
     switch SPEC_DEBUG {

@@ -1,19 +1,15 @@
 // Parallax (displacement) mapping of texture coordinates: the course's offset formula, offset
 // limiting, and the layered ray marches (steep, occlusion, relief), plus self-shadowing.
-// Each function has a CPU twin of the same name in relief_core::shading::parallax.
+// The displacement functions (parallax_offset, parallax_offset_limited, layer_count,
+// parallax_march, parallax_uv, parallax_shadow) have CPU twins of the same name in
+// relief_core::shading::parallax; the sampling helpers (mip_level, uv_grad, depth_at, ...)
+// stand for the CPU's `depth_at` closure.
 //
 // Everything works on depth (0 at the surface, 1 deepest) in tangent space, where V points from
 // the surface towards the eye and xy runs along +u, +v. Height maps are read as 1 − height.
 
-const PARALLAX_NONE: u32 = 0u;
-const PARALLAX_OFFSET: u32 = 1u;
-const PARALLAX_OFFSET_LIMITED: u32 = 2u;
-const PARALLAX_STEEP: u32 = 3u;
-const PARALLAX_OCCLUSION: u32 = 4u;
-const PARALLAX_RELIEF: u32 = 5u;
-
-// Ray marches never take more steps than this, whatever the material asks.
-const MAX_PARALLAX_STEPS: u32 = 256u;
+// PARALLAX_* codes, MAX_PARALLAX_STEPS, MAX_REFINE_STEPS and SHADOW_SHARPNESS come from Rust
+// (relief_core::shading::parallax, through the generated prelude).
 
 // Derivatives of the undisplaced UVs, taken once in uniform control flow: sampling inside the
 // loops with these (or the mip level they give) keeps mip selection stable (no aliasing when minified, no seams where
@@ -130,7 +126,7 @@ fn parallax_march(uv: vec2<f32>, v: vec3<f32>, g: UvGrad, method: u32) -> Parall
         var lo_layer = cur_layer - layer_depth;
         var hi_uv = cur_uv;
         var hi_layer = cur_layer;
-        for (var i = 0u; i < draw.refine_steps && i < 32u; i++) {
+        for (var i = 0u; i < draw.refine_steps && i < MAX_REFINE_STEPS; i++) {
             let mid_uv = 0.5 * (lo_uv + hi_uv);
             let mid_layer = 0.5 * (lo_layer + hi_layer);
             if mid_layer >= depth_at(mid_uv, g) {
@@ -155,10 +151,9 @@ fn parallax_uv(uv: vec2<f32>, v: vec3<f32>, g: UvGrad) -> ParallaxResult {
     }
 }
 
-// How fast the self-shadow darkens with the light ray's penetration below the surface: a ray
-// 1/8 of the full depth below it, at the start of the march, is fully shadowed.
-const SHADOW_SHARPNESS: f32 = 8.0;
-
+// SHADOW_SHARPNESS: how fast the self-shadow darkens with the light ray's penetration below
+// the surface (8: a ray 1/8 of the full depth below it, at the start of the march, is fully
+// shadowed).
 // Self-shadowing: march from the displaced point towards the light. Soft: the deepest
 // penetration of the light ray below the surface, weighted towards the start, darkens
 // gradually instead of switching. 1 = lit, 0 = fully shadowed.

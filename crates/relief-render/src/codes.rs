@@ -1,0 +1,233 @@
+//! Every number the shader shares with Rust, defined here once. The shader's constants and its
+//! per-draw bindings are not written in the WGSL files: [`prelude`] generates them from these
+//! Rust values and [`crate::shaders::mesh_source`] puts them in front of the shader, so the
+//! two languages cannot disagree. A test checks the other direction: that the WGSL files
+//! declare no constant of their own and use every generated one.
+
+use relief_core::maps::MapSlot;
+use relief_core::material::ParallaxMethod;
+use relief_core::shading::parallax::{MAX_PARALLAX_STEPS, MAX_REFINE_STEPS, SHADOW_SHARPNESS};
+use relief_core::{DebugView, LightKind, LightingModel, MAX_LIGHTS, TbnStrategy};
+
+/// What the fragment shader applies so the stored pixel is right for the target's format.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+#[repr(u32)]
+pub enum OutputTransfer {
+    None = 0,
+    /// Target stores raw values but the frame wants sRGB: encode in the shader.
+    EncodeSrgb = 1,
+    /// Target encodes to sRGB on write but the frame wants raw values: decode first.
+    DecodeSrgb = 2,
+}
+
+impl OutputTransfer {
+    pub const ALL: [Self; 3] = [Self::None, Self::EncodeSrgb, Self::DecodeSrgb];
+}
+
+pub const LIGHT_POINT: u32 = 0;
+pub const LIGHT_DIRECTIONAL: u32 = 1;
+pub const LIGHT_SPOT: u32 = 2;
+
+pub fn light_code(kind: &LightKind) -> u32 {
+    match kind {
+        LightKind::Point { .. } => LIGHT_POINT,
+        LightKind::Directional { .. } => LIGHT_DIRECTIONAL,
+        LightKind::Spot { .. } => LIGHT_SPOT,
+    }
+}
+
+/// Bits of `SPEC_FRAME_FLAGS`.
+pub const FRAME_GRAM_SCHMIDT: u32 = 1;
+/// The target encodes to sRGB on write (debug views undo that so their values are stored raw).
+pub const FRAME_TARGET_SRGB: u32 = 2;
+
+/// Bits of `SPEC_MATERIAL_FLAGS`.
+pub const MAT_NORMAL_DIRECTX: u32 = 1;
+pub const MAT_NORMAL_XY: u32 = 2;
+pub const MAT_HEIGHT_IS_DEPTH: u32 = 4;
+pub const MAT_EDGE_CLAMP: u32 = 8;
+pub const MAT_DOUBLE_SIDED: u32 = 16;
+
+/// Bindings of the per-draw group (group 1); the maps follow from [`MapSlot::binding`].
+pub const DRAW_BINDING: u32 = 0;
+pub const SAMPLER_BINDING: u32 = 1;
+const _: () = assert!(relief_core::maps::FIRST_MAP_BINDING == SAMPLER_BINDING + 1);
+
+pub fn parallax_code(m: ParallaxMethod) -> u32 {
+    match m {
+        ParallaxMethod::None => 0,
+        ParallaxMethod::Offset => 1,
+        ParallaxMethod::OffsetLimited => 2,
+        ParallaxMethod::Steep => 3,
+        ParallaxMethod::Occlusion => 4,
+        ParallaxMethod::Relief => 5,
+    }
+}
+
+pub fn debug_view_code(d: DebugView) -> u32 {
+    match d {
+        DebugView::None => 0,
+        DebugView::Normals => 1,
+        DebugView::Tangents => 2,
+        DebugView::Bitangents => 3,
+        DebugView::Handedness => 4,
+        DebugView::Uv => 5,
+        DebugView::Tbn => 6,
+        DebugView::ParallaxOffset => 7,
+        DebugView::ParallaxLayers => 8,
+    }
+}
+
+pub fn tbn_code(t: TbnStrategy) -> u32 {
+    match t {
+        TbnStrategy::World => 0,
+        TbnStrategy::Tangent => 1,
+    }
+}
+
+pub fn model_code(m: LightingModel) -> u32 {
+    match m {
+        LightingModel::Phong => 0,
+        LightingModel::BlinnPhong => 1,
+    }
+}
+
+const PARALLAX_METHODS: [ParallaxMethod; 6] = [
+    ParallaxMethod::None,
+    ParallaxMethod::Offset,
+    ParallaxMethod::OffsetLimited,
+    ParallaxMethod::Steep,
+    ParallaxMethod::Occlusion,
+    ParallaxMethod::Relief,
+];
+const DEBUG_VIEWS: [DebugView; 9] = [
+    DebugView::None,
+    DebugView::Normals,
+    DebugView::Tangents,
+    DebugView::Bitangents,
+    DebugView::Handedness,
+    DebugView::Uv,
+    DebugView::Tbn,
+    DebugView::ParallaxOffset,
+    DebugView::ParallaxLayers,
+];
+
+/// A WGSL constant's value.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum ConstValue {
+    U32(u32),
+    F32(f32),
+}
+
+/// `ParallaxOffset` → `PARALLAX_OFFSET`: the shader's spelling of a Rust variant.
+fn screaming(prefix: &str, variant: impl std::fmt::Debug) -> String {
+    let mut out = format!("{prefix}_");
+    for (i, c) in format!("{variant:?}").chars().enumerate() {
+        if c.is_uppercase() && i > 0 {
+            out.push('_');
+        }
+        out.push(c.to_ascii_uppercase());
+    }
+    out
+}
+
+/// Every constant of the shader, by name.
+pub fn constants() -> Vec<(String, ConstValue)> {
+    use ConstValue::{F32, U32};
+    let mut out: Vec<(String, ConstValue)> = [
+        ("MAX_LIGHTS", U32(MAX_LIGHTS as u32)),
+        ("LIGHT_POINT", U32(LIGHT_POINT)),
+        ("LIGHT_DIRECTIONAL", U32(LIGHT_DIRECTIONAL)),
+        ("LIGHT_SPOT", U32(LIGHT_SPOT)),
+        ("FRAME_GRAM_SCHMIDT", U32(FRAME_GRAM_SCHMIDT)),
+        ("FRAME_TARGET_SRGB", U32(FRAME_TARGET_SRGB)),
+        ("MAT_NORMAL_DIRECTX", U32(MAT_NORMAL_DIRECTX)),
+        ("MAT_NORMAL_XY", U32(MAT_NORMAL_XY)),
+        ("MAT_HEIGHT_IS_DEPTH", U32(MAT_HEIGHT_IS_DEPTH)),
+        ("MAT_EDGE_CLAMP", U32(MAT_EDGE_CLAMP)),
+        ("MAT_DOUBLE_SIDED", U32(MAT_DOUBLE_SIDED)),
+        ("MAX_PARALLAX_STEPS", U32(MAX_PARALLAX_STEPS)),
+        ("MAX_REFINE_STEPS", U32(MAX_REFINE_STEPS)),
+        ("SHADOW_SHARPNESS", F32(SHADOW_SHARPNESS)),
+    ]
+    .into_iter()
+    .map(|(n, v)| (n.to_owned(), v))
+    .collect();
+    for t in OutputTransfer::ALL {
+        out.push((screaming("TRANSFER", t), U32(t as u32)));
+    }
+    for m in [LightingModel::Phong, LightingModel::BlinnPhong] {
+        out.push((screaming("MODEL", m), U32(model_code(m))));
+    }
+    for t in [TbnStrategy::World, TbnStrategy::Tangent] {
+        out.push((screaming("TBN", t), U32(tbn_code(t))));
+    }
+    for d in DEBUG_VIEWS {
+        out.push((screaming("DEBUG", d), U32(debug_view_code(d))));
+    }
+    for p in PARALLAX_METHODS {
+        out.push((screaming("PARALLAX", p), U32(parallax_code(p))));
+    }
+    out
+}
+
+/// The WGSL put in front of the shader files: every constant of [`constants`] and the
+/// per-draw group's bindings, one texture per [`MapSlot`].
+pub fn prelude() -> String {
+    let mut s = String::from("// Generated from relief-render/src/codes.rs: do not edit.\n");
+    for (name, value) in constants() {
+        match value {
+            ConstValue::U32(v) => s += &format!("const {name}: u32 = {v}u;\n"),
+            ConstValue::F32(v) => s += &format!("const {name}: f32 = {v:?};\n"),
+        }
+    }
+    s += &format!("@group(1) @binding({DRAW_BINDING}) var<uniform> draw: DrawUniform;\n");
+    s += &format!("@group(1) @binding({SAMPLER_BINDING}) var material_sampler: sampler;\n");
+    for slot in MapSlot::ALL {
+        s += &format!(
+            "@group(1) @binding({}) var {}: texture_2d<f32>;\n",
+            slot.binding(),
+            slot.shader_name()
+        );
+    }
+    s
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn variant_names_become_the_shaders_spelling() {
+        assert_eq!(
+            screaming("PARALLAX", ParallaxMethod::OffsetLimited),
+            "PARALLAX_OFFSET_LIMITED"
+        );
+        assert_eq!(screaming("MODEL", LightingModel::BlinnPhong), "MODEL_BLINN_PHONG");
+        assert_eq!(screaming("TRANSFER", OutputTransfer::EncodeSrgb), "TRANSFER_ENCODE_SRGB");
+    }
+
+    #[test]
+    fn codes_are_distinct_within_each_family() {
+        let all = constants();
+        for prefix in ["LIGHT_", "TRANSFER_", "MODEL_", "TBN_", "DEBUG_", "PARALLAX_"] {
+            let mut codes: Vec<u32> = all
+                .iter()
+                .filter(|(n, _)| n.starts_with(prefix))
+                .filter_map(|(_, v)| match v {
+                    ConstValue::U32(v) => Some(*v),
+                    ConstValue::F32(_) => None,
+                })
+                .collect();
+            let n = codes.len();
+            codes.sort();
+            codes.dedup();
+            assert_eq!(codes.len(), n, "{prefix}* codes repeat");
+        }
+        let mut names: Vec<&str> = all.iter().map(|(n, _)| n.as_str()).collect();
+        names.sort();
+        let n = names.len();
+        names.dedup();
+        assert_eq!(names.len(), n, "a constant is generated twice");
+    }
+}
