@@ -4,10 +4,12 @@
 //! ([`headless`]), the tests and the interactive viewer all go through it.
 
 mod attachments;
+pub mod codes;
 mod context;
 pub mod gpu;
 pub mod headless;
 pub mod health;
+pub mod keys;
 mod pipeline;
 mod resources;
 pub mod shaders;

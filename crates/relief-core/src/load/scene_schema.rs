@@ -113,6 +113,9 @@ pub(crate) struct MaterialSpec {
     pub albedo_map: Option<StrOr<AlbedoMapSpec>>,
     pub normal_map: Option<StrOr<NormalMapSpec>>,
     pub height_map: Option<StrOr<HeightMapSpec>>,
+    pub occlusion_map: Option<StrOr<OcclusionMapSpec>>,
+    pub emissive_map: Option<StrOr<AlbedoMapSpec>>,
+    pub emissive: Option<[f32; 3]>,
     pub parallax: Option<ParallaxSpec>,
     pub lighting: Option<LightingModel>,
     pub shininess: Option<f32>,
@@ -169,6 +172,15 @@ pub(crate) struct HeightMapSpec {
     pub channel: Option<Channel>,
     pub scale: Option<f32>,
     pub bias: Option<f32>,
+    pub v_origin: Option<VOrigin>,
+}
+
+#[derive(Debug, Clone, Default, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(crate) struct OcclusionMapSpec {
+    pub file: Option<String>,
+    pub procedural: Option<ProceduralSpec>,
+    pub strength: Option<f32>,
     pub v_origin: Option<VOrigin>,
 }
 
