@@ -17,7 +17,7 @@ use crate::material::{
 };
 use crate::primitives;
 use crate::procedural::{self, ProceduralKind};
-use crate::scene::{Object, Scene, TbnStrategy};
+use crate::scene::{Object, Scene};
 use crate::texture::TextureError;
 
 #[derive(Debug, Error)]
@@ -251,7 +251,7 @@ pub fn phong_cutoff(lighting: LightingModel) -> Scene {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::scene::OutputEncoding;
+    use crate::scene::{OutputEncoding, TbnStrategy};
     use crate::texture::{ColorSpace, VOrigin};
 
     #[test]

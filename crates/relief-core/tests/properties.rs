@@ -155,14 +155,7 @@ proptest! {
 
 fn parallax_params() -> impl Strategy<Value = ParallaxParams> {
     (
-        prop_oneof![
-            Just(ParallaxMethod::None),
-            Just(ParallaxMethod::Offset),
-            Just(ParallaxMethod::OffsetLimited),
-            Just(ParallaxMethod::Steep),
-            Just(ParallaxMethod::Occlusion),
-            Just(ParallaxMethod::Relief),
-        ],
+        proptest::sample::select(ParallaxMethod::ALL.to_vec()),
         -1.0f32..1.0,
         -0.2f32..0.2,
         0.0f32..300.0,

@@ -32,14 +32,7 @@ fn rss_bytes() -> u64 {
     pages * 4096
 }
 
-const METHODS: [ParallaxMethod; 6] = [
-    ParallaxMethod::None,
-    ParallaxMethod::Offset,
-    ParallaxMethod::OffsetLimited,
-    ParallaxMethod::Steep,
-    ParallaxMethod::Occlusion,
-    ParallaxMethod::Relief,
-];
+const METHODS: &[ParallaxMethod] = &ParallaxMethod::ALL;
 
 /// Scenes whose pipelines repeat: `i % PIPELINE_PERIOD` alone decides them.
 const PIPELINE_PERIOD: usize = 5;

@@ -5,7 +5,6 @@ use std::path::PathBuf;
 use anyhow::{Result, bail};
 use relief_core::Scene;
 use relief_render::{Backend, Renderer, render_to_image};
-use serde::Serialize;
 
 use super::measure::{Clock, Row, measure};
 use super::{SceneArgs, Size, check_size, open_renderer};

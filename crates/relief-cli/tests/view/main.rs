@@ -6,7 +6,12 @@
 
 mod harness;
 
+use std::path::PathBuf;
+use std::process::Command;
+use std::time::{Duration, Instant};
+
 use harness::*;
+use image::RgbaImage;
 
 #[test]
 fn window_follows_keys_and_drags_and_its_screenshots_match_render() {

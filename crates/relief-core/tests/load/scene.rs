@@ -9,9 +9,8 @@ use relief_core::material::{
 };
 use relief_core::scene::{DebugView, OutputEncoding, TbnStrategy};
 use relief_core::texture::{ColorSpace, VOrigin};
-use serde_json::json;
 
-use crate::builders::{Gltf, Prim, png};
+use crate::builders::png;
 use crate::tempdir;
 
 pub fn write(dir: &Path, name: &str, text: &str) -> PathBuf {
@@ -21,7 +20,7 @@ pub fn write(dir: &Path, name: &str, text: &str) -> PathBuf {
     path
 }
 
-pub fn scene_err(path: &Path) -> String {
+fn scene_err(path: &Path) -> String {
     let e = load_scene_file(path, &LoadOptions::default()).expect_err("must not load");
     let s = crate::chain(&e);
     assert!(!s.contains('\n'), "one line: {s}");

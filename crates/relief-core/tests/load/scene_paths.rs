@@ -1,21 +1,14 @@
 //! Scene files that name other files: relative paths, models, procedural and decoded maps.
 
-use std::path::{Path, PathBuf};
-
-use glam::{Mat3, UVec2, Vec2, Vec3, Vec4};
-use relief_core::camera::Projection;
-use relief_core::light::{Attenuation, LightKind};
+use glam::Vec3;
 use relief_core::load::{LoadError, LoadOptions, load_scene_file, open};
-use relief_core::material::{
-    Channel, EdgeMode, HeightKind, LightingModel, NormalConvention, NormalEncoding, ParallaxMethod,
-};
-use relief_core::scene::{DebugView, OutputEncoding, TbnStrategy};
-use relief_core::texture::{ColorSpace, VOrigin};
+use relief_core::material::{HeightKind, ParallaxMethod};
+use relief_core::texture::ColorSpace;
 use serde_json::json;
 
 use crate::builders::{Gltf, Prim, png};
 use crate::tempdir;
-use crate::scene::{scene_err, write};
+use crate::scene::write;
 
 #[test]
 fn relative_paths_resolve_from_the_scene_folder_and_models_come_along() {
