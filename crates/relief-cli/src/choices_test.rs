@@ -62,6 +62,8 @@ fn check_cli<T: Choice>(
     assert!(e.contains(&expected), "{args:?}: {e}");
 
     let mut cmd = Cli::command();
+    // Global flags (`--backend`) reach subcommands when the command is built.
+    cmd.build();
     let help = cmd
         .find_subcommand_mut(sub)
         .unwrap_or_else(|| panic!("no subcommand {sub}"))
@@ -145,17 +147,21 @@ fn check_scene<T: Choice>(write: impl Fn(&str) -> String, get: impl Fn(&Scene) -
         .unwrap_err();
     let chain = anyhow::Error::from(e);
     let text = format!("{chain:#}");
-    let listed = T::NAMES
-        .iter()
-        .map(|n| format!("`{n}`"))
-        .collect::<Vec<_>>()
-        .join(", ");
-    assert!(
-        text.contains(&format!("unknown variant `no-such-value`, expected one of {listed}"))
-            || text.contains(&format!("expected one of {}", T::NAMES.join(", "))),
-        "{}: {text}",
-        T::WHAT
+    // Serde's words where the value is a scene key's, the choice's own where it is parsed
+    // from a string (procedural kinds): both name every accepted value.
+    let own = format!(
+        "unknown {} \"no-such-value\": expected one of {}",
+        T::WHAT,
+        T::NAMES.join(", ")
     );
+    if !text.contains(&own) {
+        let (_, expected) = text
+            .split_once("unknown variant `no-such-value`, expected ")
+            .unwrap_or_else(|| panic!("{}: {text}", T::WHAT));
+        for name in T::NAMES {
+            assert!(expected.contains(&format!("`{name}`")), "{}: {text}", T::WHAT);
+        }
+    }
 }
 
 #[test]
