@@ -15,6 +15,10 @@ struct Cli {
     /// Graphics backend (overrides WGPU_BACKEND).
     #[arg(long, global = true, value_enum)]
     backend: Option<cmd::BackendArg>,
+    /// Most memory the run may hold (decoded images, meshes, generated maps, working sets),
+    /// e.g. 4G or 512M; checked before anything is loaded. Default: RELIEF_MAX_MEMORY, else 4G.
+    #[arg(long, global = true, value_name = "SIZE", value_parser = parse_memory)]
+    max_memory: Option<u64>,
     #[command(subcommand)]
     command: Option<Command>,
 }
@@ -88,6 +92,25 @@ fn install_signal_handler() {
     });
 }
 
+fn parse_memory(s: &str) -> Result<u64, String> {
+    relief_core::budget::parse_size(s).map_err(|e| e.to_string())
+}
+
+/// The run's memory budget: `--max-memory`, else `RELIEF_MAX_MEMORY`, else the default.
+fn memory_limit(flag: Option<u64>) -> anyhow::Result<u64> {
+    use relief_core::budget::{DEFAULT_LIMIT, ENV_VAR, parse_size};
+    if let Some(limit) = flag {
+        return Ok(limit);
+    }
+    match std::env::var(ENV_VAR) {
+        Ok(v) => parse_size(&v).map_err(|e| anyhow::anyhow!("{ENV_VAR}: {e}")),
+        Err(std::env::VarError::NotPresent) => Ok(DEFAULT_LIMIT),
+        Err(std::env::VarError::NotUnicode(_)) => {
+            anyhow::bail!("{ENV_VAR} is not valid UTF-8")
+        }
+    }
+}
+
 fn main() {
     ensure_runtime_dir();
     install_signal_handler();
@@ -98,6 +121,13 @@ fn main() {
     .init();
     let cli = Cli::parse();
     let backend = cli.backend.map(Into::into);
+    match memory_limit(cli.max_memory) {
+        Ok(limit) => relief_core::budget::run().set_limit(limit),
+        Err(e) => {
+            eprintln!("error: {e:#}");
+            std::process::exit(1);
+        }
+    }
     let result = match cli.command {
         None => cmd::render::run(cmd::render::Args::default(), backend),
         Some(Command::Render(args)) => cmd::render::run(args, backend),

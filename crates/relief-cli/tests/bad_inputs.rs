@@ -5,6 +5,8 @@
 //!
 //! The inputs are made by `fixtures` at test time (see `bad_inputs/README.md`).
 
+#[path = "bad_inputs/budget.rs"]
+mod budget;
 #[path = "bad_inputs/fixtures.rs"]
 mod fixtures;
 
@@ -25,6 +27,8 @@ struct Case {
     code: i32,
     /// Outputs that must not exist afterwards (relative to the fixture folder).
     outputs: Vec<PathBuf>,
+    /// Environment variables set for the run.
+    env: Vec<(&'static str, &'static str)>,
 }
 
 fn case(id: &'static str, args: &[&str], want: &str) -> Case {
@@ -38,6 +42,7 @@ fn case(id: &'static str, args: &[&str], want: &str) -> Case {
             .filter(|w| w[0] == "-o" && w[1].starts_with("out"))
             .map(|w| PathBuf::from(w[1]))
             .collect(),
+        env: Vec::new(),
     }
 }
 
@@ -64,6 +69,8 @@ fn run(dir: &Path, c: &Case) -> Result<(), String> {
         .args(&c.args)
         .current_dir(dir)
         .env("RUST_BACKTRACE", "0")
+        .env_remove(relief_core::budget::ENV_VAR)
+        .envs(c.env.iter().copied())
         .output()
         .map_err(|e| format!("cannot run relief: {e}"))?;
     let err = String::from_utf8_lossy(&o.stderr);
@@ -450,6 +457,13 @@ fn bad_outputs() {
     assert!(fixtures::is_char_device(Path::new("/dev/full")));
 }
 
+#[test]
+fn over_the_memory_budget() {
+    let fx = Fixtures::new();
+    budget::write_fixtures(fx.dir());
+    run_all(&fx, budget::cases());
+}
+
 /// Every case above has a row in the catalogue, and every row a case.
 #[test]
 fn the_catalogue_lists_every_case() {
@@ -469,6 +483,7 @@ fn the_catalogue_lists_every_case() {
         model_cases(),
         argument_cases(),
         output_cases(),
+        budget::cases(),
     ];
     let ids: Vec<&str> = all.iter().flatten().map(|c| c.id).collect();
     assert!(ids.len() >= 50, "only {} cases", ids.len());

@@ -144,25 +144,59 @@ fn interrupted() -> std::io::Error {
     )
 }
 
-/// Writes `bytes` to `path` through an [`AtomicFile`]: readers see the old file or the new one,
-/// never a torn one. A path that exists and is not a regular file (a device such as
-/// `/dev/stdout` or `/dev/full`, a FIFO) is written directly, since renaming over it would
-/// replace the device rather than write to it.
+/// Writes `bytes` to `path` through an [`OutputFile`]: readers see the old file or the new one,
+/// never a torn one.
 pub fn write_atomic(path: &Path, bytes: &[u8]) -> std::io::Result<()> {
-    match std::fs::metadata(path) {
-        Ok(m) if m.is_dir() => Err(std::io::Error::new(
-            std::io::ErrorKind::IsADirectory,
-            "it is a directory",
-        )),
-        Ok(m) if !m.is_file() => {
-            let mut f = std::fs::OpenOptions::new().write(true).open(path)?;
-            f.write_all(bytes)?;
-            f.flush()
+    let mut f = OutputFile::create(path)?;
+    f.write_all(bytes)?;
+    f.commit()
+}
+
+/// An output written as its data comes (a large image a band of rows at a time), under the
+/// rules of [`write_atomic`]: a regular file (or a new one) through an [`AtomicFile`]; a path
+/// that exists and is not a regular file (a device such as `/dev/stdout` or `/dev/full`, a
+/// FIFO) directly, since renaming over it would replace the device rather than write to it.
+#[derive(Debug)]
+pub enum OutputFile {
+    Atomic(AtomicFile),
+    Direct(File),
+}
+
+impl OutputFile {
+    pub fn create(path: &Path) -> std::io::Result<Self> {
+        match std::fs::metadata(path) {
+            Ok(m) if m.is_dir() => Err(std::io::Error::new(
+                std::io::ErrorKind::IsADirectory,
+                "it is a directory",
+            )),
+            Ok(m) if !m.is_file() => Ok(Self::Direct(
+                std::fs::OpenOptions::new().write(true).open(path)?,
+            )),
+            _ => Ok(Self::Atomic(AtomicFile::create(path)?)),
         }
-        _ => {
-            let mut f = AtomicFile::create(path)?;
-            f.write_all(bytes)?;
-            f.commit()
+    }
+
+    /// Puts the finished file in place (or flushes a direct one).
+    pub fn commit(self) -> std::io::Result<()> {
+        match self {
+            Self::Atomic(f) => f.commit(),
+            Self::Direct(mut f) => f.flush(),
+        }
+    }
+}
+
+impl Write for OutputFile {
+    fn write(&mut self, buf: &[u8]) -> std::io::Result<usize> {
+        match self {
+            Self::Atomic(f) => f.write(buf),
+            Self::Direct(f) => f.write(buf),
+        }
+    }
+
+    fn flush(&mut self) -> std::io::Result<()> {
+        match self {
+            Self::Atomic(f) => f.flush(),
+            Self::Direct(f) => f.flush(),
         }
     }
 }

@@ -6,6 +6,7 @@
 
 pub mod assets;
 pub mod bake;
+pub mod budget;
 pub mod camera;
 pub mod doctor;
 pub mod files;

@@ -4,7 +4,7 @@ use std::path::PathBuf;
 
 use anyhow::Context;
 use clap::builder::{PossibleValuesParser, TypedValueParser};
-use relief_core::procedural::{ProceduralKind, generate};
+use relief_core::procedural::{ProceduralKind, write_pngs};
 
 #[derive(Debug, clap::Args)]
 pub struct Args {
@@ -24,6 +24,11 @@ pub struct Args {
 }
 
 pub fn run(args: Args) -> anyhow::Result<()> {
+    // Refused before the folder is made: a run over its budget leaves nothing behind.
+    drop(
+        relief_core::procedural::reserve(args.kind, args.size)
+            .with_context(|| format!("relief procedural {}", args.kind))?,
+    );
     if args.output.exists() && !args.output.is_dir() {
         anyhow::bail!(
             "cannot write into {}: it is not a directory",
@@ -32,16 +37,18 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     }
     std::fs::create_dir_all(&args.output)
         .with_context(|| format!("cannot create {}", args.output.display()))?;
-    let material = generate(args.kind, args.size, args.seed);
-    let paths = material
-        .save(&args.output, args.kind.name())
-        .with_context(|| format!("relief procedural {}", args.kind))?;
+    // Band by band into the files: no map is held whole, whatever the size.
+    let (paths, strength) = write_pngs(
+        args.kind,
+        args.size,
+        args.seed,
+        &args.output,
+        args.kind.name(),
+    )
+    .with_context(|| format!("relief procedural {}", args.kind))?;
     for p in paths {
         println!("wrote {}", p.display());
     }
-    println!(
-        "normals baked at strength {:.2} (OpenGL convention)",
-        material.strength
-    );
+    println!("normals baked at strength {strength:.2} (OpenGL convention)");
     Ok(())
 }

@@ -1,17 +1,21 @@
 //! Files in, files out: what `relief bake` does, as library calls a front end drives stage by
 //! stage (to show progress) or in one go with [`bake_file`].
 
+use std::io::{BufWriter, Write};
 use std::path::Path;
 
 use rayon::prelude::*;
 use thiserror::Error;
 
-use super::{
-    BakeOptions, BitDepth, HeightField, IntegrateOptions, NormalField, height_to_normal,
-    normal_to_height,
-};
+use super::bands::{BAND_ROWS, BandBaker, Encoded};
+use super::integrate::Solved;
+use super::samples::Samples;
+use super::{BakeOptions, BitDepth, HeightField, IntegrateOptions, NormalField};
+use crate::files::OutputFile;
 use crate::material::{Channel, HeightKind};
-use crate::texture::{Texture, TextureError, TextureRole, encode_png8, encode_png16};
+use crate::texture::{
+    PngRows, Texture, TextureError, TextureRole, encode_png8, encode_png16, write_png,
+};
 
 #[derive(Debug, Error)]
 pub enum BakeError {
@@ -157,6 +161,12 @@ pub struct BakeReport {
 
 /// The whole of `relief bake`: height map to normal map (or back with `to_height`), calling
 /// `stage` as each step begins.
+///
+/// The run's budget is charged from the input's header before it is decoded: the encoded
+/// file, the decoded image at its own channels and precision, and the bake's working set (a
+/// band of rows for a normal bake, one complex `f32` per texel for an integration). Nothing
+/// else of image size is held: heights and normals are read from the decoded image in place,
+/// baked a band at a time, and the PNG is encoded and written as the rows come.
 pub fn bake_file(
     input: &Path,
     output: &Path,
@@ -164,42 +174,113 @@ pub fn bake_file(
     mut stage: impl FnMut(BakeStage),
 ) -> Result<BakeReport, BakeError> {
     check_output(input, output)?;
-    let shown = output.display().to_string();
     stage(BakeStage::Decode);
-    let (bytes, report) = if opts.to_height {
-        let normals = load_normals(input)?;
-        stage(BakeStage::Bake);
-        let integrated = normal_to_height(
-            &normals,
-            &IntegrateOptions {
-                convention: opts.bake.convention,
-                wrap: opts.bake.wrap,
-            },
-        );
-        let mut height = integrated.height;
-        if opts.bake.invert {
-            height.data.iter_mut().for_each(|v| *v = 1.0 - *v);
-        }
-        stage(BakeStage::Encode);
-        let report = BakeReport {
-            width: height.width,
-            height: height.height,
-            strength: Some(integrated.strength),
+    let budget = crate::budget::run();
+    let (img, _, reservation) = crate::texture::decode_file_admitted(input, |header| {
+        let work = if opts.to_height {
+            super::integrate::working_bytes(header.width, header.height, opts.bake.wrap)
+        } else {
+            super::bands::band_bytes(header.width)
         };
-        (encode_height(&height, opts.bits, &shown)?, report)
-    } else {
-        let height = load_height(input)?;
-        stage(BakeStage::Bake);
-        let normals = height_to_normal(&height, &opts.bake);
-        stage(BakeStage::Encode);
-        let report = BakeReport {
-            width: normals.width,
-            height: normals.height,
-            strength: None,
-        };
-        (encode_normals(&normals, opts.bits, &shown)?, report)
+        let bytes = header.file_bytes + header.decoded_bytes() + work;
+        budget
+            .reserve(bytes, || format!("baking {}", header.describe()))
+            .map_err(TextureError::from)
+    })?;
+    let (w, h) = (img.width(), img.height());
+    let write_err = |source| BakeError::Write {
+        path: output.display().to_string(),
+        source,
     };
+    let mut file = OutputFile::create(output).map_err(write_err)?;
+    let mut out = BufWriter::with_capacity(1 << 20, &mut file);
+    let sixteen = opts.bits == BitDepth::Sixteen;
+    stage(BakeStage::Bake);
+    let strength = if opts.to_height {
+        let solved = {
+            let samples = Samples::of(&img);
+            Solved::new(
+                w as usize,
+                h as usize,
+                &IntegrateOptions {
+                    convention: opts.bake.convention,
+                    wrap: opts.bake.wrap,
+                },
+                |r, c| samples.rgb(w as usize, r, c).map(|v| v * 2.0 - 1.0),
+            )
+        };
+        drop(img);
+        stage(BakeStage::Encode);
+        write_png(&mut out, (w, h), 1, sixteen, write_err, |png| {
+            write_heights(&solved, w, h, opts, png).map_err(write_err)
+        })?;
+        Some(solved.strength)
+    } else {
+        let samples = Samples::of(&img);
+        let mut baker = BandBaker::new(w, h, &opts.bake);
+        write_png(&mut out, (w, h), 3, sixteen, write_err, |png| {
+            baker
+                .bake_all(
+                    opts.bits,
+                    |r, row| samples.red_row(w as usize, r, row),
+                    |band| match band {
+                        Encoded::Eight(v) => png.write8(v),
+                        Encoded::Sixteen(v) => png.write16(v),
+                    },
+                )
+                .map_err(write_err)
+        })?;
+        stage(BakeStage::Encode);
+        None
+    };
+    out.flush().map_err(write_err)?;
+    drop(out);
     stage(BakeStage::Write);
-    write_output(output, &bytes)?;
-    Ok(report)
+    file.commit().map_err(write_err)?;
+    drop(reservation);
+    Ok(BakeReport {
+        width: w,
+        height: h,
+        strength,
+    })
+}
+
+/// The integrated heights, normalised (and inverted for depth), a band of rows at a time.
+fn write_heights<W: Write>(
+    solved: &Solved,
+    w: u32,
+    h: u32,
+    opts: &BakeFileOptions,
+    png: &mut PngRows<W>,
+) -> std::io::Result<()> {
+    let (w, h) = (w as usize, h as usize);
+    let value = |r: usize, c: usize| {
+        let v = solved.normalised(r, c);
+        if opts.bake.invert { 1.0 - v } else { v }
+    };
+    let rows = BAND_ROWS as usize;
+    for r0 in (0..h).step_by(rows) {
+        let r1 = (r0 + rows).min(h);
+        match opts.bits {
+            BitDepth::Eight => {
+                let mut band = vec![0u8; (r1 - r0) * w];
+                band.par_chunks_mut(w).enumerate().for_each(|(i, row)| {
+                    for (c, q) in row.iter_mut().enumerate() {
+                        *q = super::quantize8(value(r0 + i, c));
+                    }
+                });
+                png.write8(&band)?;
+            }
+            BitDepth::Sixteen => {
+                let mut band = vec![0u16; (r1 - r0) * w];
+                band.par_chunks_mut(w).enumerate().for_each(|(i, row)| {
+                    for (c, q) in row.iter_mut().enumerate() {
+                        *q = super::quantize16(value(r0 + i, c));
+                    }
+                });
+                png.write16(&band)?;
+            }
+        }
+    }
+    Ok(())
 }

@@ -40,17 +40,7 @@ pub fn height_to_normal_into(height: &HeightField, opts: &BakeOptions, out: &mut
     }
     (out.width, out.height) = (height.width, height.height);
     let NormalField { x, y, z, .. } = out;
-    let strength = finite_within(opts.strength, MAX_STRENGTH);
-    let s = if opts.invert { -strength } else { strength };
-    let params = Params {
-        weights: opts.kernel.weights(),
-        sx: -s,
-        sy: match opts.convention {
-            NormalConvention::OpenGl => -s,
-            NormalConvention::DirectX => s,
-        },
-        wrap: opts.wrap,
-    };
+    let params = Params::new(opts);
     // One read pass decides whether the heights need capping; real maps never do.
     let rows: Cow<'_, [f32]> = if height.data.par_iter().all(|v| v.abs() <= MAX_HEIGHT) {
         Cow::Borrowed(&height.data)
@@ -80,11 +70,18 @@ pub fn height_to_normal_into(height: &HeightField, opts: &BakeOptions, out: &mut
 const MAX_HEIGHT: f32 = 1e9;
 const MAX_STRENGTH: f32 = 1e9;
 
+/// A height as the kernel reads it: capped at [`MAX_HEIGHT`], NaN as 0. Identity for every
+/// real map.
+#[inline]
+pub(crate) fn capped_height(v: f32) -> f32 {
+    finite_within(v, MAX_HEIGHT)
+}
+
 fn finite_within(v: f32, max: f32) -> f32 {
     if v.is_nan() { 0.0 } else { v.clamp(-max, max) }
 }
 
-struct Params {
+pub(crate) struct Params {
     /// `(a, b)` of [`super::Kernel`].
     weights: (f32, f32),
     /// Factors turning `∂h/∂x` and `∂h/∂y` into the stored vector's x and y before
@@ -94,9 +91,25 @@ struct Params {
     wrap: Wrap,
 }
 
+impl Params {
+    pub(crate) fn new(opts: &BakeOptions) -> Self {
+        let strength = finite_within(opts.strength, MAX_STRENGTH);
+        let s = if opts.invert { -strength } else { strength };
+        Self {
+            weights: opts.kernel.weights(),
+            sx: -s,
+            sy: match opts.convention {
+                NormalConvention::OpenGl => -s,
+                NormalConvention::DirectX => s,
+            },
+            wrap: opts.wrap,
+        }
+    }
+}
+
 /// The indices before and after `i` in `0..n` under `wrap`.
 #[inline]
-fn neighbours(i: usize, n: usize, wrap: Wrap) -> (usize, usize) {
+pub(crate) fn neighbours(i: usize, n: usize, wrap: Wrap) -> (usize, usize) {
     match wrap {
         Wrap::Repeat => ((i + n - 1) % n, (i + 1) % n),
         Wrap::Clamp => (i.saturating_sub(1), (i + 1).min(n - 1)),
@@ -119,7 +132,7 @@ fn texel(
     (nx * inv, ny * inv, inv)
 }
 
-fn bake_row(
+pub(crate) fn bake_row(
     up: &[f32],
     mid: &[f32],
     down: &[f32],

@@ -16,9 +16,11 @@
 //! and a DirectX map stores the same vector with `y` negated. See [`Kernel`] for the derivative
 //! estimates, and [`normal_to_height`] for the way back.
 
+mod bands;
 mod integrate;
 pub mod io;
 mod kernel;
+mod samples;
 
 use std::fmt;
 use std::str::FromStr;
@@ -32,6 +34,7 @@ use crate::texture::{ColorSpace, Texels, Texture, TextureError};
 
 pub use integrate::{IntegrateOptions, IntegratedHeight, normal_to_height};
 pub use kernel::{height_to_normal, height_to_normal_into};
+pub(crate) use bands::{BAND_ROWS, BandBaker, band_bytes};
 
 /// A scalar field of heights, one `f32` per texel, row 0 at the top of the image.
 #[derive(Debug, Clone, PartialEq)]
@@ -235,12 +238,12 @@ impl NormalField {
 }
 
 #[inline]
-fn quantize8(v: f32) -> u8 {
+pub(crate) fn quantize8(v: f32) -> u8 {
     (v.clamp(0.0, 1.0) * 255.0 + 0.5) as u8
 }
 
 #[inline]
-fn quantize16(v: f32) -> u16 {
+pub(crate) fn quantize16(v: f32) -> u16 {
     (v.clamp(0.0, 1.0) * 65535.0 + 0.5) as u16
 }
 

@@ -10,7 +10,7 @@ use std::io::Cursor;
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
 
-use image::{DynamicImage, GenericImageView, ImageFormat, ImageReader};
+use image::{DynamicImage, GenericImageView, ImageDecoder, ImageFormat, ImageReader};
 use rayon::prelude::*;
 
 use super::{LoadError, LoadOptions};
@@ -79,9 +79,9 @@ pub(crate) fn decode(
         Ok(r)
     };
     // The header alone gives the size (reading it allocates nothing): refuse before decoding.
-    let (w, h) = reader(false)?
-        .into_dimensions()
-        .map_err(|e| e.to_string())?;
+    let decoder = reader(false)?.into_decoder().map_err(|e| e.to_string())?;
+    let ((w, h), color) = (decoder.dimensions(), decoder.color_type());
+    drop(decoder);
     let max = opts.max_texture_dim;
     if w == 0 || h == 0 {
         return Err(format!("image is empty ({w}×{h})"));
@@ -92,6 +92,11 @@ pub(crate) fn decode(
             opts.max_texture_bytes
         ));
     }
+    crate::budget::run()
+        .charge(super::admit::image_bytes(w, h, color), || {
+            format!("a {w}×{h} {color:?} image")
+        })
+        .map_err(|e| e.to_string())?;
     let image = reader(true)?.decode().map_err(|e| e.to_string())?;
     Ok(Decoded {
         image: Arc::new(image),

@@ -17,6 +17,7 @@
 //! `tangents: None`. No object's transform has a negative determinant (mirrors are baked into
 //! their meshes), so `B = w · cross(N, T)` holds in world space as it does in the file.
 
+mod admit;
 mod gltf;
 mod gltf_data;
 mod gltf_material;

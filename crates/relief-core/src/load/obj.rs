@@ -58,6 +58,7 @@ pub(crate) fn load(
     let bytes = read_file(path)?;
     let text = String::from_utf8_lossy(&bytes);
     let usemtl = check_faces(&text, &file)?;
+    super::admit::obj_text(&text, &file)?;
 
     let mut warnings = Warnings::default();
     let libs: RefCell<Vec<Library>> = RefCell::new(Vec::new());

@@ -100,6 +100,16 @@ fn toml_error(file: &str, text: &str, e: &toml::de::Error) -> LoadError {
 }
 
 fn build(ctx: &mut Ctx, spec: SceneFile) -> Result<Scene, LoadError> {
+    let mut uses = Vec::new();
+    for m in spec.materials.values() {
+        super::scene_material::procedural_uses(m, &mut uses);
+    }
+    for o in &spec.objects {
+        if let Some(StrOr::Table(m)) = &o.material {
+            super::scene_material::procedural_uses(m, &mut uses);
+        }
+    }
+    super::admit::procedural(uses, &ctx.file)?;
     let mut materials = HashMap::new();
     for (name, m) in &spec.materials {
         let built = material(ctx, m, &format!("material {name}"))?;

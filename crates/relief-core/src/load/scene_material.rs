@@ -303,3 +303,33 @@ fn texture(
         _ => tex,
     })
 }
+
+/// The procedural maps `m` names, for the budget to count before any is generated. Names and
+/// sizes that would be refused are left out: [`material`] reports those.
+pub(crate) fn procedural_uses(m: &MaterialSpec, out: &mut Vec<super::admit::ProceduralUse>) {
+    fn push<T: MapSpec>(
+        spec: &Option<StrOr<T>>,
+        texel_bytes: u64,
+        out: &mut Vec<super::admit::ProceduralUse>,
+    ) {
+        let Some(StrOr::Table(t)) = spec else {
+            return;
+        };
+        let Some(p) = t.common().procedural else {
+            return;
+        };
+        if let Ok(kind) = p.kind.parse::<ProceduralKind>()
+            && (1..=crate::texture::MAX_DIMENSION).contains(&p.size)
+        {
+            out.push(super::admit::ProceduralUse {
+                kind,
+                size: p.size,
+                seed: p.seed,
+                texel_bytes,
+            });
+        }
+    }
+    push(&m.albedo_map, 4, out);
+    push(&m.normal_map, 4, out);
+    push(&m.height_map, 8, out);
+}

@@ -16,6 +16,10 @@ use std::str::FromStr;
 use glam::{Vec2, Vec3};
 use rayon::prelude::*;
 
+mod stream;
+
+pub use stream::{reserve, stream_bytes, write_pngs};
+
 use crate::bake::{
     BakeOptions, BitDepth, HeightField, Kernel, ParseNameError, Wrap, height_to_normal,
 };
@@ -98,11 +102,9 @@ pub(crate) struct Sample {
     pub albedo: Vec3,
 }
 
-/// Generates `kind` at `size × size` texels (at least 1) from `seed`.
-pub fn generate(kind: ProceduralKind, size: u32, seed: u64) -> ProceduralMaterial {
-    let size = size.max(1);
-    let n = size as usize * size as usize;
-    let sample = |c: u32, r: u32| {
+/// The pattern of `kind` at texel `(c, r)` of a `size × size` image (texel centres).
+fn sampler(kind: ProceduralKind, size: u32, seed: u64) -> impl Fn(u32, u32) -> Sample + Sync {
+    move |c: u32, r: u32| {
         let p = Vec2::new(
             (c as f32 + 0.5) / size as f32,
             (r as f32 + 0.5) / size as f32,
@@ -113,7 +115,38 @@ pub fn generate(kind: ProceduralKind, size: u32, seed: u64) -> ProceduralMateria
             ProceduralKind::Cobblestones => patterns::cobblestones(p, seed),
             ProceduralKind::Rivets => patterns::rivets(p, seed),
         }
-    };
+    }
+}
+
+/// The bake of a material's normals: central differences, tiling, strength by depth.
+fn bake_options(kind: ProceduralKind, size: u32) -> BakeOptions {
+    BakeOptions {
+        strength: kind.depth() * size as f32,
+        kernel: Kernel::Central,
+        wrap: Wrap::Repeat,
+        ..Default::default()
+    }
+}
+
+/// An albedo texel as stored: sRGB, 8 bits.
+#[inline]
+fn albedo8(albedo: Vec3) -> [u8; 3] {
+    let q = |x: f32| (linear_to_srgb(x) * 255.0).round() as u8;
+    [q(albedo.x), q(albedo.y), q(albedo.z)]
+}
+
+/// Bytes [`generate`] holds at `size`: RGBA8 albedo, RGBA16 height and RGBA8 normal maps,
+/// and while it runs the full field of heights and the three normal planes baked from it.
+pub fn generated_bytes(size: u32) -> u64 {
+    let n = size.max(1) as u64 * size.max(1) as u64;
+    n * (4 + 8 + 4) + n * 4 + n * 12
+}
+
+/// Generates `kind` at `size × size` texels (at least 1) from `seed`.
+pub fn generate(kind: ProceduralKind, size: u32, seed: u64) -> ProceduralMaterial {
+    let size = size.max(1);
+    let n = size as usize * size as usize;
+    let sample = sampler(kind, size, seed);
     let mut heights = vec![0.0f32; n];
     let mut albedo = vec![0u8; n * 4];
     heights
@@ -124,8 +157,8 @@ pub fn generate(kind: ProceduralKind, size: u32, seed: u64) -> ProceduralMateria
             for (c, (h, a)) in hrow.iter_mut().zip(arow.chunks_exact_mut(4)).enumerate() {
                 let s = sample(c as u32, r as u32);
                 *h = s.height.clamp(0.0, 1.0);
-                let q = |x: f32| (linear_to_srgb(x) * 255.0).round() as u8;
-                a.copy_from_slice(&[q(s.albedo.x), q(s.albedo.y), q(s.albedo.z), 255]);
+                let [r, g, b] = albedo8(s.albedo);
+                a.copy_from_slice(&[r, g, b, 255]);
             }
         });
     let field = HeightField {
@@ -133,13 +166,7 @@ pub fn generate(kind: ProceduralKind, size: u32, seed: u64) -> ProceduralMateria
         height: size,
         data: heights,
     };
-    let strength = kind.depth() * size as f32;
-    let opts = BakeOptions {
-        strength,
-        kernel: Kernel::Central,
-        wrap: Wrap::Repeat,
-        ..Default::default()
-    };
+    let opts = bake_options(kind, size);
     let normals = height_to_normal(&field, &opts);
     let name = |map: &str| format!("{}-{size}-{seed}-{map}", kind.name());
     let albedo = Texture::from_texels(
@@ -154,7 +181,7 @@ pub fn generate(kind: ProceduralKind, size: u32, seed: u64) -> ProceduralMateria
         albedo,
         height: field.to_texture(name("height"), BitDepth::Sixteen),
         normal: normals.to_texture(name("normal"), BitDepth::Eight),
-        strength,
+        strength: opts.strength,
     }
 }
 

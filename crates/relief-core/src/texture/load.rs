@@ -4,7 +4,7 @@
 use std::io::Cursor;
 use std::path::Path;
 
-use image::{DynamicImage, ImageFormat, ImageReader, Limits};
+use image::{DynamicImage, ImageDecoder, ImageFormat, ImageReader, Limits};
 
 use super::{ColorSpace, ImageFault, Texels, Texture, TextureError, TextureRole};
 
@@ -60,13 +60,65 @@ impl Texture {
 /// Reads and decodes `path` under the size limits; returns the image and the path as shown in
 /// messages.
 pub fn decode_file(path: &Path) -> Result<(DynamicImage, String), TextureError> {
+    let (img, shown, ()) = decode_file_admitted(path, |header| {
+        let bytes = header.file_bytes + header.decoded_bytes() + header.rgba_bytes();
+        crate::budget::run()
+            .check(bytes, || format!("decoding {}", header.describe()))
+            .map_err(TextureError::from)
+    })?;
+    Ok((img, shown))
+}
+
+/// What an image file's header says, before anything is decoded.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ImageHeader {
+    /// The path as shown in messages.
+    pub shown: String,
+    pub width: u32,
+    pub height: u32,
+    pub color: image::ColorType,
+    /// The encoded file's size, held while it is decoded.
+    pub file_bytes: u64,
+}
+
+impl ImageHeader {
+    pub fn texels(&self) -> u64 {
+        self.width as u64 * self.height as u64
+    }
+
+    /// Bytes of the decoded image at the file's own channels and precision.
+    pub fn decoded_bytes(&self) -> u64 {
+        self.texels() * self.color.bytes_per_pixel() as u64
+    }
+
+    /// Bytes of the same image widened to RGBA at its precision, as a [`Texture`] holds it.
+    pub fn rgba_bytes(&self) -> u64 {
+        let per_channel = self.color.bytes_per_pixel() as u64 / self.color.channel_count() as u64;
+        self.texels() * 4 * per_channel
+    }
+
+    /// `"NAME" (W×H, COLOUR)` for messages.
+    pub fn describe(&self) -> String {
+        format!(
+            "{:?} ({}×{}, {:?})",
+            self.shown, self.width, self.height, self.color
+        )
+    }
+}
+
+/// [`decode_file`] that asks `admit` first, with the header alone read: the place to charge
+/// the budget for what the caller will hold, or refuse. `admit`'s value is handed back.
+pub fn decode_file_admitted<T>(
+    path: &Path,
+    admit: impl FnOnce(&ImageHeader) -> Result<T, TextureError>,
+) -> Result<(DynamicImage, String, T), TextureError> {
     let shown = path.display().to_string();
     let bytes = crate::files::read_input(path).map_err(|source| TextureError::Io {
         path: shown.clone(),
         source,
     })?;
-    let img = decode_limited(&bytes, path, &shown)?;
-    Ok((img, shown))
+    let (img, admitted) = decode_limited(&bytes, path, &shown, admit)?;
+    Ok((img, shown, admitted))
 }
 
 /// Width and height from the file's header alone, without decoding it.
@@ -93,7 +145,12 @@ pub fn dimensions(path: &Path) -> Result<(u32, u32), TextureError> {
     })
 }
 
-fn decode_limited(bytes: &[u8], path: &Path, shown: &str) -> Result<DynamicImage, TextureError> {
+fn decode_limited<T>(
+    bytes: &[u8],
+    path: &Path,
+    shown: &str,
+    admit: impl FnOnce(&ImageHeader) -> Result<T, TextureError>,
+) -> Result<(DynamicImage, T), TextureError> {
     let reader = |limited: bool| -> Result<ImageReader<Cursor<&[u8]>>, TextureError> {
         let mut r = ImageReader::new(Cursor::new(bytes));
         // TGA has no magic number: the extension is its only name; content wins for the rest.
@@ -121,7 +178,9 @@ fn decode_limited(bytes: &[u8], path: &Path, shown: &str) -> Result<DynamicImage
         source: ImageFault(source),
     };
     // The header alone tells the size (reading it allocates nothing): refuse before decoding.
-    let (width, height) = reader(false)?.into_dimensions().map_err(decode_err)?;
+    let decoder = reader(false)?.into_decoder().map_err(decode_err)?;
+    let ((width, height), color) = (decoder.dimensions(), decoder.color_type());
+    drop(decoder);
     if width == 0 || height == 0 {
         return Err(TextureError::Empty {
             name: shown.to_owned(),
@@ -135,10 +194,18 @@ fn decode_limited(bytes: &[u8], path: &Path, shown: &str) -> Result<DynamicImage
     {
         return Err(too_large(shown, width, height));
     }
-    reader(true)?.decode().map_err(|e| match e {
+    let admitted = admit(&ImageHeader {
+        shown: shown.to_owned(),
+        width,
+        height,
+        color,
+        file_bytes: bytes.len() as u64,
+    })?;
+    let img = reader(true)?.decode().map_err(|e| match e {
         image::ImageError::Limits(_) => too_large(shown, width, height),
         other => decode_err(other),
-    })
+    })?;
+    Ok((img, admitted))
 }
 
 fn limits() -> Limits {

@@ -19,10 +19,12 @@ use thiserror::Error;
 
 use crate::shading::srgb_to_linear;
 
-pub use load::{MAX_DECODED_BYTES, MAX_DIMENSION, decode_file, dimensions};
+pub use load::{
+    ImageHeader, MAX_DECODED_BYTES, MAX_DIMENSION, decode_file, decode_file_admitted, dimensions,
+};
 pub use mip::MipLevel;
 pub use png::PngLayout;
-pub(crate) use png::{encode_png8, encode_png16};
+pub(crate) use png::{PngRows, encode_png8, encode_png16, write_png};
 
 /// Messages never repeat their `source`: error chains (`{:#}` in the binary) print it once.
 #[derive(Debug, Error)]
@@ -62,6 +64,13 @@ pub enum TextureError {
     },
     #[error("cannot encode texture {name} as PNG")]
     Encode { name: String, source: ImageFault },
+    #[error("cannot write {path}")]
+    Write {
+        path: String,
+        source: std::io::Error,
+    },
+    #[error(transparent)]
+    Budget(#[from] crate::budget::BudgetError),
 }
 
 /// An `image` crate error as one cause. Its message already ends with its own cause

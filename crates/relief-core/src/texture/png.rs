@@ -1,5 +1,6 @@
 //! PNG output of textures and raw planes, keeping 16-bit precision where the data has it.
 
+use std::io::Write;
 use std::path::Path;
 
 use image::ImageEncoder;
@@ -106,4 +107,70 @@ impl Texture {
             source,
         })
     }
+}
+
+/// A PNG being encoded as its rows arrive (see [`write_png`]).
+pub(crate) struct PngRows<'a, W: Write> {
+    stream: ::png::StreamWriter<'a, W>,
+    scratch: Vec<u8>,
+}
+
+impl<W: Write> PngRows<'_, W> {
+    /// Appends whole rows of 8-bit samples.
+    pub(crate) fn write8(&mut self, samples: &[u8]) -> std::io::Result<()> {
+        self.stream.write_all(samples)
+    }
+
+    /// Appends whole rows of 16-bit samples (PNG stores them big-endian).
+    pub(crate) fn write16(&mut self, samples: &[u16]) -> std::io::Result<()> {
+        self.scratch.clear();
+        self.scratch
+            .extend(samples.iter().flat_map(|v| v.to_be_bytes()));
+        self.stream.write_all(&self.scratch)
+    }
+}
+
+/// Encodes a `w × h` PNG of `channels` (1–4) samples per pixel, 16 bits each when `sixteen`,
+/// else 8, into `out` as `body` hands it rows: images too large to hold twice (the samples
+/// and their encoding) are written a band of rows at a time. Same colour types, compression
+/// and filters as [`encode_png8`] and [`encode_png16`], so the pixels decode the same. It is an
+/// error for `body` to write fewer rows than declared; `io_err` turns the encoder's errors
+/// into `body`'s.
+pub(crate) fn write_png<W: Write, T, E>(
+    out: W,
+    (w, h): (u32, u32),
+    channels: usize,
+    sixteen: bool,
+    io_err: impl Fn(std::io::Error) -> E,
+    body: impl FnOnce(&mut PngRows<'_, W>) -> Result<T, E>,
+) -> Result<T, E> {
+    let mut encoder = ::png::Encoder::new(out, w, h);
+    encoder.set_color(match channels {
+        1 => ::png::ColorType::Grayscale,
+        2 => ::png::ColorType::GrayscaleAlpha,
+        3 => ::png::ColorType::Rgb,
+        _ => ::png::ColorType::Rgba,
+    });
+    encoder.set_depth(if sixteen {
+        ::png::BitDepth::Sixteen
+    } else {
+        ::png::BitDepth::Eight
+    });
+    encoder.set_compression(::png::Compression::Fast);
+    encoder.set_filter(::png::Filter::Adaptive);
+    let mut writer = encoder.write_header().map_err(|e| io_err(e.into()))?;
+    let value = {
+        let stream = writer
+            .stream_writer_with_size(1 << 20)
+            .map_err(|e| io_err(e.into()))?;
+        let mut rows = PngRows {
+            stream,
+            scratch: Vec::new(),
+        };
+        let value = body(&mut rows)?;
+        rows.stream.finish().map_err(|e| io_err(e.into()))?;
+        value
+    };
+    writer.finish().map_err(|e| io_err(e.into()))?;
+    Ok(value)
 }
