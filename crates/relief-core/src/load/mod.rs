@@ -18,7 +18,9 @@
 //! `tangents: None`. No object's transform has a negative determinant (mirrors are baked into
 //! their meshes), so `B = w · cross(N, T)` holds in world space as it does in the file.
 
+mod admit;
 mod gltf;
+mod gltf_ctx;
 mod gltf_data;
 mod gltf_material;
 mod gltf_nodes;
@@ -29,6 +31,7 @@ mod normals;
 mod obj;
 mod obj_check;
 mod paths;
+mod scene_ctx;
 mod scene_file;
 mod scene_material;
 mod scene_schema;
