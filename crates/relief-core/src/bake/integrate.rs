@@ -137,13 +137,12 @@ impl Solved {
             .par_chunks(fw)
             .take(h)
             .map(|row| {
-                row[..w].iter().fold(
-                    (f32::INFINITY, f32::NEG_INFINITY),
-                    |(lo, hi), z| {
+                row[..w]
+                    .iter()
+                    .fold((f32::INFINITY, f32::NEG_INFINITY), |(lo, hi), z| {
                         let v = z.re * scale;
                         (lo.min(v), hi.max(v))
-                    },
-                )
+                    })
             })
             .reduce(
                 || (f32::INFINITY, f32::NEG_INFINITY),
@@ -421,7 +420,8 @@ mod tests {
     fn in_place_integration_equals_the_copying_one_bit_for_bit() {
         for (w, h) in [(37u32, 23u32), (64, 64), (1, 5), (6, 1), (2, 2), (130, 3)] {
             let n = (w * h) as usize;
-            let v = |i: usize, k: usize| (((i * 2654435761 + k * 40503) % 1000) as f32 / 500.0) - 1.0;
+            let v =
+                |i: usize, k: usize| (((i * 2654435761 + k * 40503) % 1000) as f32 / 500.0) - 1.0;
             let normals = NormalField {
                 width: w,
                 height: h,

@@ -18,9 +18,7 @@ mod stream;
 
 pub use stream::{reserve, stream_bytes, write_pngs};
 
-use crate::bake::{
-    BakeOptions, BitDepth, HeightField, Kernel, Wrap, height_to_normal,
-};
+use crate::bake::{BakeOptions, BitDepth, HeightField, Kernel, Wrap, height_to_normal};
 use crate::shading::linear_to_srgb;
 use crate::texture::{ColorSpace, PngLayout, Texels, Texture, TextureError};
 
