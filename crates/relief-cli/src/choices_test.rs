@@ -33,12 +33,7 @@ fn spellings<T: Choice>(v: T) -> Vec<String> {
 /// `relief SUB ARGS… FLAG VALUE` gives `get(cli) == Some(value)` for every value and spelling
 /// of `T` (`flag` empty for a positional value); an unknown value is refused with the list of
 /// names; `relief SUB --help` lists every name.
-fn check_cli<T: Choice>(
-    sub: &str,
-    extra: &[&str],
-    flag: &str,
-    get: impl Fn(&Cli) -> Option<T>,
-) {
+fn check_cli<T: Choice>(sub: &str, extra: &[&str], flag: &str, get: impl Fn(&Cli) -> Option<T>) {
     let args_for = |value: &str| {
         let mut args = vec![sub.to_owned()];
         args.extend(extra.iter().map(|a| (*a).to_owned()));
@@ -159,7 +154,11 @@ fn check_scene<T: Choice>(write: impl Fn(&str) -> String, get: impl Fn(&Scene) -
             .split_once("unknown variant `no-such-value`, expected ")
             .unwrap_or_else(|| panic!("{}: {text}", T::WHAT));
         for name in T::NAMES {
-            assert!(expected.contains(&format!("`{name}`")), "{}: {text}", T::WHAT);
+            assert!(
+                expected.contains(&format!("`{name}`")),
+                "{}: {text}",
+                T::WHAT
+            );
         }
     }
 }
@@ -213,7 +212,12 @@ fn every_choice_parses_in_a_scene_file() {
     check_scene::<HeightKind>(height("kind = {}"), |s| hm(s).kind);
     check_scene::<Channel>(height("channel = {}"), |s| hm(s).channel);
     check_scene::<ProceduralKind>(
-        |v| scene_with(&format!("albedo_map = {{ procedural = {{ kind = {v}, size = 4 }} }}"), ""),
+        |v| {
+            scene_with(
+                &format!("albedo_map = {{ procedural = {{ kind = {v}, size = 4 }} }}"),
+                "",
+            )
+        },
         |s| {
             let name = first(s).albedo_map.unwrap().name.clone();
             ProceduralKind::ALL
@@ -225,9 +229,7 @@ fn every_choice_parses_in_a_scene_file() {
     check_scene::<ColorSpace>(
         |v| {
             scene_with(
-                &format!(
-                    "albedo_map = {{ file = \"a.png\", color_space = {v} }}"
-                ),
+                &format!("albedo_map = {{ file = \"a.png\", color_space = {v} }}"),
                 "",
             )
         },
@@ -242,7 +244,10 @@ fn shadows_take_booleans_as_the_same_switch() {
             &format!("parallax = {{ method = \"occlusion\", shadows = {value} }}"),
             "",
         ));
-        assert_eq!(s.objects[0].material.parallax.shadows, on, "shadows = {value}");
+        assert_eq!(
+            s.objects[0].material.parallax.shadows, on,
+            "shadows = {value}"
+        );
     }
 }
 

@@ -396,7 +396,11 @@ fn no_module_imports_one_that_imports_it_back() {
             problems.push(format!("{}: {}", krate.name, names.join(" → ")));
         }
     }
-    assert!(problems.is_empty(), "import cycles:\n{}", problems.join("\n"));
+    assert!(
+        problems.is_empty(),
+        "import cycles:\n{}",
+        problems.join("\n")
+    );
 }
 
 /// The scan itself, on a made-up crate with a known cycle, re-export and test module.
@@ -409,7 +413,10 @@ fn the_scan_finds_a_cycle_through_a_reexport() {
             vec!["a".into()],
             text("use crate::Thing;\n// use crate::c;\n#[cfg(test)]\nmod tests { use crate::c; }"),
         ),
-        (vec!["b".into()], text("pub struct Thing;\nfn f() { crate::a::g() }")),
+        (
+            vec!["b".into()],
+            text("pub struct Thing;\nfn f() { crate::a::g() }"),
+        ),
         (vec!["c".into()], text("use super::a;")),
     ]
     .into_iter()

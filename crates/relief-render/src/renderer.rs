@@ -6,9 +6,9 @@ use std::sync::Arc;
 use relief_core::texture::TextureRole;
 use relief_core::{OutputEncoding, Scene};
 
+use crate::attachments::AttachmentCache;
 use crate::gpu::RenderError;
 use crate::health::{DeviceHealth, scoped};
-use crate::attachments::AttachmentCache;
 use crate::pipeline::{PipelineKey, Pipelines, ShaderSpec};
 use crate::resources::{GpuTexture, Resources};
 use crate::timing::FrameTimer;

@@ -217,7 +217,10 @@ fn edge_clamp_discards_and_repeat_keeps() {
 #[test]
 fn grazing_views_have_no_black_speckle() {
     let (_ctx, mut renderer) = common::gpu();
-    for method in ParallaxMethod::ALL.into_iter().filter(|m| *m != ParallaxMethod::None) {
+    for method in ParallaxMethod::ALL
+        .into_iter()
+        .filter(|m| *m != ParallaxMethod::None)
+    {
         let mut s = scene(method, Vec3::new(0.0, -3.0, 0.08), EdgeMode::Repeat);
         s.settings.output = OutputEncoding::Linear;
         let img = render_to_image(&mut renderer, &s, W, H).unwrap();

@@ -4,9 +4,9 @@
 
 mod common;
 
+use relief_core::material::ParallaxMethod;
 use relief_core::presets::{self, WallView};
 use relief_core::{LightingModel, OutputEncoding};
-use relief_core::material::ParallaxMethod;
 use relief_render::{Renderer, render_to_image};
 
 const W: u32 = 96;
@@ -39,7 +39,10 @@ fn both_wipe_sides_share_one_cache_and_draw_what_their_own_renderer_would() {
     let both = shared.cached();
     assert_eq!(both.meshes, a_counts.meshes, "{both:?} vs {a_counts:?}");
     assert_eq!(both.textures, a_counts.textures, "{both:?} vs {a_counts:?}");
-    assert_eq!(both.bind_groups, a_counts.bind_groups, "{both:?} vs {a_counts:?}");
+    assert_eq!(
+        both.bind_groups, a_counts.bind_groups,
+        "{both:?} vs {a_counts:?}"
+    );
     assert!(
         both.pipelines <= a_counts.pipelines + b_counts.pipelines,
         "{both:?} vs {a_counts:?} + {b_counts:?}"
@@ -47,7 +50,12 @@ fn both_wipe_sides_share_one_cache_and_draw_what_their_own_renderer_would() {
     assert!(a_counts.textures > 0 && a_counts.meshes > 0, "{a_counts:?}");
     for (i, img) in images.iter().enumerate() {
         let expected = if i % 2 == 0 { &a_alone } else { &b_alone };
-        assert!(img == expected, "wipe frame {} side {} differs", i / 2, i % 2);
+        assert!(
+            img == expected,
+            "wipe frame {} side {} differs",
+            i / 2,
+            i % 2
+        );
     }
     assert!(a_alone != b_alone, "the two sides should differ");
 }

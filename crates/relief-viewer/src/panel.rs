@@ -223,7 +223,11 @@ fn normal_section(ui: &mut Ui, state: &mut ViewState) {
                 edit(
                     ui,
                     state,
-                    |m| m.normal_map.as_ref().map_or_else(Default::default, |n| n.convention),
+                    |m| {
+                        m.normal_map
+                            .as_ref()
+                            .map_or_else(Default::default, |n| n.convention)
+                    },
                     |m, v| {
                         if let Some(n) = &mut m.normal_map {
                             n.convention = v;

@@ -3,9 +3,9 @@
 use std::path::PathBuf;
 use std::time::Duration;
 
+use super::choice::choice;
 use anyhow::Context;
 use clap::builder::{PossibleValuesParser, TypedValueParser};
-use super::choice::choice;
 use indicatif::{ProgressBar, ProgressStyle};
 use relief_core::bake::io::{BakeFileOptions, BakeStage, bake_file};
 use relief_core::bake::{BakeOptions, BitDepth, Kernel, Wrap};

@@ -307,4 +307,3 @@ pub fn render(dir: &Path, preset: &str, size: [u32; 2], extra: &[&str]) -> RgbaI
 pub fn temp_dir() -> tempfile::TempDir {
     tempfile::tempdir().expect("temporary folder")
 }
-

@@ -20,7 +20,6 @@ mod integrate;
 pub mod io;
 mod kernel;
 
-
 use glam::Vec3;
 use rayon::prelude::*;
 

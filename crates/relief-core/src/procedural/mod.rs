@@ -14,9 +14,7 @@ use std::path::{Path, PathBuf};
 use glam::{Vec2, Vec3};
 use rayon::prelude::*;
 
-use crate::bake::{
-    BakeOptions, BitDepth, HeightField, Kernel, Wrap, height_to_normal,
-};
+use crate::bake::{BakeOptions, BitDepth, HeightField, Kernel, Wrap, height_to_normal};
 use crate::shading::linear_to_srgb;
 use crate::texture::{ColorSpace, PngLayout, Texels, Texture, TextureError};
 

@@ -307,7 +307,10 @@ mod tests {
 
     #[test]
     fn grazing_views_stay_finite_for_every_method() {
-        for method in ParallaxMethod::ALL.into_iter().filter(|m| *m != ParallaxMethod::None) {
+        for method in ParallaxMethod::ALL
+            .into_iter()
+            .filter(|m| *m != ParallaxMethod::None)
+        {
             for z in [1.0, 0.1, 1e-3, 1e-6, 0.0] {
                 let v = Vec3::new((1.0f32 - z * z).sqrt(), 0.0, z);
                 let r = parallax_uv(Vec2::splat(0.5), v, &params(method), |uv| {

@@ -7,8 +7,8 @@ use relief_core::texture::ColorSpace;
 use serde_json::json;
 
 use crate::builders::{Gltf, Prim, png};
-use crate::tempdir;
 use crate::scene::write;
+use crate::tempdir;
 
 #[test]
 fn relative_paths_resolve_from_the_scene_folder_and_models_come_along() {

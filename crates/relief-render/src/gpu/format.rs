@@ -38,6 +38,9 @@ mod tests {
             surface_format(&[F::Bgra8UnormSrgb, F::Bgra8Unorm], F::Rgba8Unorm),
             F::Bgra8Unorm
         );
-        assert_eq!(surface_format(&[F::Bgra8UnormSrgb], F::Rgba8Unorm), F::Rgba8Unorm);
+        assert_eq!(
+            surface_format(&[F::Bgra8UnormSrgb], F::Rgba8Unorm),
+            F::Rgba8Unorm
+        );
     }
 }

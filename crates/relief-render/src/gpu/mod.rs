@@ -8,8 +8,8 @@ mod error;
 mod format;
 mod readback;
 
-pub use backend::{instance_backends, wgpu_backends};
 pub(crate) use backend::backend_names;
+pub use backend::{instance_backends, wgpu_backends};
 pub use error::RenderError;
 pub use format::{surface_format, target_format};
 pub use readback::{map_and_read, wait};
