@@ -5,14 +5,19 @@
 //!
 //! The inputs are made by `fixtures` at test time (see `bad_inputs/README.md`).
 
+#[path = "bad_inputs/budget.rs"]
+mod budget;
 #[path = "bad_inputs/fixtures.rs"]
 mod fixtures;
+#[path = "bad_inputs/more_cases.rs"]
+mod more_cases;
 
 use std::ffi::OsString;
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
 use fixtures::Fixtures;
+use more_cases::{argument_cases, tangents_cases};
 
 /// One catalogue entry.
 struct Case {
@@ -25,6 +30,8 @@ struct Case {
     code: i32,
     /// Outputs that must not exist afterwards (relative to the fixture folder).
     outputs: Vec<PathBuf>,
+    /// Environment variables set for the run.
+    env: Vec<(&'static str, &'static str)>,
 }
 
 fn case(id: &'static str, args: &[&str], want: &str) -> Case {
@@ -38,6 +45,7 @@ fn case(id: &'static str, args: &[&str], want: &str) -> Case {
             .filter(|w| w[0] == "-o" && w[1].starts_with("out"))
             .map(|w| PathBuf::from(w[1]))
             .collect(),
+        env: Vec::new(),
     }
 }
 
@@ -64,6 +72,8 @@ fn run(dir: &Path, c: &Case) -> Result<(), String> {
         .args(&c.args)
         .current_dir(dir)
         .env("RUST_BACKTRACE", "0")
+        .env_remove(relief_core::budget::ENV_VAR)
+        .envs(c.env.iter().copied())
         .output()
         .map_err(|e| format!("cannot run relief: {e}"))?;
     let err = String::from_utf8_lossy(&o.stderr);
@@ -284,79 +294,11 @@ fn model_cases() -> Vec<Case> {
             &["bench", "oob.obj", "--frames", "1"],
             "oob.obj: line 3: position index 3 is out of range",
         ),
-        case(
-            "tangents-index-out-of-range",
-            &["tangents", "oob.obj"],
-            "cannot load model oob.obj: face vertex index out of bounds",
-        ),
-        case(
-            "tangents-nan",
-            &["tangents", "nan.obj"],
-            "model nan.obj: position of vertex 0 is not finite",
-        ),
-        case(
-            "tangents-fifo",
-            &["tangents", "fifo.obj"],
-            "cannot load model fifo.obj: it is not a regular file",
-        ),
-        case(
-            "tangents-unknown",
-            &["tangents", "nope"],
-            "\"nope\" is neither a primitive (quad, plane, cube, sphere, torus) nor an .obj file",
-        ),
     ]
 }
 
-fn argument_cases() -> Vec<Case> {
-    vec![
-        case(
-            "preset-unknown",
-            &["render", "--preset", "nope"],
-            "unknown preset 'nope'; known presets: default,",
-        ),
-        usage(
-            "size-zero",
-            &["render", "--size", "0x10"],
-            "invalid size '0x10': expected WIDTHxHEIGHT with each side 1 to 16384",
-        ),
-        usage(
-            "size-giant",
-            &["compare", "--lighting", "--size", "99999x99999"],
-            "invalid size '99999x99999'",
-        ),
-        usage(
-            "msaa-unsupported",
-            &["render", "--msaa", "3"],
-            "invalid MSAA sample count '3': use 1 or 4",
-        ),
-        usage(
-            "strength-nan",
-            &["bake", "h.png", "--strength", "nan", "-o", "out-s.png"],
-            "invalid strength 'nan': expected a finite number",
-        ),
-        usage(
-            "procedural-size-zero",
-            &["procedural", "bricks", "--size", "0", "-o", "out-p"],
-            "0 is not in 1..=16384",
-        ),
-        usage(
-            "procedural-size-giant",
-            &["procedural", "bricks", "--size", "100000", "-o", "out-p"],
-            "100000 is not in 1..=16384",
-        ),
-        case(
-            "compare-no-figure",
-            &["compare", "-o", "out-c.png"],
-            "choose a comparison: --lighting, --parallax or --parallax-all",
-        ),
-        case(
-            "bench-zero-frames",
-            &["bench", "--frames", "0"],
-            "--frames must be at least 1",
-        ),
-    ]
-}
-
+/// `relief tangents` loads through the renderer's loader: the same checks on everything a model
+/// names (material libraries and textures stay inside its folder, no FIFOs or devices).
 fn output_cases() -> Vec<Case> {
     vec![
         case(
@@ -434,6 +376,11 @@ fn broken_models_and_scenes() {
 }
 
 #[test]
+fn broken_models_for_tangents() {
+    run_all(&Fixtures::new(), tangents_cases());
+}
+
+#[test]
 fn bad_arguments() {
     run_all(&Fixtures::new(), argument_cases());
 }
@@ -448,6 +395,13 @@ fn bad_outputs() {
         "the input must be untouched"
     );
     assert!(fixtures::is_char_device(Path::new("/dev/full")));
+}
+
+#[test]
+fn over_the_memory_budget() {
+    let fx = Fixtures::new();
+    budget::write_fixtures(fx.dir());
+    run_all(&fx, budget::cases());
 }
 
 /// Every case above has a row in the catalogue, and every row a case.
@@ -467,8 +421,10 @@ fn the_catalogue_lists_every_case() {
     let all = [
         image_cases(&fx),
         model_cases(),
+        tangents_cases(),
         argument_cases(),
         output_cases(),
+        budget::cases(),
     ];
     let ids: Vec<&str> = all.iter().flatten().map(|c| c.id).collect();
     assert!(ids.len() >= 50, "only {} cases", ids.len());

@@ -6,6 +6,7 @@
 
 pub mod assets;
 pub mod bake;
+pub mod budget;
 pub mod camera;
 pub mod choice;
 pub mod color;
@@ -13,6 +14,7 @@ pub mod doctor;
 pub mod files;
 pub mod light;
 pub mod load;
+pub mod maps;
 pub mod material;
 pub mod mesh;
 pub mod presets;
@@ -26,6 +28,7 @@ pub mod texture;
 pub use camera::{Camera, Projection};
 pub use choice::{Backend, Choice, ParseNameError, Toggle};
 pub use light::{Attenuation, Light, LightKind, MAX_LIGHTS};
+pub use maps::MapSlot;
 pub use material::{LightingModel, Material};
 pub use mesh::{Mesh, MeshError};
 pub use scene::{

@@ -3,12 +3,12 @@
 use std::path::PathBuf;
 use std::sync::Arc;
 
-use glam::{Mat3, Vec2};
+use glam::{Mat3, Vec2, Vec3};
 
 use super::LoadError;
 use super::scene_ctx::{Ctx, finite, positive};
 use super::scene_schema::*;
-use crate::material::{HeightMap, Material, NormalMap, ParallaxMethod};
+use crate::material::{HeightMap, Material, NormalMap, OcclusionMap, ParallaxMethod};
 use crate::procedural::{self, ProceduralKind};
 use crate::texture::{ColorSpace, Texture, VOrigin};
 
@@ -104,6 +104,35 @@ pub(crate) fn material(ctx: &mut Ctx, m: &MaterialSpec, el: &str) -> Result<Mate
             bias: finite(ctx, el, "height_map.bias", [s.bias.unwrap_or(0.0)])?[0],
         });
     }
+    if let Some(spec) = &m.occlusion_map {
+        let (source, s) = map_source(ctx, el, "occlusion_map", spec)?;
+        let strength = s.strength.unwrap_or(1.0);
+        out.occlusion_map = Some(OcclusionMap {
+            texture: texture(
+                ctx,
+                el,
+                &source,
+                Slot::Height,
+                ColorSpace::Linear,
+                s.v_origin,
+            )?,
+            strength: unit(ctx, el, "occlusion_map.strength", strength, 1.0)?,
+        });
+    }
+    if let Some(spec) = &m.emissive_map {
+        let (source, s) = map_source(ctx, el, "emissive_map", spec)?;
+        let cs = s.color_space.unwrap_or(ColorSpace::Srgb);
+        out.emissive_map = Some(texture(ctx, el, &source, Slot::Albedo, cs, s.v_origin)?);
+        // A map alone glows with its own colour.
+        out.emissive = Vec3::ONE;
+    }
+    if let Some(e) = m.emissive {
+        let e = finite(ctx, el, "emissive", e)?;
+        if e.iter().any(|&c| c < 0.0) {
+            return Err(ctx.invalid(el, format!("emissive must not be negative, not {e:?}")));
+        }
+        out.emissive = e.into();
+    }
     if let Some(p) = &m.parallax {
         parallax(ctx, el, p, &mut out)?;
     }
@@ -174,6 +203,14 @@ impl MapSpec for NormalMapSpec {
         }
     }
 }
+impl MapSpec for OcclusionMapSpec {
+    fn common(&self) -> MapCommon<'_> {
+        MapCommon {
+            file: self.file.as_ref(),
+            procedural: self.procedural.as_ref(),
+        }
+    }
+}
 impl MapSpec for HeightMapSpec {
     fn common(&self) -> MapCommon<'_> {
         MapCommon {
@@ -229,7 +266,8 @@ fn map_source<'s, T: MapSpec + Clone>(
     Ok((source, table))
 }
 
-/// Which of a procedural material's maps a material slot takes.
+/// Which of a procedural material's maps a material slot takes: an emissive map takes the
+/// albedo, an occlusion map the height (low ground, where the light is occluded, is dark).
 #[derive(Debug, Clone, Copy)]
 enum Slot {
     Albedo,
@@ -270,4 +308,34 @@ fn texture(
         Some(VOrigin::Top) => Arc::new((*tex).clone().with_v_origin(VOrigin::Top)),
         _ => tex,
     })
+}
+
+/// The procedural maps `m` names, for the budget to count before any is generated. Names and
+/// sizes that would be refused are left out: [`material`] reports those.
+pub(crate) fn procedural_uses(m: &MaterialSpec, out: &mut Vec<super::admit::ProceduralUse>) {
+    fn push<T: MapSpec>(
+        spec: &Option<StrOr<T>>,
+        texel_bytes: u64,
+        out: &mut Vec<super::admit::ProceduralUse>,
+    ) {
+        let Some(StrOr::Table(t)) = spec else {
+            return;
+        };
+        let Some(p) = t.common().procedural else {
+            return;
+        };
+        if let Ok(kind) = p.kind.parse::<ProceduralKind>()
+            && (1..=crate::texture::MAX_DIMENSION).contains(&p.size)
+        {
+            out.push(super::admit::ProceduralUse {
+                kind,
+                size: p.size,
+                seed: p.seed,
+                texel_bytes,
+            });
+        }
+    }
+    push(&m.albedo_map, 4, out);
+    push(&m.normal_map, 4, out);
+    push(&m.height_map, 8, out);
 }
