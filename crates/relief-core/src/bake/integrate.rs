@@ -137,13 +137,12 @@ impl Solved {
             .par_chunks(fw)
             .take(h)
             .map(|row| {
-                row[..w].iter().fold(
-                    (f32::INFINITY, f32::NEG_INFINITY),
-                    |(lo, hi), z| {
+                row[..w]
+                    .iter()
+                    .fold((f32::INFINITY, f32::NEG_INFINITY), |(lo, hi), z| {
                         let v = z.re * scale;
                         (lo.min(v), hi.max(v))
-                    },
-                )
+                    })
             })
             .reduce(
                 || (f32::INFINITY, f32::NEG_INFINITY),
@@ -227,6 +226,8 @@ fn solve_in_place(field: &mut [Complex32], fw: usize, fh: usize) {
         .enumerate()
         .for_each(|(i, (ra, rb))| {
             let (ka, kb) = (1 + i, fh - 1 - i);
+            // `ra` and `rb` are read and written at mirrored columns, so an index it is.
+            #[allow(clippy::needless_range_loop)]
             for kx in 0..fw {
                 let kxn = partner(kx);
                 let (a, b) = (ra[kx], rb[kxn]);
@@ -421,7 +422,8 @@ mod tests {
     fn in_place_integration_equals_the_copying_one_bit_for_bit() {
         for (w, h) in [(37u32, 23u32), (64, 64), (1, 5), (6, 1), (2, 2), (130, 3)] {
             let n = (w * h) as usize;
-            let v = |i: usize, k: usize| (((i * 2654435761 + k * 40503) % 1000) as f32 / 500.0) - 1.0;
+            let v =
+                |i: usize, k: usize| (((i * 2654435761 + k * 40503) % 1000) as f32 / 500.0) - 1.0;
             let normals = NormalField {
                 width: w,
                 height: h,

@@ -134,10 +134,10 @@ pub fn glb_with_tangents(
     } else {
         json!([{ "byteLength": w.bin.len() }])
     };
-    if json["buffers"].as_array().is_some_and(Vec::is_empty) {
-        if let Some(o) = json.as_object_mut() {
-            o.remove("buffers");
-        }
+    if json["buffers"].as_array().is_some_and(Vec::is_empty)
+        && let Some(o) = json.as_object_mut()
+    {
+        o.remove("buffers");
     }
     let text = serde_json::to_vec(&json).map_err(|e| format(format!("cannot encode JSON: {e}")))?;
     w.out.bytes = glb(&text, &w.bin);
@@ -374,7 +374,7 @@ impl Writer {
                 if name == "TANGENT" || (name == "NORMAL" && generate_normals) {
                     continue;
                 }
-                let a = self.remapped(&acc, buffers, &origin, &invalid)?;
+                let a = self.remapped(&acc, buffers, &origin, invalid)?;
                 change.attributes.push((name, a));
             }
             for target in prim.morph_targets() {
@@ -385,7 +385,7 @@ impl Writer {
                     ("TANGENT", target.tangents()),
                 ] {
                     if let Some(acc) = acc {
-                        let a = self.remapped(&acc, buffers, &origin, &invalid)?;
+                        let a = self.remapped(&acc, buffers, &origin, invalid)?;
                         attrs.push((name.to_owned(), a));
                     }
                 }
