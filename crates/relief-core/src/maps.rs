@@ -210,7 +210,10 @@ mod tests {
             m.set_map(slot, tex.clone());
         }
         let maps = m.maps();
-        assert!(maps.iter().all(|m| m.is_some_and(|m| Arc::ptr_eq(m.texture, &tex))));
+        assert!(
+            maps.iter()
+                .all(|m| m.is_some_and(|m| Arc::ptr_eq(m.texture, &tex)))
+        );
         assert_eq!(maps[MapSlot::Height.index()].unwrap().channel, Some(0));
         assert_eq!(maps[MapSlot::Occlusion.index()].unwrap().channel, Some(0));
         assert_eq!(maps[MapSlot::Albedo.index()].unwrap().channel, None);

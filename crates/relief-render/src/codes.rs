@@ -203,14 +203,27 @@ mod tests {
             screaming("PARALLAX", ParallaxMethod::OffsetLimited),
             "PARALLAX_OFFSET_LIMITED"
         );
-        assert_eq!(screaming("MODEL", LightingModel::BlinnPhong), "MODEL_BLINN_PHONG");
-        assert_eq!(screaming("TRANSFER", OutputTransfer::EncodeSrgb), "TRANSFER_ENCODE_SRGB");
+        assert_eq!(
+            screaming("MODEL", LightingModel::BlinnPhong),
+            "MODEL_BLINN_PHONG"
+        );
+        assert_eq!(
+            screaming("TRANSFER", OutputTransfer::EncodeSrgb),
+            "TRANSFER_ENCODE_SRGB"
+        );
     }
 
     #[test]
     fn codes_are_distinct_within_each_family() {
         let all = constants();
-        for prefix in ["LIGHT_", "TRANSFER_", "MODEL_", "TBN_", "DEBUG_", "PARALLAX_"] {
+        for prefix in [
+            "LIGHT_",
+            "TRANSFER_",
+            "MODEL_",
+            "TBN_",
+            "DEBUG_",
+            "PARALLAX_",
+        ] {
             let mut codes: Vec<u32> = all
                 .iter()
                 .filter(|(n, _)| n.starts_with(prefix))

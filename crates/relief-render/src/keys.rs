@@ -94,7 +94,10 @@ pub struct FrameKey {
     pub anisotropic: bool,
 }
 
-const _: () = assert!(2 * MAX_LIGHTS <= 32, "light kinds are packed two bits a slot");
+const _: () = assert!(
+    2 * MAX_LIGHTS <= 32,
+    "light kinds are packed two bits a slot"
+);
 
 impl FrameKey {
     pub fn new(scene: &Scene, transfer: OutputTransfer, target_srgb: bool) -> Self {
@@ -177,8 +180,8 @@ mod tests {
     use crate::codes::{LIGHT_DIRECTIONAL, LIGHT_POINT, LIGHT_SPOT};
     use glam::Vec3;
     use relief_core::camera::{Camera, Projection};
-    use relief_core::{Light, Texture};
     use relief_core::{ColorSpace, material::HeightMap};
+    use relief_core::{Light, Texture};
     use std::sync::Arc;
 
     fn scene() -> Scene {
@@ -254,10 +257,16 @@ mod tests {
         }
         .constants();
         let get = |n: &str| constants.iter().find(|(k, _)| *k == n).unwrap().1;
-        assert_eq!(get("SPEC_PARALLAX"), parallax_code(ParallaxMethod::Occlusion) as f64);
+        assert_eq!(
+            get("SPEC_PARALLAX"),
+            parallax_code(ParallaxMethod::Occlusion) as f64
+        );
         assert_eq!(get("SPEC_SHADOWS"), 1.0);
         assert_eq!(get("SPEC_MATERIAL_FLAGS"), MAT_HEIGHT_IS_DEPTH as f64);
-        assert_eq!(get("SPEC_LIGHTING_MODEL"), model_code(LightingModel::Phong) as f64);
+        assert_eq!(
+            get("SPEC_LIGHTING_MODEL"),
+            model_code(LightingModel::Phong) as f64
+        );
     }
 
     #[test]

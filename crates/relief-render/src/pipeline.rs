@@ -165,7 +165,6 @@ impl Pipelines {
     }
 }
 
-
 #[cfg(test)]
 mod tests {
     use super::*;

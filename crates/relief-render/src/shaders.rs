@@ -49,7 +49,10 @@ pub fn twins() -> Vec<(&'static str, *const ())> {
         ("orthonormalize", t::orthonormalize as *const ()),
         ("bitangent", t::bitangent as *const ()),
         ("parallax_offset", p::parallax_offset as Uv as *const ()),
-        ("parallax_offset_limited", p::parallax_offset_limited as Uv as *const ()),
+        (
+            "parallax_offset_limited",
+            p::parallax_offset_limited as Uv as *const (),
+        ),
         ("layer_count", p::layer_count as *const ()),
         ("parallax_march", p::parallax_march as Uv as *const ()),
         ("parallax_uv", p::parallax_uv as Uv as *const ()),
@@ -102,6 +105,9 @@ mod tests {
     fn map_slots_fit_the_webgpu_texture_limit() {
         let limit = wgpu::Limits::downlevel_webgl2_defaults().max_sampled_textures_per_shader_stage;
         assert!(relief_core::MapSlot::COUNT as u32 <= limit);
-        assert!(relief_core::MapSlot::COUNT as u32 <= wgpu::Limits::default().max_sampled_textures_per_shader_stage);
+        assert!(
+            relief_core::MapSlot::COUNT as u32
+                <= wgpu::Limits::default().max_sampled_textures_per_shader_stage
+        );
     }
 }

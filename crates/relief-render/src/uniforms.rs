@@ -268,13 +268,22 @@ mod tests {
         let files: String = crate::shaders::MESH_FILES.iter().map(|(_, s)| *s).collect();
         for (name, _) in &rust {
             assert!(
-                m.constants.iter().any(|(_, c)| c.name.as_deref() == Some(name)),
+                m.constants
+                    .iter()
+                    .any(|(_, c)| c.name.as_deref() == Some(name)),
                 "{name} missing from the shader"
             );
             // An enum's codes come as a family; the shader need not name every member.
-            let family = ["LIGHT_", "TRANSFER_", "MODEL_", "TBN_", "DEBUG_", "PARALLAX_"]
-                .iter()
-                .any(|p| name.starts_with(p));
+            let family = [
+                "LIGHT_",
+                "TRANSFER_",
+                "MODEL_",
+                "TBN_",
+                "DEBUG_",
+                "PARALLAX_",
+            ]
+            .iter()
+            .any(|p| name.starts_with(p));
             assert!(
                 family || files.contains(name.as_str()),
                 "{name} is never used by the shader"
@@ -290,7 +299,10 @@ mod tests {
         }
         // The tangent-space strategy interpolates one light per slot.
         for i in 0..MAX_LIGHTS {
-            assert!(files.contains(&format!("t_light{i}:")), "slot {i} not interpolated");
+            assert!(
+                files.contains(&format!("t_light{i}:")),
+                "slot {i} not interpolated"
+            );
         }
         assert!(!files.contains(&format!("t_light{MAX_LIGHTS}:")));
     }

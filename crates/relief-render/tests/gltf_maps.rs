@@ -20,7 +20,9 @@ fn png(path: &std::path::Path, w: u32, h: u32, f: impl Fn(u32, u32) -> [u8; 4]) 
 /// A 2×2 quad in z = 0 with glTF UVs, occlusion (R falls to the right, strength 0.9) and
 /// emission (green × 2 from `KHR_materials_emissive_strength`, the texture bright at the top).
 fn write_model(dir: &std::path::Path) -> std::path::PathBuf {
-    png(&dir.join("ao.png"), 4, 4, |x, _| [255 - 60 * x as u8, 9, 9, 255]);
+    png(&dir.join("ao.png"), 4, 4, |x, _| {
+        [255 - 60 * x as u8, 9, 9, 255]
+    });
     png(&dir.join("glow.png"), 4, 4, |_, y| {
         let v = 200 - 50 * y as u8;
         [v, v, v, 255]

@@ -171,11 +171,10 @@ pub fn shade_point(
     occlusion: f32,
     emission: Vec3,
 ) -> Vec3 {
-    let lit = lights
-        .iter()
-        .fold(ambient_term(s.albedo, s.ambient, occlusion), |acc, light| {
-            acc + shade_light(s, light, view_pos)
-        });
+    let lit = lights.iter().fold(
+        ambient_term(s.albedo, s.ambient, occlusion),
+        |acc, light| acc + shade_light(s, light, view_pos),
+    );
     lit + emission
 }
 

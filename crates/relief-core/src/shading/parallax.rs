@@ -8,7 +8,6 @@ use glam::{Vec2, Vec3};
 
 use crate::material::{HeightMap, Material, ParallaxMethod};
 
-
 /// Ray marches never take more steps than this, whatever the material asks.
 pub const MAX_PARALLAX_STEPS: u32 = 256;
 

@@ -46,7 +46,10 @@ fn occlusion_and_emission_are_loaded_with_their_factors() {
     let slot = material.map(MapSlot::Occlusion).unwrap();
     assert_eq!(slot.channel, Some(0));
     let all = scene.warnings.join("\n");
-    assert!(!all.contains("occlusion") && !all.contains("emissi"), "{all}");
+    assert!(
+        !all.contains("occlusion") && !all.contains("emissi"),
+        "{all}"
+    );
 }
 
 #[test]

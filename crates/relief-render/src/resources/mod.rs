@@ -7,8 +7,8 @@ use std::collections::HashMap;
 use std::sync::{Arc, Weak};
 
 use bytemuck::{Pod, Zeroable};
-use relief_core::{MapSlot, Mesh};
 use relief_core::texture::{ColorSpace, Texture, TextureRole};
+use relief_core::{MapSlot, Mesh};
 
 mod texture;
 use wgpu::util::DeviceExt;
@@ -81,7 +81,13 @@ impl Resources {
         let fallbacks = MapSlot::ALL.map(|slot| {
             let name = format!("no {slot} map");
             let tex = Texture::solid(&name, slot.fallback_texel(), ColorSpace::Linear);
-            Arc::new(texture::upload(device, queue, &tex, TextureRole::Data, None))
+            Arc::new(texture::upload(
+                device,
+                queue,
+                &tex,
+                TextureRole::Data,
+                None,
+            ))
         });
         Self {
             meshes: HashMap::new(),
