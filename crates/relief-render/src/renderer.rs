@@ -5,11 +5,12 @@ use std::sync::Arc;
 
 use relief_core::{MapSlot, OutputEncoding, Scene};
 
+use crate::attachments::AttachmentCache;
 use crate::codes::{DRAW_BINDING, OutputTransfer, SAMPLER_BINDING};
-use crate::context::RenderError;
+use crate::gpu::RenderError;
 use crate::health::{DeviceHealth, scoped};
 use crate::keys::{FrameKey, MaterialKey, ShaderKey};
-use crate::pipeline::{DEPTH_FORMAT, PipelineKey, Pipelines};
+use crate::pipeline::{PipelineKey, Pipelines};
 use crate::resources::{GpuTexture, Resources};
 use crate::timing::FrameTimer;
 use crate::uniforms::{DrawUniform, FrameUniform};
@@ -38,16 +39,6 @@ fn pipeline_key(
 
 /// Addresses of the views of every map slot, and the anisotropy of the sampler.
 type DrawGroupKey = ([usize; MapSlot::COUNT], u16);
-
-/// Depth and multisample buffers matching the last target.
-#[derive(Debug)]
-struct Attachments {
-    size: (u32, u32),
-    format: wgpu::TextureFormat,
-    samples: u32,
-    depth: wgpu::TextureView,
-    msaa: Option<wgpu::TextureView>,
-}
 
 /// How many GPU copies and bind groups a [`Renderer`] holds (see [`Renderer::cached`]).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -78,7 +69,7 @@ pub struct Renderer {
     /// grows. The values hold the views too, so an address is never reused while its group
     /// lives.
     draw_groups: HashMap<DrawGroupKey, (wgpu::BindGroup, [Arc<GpuTexture>; MapSlot::COUNT])>,
-    attachments: Option<Attachments>,
+    attachments: AttachmentCache,
     timer: Option<FrameTimer>,
     health: Arc<DeviceHealth>,
 }
@@ -135,7 +126,7 @@ impl Renderer {
             draw_stride,
             draw_capacity: 1,
             draw_groups: HashMap::new(),
-            attachments: None,
+            attachments: AttachmentCache::default(),
             timer: None,
             health,
         };
@@ -193,7 +184,8 @@ impl Renderer {
         let frame_key = frame_key(scene, format);
         self.queue
             .write_buffer(&self.frame_buffer, 0, bytemuck::bytes_of(&frame));
-        self.ensure_attachments(width, height, format, scene.settings.msaa);
+        self.attachments
+            .ensure(&self.device, (width, height), format, scene.settings.msaa);
 
         self.ensure_draw_capacity(scene.objects.len() as u64);
         let mut draws = Vec::with_capacity(scene.objects.len());
@@ -224,7 +216,7 @@ impl Renderer {
             self.queue.write_buffer(&self.draw_buffer, 0, &staging);
         }
 
-        let attachments = self.attachments.as_ref().expect("ensured above");
+        let attachments = self.attachments.current();
         let c = scene.settings.clear_color.as_dvec4();
         // The clear colour is given in shading space; apply the same transfer the shader does.
         let clear = match transfer {
@@ -408,47 +400,6 @@ impl Renderer {
         self.draw_capacity = capacity;
         // Old groups point at the old buffer.
         self.draw_groups.clear();
-    }
-
-    fn ensure_attachments(
-        &mut self,
-        width: u32,
-        height: u32,
-        format: wgpu::TextureFormat,
-        samples: u32,
-    ) {
-        if let Some(a) = &self.attachments
-            && a.size == (width, height)
-            && a.format == format
-            && a.samples == samples
-        {
-            return;
-        }
-        let make = |label, format, samples| {
-            self.device
-                .create_texture(&wgpu::TextureDescriptor {
-                    label: Some(label),
-                    size: wgpu::Extent3d {
-                        width,
-                        height,
-                        depth_or_array_layers: 1,
-                    },
-                    mip_level_count: 1,
-                    sample_count: samples,
-                    dimension: wgpu::TextureDimension::D2,
-                    format,
-                    usage: wgpu::TextureUsages::RENDER_ATTACHMENT,
-                    view_formats: &[],
-                })
-                .create_view(&Default::default())
-        };
-        self.attachments = Some(Attachments {
-            size: (width, height),
-            format,
-            samples,
-            depth: make("depth", DEPTH_FORMAT, samples),
-            msaa: (samples > 1).then(|| make("msaa colour", format, samples)),
-        });
     }
 
     /// What the caches hold after the last frame: GPU copies of meshes and textures whose CPU

@@ -27,16 +27,10 @@ use glam::{Mat3, Vec2, Vec3};
 use gltf::texture::{MagFilter, WrappingMode};
 
 use super::LoadError;
-use super::gltf::{Ctx, image_name};
+pub(crate) use super::gltf_ctx::GltfMaterial;
+use super::gltf_ctx::{Ctx, image_name};
 use crate::material::{LightingModel, Material, NormalMap, OcclusionMap, SurfaceParams};
 use crate::texture::{ColorSpace, Texture, VOrigin};
-
-/// A converted material with the UV set its textures read.
-#[derive(Debug, Clone)]
-pub(crate) struct GltfMaterial {
-    pub material: Material,
-    pub uv_set: u32,
-}
 
 /// The images the given meshes' materials sample (base colour, normal, occlusion and emissive
 /// textures).

@@ -7,6 +7,7 @@ mod gltf_maps;
 mod gltf_tangents;
 mod obj;
 mod scene;
+mod scene_paths;
 
 use std::path::Path;
 
