@@ -92,26 +92,6 @@ pub fn model_code(m: LightingModel) -> u32 {
     }
 }
 
-const PARALLAX_METHODS: [ParallaxMethod; 6] = [
-    ParallaxMethod::None,
-    ParallaxMethod::Offset,
-    ParallaxMethod::OffsetLimited,
-    ParallaxMethod::Steep,
-    ParallaxMethod::Occlusion,
-    ParallaxMethod::Relief,
-];
-const DEBUG_VIEWS: [DebugView; 9] = [
-    DebugView::None,
-    DebugView::Normals,
-    DebugView::Tangents,
-    DebugView::Bitangents,
-    DebugView::Handedness,
-    DebugView::Uv,
-    DebugView::Tbn,
-    DebugView::ParallaxOffset,
-    DebugView::ParallaxLayers,
-];
-
 /// A WGSL constant's value.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum ConstValue {
@@ -156,16 +136,16 @@ pub fn constants() -> Vec<(String, ConstValue)> {
     for t in OutputTransfer::ALL {
         out.push((screaming("TRANSFER", t), U32(t as u32)));
     }
-    for m in [LightingModel::Phong, LightingModel::BlinnPhong] {
+    for m in LightingModel::ALL.iter().copied() {
         out.push((screaming("MODEL", m), U32(model_code(m))));
     }
-    for t in [TbnStrategy::World, TbnStrategy::Tangent] {
+    for t in TbnStrategy::ALL.iter().copied() {
         out.push((screaming("TBN", t), U32(tbn_code(t))));
     }
-    for d in DEBUG_VIEWS {
+    for d in DebugView::ALL.iter().copied() {
         out.push((screaming("DEBUG", d), U32(debug_view_code(d))));
     }
-    for p in PARALLAX_METHODS {
+    for p in ParallaxMethod::ALL.iter().copied() {
         out.push((screaming("PARALLAX", p), U32(parallax_code(p))));
     }
     out
