@@ -3,7 +3,7 @@ use std::path::{Path, PathBuf};
 use glam::{Mat3, UVec2, Vec2, Vec3, Vec4};
 use relief_core::camera::Projection;
 use relief_core::light::{Attenuation, LightKind};
-use relief_core::load::{LoadError, LoadOptions, load_scene_file, open};
+use relief_core::load::{LoadOptions, load_scene_file};
 use relief_core::material::{
     Channel, EdgeMode, HeightKind, LightingModel, NormalConvention, NormalEncoding, ParallaxMethod,
 };
