@@ -5,6 +5,8 @@
 //!
 //! The inputs are made by `fixtures` at test time (see `bad_inputs/README.md`).
 
+#[path = "bad_inputs/budget.rs"]
+mod budget;
 #[path = "bad_inputs/fixtures.rs"]
 mod fixtures;
 
@@ -25,6 +27,8 @@ struct Case {
     code: i32,
     /// Outputs that must not exist afterwards (relative to the fixture folder).
     outputs: Vec<PathBuf>,
+    /// Environment variables set for the run.
+    env: Vec<(&'static str, &'static str)>,
 }
 
 fn case(id: &'static str, args: &[&str], want: &str) -> Case {
@@ -38,6 +42,7 @@ fn case(id: &'static str, args: &[&str], want: &str) -> Case {
             .filter(|w| w[0] == "-o" && w[1].starts_with("out"))
             .map(|w| PathBuf::from(w[1]))
             .collect(),
+        env: Vec::new(),
     }
 }
 
@@ -64,6 +69,8 @@ fn run(dir: &Path, c: &Case) -> Result<(), String> {
         .args(&c.args)
         .current_dir(dir)
         .env("RUST_BACKTRACE", "0")
+        .env_remove(relief_core::budget::ENV_VAR)
+        .envs(c.env.iter().copied())
         .output()
         .map_err(|e| format!("cannot run relief: {e}"))?;
     let err = String::from_utf8_lossy(&o.stderr);
@@ -284,25 +291,87 @@ fn model_cases() -> Vec<Case> {
             &["bench", "oob.obj", "--frames", "1"],
             "oob.obj: line 3: position index 3 is out of range",
         ),
+    ]
+}
+
+/// `relief tangents` loads through the renderer's loader: the same checks on everything a model
+/// names (material libraries and textures stay inside its folder, no FIFOs or devices).
+fn tangents_cases() -> Vec<Case> {
+    vec![
         case(
             "tangents-index-out-of-range",
             &["tangents", "oob.obj"],
-            "cannot load model oob.obj: face vertex index out of bounds",
+            "oob.obj: line 3: position index 3 is out of range (2 defined)",
         ),
         case(
             "tangents-nan",
             &["tangents", "nan.obj"],
-            "model nan.obj: position of vertex 0 is not finite",
+            "nan.obj: object 0 (unnamed_object): position of vertex 0 is not finite",
         ),
         case(
             "tangents-fifo",
             &["tangents", "fifo.obj"],
-            "cannot load model fifo.obj: it is not a regular file",
+            "cannot read fifo.obj: it is not a regular file",
         ),
         case(
             "tangents-unknown",
             &["tangents", "nope"],
-            "\"nope\" is neither a primitive (quad, plane, cube, sphere, torus) nor an .obj file",
+            "\"nope\" is neither a primitive (quad, plane, cube, sphere, torus) nor a model file",
+        ),
+        case(
+            "tangents-mtllib-device",
+            &["tangents", "mtl-device.obj"],
+            "mtl-device.obj: /dev/zero is outside the asset folder",
+        ),
+        case(
+            "tangents-mtllib-device-allowed",
+            &["tangents", "mtl-device.obj", "--allow-outside-paths"],
+            "mtl-device.obj: material library /dev/zero: is not a file",
+        ),
+        case(
+            "tangents-mtllib-fifo",
+            &["tangents", "mtl-fifo.obj"],
+            "mtl-fifo.obj: material library fifo.mtl: is not a file",
+        ),
+        case(
+            "tangents-texture-fifo",
+            &["tangents", "map-fifo.obj"],
+            "map-fifo.mtl: texture fifo.png: is not a file",
+        ),
+        case(
+            "tangents-mtllib-outside",
+            &["tangents", "mtl-outside.obj"],
+            "mtl-outside.obj: ../outside.mtl is outside the asset folder",
+        ),
+        case(
+            "tangents-mtllib-absolute",
+            &["tangents", "mtl-absolute.obj"],
+            "mtl-absolute.obj: /etc/hostname is outside the asset folder",
+        ),
+        case(
+            "tangents-texture-outside",
+            &["tangents", "map-outside.obj"],
+            "../h.png is outside the asset folder",
+        ),
+        case(
+            "tangents-mtl-short-colour",
+            &["tangents", "mtl-short.obj"],
+            "Kd needs 1 or 3 numbers, found '0.5 0.5'",
+        ),
+        case(
+            "tangents-mtl-not-a-number",
+            &["tangents", "mtl-word.obj"],
+            "Kd: 'red' is not a number",
+        ),
+        case(
+            "tangents-output-not-glb",
+            &["tangents", "cyclic.gltf", "-o", "out.gltf"],
+            "-o out.gltf: the output is a GLB file and must end in .glb",
+        ),
+        case(
+            "tangents-output-is-input",
+            &["tangents", "magic.glb", "-o", "./magic.glb"],
+            "output ./magic.glb is also an input; refusing to overwrite it",
         ),
     ]
 }
@@ -434,6 +503,11 @@ fn broken_models_and_scenes() {
 }
 
 #[test]
+fn broken_models_for_tangents() {
+    run_all(&Fixtures::new(), tangents_cases());
+}
+
+#[test]
 fn bad_arguments() {
     run_all(&Fixtures::new(), argument_cases());
 }
@@ -448,6 +522,13 @@ fn bad_outputs() {
         "the input must be untouched"
     );
     assert!(fixtures::is_char_device(Path::new("/dev/full")));
+}
+
+#[test]
+fn over_the_memory_budget() {
+    let fx = Fixtures::new();
+    budget::write_fixtures(fx.dir());
+    run_all(&fx, budget::cases());
 }
 
 /// Every case above has a row in the catalogue, and every row a case.
@@ -467,8 +548,10 @@ fn the_catalogue_lists_every_case() {
     let all = [
         image_cases(&fx),
         model_cases(),
+        tangents_cases(),
         argument_cases(),
         output_cases(),
+        budget::cases(),
     ];
     let ids: Vec<&str> = all.iter().flatten().map(|c| c.id).collect();
     assert!(ids.len() >= 50, "only {} cases", ids.len());

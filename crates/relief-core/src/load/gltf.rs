@@ -83,6 +83,8 @@ pub(crate) fn load(
     };
     warn_ignored_features(&mut ctx);
     let nodes = scene_nodes(&mut ctx)?;
+    let used_meshes = nodes.iter().filter_map(|(n, _)| n.mesh().map(|m| m.index()));
+    super::admit::gltf_meshes(&doc, used_meshes, &ctx.file)?;
     decode_images(&mut ctx, &nodes)?;
 
     let mut out = LoadedScene::default();
@@ -121,7 +123,7 @@ pub(crate) fn load(
     Ok(out)
 }
 
-fn parse_document(json: &[u8], file: &str) -> Result<gltf::Document, LoadError> {
+pub(crate) fn parse_document(json: &[u8], file: &str) -> Result<gltf::Document, LoadError> {
     let format = |message: String| LoadError::Format {
         file: file.to_owned(),
         message,
@@ -179,7 +181,7 @@ fn parse_document(json: &[u8], file: &str) -> Result<gltf::Document, LoadError> 
     })
 }
 
-fn load_buffers(
+pub(crate) fn load_buffers(
     doc: &gltf::Document,
     bin: Option<&[u8]>,
     path: &Path,
