@@ -9,14 +9,15 @@
 mod budget;
 #[path = "bad_inputs/fixtures.rs"]
 mod fixtures;
-#[path = "bad_inputs/tangents.rs"]
-mod tangents;
+#[path = "bad_inputs/more_cases.rs"]
+mod more_cases;
 
 use std::ffi::OsString;
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
 use fixtures::Fixtures;
+use more_cases::{argument_cases, tangents_cases};
 
 /// One catalogue entry.
 struct Case {
@@ -296,56 +297,8 @@ fn model_cases() -> Vec<Case> {
     ]
 }
 
-fn argument_cases() -> Vec<Case> {
-    vec![
-        case(
-            "preset-unknown",
-            &["render", "--preset", "nope"],
-            "unknown preset 'nope'; known presets: default,",
-        ),
-        usage(
-            "size-zero",
-            &["render", "--size", "0x10"],
-            "invalid size '0x10': expected WIDTHxHEIGHT with each side 1 to 16384",
-        ),
-        usage(
-            "size-giant",
-            &["compare", "--lighting", "--size", "99999x99999"],
-            "invalid size '99999x99999'",
-        ),
-        usage(
-            "msaa-unsupported",
-            &["render", "--msaa", "3"],
-            "invalid MSAA sample count '3': use 1 or 4",
-        ),
-        usage(
-            "strength-nan",
-            &["bake", "h.png", "--strength", "nan", "-o", "out-s.png"],
-            "invalid strength 'nan': expected a finite number",
-        ),
-        usage(
-            "procedural-size-zero",
-            &["procedural", "bricks", "--size", "0", "-o", "out-p"],
-            "0 is not in 1..=16384",
-        ),
-        usage(
-            "procedural-size-giant",
-            &["procedural", "bricks", "--size", "100000", "-o", "out-p"],
-            "100000 is not in 1..=16384",
-        ),
-        case(
-            "compare-no-figure",
-            &["compare", "-o", "out-c.png"],
-            "choose a comparison: --lighting, --parallax or --parallax-all",
-        ),
-        case(
-            "bench-zero-frames",
-            &["bench", "--frames", "0"],
-            "--frames must be at least 1",
-        ),
-    ]
-}
-
+/// `relief tangents` loads through the renderer's loader: the same checks on everything a model
+/// names (material libraries and textures stay inside its folder, no FIFOs or devices).
 fn output_cases() -> Vec<Case> {
     vec![
         case(
@@ -424,7 +377,7 @@ fn broken_models_and_scenes() {
 
 #[test]
 fn broken_models_for_tangents() {
-    run_all(&Fixtures::new(), tangents::cases());
+    run_all(&Fixtures::new(), tangents_cases());
 }
 
 #[test]
@@ -468,7 +421,7 @@ fn the_catalogue_lists_every_case() {
     let all = [
         image_cases(&fx),
         model_cases(),
-        tangents::cases(),
+        tangents_cases(),
         argument_cases(),
         output_cases(),
         budget::cases(),

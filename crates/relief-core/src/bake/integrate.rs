@@ -226,6 +226,8 @@ fn solve_in_place(field: &mut [Complex32], fw: usize, fh: usize) {
         .enumerate()
         .for_each(|(i, (ra, rb))| {
             let (ka, kb) = (1 + i, fh - 1 - i);
+            // `ra` and `rb` are read and written at mirrored columns, so an index it is.
+            #[allow(clippy::needless_range_loop)]
             for kx in 0..fw {
                 let kxn = partner(kx);
                 let (a, b) = (ra[kx], rb[kxn]);

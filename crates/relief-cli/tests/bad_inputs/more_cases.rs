@@ -1,10 +1,8 @@
-//! The catalogue's `relief tangents` cases (`docs/bad-inputs.md`, their own table).
+//! The catalogue's cases for `relief tangents` and for bad arguments.
 
-use super::{Case, case};
+use super::{Case, case, usage};
 
-/// `relief tangents` loads through the renderer's loader: the same checks on everything a model
-/// names (material libraries and textures stay inside its folder, no FIFOs or devices).
-pub fn cases() -> Vec<Case> {
+pub(super) fn tangents_cases() -> Vec<Case> {
     vec![
         case(
             "tangents-index-out-of-range",
@@ -80,6 +78,56 @@ pub fn cases() -> Vec<Case> {
             "tangents-output-is-input",
             &["tangents", "magic.glb", "-o", "./magic.glb"],
             "output ./magic.glb is also an input; refusing to overwrite it",
+        ),
+    ]
+}
+
+pub(super) fn argument_cases() -> Vec<Case> {
+    vec![
+        case(
+            "preset-unknown",
+            &["render", "--preset", "nope"],
+            "unknown preset 'nope'; known presets: default,",
+        ),
+        usage(
+            "size-zero",
+            &["render", "--size", "0x10"],
+            "invalid size '0x10': expected WIDTHxHEIGHT with each side 1 to 16384",
+        ),
+        usage(
+            "size-giant",
+            &["compare", "--lighting", "--size", "99999x99999"],
+            "invalid size '99999x99999'",
+        ),
+        usage(
+            "msaa-unsupported",
+            &["render", "--msaa", "3"],
+            "invalid MSAA sample count '3': use 1 or 4",
+        ),
+        usage(
+            "strength-nan",
+            &["bake", "h.png", "--strength", "nan", "-o", "out-s.png"],
+            "invalid strength 'nan': expected a finite number",
+        ),
+        usage(
+            "procedural-size-zero",
+            &["procedural", "bricks", "--size", "0", "-o", "out-p"],
+            "0 is not in 1..=16384",
+        ),
+        usage(
+            "procedural-size-giant",
+            &["procedural", "bricks", "--size", "100000", "-o", "out-p"],
+            "100000 is not in 1..=16384",
+        ),
+        case(
+            "compare-no-figure",
+            &["compare", "-o", "out-c.png"],
+            "choose a comparison: --lighting, --parallax or --parallax-all",
+        ),
+        case(
+            "bench-zero-frames",
+            &["bench", "--frames", "0"],
+            "--frames must be at least 1",
         ),
     ]
 }
