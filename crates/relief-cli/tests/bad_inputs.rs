@@ -297,8 +297,6 @@ fn model_cases() -> Vec<Case> {
     ]
 }
 
-/// `relief tangents` loads through the renderer's loader: the same checks on everything a model
-/// names (material libraries and textures stay inside its folder, no FIFOs or devices).
 fn output_cases() -> Vec<Case> {
     vec![
         case(
