@@ -49,15 +49,29 @@ pub fn write_fixtures(dir: &Path) {
     write("procedural1.toml", one.as_bytes());
 }
 
+/// One buffer of 16 zero bytes: a sparse accessor's one index (at 0) and one VEC3 value (at 4).
+const SPARSE_BUFFER: &str = r#""buffers":[{"byteLength":16,"uri":"data:application/octet-stream;base64,AAAAAAAAAAAAAAAAAAAAAA=="}],
+"bufferViews":[{"buffer":0,"byteLength":1},{"buffer":0,"byteOffset":4,"byteLength":12}],"#;
+
+/// A zero-filled VEC3 accessor of `count` elements: no buffer view, one sparse substitution
+/// (glTF asks for one or the other).
+fn zero_filled_accessor(count: u64) -> String {
+    format!(
+        r#"{{"componentType":5126,"count":{count},"type":"VEC3","min":[0,0,0],"max":[0,0,0],
+"sparse":{{"count":1,"indices":{{"bufferView":0,"componentType":5121}},"values":{{"bufferView":1}}}}}}"#
+    )
+}
+
 /// A triangle whose material's base colour is the image file `uri`.
 fn textured_gltf(uri: &str) -> String {
     format!(
-        r#"{{"asset":{{"version":"2.0"}},
-"accessors":[{{"componentType":5126,"count":3,"type":"VEC3","min":[0,0,0],"max":[0,0,0]}}],
+        r#"{{"asset":{{"version":"2.0"}},{SPARSE_BUFFER}
+"accessors":[{}],
 "images":[{{"uri":"{uri}"}}],"textures":[{{"source":0}}],
 "materials":[{{"pbrMetallicRoughness":{{"baseColorTexture":{{"index":0}}}}}}],
 "meshes":[{{"primitives":[{{"attributes":{{"POSITION":0}},"material":0}}]}}],
-"nodes":[{{"mesh":0}}],"scenes":[{{"nodes":[0]}}]}}"#
+"nodes":[{{"mesh":0}}],"scenes":[{{"nodes":[0]}}]}}"#,
+        zero_filled_accessor(3)
     )
 }
 
@@ -66,10 +80,11 @@ fn textured_gltf(uri: &str) -> String {
 fn zero_filled_gltf(count: u64, primitives: usize) -> String {
     let prims = vec![r#"{"attributes":{"POSITION":0}}"#; primitives].join(",");
     format!(
-        r#"{{"asset":{{"version":"2.0"}},
-"accessors":[{{"componentType":5126,"count":{count},"type":"VEC3","min":[0,0,0],"max":[0,0,0]}}],
+        r#"{{"asset":{{"version":"2.0"}},{SPARSE_BUFFER}
+"accessors":[{}],
 "meshes":[{{"primitives":[{prims}]}}],
-"nodes":[{{"mesh":0}}],"scenes":[{{"nodes":[0]}}]}}"#
+"nodes":[{{"mesh":0}}],"scenes":[{{"nodes":[0]}}]}}"#,
+        zero_filled_accessor(count)
     )
 }
 
@@ -80,7 +95,7 @@ pub fn cases() -> Vec<Case> {
             "budget-bake",
             &["bake", "big.png", "-o", "out-budget-a.png", "--max-memory", "4M"],
             &format!(
-                "relief bake big.png: baking \"big.png\" (2048×2048, L8) would need 6.9 MiB, {}",
+                "relief bake big.png: baking \"big.png\" (2048×2048, L8) would need 8.4 MiB, {}",
                 over("4.0 MiB")
             ),
         ),
@@ -96,7 +111,7 @@ pub fn cases() -> Vec<Case> {
                 "16M",
             ],
             &format!(
-                "baking \"big.png\" (2048×2048, L8) would need 36.1 MiB, {}",
+                "baking \"big.png\" (2048×2048, L8) would need 37.7 MiB, {}",
                 over("16.0 MiB")
             ),
         ),
@@ -105,7 +120,7 @@ pub fn cases() -> Vec<Case> {
             ..case(
                 "budget-from-environment",
                 &["bake", "big.png", "-o", "out-budget-c.png"],
-                &format!("would need 6.9 MiB, {}", over("4.0 MiB")),
+                &format!("would need 8.4 MiB, {}", over("4.0 MiB")),
             )
         },
         case(
@@ -138,7 +153,7 @@ pub fn cases() -> Vec<Case> {
                 "40M",
             ],
             &format!(
-                "a 2048×2048 L8 image would need 41.3 MiB, {}",
+                "a 2048×2048 L8 image would need 41.3 MiB beside 312 B already in use, {}",
                 over("40.0 MiB")
             ),
         ),
@@ -212,7 +227,7 @@ pub fn cases() -> Vec<Case> {
                 "out-budget-j.png",
             ],
             &format!(
-                "procedural3.toml: 3 procedural materials at 16384² would need 54.3 GiB, {}",
+                "procedural3.toml: 3 procedural materials at 16384² would need 46.0 GiB, {}",
                 over("4.0 GiB")
             ),
         ),
@@ -229,7 +244,7 @@ pub fn cases() -> Vec<Case> {
                 "64M",
             ],
             &format!(
-                "procedural1.toml: 1 procedural material at 2048² would need 309.3 MiB, {}",
+                "procedural1.toml: 1 procedural material at 2048² would need 245.3 MiB, {}",
                 over("64.0 MiB")
             ),
         ),
@@ -246,7 +261,7 @@ pub fn cases() -> Vec<Case> {
                 "1M",
             ],
             &format!(
-                "generating bricks at 16384² would need 38.5 MiB, {}",
+                "generating bricks at 16384² would need 37.1 MiB, {}",
                 over("1.0 MiB")
             ),
         ),
@@ -263,7 +278,7 @@ pub fn cases() -> Vec<Case> {
                 "300k",
             ],
             &format!(
-                "generating tiles at 512² would need 6.8 MiB, {}",
+                "generating tiles at 512² would need 7.0 MiB, {}",
                 over("300.0 KiB")
             ),
         ),
