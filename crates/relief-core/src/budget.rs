@@ -43,7 +43,9 @@ impl fmt::Display for BudgetError {
 
 /// A `--max-memory` value that is not a size.
 #[derive(Debug, Clone, PartialEq, Eq, Error)]
-#[error("invalid memory size {found:?}: expected a number with an optional unit, e.g. 4G, 512M, 1.5GiB")]
+#[error(
+    "invalid memory size {found:?}: expected a number with an optional unit, e.g. 4G, 512M, 1.5GiB"
+)]
 pub struct ParseSizeError {
     pub found: String,
 }
@@ -227,7 +229,17 @@ mod tests {
         assert_eq!(parse_size("300k").unwrap(), 300 << 10);
         assert_eq!(parse_size(" 1000 ").unwrap(), 1000);
         assert_eq!(parse_size("2 gb").unwrap(), 2 << 30);
-        for bad in ["", "G", "4X", "-1G", "0", "1e3", "inf", "4GG", "99999999999T"] {
+        for bad in [
+            "",
+            "G",
+            "4X",
+            "-1G",
+            "0",
+            "1e3",
+            "inf",
+            "4GG",
+            "99999999999T",
+        ] {
             assert!(parse_size(bad).is_err(), "{bad:?}");
         }
     }
@@ -236,7 +248,10 @@ mod tests {
     fn bytes_print_with_one_decimal() {
         assert_eq!(Bytes(512).to_string(), "512 B");
         assert_eq!(Bytes(4 << 30).to_string(), "4.0 GiB");
-        assert_eq!(Bytes((9.1 * (1u64 << 30) as f64) as u64).to_string(), "9.1 GiB");
+        assert_eq!(
+            Bytes((9.1 * (1u64 << 30) as f64) as u64).to_string(),
+            "9.1 GiB"
+        );
         assert_eq!(Bytes(1536).to_string(), "1.5 KiB");
     }
 

@@ -69,9 +69,27 @@ fn banded_bake_files_equal_whole_image_bakes() {
     let dir = tempfile::tempdir().unwrap();
     for input in inputs(dir.path()) {
         for (kernel, wrap, convention, invert, bits) in [
-            (Kernel::Central, Wrap::Repeat, NormalConvention::OpenGl, false, BitDepth::Eight),
-            (Kernel::Sobel, Wrap::Clamp, NormalConvention::DirectX, true, BitDepth::Sixteen),
-            (Kernel::Scharr, Wrap::Repeat, NormalConvention::OpenGl, false, BitDepth::Sixteen),
+            (
+                Kernel::Central,
+                Wrap::Repeat,
+                NormalConvention::OpenGl,
+                false,
+                BitDepth::Eight,
+            ),
+            (
+                Kernel::Sobel,
+                Wrap::Clamp,
+                NormalConvention::DirectX,
+                true,
+                BitDepth::Sixteen,
+            ),
+            (
+                Kernel::Scharr,
+                Wrap::Repeat,
+                NormalConvention::OpenGl,
+                false,
+                BitDepth::Sixteen,
+            ),
         ] {
             let bake = BakeOptions {
                 strength: 3.0,
@@ -148,12 +166,9 @@ fn header_accounting_matches_decoded_sizes() {
     for input in inputs(dir.path()) {
         let (img, _, header) = decode_file_admitted(&input, |h| Ok(h.clone())).unwrap();
         assert_eq!(header.decoded_bytes(), img.as_bytes().len() as u64);
-        assert_eq!(
-            header.file_bytes,
-            std::fs::metadata(&input).unwrap().len()
-        );
-        let texture = Texture::from_image(img, "t", relief_core::texture::ColorSpace::Linear)
-            .unwrap();
+        assert_eq!(header.file_bytes, std::fs::metadata(&input).unwrap().len());
+        let texture =
+            Texture::from_image(img, "t", relief_core::texture::ColorSpace::Linear).unwrap();
         let held = match &texture.texels {
             Texels::Rgba8(v) => v.len(),
             Texels::Rgba16(v) => v.len() * 2,

@@ -93,7 +93,14 @@ pub fn cases() -> Vec<Case> {
     vec![
         case(
             "budget-bake",
-            &["bake", "big.png", "-o", "out-budget-a.png", "--max-memory", "4M"],
+            &[
+                "bake",
+                "big.png",
+                "-o",
+                "out-budget-a.png",
+                "--max-memory",
+                "4M",
+            ],
             &format!(
                 "relief bake big.png: baking \"big.png\" (2048×2048, L8) would need 8.4 MiB, {}",
                 over("4.0 MiB")
@@ -159,7 +166,14 @@ pub fn cases() -> Vec<Case> {
         ),
         case(
             "budget-gltf-zero-filled",
-            &["render", "zeros.gltf", "--size", "16x16", "-o", "out-budget-f.png"],
+            &[
+                "render",
+                "zeros.gltf",
+                "--size",
+                "16x16",
+                "-o",
+                "out-budget-f.png",
+            ],
             &format!(
                 "zeros.gltf: loading the meshes (3 primitives, 201326592 vertices) would need 19.5 GiB, {}",
                 over("4.0 GiB")
@@ -289,7 +303,14 @@ pub fn cases() -> Vec<Case> {
         ),
         usage(
             "max-memory-zero",
-            &["bake", "big.png", "-o", "out-budget-n.png", "--max-memory", "0"],
+            &[
+                "bake",
+                "big.png",
+                "-o",
+                "out-budget-n.png",
+                "--max-memory",
+                "0",
+            ],
             "invalid value '0' for '--max-memory <SIZE>': invalid memory size \"0\"",
         ),
         Case {

@@ -137,13 +137,12 @@ impl Solved {
             .par_chunks(fw)
             .take(h)
             .map(|row| {
-                row[..w].iter().fold(
-                    (f32::INFINITY, f32::NEG_INFINITY),
-                    |(lo, hi), z| {
+                row[..w]
+                    .iter()
+                    .fold((f32::INFINITY, f32::NEG_INFINITY), |(lo, hi), z| {
                         let v = z.re * scale;
                         (lo.min(v), hi.max(v))
-                    },
-                )
+                    })
             })
             .reduce(
                 || (f32::INFINITY, f32::NEG_INFINITY),
@@ -227,10 +226,10 @@ fn solve_in_place(field: &mut [Complex32], fw: usize, fh: usize) {
         .enumerate()
         .for_each(|(i, (ra, rb))| {
             let (ka, kb) = (1 + i, fh - 1 - i);
-            for kx in 0..fw {
+            for (kx, za) in ra.iter_mut().enumerate() {
                 let kxn = partner(kx);
-                let (a, b) = (ra[kx], rb[kxn]);
-                ra[kx] = solve(ka, kx, a, b.conj());
+                let (a, b) = (*za, rb[kxn]);
+                *za = solve(ka, kx, a, b.conj());
                 rb[kxn] = solve(kb, kxn, b, a.conj());
             }
         });
@@ -421,7 +420,8 @@ mod tests {
     fn in_place_integration_equals_the_copying_one_bit_for_bit() {
         for (w, h) in [(37u32, 23u32), (64, 64), (1, 5), (6, 1), (2, 2), (130, 3)] {
             let n = (w * h) as usize;
-            let v = |i: usize, k: usize| (((i * 2654435761 + k * 40503) % 1000) as f32 / 500.0) - 1.0;
+            let v =
+                |i: usize, k: usize| (((i * 2654435761 + k * 40503) % 1000) as f32 / 500.0) - 1.0;
             let normals = NormalField {
                 width: w,
                 height: h,

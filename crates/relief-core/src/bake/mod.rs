@@ -32,9 +32,9 @@ use crate::material::{Channel, HeightKind, NormalConvention};
 use crate::shading::height_value;
 use crate::texture::{ColorSpace, Texels, Texture, TextureError};
 
+pub(crate) use bands::{BAND_ROWS, BandBaker, band_bytes};
 pub use integrate::{IntegrateOptions, IntegratedHeight, normal_to_height};
 pub use kernel::{height_to_normal, height_to_normal_into};
-pub(crate) use bands::{BAND_ROWS, BandBaker, band_bytes};
 
 /// A scalar field of heights, one `f32` per texel, row 0 at the top of the image.
 #[derive(Debug, Clone, PartialEq)]

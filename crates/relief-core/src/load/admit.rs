@@ -39,9 +39,8 @@ pub(crate) fn gltf_meshes(
         for prim in mesh.primitives() {
             let count = |s: Semantic| prim.get(&s).map(|a| a.count() as u64);
             let n = count(Semantic::Positions).unwrap_or(0);
-            let read = |s: Semantic, components: u64| {
-                count(s).unwrap_or(n).saturating_mul(components * 4)
-            };
+            let read =
+                |s: Semantic, components: u64| count(s).unwrap_or(n).saturating_mul(components * 4);
             let uvs = prim
                 .attributes()
                 .filter_map(|(s, a)| matches!(s, Semantic::TexCoords(_)).then_some(a.count()))

@@ -112,7 +112,9 @@ pub(crate) fn load(
     };
     warn_ignored_features(&mut ctx);
     let nodes = scene_nodes(&mut ctx)?;
-    let used_meshes = nodes.iter().filter_map(|(n, _)| n.mesh().map(|m| m.index()));
+    let used_meshes = nodes
+        .iter()
+        .filter_map(|(n, _)| n.mesh().map(|m| m.index()));
     super::admit::gltf_meshes(&doc, used_meshes, &ctx.file)?;
     decode_images(&mut ctx, &nodes)?;
 
