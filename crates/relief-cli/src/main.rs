@@ -1,5 +1,7 @@
 //! `relief`: render, compare, bench and inspect surface-detail lighting from the command line.
 
+#[cfg(test)]
+mod choices_test;
 mod cmd;
 mod output;
 
@@ -13,8 +15,8 @@ use clap::{Parser, Subcommand};
 )]
 struct Cli {
     /// Graphics backend (overrides WGPU_BACKEND).
-    #[arg(long, global = true, value_enum)]
-    backend: Option<cmd::BackendArg>,
+    #[arg(long, global = true, value_parser = cmd::choice::choice::<relief_core::Backend>())]
+    backend: Option<relief_core::Backend>,
     /// Most memory the run may hold (decoded images, meshes, generated maps, working sets),
     /// e.g. 4G or 512M; checked before anything is loaded. Default: RELIEF_MAX_MEMORY, else 4G.
     #[arg(long, global = true, value_name = "SIZE", value_parser = parse_memory)]
@@ -120,7 +122,7 @@ fn main() {
     )
     .init();
     let cli = Cli::parse();
-    let backend = cli.backend.map(Into::into);
+    let backend = cli.backend;
     match memory_limit(cli.max_memory) {
         Ok(limit) => relief_core::budget::run().set_limit(limit),
         Err(e) => {

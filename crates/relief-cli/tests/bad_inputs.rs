@@ -9,12 +9,15 @@
 mod budget;
 #[path = "bad_inputs/fixtures.rs"]
 mod fixtures;
+#[path = "bad_inputs/more_cases.rs"]
+mod more_cases;
 
 use std::ffi::OsString;
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
 use fixtures::Fixtures;
+use more_cases::{argument_cases, tangents_cases};
 
 /// One catalogue entry.
 struct Case {
@@ -291,79 +294,11 @@ fn model_cases() -> Vec<Case> {
             &["bench", "oob.obj", "--frames", "1"],
             "oob.obj: line 3: position index 3 is out of range",
         ),
-        case(
-            "tangents-index-out-of-range",
-            &["tangents", "oob.obj"],
-            "cannot load model oob.obj: face vertex index out of bounds",
-        ),
-        case(
-            "tangents-nan",
-            &["tangents", "nan.obj"],
-            "model nan.obj: position of vertex 0 is not finite",
-        ),
-        case(
-            "tangents-fifo",
-            &["tangents", "fifo.obj"],
-            "cannot load model fifo.obj: it is not a regular file",
-        ),
-        case(
-            "tangents-unknown",
-            &["tangents", "nope"],
-            "\"nope\" is neither a primitive (quad, plane, cube, sphere, torus) nor an .obj file",
-        ),
     ]
 }
 
-fn argument_cases() -> Vec<Case> {
-    vec![
-        case(
-            "preset-unknown",
-            &["render", "--preset", "nope"],
-            "unknown preset 'nope'; known presets: default,",
-        ),
-        usage(
-            "size-zero",
-            &["render", "--size", "0x10"],
-            "invalid size '0x10': expected WIDTHxHEIGHT with each side 1 to 16384",
-        ),
-        usage(
-            "size-giant",
-            &["compare", "--lighting", "--size", "99999x99999"],
-            "invalid size '99999x99999'",
-        ),
-        usage(
-            "msaa-unsupported",
-            &["render", "--msaa", "3"],
-            "invalid MSAA sample count '3': use 1 or 4",
-        ),
-        usage(
-            "strength-nan",
-            &["bake", "h.png", "--strength", "nan", "-o", "out-s.png"],
-            "invalid strength 'nan': expected a finite number",
-        ),
-        usage(
-            "procedural-size-zero",
-            &["procedural", "bricks", "--size", "0", "-o", "out-p"],
-            "0 is not in 1..=16384",
-        ),
-        usage(
-            "procedural-size-giant",
-            &["procedural", "bricks", "--size", "100000", "-o", "out-p"],
-            "100000 is not in 1..=16384",
-        ),
-        case(
-            "compare-no-figure",
-            &["compare", "-o", "out-c.png"],
-            "choose a comparison: --lighting, --parallax or --parallax-all",
-        ),
-        case(
-            "bench-zero-frames",
-            &["bench", "--frames", "0"],
-            "--frames must be at least 1",
-        ),
-    ]
-}
-
+/// `relief tangents` loads through the renderer's loader: the same checks on everything a model
+/// names (material libraries and textures stay inside its folder, no FIFOs or devices).
 fn output_cases() -> Vec<Case> {
     vec![
         case(
@@ -441,6 +376,11 @@ fn broken_models_and_scenes() {
 }
 
 #[test]
+fn broken_models_for_tangents() {
+    run_all(&Fixtures::new(), tangents_cases());
+}
+
+#[test]
 fn bad_arguments() {
     run_all(&Fixtures::new(), argument_cases());
 }
@@ -481,6 +421,7 @@ fn the_catalogue_lists_every_case() {
     let all = [
         image_cases(&fx),
         model_cases(),
+        tangents_cases(),
         argument_cases(),
         output_cases(),
         budget::cases(),

@@ -3,9 +3,13 @@
 //! One entry point, [`Renderer::render`], draws into any texture view: the headless PNG path
 //! ([`headless`]), the tests and the interactive viewer all go through it.
 
+mod attachments;
+pub mod codes;
 mod context;
+pub mod gpu;
 pub mod headless;
 pub mod health;
+pub mod keys;
 mod pipeline;
 mod resources;
 pub mod shaders;
@@ -14,7 +18,8 @@ pub mod uniforms;
 
 mod renderer;
 
-pub use context::{Backend, GpuContext, RenderError};
+pub use context::GpuContext;
+pub use gpu::{Backend, RenderError};
 pub use headless::{HeadlessTarget, render_to_image};
 pub use health::DeviceHealth;
 pub use renderer::{CacheCounts, Renderer};

@@ -8,7 +8,7 @@ use std::sync::Arc;
 
 use glam::Vec3;
 use relief_core::{
-    Camera, DebugView, LightingModel, MAX_LIGHTS, Material, Mesh, OutputEncoding, Scene,
+    Camera, DebugView, LightingModel, MAX_LIGHTS, MapSlot, Material, Mesh, OutputEncoding, Scene,
 };
 
 use crate::lights::{self, LightKey};
@@ -19,14 +19,6 @@ use crate::orbit;
 pub enum Target {
     All,
     Object(usize),
-}
-
-/// What a dropped image becomes.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum TextureRole {
-    Albedo,
-    Normal,
-    Height,
 }
 
 /// Ready-made comparisons for the wipe.
@@ -77,7 +69,8 @@ pub struct ViewState {
     pub target: Target,
     /// The light that Shift-drag and W A S D Q E move.
     pub main_light: usize,
-    pub role: TextureRole,
+    /// What a dropped image becomes.
+    pub role: MapSlot,
     pub light_markers: bool,
     pub panel_visible: bool,
     pub screenshot_requested: bool,
@@ -89,18 +82,6 @@ pub struct ViewState {
     radius: f32,
     marker_mesh: Arc<Mesh>,
 }
-
-pub const DEBUG_VIEWS: [DebugView; 9] = [
-    DebugView::None,
-    DebugView::Normals,
-    DebugView::Tangents,
-    DebugView::Bitangents,
-    DebugView::Handedness,
-    DebugView::Uv,
-    DebugView::Tbn,
-    DebugView::ParallaxOffset,
-    DebugView::ParallaxLayers,
-];
 
 impl ViewState {
     pub fn new(scene: Scene) -> Self {
@@ -120,7 +101,7 @@ impl ViewState {
             editing: 0,
             target: Target::All,
             main_light: 0,
-            role: TextureRole::Albedo,
+            role: MapSlot::Albedo,
             light_markers: true,
             panel_visible: true,
             screenshot_requested: false,
@@ -348,8 +329,9 @@ impl ViewState {
             }
             Action::CycleDebug => {
                 let debug = &mut self.edited().scene.settings.debug;
-                let i = DEBUG_VIEWS.iter().position(|d| d == debug).unwrap_or(0);
-                *debug = DEBUG_VIEWS[(i + 1) % DEBUG_VIEWS.len()];
+                let all = DebugView::ALL;
+                let i = all.iter().position(|d| d == debug).unwrap_or(0);
+                *debug = all[(i + 1) % all.len()];
             }
             Action::ToggleNormalMapping => {
                 let side = self.edited();

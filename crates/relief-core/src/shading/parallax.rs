@@ -11,6 +11,9 @@ use crate::material::{HeightMap, Material, ParallaxMethod};
 /// Ray marches never take more steps than this, whatever the material asks.
 pub const MAX_PARALLAX_STEPS: u32 = 256;
 
+/// Relief mapping's binary search never refines more often than this.
+pub const MAX_REFINE_STEPS: u32 = 32;
+
 /// How fast the self-shadow darkens with the light ray's penetration below the surface.
 pub const SHADOW_SHARPNESS: f32 = 8.0;
 
@@ -31,13 +34,9 @@ impl ParallaxParams {
             .height_map
             .as_ref()
             .map_or((0.0, 0.0), |h: &HeightMap| (h.scale, h.bias));
-        let p = &material.parallax;
+        let p = material.effective_parallax();
         Self {
-            method: if material.height_map.is_some() {
-                p.method
-            } else {
-                ParallaxMethod::None
-            },
+            method: p.method,
             height_scale: scale,
             height_bias: bias,
             min_layers: p.min_layers,
@@ -135,7 +134,7 @@ pub fn parallax_march(
     if p.method == ParallaxMethod::Relief && steps > 0 {
         let (mut lo_uv, mut lo_layer) = (cur_uv + delta, cur_layer - layer_depth);
         let (mut hi_uv, mut hi_layer) = (cur_uv, cur_layer);
-        for _ in 0..p.refine_steps.min(32) {
+        for _ in 0..p.refine_steps.min(MAX_REFINE_STEPS) {
             let mid_uv = 0.5 * (lo_uv + hi_uv);
             let mid_layer = 0.5 * (lo_layer + hi_layer);
             if mid_layer >= depth_at(mid_uv) {
@@ -307,13 +306,10 @@ mod tests {
 
     #[test]
     fn grazing_views_stay_finite_for_every_method() {
-        for method in [
-            ParallaxMethod::Offset,
-            ParallaxMethod::OffsetLimited,
-            ParallaxMethod::Steep,
-            ParallaxMethod::Occlusion,
-            ParallaxMethod::Relief,
-        ] {
+        for method in ParallaxMethod::ALL
+            .into_iter()
+            .filter(|m| *m != ParallaxMethod::None)
+        {
             for z in [1.0, 0.1, 1e-3, 1e-6, 0.0] {
                 let v = Vec3::new((1.0f32 - z * z).sqrt(), 0.0, z);
                 let r = parallax_uv(Vec2::splat(0.5), v, &params(method), |uv| {

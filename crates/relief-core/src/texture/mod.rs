@@ -17,7 +17,7 @@ use std::borrow::Cow;
 use glam::{Vec2, Vec4};
 use thiserror::Error;
 
-use crate::shading::srgb_to_linear;
+use crate::color::srgb_to_linear;
 
 pub use load::{
     ImageHeader, MAX_DECODED_BYTES, MAX_DIMENSION, decode_file, decode_file_admitted, dimensions,
@@ -103,6 +103,11 @@ pub enum ColorSpace {
     Linear,
 }
 
+crate::choice!(ColorSpace, "colour space", {
+    Srgb => "srgb",
+    Linear => "linear",
+});
+
 /// What a texture is used for; decides its colour space and how its mip levels are filtered.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
 pub enum TextureRole {
@@ -133,6 +138,11 @@ pub enum VOrigin {
     /// The file's first (top) row at `v = 0`, as LearnOpenGL's loader (no vertical flip) does.
     Top,
 }
+
+crate::choice!(VOrigin, "v origin", {
+    Bottom => "bottom",
+    Top => "top",
+});
 
 /// RGBA texel storage, four values per texel, rows top row first as in the file.
 #[derive(Debug, Clone, PartialEq)]
