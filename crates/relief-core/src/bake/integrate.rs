@@ -226,12 +226,10 @@ fn solve_in_place(field: &mut [Complex32], fw: usize, fh: usize) {
         .enumerate()
         .for_each(|(i, (ra, rb))| {
             let (ka, kb) = (1 + i, fh - 1 - i);
-            // `ra` and `rb` are read and written at mirrored columns, so an index it is.
-            #[allow(clippy::needless_range_loop)]
-            for kx in 0..fw {
+            for (kx, za) in ra.iter_mut().enumerate() {
                 let kxn = partner(kx);
-                let (a, b) = (ra[kx], rb[kxn]);
-                ra[kx] = solve(ka, kx, a, b.conj());
+                let (a, b) = (*za, rb[kxn]);
+                *za = solve(ka, kx, a, b.conj());
                 rb[kxn] = solve(kb, kxn, b, a.conj());
             }
         });
