@@ -14,6 +14,7 @@ pub mod load;
 pub mod material;
 pub mod mesh;
 pub mod presets;
+pub mod preview;
 pub mod primitives;
 pub mod procedural;
 pub mod scene;

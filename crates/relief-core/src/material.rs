@@ -112,6 +112,12 @@ pub enum ParallaxMethod {
     Relief,
 }
 
+impl ParallaxMethod {
+    /// The method a height map gets when its file does not choose one: a model's or a scene
+    /// material's height map is there to be seen, and occlusion is the best of the cheap ones.
+    pub const FOR_SUPPLIED_HEIGHT: Self = Self::Occlusion;
+}
+
 /// What happens where displaced coordinates leave the [0, 1]² square.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Hash)]
 pub enum EdgeMode {

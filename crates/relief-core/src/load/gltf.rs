@@ -32,7 +32,8 @@ use glam::{Mat4, Vec2, Vec3, Vec4};
 use gltf::mesh::Mode;
 
 use super::gltf_data::{read_floats, read_indices, read_uri, split_glb};
-use super::gltf_material::{GltfMaterial, convert_material, used_images};
+use super::gltf_instancing::instances;
+use super::gltf_material::{GltfMaterial, convert_material, gltf_material_name, used_images};
 use super::gltf_nodes::{node_camera, node_light, scene_nodes};
 use super::images::Decoded;
 use super::normals::generate_normals;
@@ -48,6 +49,7 @@ const SUPPORTED_REQUIRED: &[&str] = &[
     "KHR_texture_transform",
     "KHR_materials_emissive_strength",
     "KHR_mesh_quantization",
+    "EXT_mesh_gpu_instancing",
 ];
 
 /// Shared state of one glTF load.
@@ -117,7 +119,18 @@ pub(crate) fn load(
     let mut out = LoadedScene::default();
     for (node, world) in &nodes {
         if let Some(mesh) = node.mesh() {
-            node_objects(&mut ctx, node, &mesh, *world, &mut out.objects)?;
+            match instances(&ctx, node)? {
+                None => node_objects(&mut ctx, node, &mesh, *world, &mut out)?,
+                Some(list) => {
+                    for (i, local) in list.into_iter().enumerate() {
+                        let first = out.objects.len();
+                        node_objects(&mut ctx, node, &mesh, *world * local, &mut out)?;
+                        for o in &mut out.objects[first..] {
+                            o.name = format!("{} [instance {i}]", o.name);
+                        }
+                    }
+                }
+            }
         }
         if let Some(light) = node.light() {
             node_light(&mut ctx, node, &light, *world, &mut out.lights);
@@ -347,7 +360,7 @@ fn node_objects(
     node: &gltf::Node,
     mesh: &gltf::Mesh,
     world: Mat4,
-    objects: &mut Vec<Object>,
+    out: &mut LoadedScene,
 ) -> Result<(), LoadError> {
     let det = world.determinant();
     if det.abs() < 1e-12 {
@@ -414,12 +427,14 @@ fn node_objects(
         } else {
             base_name.clone()
         };
-        objects.push(Object {
+        out.objects.push(Object {
             name,
             mesh: mesh_arc,
             transform,
             material,
         });
+        out.material_names
+            .push(gltf_material_name(&prim.material()));
     }
     Ok(())
 }

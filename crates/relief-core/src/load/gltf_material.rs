@@ -260,6 +260,15 @@ fn texture(
     Ok(t)
 }
 
+/// The name a scene file uses to override a glTF material.
+pub(crate) fn gltf_material_name(m: &gltf::Material) -> String {
+    match (m.name(), m.index()) {
+        (Some(name), _) => name.to_owned(),
+        (None, Some(i)) => format!("material {i}"),
+        (None, None) => "default".to_owned(),
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -19,6 +19,7 @@
 
 mod gltf;
 mod gltf_data;
+mod gltf_instancing;
 mod gltf_material;
 mod gltf_nodes;
 mod images;
@@ -29,6 +30,7 @@ mod obj_check;
 mod paths;
 mod scene_file;
 mod scene_material;
+mod scene_object_material;
 mod scene_schema;
 
 use std::path::Path;
@@ -39,6 +41,7 @@ use thiserror::Error;
 
 use crate::camera::{Camera, Projection};
 use crate::light::Light;
+use crate::material::ParallaxMethod;
 use crate::mesh::{Mesh, MeshError};
 use crate::scene::{Object, Scene};
 use crate::tangents::{TangentPolicy, ensure_tangents};
@@ -129,6 +132,10 @@ pub enum LoadError {
 #[derive(Debug, Clone, Default, PartialEq)]
 pub struct LoadedScene {
     pub objects: Vec<Object>,
+    /// The name the file gives each object's material, index for index with `objects` (glTF:
+    /// the material's name or `material N`, `default` where a primitive has none; OBJ: the MTL
+    /// name, `default` without one). Scene files override models' materials by these names.
+    pub material_names: Vec<String>,
     pub lights: Vec<Light>,
     pub camera: Option<Camera>,
     /// Everything that was ignored or approximated, one line each (also logged).
@@ -211,11 +218,32 @@ pub(crate) fn load_model_in(
         }),
     }?;
     ensure_mapped_tangents(&mut scene.objects, opts.tangents, path)?;
+    // A model file cannot choose a parallax method; its height maps get the default one.
+    let mut logged = false;
+    for o in &mut scene.objects {
+        let m = &mut o.material;
+        if m.height_map.is_some() && m.parallax.method == ParallaxMethod::None {
+            m.parallax.method = ParallaxMethod::FOR_SUPPLIED_HEIGHT;
+            if !logged {
+                log_supplied_height(&path.display().to_string());
+                logged = true;
+            }
+        }
+    }
     Ok(scene)
 }
 
+/// Says that a supplied height map turned parallax on, and how to change that.
+pub(crate) fn log_supplied_height(what: &str) {
+    log::info!(
+        "{what}: height map supplied, so parallax {} is on (choose another with --parallax \
+         METHOD or a scene material's parallax.method; off with --parallax none)",
+        format!("{:?}", ParallaxMethod::FOR_SUPPLIED_HEIGHT).to_lowercase()
+    );
+}
+
 /// Gives every normal- or height-mapped object tangents, once per shared mesh, in parallel.
-fn ensure_mapped_tangents(
+pub(crate) fn ensure_mapped_tangents(
     objects: &mut [Object],
     policy: TangentPolicy,
     path: &Path,

@@ -196,6 +196,11 @@ pub(crate) fn load(
             .material_id
             .and_then(|i| materials.get(i).cloned().flatten())
             .unwrap_or_default();
+        let material_name = model
+            .mesh
+            .material_id
+            .and_then(|i| flat.get(i))
+            .map_or_else(|| "default".to_owned(), |(_, m)| m.name.clone());
         let (mesh, had_uvs) = build_mesh(model.mesh, opts).map_err(|source| LoadError::Mesh {
             file: file.clone(),
             element: element.clone(),
@@ -218,6 +223,7 @@ pub(crate) fn load(
             glam::Mat4::IDENTITY,
             material,
         ));
+        out.material_names.push(material_name);
     }
     if out.objects.is_empty() {
         return Err(LoadError::Format {

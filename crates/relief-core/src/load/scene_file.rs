@@ -15,6 +15,7 @@ use glam::{Mat4, Quat, UVec2, Vec3, Vec4};
 use super::images::FileImages;
 use super::paths::AssetRoot;
 use super::scene_material::material;
+use super::scene_object_material::{override_model_materials, position, primitive_material};
 use super::scene_schema::*;
 use super::{LoadError, LoadOptions, framing_camera, load_model_in, read_file, unmirror};
 use crate::camera::{Camera, Projection};
@@ -31,6 +32,8 @@ const MAX_SEGMENTS: u32 = 2048;
 pub(crate) struct Ctx<'a> {
     pub path: &'a Path,
     pub file: String,
+    /// The file's text, for the positions of errors found after parsing.
+    pub text: &'a str,
     pub root: AssetRoot,
     pub opts: &'a LoadOptions,
     pub images: FileImages,
@@ -64,6 +67,7 @@ pub fn load_scene_file(path: &Path, opts: &LoadOptions) -> Result<Scene, LoadErr
     let mut ctx = Ctx {
         path,
         file,
+        text: &text,
         root,
         opts,
         images: FileImages::default(),
@@ -75,23 +79,11 @@ pub fn load_scene_file(path: &Path, opts: &LoadOptions) -> Result<Scene, LoadErr
 fn toml_error(file: &str, text: &str, e: &toml::de::Error) -> LoadError {
     let message = e.message().trim().replace('\n', " ");
     match e.span() {
-        Some(span) => {
-            let before = &text.as_bytes()[..span.start.min(text.len())];
-            let line = before.iter().filter(|&&b| b == b'\n').count() + 1;
-            let line_start = before
-                .iter()
-                .rposition(|&b| b == b'\n')
-                .map_or(0, |p| p + 1);
-            let column = String::from_utf8_lossy(&before[line_start..])
-                .chars()
-                .count()
-                + 1;
-            LoadError::Invalid {
-                file: file.to_owned(),
-                element: format!("line {line}, column {column}"),
-                message,
-            }
-        }
+        Some(span) => LoadError::Invalid {
+            file: file.to_owned(),
+            element: position(text, span.start),
+            message,
+        },
         None => LoadError::Format {
             file: file.to_owned(),
             message,
@@ -373,17 +365,7 @@ fn object(
         (None, None) => Err(ctx.invalid(&el, "needs a primitive or a model")),
         (Some(p), None) => {
             let mesh = primitive(ctx, &el, p, o)?;
-            let material = match &o.material {
-                None => Material::default(),
-                Some(StrOr::Str(name)) => materials.get(name).cloned().ok_or_else(|| {
-                    let known: Vec<&str> = materials.keys().map(String::as_str).collect();
-                    ctx.invalid(
-                        &el,
-                        format!("unknown material '{name}' (defined: {})", known.join(", ")),
-                    )
-                })?,
-                Some(StrOr::Table(spec)) => material(ctx, spec, &format!("{el} material"))?,
-            };
+            let material = primitive_material(ctx, &el, o.material.as_ref(), materials)?;
             let name = o
                 .name
                 .clone()
@@ -397,14 +379,9 @@ fn object(
             if let Some(p) = o.given_parameters().first() {
                 return Err(ctx.invalid(&el, format!("{p} applies to primitives, not to a model")));
             }
-            if o.material.is_some() {
-                return Err(ctx.invalid(
-                    &el,
-                    "a model brings its own materials: material cannot be set",
-                ));
-            }
             let path = ctx.root.resolve(ctx.path, model, "model")?;
-            let loaded = load_model_in(&path, &ctx.root, ctx.opts)?;
+            let mut loaded = load_model_in(&path, &ctx.root, ctx.opts)?;
+            override_model_materials(ctx, &el, model, o.material.as_ref(), materials, &mut loaded)?;
             let stem = o.name.clone().unwrap_or_else(|| model.clone());
             for mut obj in loaded.objects {
                 obj.name = format!("{stem}/{}", obj.name);

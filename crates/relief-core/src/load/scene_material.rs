@@ -125,6 +125,11 @@ pub(crate) fn material(ctx: &mut Ctx, m: &MaterialSpec, el: &str) -> Result<Mate
     if let Some(p) = &m.parallax {
         parallax(ctx, el, p, &mut out)?;
     }
+    let chosen = m.parallax.as_ref().is_some_and(|p| p.method.is_some());
+    if out.height_map.is_some() && !chosen {
+        out.parallax.method = ParallaxMethod::FOR_SUPPLIED_HEIGHT;
+        super::log_supplied_height(&format!("{}: {el}", ctx.file));
+    }
     Ok(out)
 }
 

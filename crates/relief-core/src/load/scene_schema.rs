@@ -336,7 +336,9 @@ pub(crate) struct ObjectSpec {
     pub major_radius: Option<f32>,
     pub minor_radius: Option<f32>,
     pub sides: Option<u32>,
-    pub material: Option<StrOr<MaterialSpec>>,
+    /// A material's name or a table: an inline material on a primitive, a map from the
+    /// model's material names to materials' names on a model (see `scene_object_material`).
+    pub material: Option<toml::Spanned<toml::Value>>,
     pub translate: Option<[f32; 3]>,
     pub rotate_deg: Option<[f32; 3]>,
     pub scale: Option<ScaleSpec>,

@@ -16,7 +16,7 @@ use glam::{Vec3, Vec4};
 
 pub mod parallax;
 
-pub use normal::{decode_normal, encode_normal, height_value};
+pub use normal::{decode_normal, encode_normal, height_value, uv_tangent};
 
 use crate::light::{Attenuation, Light, LightKind};
 use crate::material::LightingModel;

@@ -1,7 +1,7 @@
 //! Reading normal and height maps: the CPU twins of `decode_normal` and `height_value` in the
 //! renderer's WGSL, with the same arguments and the same maths.
 
-use glam::{Vec3, Vec4};
+use glam::{Mat3, Vec3, Vec4};
 
 use crate::material::{Channel, HeightKind, NormalConvention, NormalEncoding};
 
@@ -49,6 +49,31 @@ pub fn encode_normal(n: Vec3, convention: NormalConvention) -> Vec3 {
     Vec3::new(n.x, y, n.z) * 0.5 + 0.5
 }
 
+/// The tangent of the material's texture space: the twin of `uv_tangent` in the renderer's
+/// WGSL. Maps are sampled at `uv' = A·uv + offset` (`A` the 2×2 linear part of
+/// `uv_transform`), so a normal map's +X runs along `dP/du'`, not along the mesh's `dP/du`.
+/// With `T = dP/du` and `B = dP/dv = w·cross(N, T)`, `dP/du' = T·(A⁻¹)₀₀ + B·(A⁻¹)₁₀`: a
+/// rotation turns T and B with it, a non-uniform scale (with a rotation) bends T towards the
+/// squeezed axis, a mirror (`det A < 0`) flips the handedness `w`. The result keeps the length
+/// of `t` (which carries the model's scale), so the identity returns `t` itself; a singular
+/// transform or a zero tangent is kept.
+pub fn uv_tangent(n: Vec3, t: Vec4, uv_transform: Mat3) -> Vec4 {
+    let a = uv_transform;
+    let det = a.x_axis.x * a.y_axis.y - a.y_axis.x * a.x_axis.y;
+    if det.abs() < 1e-12 {
+        return t;
+    }
+    let s = det.signum();
+    let t3 = t.truncate();
+    let b = t.w * n.normalize_or_zero().cross(t3);
+    let d = s * (a.y_axis.y * t3 - a.x_axis.y * b);
+    let len2 = d.length_squared();
+    if len2 < 1e-24 {
+        return t;
+    }
+    (d * (t3.length() / len2.sqrt())).extend(s * t.w)
+}
+
 /// The height a height-map texel gives, in [0, 1] with 1 the top of the relief: the value of
 /// `channel`, or one minus it for a depth map (white = deep).
 pub fn height_value(texel: Vec4, kind: HeightKind, channel: Channel) -> f32 {
@@ -68,6 +93,46 @@ mod tests {
 
     const GL: NormalConvention = NormalConvention::OpenGl;
     const DX: NormalConvention = NormalConvention::DirectX;
+
+    /// dP/du' by finite differences on the plane P(u, v) = u·X + v·Y, against the closed form.
+    #[test]
+    fn uv_tangent_is_the_derivative_along_the_transformed_u() {
+        let cases = [
+            Mat3::from_scale(glam::Vec2::new(-1.0, 1.0)),
+            Mat3::from_scale(glam::Vec2::new(1.0, -1.0)),
+            Mat3::from_angle(90f32.to_radians()),
+            Mat3::from_angle(180f32.to_radians()),
+            Mat3::from_translation(glam::Vec2::new(0.3, 0.1))
+                * Mat3::from_angle(37f32.to_radians())
+                * Mat3::from_scale(glam::Vec2::new(3.0, 0.5)),
+        ];
+        for a in cases {
+            let got = uv_tangent(Vec3::Z, Vec4::new(1.0, 0.0, 0.0, 1.0), a);
+            // uv = A⁻¹(uv' − offset); P = (u, v, 0). Step u' by h with v' fixed.
+            let inv = a.inverse();
+            let p = |uvp: glam::Vec2| inv.transform_point2(uvp).extend(0.0);
+            let base = glam::Vec2::new(0.2, 0.4);
+            let dp_du = (p(base + glam::Vec2::X * 1e-3) - p(base)) / 1e-3;
+            let dp_dv = (p(base + glam::Vec2::Y * 1e-3) - p(base)) / 1e-3;
+            let t = got.truncate().normalize();
+            assert!(
+                t.abs_diff_eq(dp_du.normalize(), 1e-3),
+                "{a}: {t} vs {dp_du}"
+            );
+            // The handedness says on which side of T the texture's +v runs.
+            let side = Vec3::Z.cross(t).dot(dp_dv).signum();
+            assert_eq!(got.w, side, "{a}: handedness");
+        }
+        let t = Vec4::new(0.6, 0.8, 0.0, -1.0);
+        assert!(uv_tangent(Vec3::Z, t, Mat3::IDENTITY).abs_diff_eq(t, 1e-6));
+        let long = Vec4::new(1.8, 2.4, 0.0, -1.0);
+        let scaled = uv_tangent(Vec3::Z, long, Mat3::from_scale(glam::Vec2::splat(5.0)));
+        assert!(
+            (scaled.truncate().length() - 3.0).abs() < 1e-5,
+            "keeps the length"
+        );
+        assert_eq!(uv_tangent(Vec3::Z, t, Mat3::ZERO), t);
+    }
 
     #[test]
     fn flat_texel_is_straight_out_in_every_reading() {

@@ -4,6 +4,7 @@ mod bad_input;
 mod builders;
 mod gltf;
 mod gltf_tangents;
+mod models_in_scenes;
 mod obj;
 mod scene;
 
