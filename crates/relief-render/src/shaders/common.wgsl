@@ -21,7 +21,8 @@ const TBN_TANGENT: u32 = 1u;
 struct LightUniform {
     position: vec3<f32>,
     kind: u32,
-    // Where the light travels, for directional and spot lights.
+    // Where the light travels, for directional and spot lights: unit length (normalised on the
+    // CPU, so no fragment normalises it).
     direction: vec3<f32>,
     cos_inner: f32,
     color: vec3<f32>,

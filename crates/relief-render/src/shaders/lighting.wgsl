@@ -4,8 +4,9 @@
 
 fn light_vector(light: LightUniform, frag_pos: vec3<f32>) -> vec4<f32> {
     // xyz: unit direction towards the light, w: distance (-1 for a directional light).
+    // LightUniform::direction is normalised on the CPU, not once per fragment here.
     if light.kind == LIGHT_DIRECTIONAL {
-        return vec4<f32>(-normalize(light.direction), -1.0);
+        return vec4<f32>(-light.direction, -1.0);
     }
     let d = light.position - frag_pos;
     let len = length(d);
@@ -52,7 +53,7 @@ fn light_falloff(light: LightUniform, world_pos: vec3<f32>) -> f32 {
     let lv = light_vector(light, world_pos);
     var f = attenuation_factor(light.attenuation, lv.w);
     if light.kind == LIGHT_SPOT {
-        f *= spot_factor(normalize(light.direction), lv.xyz, light.cos_inner, light.cos_outer);
+        f *= spot_factor(light.direction, lv.xyz, light.cos_inner, light.cos_outer);
     }
     return f;
 }

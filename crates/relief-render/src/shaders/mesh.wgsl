@@ -51,7 +51,7 @@ fn tangent_frame(n_in: vec3<f32>, t_in: vec4<f32>) -> mat3x3<f32> {
 
 fn tangent_space_light(light: LightUniform, world_to_tangent: mat3x3<f32>) -> vec4<f32> {
     if light.kind == LIGHT_DIRECTIONAL {
-        return vec4<f32>(world_to_tangent * -normalize(light.direction), 0.0);
+        return vec4<f32>(world_to_tangent * -light.direction, 0.0);
     }
     return vec4<f32>(world_to_tangent * light.position, 1.0);
 }
@@ -63,8 +63,13 @@ fn vs_main(v: VertexIn) -> VertexOut {
     out.clip = frame.view_proj * world;
     out.world_pos = world.xyz;
     out.world_normal = draw.normal_matrix * v.normal;
-    out.world_tangent = vec4<f32>((draw.model * vec4<f32>(v.tangent.xyz, 0.0)).xyz, v.tangent.w);
-    out.uv = v.uv;
+    // The material's UV transform is applied here, once per vertex: the fragment stage gets the
+    // interpolated coordinate the maps are sampled at (a computed coordinate per fragment costs
+    // software samplers their fast path), and the tangent frame of that texture space.
+    let mesh_tangent = vec4<f32>((draw.model * vec4<f32>(v.tangent.xyz, 0.0)).xyz, v.tangent.w);
+    let uv_linear = mat2x2<f32>(draw.uv_transform[0].xy, draw.uv_transform[1].xy);
+    out.world_tangent = uv_tangent(out.world_normal, mesh_tangent, uv_linear);
+    out.uv = (draw.uv_transform * vec3<f32>(v.uv, 1.0)).xy;
     if SPEC_TBN == TBN_TANGENT {
         // The inverse of an orthonormal TBN is its transpose: one matrix per vertex instead of
         // a matrix-vector product per fragment.
@@ -124,7 +129,8 @@ struct Shaded {
 }
 
 fn shade(in: VertexOut, front: bool) -> Shaded {
-    let uv0 = (draw.uv_transform * vec3<f32>(in.uv, 1.0)).xy;
+    // Already in the material's texture space (see vs_main).
+    let uv0 = in.uv;
     let g = uv_grad(dpdx(uv0), dpdy(uv0));
     let back = !front && has_flag(SPEC_MATERIAL_FLAGS, MAT_DOUBLE_SIDED);
     var tbn = tangent_frame(in.world_normal, in.world_tangent);

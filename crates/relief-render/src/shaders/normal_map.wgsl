@@ -19,6 +19,27 @@ fn bitangent(n: vec3<f32>, t: vec4<f32>) -> vec3<f32> {
     return t.w * cross(n, t.xyz);
 }
 
+// The tangent of the material's texture space, for maps sampled at uv' = A·uv + offset (A the UV
+// transform's 2×2 linear part): a normal map's +x runs along dP/du', not along the mesh's
+// dP/du. With T = dP/du and B = dP/dv = w·cross(N, T), dP/du' = T·(A⁻¹)₀₀ + B·(A⁻¹)₁₀, the
+// first column of A⁻¹ = (a₁₁, −a₁₀)/det A. It keeps the length of the mesh's tangent (which
+// carries the model's scale, as before), so the identity returns the tangent unchanged. A
+// mirror (det A < 0) flips the handedness; a singular transform or a zero tangent is kept.
+fn uv_tangent(n: vec3<f32>, t: vec4<f32>, a: mat2x2<f32>) -> vec4<f32> {
+    let det = determinant(a);
+    if abs(det) < 1e-12 {
+        return t;
+    }
+    let s = sign(det);
+    let b = t.w * cross(normalize(n), t.xyz);
+    let d = s * (a[1].y * t.xyz - a[0].y * b);
+    let len2 = dot(d, d);
+    if len2 < 1e-24 {
+        return t;
+    }
+    return vec4<f32>(d * (length(t.xyz) * inverseSqrt(len2)), s * t.w);
+}
+
 // A normal-map texel to a unit tangent-space normal: [0,1] → [−1,1], convention, encoding,
 // strength.
 fn decode_normal(texel: vec4<f32>, flags: u32, strength: f32) -> vec3<f32> {
