@@ -5,6 +5,7 @@ pub mod bench;
 pub mod compare;
 pub mod doctor;
 pub mod info;
+pub mod preview;
 pub mod procedural;
 pub mod render;
 pub mod tangents;
@@ -218,6 +219,8 @@ pub struct SceneArgs {
     /// Built-in scene, used when no scene or model is given.
     #[arg(long, default_value = "default", conflicts_with_all = ["input", "scene_file"])]
     pub preset: String,
+    #[command(flatten)]
+    pub maps: MapArgs,
     /// Specular model for every material.
     #[arg(long, value_enum)]
     pub lighting: Option<LightingArg>,
@@ -247,10 +250,61 @@ pub struct SceneArgs {
     pub self_shadows: Option<bool>,
 }
 
+/// A texture set to preview on a sphere, a cube and a plane, in place of a scene.
+#[derive(Debug, Clone, Default, clap::Args)]
+pub struct MapArgs {
+    /// Albedo map (sRGB) to preview.
+    #[arg(long, value_name = "IMAGE", conflicts_with_all = ["input", "scene_file", "preset"])]
+    pub albedo: Option<std::path::PathBuf>,
+    /// Tangent-space normal map (OpenGL convention) to preview.
+    #[arg(long, value_name = "IMAGE", conflicts_with_all = ["input", "scene_file", "preset"])]
+    pub normal: Option<std::path::PathBuf>,
+    /// Height map (white = high) to preview; turns parallax occlusion on.
+    #[arg(long, value_name = "IMAGE", conflicts_with_all = ["input", "scene_file", "preset"])]
+    pub height: Option<std::path::PathBuf>,
+}
+
+impl MapArgs {
+    pub fn any(&self) -> bool {
+        self.albedo.is_some() || self.normal.is_some() || self.height.is_some()
+    }
+
+    pub fn paths(&self) -> impl Iterator<Item = &std::path::Path> {
+        [&self.albedo, &self.normal, &self.height]
+            .into_iter()
+            .flatten()
+            .map(std::path::PathBuf::as_path)
+    }
+
+    /// The preview scene of these maps.
+    pub fn scene(&self) -> Result<relief_core::Scene> {
+        use relief_core::texture::{Texture, TextureRole};
+        let load = |path: &Option<std::path::PathBuf>, role| -> Result<_> {
+            path.as_deref()
+                .map(|p| Texture::load_for(p, role).map(std::sync::Arc::new))
+                .transpose()
+                .map_err(anyhow::Error::from)
+        };
+        let maps = relief_core::preview::PreviewMaps {
+            albedo: load(&self.albedo, TextureRole::Albedo)?,
+            normal: load(&self.normal, TextureRole::Normal)?,
+            height: load(&self.height, TextureRole::Height)?,
+        };
+        if maps.height.is_some() {
+            log::info!(
+                "height map given: parallax occlusion is on (another method with --parallax \
+                 METHOD, off with --parallax none)"
+            );
+        }
+        Ok(relief_core::preview::preview_scene(&maps))
+    }
+}
+
 impl SceneArgs {
-    /// The scene file, model or preset, with every given override applied.
+    /// The scene file, model, texture-set preview or preset, with every given override applied.
     pub fn scene(&self) -> Result<relief_core::Scene> {
         let mut scene = match self.file() {
+            _ if self.maps.any() => self.maps.scene()?,
             Some(path) => {
                 let opts = relief_core::load::LoadOptions {
                     allow_outside_paths: self.allow_outside_paths,
@@ -271,6 +325,9 @@ impl SceneArgs {
 
     /// What is being rendered, for messages and titles: the file's name or the preset's.
     pub fn name(&self) -> String {
+        if let Some(p) = self.maps.paths().next() {
+            return format!("preview of {}", p.display());
+        }
         match self.file() {
             Some(p) => p.file_name().map_or_else(
                 || p.display().to_string(),
@@ -339,8 +396,9 @@ fn parse_msaa(s: &str) -> Result<u32, String> {
 pub fn scene_inputs(args: &SceneArgs, scene: &relief_core::Scene) -> Vec<std::path::PathBuf> {
     let mut paths: Vec<_> = args
         .file()
-        .map(std::path::Path::to_path_buf)
         .into_iter()
+        .chain(args.maps.paths())
+        .map(std::path::Path::to_path_buf)
         .collect();
     for o in &scene.objects {
         let m = &o.material;
