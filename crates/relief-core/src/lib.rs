@@ -6,11 +6,15 @@
 
 pub mod assets;
 pub mod bake;
+pub mod budget;
 pub mod camera;
+pub mod choice;
+pub mod color;
 pub mod doctor;
 pub mod files;
 pub mod light;
 pub mod load;
+pub mod maps;
 pub mod material;
 pub mod mesh;
 pub mod presets;
@@ -23,7 +27,9 @@ pub mod tangents;
 pub mod texture;
 
 pub use camera::{Camera, Projection};
+pub use choice::{Backend, Choice, ParseNameError, Toggle};
 pub use light::{Attenuation, Light, LightKind, MAX_LIGHTS};
+pub use maps::MapSlot;
 pub use material::{LightingModel, Material};
 pub use mesh::{Mesh, MeshError};
 pub use scene::{

@@ -4,7 +4,7 @@
 use glam::{Mat4, Vec3};
 
 use super::LoadError;
-use super::gltf::Ctx;
+use super::gltf_ctx::Ctx;
 use super::gltf_data::read_floats;
 
 /// `EXT_mesh_gpu_instancing`: the node's instance transforms (each `T · R · S` from its

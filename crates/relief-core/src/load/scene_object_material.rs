@@ -8,7 +8,7 @@ use std::collections::HashMap;
 
 use toml::Spanned;
 
-use super::scene_file::Ctx;
+use super::scene_ctx::Ctx;
 use super::scene_material::material;
 use super::scene_schema::MaterialSpec;
 use super::{LoadError, LoadedScene, ensure_mapped_tangents};
