@@ -18,6 +18,7 @@ pub mod maps;
 pub mod material;
 pub mod mesh;
 pub mod presets;
+pub mod preview;
 pub mod primitives;
 pub mod procedural;
 pub mod scene;

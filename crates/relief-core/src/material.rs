@@ -139,6 +139,12 @@ pub enum ParallaxMethod {
     Relief,
 }
 
+impl ParallaxMethod {
+    /// The method a height map gets when its file does not choose one: a model's or a scene
+    /// material's height map is there to be seen, and occlusion is the best of the cheap ones.
+    pub const FOR_SUPPLIED_HEIGHT: Self = Self::Occlusion;
+}
+
 crate::choice!(ParallaxMethod, "parallax method", {
     None => "none",
     Offset => "offset",

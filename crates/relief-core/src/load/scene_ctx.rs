@@ -13,6 +13,8 @@ use crate::procedural::{ProceduralKind, ProceduralMaterial};
 pub(crate) struct Ctx<'a> {
     pub path: &'a Path,
     pub file: String,
+    /// The file's text, for the positions of errors found after parsing.
+    pub text: &'a str,
     pub root: AssetRoot,
     pub opts: &'a LoadOptions,
     pub images: FileImages,

@@ -17,7 +17,7 @@ use glam::{Vec3, Vec4};
 pub mod parallax;
 pub mod surface;
 
-pub use normal::{decode_normal, encode_normal, height_value};
+pub use normal::{decode_normal, encode_normal, height_value, uv_tangent};
 
 pub use crate::color::{linear_to_srgb, srgb_to_linear};
 use crate::light::{Attenuation, Light, LightKind};
