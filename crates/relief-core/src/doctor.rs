@@ -243,7 +243,7 @@ pub fn diagnose_normal_map(texture: &Texture) -> Vec<Finding> {
             error_srgb,
         });
         let lengths: Vec<f32> = normals.par_iter().map(|n| n.length()).collect();
-        let mean_length = lengths.iter().sum::<f32>() / lengths.len() as f32;
+        let mean_length = crate::stats::mean(lengths.iter().copied()).unwrap_or(0.0);
         let within = lengths.iter().filter(|l| (*l - 1.0).abs() <= 0.05).count() as f32
             / lengths.len() as f32;
         findings.push(Finding::Normalisation {
@@ -355,7 +355,10 @@ struct ChannelStats {
     flat_rgb: [u8; 3],
 }
 
+/// Statistics of a strided sample of the texels whose red, green and blue are all finite
+/// (a float map may hold NaN anywhere); a map with none reads as black.
 fn channel_stats(t: &Texture) -> ChannelStats {
+    use crate::stats::{mean, median, quantile};
     let n = t.width as usize * t.height as usize;
     // A strided sample is plenty for medians and means, and keeps this cheap on 16k maps.
     let step = (n / 65536).max(1);
@@ -365,24 +368,15 @@ fn channel_stats(t: &Texture) -> ChannelStats {
             let c = t.texels.raw(i);
             [c.x, c.y, c.z]
         })
+        .filter(|s| s.iter().all(|v| v.is_finite()))
         .collect();
-    let median = |v: &mut Vec<f32>| {
-        v.sort_by(f32::total_cmp);
-        v[v.len() / 2]
-    };
-    let channel = |k: usize| samples.iter().map(|s| s[k]).collect::<Vec<f32>>();
-    let (mr, mg, mb) = (
-        median(&mut channel(0)),
-        median(&mut channel(1)),
-        median(&mut channel(2)),
-    );
+    let channel = |k: usize| samples.iter().map(move |s| s[k]);
+    let [mr, mg, mb] = [0, 1, 2].map(|k| median(channel(k)).unwrap_or(0.0));
     // The flattest texels are those with the most blue: the top 5 %.
-    let mut blues = channel(2);
-    blues.sort_by(f32::total_cmp);
-    let cut = blues[blues.len() * 95 / 100];
+    let cut = quantile(channel(2), 0.95).unwrap_or(f32::INFINITY);
     let flat: Vec<&[f32; 3]> = samples.iter().filter(|s| s[2] >= cut).collect();
-    let flat_median = |k: usize| median(&mut flat.iter().map(|s| s[k]).collect());
-    let mean_b = samples.iter().map(|s| s[2]).sum::<f32>() / samples.len() as f32;
+    let flat_median = |k: usize| median(flat.iter().map(|s| s[k])).unwrap_or(0.0);
+    let mean_b = mean(channel(2)).unwrap_or(0.0);
     let grey = samples
         .iter()
         .all(|s| (s[0] - s[1]).abs() < 0.02 && (s[1] - s[2]).abs() < 0.02);

@@ -20,6 +20,8 @@ pub mod scene;
 pub mod shading;
 pub mod tangents;
 pub mod texture;
+pub mod text;
+pub mod stats;
 
 pub use camera::{Camera, Projection};
 pub use light::{Attenuation, Light, LightKind, MAX_LIGHTS};

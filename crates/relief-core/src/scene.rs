@@ -20,10 +20,37 @@ pub enum SceneError {
         name: String,
         source: MeshError,
     },
-    #[error("object {index} ({name}): transform is not finite or not invertible")]
+    #[error(
+        "object {index} ({name}): transform is not finite, has an axis scaled below {MIN_AXIS_SCALE} or is not invertible"
+    )]
     Transform { index: usize, name: String },
     #[error("MSAA sample count {0} is not supported (use 1 or 4)")]
     Msaa(u32),
+}
+
+/// The smallest scale of an object's axis: below it, a transform is treated as degenerate.
+pub const MIN_AXIS_SCALE: f32 = 1e-6;
+
+/// Whether `m` can place an object (and its normals): finite, every axis at least
+/// [`MIN_AXIS_SCALE`] long, and the axes far from coplanar. The last is judged on the
+/// determinant relative to the axes' lengths, which is scale-free: a uniform scale of 1e-5
+/// passes (each axis is long enough) although its determinant is 1e-15.
+pub fn placeable(m: &Mat4) -> bool {
+    if !m.is_finite() {
+        return false;
+    }
+    let axes = [m.x_axis, m.y_axis, m.z_axis].map(|a| a.truncate());
+    let lengths = axes.map(|a| a.length() as f64);
+    if lengths.iter().any(|&l| l < MIN_AXIS_SCALE as f64) {
+        return false;
+    }
+    let det = glam::DMat3::from_cols(
+        axes[0].as_dvec3(),
+        axes[1].as_dvec3(),
+        axes[2].as_dvec3(),
+    )
+    .determinant();
+    det.abs() / (lengths[0] * lengths[1] * lengths[2]) >= MIN_AXIS_SCALE as f64
 }
 
 /// Where normal mapping is done (the course's two options).
@@ -170,8 +197,7 @@ impl Scene {
                 name: o.name.clone(),
                 source,
             })?;
-            let det = o.transform.determinant();
-            if !o.transform.is_finite() || det.abs() < 1e-12 {
+            if !placeable(&o.transform) {
                 return Err(SceneError::Transform {
                     index,
                     name: o.name.clone(),
@@ -246,6 +272,13 @@ mod tests {
         s.objects[0].transform = Mat4::from_scale(Vec3::ZERO);
         s.objects[0].mesh = Arc::new(primitives::quad(1.0, 1.0));
         assert!(matches!(s.validate(), Err(SceneError::Transform { .. })));
+        // Invertibility agrees with the per-axis minimum, whatever the overall scale.
+        for (scale, ok) in [(1e-5, true), (2e-6, true), (5e-7, false), (1e6, true)] {
+            s.objects[0].transform = Mat4::from_scale(Vec3::splat(scale));
+            assert_eq!(s.validate().is_ok(), ok, "uniform scale {scale}");
+        }
+        let flat = Mat4::from_cols(Vec4::X, Vec4::X + Vec4::Y * 1e-9, Vec4::Z, Vec4::W);
+        assert!(!placeable(&flat), "coplanar axes");
         s.objects.clear();
         s.lights = vec![Light::point(Vec3::ZERO, Vec3::ONE); 9];
         assert_eq!(s.validate(), Err(SceneError::TooManyLights(9)));

@@ -37,7 +37,7 @@ use super::gltf_nodes::{node_camera, node_light, scene_nodes};
 use super::images::Decoded;
 use super::normals::generate_normals;
 use super::paths::AssetRoot;
-use super::{LoadError, LoadOptions, LoadedScene, Warnings, bake_mirror, read_file};
+use super::{LoadError, LoadOptions, LoadedScene, Warnings, bake_mirror};
 use crate::mesh::Mesh;
 use crate::scene::Object;
 use crate::texture::{ColorSpace, Texture};
@@ -85,7 +85,7 @@ pub(crate) fn load(
     opts: &LoadOptions,
 ) -> Result<LoadedScene, LoadError> {
     let file = path.display().to_string();
-    let bytes = read_file(path)?;
+    let bytes = root.read(path, &file)?;
     let format_err = |message: String| LoadError::Format {
         file: file.clone(),
         message,
@@ -138,13 +138,16 @@ pub(crate) fn load(
             }
         }
     }
+    // A model is shown as well as it can be: the first lights shade it, the rest are dropped
+    // here rather than refused by the renderer later.
     if out.lights.len() > crate::light::MAX_LIGHTS {
         ctx.warnings.push(format!(
-            "{}: {} lights, but relief shades with at most {}",
+            "{}: {} lights; shading with the first {} and ignoring the rest",
             ctx.file,
             out.lights.len(),
             crate::light::MAX_LIGHTS
         ));
+        out.lights.truncate(crate::light::MAX_LIGHTS);
     }
     out.warnings = ctx.warnings.into_vec();
     Ok(out)
@@ -327,9 +330,9 @@ fn decode_images(ctx: &mut Ctx, nodes: &[(gltf::Node, Mat4)]) -> Result<(), Load
 /// How an image is named in messages: its name, else its file, else its index.
 pub(crate) fn image_name(image: &gltf::Image) -> String {
     match (image.name(), image.source()) {
-        (Some(name), _) => format!("{} ({name})", image.index()),
+        (Some(name), _) => format!("{} ({})", image.index(), crate::text::quoted(name)),
         (None, gltf::image::Source::Uri { uri, .. }) if !uri.starts_with("data:") => {
-            format!("{} ({uri})", image.index())
+            format!("{} ({})", image.index(), crate::text::quoted(uri))
         }
         _ => image.index().to_string(),
     }
@@ -337,7 +340,11 @@ pub(crate) fn image_name(image: &gltf::Image) -> String {
 
 fn mesh_element(mesh: &gltf::Mesh, primitive: usize) -> String {
     match mesh.name() {
-        Some(name) => format!("mesh {} ({name}) primitive {primitive}", mesh.index()),
+        Some(name) => format!(
+            "mesh {} ({}) primitive {primitive}",
+            mesh.index(),
+            crate::text::quoted(name)
+        ),
         None => format!("mesh {} primitive {primitive}", mesh.index()),
     }
 }
@@ -350,7 +357,7 @@ fn node_objects(
     objects: &mut Vec<Object>,
 ) -> Result<(), LoadError> {
     let det = world.determinant();
-    if det.abs() < 1e-12 {
+    if !crate::scene::placeable(&world) {
         // Exporters hide nodes with a zero scale; a singular matrix has no normal matrix.
         ctx.warnings.push(format!(
             "{}: node {}: zero scale, not drawn",
@@ -368,7 +375,7 @@ fn node_objects(
     let base_name = node
         .name()
         .or(mesh.name())
-        .map_or_else(|| format!("node {}", node.index()), str::to_owned);
+        .map_or_else(|| format!("node {}", node.index()), crate::text::quoted);
     let count = mesh.primitives().len();
     for prim in mesh.primitives() {
         let element = mesh_element(mesh, prim.index());

@@ -8,7 +8,7 @@
 use gltf::accessor::{DataType, Dimensions};
 
 use super::paths::{AssetRoot, percent_decode};
-use super::{LoadError, read_file};
+use super::LoadError;
 
 const GLB_MAGIC: &[u8; 4] = b"glTF";
 const CHUNK_JSON: u32 = 0x4E4F_534A;
@@ -157,7 +157,7 @@ pub(crate) fn read_uri(
         message,
     })?;
     let path = root.resolve(file, &decoded, what)?;
-    read_file(&path)
+    root.read(&path, &shown())
 }
 
 /// The bytes of one buffer view, checked against the buffer's data.

@@ -134,7 +134,7 @@ pub(crate) fn convert_material(
     };
     let file = ctx.file.clone();
     let label = match m.name() {
-        Some(name) => format!("{file}: material {index} ({name})"),
+        Some(name) => format!("{file}: material {index} ({})", crate::text::quoted(name)),
         None => format!("{file}: material {index}"),
     };
     let pbr = m.pbr_metallic_roughness();

@@ -140,7 +140,9 @@ pub(crate) fn node_light(
             light.index()
         ));
     }
-    if !position.is_finite() || !color.is_finite() || direction == Vec3::ZERO {
+    // A non-finite colour or cone is the file's error, refused by the final check of the load
+    // (`finite`); a degenerate transform only hides the light.
+    if !position.is_finite() || direction == Vec3::ZERO {
         ctx.warnings.push(format!(
             "{}: node {}: light with a degenerate transform ignored",
             ctx.file,

@@ -13,8 +13,9 @@ use std::sync::Arc;
 use image::{DynamicImage, GenericImageView, ImageFormat, ImageReader};
 use rayon::prelude::*;
 
+use super::paths::AssetRoot;
 use super::{LoadError, LoadOptions};
-use crate::texture::{ColorSpace, Texels, Texture};
+use crate::texture::{ColorSpace, HeaderFault, Texels, Texture, check_header};
 
 /// A decoded image at its file's precision, before it is given a role (and so a colour space).
 #[derive(Debug, Clone)]
@@ -78,20 +79,23 @@ pub(crate) fn decode(
         }
         Ok(r)
     };
-    // The header alone gives the size (reading it allocates nothing): refuse before decoding.
-    let (w, h) = reader(false)?
-        .into_dimensions()
-        .map_err(|e| e.to_string())?;
     let max = opts.max_texture_dim;
-    if w == 0 || h == 0 {
-        return Err(format!("image is empty ({w}×{h})"));
-    }
-    if w > max || h > max || w as u64 * h as u64 * 4 > opts.max_texture_bytes {
-        return Err(format!(
-            "{w}×{h} is over the limit of {max}×{max} pixels and {} bytes",
-            opts.max_texture_bytes
-        ));
-    }
+    let max_bytes = opts.max_texture_bytes;
+    check_header(reader(false)?, bytes, max, max_bytes).map_err(|fault| match fault {
+        HeaderFault::Image(e) => e.to_string(),
+        HeaderFault::Empty { width, height } => format!("image is empty ({width}×{height})"),
+        HeaderFault::TooLarge { width, height } => {
+            format!("{width}×{height} is over the limit of {max}×{max} pixels")
+        }
+        HeaderFault::TooManyBytes {
+            width,
+            height,
+            bytes,
+        } => format!(
+            "{width}×{height} decodes to {bytes} bytes, over the limit of {max_bytes} decoded bytes"
+        ),
+        HeaderFault::Incomplete(fault) => fault.to_owned(),
+    })?;
     let image = reader(true)?.decode().map_err(|e| e.to_string())?;
     Ok(Decoded {
         image: Arc::new(image),
@@ -119,6 +123,7 @@ impl FileImages {
     pub(crate) fn decode_all(
         &mut self,
         paths: &[(PathBuf, String)],
+        root: &AssetRoot,
         opts: &LoadOptions,
     ) -> Result<(), LoadError> {
         let mut todo: Vec<&(PathBuf, String)> = paths
@@ -130,10 +135,7 @@ impl FileImages {
         let results: Vec<Result<(PathBuf, Decoded), LoadError>> = todo
             .par_iter()
             .map(|(path, referenced_by)| {
-                let bytes = crate::files::read_input(path).map_err(|source| LoadError::Io {
-                    path: path.display().to_string(),
-                    source,
-                })?;
+                let bytes = root.read(path, referenced_by)?;
                 let d = decode(&bytes, Some(path), opts).map_err(|message| LoadError::Image {
                     file: referenced_by.clone(),
                     image: path.display().to_string(),

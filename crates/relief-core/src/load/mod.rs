@@ -17,6 +17,7 @@
 //! `tangents: None`. No object's transform has a negative determinant (mirrors are baked into
 //! their meshes), so `B = w · cross(N, T)` holds in world space as it does in the file.
 
+mod finite;
 mod gltf;
 mod gltf_data;
 mod gltf_material;
@@ -84,8 +85,11 @@ pub enum LoadError {
         path: String,
         source: std::io::Error,
     },
-    #[error("{path}: unknown file type (expected .gltf, .glb, .obj or .toml)")]
-    UnknownFormat { path: String },
+    #[error("{path}: unknown file type (expected {expected})")]
+    UnknownFormat {
+        path: String,
+        expected: &'static str,
+    },
     #[error(
         "{file}: {reference} is outside the asset folder {root} (use --allow-outside-paths to load it)"
     )]
@@ -188,7 +192,11 @@ pub fn load_model(path: &Path, opts: &LoadOptions) -> Result<LoadedScene, LoadEr
 pub fn open(path: &Path, opts: &LoadOptions) -> Result<Scene, LoadError> {
     match extension(path).as_deref() {
         Some("toml") => load_scene_file(path, opts),
-        _ => Ok(load_model(path, opts)?.into_scene()),
+        Some("gltf" | "glb" | "obj") => Ok(load_model(path, opts)?.into_scene()),
+        _ => Err(LoadError::UnknownFormat {
+            path: path.display().to_string(),
+            expected: ".gltf, .glb, .obj or .toml",
+        }),
     }
 }
 
@@ -206,10 +214,16 @@ pub(crate) fn load_model_in(
     let mut scene = match extension(path).as_deref() {
         Some("gltf") | Some("glb") => self::gltf::load(path, root, opts),
         Some("obj") => obj::load(path, root, opts),
+        Some("toml") => Err(LoadError::UnknownFormat {
+            path: path.display().to_string(),
+            expected: ".gltf, .glb or .obj: a scene file cannot be a model",
+        }),
         _ => Err(LoadError::UnknownFormat {
             path: path.display().to_string(),
+            expected: ".gltf, .glb or .obj",
         }),
     }?;
+    finite::check(&scene, &path.display().to_string())?;
     ensure_mapped_tangents(&mut scene.objects, opts.tangents, path)?;
     Ok(scene)
 }
@@ -269,6 +283,7 @@ pub(crate) struct Warnings {
 
 impl Warnings {
     pub(crate) fn push(&mut self, message: String) {
+        let message = crate::text::one_line(&message);
         if self.seen.insert(message.clone()) {
             log::warn!("{message}");
             self.list.push(message);

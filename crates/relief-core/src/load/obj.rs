@@ -34,7 +34,7 @@ use super::mtl::{self, MapKind, MapRef, MtlMaterial};
 use super::normals::generate_normals;
 use super::obj_check::check_faces;
 use super::paths::AssetRoot;
-use super::{LoadError, LoadOptions, LoadedScene, Warnings, read_file};
+use super::{LoadError, LoadOptions, LoadedScene, Warnings};
 use crate::material::{Channel, HeightKind, HeightMap, Material, NormalMap};
 use crate::mesh::Mesh;
 use crate::scene::Object;
@@ -55,7 +55,7 @@ pub(crate) fn load(
     opts: &LoadOptions,
 ) -> Result<LoadedScene, LoadError> {
     let file = path.display().to_string();
-    let bytes = read_file(path)?;
+    let bytes = root.read(path, &file)?;
     let text = String::from_utf8_lossy(&bytes);
     let usemtl = check_faces(&text, &file)?;
 
@@ -155,7 +155,8 @@ pub(crate) fn load(
     for (line, name) in usemtl {
         if !flat.iter().any(|(_, m)| m.name == name) {
             warnings.push(format!(
-                "{file}: line {line}: usemtl {name}: no such material; default used"
+                "{file}: line {line}: usemtl {}: no such material; default used",
+                crate::text::quoted(&name)
             ));
         }
     }
@@ -175,7 +176,7 @@ pub(crate) fn load(
             wanted.push((p, mtl_path.display().to_string()));
         }
     }
-    images.decode_all(&wanted, opts)?;
+    images.decode_all(&wanted, root, opts)?;
     let mut materials: Vec<Option<Material>> = vec![None; flat.len()];
     for &i in &used {
         if let Some((mtl_path, m)) = flat.get(i) {
@@ -190,7 +191,7 @@ pub(crate) fn load(
         .enumerate()
         .filter(|(_, m)| !m.mesh.indices.is_empty())
     {
-        let element = format!("object {index} ({})", model.name);
+        let element = format!("object {index} ({})", crate::text::quoted(&model.name));
         let mut material = model
             .mesh
             .material_id
@@ -213,7 +214,7 @@ pub(crate) fn load(
             material.height_map = None;
         }
         out.objects.push(Object::new(
-            model.name,
+            crate::text::quoted(&model.name),
             mesh,
             glam::Mat4::IDENTITY,
             material,
@@ -236,7 +237,7 @@ fn load_library(
 ) -> Result<(Library, Vec<String>), LoadError> {
     let path = root.resolve(obj, reference, "material library")?;
     let shown = path.display().to_string();
-    let text = String::from_utf8_lossy(&read_file(&path)?).into_owned();
+    let text = String::from_utf8_lossy(&root.read(&path, &obj.display().to_string())?).into_owned();
     let (materials, warnings) =
         mtl::parse(&text).map_err(|(line, message)| LoadError::Invalid {
             file: shown.clone(),
@@ -302,7 +303,11 @@ fn convert(
     images: &mut FileImages,
     warnings: &mut Warnings,
 ) -> Result<Material, LoadError> {
-    let label = format!("{}: material {}", mtl_path.display(), m.name);
+    let label = format!(
+        "{}: material {}",
+        mtl_path.display(),
+        crate::text::quoted(&m.name)
+    );
     let mut material = Material::default();
     if let Some(kd) = m.kd {
         material.albedo = kd;
@@ -326,7 +331,9 @@ fn convert(
         let at = |what: &str| {
             format!(
                 "{label}: line {}: {} {}: {what}",
-                map.line, map.keyword, map.file
+                map.line,
+                crate::text::quoted(&map.keyword),
+                crate::text::quoted(&map.file)
             )
         };
         if map.kind == MapKind::Unsupported {

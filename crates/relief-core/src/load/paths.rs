@@ -6,6 +6,10 @@
 //! the referencing file's folder, and again after canonicalisation, so that a symlink inside the
 //! folder pointing outside it is caught as well. The folder is the one of the file the user
 //! opened (the *asset root*); models referenced by a scene file share the scene's root.
+//!
+//! A path checked now may be swapped before it is read (a file for a link out of the folder).
+//! So every referenced file is read through [`AssetRoot::read`]: opened once, the opened
+//! handle's real location checked against the root, and the bytes read from that handle.
 
 use std::path::{Component, Path, PathBuf};
 
@@ -17,6 +21,8 @@ pub(crate) struct AssetRoot {
     lexical: PathBuf,
     canonical: PathBuf,
     allow_outside: bool,
+    /// The file the root was made for: the user named it, so it may be a link to anywhere.
+    opened: PathBuf,
 }
 
 impl AssetRoot {
@@ -31,7 +37,30 @@ impl AssetRoot {
             lexical: normalize(&dir),
             canonical,
             allow_outside,
+            opened: path.to_path_buf(),
         })
+    }
+
+    /// Reads `path` (the file opened, or one [`resolve`](Self::resolve) returned) from one
+    /// handle whose real location is checked to be inside the root. `referenced_by` names
+    /// the file that referenced it, for the error.
+    pub(crate) fn read(&self, path: &Path, referenced_by: &str) -> Result<Vec<u8>, LoadError> {
+        let io = |source| LoadError::Io {
+            path: path.display().to_string(),
+            source,
+        };
+        let file = crate::files::InputFile::open(path).map_err(io)?;
+        if !self.allow_outside && path != self.opened {
+            let real = file.real_path().map_err(io)?;
+            if !real.starts_with(&self.canonical) {
+                return Err(LoadError::OutsideAssetFolder {
+                    file: referenced_by.to_owned(),
+                    reference: path.display().to_string(),
+                    root: self.lexical.display().to_string(),
+                });
+            }
+        }
+        file.read_all().map_err(io)
     }
 
     /// Resolves `reference`, written in `referencing_file`, to an existing file. The path
@@ -54,7 +83,7 @@ impl AssetRoot {
         }
         let outside = || LoadError::OutsideAssetFolder {
             file: shown.clone(),
-            reference: reference.to_owned(),
+            reference: crate::text::quoted(reference),
             root: self.lexical.display().to_string(),
         };
         let rel = Path::new(reference);
@@ -74,7 +103,7 @@ impl AssetRoot {
                 return Err(LoadError::Missing {
                     file: shown,
                     what,
-                    reference: reference.to_owned(),
+                    reference: crate::text::quoted(reference),
                     path: joined.display().to_string(),
                 });
             }
@@ -91,7 +120,7 @@ impl AssetRoot {
         if !canonical.is_file() {
             return Err(LoadError::Invalid {
                 file: shown,
-                element: format!("{what} {reference}"),
+                element: format!("{what} {}", crate::text::quoted(reference)),
                 message: "is not a file".to_owned(),
             });
         }

@@ -102,7 +102,7 @@ fn toml_error(file: &str, text: &str, e: &toml::de::Error) -> LoadError {
 fn build(ctx: &mut Ctx, spec: SceneFile) -> Result<Scene, LoadError> {
     let mut materials = HashMap::new();
     for (name, m) in &spec.materials {
-        let built = material(ctx, m, &format!("material {name}"))?;
+        let built = material(ctx, m, &format!("material {}", crate::text::quoted(name)))?;
         materials.insert(name.clone(), built);
     }
     let mut scene = Scene::new(Camera::learnopengl());
@@ -348,7 +348,7 @@ fn transform(ctx: &Ctx, el: &str, o: &ObjectSpec) -> Result<Mat4, LoadError> {
         ScaleSpec::Uniform(s) => Vec3::splat(s),
         ScaleSpec::Axes(a) => Vec3::from(a),
     };
-    if !s.is_finite() || s.abs().min_element() < 1e-6 {
+    if !s.is_finite() || s.abs().min_element() < crate::scene::MIN_AXIS_SCALE {
         return Err(ctx.invalid(el, "scale must be finite and not zero"));
     }
     let r = Quat::from_rotation_z(rz) * Quat::from_rotation_y(ry) * Quat::from_rotation_x(rx);
@@ -365,7 +365,7 @@ fn object(
 ) -> Result<(), LoadError> {
     let mut el = format!("object {index}");
     if let Some(name) = &o.name {
-        el = format!("{el} ({name})");
+        el = format!("{el} ({})", crate::text::quoted(name));
     }
     let m = transform(ctx, &el, o)?;
     match (o.primitive, &o.model) {
@@ -379,14 +379,19 @@ fn object(
                     let known: Vec<&str> = materials.keys().map(String::as_str).collect();
                     ctx.invalid(
                         &el,
-                        format!("unknown material '{name}' (defined: {})", known.join(", ")),
+                        format!(
+                            "unknown material '{}' (defined: {})",
+                            crate::text::quoted(name),
+                            crate::text::quoted(&known.join(", "))
+                        ),
                     )
                 })?,
                 Some(StrOr::Table(spec)) => material(ctx, spec, &format!("{el} material"))?,
             };
             let name = o
                 .name
-                .clone()
+                .as_deref()
+                .map(crate::text::quoted)
                 .unwrap_or_else(|| format!("{} {index}", p.name()));
             let mut obj = Object::new(name, mesh, m, material);
             unmirror(&mut obj);
@@ -405,7 +410,7 @@ fn object(
             }
             let path = ctx.root.resolve(ctx.path, model, "model")?;
             let loaded = load_model_in(&path, &ctx.root, ctx.opts)?;
-            let stem = o.name.clone().unwrap_or_else(|| model.clone());
+            let stem = crate::text::quoted(o.name.as_deref().unwrap_or(model));
             for mut obj in loaded.objects {
                 obj.name = format!("{stem}/{}", obj.name);
                 obj.transform = m * obj.transform;

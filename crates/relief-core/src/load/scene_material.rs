@@ -280,7 +280,7 @@ fn texture(
     let tex = match source {
         MapSource::File(path) => {
             ctx.images
-                .decode_all(&[(path.clone(), ctx.file.clone())], ctx.opts)?;
+                .decode_all(&[(path.clone(), ctx.file.clone())], &ctx.root, ctx.opts)?;
             ctx.images
                 .texture(path, color_space)
                 .ok_or_else(|| ctx.invalid(el, "texture was not decoded"))?

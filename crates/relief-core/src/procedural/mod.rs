@@ -160,13 +160,25 @@ pub fn generate(kind: ProceduralKind, size: u32, seed: u64) -> ProceduralMateria
 
 impl ProceduralMaterial {
     /// Writes `NAME_albedo.png` (sRGB RGB8), `NAME_height.png` (grey 16-bit) and
-    /// `NAME_normal.png` (RGB8) into `dir`, each atomically; returns the paths.
+    /// `NAME_normal.png` (RGB8) into `dir`, all or none of them; returns the paths.
     pub fn save(&self, dir: &Path, name: &str) -> Result<[PathBuf; 3], TextureError> {
         let path = |map: &str| dir.join(format!("{name}_{map}.png"));
         let paths = [path("albedo"), path("height"), path("normal")];
-        self.albedo.save_png(&paths[0], PngLayout::Rgb)?;
-        self.height.save_png(&paths[1], PngLayout::Grey)?;
-        self.normal.save_png(&paths[2], PngLayout::Rgb)?;
+        let bytes = [
+            self.albedo.encode_png(PngLayout::Rgb)?,
+            self.height.encode_png(PngLayout::Grey)?,
+            self.normal.encode_png(PngLayout::Rgb)?,
+        ];
+        // All three or none: a full disk on the third leaves the first two unwritten.
+        let outputs: Vec<(&Path, &[u8])> = paths
+            .iter()
+            .zip(&bytes)
+            .map(|(p, b)| (p.as_path(), b.as_slice()))
+            .collect();
+        crate::files::write_all_atomic(&outputs).map_err(|(i, source)| TextureError::Write {
+            path: paths[i].display().to_string(),
+            source,
+        })?;
         Ok(paths)
     }
 }

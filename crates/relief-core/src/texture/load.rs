@@ -72,25 +72,65 @@ pub fn decode_file(path: &Path) -> Result<(DynamicImage, String), TextureError> 
 /// Width and height from the file's header alone, without decoding it.
 pub fn dimensions(path: &Path) -> Result<(u32, u32), TextureError> {
     let shown = path.display().to_string();
-    crate::files::check_input_file(path).map_err(|source| TextureError::Io {
+    let io = |source| TextureError::Io {
         path: shown.clone(),
         source,
-    })?;
-    let mut r = ImageReader::open(path)
-        .map_err(|source| TextureError::Io {
-            path: shown.clone(),
-            source,
-        })?
-        .with_guessed_format()
-        .map_err(|source| TextureError::Io {
-            path: shown.clone(),
-            source,
-        })?;
+    };
+    let file = crate::files::InputFile::open(path).map_err(io)?.into_file();
+    let mut r = ImageReader::new(std::io::BufReader::new(file));
+    if let Ok(format) = ImageFormat::from_path(path) {
+        r.set_format(format);
+    }
+    let mut r = r.with_guessed_format().map_err(io)?;
     r.no_limits();
     r.into_dimensions().map_err(|source| TextureError::Decode {
         path: shown,
         source: source.into(),
     })
+}
+
+/// Why an image's header alone rules it out.
+#[derive(Debug)]
+pub(crate) enum HeaderFault {
+    Image(image::ImageError),
+    Empty { width: u32, height: u32 },
+    TooLarge { width: u32, height: u32 },
+    TooManyBytes { width: u32, height: u32, bytes: u64 },
+    Incomplete(&'static str),
+}
+
+/// Checks what can be known before decoding: the size in pixels and the bytes the decode
+/// would take (from the header; decoding allocates nothing yet), and, for formats whose
+/// decoders pad missing data silently (JPEG), that the stream is complete. `max_dim` and
+/// `max_bytes` are the limits; returns the header's width and height and the bytes needed.
+pub(crate) fn check_header(
+    reader: ImageReader<Cursor<&[u8]>>,
+    bytes: &[u8],
+    max_dim: u32,
+    max_bytes: u64,
+) -> Result<(u32, u32, u64), HeaderFault> {
+    let format = reader.format();
+    let decoder = reader.into_decoder().map_err(HeaderFault::Image)?;
+    let (width, height) = image::ImageDecoder::dimensions(&decoder);
+    if width == 0 || height == 0 {
+        return Err(HeaderFault::Empty { width, height });
+    }
+    if width > max_dim || height > max_dim {
+        return Err(HeaderFault::TooLarge { width, height });
+    }
+    // What the decoder would allocate, and at least what relief's RGBA copy of it takes.
+    let total = image::ImageDecoder::total_bytes(&decoder).max(width as u64 * height as u64 * 4);
+    if total > max_bytes {
+        return Err(HeaderFault::TooManyBytes {
+            width,
+            height,
+            bytes: total,
+        });
+    }
+    if format == Some(ImageFormat::Jpeg) {
+        super::jpeg::check_complete(bytes).map_err(HeaderFault::Incomplete)?;
+    }
+    Ok((width, height, total))
 }
 
 fn decode_limited(bytes: &[u8], path: &Path, shown: &str) -> Result<DynamicImage, TextureError> {
@@ -120,23 +160,39 @@ fn decode_limited(bytes: &[u8], path: &Path, shown: &str) -> Result<DynamicImage
         path: shown.to_owned(),
         source: ImageFault(source),
     };
-    // The header alone tells the size (reading it allocates nothing): refuse before decoding.
-    let (width, height) = reader(false)?.into_dimensions().map_err(decode_err)?;
-    if width == 0 || height == 0 {
-        return Err(TextureError::Empty {
-            name: shown.to_owned(),
+    let (width, height, bytes) = check_header(reader(false)?, bytes, MAX_DIMENSION, MAX_DECODED_BYTES)
+        .map_err(|fault| match fault {
+            HeaderFault::Image(e) => decode_err(e),
+            HeaderFault::Empty { width, height } => TextureError::Empty {
+                name: shown.to_owned(),
+                width,
+                height,
+            },
+            HeaderFault::TooLarge { width, height } => too_large(shown, width, height),
+            HeaderFault::TooManyBytes {
+                width,
+                height,
+                bytes,
+            } => TextureError::TooManyBytes {
+                path: shown.to_owned(),
+                width,
+                height,
+                bytes,
+                max_bytes: MAX_DECODED_BYTES,
+            },
+            HeaderFault::Incomplete(fault) => TextureError::Incomplete {
+                path: shown.to_owned(),
+                fault,
+            },
+        })?;
+    reader(true)?.decode().map_err(|e| match e {
+        image::ImageError::Limits(_) => TextureError::TooManyBytes {
+            path: shown.to_owned(),
             width,
             height,
-        });
-    }
-    if width > MAX_DIMENSION
-        || height > MAX_DIMENSION
-        || width as u64 * height as u64 * 4 > MAX_DECODED_BYTES
-    {
-        return Err(too_large(shown, width, height));
-    }
-    reader(true)?.decode().map_err(|e| match e {
-        image::ImageError::Limits(_) => too_large(shown, width, height),
+            bytes,
+            max_bytes: MAX_DECODED_BYTES,
+        },
         other => decode_err(other),
     })
 }
@@ -155,6 +211,5 @@ fn too_large(path: &str, width: u32, height: u32) -> TextureError {
         width,
         height,
         max: MAX_DIMENSION,
-        max_bytes: MAX_DECODED_BYTES,
     }
 }

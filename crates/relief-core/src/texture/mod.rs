@@ -8,6 +8,7 @@
 //! Texels keep the precision of their file ([`Texels`]): a 16-bit height map quantised to 8 bits
 //! shows terraces under parallax mapping, and HDR/EXR data is not in [0, 1] at all.
 
+mod jpeg;
 mod load;
 mod mip;
 mod png;
@@ -20,6 +21,7 @@ use thiserror::Error;
 use crate::shading::srgb_to_linear;
 
 pub use load::{MAX_DECODED_BYTES, MAX_DIMENSION, decode_file, dimensions};
+pub(crate) use load::{HeaderFault, check_header};
 pub use mip::MipLevel;
 pub use png::PngLayout;
 pub(crate) use png::{encode_png8, encode_png16};
@@ -42,15 +44,29 @@ pub enum TextureError {
         width: u32,
         height: u32,
     },
-    #[error(
-        "texture {path} is too large: {width}×{height} exceeds the limit of {max}×{max} or {max_bytes} decoded bytes"
-    )]
+    #[error("texture {path} is too large: {width}×{height} exceeds the limit of {max}×{max} pixels")]
     TooLarge {
         path: String,
         width: u32,
         height: u32,
         max: u32,
+    },
+    #[error(
+        "texture {path} is too large: {width}×{height} decodes to {bytes} bytes, over the limit of {max_bytes} decoded bytes"
+    )]
+    TooManyBytes {
+        path: String,
+        width: u32,
+        height: u32,
+        bytes: u64,
         max_bytes: u64,
+    },
+    #[error("cannot decode texture {path}: {fault}")]
+    Incomplete { path: String, fault: &'static str },
+    #[error("cannot write {path}")]
+    Write {
+        path: String,
+        source: std::io::Error,
     },
     #[error("texture {name}: {found} values for {width}×{height} RGBA, expected {expected}")]
     Size {

@@ -101,7 +101,7 @@ impl Texture {
     /// Writes [`Texture::encode_png`]'s bytes to `path` atomically.
     pub fn save_png(&self, path: &Path, layout: PngLayout) -> Result<(), TextureError> {
         let bytes = self.encode_png(layout)?;
-        crate::files::write_atomic(path, &bytes).map_err(|source| TextureError::Io {
+        crate::files::write_atomic(path, &bytes).map_err(|source| TextureError::Write {
             path: path.display().to_string(),
             source,
         })
