@@ -3,6 +3,8 @@
 mod cmd;
 mod output;
 
+use std::io::Write;
+
 use clap::{Parser, Subcommand};
 
 #[derive(Debug, Parser)]
@@ -80,7 +82,7 @@ fn install_signal_handler() {
                 1 => "; removed 1 unfinished output".to_owned(),
                 n => format!("; removed {n} unfinished outputs"),
             };
-            eprintln!("error: interrupted by {name}{what}");
+            let _ = writeln!(std::io::stderr(), "error: interrupted by {name}{what}");
             // _exit: the GPU driver's threads may be mid-call, and exit handlers could wait
             // on them.
             signal_hook::low_level::exit(128 + signal);
@@ -111,8 +113,16 @@ fn main() {
         Some(Command::View(args)) => cmd::view::run(args, backend),
     };
     if let Err(e) = result {
-        // One line: the chain of causes joined, so scripts and people see the reason at once.
-        eprintln!("error: {e:#}");
+        if let Some(io) = e.chain().find_map(|c| c.downcast_ref::<std::io::Error>())
+            && io.kind() == std::io::ErrorKind::BrokenPipe
+            && relief_core::files::stdout_carries_data()
+        {
+            output::stdout_failed(io);
+        }
+        // One line: the chain of causes joined, so scripts and people see the reason at once;
+        // text from files inside it cannot break the line or reach the terminal as escapes.
+        let line = relief_core::text::one_line(&format!("{e:#}"));
+        let _ = writeln!(std::io::stderr(), "error: {line}");
         std::process::exit(1);
     }
 }

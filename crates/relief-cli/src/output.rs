@@ -1,28 +1,66 @@
-//! Writing results: PNGs written atomically, and labelled side-by-side figures.
+//! Writing results: PNGs written atomically, labelled side-by-side figures, and the lines
+//! relief prints.
+//!
+//! Standard output carries either data (a report, a table, or the PNG of `-o -`) or status
+//! ("wrote …"); status goes to stderr whenever an output is standard output. A closed
+//! standard output (a reader such as `head` gone) ends relief quietly with status 0: nobody
+//! is left to read what it would say.
 
-use std::path::{Path, PathBuf};
+use std::io::Write;
+use std::path::Path;
 
 use anyhow::{Context, Result, bail};
 use image::{ImageEncoder, Rgba, RgbaImage};
 
-/// Refuses an output that would overwrite one of the inputs.
-pub fn check_not_input(output: &Path, inputs: &[PathBuf]) -> Result<()> {
-    let out = canonical_or_absolute(output);
-    for input in inputs {
-        if canonical_or_absolute(input) == out {
-            bail!(
-                "output {} is also an input; refusing to overwrite it",
-                output.display()
-            );
-        }
+/// Refuses, before any work, an output that would overwrite a file this run has read (by
+/// device and inode: any path, link or hard link to it). The writer refuses it again.
+pub fn check_not_input(output: &Path) -> Result<()> {
+    if !relief_core::files::is_stdout(output) && relief_core::files::input_at(output).is_some() {
+        bail!(
+            "output {} is also an input; refusing to overwrite it",
+            output.display()
+        );
     }
     Ok(())
 }
 
-fn canonical_or_absolute(p: &Path) -> PathBuf {
-    p.canonicalize()
-        .unwrap_or_else(|_| std::path::absolute(p).unwrap_or_else(|_| p.to_path_buf()))
+/// Prints one line of data to standard output (see the [module docs](self) for a closed one).
+pub fn out_line(args: std::fmt::Arguments) {
+    let mut out = std::io::stdout().lock();
+    if let Err(e) = writeln!(out, "{args}").and_then(|()| out.flush()) {
+        stdout_failed(&e);
+    }
 }
+
+/// Prints a status line: on standard output, or on stderr when standard output carries data.
+pub fn status_line(args: std::fmt::Arguments) {
+    if relief_core::files::stdout_carries_data() {
+        let _ = writeln!(std::io::stderr(), "{args}");
+    } else {
+        out_line(args);
+    }
+}
+
+/// Ends the process after standard output failed: quietly (status 0) when its reader has
+/// gone, with one error line otherwise.
+pub fn stdout_failed(e: &std::io::Error) -> ! {
+    relief_core::files::abandon_in_flight();
+    if e.kind() == std::io::ErrorKind::BrokenPipe {
+        std::process::exit(0);
+    }
+    let _ = writeln!(std::io::stderr(), "error: cannot write to standard output: {e}");
+    std::process::exit(1);
+}
+
+/// `println!` for data: see [`out_line`].
+macro_rules! out {
+    ($($t:tt)*) => { $crate::output::out_line(format_args!($($t)*)) };
+}
+/// `println!` for status: see [`status_line`].
+macro_rules! status {
+    ($($t:tt)*) => { $crate::output::status_line(format_args!($($t)*)) };
+}
+pub(crate) use {out, status};
 
 /// Encodes `image` as PNG and writes it to `path` through a temporary file in the same folder
 /// and a rename, so a failure or an interruption never leaves a half-written PNG behind.
@@ -141,11 +179,11 @@ mod tests {
         let input = dir.path().join("in.png");
         std::fs::write(&input, b"x").unwrap();
         let via_dots = dir.path().join(".").join("in.png");
-        let e = check_not_input(&via_dots, std::slice::from_ref(&input))
-            .unwrap_err()
-            .to_string();
+        assert!(check_not_input(&via_dots).is_ok(), "not read yet");
+        relief_core::files::read_input(&input).unwrap();
+        let e = check_not_input(&via_dots).unwrap_err().to_string();
         assert!(e.contains("is also an input"), "{e}");
-        assert!(check_not_input(&dir.path().join("other.png"), &[input]).is_ok());
+        assert!(check_not_input(&dir.path().join("other.png")).is_ok());
     }
 
     #[test]

@@ -7,6 +7,8 @@
 
 #[path = "bad_inputs/fixtures.rs"]
 mod fixtures;
+#[path = "bad_inputs/hardening.rs"]
+mod hardening;
 
 use std::ffi::OsString;
 use std::path::{Path, PathBuf};
@@ -21,7 +23,8 @@ struct Case {
     args: Vec<OsString>,
     /// Text the one error line must contain.
     want: String,
-    /// 1 for a failed run, 2 for arguments clap refuses.
+    /// 1 for a failed run, 2 for arguments clap refuses, 0 for a run that must succeed (with
+    /// `want` in its output and no `error:` line).
     code: i32,
     /// Outputs that must not exist afterwards (relative to the fixture folder).
     outputs: Vec<PathBuf>,
@@ -77,6 +80,14 @@ fn run(dir: &Path, c: &Case) -> Result<(), String> {
         ));
     }
     let errors: Vec<&str> = err.lines().filter(|l| l.starts_with("error:")).collect();
+    if c.code == 0 {
+        let all = format!("{}{err}", String::from_utf8_lossy(&o.stdout));
+        return match (errors.is_empty(), all.contains(&c.want)) {
+            (true, true) => Ok(()),
+            (false, _) => Err(format!("succeeded with an error line: {err}")),
+            (true, false) => Err(format!("output does not contain {:?}: {all}", c.want)),
+        };
+    }
     if errors.len() != 1 {
         return Err(format!("expected one error line, got: {err}"));
     }
@@ -450,6 +461,25 @@ fn bad_outputs() {
     assert!(fixtures::is_char_device(Path::new("/dev/full")));
 }
 
+#[test]
+fn hardened_inputs_and_outputs() {
+    let fx = Fixtures::new();
+    hardening::make(fx.dir());
+    let before = fixtures::snapshot(fx.dir());
+    run_all(&fx, hardening::cases());
+    let after = fixtures::snapshot(fx.dir());
+    for (name, bytes) in &before {
+        assert_eq!(after.get(name), Some(bytes), "input {name} changed");
+    }
+    for partial in [
+        "blocked/bricks_albedo.png",
+        "full/bricks_albedo.png",
+        "full/bricks_height.png",
+    ] {
+        assert!(!fx.dir().join(partial).exists(), "{partial} was written");
+    }
+}
+
 /// Every case above has a row in the catalogue, and every row a case.
 #[test]
 fn the_catalogue_lists_every_case() {
@@ -469,6 +499,7 @@ fn the_catalogue_lists_every_case() {
         model_cases(),
         argument_cases(),
         output_cases(),
+        hardening::cases(),
     ];
     let ids: Vec<&str> = all.iter().flatten().map(|c| c.id).collect();
     assert!(ids.len() >= 50, "only {} cases", ids.len());

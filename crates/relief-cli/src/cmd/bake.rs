@@ -17,7 +17,7 @@ const PROGRESS_TEXELS: u64 = 2048 * 2048;
 pub struct Args {
     /// Height map to read (white = high), or a normal map with --to-height.
     pub input: PathBuf,
-    /// Where to write the result (PNG); never the input itself.
+    /// Where to write the result (PNG), `-` for standard output; never the input itself.
     #[arg(short, long)]
     pub output: PathBuf,
     /// Slope scale: n = normalize(−s·∂h/∂x, −s·∂h/∂y, 1), derivatives in height units per texel.
@@ -60,6 +60,7 @@ fn parse_strength(s: &str) -> Result<f32, String> {
 }
 
 pub fn run(args: Args) -> anyhow::Result<()> {
+    relief_core::files::claim_stdout(&args.output);
     let opts = BakeFileOptions {
         bake: BakeOptions {
             strength: args.strength,
@@ -102,13 +103,13 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         BitDepth::Sixteen => 16,
     };
     match report.strength {
-        Some(s) => println!(
+        Some(s) => crate::output::status!(
             "wrote {} ({}×{}, {bits}-bit height); bake it back with --strength {s:.3}",
             args.output.display(),
             report.width,
             report.height
         ),
-        None => println!(
+        None => crate::output::status!(
             "wrote {} ({}×{}, {} kernel, strength {}, {}, {bits}-bit)",
             args.output.display(),
             report.width,

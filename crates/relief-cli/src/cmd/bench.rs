@@ -26,7 +26,7 @@ pub struct Args {
     /// Every preset at 800x600 and 1920x1080 on Vulkan and GL: one table and a JSON file.
     #[arg(long)]
     pub suite: bool,
-    /// Where `--suite` writes its figures.
+    /// Where `--suite` writes its figures; `-` for standard output.
     #[arg(long, default_value = "bench.json")]
     pub json: PathBuf,
     /// Which time the min/median/max are of: `wall` (submit to finished, what a caller waits
@@ -215,7 +215,7 @@ pub fn run(args: Args, backend: Option<Backend>) -> Result<()> {
     if args.quality {
         r.flip_vs_relief256 = quality(&mut renderer, &scene, args.size)?;
     }
-    println!(
+    crate::output::status!(
         "{} {} on {}: min {:.2} / median {:.2} / max {:.2} ms per frame, {:.2} ms/Mpx ({} frames, {}; GPU timestamps median {} ms{})",
         r.preset,
         args.size,
@@ -237,6 +237,8 @@ pub fn run(args: Args, backend: Option<Backend>) -> Result<()> {
 }
 
 fn suite(args: &Args, backend: Option<Backend>) -> Result<()> {
+    // With the JSON on standard output, the table is status and goes to stderr.
+    relief_core::files::claim_stdout(&args.json);
     let backends = match backend {
         Some(b) => vec![b],
         None => vec![Backend::Vulkan, Backend::Gl],
@@ -252,10 +254,10 @@ fn suite(args: &Args, backend: Option<Backend>) -> Result<()> {
         },
     ];
     let mut rows = Vec::new();
-    println!(
+    crate::output::status!(
         "| preset | backend | size | min ms | median ms | max ms | ms/Mpx | timing | GPU-timestamp median ms | FLIP vs 256-layer relief |"
     );
-    println!("|---|---|---|---|---|---|---|---|---|---|");
+    crate::output::status!("|---|---|---|---|---|---|---|---|---|---|");
     for b in backends {
         let (ctx, mut renderer) = match open_renderer(Some(b)) {
             Ok(r) => r,
@@ -281,7 +283,7 @@ fn suite(args: &Args, backend: Option<Backend>) -> Result<()> {
                 if args.quality {
                     r.flip_vs_relief256 = quality(&mut renderer, &scene, size)?;
                 }
-                println!(
+                crate::output::status!(
                     "| {} | {} | {size} | {:.2} | {:.2} | {:.2} | {:.2} | {} | {} | {} |",
                     r.preset,
                     r.backend,
@@ -298,7 +300,7 @@ fn suite(args: &Args, backend: Option<Backend>) -> Result<()> {
         }
     }
     write_atomically(&args.json, serde_json::to_string_pretty(&rows)?.as_bytes())?;
-    println!("wrote {}", args.json.display());
+    crate::output::status!("wrote {}", args.json.display());
     Ok(())
 }
 

@@ -29,6 +29,7 @@ pub struct Args {
     /// Frames timed per panel for --parallax-all's labels.
     #[arg(long, default_value_t = 30)]
     pub frames: usize,
+    /// Where to write the PNG; `-` for standard output (status then goes to stderr).
     #[arg(short, long, default_value = "compare.png")]
     pub output: PathBuf,
 }
@@ -83,6 +84,7 @@ fn render_panels(
 }
 
 pub fn run(args: Args, backend: Option<Backend>) -> Result<()> {
+    relief_core::files::claim_stdout(&args.output);
     let panels: Vec<(String, Scene)> = if args.lighting {
         [LightingModel::Phong, LightingModel::BlinnPhong]
             .into_iter()
@@ -115,6 +117,6 @@ pub fn run(args: Args, backend: Option<Backend>) -> Result<()> {
     let timed = args.parallax_all.then_some(args.frames.max(1));
     let images = render_panels(&ctx, &mut renderer, panels, args.size, timed)?;
     write_png(&labelled_row(&images), &args.output)?;
-    println!("wrote {}", args.output.display());
+    crate::output::status!("wrote {}", args.output.display());
     Ok(())
 }

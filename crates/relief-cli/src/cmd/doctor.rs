@@ -25,9 +25,9 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         MapKind::Normal => "normal map",
         MapKind::Height => "height map",
     };
-    println!("{} (as a {kind}):", args.map.display());
+    crate::output::out!("{} (as a {kind}):", args.map.display());
     for finding in findings {
-        println!("  {finding}");
+        crate::output::out!("  {finding}");
     }
     Ok(())
 }

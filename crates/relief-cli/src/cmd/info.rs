@@ -7,9 +7,9 @@ pub fn run(backend: Option<Backend>) -> Result<()> {
     let ctx = GpuContext::headless(backend)?;
     let limits = ctx.device.limits();
     let features = ctx.device.features();
-    println!("adapter: {}", ctx.describe());
-    println!("max texture size: {}", limits.max_texture_dimension_2d);
-    println!(
+    crate::output::out!("adapter: {}", ctx.describe());
+    crate::output::out!("max texture size: {}", limits.max_texture_dimension_2d);
+    crate::output::out!(
         "GPU timestamps: {}",
         if features.contains(wgpu_feature_timestamp()) {
             "yes"

@@ -334,27 +334,3 @@ fn parse_msaa(s: &str) -> Result<u32, String> {
         _ => Err(format!("invalid MSAA sample count '{s}': use 1 or 4")),
     }
 }
-
-/// Files a scene reads, so an output path can be checked against them.
-pub fn scene_inputs(args: &SceneArgs, scene: &relief_core::Scene) -> Vec<std::path::PathBuf> {
-    let mut paths: Vec<_> = args
-        .file()
-        .map(std::path::Path::to_path_buf)
-        .into_iter()
-        .collect();
-    for o in &scene.objects {
-        let m = &o.material;
-        let maps = [
-            m.albedo_map.as_ref(),
-            m.normal_map.as_ref().map(|n| &n.texture),
-            m.height_map.as_ref().map(|h| &h.texture),
-        ];
-        for t in maps.into_iter().flatten() {
-            let p = std::path::PathBuf::from(&t.name);
-            if p.is_file() {
-                paths.push(p);
-            }
-        }
-    }
-    paths
-}

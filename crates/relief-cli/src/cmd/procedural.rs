@@ -37,9 +37,9 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         .save(&args.output, args.kind.name())
         .with_context(|| format!("relief procedural {}", args.kind))?;
     for p in paths {
-        println!("wrote {}", p.display());
+        crate::output::status!("wrote {}", p.display());
     }
-    println!(
+    crate::output::status!(
         "normals baked at strength {:.2} (OpenGL convention)",
         material.strength
     );

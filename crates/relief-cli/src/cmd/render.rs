@@ -6,8 +6,8 @@ use std::time::Instant;
 use anyhow::Result;
 use relief_render::{Backend, GpuContext, HeadlessTarget, Renderer};
 
-use super::{SceneArgs, Size, check_size, scene_inputs};
-use crate::output::{check_not_input, encode_png, write_atomically};
+use super::{SceneArgs, Size, check_size};
+use crate::output::{check_not_input, encode_png, status, write_atomically};
 
 #[derive(Debug, Clone, clap::Args)]
 pub struct Args {
@@ -16,7 +16,7 @@ pub struct Args {
     /// Image size; defaults to the scene's own (1024x768 for the default scene).
     #[arg(long)]
     pub size: Option<Size>,
-    /// Where to write the PNG.
+    /// Where to write the PNG; `-` for standard output (status then goes to stderr).
     #[arg(short, long, default_value = "relief.png")]
     pub output: PathBuf,
     /// Print how long each phase took, from process start to the PNG on disk.
@@ -53,8 +53,9 @@ pub fn run(args: Args, backend: Option<Backend>) -> Result<()> {
     let started = Instant::now();
     let mut t = Instant::now();
     let mut phases = Phases::default();
+    relief_core::files::claim_stdout(&args.output);
     let scene = args.scene.scene()?;
-    check_not_input(&args.output, &scene_inputs(&args.scene, &scene))?;
+    check_not_input(&args.output)?;
     let size = args.size.unwrap_or(Size {
         width: scene.settings.size.x,
         height: scene.settings.size.y,
@@ -76,7 +77,7 @@ pub fn run(args: Args, backend: Option<Backend>) -> Result<()> {
     phases.mark("encode", &mut t);
     write_atomically(&args.output, &png)?;
     phases.mark("write", &mut t);
-    println!(
+    status!(
         "wrote {} ({size}, {}, {:.0} ms)",
         args.output.display(),
         ctx.describe(),
@@ -84,7 +85,7 @@ pub fn run(args: Args, backend: Option<Backend>) -> Result<()> {
     );
     if args.timings {
         for (name, ms) in &phases.0 {
-            println!("  {name:>22}: {ms:8.1} ms");
+            status!("  {name:>22}: {ms:8.1} ms");
         }
     }
     Ok(())

@@ -40,8 +40,8 @@ pub fn run(args: Args) -> Result<()> {
     let mesh = load_mesh(&args.model)?;
     let summary = tangents::report_for(&mesh, args.method.into())
         .with_context(|| format!("tangents for {}", args.model))?;
-    println!("model             {}", args.model);
-    println!("{summary}");
+    crate::output::out!("model             {}", args.model);
+    crate::output::out!("{summary}");
     Ok(())
 }
 

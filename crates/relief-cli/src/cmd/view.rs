@@ -79,20 +79,20 @@ fn announce(event: &ViewerEvent) {
             view,
         } => {
             let id = window_id.map_or_else(|| "-".to_owned(), |id| id.to_string());
-            println!(
+            crate::output::out!(
                 "ready: window {id}, view at {},{} size {}x{}, {adapter}",
                 view[0], view[1], view[2], view[3]
             );
         }
         ViewerEvent::Screenshot { path, size } => {
-            println!("screenshot: {} {}x{}", path.display(), size.0, size.1);
+            crate::output::out!("screenshot: {} {}x{}", path.display(), size.0, size.1);
         }
     }
 }
 
 fn print_report(args: &Args, report: &ViewerReport) {
     let (w, h) = report.view_size;
-    println!(
+    crate::output::out!(
         "view {} window {} (3D view {w}x{h}) on {}, {}",
         args.scene.name(),
         args.size,
@@ -100,11 +100,11 @@ fn print_report(args: &Args, report: &ViewerReport) {
         report.present_mode
     );
     match &report.frame_ms {
-        Some(s) => println!("frame (wall): {s}"),
-        None => println!("frame (wall): no frames measured"),
+        Some(s) => crate::output::out!("frame (wall): {s}"),
+        None => crate::output::out!("frame (wall): no frames measured"),
     }
     match &report.gpu_ms {
-        Some(s) => println!("3D pass (GPU timestamps): {s}"),
-        None => println!("3D pass (GPU timestamps): not available on this adapter"),
+        Some(s) => crate::output::out!("3D pass (GPU timestamps): {s}"),
+        None => crate::output::out!("3D pass (GPU timestamps): not available on this adapter"),
     }
 }

@@ -147,7 +147,7 @@ pub fn non_utf8_name() -> OsString {
     OsString::from_vec(b"\xff\xfe.png".to_vec())
 }
 
-fn mkfifo(path: &Path) {
+pub fn mkfifo(path: &Path) {
     let status = Command::new("mkfifo").arg(path).status().expect("mkfifo");
     assert!(status.success(), "mkfifo {}", path.display());
 }
@@ -158,6 +158,19 @@ pub fn temporaries(dir: &Path) -> Vec<String> {
         .expect("list")
         .map(|e| e.expect("entry").file_name().to_string_lossy().into_owned())
         .filter(|n| n.ends_with(".tmp"))
+        .collect()
+}
+
+/// Every regular file directly in `dir` (links followed), by name, with its bytes.
+pub fn snapshot(dir: &Path) -> std::collections::BTreeMap<String, Vec<u8>> {
+    std::fs::read_dir(dir)
+        .expect("list")
+        .map(|e| e.expect("entry").path())
+        .filter(|p| std::fs::metadata(p).is_ok_and(|m| m.is_file()))
+        .map(|p| {
+            let name = p.file_name().unwrap().to_string_lossy().into_owned();
+            (name, std::fs::read(&p).expect("read"))
+        })
         .collect()
 }
 
@@ -228,7 +241,7 @@ fn gltf(positions: &[f32], indices: &[u32], count: u64) -> String {
     )
 }
 
-fn base64(bytes: &[u8]) -> String {
+pub fn base64(bytes: &[u8]) -> String {
     const A: &[u8; 64] = b"ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
     let mut s = String::new();
     for c in bytes.chunks(3) {

@@ -248,4 +248,50 @@ mod tests {
         let e = root.resolve(&model, "link.png", "texture").unwrap_err();
         assert!(matches!(e, LoadError::OutsideAssetFolder { .. }), "{e}");
     }
+
+    /// A file that flips between a regular file and a link out of the folder, thousands of
+    /// times while it is loaded: what is read is always the inside file, or an error.
+    #[cfg(unix)]
+    #[test]
+    fn a_path_swapped_after_its_check_is_never_read_from_outside() {
+        use std::sync::atomic::{AtomicBool, Ordering};
+        let dir = tempfile::tempdir().unwrap();
+        let base = dir.path().join("asset");
+        std::fs::create_dir_all(&base).unwrap();
+        std::fs::write(dir.path().join("secret.png"), b"secret").unwrap();
+        let flip = base.join("flip.png");
+        std::fs::write(&flip, b"inside").unwrap();
+        let stop = AtomicBool::new(false);
+        let model = base.join("m.gltf");
+        let root = AssetRoot::for_file(&model, false).unwrap();
+        let (mut read_inside, mut refused) = (0, 0);
+        std::thread::scope(|s| {
+            s.spawn(|| {
+                let (link, file) = (base.join("next-link"), base.join("next-file"));
+                while !stop.load(Ordering::Relaxed) {
+                    std::os::unix::fs::symlink(dir.path().join("secret.png"), &link).unwrap();
+                    std::fs::rename(&link, &flip).unwrap();
+                    std::fs::write(&file, b"inside").unwrap();
+                    std::fs::rename(&file, &flip).unwrap();
+                }
+            });
+            for _ in 0..20_000 {
+                if read_inside >= 300 && refused >= 300 {
+                    break;
+                }
+                let read = root
+                    .resolve(&model, "flip.png", "texture")
+                    .and_then(|p| root.read(&p, "m.gltf"));
+                match read {
+                    Ok(bytes) => {
+                        assert_eq!(bytes, b"inside");
+                        read_inside += 1;
+                    }
+                    Err(_) => refused += 1,
+                }
+            }
+            stop.store(true, Ordering::Relaxed);
+        });
+        assert!(read_inside > 0 && refused > 0, "{read_inside} read, {refused} refused");
+    }
 }

@@ -285,9 +285,20 @@ fn unknown_extension_is_refused_by_type() {
     let dir = tempdir();
     let path = dir.path().join("model.fbx");
     std::fs::write(&path, b"whatever").unwrap();
+    // A model is one of three types; what a user opens may also be a scene.
+    assert!(message(&load_err(&path)).ends_with("unknown file type (expected .gltf, .glb or .obj)"));
+    let e = relief_core::load::open(&path, &LoadOptions::default()).unwrap_err();
     assert!(
-        message(&load_err(&path))
-            .ends_with("unknown file type (expected .gltf, .glb, .obj or .toml)")
+        message(&e).ends_with("unknown file type (expected .gltf, .glb, .obj or .toml)"),
+        "{e}"
+    );
+    let scene = dir.path().join("scene.toml");
+    std::fs::write(&scene, "[[objects]]\nmodel = \"other.toml\"\n").unwrap();
+    std::fs::write(dir.path().join("other.toml"), "").unwrap();
+    let e = relief_core::load::open(&scene, &LoadOptions::default()).unwrap_err();
+    assert!(
+        message(&e).ends_with("other.toml: unknown file type (expected .gltf, .glb or .obj: a scene file cannot be a model)"),
+        "{e}"
     );
     let missing = dir.path().join("none.glb");
     assert!(
