@@ -14,7 +14,7 @@ fn relief(dir: &Path) -> Command {
 }
 
 fn height_map(dir: &Path) {
-    let h = image::GrayImage::from_fn(32, 32, |x, y| image::Luma([(x * 8 ^ y * 8) as u8]));
+    let h = image::GrayImage::from_fn(32, 32, |x, y| image::Luma([((x * 8) ^ (y * 8)) as u8]));
     h.save(dir.join("h.png")).unwrap();
 }
 
@@ -31,7 +31,10 @@ fn a_png_on_stdout_is_all_of_stdout() {
             .unwrap();
         let err = String::from_utf8_lossy(&o.stderr);
         assert!(o.status.success(), "{target}: {err}");
-        assert!(o.stdout.starts_with(PNG_MAGIC), "{target}: stdout is not a PNG");
+        assert!(
+            o.stdout.starts_with(PNG_MAGIC),
+            "{target}: stdout is not a PNG"
+        );
         let png = image::load_from_memory(&o.stdout).expect("stdout decodes as one PNG");
         assert_eq!((png.width(), png.height()), (32, 32));
         assert!(err.contains(&format!("wrote {target} (32×32")), "{err}");
@@ -77,7 +80,10 @@ fn a_closed_stdout_is_a_quiet_exit() {
             "{args:?}: {err}"
         );
     }
-    assert!(dir.path().join("n.png").is_file(), "the file output is complete");
+    assert!(
+        dir.path().join("n.png").is_file(),
+        "the file output is complete"
+    );
 }
 
 /// SIGKILL (which no handler sees) at any moment of a run with several outputs leaves no

@@ -18,10 +18,10 @@ pub mod primitives;
 pub mod procedural;
 pub mod scene;
 pub mod shading;
-pub mod tangents;
-pub mod texture;
-pub mod text;
 pub mod stats;
+pub mod tangents;
+pub mod text;
+pub mod texture;
 
 pub use camera::{Camera, Projection};
 pub use light::{Attenuation, Light, LightKind, MAX_LIGHTS};

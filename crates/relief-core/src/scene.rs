@@ -44,12 +44,8 @@ pub fn placeable(m: &Mat4) -> bool {
     if lengths.iter().any(|&l| l < MIN_AXIS_SCALE as f64) {
         return false;
     }
-    let det = glam::DMat3::from_cols(
-        axes[0].as_dvec3(),
-        axes[1].as_dvec3(),
-        axes[2].as_dvec3(),
-    )
-    .determinant();
+    let det = glam::DMat3::from_cols(axes[0].as_dvec3(), axes[1].as_dvec3(), axes[2].as_dvec3())
+        .determinant();
     det.abs() / (lengths[0] * lengths[1] * lengths[2]) >= MIN_AXIS_SCALE as f64
 }
 

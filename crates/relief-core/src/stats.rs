@@ -40,7 +40,10 @@ mod tests {
     #[test]
     fn quantiles_skip_non_finite_values() {
         assert_eq!(median([3.0, 1.0, 2.0]), Some(2.0));
-        assert_eq!(median([f32::NAN, 1.0, f32::NAN, f32::INFINITY, 5.0]), Some(5.0));
+        assert_eq!(
+            median([f32::NAN, 1.0, f32::NAN, f32::INFINITY, 5.0]),
+            Some(5.0)
+        );
         assert_eq!(quantile([f32::NAN; 10], 0.95), None);
         assert_eq!(median(std::iter::empty()), None);
         assert_eq!(quantile((0..100).map(|i| i as f32), 0.95), Some(95.0));

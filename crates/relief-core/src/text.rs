@@ -12,7 +12,8 @@ pub const MAX_QUOTED_CHARS: usize = 64;
 /// include newlines and the escape that starts ANSI and OSC sequences), line and paragraph
 /// separators, and the bidirectional overrides that make text read differently than it is.
 fn unsafe_char(c: char) -> bool {
-    c.is_control() || matches!(c, '\u{2028}' | '\u{2029}' | '\u{202A}'..='\u{202E}' | '\u{2066}'..='\u{2069}')
+    c.is_control()
+        || matches!(c, '\u{2028}' | '\u{2029}' | '\u{202A}'..='\u{202E}' | '\u{2066}'..='\u{2069}')
 }
 
 fn push_escaped(out: &mut String, c: char) {
@@ -65,7 +66,10 @@ mod tests {
         let q = quoted(&long);
         assert_eq!(q.chars().count(), MAX_QUOTED_CHARS + 1);
         assert!(q.ends_with('…'));
-        assert_eq!(quoted(&"x".repeat(MAX_QUOTED_CHARS)), "x".repeat(MAX_QUOTED_CHARS));
+        assert_eq!(
+            quoted(&"x".repeat(MAX_QUOTED_CHARS)),
+            "x".repeat(MAX_QUOTED_CHARS)
+        );
         assert_eq!(one_line("line 1\nline 2"), "line 1\\nline 2");
         assert_eq!(one_line(&long), long);
     }

@@ -81,7 +81,10 @@ fn announce(event: &ViewerEvent) {
             let id = window_id.map_or_else(|| "-".to_owned(), |id| id.to_string());
             crate::output::out!(
                 "ready: window {id}, view at {},{} size {}x{}, {adapter}",
-                view[0], view[1], view[2], view[3]
+                view[0],
+                view[1],
+                view[2],
+                view[3]
             );
         }
         ViewerEvent::Screenshot { path, size } => {

@@ -170,7 +170,11 @@ pub fn cases() -> Vec<Case> {
             &r("toml-model.toml", "out-10a.png"),
             "ok.toml: unknown file type (expected .gltf, .glb or .obj: a scene file cannot be a model)",
         ),
-        works("scene-uniform-scale-1e-5", &r("tiny.toml", "tiny.png"), "wrote"),
+        works(
+            "scene-uniform-scale-1e-5",
+            &r("tiny.toml", "tiny.png"),
+            "wrote",
+        ),
         case(
             "image-float-16384",
             &["doctor", "huge-float.exr"],
@@ -201,11 +205,9 @@ pub fn make(dir: &Path) {
     w("tex.png", &png);
     std::fs::hard_link(dir.join("model.bin"), dir.join("hard-link.bin")).unwrap();
     std::os::unix::fs::symlink("tex.png", dir.join("link-to-tex.png")).unwrap();
-    w(
-        "with-model.toml",
-        b"[[objects]]\nmodel = \"model.gltf\"\n",
-    );
-    let obj = b"mtllib box.mtl\no tri\nv 0 0 0\nv 1 0 0\nv 0 1 0\nvt 0 0\nusemtl m\nf 1/1 2/1 3/1\n";
+    w("with-model.toml", b"[[objects]]\nmodel = \"model.gltf\"\n");
+    let obj =
+        b"mtllib box.mtl\no tri\nv 0 0 0\nv 1 0 0\nv 0 1 0\nvt 0 0\nusemtl m\nf 1/1 2/1 3/1\n";
     w("box.obj", obj);
     w("box.mtl", b"newmtl m\nKd 0.5 0.5 0.5\n");
     w(
@@ -251,7 +253,7 @@ pub fn make(dir: &Path) {
     let jpeg = {
         // Large and noisy enough that half of it ends inside the scan data, after the tables.
         let img = image::RgbImage::from_fn(256, 256, |x, y| {
-            image::Rgb([(x * 7 ^ y * 13) as u8, (x * y) as u8, (x + y) as u8])
+            image::Rgb([((x * 7) ^ (y * 13)) as u8, (x * y) as u8, (x + y) as u8])
         });
         let mut v = Vec::new();
         image::codecs::jpeg::JpegEncoder::new_with_quality(&mut v, 90)
@@ -268,10 +270,7 @@ pub fn make(dir: &Path) {
     std::fs::create_dir_all(dir.join("blocked/bricks_height.png")).unwrap();
     std::fs::create_dir(dir.join("full")).unwrap();
     std::os::unix::fs::symlink("/dev/full", dir.join("full/bricks_normal.png")).unwrap();
-    w(
-        "toml-model.toml",
-        b"[[objects]]\nmodel = \"ok.toml\"\n",
-    );
+    w("toml-model.toml", b"[[objects]]\nmodel = \"ok.toml\"\n");
     w(
         "tiny.toml",
         b"[[objects]]\nprimitive = \"cube\"\nscale = 1e-5\n",
@@ -282,12 +281,19 @@ pub fn make(dir: &Path) {
 fn float_exr(size: u32, nan: impl Fn(u32) -> bool) -> Vec<u8> {
     let img = image::Rgba32FImage::from_fn(size, size, |x, y| {
         let i = y * size + x;
-        let r = if nan(i) { f32::NAN } else { x as f32 / size as f32 };
+        let r = if nan(i) {
+            f32::NAN
+        } else {
+            x as f32 / size as f32
+        };
         image::Rgba([r, 0.5, 1.0, 1.0])
     });
     let mut v = Vec::new();
     image::DynamicImage::ImageRgba32F(img)
-        .write_to(&mut std::io::Cursor::new(&mut v), image::ImageFormat::OpenExr)
+        .write_to(
+            &mut std::io::Cursor::new(&mut v),
+            image::ImageFormat::OpenExr,
+        )
         .unwrap();
     v
 }

@@ -127,7 +127,9 @@ impl InputFile {
         if FileId::of(&std::fs::metadata(&canonical)?) == FileId::of(&self.file.metadata()?) {
             Ok(canonical)
         } else {
-            Err(std::io::Error::other("the file was replaced while it was opened"))
+            Err(std::io::Error::other(
+                "the file was replaced while it was opened",
+            ))
         }
     }
 

@@ -33,9 +33,7 @@ use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicBool, AtomicU64, Ordering};
 use std::sync::{Mutex, MutexGuard};
 
-pub use inputs::{
-    InputFile, MAX_INPUT_BYTES, check_input_file, input_at, read_input, same_file,
-};
+pub use inputs::{InputFile, MAX_INPUT_BYTES, check_input_file, input_at, read_input, same_file};
 
 /// Temporary files not yet renamed into place; `None` once [`abandon_in_flight`] ran, after
 /// which no output may be committed.

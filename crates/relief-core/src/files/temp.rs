@@ -40,7 +40,9 @@ pub(crate) fn owner(name: &OsStr) -> Option<u32> {
         .strip_prefix(b".")?
         .strip_suffix(SUFFIX.as_bytes())?;
     let dot = rest.iter().rposition(|&b| b == b'.')?;
-    let (pid, n) = std::str::from_utf8(&rest[dot + 1..]).ok()?.split_once('-')?;
+    let (pid, n) = std::str::from_utf8(&rest[dot + 1..])
+        .ok()?
+        .split_once('-')?;
     n.parse::<u64>().ok()?;
     pid.parse().ok()
 }

@@ -4,7 +4,6 @@ use std::path::Path;
 
 use super::*;
 
-
 fn names(dir: &Path) -> Vec<String> {
     let mut v: Vec<String> = std::fs::read_dir(dir)
         .unwrap()
@@ -169,7 +168,11 @@ fn temporary_names_stay_short_and_are_recognised() {
     let name = temp::temp_name(std::ffi::OsStr::new(&long), 4_000_000_000, u64::MAX);
     assert!(name.len() <= 255, "{}", name.len());
     assert_eq!(temp::owner(&name), Some(4_000_000_000));
-    for other in [".out.png.12-0.tmp", "out.png.12-0.relief.tmp", ".a.x-0.relief.tmp"] {
+    for other in [
+        ".out.png.12-0.tmp",
+        "out.png.12-0.relief.tmp",
+        ".a.x-0.relief.tmp",
+    ] {
         assert_eq!(temp::owner(std::ffi::OsStr::new(other)), None, "{other}");
     }
     let dir = tempfile::tempdir().unwrap();
@@ -192,7 +195,10 @@ fn stale_temporaries_of_dead_processes_are_swept() {
     };
     // A dead process's old temporary goes; a young one, a live process's and a stranger stay.
     make(".out.png.4000000000-0.relief.tmp", old);
-    make(".out.png.4000000001-0.relief.tmp", std::time::SystemTime::now());
+    make(
+        ".out.png.4000000001-0.relief.tmp",
+        std::time::SystemTime::now(),
+    );
     make(".out.png.1-0.relief.tmp", old);
     make(".notes.4000000000-0.tmp", old);
     let mut f = AtomicFile::create_in(&dir.path().join("new.png"), false).unwrap();

@@ -77,7 +77,11 @@ fn material_fault(m: &Material) -> Option<&'static str> {
 }
 
 fn light_fault(l: &Light) -> Option<&'static str> {
-    let att = |a: &Attenuation| [a.constant, a.linear, a.quadratic].iter().all(|v| v.is_finite());
+    let att = |a: &Attenuation| {
+        [a.constant, a.linear, a.quadratic]
+            .iter()
+            .all(|v| v.is_finite())
+    };
     let vecs = |v: &[Vec3]| v.iter().all(|v| v.is_finite());
     if !l.color.is_finite() {
         return Some("colour times intensity");
@@ -94,7 +98,12 @@ fn light_fault(l: &Light) -> Option<&'static str> {
             inner,
             outer,
             attenuation,
-        } => vecs(&[*position, *direction]) && inner.is_finite() && outer.is_finite() && att(attenuation),
+        } => {
+            vecs(&[*position, *direction])
+                && inner.is_finite()
+                && outer.is_finite()
+                && att(attenuation)
+        }
     };
     (!ok).then_some("position, direction, cone or attenuation")
 }
@@ -119,7 +128,9 @@ mod tests {
             "m.gltf: object 0 (wall): material texture transform is not finite"
         );
         scene.objects.clear();
-        scene.lights.push(Light::point(Vec3::ZERO, Vec3::splat(f32::INFINITY)));
+        scene
+            .lights
+            .push(Light::point(Vec3::ZERO, Vec3::splat(f32::INFINITY)));
         let e = check(&scene, "m.gltf").unwrap_err().to_string();
         assert_eq!(e, "m.gltf: light 0: colour times intensity is not finite");
         scene.lights[0] = Light::spot(Vec3::ZERO, Vec3::X, f32::NAN, 0.5, Vec3::ONE);

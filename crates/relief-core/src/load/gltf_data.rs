@@ -7,8 +7,8 @@
 
 use gltf::accessor::{DataType, Dimensions};
 
-use super::paths::{AssetRoot, percent_decode};
 use super::LoadError;
+use super::paths::{AssetRoot, percent_decode};
 
 const GLB_MAGIC: &[u8; 4] = b"glTF";
 const CHUNK_JSON: u32 = 0x4E4F_534A;

@@ -292,6 +292,9 @@ mod tests {
             }
             stop.store(true, Ordering::Relaxed);
         });
-        assert!(read_inside > 0 && refused > 0, "{read_inside} read, {refused} refused");
+        assert!(
+            read_inside > 0 && refused > 0,
+            "{read_inside} read, {refused} refused"
+        );
     }
 }

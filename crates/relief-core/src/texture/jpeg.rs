@@ -67,7 +67,8 @@ mod tests {
     use super::*;
 
     fn jpeg() -> Vec<u8> {
-        let img = image::RgbImage::from_fn(64, 48, |x, y| image::Rgb([x as u8 * 4, y as u8 * 5, 90]));
+        let img =
+            image::RgbImage::from_fn(64, 48, |x, y| image::Rgb([x as u8 * 4, y as u8 * 5, 90]));
         let mut out = Vec::new();
         image::codecs::jpeg::JpegEncoder::new_with_quality(&mut out, 90)
             .encode_image(&img)
@@ -83,7 +84,11 @@ mod tests {
         trailing.extend_from_slice(b"appended by a camera");
         assert_eq!(check_complete(&trailing), Ok(()));
         for cut in 0..full.len() {
-            assert!(check_complete(&full[..cut]).is_err(), "cut at {cut} of {}", full.len());
+            assert!(
+                check_complete(&full[..cut]).is_err(),
+                "cut at {cut} of {}",
+                full.len()
+            );
         }
     }
 }

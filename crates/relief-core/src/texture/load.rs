@@ -160,30 +160,32 @@ fn decode_limited(bytes: &[u8], path: &Path, shown: &str) -> Result<DynamicImage
         path: shown.to_owned(),
         source: ImageFault(source),
     };
-    let (width, height, bytes) = check_header(reader(false)?, bytes, MAX_DIMENSION, MAX_DECODED_BYTES)
-        .map_err(|fault| match fault {
-            HeaderFault::Image(e) => decode_err(e),
-            HeaderFault::Empty { width, height } => TextureError::Empty {
-                name: shown.to_owned(),
-                width,
-                height,
-            },
-            HeaderFault::TooLarge { width, height } => too_large(shown, width, height),
-            HeaderFault::TooManyBytes {
-                width,
-                height,
-                bytes,
-            } => TextureError::TooManyBytes {
-                path: shown.to_owned(),
-                width,
-                height,
-                bytes,
-                max_bytes: MAX_DECODED_BYTES,
-            },
-            HeaderFault::Incomplete(fault) => TextureError::Incomplete {
-                path: shown.to_owned(),
-                fault,
-            },
+    let (width, height, bytes) =
+        check_header(reader(false)?, bytes, MAX_DIMENSION, MAX_DECODED_BYTES).map_err(|fault| {
+            match fault {
+                HeaderFault::Image(e) => decode_err(e),
+                HeaderFault::Empty { width, height } => TextureError::Empty {
+                    name: shown.to_owned(),
+                    width,
+                    height,
+                },
+                HeaderFault::TooLarge { width, height } => too_large(shown, width, height),
+                HeaderFault::TooManyBytes {
+                    width,
+                    height,
+                    bytes,
+                } => TextureError::TooManyBytes {
+                    path: shown.to_owned(),
+                    width,
+                    height,
+                    bytes,
+                    max_bytes: MAX_DECODED_BYTES,
+                },
+                HeaderFault::Incomplete(fault) => TextureError::Incomplete {
+                    path: shown.to_owned(),
+                    fault,
+                },
+            }
         })?;
     reader(true)?.decode().map_err(|e| match e {
         image::ImageError::Limits(_) => TextureError::TooManyBytes {

@@ -20,8 +20,8 @@ use thiserror::Error;
 
 use crate::shading::srgb_to_linear;
 
-pub use load::{MAX_DECODED_BYTES, MAX_DIMENSION, decode_file, dimensions};
 pub(crate) use load::{HeaderFault, check_header};
+pub use load::{MAX_DECODED_BYTES, MAX_DIMENSION, decode_file, dimensions};
 pub use mip::MipLevel;
 pub use png::PngLayout;
 pub(crate) use png::{encode_png8, encode_png16};
@@ -44,7 +44,9 @@ pub enum TextureError {
         width: u32,
         height: u32,
     },
-    #[error("texture {path} is too large: {width}×{height} exceeds the limit of {max}×{max} pixels")]
+    #[error(
+        "texture {path} is too large: {width}×{height} exceeds the limit of {max}×{max} pixels"
+    )]
     TooLarge {
         path: String,
         width: u32,

@@ -286,7 +286,9 @@ fn unknown_extension_is_refused_by_type() {
     let path = dir.path().join("model.fbx");
     std::fs::write(&path, b"whatever").unwrap();
     // A model is one of three types; what a user opens may also be a scene.
-    assert!(message(&load_err(&path)).ends_with("unknown file type (expected .gltf, .glb or .obj)"));
+    assert!(
+        message(&load_err(&path)).ends_with("unknown file type (expected .gltf, .glb or .obj)")
+    );
     let e = relief_core::load::open(&path, &LoadOptions::default()).unwrap_err();
     assert!(
         message(&e).ends_with("unknown file type (expected .gltf, .glb, .obj or .toml)"),
