@@ -133,6 +133,9 @@ impl AtomicFile {
         })?;
         let id = NEXT_ID.fetch_add(1, Ordering::Relaxed);
         let tmp = dir.join(temp::temp_name(name, std::process::id(), id));
+        // Leftovers of killed runs (of older versions, or of a file system without unnamed
+        // files) go whichever temporary this run makes.
+        temp::sweep_stale(&dir);
         if let Some(file) = unnamed.then(|| temp::open_unnamed(&dir)).flatten() {
             return Ok(Self {
                 file: Some(file),
@@ -141,7 +144,6 @@ impl AtomicFile {
                 target,
             });
         }
-        temp::sweep_stale(&dir);
         let mut guard = in_flight();
         let Some(list) = guard.as_mut() else {
             return Err(interrupted());

@@ -4,7 +4,8 @@
 //! only for the instant between `linkat` and `rename`: a process killed while writing (even
 //! by SIGKILL, which no handler sees) leaves nothing. Where the folder's file system cannot
 //! make unnamed files, a named one is used, `.NAME.PID-N.relief.tmp`; one left by a process
-//! that no longer exists is swept away by the next write into that folder.
+//! that no longer exists is swept away by the next write into that folder, whichever kind of
+//! temporary that write uses.
 
 use std::ffi::{CString, OsStr, OsString};
 use std::fs::{File, OpenOptions};
