@@ -57,6 +57,7 @@ pub fn stdout_failed(e: &std::io::Error) -> ! {
 
 /// `println!` for data: see [`out_line`].
 macro_rules! out {
+    () => { $crate::output::out_line(format_args!("")) };
     ($($t:tt)*) => { $crate::output::out_line(format_args!($($t)*)) };
 }
 /// `println!` for status: see [`status_line`].

@@ -59,6 +59,11 @@ pub enum TbnStrategy {
     Tangent,
 }
 
+crate::choice!(TbnStrategy, "TBN strategy", {
+    World => "world",
+    Tangent => "tangent",
+});
+
 /// A false-colour view of one shading input instead of the lit image.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Hash)]
 pub enum DebugView {
@@ -82,6 +87,18 @@ pub enum DebugView {
     ParallaxLayers,
 }
 
+crate::choice!(DebugView, "debug view", {
+    None => "none",
+    Normals => "normals",
+    Tangents => "tangents",
+    Bitangents => "bitangents",
+    Handedness => "handedness",
+    Uv => "uv",
+    Tbn => "tbn",
+    ParallaxOffset => "parallax-offset",
+    ParallaxLayers => "parallax-layers",
+});
+
 /// How shaded values become stored pixels.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Hash)]
 pub enum OutputEncoding {
@@ -91,6 +108,11 @@ pub enum OutputEncoding {
     /// Values written as computed, like LearnOpenGL's framebuffer without gamma correction.
     Linear,
 }
+
+crate::choice!(OutputEncoding, "output encoding", {
+    Srgb => "srgb",
+    Linear => "linear",
+});
 
 #[derive(Debug, Clone, PartialEq)]
 pub struct RenderSettings {

@@ -293,6 +293,63 @@ fn open_sink(path: &Path) -> std::io::Result<Sink> {
     }
 }
 
+/// An output written as its data comes (a large image a band of rows at a time), under the
+/// rules of the [module docs](self): standard output, a FIFO or a device written directly, a
+/// regular file through an [`AtomicFile`].
+#[derive(Debug)]
+pub struct OutputFile(Sink);
+
+impl OutputFile {
+    pub fn create(path: &Path) -> std::io::Result<Self> {
+        open_sink(path).map(Self)
+    }
+
+    /// Puts the finished file in place (or flushes a direct one).
+    pub fn commit(self) -> std::io::Result<()> {
+        commit_all(vec![self]).map_err(|(_, e)| e)
+    }
+}
+
+impl Write for OutputFile {
+    fn write(&mut self, buf: &[u8]) -> std::io::Result<usize> {
+        match &mut self.0 {
+            Sink::Stdout => std::io::stdout().write(buf),
+            Sink::Direct(f) => f.write(buf),
+            Sink::Atomic(f) => f.write(buf),
+        }
+    }
+
+    fn flush(&mut self) -> std::io::Result<()> {
+        match &mut self.0 {
+            Sink::Stdout => std::io::stdout().flush(),
+            Sink::Direct(f) => f.flush(),
+            Sink::Atomic(f) => f.flush(),
+        }
+    }
+}
+
+/// Finishes several outputs all or nothing: every regular file goes to disk first, the direct
+/// ones are flushed, and only when all of that worked are the temporaries renamed into place.
+/// The error gives the index of the output that failed; on any error no regular file has been
+/// replaced.
+pub fn commit_all(outputs: Vec<OutputFile>) -> Result<(), (usize, std::io::Error)> {
+    let mut sinks: Vec<Sink> = outputs.into_iter().map(|o| o.0).collect();
+    for (i, sink) in sinks.iter_mut().enumerate() {
+        let done = match sink {
+            Sink::Atomic(f) => f.flush().and_then(|()| f.sync()),
+            Sink::Direct(f) => f.flush(),
+            Sink::Stdout => std::io::stdout().flush(),
+        };
+        done.map_err(|e| (i, e))?;
+    }
+    for (i, sink) in sinks.iter_mut().enumerate() {
+        if let Sink::Atomic(f) = sink {
+            f.rename_into_place().map_err(|e| (i, e))?;
+        }
+    }
+    Ok(())
+}
+
 /// Writes `bytes` to `path`: atomically for a regular file (readers see the old file or the
 /// new one, never a torn one), directly for standard output, a FIFO or a device; see the
 /// [module docs](self).
@@ -301,37 +358,22 @@ pub fn write_atomic(path: &Path, bytes: &[u8]) -> std::io::Result<()> {
 }
 
 /// Writes several outputs all or nothing: every regular file's bytes go to its temporary file
-/// and to disk first, then the direct outputs are written, and only when all of that worked
-/// are the temporaries renamed into place. A failure (a full disk on the third file, say)
-/// leaves none of the regular files written or changed; the error gives the index of the
+/// first, then the direct outputs are written, and only when all of that worked are the
+/// temporaries renamed into place ([`commit_all`]). A failure (a full disk on the third file,
+/// say) leaves none of the regular files written or changed; the error gives the index of the
 /// output that failed.
 pub fn write_all_atomic(outputs: &[(&Path, &[u8])]) -> Result<(), (usize, std::io::Error)> {
-    let mut sinks = Vec::with_capacity(outputs.len());
+    let mut files = Vec::with_capacity(outputs.len());
     for (i, (path, _)) in outputs.iter().enumerate() {
-        sinks.push(open_sink(path).map_err(|e| (i, e))?);
+        files.push(OutputFile::create(path).map_err(|e| (i, e))?);
     }
-    for (i, (sink, (_, bytes))) in sinks.iter_mut().zip(outputs).enumerate() {
-        if let Sink::Atomic(f) = sink {
-            f.write_all(bytes)
-                .and_then(|()| f.sync())
-                .map_err(|e| (i, e))?;
-        }
-    }
-    for (i, (sink, (_, bytes))) in sinks.iter_mut().zip(outputs).enumerate() {
-        let written = match sink {
-            Sink::Stdout => {
-                let mut out = std::io::stdout().lock();
-                out.write_all(bytes).and_then(|()| out.flush())
+    // Regular files first: a failure there leaves the direct outputs unwritten too.
+    for direct in [false, true] {
+        for (i, (f, (_, bytes))) in files.iter_mut().zip(outputs).enumerate() {
+            if matches!(f.0, Sink::Atomic(_)) != direct {
+                f.write_all(bytes).map_err(|e| (i, e))?;
             }
-            Sink::Direct(f) => f.write_all(bytes).and_then(|()| f.flush()),
-            Sink::Atomic(_) => Ok(()),
-        };
-        written.map_err(|e| (i, e))?;
-    }
-    for (i, sink) in sinks.iter_mut().enumerate() {
-        if let Sink::Atomic(f) = sink {
-            f.rename_into_place().map_err(|e| (i, e))?;
         }
     }
-    Ok(())
+    commit_all(files)
 }

@@ -81,21 +81,27 @@ pub(crate) fn decode(
     };
     let max = opts.max_texture_dim;
     let max_bytes = opts.max_texture_bytes;
-    check_header(reader(false)?, bytes, max, max_bytes).map_err(|fault| match fault {
-        HeaderFault::Image(e) => e.to_string(),
-        HeaderFault::Empty { width, height } => format!("image is empty ({width}×{height})"),
-        HeaderFault::TooLarge { width, height } => {
-            format!("{width}×{height} is over the limit of {max}×{max} pixels")
-        }
-        HeaderFault::TooManyBytes {
-            width,
-            height,
-            bytes,
-        } => format!(
-            "{width}×{height} decodes to {bytes} bytes, over the limit of {max_bytes} decoded bytes"
-        ),
-        HeaderFault::Incomplete(fault) => fault.to_owned(),
-    })?;
+    let (w, h, _, color) =
+        check_header(reader(false)?, bytes, max, max_bytes).map_err(|fault| match fault {
+            HeaderFault::Image(e) => e.to_string(),
+            HeaderFault::Empty { width, height } => format!("image is empty ({width}×{height})"),
+            HeaderFault::TooLarge { width, height } => {
+                format!("{width}×{height} is over the limit of {max}×{max} pixels")
+            }
+            HeaderFault::TooManyBytes {
+                width,
+                height,
+                bytes,
+            } => format!(
+                "{width}×{height} decodes to {bytes} bytes, over the limit of {max_bytes} decoded bytes"
+            ),
+            HeaderFault::Incomplete(fault) => fault.to_owned(),
+        })?;
+    crate::budget::run()
+        .charge(super::admit::image_bytes(w, h, color), || {
+            format!("a {w}×{h} {color:?} image")
+        })
+        .map_err(|e| e.to_string())?;
     let image = reader(true)?.decode().map_err(|e| e.to_string())?;
     Ok(Decoded {
         image: Arc::new(image),

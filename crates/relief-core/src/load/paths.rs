@@ -264,6 +264,8 @@ mod tests {
         let stop = AtomicBool::new(false);
         let model = base.join("m.gltf");
         let root = AssetRoot::for_file(&model, false).unwrap();
+        // Which of the two each attempt meets depends on the scheduler; what is read never
+        // comes from outside.
         let (mut read_inside, mut refused) = (0, 0);
         std::thread::scope(|s| {
             s.spawn(|| {
@@ -287,7 +289,18 @@ mod tests {
                         assert_eq!(bytes, b"inside");
                         read_inside += 1;
                     }
-                    Err(_) => refused += 1,
+                    Err(e) => {
+                        assert!(
+                            matches!(
+                                e,
+                                LoadError::OutsideAssetFolder { .. }
+                                    | LoadError::Io { .. }
+                                    | LoadError::Missing { .. }
+                            ),
+                            "{e}"
+                        );
+                        refused += 1
+                    }
                 }
             }
             stop.store(true, Ordering::Relaxed);

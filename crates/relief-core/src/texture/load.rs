@@ -60,13 +60,65 @@ impl Texture {
 /// Reads and decodes `path` under the size limits; returns the image and the path as shown in
 /// messages.
 pub fn decode_file(path: &Path) -> Result<(DynamicImage, String), TextureError> {
+    let (img, shown, ()) = decode_file_admitted(path, |header| {
+        let bytes = header.file_bytes + header.decoded_bytes() + header.rgba_bytes();
+        crate::budget::run()
+            .check(bytes, || format!("decoding {}", header.describe()))
+            .map_err(TextureError::from)
+    })?;
+    Ok((img, shown))
+}
+
+/// What an image file's header says, before anything is decoded.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ImageHeader {
+    /// The path as shown in messages.
+    pub shown: String,
+    pub width: u32,
+    pub height: u32,
+    pub color: image::ColorType,
+    /// The encoded file's size, held while it is decoded.
+    pub file_bytes: u64,
+}
+
+impl ImageHeader {
+    pub fn texels(&self) -> u64 {
+        self.width as u64 * self.height as u64
+    }
+
+    /// Bytes of the decoded image at the file's own channels and precision.
+    pub fn decoded_bytes(&self) -> u64 {
+        self.texels() * self.color.bytes_per_pixel() as u64
+    }
+
+    /// Bytes of the same image widened to RGBA at its precision, as a [`Texture`] holds it.
+    pub fn rgba_bytes(&self) -> u64 {
+        let per_channel = self.color.bytes_per_pixel() as u64 / self.color.channel_count() as u64;
+        self.texels() * 4 * per_channel
+    }
+
+    /// `"NAME" (W×H, COLOUR)` for messages.
+    pub fn describe(&self) -> String {
+        format!(
+            "{:?} ({}×{}, {:?})",
+            self.shown, self.width, self.height, self.color
+        )
+    }
+}
+
+/// [`decode_file`] that asks `admit` first, with the header alone read: the place to charge
+/// the budget for what the caller will hold, or refuse. `admit`'s value is handed back.
+pub fn decode_file_admitted<T>(
+    path: &Path,
+    admit: impl FnOnce(&ImageHeader) -> Result<T, TextureError>,
+) -> Result<(DynamicImage, String, T), TextureError> {
     let shown = path.display().to_string();
     let bytes = crate::files::read_input(path).map_err(|source| TextureError::Io {
         path: shown.clone(),
         source,
     })?;
-    let img = decode_limited(&bytes, path, &shown)?;
-    Ok((img, shown))
+    let (img, admitted) = decode_limited(&bytes, path, &shown, admit)?;
+    Ok((img, shown, admitted))
 }
 
 /// Width and height from the file's header alone, without decoding it.
@@ -102,16 +154,18 @@ pub(crate) enum HeaderFault {
 /// Checks what can be known before decoding: the size in pixels and the bytes the decode
 /// would take (from the header; decoding allocates nothing yet), and, for formats whose
 /// decoders pad missing data silently (JPEG), that the stream is complete. `max_dim` and
-/// `max_bytes` are the limits; returns the header's width and height and the bytes needed.
+/// `max_bytes` are the limits; returns the header's width and height, the bytes needed and the
+/// colour type.
 pub(crate) fn check_header(
     reader: ImageReader<Cursor<&[u8]>>,
     bytes: &[u8],
     max_dim: u32,
     max_bytes: u64,
-) -> Result<(u32, u32, u64), HeaderFault> {
+) -> Result<(u32, u32, u64, image::ColorType), HeaderFault> {
     let format = reader.format();
     let decoder = reader.into_decoder().map_err(HeaderFault::Image)?;
     let (width, height) = image::ImageDecoder::dimensions(&decoder);
+    let color = image::ImageDecoder::color_type(&decoder);
     if width == 0 || height == 0 {
         return Err(HeaderFault::Empty { width, height });
     }
@@ -130,10 +184,15 @@ pub(crate) fn check_header(
     if format == Some(ImageFormat::Jpeg) {
         super::jpeg::check_complete(bytes).map_err(HeaderFault::Incomplete)?;
     }
-    Ok((width, height, total))
+    Ok((width, height, total, color))
 }
 
-fn decode_limited(bytes: &[u8], path: &Path, shown: &str) -> Result<DynamicImage, TextureError> {
+fn decode_limited<T>(
+    bytes: &[u8],
+    path: &Path,
+    shown: &str,
+    admit: impl FnOnce(&ImageHeader) -> Result<T, TextureError>,
+) -> Result<(DynamicImage, T), TextureError> {
     let reader = |limited: bool| -> Result<ImageReader<Cursor<&[u8]>>, TextureError> {
         let mut r = ImageReader::new(Cursor::new(bytes));
         // TGA has no magic number: the extension is its only name; content wins for the rest.
@@ -160,7 +219,7 @@ fn decode_limited(bytes: &[u8], path: &Path, shown: &str) -> Result<DynamicImage
         path: shown.to_owned(),
         source: ImageFault(source),
     };
-    let (width, height, bytes) =
+    let (width, height, needed, color) =
         check_header(reader(false)?, bytes, MAX_DIMENSION, MAX_DECODED_BYTES).map_err(|fault| {
             match fault {
                 HeaderFault::Image(e) => decode_err(e),
@@ -187,16 +246,24 @@ fn decode_limited(bytes: &[u8], path: &Path, shown: &str) -> Result<DynamicImage
                 },
             }
         })?;
-    reader(true)?.decode().map_err(|e| match e {
+    let admitted = admit(&ImageHeader {
+        shown: shown.to_owned(),
+        width,
+        height,
+        color,
+        file_bytes: bytes.len() as u64,
+    })?;
+    let img = reader(true)?.decode().map_err(|e| match e {
         image::ImageError::Limits(_) => TextureError::TooManyBytes {
             path: shown.to_owned(),
             width,
             height,
-            bytes,
+            bytes: needed,
             max_bytes: MAX_DECODED_BYTES,
         },
         other => decode_err(other),
-    })
+    })?;
+    Ok((img, admitted))
 }
 
 fn limits() -> Limits {

@@ -18,13 +18,15 @@ use std::borrow::Cow;
 use glam::{Vec2, Vec4};
 use thiserror::Error;
 
-use crate::shading::srgb_to_linear;
+use crate::color::srgb_to_linear;
 
 pub(crate) use load::{HeaderFault, check_header};
-pub use load::{MAX_DECODED_BYTES, MAX_DIMENSION, decode_file, dimensions};
+pub use load::{
+    ImageHeader, MAX_DECODED_BYTES, MAX_DIMENSION, decode_file, decode_file_admitted, dimensions,
+};
 pub use mip::MipLevel;
 pub use png::PngLayout;
-pub(crate) use png::{encode_png8, encode_png16};
+pub(crate) use png::{PngRows, encode_png8, encode_png16, write_png};
 
 /// Messages never repeat their `source`: error chains (`{:#}` in the binary) print it once.
 #[derive(Debug, Error)]
@@ -65,11 +67,6 @@ pub enum TextureError {
     },
     #[error("cannot decode texture {path}: {fault}")]
     Incomplete { path: String, fault: &'static str },
-    #[error("cannot write {path}")]
-    Write {
-        path: String,
-        source: std::io::Error,
-    },
     #[error("texture {name}: {found} values for {width}×{height} RGBA, expected {expected}")]
     Size {
         name: String,
@@ -80,6 +77,13 @@ pub enum TextureError {
     },
     #[error("cannot encode texture {name} as PNG")]
     Encode { name: String, source: ImageFault },
+    #[error("cannot write {path}")]
+    Write {
+        path: String,
+        source: std::io::Error,
+    },
+    #[error(transparent)]
+    Budget(#[from] crate::budget::BudgetError),
 }
 
 /// An `image` crate error as one cause. Its message already ends with its own cause
@@ -112,6 +116,11 @@ pub enum ColorSpace {
     Linear,
 }
 
+crate::choice!(ColorSpace, "colour space", {
+    Srgb => "srgb",
+    Linear => "linear",
+});
+
 /// What a texture is used for; decides its colour space and how its mip levels are filtered.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
 pub enum TextureRole {
@@ -142,6 +151,11 @@ pub enum VOrigin {
     /// The file's first (top) row at `v = 0`, as LearnOpenGL's loader (no vertical flip) does.
     Top,
 }
+
+crate::choice!(VOrigin, "v origin", {
+    Bottom => "bottom",
+    Top => "top",
+});
 
 /// RGBA texel storage, four values per texel, rows top row first as in the file.
 #[derive(Debug, Clone, PartialEq)]

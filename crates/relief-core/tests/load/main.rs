@@ -3,9 +3,12 @@
 mod bad_input;
 mod builders;
 mod gltf;
+mod gltf_maps;
+mod gltf_mirror;
 mod gltf_tangents;
 mod obj;
 mod scene;
+mod scene_paths;
 
 use std::path::Path;
 
