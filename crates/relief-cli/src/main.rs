@@ -115,6 +115,26 @@ fn memory_limit(flag: Option<u64>) -> anyhow::Result<u64> {
     }
 }
 
+/// Whether a broken pipe is among the causes of `e`, also inside the I/O errors that wrap
+/// other errors (an encoder's error around the write that failed).
+fn broken_pipe(e: &(dyn std::error::Error + 'static)) -> bool {
+    let mut cause = Some(e);
+    while let Some(c) = cause {
+        if let Some(io) = c.downcast_ref::<std::io::Error>() {
+            if io.kind() == std::io::ErrorKind::BrokenPipe {
+                return true;
+            }
+            if let Some(inner) = io.get_ref()
+                && broken_pipe(inner)
+            {
+                return true;
+            }
+        }
+        cause = c.source();
+    }
+    false
+}
+
 fn main() {
     ensure_runtime_dir();
     install_signal_handler();
@@ -145,11 +165,10 @@ fn main() {
         Some(Command::View(args)) => cmd::view::run(args, backend),
     };
     if let Err(e) = result {
-        if let Some(io) = e.chain().find_map(|c| c.downcast_ref::<std::io::Error>())
-            && io.kind() == std::io::ErrorKind::BrokenPipe
-            && relief_core::files::stdout_carries_data()
+        if relief_core::files::stdout_closed()
+            || (relief_core::files::stdout_carries_data() && broken_pipe(e.as_ref()))
         {
-            output::stdout_failed(io);
+            output::stdout_failed(&std::io::ErrorKind::BrokenPipe.into());
         }
         // One line: the chain of causes joined, so scripts and people see the reason at once;
         // text from files inside it cannot break the line or reach the terminal as escapes.

@@ -198,7 +198,9 @@ fn print_text(model: &str, parts: &[Part], summaries: &[TangentSummary]) {
             crate::output::out!("mesh {}            {}", i + 1, part.objects.join(", "));
         }
         if lacks_uvs(&part.mesh) {
-            crate::output::out!("uvs               none: every face is degenerate, tangents are fallbacks");
+            crate::output::out!(
+                "uvs               none: every face is degenerate, tangents are fallbacks"
+            );
         }
         if let Some((p, n)) = handedness(&part.mesh) {
             crate::output::out!(

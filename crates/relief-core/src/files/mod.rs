@@ -40,6 +40,22 @@ pub use inputs::{InputFile, MAX_INPUT_BYTES, check_input_file, input_at, read_in
 static IN_FLIGHT: Mutex<Option<Vec<PathBuf>>> = Mutex::new(Some(Vec::new()));
 static NEXT_ID: AtomicU64 = AtomicU64::new(0);
 static STDOUT_DATA: AtomicBool = AtomicBool::new(false);
+static STDOUT_CLOSED: AtomicBool = AtomicBool::new(false);
+
+/// Whether writing an output to standard output failed because its reader had gone (a
+/// broken pipe), however the error was wrapped on its way up.
+pub fn stdout_closed() -> bool {
+    STDOUT_CLOSED.load(Ordering::Relaxed)
+}
+
+fn note_stdout<T>(r: std::io::Result<T>) -> std::io::Result<T> {
+    if let Err(e) = &r
+        && e.kind() == std::io::ErrorKind::BrokenPipe
+    {
+        STDOUT_CLOSED.store(true, Ordering::Relaxed);
+    }
+    r
+}
 
 fn in_flight() -> MutexGuard<'static, Option<Vec<PathBuf>>> {
     // A panic elsewhere while holding the lock leaves the list itself intact.
@@ -313,7 +329,7 @@ impl OutputFile {
 impl Write for OutputFile {
     fn write(&mut self, buf: &[u8]) -> std::io::Result<usize> {
         match &mut self.0 {
-            Sink::Stdout => std::io::stdout().write(buf),
+            Sink::Stdout => note_stdout(std::io::stdout().write(buf)),
             Sink::Direct(f) => f.write(buf),
             Sink::Atomic(f) => f.write(buf),
         }
@@ -321,7 +337,7 @@ impl Write for OutputFile {
 
     fn flush(&mut self) -> std::io::Result<()> {
         match &mut self.0 {
-            Sink::Stdout => std::io::stdout().flush(),
+            Sink::Stdout => note_stdout(std::io::stdout().flush()),
             Sink::Direct(f) => f.flush(),
             Sink::Atomic(f) => f.flush(),
         }
@@ -338,7 +354,7 @@ pub fn commit_all(outputs: Vec<OutputFile>) -> Result<(), (usize, std::io::Error
         let done = match sink {
             Sink::Atomic(f) => f.flush().and_then(|()| f.sync()),
             Sink::Direct(f) => f.flush(),
-            Sink::Stdout => std::io::stdout().flush(),
+            Sink::Stdout => note_stdout(std::io::stdout().flush()),
         };
         done.map_err(|e| (i, e))?;
     }
