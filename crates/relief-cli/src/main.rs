@@ -5,6 +5,8 @@ mod choices_test;
 mod cmd;
 mod output;
 
+use std::io::Write;
+
 use clap::{Parser, Subcommand};
 
 #[derive(Debug, Parser)]
@@ -88,7 +90,7 @@ fn install_signal_handler() {
                 1 => "; removed 1 unfinished output".to_owned(),
                 n => format!("; removed {n} unfinished outputs"),
             };
-            eprintln!("error: interrupted by {name}{what}");
+            let _ = writeln!(std::io::stderr(), "error: interrupted by {name}{what}");
             // _exit: the GPU driver's threads may be mid-call, and exit handlers could wait
             // on them.
             signal_hook::low_level::exit(128 + signal);
@@ -113,6 +115,26 @@ fn memory_limit(flag: Option<u64>) -> anyhow::Result<u64> {
             anyhow::bail!("{ENV_VAR} is not valid UTF-8")
         }
     }
+}
+
+/// Whether a broken pipe is among the causes of `e`, also inside the I/O errors that wrap
+/// other errors (an encoder's error around the write that failed).
+fn broken_pipe(e: &(dyn std::error::Error + 'static)) -> bool {
+    let mut cause = Some(e);
+    while let Some(c) = cause {
+        if let Some(io) = c.downcast_ref::<std::io::Error>() {
+            if io.kind() == std::io::ErrorKind::BrokenPipe {
+                return true;
+            }
+            if let Some(inner) = io.get_ref()
+                && broken_pipe(inner)
+            {
+                return true;
+            }
+        }
+        cause = c.source();
+    }
+    false
 }
 
 fn main() {
@@ -146,8 +168,15 @@ fn main() {
         Some(Command::View(args)) => cmd::view::run(args, backend),
     };
     if let Err(e) = result {
-        // One line: the chain of causes joined, so scripts and people see the reason at once.
-        eprintln!("error: {e:#}");
+        if relief_core::files::stdout_closed()
+            || (relief_core::files::stdout_carries_data() && broken_pipe(e.as_ref()))
+        {
+            output::stdout_failed(&std::io::ErrorKind::BrokenPipe.into());
+        }
+        // One line: the chain of causes joined, so scripts and people see the reason at once;
+        // text from files inside it cannot break the line or reach the terminal as escapes.
+        let line = relief_core::text::one_line(&format!("{e:#}"));
+        let _ = writeln!(std::io::stderr(), "error: {line}");
         std::process::exit(1);
     }
 }

@@ -23,7 +23,9 @@ pub mod primitives;
 pub mod procedural;
 pub mod scene;
 pub mod shading;
+pub mod stats;
 pub mod tangents;
+pub mod text;
 pub mod texture;
 
 pub use camera::{Camera, Projection};

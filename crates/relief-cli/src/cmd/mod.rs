@@ -278,22 +278,3 @@ fn parse_msaa(s: &str) -> Result<u32, String> {
         _ => Err(format!("invalid MSAA sample count '{s}': use 1 or 4")),
     }
 }
-
-/// Files a scene reads, so an output path can be checked against them.
-pub fn scene_inputs(args: &SceneArgs, scene: &relief_core::Scene) -> Vec<std::path::PathBuf> {
-    let mut paths: Vec<_> = args
-        .file()
-        .into_iter()
-        .chain(args.maps.paths())
-        .map(std::path::Path::to_path_buf)
-        .collect();
-    for o in &scene.objects {
-        for map in o.material.maps().into_iter().flatten() {
-            let p = std::path::PathBuf::from(&map.texture.name);
-            if p.is_file() {
-                paths.push(p);
-            }
-        }
-    }
-    paths
-}

@@ -47,8 +47,8 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     )
     .with_context(|| format!("relief procedural {}", args.kind))?;
     for p in paths {
-        println!("wrote {}", p.display());
+        crate::output::status!("wrote {}", p.display());
     }
-    println!("normals baked at strength {strength:.2} (OpenGL convention)");
+    crate::output::status!("normals baked at strength {strength:.2} (OpenGL convention)");
     Ok(())
 }

@@ -69,6 +69,9 @@ pub fn run(args: Args) -> Result<()> {
         check_output(&args.model, out)?;
     }
     let (parts, warnings) = load_parts(&args.model, &opts)?;
+    if let Some(out) = &args.output {
+        crate::output::check_not_input(out)?;
+    }
     let mut summaries = Vec::with_capacity(parts.len());
     for (i, part) in parts.iter().enumerate() {
         let summary = tangents::report_for(&part.mesh, method).with_context(|| {
@@ -91,11 +94,11 @@ pub fn run(args: Args) -> Result<()> {
     };
     if args.json {
         let report = json_report(&args, method, &parts, &summaries, &warnings, &written);
-        println!("{}", serde_json::to_string_pretty(&report)?);
+        crate::output::out!("{}", serde_json::to_string_pretty(&report)?);
     } else {
         print_text(&args.model, &parts, &summaries);
         if let (Some(out), Some(w)) = (&args.output, &written) {
-            println!(
+            crate::output::status!(
                 "wrote             {} ({} primitives with new tangents, {} with new normals)",
                 out.display(),
                 w.primitives_written,
@@ -122,7 +125,14 @@ fn check_output(model: &str, out: &Path) -> Result<()> {
             out.display()
         );
     }
-    crate::output::check_not_input(out, &[PathBuf::from(model)])
+    // Before loading, the model named; after it, every file the load read (check_not_input).
+    if relief_core::files::same_file(Path::new(model), out) {
+        bail!(
+            "output {} is also an input; refusing to overwrite it",
+            out.display()
+        );
+    }
+    Ok(())
 }
 
 /// A primitive name first, then a model or scene file; meshes shared by several objects once.
@@ -178,25 +188,27 @@ fn handedness(mesh: &Mesh) -> Option<(usize, usize)> {
 }
 
 fn print_text(model: &str, parts: &[Part], summaries: &[TangentSummary]) {
-    println!("model             {model}");
+    crate::output::out!("model             {model}");
     if parts.len() > 1 {
-        println!("meshes            {}", parts.len());
+        crate::output::out!("meshes            {}", parts.len());
     }
     for (i, (part, summary)) in parts.iter().zip(summaries).enumerate() {
         if parts.len() > 1 {
-            println!();
-            println!("mesh {}            {}", i + 1, part.objects.join(", "));
+            crate::output::out!();
+            crate::output::out!("mesh {}            {}", i + 1, part.objects.join(", "));
         }
         if lacks_uvs(&part.mesh) {
-            println!("uvs               none: every face is degenerate, tangents are fallbacks");
+            crate::output::out!(
+                "uvs               none: every face is degenerate, tangents are fallbacks"
+            );
         }
         if let Some((p, n)) = handedness(&part.mesh) {
-            println!(
+            crate::output::out!(
                 "supplied          {} vertices, handedness +1: {p}  -1: {n}",
                 part.mesh.vertex_count()
             );
         }
-        println!("{summary}");
+        crate::output::out!("{summary}");
     }
 }
 

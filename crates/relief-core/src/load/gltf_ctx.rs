@@ -44,9 +44,9 @@ impl Ctx<'_> {
 /// How an image is named in messages: its name, else its file, else its index.
 pub(crate) fn image_name(image: &gltf::Image) -> String {
     match (image.name(), image.source()) {
-        (Some(name), _) => format!("{} ({name})", image.index()),
+        (Some(name), _) => format!("{} ({})", image.index(), crate::text::quoted(name)),
         (None, gltf::image::Source::Uri { uri, .. }) if !uri.starts_with("data:") => {
-            format!("{} ({uri})", image.index())
+            format!("{} ({})", image.index(), crate::text::quoted(uri))
         }
         _ => image.index().to_string(),
     }

@@ -10,11 +10,12 @@ use std::io::Cursor;
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
 
-use image::{DynamicImage, GenericImageView, ImageDecoder, ImageFormat, ImageReader};
+use image::{DynamicImage, GenericImageView, ImageFormat, ImageReader};
 use rayon::prelude::*;
 
+use super::paths::AssetRoot;
 use super::{LoadError, LoadOptions};
-use crate::texture::{ColorSpace, Texels, Texture};
+use crate::texture::{ColorSpace, HeaderFault, Texels, Texture, check_header};
 
 /// A decoded image at its file's precision, before it is given a role (and so a colour space).
 #[derive(Debug, Clone)]
@@ -78,20 +79,24 @@ pub(crate) fn decode(
         }
         Ok(r)
     };
-    // The header alone gives the size (reading it allocates nothing): refuse before decoding.
-    let decoder = reader(false)?.into_decoder().map_err(|e| e.to_string())?;
-    let ((w, h), color) = (decoder.dimensions(), decoder.color_type());
-    drop(decoder);
     let max = opts.max_texture_dim;
-    if w == 0 || h == 0 {
-        return Err(format!("image is empty ({w}×{h})"));
-    }
-    if w > max || h > max || w as u64 * h as u64 * 4 > opts.max_texture_bytes {
-        return Err(format!(
-            "{w}×{h} is over the limit of {max}×{max} pixels and {} bytes",
-            opts.max_texture_bytes
-        ));
-    }
+    let max_bytes = opts.max_texture_bytes;
+    let (w, h, _, color) =
+        check_header(reader(false)?, bytes, max, max_bytes).map_err(|fault| match fault {
+            HeaderFault::Image(e) => e.to_string(),
+            HeaderFault::Empty { width, height } => format!("image is empty ({width}×{height})"),
+            HeaderFault::TooLarge { width, height } => {
+                format!("{width}×{height} is over the limit of {max}×{max} pixels")
+            }
+            HeaderFault::TooManyBytes {
+                width,
+                height,
+                bytes,
+            } => format!(
+                "{width}×{height} decodes to {bytes} bytes, over the limit of {max_bytes} decoded bytes"
+            ),
+            HeaderFault::Incomplete(fault) => fault.to_owned(),
+        })?;
     crate::budget::run()
         .charge(super::admit::image_bytes(w, h, color), || {
             format!("a {w}×{h} {color:?} image")
@@ -124,6 +129,7 @@ impl FileImages {
     pub(crate) fn decode_all(
         &mut self,
         paths: &[(PathBuf, String)],
+        root: &AssetRoot,
         opts: &LoadOptions,
     ) -> Result<(), LoadError> {
         let mut todo: Vec<&(PathBuf, String)> = paths
@@ -135,10 +141,7 @@ impl FileImages {
         let results: Vec<Result<(PathBuf, Decoded), LoadError>> = todo
             .par_iter()
             .map(|(path, referenced_by)| {
-                let bytes = crate::files::read_input(path).map_err(|source| LoadError::Io {
-                    path: path.display().to_string(),
-                    source,
-                })?;
+                let bytes = root.read(path, referenced_by)?;
                 let d = decode(&bytes, Some(path), opts).map_err(|message| LoadError::Image {
                     file: referenced_by.clone(),
                     image: path.display().to_string(),

@@ -41,7 +41,11 @@ fn named(
         known.sort_unstable();
         ctx.invalid(
             el,
-            format!("unknown material '{name}' (defined: {})", known.join(", ")),
+            format!(
+                "unknown material '{}' (defined: {})",
+                crate::text::quoted(name),
+                crate::text::quoted(&known.join(", "))
+            ),
         )
     })
 }

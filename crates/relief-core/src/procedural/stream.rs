@@ -74,9 +74,8 @@ pub fn write_pngs(
     oh.flush().map_err(err(1))?;
     on.flush().map_err(err(2))?;
     drop((oa, oh, on));
-    for (i, f) in [fa, fh, fn_].into_iter().enumerate() {
-        f.commit().map_err(err(i))?;
-    }
+    // All three or none: a failure on the last leaves the first two unwritten.
+    crate::files::commit_all(vec![fa, fh, fn_]).map_err(|(i, e)| err(i)(e))?;
     drop(reservation);
     Ok((paths, bake_options(kind, size).strength))
 }

@@ -8,6 +8,7 @@
 //! Texels keep the precision of their file ([`Texels`]): a 16-bit height map quantised to 8 bits
 //! shows terraces under parallax mapping, and HDR/EXR data is not in [0, 1] at all.
 
+mod jpeg;
 mod load;
 mod mip;
 mod png;
@@ -19,6 +20,7 @@ use thiserror::Error;
 
 use crate::color::srgb_to_linear;
 
+pub(crate) use load::{HeaderFault, check_header};
 pub use load::{
     ImageHeader, MAX_DECODED_BYTES, MAX_DIMENSION, decode_file, decode_file_admitted, dimensions,
 };
@@ -45,15 +47,26 @@ pub enum TextureError {
         height: u32,
     },
     #[error(
-        "texture {path} is too large: {width}×{height} exceeds the limit of {max}×{max} or {max_bytes} decoded bytes"
+        "texture {path} is too large: {width}×{height} exceeds the limit of {max}×{max} pixels"
     )]
     TooLarge {
         path: String,
         width: u32,
         height: u32,
         max: u32,
+    },
+    #[error(
+        "texture {path} is too large: {width}×{height} decodes to {bytes} bytes, over the limit of {max_bytes} decoded bytes"
+    )]
+    TooManyBytes {
+        path: String,
+        width: u32,
+        height: u32,
+        bytes: u64,
         max_bytes: u64,
     },
+    #[error("cannot decode texture {path}: {fault}")]
+    Incomplete { path: String, fault: &'static str },
     #[error("texture {name}: {found} values for {width}×{height} RGBA, expected {expected}")]
     Size {
         name: String,
