@@ -287,7 +287,17 @@ fn model_cases() -> Vec<Case> {
         ),
         case(
             "gltf-giant-accessor",
-            &r("huge.gltf"),
+            // A budget big enough to admit it, so the accessor's own check is what refuses it.
+            &[
+                "render",
+                "huge.gltf",
+                "--size",
+                "16x16",
+                "-o",
+                "out.png",
+                "--max-memory",
+                "200G",
+            ],
             "huge.gltf: mesh 0 primitive 0: POSITION: accessor 0: 1000000000 elements",
         ),
         case(

@@ -31,11 +31,15 @@ fn rss_mib(pid: u32) -> u64 {
         .map_or(0, |kb| kb / 1024)
 }
 
-/// Waits until the job is busy (its memory passes `busy_mib`), sends `signal`, and returns the
-/// exit code and stderr.
-fn interrupt(mut child: Child, busy_mib: u64, signal: &str) -> (Option<i32>, String) {
+/// Waits until the job is busy (`busy` says so), sends `signal`, and returns the exit code and
+/// stderr.
+fn interrupt(
+    mut child: Child,
+    busy: impl Fn(&Child) -> bool,
+    signal: &str,
+) -> (Option<i32>, String) {
     let started = Instant::now();
-    while rss_mib(child.id()) < busy_mib {
+    while !busy(&child) {
         assert!(
             child.try_wait().unwrap().is_none(),
             "relief finished before it could be interrupted: make the job bigger"
@@ -69,8 +73,10 @@ fn sigint_during_procedural_generation_leaves_nothing() {
         dir.path(),
         &["procedural", "bricks", "--size", "4096", "-o", "out"],
     );
-    // 4096² heights and albedo alone are 128 MiB: past that it is generating.
-    let (code, err) = interrupt(child, 150, "-INT");
+    // Generation streams in bands, so its memory stays small: the output folder is made once
+    // the budget admits the job, just before the first band.
+    let out = dir.path().join("out");
+    let (code, err) = interrupt(child, |_| out.is_dir(), "-INT");
     assert_eq!(code, Some(130), "{err}");
     assert!(err.starts_with("error: interrupted by SIGINT"), "{err}");
     assert!(!err.contains("panicked"), "{err}");
@@ -91,7 +97,7 @@ fn sigterm_during_a_bake_leaves_nothing() {
         .unwrap();
     let child = spawn(dir.path(), &["bake", "--to-height", "n.png", "-o", "h.png"]);
     // The decoded map is 144 MiB of RGBA8; integration needs several times that.
-    let (code, err) = interrupt(child, 400, "-TERM");
+    let (code, err) = interrupt(child, |c| rss_mib(c.id()) >= 400, "-TERM");
     assert_eq!(code, Some(143), "{err}");
     assert!(err.starts_with("error: interrupted by SIGTERM"), "{err}");
     assert_eq!(files_in(dir.path()), ["n.png"]);

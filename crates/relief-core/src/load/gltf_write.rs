@@ -23,8 +23,8 @@ use glam::{Vec2, Vec3};
 use gltf::mesh::Mode;
 use serde_json::{Value, json};
 
-use super::gltf::{load_buffers, parse_document};
 use super::gltf_data::{read_elements, read_floats, read_indices, read_uri, split_glb};
+use super::gltf_document::{load_buffers, parse_document};
 use super::paths::AssetRoot;
 use super::{LoadError, LoadOptions, read_file};
 use crate::mesh::Mesh;

@@ -23,6 +23,7 @@ mod finite;
 mod gltf;
 mod gltf_ctx;
 mod gltf_data;
+mod gltf_document;
 mod gltf_instancing;
 mod gltf_material;
 mod gltf_nodes;

@@ -26,18 +26,15 @@ fn bitangent(n: vec3<f32>, t: vec4<f32>) -> vec3<f32> {
 // carries the model's scale, as before), so the identity returns the tangent unchanged. A
 // mirror (det A < 0) flips the handedness; a singular transform or a zero tangent is kept.
 fn uv_tangent(n: vec3<f32>, t: vec4<f32>, a: mat2x2<f32>) -> vec4<f32> {
+    // Selects, not early returns: the transform is a uniform, and lavapipe keeps memory per
+    // frame for every branch a uniform steers.
     let det = determinant(a);
-    if abs(det) < 1e-12 {
-        return t;
-    }
-    let s = sign(det);
+    let s = select(-1.0, 1.0, det >= 0.0);
     let b = t.w * cross(normalize(n), t.xyz);
     let d = s * (a[1].y * t.xyz - a[0].y * b);
     let len2 = dot(d, d);
-    if len2 < 1e-24 {
-        return t;
-    }
-    return vec4<f32>(d * (length(t.xyz) * inverseSqrt(len2)), s * t.w);
+    let turned = vec4<f32>(d * (length(t.xyz) * inverseSqrt(max(len2, 1e-30))), s * t.w);
+    return select(turned, t, abs(det) < 1e-12 || len2 < 1e-24);
 }
 
 // A normal-map texel to a unit tangent-space normal: [0,1] → [−1,1], convention, encoding,
