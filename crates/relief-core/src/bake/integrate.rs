@@ -106,27 +106,52 @@ impl Solved {
         opts: &IntegrateOptions,
         normal: impl Fn(usize, usize) -> [f32; 3] + Sync,
     ) -> Self {
-        let mirror = opts.wrap == Wrap::Clamp;
-        let (fw, fh) = if mirror { (2 * w, 2 * h) } else { (w, h) };
-        let y_sign = match opts.convention {
-            NormalConvention::OpenGl => 1.0,
-            NormalConvention::DirectX => -1.0,
-        };
-
+        let (fw, fh, y_sign) = frame(w, h, opts);
         // Both real slope fields travel in one complex field z = p + j·q, halving the FFT work.
         let mut field = vec![Complex32::default(); fw * fh];
         field.par_chunks_mut(fw).enumerate().for_each(|(r, row)| {
             let (sr, qs) = if r < h { (r, 1.0) } else { (fh - 1 - r, -1.0) };
             for (c, out) in row.iter_mut().enumerate() {
                 let (sc, ps) = if c < w { (c, 1.0) } else { (fw - 1 - c, -1.0) };
-                let [nx, ny, nz] = normal(sr, sc);
-                let nz = nz.max(MIN_NZ);
-                let p = -nx / nz;
-                let q = -y_sign * ny / nz;
-                *out = Complex32::new(ps * p, qs * q);
+                *out = slopes(normal(sr, sc), y_sign, ps, qs);
             }
         });
+        Self::solve(field, w, h, fw, fh)
+    }
 
+    /// [`Solved::new`] fed a row at a time, in order: `next_row` fills the `w` normals of the
+    /// next row as stored (`rgb · 2 − 1`). The slopes go straight into the transform's field, so
+    /// a streamed input is never held whole beside it.
+    pub(crate) fn from_rows<E>(
+        w: usize,
+        h: usize,
+        opts: &IntegrateOptions,
+        mut next_row: impl FnMut(&mut [[f32; 3]]) -> Result<(), E>,
+    ) -> Result<Self, E> {
+        let (fw, fh, y_sign) = frame(w, h, opts);
+        let mut field = vec![Complex32::default(); fw * fh];
+        let mut normals = vec![[0.0f32; 3]; w];
+        for r in 0..h {
+            next_row(&mut normals)?;
+            let (head, tail) = field.split_at_mut(h * fw);
+            let row = &mut head[r * fw..][..fw];
+            for (c, out) in row.iter_mut().enumerate() {
+                let (sc, ps) = if c < w { (c, 1.0) } else { (fw - 1 - c, -1.0) };
+                *out = slopes(normals[sc], y_sign, ps, 1.0);
+            }
+            if fh > h {
+                // The mirror image below: the same row, its y slope reversed.
+                let mirrored = &mut tail[(fh - 1 - r - h) * fw..][..fw];
+                for (m, z) in mirrored.iter_mut().zip(row.iter()) {
+                    *m = Complex32::new(z.re, -z.im);
+                }
+            }
+        }
+        Ok(Self::solve(field, w, h, fw, fh))
+    }
+
+    /// Transforms the slope field, solves for the height spectrum and transforms back.
+    fn solve(mut field: Vec<Complex32>, w: usize, h: usize, fw: usize, fh: usize) -> Self {
         let mut planner = FftPlanner::<f32>::new();
         fft2(&mut field, fw, fh, &mut planner, FftDirection::Forward);
         solve_in_place(&mut field, fw, fh);
@@ -165,6 +190,27 @@ impl Solved {
     pub(crate) fn normalised(&self, r: usize, c: usize) -> f32 {
         (self.field[r * self.fw + c].re * self.scale - self.lo) * self.inv
     }
+}
+
+/// The transformed field's size (twice the map's when mirrored) and the sign that turns the
+/// map's green channel into an upward y slope.
+fn frame(w: usize, h: usize, opts: &IntegrateOptions) -> (usize, usize, f32) {
+    let mirror = opts.wrap == Wrap::Clamp;
+    let (fw, fh) = if mirror { (2 * w, 2 * h) } else { (w, h) };
+    let y_sign = match opts.convention {
+        NormalConvention::OpenGl => 1.0,
+        NormalConvention::DirectX => -1.0,
+    };
+    (fw, fh, y_sign)
+}
+
+/// `p + j·q` for one normal, with the mirror's signs `ps` (x) and `qs` (y).
+#[inline]
+fn slopes([nx, ny, nz]: [f32; 3], y_sign: f32, ps: f32, qs: f32) -> Complex32 {
+    let nz = nz.max(MIN_NZ);
+    let p = -nx / nz;
+    let q = -y_sign * ny / nz;
+    Complex32::new(ps * p, qs * q)
 }
 
 /// The least-squares height spectrum from the slopes' spectrum, in place: each frequency and

@@ -14,7 +14,8 @@ use super::{BakeOptions, BitDepth, HeightField, IntegrateOptions, NormalField};
 use crate::files::OutputFile;
 use crate::material::{Channel, HeightKind};
 use crate::texture::{
-    PngRows, Texture, TextureError, TextureRole, encode_png8, encode_png16, write_png,
+    ImageHeader, PngRowReader, PngRows, Texture, TextureError, TextureRole, encode_png8,
+    encode_png16, write_png,
 };
 
 #[derive(Debug, Error)]
@@ -176,18 +177,51 @@ pub fn bake_file(
     check_output(input, output)?;
     stage(BakeStage::Decode);
     let budget = crate::budget::run();
-    let (img, _, reservation) = crate::texture::decode_file_admitted(input, |header| {
-        let work = if opts.to_height {
+    let work = |header: &ImageHeader| {
+        if opts.to_height {
             super::integrate::working_bytes(header.width, header.height, opts.bake.wrap)
         } else {
             super::bands::band_bytes(header.width)
-        };
-        let bytes = header.file_bytes + header.decoded_bytes() + work;
+        }
+    };
+    if opts.to_height {
+        // A PNG's rows go straight into the integration: the slope field is then the only
+        // image-sized allocation, not the encoded file plus the decoded image beside it.
+        let streamed = PngRowReader::open(input, |header| {
+            let rows = header.width as u64 * (4 * 3 + header.color.bytes_per_pixel() as u64);
+            budget
+                .reserve(work(header) + rows, || {
+                    format!("integrating {}", header.describe())
+                })
+                .map_err(TextureError::from)
+        })?;
+        if let Some((mut rows, reservation)) = streamed {
+            let size = (rows.header().width, rows.header().height);
+            let report = integrate_to(size, output, opts, stage, |row| rows.next_rgb(row))?;
+            drop(reservation);
+            return Ok(report);
+        }
+    }
+    let (img, _, reservation) = crate::texture::decode_file_admitted(input, |header| {
+        let bytes = header.file_bytes + header.decoded_bytes() + work(header);
         budget
             .reserve(bytes, || format!("baking {}", header.describe()))
             .map_err(TextureError::from)
     })?;
     let (w, h) = (img.width(), img.height());
+    if opts.to_height {
+        let samples = Samples::of(&img);
+        let mut r = 0;
+        let report = integrate_to((w, h), output, opts, stage, |row| {
+            for (c, n) in row.iter_mut().enumerate() {
+                *n = samples.rgb(w as usize, r, c);
+            }
+            r += 1;
+            Ok(())
+        })?;
+        drop(reservation);
+        return Ok(report);
+    }
     let write_err = |source| BakeError::Write {
         path: output.display().to_string(),
         source,
@@ -196,43 +230,21 @@ pub fn bake_file(
     let mut out = BufWriter::with_capacity(1 << 20, &mut file);
     let sixteen = opts.bits == BitDepth::Sixteen;
     stage(BakeStage::Bake);
-    let strength = if opts.to_height {
-        let solved = {
-            let samples = Samples::of(&img);
-            Solved::new(
-                w as usize,
-                h as usize,
-                &IntegrateOptions {
-                    convention: opts.bake.convention,
-                    wrap: opts.bake.wrap,
+    let samples = Samples::of(&img);
+    let mut baker = BandBaker::new(w, h, &opts.bake);
+    write_png(&mut out, (w, h), 3, sixteen, write_err, |png| {
+        baker
+            .bake_all(
+                opts.bits,
+                |r, row| samples.red_row(w as usize, r, row),
+                |band| match band {
+                    Encoded::Eight(v) => png.write8(v),
+                    Encoded::Sixteen(v) => png.write16(v),
                 },
-                |r, c| samples.rgb(w as usize, r, c).map(|v| v * 2.0 - 1.0),
             )
-        };
-        drop(img);
-        stage(BakeStage::Encode);
-        write_png(&mut out, (w, h), 1, sixteen, write_err, |png| {
-            write_heights(&solved, w, h, opts, png).map_err(write_err)
-        })?;
-        Some(solved.strength)
-    } else {
-        let samples = Samples::of(&img);
-        let mut baker = BandBaker::new(w, h, &opts.bake);
-        write_png(&mut out, (w, h), 3, sixteen, write_err, |png| {
-            baker
-                .bake_all(
-                    opts.bits,
-                    |r, row| samples.red_row(w as usize, r, row),
-                    |band| match band {
-                        Encoded::Eight(v) => png.write8(v),
-                        Encoded::Sixteen(v) => png.write16(v),
-                    },
-                )
-                .map_err(write_err)
-        })?;
-        stage(BakeStage::Encode);
-        None
-    };
+            .map_err(write_err)
+    })?;
+    stage(BakeStage::Encode);
     out.flush().map_err(write_err)?;
     drop(out);
     stage(BakeStage::Write);
@@ -241,7 +253,50 @@ pub fn bake_file(
     Ok(BakeReport {
         width: w,
         height: h,
-        strength,
+        strength: None,
+    })
+}
+
+/// `--to-height`: integrates the `w × h` normals `next_row` gives a row at a time, in order
+/// (red, green and blue in [0, 1]), and writes the heights.
+fn integrate_to(
+    (w, h): (u32, u32),
+    output: &Path,
+    opts: &BakeFileOptions,
+    mut stage: impl FnMut(BakeStage),
+    mut next_row: impl FnMut(&mut [[f32; 3]]) -> Result<(), TextureError>,
+) -> Result<BakeReport, BakeError> {
+    let write_err = |source| BakeError::Write {
+        path: output.display().to_string(),
+        source,
+    };
+    let mut file = OutputFile::create(output).map_err(write_err)?;
+    let mut out = BufWriter::with_capacity(1 << 20, &mut file);
+    stage(BakeStage::Bake);
+    let integrate = IntegrateOptions {
+        convention: opts.bake.convention,
+        wrap: opts.bake.wrap,
+    };
+    let solved = Solved::from_rows(w as usize, h as usize, &integrate, |normals| {
+        next_row(normals)?;
+        for n in normals.iter_mut() {
+            *n = n.map(|v| v * 2.0 - 1.0);
+        }
+        Ok::<_, TextureError>(())
+    })?;
+    stage(BakeStage::Encode);
+    let sixteen = opts.bits == BitDepth::Sixteen;
+    write_png(&mut out, (w, h), 1, sixteen, write_err, |png| {
+        write_heights(&solved, w, h, opts, png).map_err(write_err)
+    })?;
+    out.flush().map_err(write_err)?;
+    drop(out);
+    stage(BakeStage::Write);
+    file.commit().map_err(write_err)?;
+    Ok(BakeReport {
+        width: w,
+        height: h,
+        strength: Some(solved.strength),
     })
 }
 

@@ -12,6 +12,7 @@ mod jpeg;
 mod load;
 mod mip;
 mod png;
+mod png_read;
 
 use std::borrow::Cow;
 
@@ -27,6 +28,7 @@ pub use load::{
 pub use mip::MipLevel;
 pub use png::PngLayout;
 pub(crate) use png::{PngRows, encode_png8, encode_png16, write_png};
+pub(crate) use png_read::PngRowReader;
 
 /// Messages never repeat their `source`: error chains (`{:#}` in the binary) print it once.
 #[derive(Debug, Error)]
