@@ -193,10 +193,25 @@ impl AtomicFile {
     }
 
     fn rename_into_place(&mut self) -> std::io::Result<()> {
+        self.name_it()?;
+        let mut guard = in_flight();
+        let Some(list) = guard.as_mut() else {
+            return Err(interrupted());
+        };
+        std::fs::rename(&self.tmp, &self.target)?;
+        list.retain(|p| p != &self.tmp);
+        Ok(())
+    }
+
+    /// Refuses a target that has become an input, and gives an unnamed temporary its name: the
+    /// steps of putting a file in place that can fail for reasons of the file system.
+    fn name_it(&mut self) -> std::io::Result<()> {
         if input_at(&self.target).is_some() {
             return Err(refuse_input());
         }
-        let file = self.file.take().expect("only commit takes the file");
+        let Some(file) = self.file.take() else {
+            return Ok(());
+        };
         let mut guard = in_flight();
         let Some(list) = guard.as_mut() else {
             return Err(interrupted());
@@ -205,15 +220,65 @@ impl AtomicFile {
             list.push(self.tmp.clone());
             if let Err(e) = temp::link_unnamed(&file, &self.tmp) {
                 list.retain(|p| p != &self.tmp);
+                self.file = Some(file);
                 return Err(e);
             }
             self.named = true;
         }
-        drop(file);
-        std::fs::rename(&self.tmp, &self.target)?;
-        list.retain(|p| p != &self.tmp);
         Ok(())
     }
+
+    /// Puts the named temporary in place so that [`AtomicFile::undo`] can reverse it: a file
+    /// it replaces is swapped to the temporary's name (and deleted with it when this is
+    /// dropped) rather than unlinked.
+    fn swap_in(&mut self) -> std::io::Result<Placed> {
+        let mut guard = in_flight();
+        let Some(list) = guard.as_mut() else {
+            return Err(interrupted());
+        };
+        match std::fs::symlink_metadata(&self.target) {
+            Ok(m) if m.is_dir() => return Err(std::io::ErrorKind::IsADirectory.into()),
+            Ok(_) => match temp::exchange(&self.tmp, &self.target) {
+                Ok(()) => return Ok(Placed::Swapped),
+                // A file system without exchange: replaced for good, as a lone commit is.
+                Err(e) if e.raw_os_error() == Some(libc::EINVAL) => {}
+                Err(e) => return Err(e),
+            },
+            Err(e) if e.kind() == std::io::ErrorKind::NotFound => {
+                temp::rename_new(&self.tmp, &self.target)?;
+                list.retain(|p| p != &self.tmp);
+                return Ok(Placed::Created);
+            }
+            Err(e) => return Err(e),
+        }
+        std::fs::rename(&self.tmp, &self.target)?;
+        list.retain(|p| p != &self.tmp);
+        Ok(Placed::Replaced)
+    }
+
+    /// Reverses [`AtomicFile::swap_in`] as far as it can.
+    fn undo(&mut self, placed: Placed) {
+        match placed {
+            Placed::Swapped => {
+                temp::exchange(&self.tmp, &self.target).ok();
+            }
+            Placed::Created => {
+                std::fs::remove_file(&self.target).ok();
+            }
+            Placed::Replaced => {}
+        }
+    }
+}
+
+/// How [`AtomicFile::swap_in`] put a file in place.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Placed {
+    /// The previous file now has the temporary's name.
+    Swapped,
+    /// There was no previous file.
+    Created,
+    /// The previous file is gone (no exchange on this file system).
+    Replaced,
 }
 
 impl Write for AtomicFile {
@@ -345,9 +410,11 @@ impl Write for OutputFile {
 }
 
 /// Finishes several outputs all or nothing: every regular file goes to disk first, the direct
-/// ones are flushed, and only when all of that worked are the temporaries renamed into place.
+/// ones are flushed, and only when all of that worked are the temporaries put into place, each
+/// swapped with the file it replaces so that a failure part-way swaps the earlier ones back.
 /// The error gives the index of the output that failed; on any error no regular file has been
-/// replaced.
+/// replaced (except on a file system that cannot exchange two names, where a failure in the
+/// last step leaves the outputs before it).
 pub fn commit_all(outputs: Vec<OutputFile>) -> Result<(), (usize, std::io::Error)> {
     let mut sinks: Vec<Sink> = outputs.into_iter().map(|o| o.0).collect();
     for (i, sink) in sinks.iter_mut().enumerate() {
@@ -360,7 +427,25 @@ pub fn commit_all(outputs: Vec<OutputFile>) -> Result<(), (usize, std::io::Error
     }
     for (i, sink) in sinks.iter_mut().enumerate() {
         if let Sink::Atomic(f) = sink {
-            f.rename_into_place().map_err(|e| (i, e))?;
+            f.name_it().map_err(|e| (i, e))?;
+        }
+    }
+    // Put in place one by one; a failure (the target turned into a folder meanwhile, say)
+    // swaps the earlier ones back, so the set is still all or nothing.
+    let mut placed = Vec::with_capacity(sinks.len());
+    for i in 0..sinks.len() {
+        if let Sink::Atomic(f) = &mut sinks[i] {
+            match f.swap_in() {
+                Ok(p) => placed.push((i, p)),
+                Err(e) => {
+                    for (j, p) in placed.into_iter().rev() {
+                        if let Sink::Atomic(f) = &mut sinks[j] {
+                            f.undo(p);
+                        }
+                    }
+                    return Err((i, e));
+                }
+            }
         }
     }
     Ok(())

@@ -137,3 +137,37 @@ pub(crate) fn set_blocking(file: &File) -> std::io::Result<()> {
         Ok(())
     }
 }
+
+/// Swaps the directory entries `a` and `b` in one step (`renameat2` with `RENAME_EXCHANGE`):
+/// both must exist. Lets a set of outputs be put in place one by one and still be undone.
+#[allow(unsafe_code)]
+pub(crate) fn exchange(a: &Path, b: &Path) -> std::io::Result<()> {
+    rename2(a, b, libc::RENAME_EXCHANGE)
+}
+
+/// Renames `from` to `to` unless `to` exists.
+#[allow(unsafe_code)]
+pub(crate) fn rename_new(from: &Path, to: &Path) -> std::io::Result<()> {
+    rename2(from, to, libc::RENAME_NOREPLACE)
+}
+
+#[allow(unsafe_code)]
+fn rename2(a: &Path, b: &Path, flags: libc::c_uint) -> std::io::Result<()> {
+    let a = CString::new(a.as_os_str().as_bytes())?;
+    let b = CString::new(b.as_os_str().as_bytes())?;
+    // SAFETY: both are NUL-terminated strings that live until the call returns.
+    let r = unsafe {
+        libc::renameat2(
+            libc::AT_FDCWD,
+            a.as_ptr(),
+            libc::AT_FDCWD,
+            b.as_ptr(),
+            flags,
+        )
+    };
+    if r == 0 {
+        Ok(())
+    } else {
+        Err(std::io::Error::last_os_error())
+    }
+}

@@ -306,3 +306,47 @@ fn several_outputs_are_written_all_or_nothing() {
     assert_eq!(std::fs::read(&third).unwrap(), b"three");
     assert_eq!(names(dir.path()), ["first.png", "third.png"]);
 }
+
+#[test]
+fn a_set_failing_while_put_in_place_puts_back_what_it_replaced() {
+    let dir = tempfile::tempdir().unwrap();
+    let (a, b, c) = (
+        dir.path().join("a.png"),
+        dir.path().join("b.png"),
+        dir.path().join("c.png"),
+    );
+    std::fs::write(&a, b"old a").unwrap();
+    let mut outputs = Vec::new();
+    for (path, bytes) in [(&a, b"new a"), (&b, b"new b"), (&c, b"new c")] {
+        let mut f = OutputFile::create(path).unwrap();
+        f.write_all(bytes).unwrap();
+        outputs.push(f);
+    }
+    // Written and synced, then the third target turns into a folder before it is renamed.
+    std::fs::create_dir(&c).unwrap();
+    let (i, e) = commit_all(outputs).unwrap_err();
+    assert_eq!((i, e.kind()), (2, std::io::ErrorKind::IsADirectory), "{e}");
+    assert_eq!(
+        std::fs::read(&a).unwrap(),
+        b"old a",
+        "the replaced file is back"
+    );
+    assert!(!b.exists(), "the created file is gone again");
+    assert_eq!(
+        names(dir.path()),
+        ["a.png", "c.png"],
+        "no temporary is left"
+    );
+
+    std::fs::remove_dir(&c).unwrap();
+    let mut outputs = Vec::new();
+    for (path, bytes) in [(&a, b"new a"), (&b, b"new b")] {
+        let mut f = OutputFile::create(path).unwrap();
+        f.write_all(bytes).unwrap();
+        outputs.push(f);
+    }
+    commit_all(outputs).unwrap();
+    assert_eq!(std::fs::read(&a).unwrap(), b"new a");
+    assert_eq!(std::fs::read(&b).unwrap(), b"new b");
+    assert_eq!(names(dir.path()), ["a.png", "b.png"]);
+}
