@@ -96,8 +96,9 @@ fn sigterm_during_a_bake_leaves_nothing() {
         .save(dir.path().join("n.png"))
         .unwrap();
     let child = spawn(dir.path(), &["bake", "--to-height", "n.png", "-o", "h.png"]);
-    // The decoded map is 144 MiB of RGBA8; integration needs several times that.
-    let (code, err) = interrupt(child, |c| rss_mib(c.id()) >= 400, "-TERM");
+    // The PNG's rows stream into the integration's field of 8 bytes a texel (288 MiB): past
+    // 200 MiB resident, the job is well inside it.
+    let (code, err) = interrupt(child, |c| rss_mib(c.id()) >= 200, "-TERM");
     assert_eq!(code, Some(143), "{err}");
     assert!(err.starts_with("error: interrupted by SIGTERM"), "{err}");
     assert_eq!(files_in(dir.path()), ["n.png"]);

@@ -118,7 +118,7 @@ pub fn cases() -> Vec<Case> {
                 "16M",
             ],
             &format!(
-                "baking \"big.png\" (2048×2048, L8) would need 37.7 MiB, {}",
+                "integrating \"big.png\" (2048×2048, L8) would need 32.0 MiB, {}",
                 over("16.0 MiB")
             ),
         ),
