@@ -13,7 +13,8 @@ use clap::{Parser, Subcommand};
 #[command(
     name = "relief",
     version,
-    about = "Lighting of surface detail: Blinn-Phong, normal and parallax mapping"
+    about = "Lighting of surface detail: Blinn-Phong, normal and parallax mapping",
+    after_help = EXIT_CODES
 )]
 struct Cli {
     /// Graphics backend (overrides WGPU_BACKEND).
@@ -23,9 +24,22 @@ struct Cli {
     /// e.g. 4G or 512M; checked before anything is loaded. Default: RELIEF_MAX_MEMORY, else 4G.
     #[arg(long, global = true, value_name = "SIZE", value_parser = parse_memory)]
     max_memory: Option<u64>,
+    /// No status lines ("wrote ...") and no progress bars; errors are still printed, and so is
+    /// the data asked for (reports, --json, -o -).
+    #[arg(long, short, global = true)]
+    quiet: bool,
     #[command(subcommand)]
     command: Option<Command>,
 }
+
+/// What scripts can rely on, shown under `relief --help`.
+const EXIT_CODES: &str = "\
+Exit status:
+  0    success
+  1    error (one line on stderr starting with `error:`), or `relief diff` over a limit
+  2    usage error: unknown option, malformed value
+  130  interrupted by SIGINT (Ctrl-C); unfinished outputs are removed
+  143  terminated by SIGTERM; unfinished outputs are removed";
 
 #[derive(Debug, Subcommand)]
 enum Command {
@@ -47,6 +61,9 @@ enum Command {
     Procedural(cmd::procedural::Args),
     /// Generate tangents for a primitive or an OBJ model and report on them.
     Tangents(cmd::tangents::Args),
+    /// Compare an image with a reference: mean and max FLIP, channel differences, a heat map;
+    /// exit 1 when over --max-flip or --max-channel (golden-image checks).
+    Diff(cmd::diff::Args),
     /// Open a window on a preset: orbit camera, light editing, settings panel, wipe compare.
     View(cmd::view::Args),
 }
@@ -141,11 +158,14 @@ fn main() {
     ensure_runtime_dir();
     install_signal_handler();
     // EGL logs an error for each driver it probes before the one that works; that is noise.
+    let cli = Cli::parse();
+    output::set_quiet(cli.quiet);
+    // Quiet keeps errors only; RUST_LOG, when set, still decides.
+    let level = if cli.quiet { "error" } else { "warn" };
     env_logger::Builder::from_env(
-        env_logger::Env::default().default_filter_or("warn,wgpu_hal::gles::egl=off"),
+        env_logger::Env::default().default_filter_or(format!("{level},wgpu_hal::gles::egl=off")),
     )
     .init();
-    let cli = Cli::parse();
     let backend = cli.backend;
     match memory_limit(cli.max_memory) {
         Ok(limit) => relief_core::budget::run().set_limit(limit),
@@ -165,6 +185,7 @@ fn main() {
         Some(Command::Preview(args)) => cmd::preview::run(args, backend),
         Some(Command::Procedural(args)) => cmd::procedural::run(args),
         Some(Command::Tangents(args)) => cmd::tangents::run(args),
+        Some(Command::Diff(args)) => cmd::diff::run(args),
         Some(Command::View(args)) => cmd::view::run(args, backend),
     };
     if let Err(e) = result {

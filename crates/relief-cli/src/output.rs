@@ -32,8 +32,24 @@ pub fn out_line(args: std::fmt::Arguments) {
     }
 }
 
-/// Prints a status line: on standard output, or on stderr when standard output carries data.
+static QUIET: std::sync::atomic::AtomicBool = std::sync::atomic::AtomicBool::new(false);
+
+/// `--quiet`: status lines and progress bars off for the rest of the run.
+pub fn set_quiet(quiet: bool) {
+    QUIET.store(quiet, std::sync::atomic::Ordering::Relaxed);
+}
+
+/// Whether `--quiet` was given.
+pub fn quiet() -> bool {
+    QUIET.load(std::sync::atomic::Ordering::Relaxed)
+}
+
+/// Prints a status line: on standard output, or on stderr when standard output carries data;
+/// nowhere under `--quiet`.
 pub fn status_line(args: std::fmt::Arguments) {
+    if quiet() {
+        return;
+    }
     if relief_core::files::stdout_carries_data() {
         let _ = writeln!(std::io::stderr(), "{args}");
     } else {

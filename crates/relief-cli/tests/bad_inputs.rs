@@ -19,7 +19,7 @@ use std::path::{Path, PathBuf};
 use std::process::Command;
 
 use fixtures::Fixtures;
-use more_cases::{argument_cases, tangents_cases};
+use more_cases::{argument_cases, diff_cases, tangents_cases};
 
 /// One catalogue entry.
 struct Case {
@@ -405,6 +405,13 @@ fn bad_arguments() {
 }
 
 #[test]
+fn bad_images_to_compare() {
+    let fx = Fixtures::new();
+    run_all(&fx, diff_cases());
+    assert!(fx.dir().join("small.png").is_file(), "the input must stay");
+}
+
+#[test]
 fn bad_outputs() {
     let fx = Fixtures::new();
     run_all(&fx, output_cases());
@@ -461,6 +468,7 @@ fn the_catalogue_lists_every_case() {
         model_cases(),
         tangents_cases(),
         argument_cases(),
+        diff_cases(),
         output_cases(),
         hardening::cases(),
         budget::cases(),

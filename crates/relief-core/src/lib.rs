@@ -12,6 +12,7 @@ pub mod choice;
 pub mod color;
 pub mod doctor;
 pub mod files;
+pub mod image_diff;
 pub mod light;
 pub mod load;
 pub mod maps;
@@ -27,6 +28,11 @@ pub mod stats;
 pub mod tangents;
 pub mod text;
 pub mod texture;
+
+/// The vector and matrix types of relief's API, so callers use the very version it was built with.
+pub use glam;
+/// The image types relief reads and returns, so callers need not pin a matching version.
+pub use image;
 
 pub use camera::{Camera, Projection};
 pub use choice::{Backend, Choice, ParseNameError, Toggle};

@@ -34,23 +34,80 @@ pub enum PresetError {
     },
 }
 
-/// Every preset name, in the order `relief render --help` lists them.
-pub const NAMES: &[&str] = &[
-    "default",
-    "phong-cutoff",
-    "parallax-wall",
-    "learnopengl-blinn",
-    "learnopengl-phong",
-    "learnopengl-normal",
-    "learnopengl-parallax",
-    "learnopengl-steep",
-    "learnopengl-pom",
+/// A built-in scene's name and what it is for, one line: `relief render --help` lists them.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct PresetInfo {
+    /// The name `--preset` takes.
+    pub name: &'static str,
+    /// What the scene shows.
+    pub summary: &'static str,
+}
+
+/// Every preset, in the order `relief render --help` lists them.
+pub const PRESETS: &[PresetInfo] = &[
+    PresetInfo {
+        name: "default",
+        summary: "riveted sphere, brick cube, cobblestone floor under three lights (gamma, MSAA 4)",
+    },
+    PresetInfo {
+        name: "phong-cutoff",
+        summary: "floor at a grazing light, low shininess: where Phong's highlight is cut off",
+    },
+    PresetInfo {
+        name: "parallax-wall",
+        summary: "procedural brick wall seen at 40°, parallax occlusion",
+    },
+    PresetInfo {
+        name: "learnopengl-blinn",
+        summary: "LearnOpenGL 5.1: wood floor, light at the origin, Blinn-Phong, no gamma",
+    },
+    PresetInfo {
+        name: "learnopengl-phong",
+        summary: "LearnOpenGL 5.1 with Phong",
+    },
+    PresetInfo {
+        name: "learnopengl-normal",
+        summary: "LearnOpenGL 5.4: brick wall, tangent-space lighting, light marker quad",
+    },
+    PresetInfo {
+        name: "learnopengl-parallax",
+        summary: "LearnOpenGL 5.5: bricks2 and its depth map, offset limiting",
+    },
+    PresetInfo {
+        name: "learnopengl-steep",
+        summary: "LearnOpenGL 5.5: steep parallax mapping, 8-32 layers",
+    },
+    PresetInfo {
+        name: "learnopengl-pom",
+        summary: "LearnOpenGL 5.5: parallax occlusion mapping, 8-32 layers",
+    },
 ];
 
+/// Every preset name, in the order of [`PRESETS`].
+pub const NAMES: &[&str] = &{
+    let mut names = [""; PRESETS.len()];
+    let mut i = 0;
+    while i < PRESETS.len() {
+        names[i] = PRESETS[i].name;
+        i += 1;
+    }
+    names
+};
+
+/// The preset called `name` (one of [`NAMES`]); the LearnOpenGL ones read their textures
+/// from `RELIEF_SHARED`.
+///
+/// ```
+/// let scene = relief_core::presets::by_name("phong-cutoff")?;
+/// assert_eq!(scene.objects[0].material.lighting, relief_core::LightingModel::Phong);
+/// assert!(relief_core::presets::by_name("nope").is_err());
+/// # Ok::<(), relief_core::presets::PresetError>(())
+/// ```
 pub fn by_name(name: &str) -> Result<Scene, PresetError> {
     match name {
         "default" => Ok(default_scene()),
-        "phong-cutoff" => Ok(phong_cutoff(LightingModel::BlinnPhong)),
+        // Phong is what the scene is for; `--lighting blinn-phong` shows the contrast.
+        "phong-cutoff" => Ok(phong_cutoff(LightingModel::Phong)),
         "parallax-wall" => Ok(parallax_wall(ParallaxMethod::Occlusion, WallView::Oblique)),
         "learnopengl-blinn" => learnopengl_floor(LightingModel::BlinnPhong),
         "learnopengl-phong" => learnopengl_floor(LightingModel::Phong),
@@ -259,6 +316,16 @@ mod tests {
         for name in ["default", "phong-cutoff"] {
             by_name(name).unwrap().validate().unwrap();
         }
+    }
+
+    #[test]
+    fn phong_cutoff_is_lit_by_phong_whose_cut_off_it_shows() {
+        let s = by_name("phong-cutoff").unwrap();
+        assert!(
+            s.objects
+                .iter()
+                .all(|o| o.material.lighting == LightingModel::Phong)
+        );
     }
 
     #[test]

@@ -187,6 +187,20 @@ pub struct Scene {
 }
 
 impl Scene {
+    /// An empty scene seen through `camera`, with default settings: add objects and lights.
+    ///
+    /// ```
+    /// use relief_core::glam::{Mat4, Vec3};
+    /// use relief_core::{Camera, Light, Material, Object, Projection, Scene, primitives};
+    ///
+    /// let lens = Projection::Perspective { fov_y: 0.8, near: 0.1, far: 20.0 };
+    /// let mut scene = Scene::new(Camera::look_at(Vec3::new(0.0, 1.0, 3.0), Vec3::ZERO, lens));
+    /// let floor = Material::colored(Vec3::splat(0.5));
+    /// scene.objects.push(Object::new("floor", primitives::plane(4.0, 1.0), Mat4::IDENTITY, floor));
+    /// scene.lights.push(Light::point(Vec3::new(0.0, 2.0, 0.0), Vec3::ONE));
+    /// scene.validate()?;
+    /// # Ok::<(), relief_core::SceneError>(())
+    /// ```
     pub fn new(camera: Camera) -> Self {
         Self {
             camera,

@@ -72,7 +72,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     let big = relief_core::texture::dimensions(&args.input)
         .map(|(w, h)| w as u64 * h as u64 >= PROGRESS_TEXELS)
         .unwrap_or(false);
-    let bar = if big {
+    let bar = if big && !crate::output::quiet() {
         ProgressBar::new(BakeStage::ALL.len() as u64)
     } else {
         ProgressBar::hidden()

@@ -14,8 +14,9 @@ use crate::output::write_atomically;
 pub struct Args {
     #[command(flatten)]
     pub scene: SceneArgs,
-    #[arg(long, default_value = "800x600")]
-    pub size: Size,
+    /// Image size; defaults to the scene's own (`--suite`: 800x600 and 1920x1080).
+    #[arg(long)]
+    pub size: Option<Size>,
     /// Frames measured, after the warm-up.
     #[arg(long, default_value_t = 200)]
     pub frames: usize,
@@ -25,9 +26,13 @@ pub struct Args {
     /// Every preset at 800x600 and 1920x1080 on Vulkan and GL: one table and a JSON file.
     #[arg(long)]
     pub suite: bool,
-    /// Where `--suite` writes its figures; `-` for standard output.
-    #[arg(long, default_value = "bench.json")]
-    pub json: PathBuf,
+    /// Where `--suite` writes its figures as JSON; `-` for standard output.
+    #[arg(short, long, value_name = "FILE", default_value = "bench.json")]
+    pub output: PathBuf,
+    /// Print the result as JSON on standard output (one row; with `--suite`, every row, in
+    /// place of the file).
+    #[arg(long)]
+    pub json: bool,
     /// Which time the min/median/max are of: `wall` (submit to finished, what a caller waits
     /// for, and how LearnOpenGL's demos are timed with glFinish) or `gpu` (the pass's
     /// timestamp queries, where the adapter has them).
@@ -64,18 +69,9 @@ pub fn quality(renderer: &mut Renderer, scene: &Scene, size: Size) -> Result<Opt
     let Some(reference) = relief_reference(scene) else {
         return Ok(None);
     };
-    let render = |r: &mut Renderer, s: &Scene| -> Result<nv_flip::FlipImageRgb8> {
-        let img = render_to_image(r, s, size.width, size.height)?;
-        let rgb = image::DynamicImage::ImageRgba8(img).into_rgb8();
-        Ok(nv_flip::FlipImageRgb8::with_data(
-            size.width,
-            size.height,
-            rgb.as_raw(),
-        ))
-    };
-    let (test, reference) = (render(renderer, scene)?, render(renderer, &reference)?);
-    let map = nv_flip::flip(reference, test, nv_flip::DEFAULT_PIXELS_PER_DEGREE);
-    Ok(Some(nv_flip::FlipPool::from_image(&map).mean()))
+    let test = render_to_image(renderer, scene, size.width, size.height)?;
+    let reference = render_to_image(renderer, &reference, size.width, size.height)?;
+    Ok(Some(relief_core::image_diff::mean_flip(&reference, &test)))
 }
 
 fn gpu_column(r: &Row) -> String {
@@ -96,25 +92,33 @@ pub fn run(args: Args, backend: Option<Backend>) -> Result<()> {
         return suite(&args, backend);
     }
     let scene = args.scene.scene()?;
+    let size = args.size.unwrap_or(Size {
+        width: scene.settings.size.x,
+        height: scene.settings.size.y,
+    });
     let (ctx, mut renderer) = open_renderer(backend)?;
-    check_size(&ctx, args.size)?;
+    check_size(&ctx, size)?;
     let mut r = measure(
         &ctx,
         &mut renderer,
         &args.scene.name(),
         &scene,
-        args.size,
+        size,
         args.frames,
         args.warmup,
         args.clock,
     )?;
     if args.quality {
-        r.flip_vs_relief256 = quality(&mut renderer, &scene, args.size)?;
+        r.flip_vs_relief256 = quality(&mut renderer, &scene, size)?;
+    }
+    if args.json {
+        crate::output::out!("{}", serde_json::to_string_pretty(&r)?);
+        return Ok(());
     }
     crate::output::status!(
         "{} {} on {}: min {:.2} / median {:.2} / max {:.2} ms per frame, {:.2} ms/Mpx ({} frames, {}; GPU timestamps median {} ms{})",
         r.preset,
-        args.size,
+        size,
         ctx.describe(),
         r.min_ms,
         r.median_ms,
@@ -134,21 +138,26 @@ pub fn run(args: Args, backend: Option<Backend>) -> Result<()> {
 
 fn suite(args: &Args, backend: Option<Backend>) -> Result<()> {
     // With the JSON on standard output, the table is status and goes to stderr.
-    relief_core::files::claim_stdout(&args.json);
+    let stdout = PathBuf::from("-");
+    let json = if args.json { &stdout } else { &args.output };
+    relief_core::files::claim_stdout(json);
     let backends = match backend {
         Some(b) => vec![b],
         None => vec![Backend::Vulkan, Backend::Gl],
     };
-    let sizes = [
-        Size {
-            width: 800,
-            height: 600,
-        },
-        Size {
-            width: 1920,
-            height: 1080,
-        },
-    ];
+    let sizes = match args.size {
+        Some(size) => vec![size],
+        None => vec![
+            Size {
+                width: 800,
+                height: 600,
+            },
+            Size {
+                width: 1920,
+                height: 1080,
+            },
+        ],
+    };
     let mut rows = Vec::new();
     crate::output::status!(
         "| preset | backend | size | min ms | median ms | max ms | ms/Mpx | timing | GPU-timestamp median ms | FLIP vs 256-layer relief |"
@@ -165,7 +174,7 @@ fn suite(args: &Args, backend: Option<Backend>) -> Result<()> {
         for name in relief_core::presets::NAMES {
             let mut scene = super::preset(name)?;
             args.scene.apply(&mut scene);
-            for size in sizes {
+            for &size in &sizes {
                 let mut r = measure(
                     &ctx,
                     &mut renderer,
@@ -195,7 +204,9 @@ fn suite(args: &Args, backend: Option<Backend>) -> Result<()> {
             }
         }
     }
-    write_atomically(&args.json, serde_json::to_string_pretty(&rows)?.as_bytes())?;
-    crate::output::status!("wrote {}", args.json.display());
+    write_atomically(json, serde_json::to_string_pretty(&rows)?.as_bytes())?;
+    if !relief_core::files::is_stdout(json) {
+        crate::output::status!("wrote {}", json.display());
+    }
     Ok(())
 }

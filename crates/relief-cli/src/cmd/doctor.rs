@@ -14,6 +14,9 @@ pub struct Args {
     /// Examine it as a normal or a height map (default: height if grey, normal otherwise).
     #[arg(long, value_parser = choice::<MapKind>())]
     pub role: Option<MapKind>,
+    /// Print the findings as JSON on standard output.
+    #[arg(long)]
+    pub json: bool,
 }
 
 /// Prints one line per finding and succeeds whatever they say: only an unreadable file fails.
@@ -24,6 +27,15 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         MapKind::Normal => "normal map",
         MapKind::Height => "height map",
     };
+    if args.json {
+        let report = serde_json::json!({
+            "map": args.map.display().to_string(),
+            "kind": kind,
+            "findings": findings.iter().map(ToString::to_string).collect::<Vec<_>>(),
+        });
+        crate::output::out!("{}", serde_json::to_string_pretty(&report)?);
+        return Ok(());
+    }
     crate::output::out!("{} (as a {kind}):", args.map.display());
     for finding in findings {
         crate::output::out!("  {finding}");

@@ -4,6 +4,7 @@ pub mod bake;
 pub mod bench;
 pub mod choice;
 pub mod compare;
+pub mod diff;
 pub mod doctor;
 pub mod info;
 pub mod measure;
@@ -71,6 +72,20 @@ pub fn check_size(ctx: &GpuContext, size: Size) -> Result<()> {
     Ok(())
 }
 
+/// `--preset`'s long help: every preset with its one-line summary, from the preset table.
+fn preset_help() -> String {
+    let width = relief_core::presets::PRESETS
+        .iter()
+        .map(|p| p.name.len())
+        .max()
+        .unwrap_or(0);
+    let mut help = "Built-in scene, used when no scene or model is given:".to_owned();
+    for p in relief_core::presets::PRESETS {
+        help.push_str(&format!("\n  {:width$}  {}", p.name, p.summary));
+    }
+    help
+}
+
 /// Loads a preset by name, with the error naming the known ones.
 pub fn preset(name: &str) -> Result<relief_core::Scene> {
     relief_core::presets::by_name(name).with_context(|| format!("cannot load preset '{name}'"))
@@ -116,7 +131,12 @@ pub struct SceneArgs {
     #[arg(long)]
     pub allow_outside_paths: bool,
     /// Built-in scene, used when no scene or model is given.
-    #[arg(long, default_value = "default", conflicts_with_all = ["input", "scene_file"])]
+    #[arg(
+        long,
+        default_value = "default",
+        conflicts_with_all = ["input", "scene_file"],
+        long_help = preset_help()
+    )]
     pub preset: String,
     #[command(flatten)]
     pub maps: MapArgs,

@@ -30,6 +30,7 @@ pub fn run(args: Args, backend: Option<Backend>) -> Result<()> {
             size: Some(args.size),
             output: args.output,
             timings: false,
+            json: false,
         },
         backend,
     )

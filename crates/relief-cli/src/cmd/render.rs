@@ -3,11 +3,11 @@
 use std::path::PathBuf;
 use std::time::Instant;
 
-use anyhow::Result;
+use anyhow::{Result, bail};
 use relief_render::{Backend, GpuContext, HeadlessTarget, Renderer};
 
 use super::{SceneArgs, Size, check_size};
-use crate::output::{check_not_input, encode_png, status, write_atomically};
+use crate::output::{check_not_input, encode_png, out, status, write_atomically};
 
 #[derive(Debug, Clone, clap::Args)]
 pub struct Args {
@@ -22,6 +22,10 @@ pub struct Args {
     /// Print how long each phase took, from process start to the PNG on disk.
     #[arg(long)]
     pub timings: bool,
+    /// Print what was written as JSON on standard output (path, size, bytes, adapter, phase
+    /// timings) instead of the status line.
+    #[arg(long)]
+    pub json: bool,
 }
 
 impl Default for Args {
@@ -34,6 +38,7 @@ impl Default for Args {
             size: None,
             output: PathBuf::from("relief.png"),
             timings: false,
+            json: false,
         }
     }
 }
@@ -53,6 +58,12 @@ pub fn run(args: Args, backend: Option<Backend>) -> Result<()> {
     let started = Instant::now();
     let mut t = Instant::now();
     let mut phases = Phases::default();
+    if args.json && relief_core::files::is_stdout(&args.output) {
+        bail!(
+            "-o {}: --json already goes to standard output",
+            args.output.display()
+        );
+    }
     relief_core::files::claim_stdout(&args.output);
     let scene = args.scene.scene()?;
     check_not_input(&args.output)?;
@@ -77,6 +88,25 @@ pub fn run(args: Args, backend: Option<Backend>) -> Result<()> {
     phases.mark("encode", &mut t);
     write_atomically(&args.output, &png)?;
     phases.mark("write", &mut t);
+    if args.json {
+        let phases_ms: serde_json::Map<String, serde_json::Value> = phases
+            .0
+            .iter()
+            .map(|(name, ms)| ((*name).to_owned(), serde_json::json!(ms)))
+            .collect();
+        let report = serde_json::json!({
+            "output": args.output.display().to_string(),
+            "scene": args.scene.name(),
+            "width": size.width,
+            "height": size.height,
+            "bytes": png.len(),
+            "adapter": ctx.describe(),
+            "total_ms": started.elapsed().as_secs_f64() * 1e3,
+            "phases_ms": phases_ms,
+        });
+        out!("{}", serde_json::to_string_pretty(&report)?);
+        return Ok(());
+    }
     status!(
         "wrote {} ({size}, {}, {:.0} ms)",
         args.output.display(),

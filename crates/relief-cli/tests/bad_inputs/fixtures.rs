@@ -45,6 +45,15 @@ impl Fixtures {
         h.write_to(&mut std::io::Cursor::new(&mut png), image::ImageFormat::Png)
             .expect("encode");
         self.write("h.png", &png);
+        let small = image::GrayImage::from_pixel(8, 8, image::Luma([128]));
+        let mut small_png = Vec::new();
+        small
+            .write_to(
+                &mut std::io::Cursor::new(&mut small_png),
+                image::ImageFormat::Png,
+            )
+            .expect("encode");
+        self.write("small.png", &small_png);
         self.write("cut.png", &png[..100]);
         self.write("empty.png", b"");
         self.write("text.png", b"this is not an image\n");

@@ -1,4 +1,4 @@
-//! The catalogue's cases for `relief tangents` and for bad arguments.
+//! The catalogue's cases for `relief tangents`, `relief diff` and for bad arguments.
 
 use super::{Case, case, usage};
 
@@ -128,6 +128,41 @@ pub(super) fn argument_cases() -> Vec<Case> {
             "bench-zero-frames",
             &["bench", "--frames", "0"],
             "--frames must be at least 1",
+        ),
+    ]
+}
+
+pub(super) fn diff_cases() -> Vec<Case> {
+    vec![
+        case(
+            "diff-missing",
+            &["diff", "missing.png", "h.png"],
+            "cannot read texture missing.png: No such file or directory",
+        ),
+        case(
+            "diff-corrupt",
+            &["diff", "h.png", "cut.png", "-o", "out-diff.png"],
+            "cannot decode texture cut.png: unexpected end of file",
+        ),
+        case(
+            "diff-size-mismatch",
+            &["diff", "h.png", "small.png", "-o", "out-diff.png"],
+            "cannot compare h.png with small.png: the images differ in size: 16×16 and 8×8",
+        ),
+        case(
+            "diff-output-is-input",
+            &["diff", "h.png", "small.png", "-o", "./small.png"],
+            "output ./small.png is also an input; refusing to overwrite it",
+        ),
+        usage(
+            "diff-flip-limit-out-of-range",
+            &["diff", "h.png", "h.png", "--max-flip", "2"],
+            "invalid FLIP limit '2': expected a number from 0 to 1",
+        ),
+        usage(
+            "diff-one-image",
+            &["diff", "h.png"],
+            "the following required arguments were not provided",
         ),
     ]
 }

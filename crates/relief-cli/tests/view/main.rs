@@ -34,31 +34,36 @@ fn window_follows_keys_and_drags_and_its_screenshots_match_render() {
     let size = [viewer.view[2], viewer.view[3]];
     assert!(size[0] >= 400 && size[1] == 540, "view {size:?}");
 
-    let blinn = viewer.screenshot(&shot);
-    assert_eq!(blinn.dimensions(), (size[0], size[1]));
-    assert_not_blank(&blinn, "the Blinn-Phong screenshot");
-    let want_blinn = render(dir.path(), "phong-cutoff", size, &[]);
-    assert_same(&blinn, &want_blinn, "screenshot vs render");
+    let phong = viewer.screenshot(&shot);
+    assert_eq!(phong.dimensions(), (size[0], size[1]));
+    assert_not_blank(&phong, "the Phong screenshot");
+    let want_phong = render(dir.path(), "phong-cutoff", size, &[]);
+    assert_same(&phong, &want_phong, "screenshot vs render");
     // The window shows the same pixels as the screenshot.
-    assert_same(&viewer.on_screen(), &blinn, "window vs screenshot");
+    assert_same(&viewer.on_screen(), &phong, "window vs screenshot");
 
-    // L switches to Phong: the floor's highlight changes, the background above the horizon
+    // L switches to Blinn-Phong: the floor's highlight changes, the background above the horizon
     // (the top quarter of this view) does not.
     viewer.key("l");
-    let phong = viewer.screenshot(&shot);
-    let want_phong = render(dir.path(), "phong-cutoff", size, &["--lighting", "phong"]);
-    assert_same(&phong, &want_phong, "Phong screenshot vs render");
+    let blinn = viewer.screenshot(&shot);
+    let want_blinn = render(
+        dir.path(),
+        "phong-cutoff",
+        size,
+        &["--lighting", "blinn-phong"],
+    );
+    assert_same(&blinn, &want_blinn, "Blinn-Phong screenshot vs render");
     let rows = |img: &RgbaImage, from: u32, to: u32| {
         image::imageops::crop_imm(img, 0, from, img.width(), to - from).to_image()
     };
     let (h, quarter) = (size[1], size[1] / 4);
-    let floor = changed(&rows(&blinn, h / 2, h), &rows(&phong, h / 2, h), 8);
+    let floor = changed(&rows(&phong, h / 2, h), &rows(&blinn, h / 2, h), 8);
     assert!(
         floor > 0.05,
         "L changed only {:.1}% of the floor",
         floor * 100.0
     );
-    let sky = changed(&rows(&blinn, 0, quarter), &rows(&phong, 0, quarter), 0);
+    let sky = changed(&rows(&phong, 0, quarter), &rows(&blinn, 0, quarter), 0);
     assert_eq!(sky, 0.0, "L changed the background");
 
     // A left-drag orbits: the floor's highlight moves on screen.
@@ -77,12 +82,12 @@ fn window_follows_keys_and_drags_and_its_screenshots_match_render() {
     viewer.xdotool(&["mousemove", &x1, &y, "mouseup", "1"]);
     let orbited = viewer.screenshot(&shot);
     assert_not_blank(&orbited, "the orbited screenshot");
-    let moved = changed(&phong, &orbited, 8);
+    let moved = changed(&blinn, &orbited, 8);
     assert!(moved > 0.05, "the drag changed only {:.1}%", moved * 100.0);
     // R puts the scene's own camera back.
     viewer.key("r");
     let reset = viewer.screenshot(&shot);
-    assert_same(&reset, &phong, "reset view vs unmoved view");
+    assert_same(&reset, &blinn, "reset view vs unmoved view");
 
     // C turns the wipe on (B gets the other lighting model, here Blinn-Phong); dragging the
     // split line, with no pause between the events, moves it to where the pointer let go.

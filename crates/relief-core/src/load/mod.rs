@@ -203,6 +203,20 @@ pub fn load_model(path: &Path, opts: &LoadOptions) -> Result<LoadedScene, LoadEr
 }
 
 /// Reads a scene file or a model, whichever `path` names.
+///
+/// ```
+/// use relief_core::load::{LoadOptions, open};
+///
+/// let dir = std::env::temp_dir().join(format!("relief-doc-{}", std::process::id()));
+/// std::fs::create_dir_all(&dir)?;
+/// let path = dir.join("ball.toml");
+/// std::fs::write(&path, "[[lights]]\nkind = \"point\"\nposition = [1.0, 2.0, 3.0]\n\n\
+///                        [[objects]]\nprimitive = \"sphere\"\n")?;
+/// let scene = open(&path, &LoadOptions::default())?;
+/// assert_eq!((scene.objects.len(), scene.lights.len()), (1, 1));
+/// # std::fs::remove_dir_all(&dir)?;
+/// # Ok::<(), Box<dyn std::error::Error>>(())
+/// ```
 pub fn open(path: &Path, opts: &LoadOptions) -> Result<Scene, LoadError> {
     match extension(path).as_deref() {
         Some("toml") => load_scene_file(path, opts),
