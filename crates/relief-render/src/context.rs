@@ -8,9 +8,13 @@ use crate::health::DeviceHealth;
 /// Everything needed to talk to one GPU.
 #[derive(Debug)]
 pub struct GpuContext {
+    /// The instance the adapter came from; a window's surface must be made from it.
     pub instance: wgpu::Instance,
+    /// The chosen adapter, for its name, backend and limits.
     pub adapter: wgpu::Adapter,
+    /// The device every renderer, target and upload on this context uses.
     pub device: wgpu::Device,
+    /// The device's queue.
     pub queue: wgpu::Queue,
     /// Errors raised outside any error scope, and device loss: recorded, never a panic.
     pub health: Arc<DeviceHealth>,
@@ -69,6 +73,8 @@ impl GpuContext {
         describe(&self.adapter.get_info())
     }
 
+    /// The backend the adapter runs on (Vulkan, GL, ...), for reports and backend-specific
+    /// tolerances.
     pub fn backend(&self) -> wgpu::Backend {
         self.adapter.get_info().backend
     }

@@ -10,7 +10,9 @@ use crate::renderer::Renderer;
 /// An offscreen colour texture that can be rendered into and read back.
 #[derive(Debug)]
 pub struct HeadlessTarget {
+    /// The colour texture; its format follows the scene's output encoding.
     pub texture: wgpu::Texture,
+    /// The view [`Renderer::render`] draws into.
     pub view: wgpu::TextureView,
     readback: wgpu::Buffer,
     padded_row: u32,
@@ -69,6 +71,7 @@ impl HeadlessTarget {
         }
     }
 
+    /// Width and height in pixels.
     pub fn size(&self) -> (u32, u32) {
         (self.texture.width(), self.texture.height())
     }
@@ -110,7 +113,24 @@ impl HeadlessTarget {
     }
 }
 
-/// Renders `scene` at `width × height` offscreen and returns the image.
+/// Renders `scene` at `width × height` offscreen and returns the image: the shortest way
+/// from a [`Scene`] to pixels.
+///
+/// ```
+/// use relief_core::glam::Vec4;
+/// use relief_core::{LightingModel, presets};
+/// use relief_render::{GpuContext, Renderer, render_to_image};
+///
+/// let ctx = GpuContext::headless(None)?;
+/// let mut renderer = Renderer::for_context(&ctx);
+/// let mut scene = presets::phong_cutoff(LightingModel::Phong);
+/// scene.settings.clear_color = Vec4::new(1.0, 0.0, 0.0, 1.0);
+/// scene.objects.clear();
+/// let image = render_to_image(&mut renderer, &scene, 32, 16)?;
+/// let red = image.get_pixel(5, 5);
+/// assert!(red[0] == 255 && red[1] == 0, "{red:?}");
+/// # Ok::<(), relief_render::RenderError>(())
+/// ```
 pub fn render_to_image(
     renderer: &mut Renderer,
     scene: &Scene,

@@ -43,8 +43,11 @@ type DrawGroupKey = ([usize; MapSlot::COUNT], u16);
 /// How many GPU copies and bind groups a [`Renderer`] holds (see [`Renderer::cached`]).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub struct CacheCounts {
+    /// Meshes uploaded whose CPU data is still alive.
     pub meshes: usize,
+    /// Textures uploaded (with their mips) whose CPU data is still alive.
     pub textures: usize,
+    /// Bind groups of those textures, one per combination of maps and anisotropy.
     pub bind_groups: usize,
     /// One per distinct [`PipelineKey`] drawn: bounded by the combinations of settings used,
     /// never freed.
@@ -162,6 +165,20 @@ impl Renderer {
     /// GPU faults are errors: validation and out-of-memory errors of the frame, errors raised
     /// outside any frame since the last one, and a lost device ([`RenderError::DeviceLost`],
     /// for this and every later frame).
+    ///
+    /// ```
+    /// use relief_core::{LightingModel, presets};
+    /// use relief_render::{GpuContext, HeadlessTarget, Renderer};
+    ///
+    /// let ctx = GpuContext::headless(None)?;
+    /// let mut renderer = Renderer::for_context(&ctx);
+    /// let scene = presets::phong_cutoff(LightingModel::Phong);
+    /// let target = HeadlessTarget::new(&ctx.device, 64, 48, scene.settings.output)?;
+    /// renderer.render(&scene, &target.view)?;
+    /// let image = target.read(&ctx.device, &ctx.queue)?;
+    /// assert_eq!(image.dimensions(), (64, 48));
+    /// # Ok::<(), relief_render::RenderError>(())
+    /// ```
     pub fn render(&mut self, scene: &Scene, target: &wgpu::TextureView) -> Result<(), RenderError> {
         scene.validate()?;
         let format = target.texture().format();
@@ -414,10 +431,12 @@ impl Renderer {
         }
     }
 
+    /// The device this renderer draws with; targets for it must be made on it.
     pub fn device(&self) -> &wgpu::Device {
         &self.device
     }
 
+    /// The queue frames are submitted to.
     pub fn queue(&self) -> &wgpu::Queue {
         &self.queue
     }

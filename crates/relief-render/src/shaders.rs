@@ -22,7 +22,8 @@ pub fn mesh_source() -> String {
 
 /// WGSL functions and their CPU twins in `relief_core` (which the test oracle calls): taking
 /// each twin's address makes one that is renamed or removed a compile error, and a test fails
-/// for a shader function that is.
+/// for a shader function that is. Built outside tests too, so the compile error comes first.
+#[cfg_attr(not(test), allow(dead_code))]
 pub fn twins() -> Vec<(&'static str, *const ())> {
     use relief_core::shading::parallax::{self as p, ParallaxParams, ParallaxResult};
     use relief_core::shading::{self as s};

@@ -36,6 +36,7 @@ impl FrameTimer {
         })
     }
 
+    /// The timestamp writes to put on the timed render pass: one at its start, one at its end.
     pub fn pass_writes(&self) -> wgpu::RenderPassTimestampWrites<'_> {
         wgpu::RenderPassTimestampWrites {
             query_set: &self.queries,
@@ -44,6 +45,8 @@ impl FrameTimer {
         }
     }
 
+    /// Records the resolve of the pass's two timestamps into the readback buffer; call after
+    /// the pass, in the same encoder.
     pub fn resolve(&self, encoder: &mut wgpu::CommandEncoder) {
         encoder.resolve_query_set(&self.queries, 0..2, &self.resolve, 0);
         encoder.copy_buffer_to_buffer(&self.resolve, 0, &self.readback, 0, 16);
