@@ -89,8 +89,9 @@ fn window_follows_keys_and_drags_and_its_screenshots_match_render() {
     let reset = viewer.screenshot(&shot);
     assert_same(&reset, &blinn, "reset view vs unmoved view");
 
-    // C turns the wipe on (B gets the other lighting model, here Blinn-Phong); dragging the
-    // split line, with no pause between the events, moves it to where the pointer let go.
+    // C turns the wipe on (B gets the other lighting model: A is Blinn-Phong since L, so B is
+    // Phong); dragging the split line, with no pause between the events, moves it to where the
+    // pointer let go.
     viewer.key("c");
     let wiped = viewer.screenshot(&shot);
     let middle = viewer.view[0] + viewer.view[2] / 2;
@@ -100,10 +101,10 @@ fn window_follows_keys_and_drags_and_its_screenshots_match_render() {
     viewer.xdotool(&["mousemove", &to_s, &y, "mouseup", "1"]);
     let dragged = viewer.screenshot(&shot);
     let compose = |split: u32| {
-        let mut img = want_phong.clone();
+        let mut img = want_blinn.clone();
         for (x, y, p) in img.enumerate_pixels_mut() {
             if x >= split {
-                *p = *want_blinn.get_pixel(x, y);
+                *p = *want_phong.get_pixel(x, y);
             }
         }
         img
