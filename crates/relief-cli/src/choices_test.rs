@@ -84,6 +84,7 @@ fn every_choice_parses_on_the_command_line_and_is_listed_by_help() {
     check_cli::<OutputEncoding>("render", &[], "--encoding", |c| r(c).encoding);
     check_cli::<ParallaxMethod>("render", &[], "--parallax", |c| r(c).parallax);
     check_cli::<Toggle>("render", &[], "--self-shadows", |c| r(c).self_shadows);
+    check_cli::<relief_core::NamedView>("render", &[], "--view", |c| r(c).views.view);
     check_cli::<Backend>("render", &[], "--backend", |c| c.backend);
     let files = ["in.png", "-o", "out.png"];
     let bake = |c: &Cli| match &c.command {

@@ -1,5 +1,4 @@
-//! Writing results: PNGs written atomically, labelled side-by-side figures, and the lines
-//! relief prints.
+//! Writing results: PNGs written atomically, and the lines relief prints.
 //!
 //! Standard output carries either data (a report, a table, or the PNG of `-o -`) or status
 //! ("wrote …"); status goes to stderr whenever an output is standard output. A closed
@@ -10,7 +9,7 @@ use std::io::Write;
 use std::path::Path;
 
 use anyhow::{Context, Result, bail};
-use image::{ImageEncoder, Rgba, RgbaImage};
+use image::{ImageEncoder, RgbaImage};
 
 /// Refuses, before any work, an output that would overwrite a file this run has read (by
 /// device and inode: any path, link or hard link to it). The writer refuses it again.
@@ -93,62 +92,6 @@ pub fn write_atomically(path: &Path, bytes: &[u8]) -> Result<()> {
         .with_context(|| format!("cannot write {}", path.display()))
 }
 
-const LABEL_SCALE: u32 = 2;
-const LABEL_HEIGHT: u32 = 8 * LABEL_SCALE + 12;
-
-/// Draws `text` with the 8×8 public-domain bitmap font at `(x, y)`, scaled.
-pub fn draw_text(img: &mut RgbaImage, x: u32, y: u32, text: &str, color: Rgba<u8>, scale: u32) {
-    use font8x8::UnicodeFonts;
-    let mut cx = x;
-    for ch in text.chars() {
-        let glyph = font8x8::BASIC_FONTS
-            .get(ch)
-            .or_else(|| font8x8::LATIN_FONTS.get(ch))
-            .unwrap_or([0; 8]);
-        for (row, bits) in glyph.iter().enumerate() {
-            for col in 0..8 {
-                if bits & (1 << col) == 0 {
-                    continue;
-                }
-                for dy in 0..scale {
-                    for dx in 0..scale {
-                        let (px, py) = (cx + col * scale + dx, y + row as u32 * scale + dy);
-                        if px < img.width() && py < img.height() {
-                            img.put_pixel(px, py, color);
-                        }
-                    }
-                }
-            }
-        }
-        cx += 8 * scale;
-    }
-}
-
-/// Lays `panels` out left to right, each under a header with its label.
-pub fn labelled_row(panels: &[(String, RgbaImage)]) -> RgbaImage {
-    let gap = 4;
-    let height = panels.iter().map(|(_, p)| p.height()).max().unwrap_or(0) + LABEL_HEIGHT;
-    let width = panels.iter().map(|(_, p)| p.width()).sum::<u32>()
-        + gap * panels.len().saturating_sub(1) as u32;
-    let mut out = RgbaImage::from_pixel(width.max(1), height, Rgba([24, 24, 28, 255]));
-    let mut x = 0;
-    for (label, panel) in panels {
-        image::imageops::replace(&mut out, panel, x as i64, LABEL_HEIGHT as i64);
-        let text_width = label.chars().count() as u32 * 8 * LABEL_SCALE;
-        let tx = x + panel.width().saturating_sub(text_width) / 2;
-        draw_text(
-            &mut out,
-            tx,
-            6,
-            label,
-            Rgba([235, 235, 235, 255]),
-            LABEL_SCALE,
-        );
-        x += panel.width() + gap;
-    }
-    out
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -188,18 +131,5 @@ mod tests {
         let e = check_not_input(&via_dots).unwrap_err().to_string();
         assert!(e.contains("is also an input"), "{e}");
         assert!(check_not_input(&dir.path().join("other.png")).is_ok());
-    }
-
-    #[test]
-    fn labels_are_drawn_in_the_header() {
-        let panel = RgbaImage::from_pixel(64, 32, Rgba([0, 0, 255, 255]));
-        let row = labelled_row(&[("A".into(), panel.clone()), ("B".into(), panel)]);
-        assert_eq!((row.width(), row.height()), (64 * 2 + 4, 32 + LABEL_HEIGHT));
-        let header_lit = (0..row.width())
-            .flat_map(|x| (0..LABEL_HEIGHT).map(move |y| (x, y)))
-            .filter(|&(x, y)| row.get_pixel(x, y)[0] > 200)
-            .count();
-        assert!(header_lit > 20, "label text must be drawn");
-        assert_eq!(row.get_pixel(10, LABEL_HEIGHT + 5), &Rgba([0, 0, 255, 255]));
     }
 }

@@ -17,6 +17,7 @@ pub mod load;
 pub mod maps;
 pub mod material;
 pub mod mesh;
+pub mod orbit;
 pub mod presets;
 pub mod preview;
 pub mod primitives;
@@ -34,6 +35,7 @@ pub use light::{Attenuation, Light, LightKind, MAX_LIGHTS};
 pub use maps::MapSlot;
 pub use material::{LightingModel, Material};
 pub use mesh::{Mesh, MeshError};
+pub use orbit::{NamedView, Orbit};
 pub use scene::{
     DebugView, Object, OutputEncoding, RenderSettings, Scene, SceneError, TbnStrategy,
 };

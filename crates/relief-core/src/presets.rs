@@ -8,7 +8,9 @@ use glam::{Mat4, UVec2, Vec3, Vec4};
 use thiserror::Error;
 
 mod learnopengl;
+mod teaching;
 pub use learnopengl::{learnopengl_floor, learnopengl_normal, learnopengl_parallax};
+pub use teaching::{convention_panel, tbn_sphere};
 
 use crate::camera::{Camera, Projection};
 use crate::light::{Attenuation, Light};

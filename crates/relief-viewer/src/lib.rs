@@ -23,6 +23,7 @@ use relief_render::{Backend, RenderError};
 use thiserror::Error;
 
 pub use capture::Summary;
+pub use orbit::wipe_start;
 pub use state::WipePreset;
 
 #[derive(Debug, Error)]

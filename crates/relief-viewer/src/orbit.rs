@@ -7,9 +7,9 @@
 use glam::{Quat, Vec3};
 use relief_core::{Camera, Projection};
 
-/// Keeps the view direction this far (radians) from straight up or down, where the orbit
-/// would flip over the pole.
-const POLE_MARGIN: f32 = 0.01;
+/// Keeps the view direction this far (radians) from straight up or down: elevation stays
+/// within ±85°, short of the pole where the orbit would flip over.
+const POLE_MARGIN: f32 = 5.0 * std::f32::consts::PI / 180.0;
 
 /// Turns the camera around its target: `yaw` about the up axis, `pitch` about the camera's
 /// right axis (positive looks from higher up).
@@ -96,6 +96,35 @@ pub fn frame(camera: &mut Camera, bounds: (Vec3, Vec3), aspect: f32) {
     camera.target = centre;
 }
 
+/// Where the wipe's split starts, as a fraction of the view width: over the centre of the first
+/// object that does not span the scene (a floor does), so the two sides differ at once.
+pub fn wipe_start(scene: &relief_core::Scene, aspect: f32) -> f32 {
+    let span = |lo: Vec3, hi: Vec3| (hi - lo).length();
+    let whole = scene.bounds().map_or(0.0, |(lo, hi)| span(lo, hi));
+    let centres: Vec<(Vec3, f32)> = scene
+        .objects
+        .iter()
+        .filter_map(|o| {
+            let (lo, hi) = o.mesh.bounds()?;
+            let (lo, hi) = (
+                o.transform.transform_point3(lo),
+                o.transform.transform_point3(hi),
+            );
+            Some(((lo + hi) * 0.5, span(lo, hi)))
+        })
+        .collect();
+    let pick = centres
+        .iter()
+        .find(|(_, s)| *s < 0.5 * whole)
+        .or(centres.first());
+    let Some(&(centre, _)) = pick else { return 0.5 };
+    let clip = scene.camera.view_projection(aspect) * centre.extend(1.0);
+    if clip.w <= 0.0 {
+        return 0.5;
+    }
+    (0.5 + 0.5 * clip.x / clip.w).clamp(0.05, 0.95)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -136,6 +165,29 @@ mod tests {
         orbit(&mut c, 0.0, -0.5);
         let angle2 = (c.position - c.target).normalize().angle_between(Vec3::Y);
         assert!((angle2 - (POLE_MARGIN + 0.5)).abs() < 1e-3, "{angle2}");
+    }
+
+    #[test]
+    fn a_drag_of_100_pixels_turns_25_degrees() {
+        let mut c = camera();
+        let before = (c.position - c.target).with_y(0.0);
+        orbit(&mut c, 100.0 * crate::view::ORBIT_PER_PIXEL, 0.0);
+        let after = (c.position - c.target).with_y(0.0);
+        assert!((before.angle_between(after).to_degrees() - 25.0).abs() < 1e-3);
+    }
+
+    #[test]
+    fn the_wipe_starts_over_the_default_scenes_sphere() {
+        let scene = relief_core::presets::default_scene();
+        let aspect = 960.0 / 800.0;
+        let split = wipe_start(&scene, aspect);
+        // The sphere, the first object smaller than the floor, at x = -1.25.
+        let clip = scene.camera.view_projection(aspect) * Vec4::new(-1.25, 0.85, 0.0, 1.0);
+        assert!(
+            (split - (0.5 + 0.5 * clip.x / clip.w)).abs() < 1e-4,
+            "{split}"
+        );
+        assert!(split < 0.4, "{split}");
     }
 
     #[test]

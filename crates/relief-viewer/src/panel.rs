@@ -18,32 +18,36 @@ pub struct FrameInfo {
 }
 
 pub fn show(ui: &mut Ui, state: &mut ViewState, info: &FrameInfo) {
-    egui::ScrollArea::vertical().show(ui, |ui| {
-        ui.heading("relief");
-        let gpu = match info.gpu_ms {
-            Some(g) => format!(", 3D {g:.2} ms GPU"),
-            None => String::new(),
-        };
-        ui.label(format!("frame {:.2} ms CPU{gpu}", info.cpu_ms));
-        ui.label(format!(
-            "view {}×{}, {}",
-            info.view.0, info.view.1, info.present_mode
-        ))
-        .on_hover_text(&info.adapter);
-        if !state.message.is_empty() {
-            ui.colored_label(egui::Color32::LIGHT_YELLOW, &state.message);
-        }
-        ui.separator();
-        view_section(ui, state, info);
-        wipe_section(ui, state);
-        lighting_section(ui, state);
-        material_section(ui, state);
-        normal_section(ui, state);
-        parallax_section(ui, state);
-        lights_section(ui, state);
-        textures_section(ui, state);
-        help_section(ui);
-    });
+    // Always shown, so a panel taller than the window is seen to scroll rather than be cut.
+    egui::ScrollArea::vertical()
+        .auto_shrink([false, false])
+        .scroll_bar_visibility(egui::scroll_area::ScrollBarVisibility::AlwaysVisible)
+        .show(ui, |ui| {
+            ui.heading("relief");
+            let gpu = match info.gpu_ms {
+                Some(g) => format!(", 3D {g:.2} ms GPU"),
+                None => String::new(),
+            };
+            ui.label(format!("frame {:.2} ms CPU{gpu}", info.cpu_ms));
+            ui.label(format!(
+                "view {}×{}, {}",
+                info.view.0, info.view.1, info.present_mode
+            ))
+            .on_hover_text(&info.adapter);
+            if !state.message.is_empty() {
+                ui.colored_label(egui::Color32::LIGHT_YELLOW, &state.message);
+            }
+            ui.separator();
+            view_section(ui, state, info);
+            wipe_section(ui, state);
+            lighting_section(ui, state);
+            material_section(ui, state);
+            normal_section(ui, state);
+            parallax_section(ui, state);
+            lights_section(ui, state);
+            textures_section(ui, state);
+            help_section(ui);
+        });
 }
 
 fn view_section(ui: &mut Ui, state: &mut ViewState, info: &FrameInfo) {
@@ -251,9 +255,18 @@ fn normal_section(ui: &mut Ui, state: &mut ViewState) {
         });
 }
 
+/// Whether any object of side A displaces its surface: the Parallax section then starts open.
+pub fn shows_parallax(state: &ViewState) -> bool {
+    use relief_core::material::ParallaxMethod;
+    let objects = &state.sides[0].scene.objects;
+    objects
+        .iter()
+        .any(|o| o.material.effective_parallax().method != ParallaxMethod::None)
+}
+
 fn parallax_section(ui: &mut Ui, state: &mut ViewState) {
     egui::CollapsingHeader::new("Parallax")
-        .default_open(false)
+        .default_open(shows_parallax(state))
         .show(ui, |ui| {
             edit(
                 ui,
@@ -422,4 +435,22 @@ fn help_section(ui: &mut Ui) {
                 ui.label(line);
             }
         });
+}
+
+#[cfg(test)]
+mod tests {
+    use relief_core::material::ParallaxMethod;
+    use relief_core::presets::{self, WallView};
+
+    use super::*;
+
+    #[test]
+    fn the_parallax_section_opens_where_a_surface_is_displaced() {
+        let wall = presets::parallax_wall(ParallaxMethod::Occlusion, WallView::Oblique);
+        assert!(shows_parallax(&ViewState::new(wall)));
+        let floor = presets::phong_cutoff(relief_core::LightingModel::Phong);
+        assert!(!shows_parallax(&ViewState::new(floor)));
+        let flat = presets::parallax_wall(ParallaxMethod::None, WallView::Oblique);
+        assert!(!shows_parallax(&ViewState::new(flat)));
+    }
 }

@@ -63,6 +63,8 @@ pub struct ViewState {
     pub sides: [Side; 2],
     /// Split position as a fraction of the view width while wipe compare is on.
     pub wipe: Option<f32>,
+    /// The wipe was just turned on: the view puts its split over the first object.
+    pub place_wipe: bool,
     b_ready: bool,
     /// The side the panel edits (always A while the wipe is off).
     pub editing: usize,
@@ -97,6 +99,7 @@ impl ViewState {
         Self {
             sides: [side.clone(), side],
             wipe: None,
+            place_wipe: false,
             b_ready: false,
             editing: 0,
             target: Target::All,
@@ -230,6 +233,7 @@ impl ViewState {
             self.sides[1] = b;
             self.b_ready = true;
         }
+        self.place_wipe = on && self.wipe.is_none();
         self.wipe = if on {
             Some(self.wipe.unwrap_or(0.5))
         } else {

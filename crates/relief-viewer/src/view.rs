@@ -6,8 +6,9 @@ use egui::{Color32, Key, PointerButton, Rect, Sense, Stroke, pos2};
 use crate::lights::LightKey;
 use crate::state::{Action, ViewState};
 
-/// Radians of orbit per pixel dragged.
-const ORBIT_PER_PIXEL: f32 = 0.008;
+/// Radians of orbit per pixel dragged: a quarter degree, so a short drag does not swing round
+/// behind a single-sided wall.
+pub const ORBIT_PER_PIXEL: f32 = 0.25 * std::f32::consts::PI / 180.0;
 /// Radians of orbit per arrow key press.
 const ORBIT_PER_KEY: f32 = 5.0 * std::f32::consts::PI / 180.0;
 /// How close to the split line, in points, a press grabs it.
@@ -127,6 +128,10 @@ pub fn show(
         state.apply(a);
     }
 
+    if std::mem::take(&mut state.place_wipe) && state.wipe.is_some() {
+        let aspect = rect.width() / rect.height().max(1.0);
+        state.wipe = Some(crate::orbit::wipe_start(&state.sides[0].scene, aspect));
+    }
     let painter = ui.painter_at(rect);
     let full = Rect::from_min_max(pos2(0.0, 0.0), pos2(1.0, 1.0));
     painter.image(ids[0], rect, full, Color32::WHITE);

@@ -12,6 +12,7 @@ pub mod procedural;
 pub mod render;
 pub mod tangents;
 pub mod view;
+pub mod views;
 
 use anyhow::{Context, Result, bail};
 use choice::choice;
@@ -120,6 +121,8 @@ pub struct SceneArgs {
     pub preset: String,
     #[command(flatten)]
     pub maps: MapArgs,
+    #[command(flatten)]
+    pub views: views::ViewArgs,
     /// Specular model for every material.
     #[arg(long, value_parser = choice::<LightingModel>())]
     pub lighting: Option<LightingModel>,
@@ -237,6 +240,7 @@ impl SceneArgs {
     }
 
     pub fn apply(&self, scene: &mut relief_core::Scene) {
+        self.views.apply(&mut scene.camera);
         let s = &mut scene.settings;
         if let Some(l) = self.lighting {
             s.lighting_override = Some(l);

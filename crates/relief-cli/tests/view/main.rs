@@ -211,11 +211,15 @@ fn frames_mode_reports_frame_times_and_writes_a_final_screenshot() {
         shot_line.ends_with(&format!("{}x400", img.width())),
         "{shot_line}"
     );
-    // The wipe starts in the middle with Phong on the left and Blinn-Phong on the right.
+    // The wipe starts over the sphere (the first object smaller than the floor), left of the
+    // middle, with Phong on the left and Blinn-Phong on the right.
     let size = [img.width(), img.height()];
     let phong = render(dir.path(), "default", size, &["--lighting", "phong"]);
     let blinn = render(dir.path(), "default", size, &["--lighting", "blinn-phong"]);
-    let split = (size[0] as f32 * 0.5).round() as u32;
+    let aspect = size[0] as f32 / size[1] as f32;
+    let fraction = relief_viewer::wipe_start(&relief_core::presets::default_scene(), aspect);
+    assert!(fraction < 0.45, "split at {fraction}");
+    let split = (fraction * size[0] as f32).round() as u32;
     let mut want = phong.clone();
     for (x, y, p) in want.enumerate_pixels_mut() {
         if x >= split {

@@ -1,16 +1,25 @@
 //! `relief compare`: figures that put techniques side by side in one labelled PNG.
+//!
+//! Figures are deterministic by default: the same command gives the same PNG. Frame times
+//! change from run to run, so they go into the labels only with `--timings`.
+
+pub mod layout;
+mod teaching;
 
 use std::path::PathBuf;
 
 use anyhow::{Result, bail};
 use relief_core::material::ParallaxMethod;
+use relief_core::orbit::fill_view;
 use relief_core::presets::{self, WallView};
 use relief_core::{LightingModel, Scene};
 use relief_render::{Backend, GpuContext, Renderer, render_to_image};
 
 use super::measure::{Clock, measure};
+use super::views::ViewArgs;
 use super::{Size, check_size, open_renderer};
-use crate::output::{labelled_row, write_png};
+use crate::output::write_png;
+use layout::{Panel, compose};
 
 #[derive(Debug, Clone, clap::Args)]
 pub struct Args {
@@ -20,15 +29,30 @@ pub struct Args {
     /// The course's figure: diffuse only | + normal map | + normal map and displacement.
     #[arg(long, group = "figure")]
     pub parallax: bool,
-    /// Every parallax method on a wall seen at a grazing angle, each labelled with its frame time.
+    /// Every parallax method on a wall seen at a grazing angle.
     #[arg(long, group = "figure")]
     pub parallax_all: bool,
+    /// The two TBN strategies on a low-poly sphere: world | tangent | their difference, amplified.
+    #[arg(long, group = "figure")]
+    pub tbn: bool,
+    /// A normal map read right | read with the green channel flipped (the wrong convention).
+    #[arg(long, group = "figure")]
+    pub convention: bool,
+    /// Every --debug view of the default scene, with a legend where colours count something.
+    #[arg(long, group = "figure")]
+    pub debug_views: bool,
     /// Size of each panel.
     #[arg(long, default_value = "480x360")]
     pub size: Size,
-    /// Frames timed per panel for --parallax-all's labels.
+    /// Add each panel's median GPU frame time to its label (then the figure is no longer the
+    /// same from run to run).
+    #[arg(long)]
+    pub timings: bool,
+    /// Frames timed per panel with --timings.
     #[arg(long, default_value_t = 30)]
     pub frames: usize,
+    #[command(flatten)]
+    pub views: ViewArgs,
     /// Where to write the PNG; `-` for standard output (status then goes to stderr).
     #[arg(short, long, default_value = "compare.png")]
     pub output: PathBuf,
@@ -74,33 +98,51 @@ fn course_figure() -> Vec<(String, Scene)> {
     ]
 }
 
+/// `scene`'s camera turned and zoomed so its objects cover the panel (same eye point).
+pub fn framed(mut scene: Scene, size: Size) -> Scene {
+    if let Some((lo, hi)) = scene.bounds() {
+        let corners: Vec<glam::Vec3> = (0..8)
+            .map(|i| {
+                let pick = |bit, a: f32, b: f32| if i & bit == 0 { a } else { b };
+                glam::Vec3::new(
+                    pick(1, lo.x, hi.x),
+                    pick(2, lo.y, hi.y),
+                    pick(4, lo.z, hi.z),
+                )
+            })
+            .collect();
+        let aspect = size.width as f32 / size.height as f32;
+        scene.camera = fill_view(&scene.camera, &corners, aspect);
+    }
+    scene
+}
+
 fn render_panels(
     ctx: &GpuContext,
     renderer: &mut Renderer,
     panels: Vec<(String, Scene)>,
     size: Size,
     timed: Option<usize>,
-) -> Result<Vec<(String, image::RgbaImage)>> {
+) -> Result<Vec<Panel>> {
     let mut out = Vec::new();
     for (label, scene) in panels {
         let label = match timed {
             Some(frames) => {
                 let row = measure(ctx, renderer, &label, &scene, size, frames, 3, Clock::Wall)?;
-                format!("{label} {:.1}ms", row.median_ms)
+                format!("{label} {:.1} ms", row.median_ms)
             }
             None => label,
         };
-        out.push((
-            label,
-            render_to_image(renderer, &scene, size.width, size.height)?,
-        ));
+        let image = render_to_image(renderer, &scene, size.width, size.height)?;
+        out.push(Panel::new(label, image));
     }
     Ok(out)
 }
 
 pub fn run(args: Args, backend: Option<Backend>) -> Result<()> {
     relief_core::files::claim_stdout(&args.output);
-    let panels: Vec<(String, Scene)> = if args.lighting {
+    let walls = args.parallax || args.parallax_all;
+    let mut scenes: Vec<(String, Scene)> = if args.lighting {
         LightingModel::ALL
             .into_iter()
             .map(|m| (m.label().to_owned(), presets::phong_cutoff(m)))
@@ -109,14 +151,42 @@ pub fn run(args: Args, backend: Option<Backend>) -> Result<()> {
         course_figure()
     } else if args.parallax_all {
         parallax_all_panels()
+    } else if args.tbn {
+        teaching::tbn_scenes()
+    } else if args.convention {
+        teaching::convention_scenes()
+    } else if args.debug_views {
+        teaching::debug_scenes()
     } else {
-        bail!("choose a comparison: --lighting, --parallax or --parallax-all");
+        bail!(
+            "choose a comparison: --lighting, --parallax, --parallax-all, --tbn, --convention or \
+             --debug-views"
+        );
     };
+    for (_, scene) in &mut scenes {
+        args.views.apply(&mut scene.camera);
+        if walls {
+            *scene = framed(
+                std::mem::replace(scene, Scene::new(scene.camera)),
+                args.size,
+            );
+        }
+    }
     let (ctx, mut renderer) = open_renderer(backend)?;
     check_size(&ctx, args.size)?;
-    let timed = args.parallax_all.then_some(args.frames.max(1));
-    let images = render_panels(&ctx, &mut renderer, panels, args.size, timed)?;
-    write_png(&labelled_row(&images), &args.output)?;
+    let timed = args.timings.then_some(args.frames.max(1));
+    let mut panels = render_panels(&ctx, &mut renderer, scenes, args.size, timed)?;
+    let columns = if args.tbn {
+        teaching::with_difference(&mut panels);
+        panels.len()
+    } else if args.debug_views {
+        teaching::add_legends(&mut panels);
+        4
+    } else {
+        panels.len()
+    };
+    let (figure, _) = compose(&panels, columns);
+    write_png(&figure, &args.output)?;
     crate::output::status!("wrote {}", args.output.display());
     Ok(())
 }
