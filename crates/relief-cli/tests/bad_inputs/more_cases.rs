@@ -122,7 +122,28 @@ pub(super) fn argument_cases() -> Vec<Case> {
         case(
             "compare-no-figure",
             &["compare", "-o", "out-c.png"],
-            "choose a comparison: --lighting, --parallax or --parallax-all",
+            "choose a comparison: --lighting, --parallax, --parallax-all, --tbn, --convention or \
+             --debug-views",
+        ),
+        usage(
+            "orbit-malformed",
+            &["render", "--orbit", "60", "-o", "out-o.png"],
+            "invalid orbit '60': expected AZIMUTH,ELEVATION[,DISTANCE] in degrees, e.g. 60,0,3.5",
+        ),
+        usage(
+            "orbit-elevation",
+            &["compare", "--parallax", "--orbit", "0,95", "-o", "out-o.png"],
+            "invalid orbit '0,95': elevation must be between -90 and 90 degrees",
+        ),
+        usage(
+            "orbit-distance",
+            &["bench", "--orbit", "10,10,0"],
+            "invalid orbit '10,10,0': distance must be a positive number",
+        ),
+        usage(
+            "orbit-and-view",
+            &["render", "--orbit", "0,0", "--view", "top", "-o", "out-o.png"],
+            "the argument '--orbit <AZ,EL[,DIST]>' cannot be used with '--view <VIEW>'",
         ),
         case(
             "bench-zero-frames",
