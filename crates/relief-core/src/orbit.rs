@@ -165,7 +165,8 @@ pub fn fill_view(camera: &Camera, points: &[Vec3], aspect: f32) -> Camera {
             lo = lo.min(t);
             hi = hi.max(t);
         }
-        if !(lo.x <= hi.x) {
+        // No point in front of the camera.
+        if lo.x > hi.x {
             return *camera;
         }
         let c = (lo + hi) * 0.5;

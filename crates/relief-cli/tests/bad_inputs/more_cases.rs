@@ -132,7 +132,14 @@ pub(super) fn argument_cases() -> Vec<Case> {
         ),
         usage(
             "orbit-elevation",
-            &["compare", "--parallax", "--orbit", "0,95", "-o", "out-o.png"],
+            &[
+                "compare",
+                "--parallax",
+                "--orbit",
+                "0,95",
+                "-o",
+                "out-o.png",
+            ],
             "invalid orbit '0,95': elevation must be between -90 and 90 degrees",
         ),
         usage(
@@ -142,7 +149,15 @@ pub(super) fn argument_cases() -> Vec<Case> {
         ),
         usage(
             "orbit-and-view",
-            &["render", "--orbit", "0,0", "--view", "top", "-o", "out-o.png"],
+            &[
+                "render",
+                "--orbit",
+                "0,0",
+                "--view",
+                "top",
+                "-o",
+                "out-o.png",
+            ],
             "the argument '--orbit <AZ,EL[,DIST]>' cannot be used with '--view <VIEW>'",
         ),
         case(

@@ -98,8 +98,8 @@ fn course_figure() -> Vec<(String, Scene)> {
     ]
 }
 
-/// `scene`'s camera turned and zoomed so its objects cover the panel (same eye point).
-pub fn framed(mut scene: Scene, size: Size) -> Scene {
+/// Turns and zooms `scene`'s camera so its objects cover the panel (same eye point).
+pub fn frame_to_fill(scene: &mut Scene, size: Size) {
     if let Some((lo, hi)) = scene.bounds() {
         let corners: Vec<glam::Vec3> = (0..8)
             .map(|i| {
@@ -114,7 +114,6 @@ pub fn framed(mut scene: Scene, size: Size) -> Scene {
         let aspect = size.width as f32 / size.height as f32;
         scene.camera = fill_view(&scene.camera, &corners, aspect);
     }
-    scene
 }
 
 fn render_panels(
@@ -166,10 +165,7 @@ pub fn run(args: Args, backend: Option<Backend>) -> Result<()> {
     for (_, scene) in &mut scenes {
         args.views.apply(&mut scene.camera);
         if walls {
-            *scene = framed(
-                std::mem::replace(scene, Scene::new(scene.camera)),
-                args.size,
-            );
+            frame_to_fill(scene, args.size);
         }
     }
     let (ctx, mut renderer) = open_renderer(backend)?;

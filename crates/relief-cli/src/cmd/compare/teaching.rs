@@ -35,13 +35,12 @@ pub fn with_difference(panels: &mut Vec<Panel>) {
     let mut max = 0u8;
     let diff = RgbaImage::from_fn(a.width(), a.height(), |x, y| {
         let (p, q) = (a.get_pixel(x, y), b.get_pixel(x, y));
-        let mut out = [0u8; 4];
-        for c in 0..3 {
-            let d = p[c].abs_diff(q[c]);
+        let mut out = [0, 0, 0, 255];
+        for ((o, a), b) in out.iter_mut().zip(p.0).zip(q.0).take(3) {
+            let d = a.abs_diff(b);
             max = max.max(d);
-            out[c] = d.saturating_mul(TBN_GAIN);
+            *o = d.saturating_mul(TBN_GAIN);
         }
-        out[3] = 255;
         Rgba(out)
     });
     panels.push(Panel::new(
