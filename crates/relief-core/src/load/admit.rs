@@ -141,11 +141,17 @@ pub(crate) fn procedural(
 }
 
 /// Bytes an image decoded for a material holds: the decoded image at its own channels and
-/// precision, the RGBA texture made from it, and the renderer's copy with its mip chain.
+/// precision, and the first texture made from it ([`texture_bytes`]).
 pub(crate) fn image_bytes(width: u32, height: u32, color: image::ColorType) -> u64 {
     let texels = width as u64 * height as u64;
-    let decoded = texels * color.bytes_per_pixel() as u64;
+    texels * color.bytes_per_pixel() as u64 + texture_bytes(width, height, color)
+}
+
+/// Bytes each texture made from a decoded image holds: its RGBA texels and the renderer's copy
+/// with its mip chain. An image used in two colour spaces (albedo and normal map, say) makes
+/// two textures, and the second is charged when it is made.
+pub(crate) fn texture_bytes(width: u32, height: u32, color: image::ColorType) -> u64 {
     let per_channel = color.bytes_per_pixel() as u64 / color.channel_count() as u64;
-    let rgba = texels * 4 * per_channel;
-    decoded + rgba + with_mips(rgba)
+    let rgba = width as u64 * height as u64 * 4 * per_channel;
+    rgba + with_mips(rgba)
 }

@@ -267,11 +267,14 @@ fn texture(
             image: name.clone(),
             message: "was not decoded".to_owned(),
         })?;
-    let t = Arc::new(
-        decoded
-            .texture(&format!("{} image {name}", ctx.file), color_space)
-            .with_v_origin(VOrigin::Bottom),
-    );
+    let t = decoded
+        .texture(&format!("{} image {name}", ctx.file), color_space)
+        .map_err(|e| LoadError::Image {
+            file: ctx.file.clone(),
+            image: name.clone(),
+            message: e.to_string(),
+        })?;
+    let t = Arc::new(t.with_v_origin(VOrigin::Bottom));
     ctx.textures.insert(key, t.clone());
     Ok(t)
 }

@@ -9,6 +9,7 @@ use std::collections::HashMap;
 use std::io::Cursor;
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
+use std::sync::atomic::{AtomicU32, Ordering};
 
 use image::{DynamicImage, GenericImageView, ImageFormat, ImageReader};
 use rayon::prelude::*;
@@ -21,10 +22,23 @@ use crate::texture::{ColorSpace, HeaderFault, Texels, Texture, check_header};
 #[derive(Debug, Clone)]
 pub(crate) struct Decoded {
     image: Arc<DynamicImage>,
+    /// Textures made so far: the first was charged with the decode, each further one is
+    /// charged as it is made.
+    textures: Arc<AtomicU32>,
 }
 
 impl Decoded {
-    pub(crate) fn texture(&self, name: &str, color_space: ColorSpace) -> Texture {
+    pub(crate) fn texture(
+        &self,
+        name: &str,
+        color_space: ColorSpace,
+    ) -> Result<Texture, crate::budget::BudgetError> {
+        if self.textures.fetch_add(1, Ordering::Relaxed) > 0 {
+            let (w, h) = self.image.dimensions();
+            let bytes = super::admit::texture_bytes(w, h, self.image.color());
+            crate::budget::run()
+                .charge(bytes, || format!("{name} as {color_space:?} data as well"))?;
+        }
         // The size was checked when decoding, so this cannot fail; a 1×1 magenta stands in if
         // it ever did, rather than a panic.
         let mut t = Texture::from_image((*self.image).clone(), name, color_space)
@@ -33,7 +47,7 @@ impl Decoded {
         if matches!(t.texels, Texels::RgbaF32(_)) {
             t.color_space = ColorSpace::Linear;
         }
-        t
+        Ok(t)
     }
 
     /// Mean of each channel in [0, 1] (8-bit scale), over at most 64 × 64 evenly spread texels.
@@ -105,6 +119,7 @@ pub(crate) fn decode(
     let image = reader(true)?.decode().map_err(|e| e.to_string())?;
     Ok(Decoded {
         image: Arc::new(image),
+        textures: Arc::default(),
     })
 }
 
@@ -158,16 +173,32 @@ impl FileImages {
     }
 
     /// The texture of a decoded file in one colour space; [`decode_all`](Self::decode_all)
-    /// must have seen the path.
-    pub(crate) fn texture(&mut self, path: &Path, color_space: ColorSpace) -> Option<Arc<Texture>> {
+    /// must have seen the path (`Ok(None)` if it has not). `referenced_by` names the file that
+    /// uses it, for the error when the budget refuses a second texture of one image.
+    pub(crate) fn texture(
+        &mut self,
+        path: &Path,
+        color_space: ColorSpace,
+        referenced_by: &str,
+    ) -> Result<Option<Arc<Texture>>, LoadError> {
         let key = (path.to_path_buf(), color_space);
         if let Some(t) = self.textures.get(&key) {
-            return Some(t.clone());
+            return Ok(Some(t.clone()));
         }
-        let decoded = self.decoded.get(path)?;
-        let t = Arc::new(decoded.texture(&path.display().to_string(), color_space));
+        let Some(decoded) = self.decoded.get(path) else {
+            return Ok(None);
+        };
+        let shown = path.display().to_string();
+        let t = decoded
+            .texture(&shown, color_space)
+            .map_err(|e| LoadError::Image {
+                file: referenced_by.to_owned(),
+                image: shown,
+                message: e.to_string(),
+            })?;
+        let t = Arc::new(t);
         self.textures.insert(key, t.clone());
-        Some(t)
+        Ok(Some(t))
     }
 
     pub(crate) fn decoded(&self, path: &Path) -> Option<&Decoded> {

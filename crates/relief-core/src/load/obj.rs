@@ -348,14 +348,15 @@ fn convert(
             continue;
         }
         let path = root.resolve(mtl_path, &map.file.replace('\\', "/"), "texture")?;
+        let by = mtl_path.display().to_string();
         let uv = uv_matrix(map);
         match map.kind {
             MapKind::Diffuse => {
-                material.albedo_map = images.texture(&path, ColorSpace::Srgb);
+                material.albedo_map = images.texture(&path, ColorSpace::Srgb, &by)?;
                 albedo_uv = Some(uv);
             }
             MapKind::Normal => {
-                material.normal_map = normal_map(images, &path, map);
+                material.normal_map = normal_map(images, &path, map, &by)?;
                 normal_uv = Some(uv);
             }
             MapKind::Bump => {
@@ -367,7 +368,7 @@ fn convert(
                     warnings.push(at(
                         "looks like a tangent-space normal map (bluish); used as one",
                     ));
-                    material.normal_map = normal_map(images, &path, map);
+                    material.normal_map = normal_map(images, &path, map, &by)?;
                     normal_uv = Some(uv);
                 } else {
                     bump_height = height_map(
@@ -375,11 +376,12 @@ fn convert(
                         &path,
                         map,
                         BUMP_HEIGHT_SCALE * map.bump_multiplier.unwrap_or(1.0),
-                    );
+                        &by,
+                    )?;
                 }
             }
             MapKind::Displacement => {
-                material.height_map = height_map(images, &path, map, BUMP_HEIGHT_SCALE);
+                material.height_map = height_map(images, &path, map, BUMP_HEIGHT_SCALE, &by)?;
             }
             MapKind::Unsupported => {}
         }
@@ -404,15 +406,32 @@ fn uv_matrix(map: &MapRef) -> Mat3 {
     Mat3::from_translation(map.offset) * Mat3::from_scale(map.scale)
 }
 
-fn normal_map(images: &mut FileImages, path: &Path, map: &MapRef) -> Option<NormalMap> {
-    let mut n = NormalMap::new(images.texture(path, ColorSpace::Linear)?);
+fn normal_map(
+    images: &mut FileImages,
+    path: &Path,
+    map: &MapRef,
+    by: &str,
+) -> Result<Option<NormalMap>, LoadError> {
+    let Some(t) = images.texture(path, ColorSpace::Linear, by)? else {
+        return Ok(None);
+    };
+    let mut n = NormalMap::new(t);
     n.strength = map.bump_multiplier.unwrap_or(1.0);
-    Some(n)
+    Ok(Some(n))
 }
 
-fn height_map(images: &mut FileImages, path: &Path, map: &MapRef, scale: f32) -> Option<HeightMap> {
-    Some(HeightMap {
-        texture: images.texture(path, ColorSpace::Linear)?,
+fn height_map(
+    images: &mut FileImages,
+    path: &Path,
+    map: &MapRef,
+    scale: f32,
+    by: &str,
+) -> Result<Option<HeightMap>, LoadError> {
+    let Some(texture) = images.texture(path, ColorSpace::Linear, by)? else {
+        return Ok(None);
+    };
+    Ok(Some(HeightMap {
+        texture,
         kind: HeightKind::Height,
         channel: if map.channel == Some('m') {
             Channel::A
@@ -421,5 +440,5 @@ fn height_map(images: &mut FileImages, path: &Path, map: &MapRef, scale: f32) ->
         },
         scale,
         bias: 0.0,
-    })
+    }))
 }

@@ -292,8 +292,9 @@ fn texture(
         MapSource::File(path) => {
             ctx.images
                 .decode_all(&[(path.clone(), ctx.file.clone())], &ctx.root, ctx.opts)?;
+            let by = ctx.file.clone();
             ctx.images
-                .texture(path, color_space)
+                .texture(path, color_space, &by)?
                 .ok_or_else(|| ctx.invalid(el, "texture was not decoded"))?
         }
         &MapSource::Procedural { kind, size, seed } => {
