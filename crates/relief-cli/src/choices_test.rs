@@ -90,11 +90,11 @@ fn every_choice_parses_on_the_command_line_and_is_listed_by_help() {
         Some(Command::Bake(a)) => (a.convention, a.kernel, a.wrap),
         other => panic!("not a bake command: {other:?}"),
     };
-    check_cli::<NormalConvention>("bake", &files, "--convention", |c| Some(bake(c).0));
+    check_cli::<NormalConvention>("bake", &files, "--convention", |c| bake(c).0);
     check_cli::<Kernel>("bake", &files, "--kernel", |c| Some(bake(c).1));
     check_cli::<Wrap>("bake", &files, "--wrap", |c| Some(bake(c).2));
     check_cli::<ProceduralKind>("procedural", &[], "", |c| match &c.command {
-        Some(Command::Procedural(a)) => Some(a.kind),
+        Some(Command::Procedural(a)) => a.kinds.first().copied(),
         _ => None,
     });
     check_cli::<MapKind>("doctor", &["map.png"], "--role", |c| match &c.command {

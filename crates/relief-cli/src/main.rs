@@ -41,6 +41,8 @@ enum Command {
     Bake(cmd::bake::Args),
     /// Diagnose a normal or height map: convention, encoding, normalisation, range.
     Doctor(cmd::doctor::Args),
+    /// Repair a normal or height map: flip green, renormalise, two/three channels, stretch heights.
+    Fix(cmd::fix::Args),
     /// Show a texture set (albedo, normal, height map) on a sphere, a cube and a plane, to a PNG.
     Preview(cmd::preview::Args),
     /// Generate a seamless material (albedo, height, normal) from a seed.
@@ -162,6 +164,7 @@ fn main() {
         Some(Command::Info) => cmd::info::run(backend),
         Some(Command::Bake(args)) => cmd::bake::run(args),
         Some(Command::Doctor(args)) => cmd::doctor::run(args),
+        Some(Command::Fix(args)) => cmd::fix::run(args),
         Some(Command::Preview(args)) => cmd::preview::run(args, backend),
         Some(Command::Procedural(args)) => cmd::procedural::run(args),
         Some(Command::Tangents(args)) => cmd::tangents::run(args),

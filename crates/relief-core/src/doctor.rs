@@ -37,7 +37,11 @@ use crate::material::{NormalConvention, NormalEncoding};
 use crate::shading::srgb_to_linear;
 use crate::texture::{ColorSpace, Texels, Texture, TextureError, TextureRole};
 
+mod classify;
+mod examine;
 mod finding;
+pub use classify::{Looks, classify};
+pub use examine::{Examination, examine, examine_file};
 pub use finding::Finding;
 
 /// What a map handed to the doctor is.
@@ -126,6 +130,15 @@ pub fn diagnose_normal_map(texture: &Texture) -> Vec<Finding> {
             mean_length,
             within,
         });
+    }
+    if let Some(t) = crate::bake::tilt_stats(&crate::bake::NormalField {
+        width: texture.width,
+        height: texture.height,
+        x: normals.iter().map(|n| n.x).collect(),
+        y: normals.iter().map(|n| n.y).collect(),
+        z: normals.iter().map(|n| n.z).collect(),
+    }) {
+        findings.push(Finding::Tilt(t));
     }
     findings.push(convention_finding(
         &normals,
@@ -227,31 +240,19 @@ struct ChannelStats {
     mean_b: f32,
     grey: bool,
     looks_normal: bool,
-    /// Median red, green and blue of the bluest texels: what the map stores for "flat".
+    /// What the map stores for "flat" (see [`flat_texel`]).
     flat_rgb: [u8; 3],
 }
 
 /// Statistics of a strided sample of the texels whose red, green and blue are all finite
 /// (a float map may hold NaN anywhere); a map with none reads as black.
 fn channel_stats(t: &Texture) -> ChannelStats {
-    use crate::stats::{mean, median, quantile};
-    let n = t.width as usize * t.height as usize;
+    use crate::stats::{mean, median};
     // A strided sample is plenty for medians and means, and keeps this cheap on 16k maps.
-    let step = (n / 65536).max(1);
-    let samples: Vec<[f32; 3]> = (0..n)
-        .step_by(step)
-        .map(|i| {
-            let c = t.texels.raw(i);
-            [c.x, c.y, c.z]
-        })
-        .filter(|s| s.iter().all(|v| v.is_finite()))
-        .collect();
+    let samples = classify::sample(t);
     let channel = |k: usize| samples.iter().map(move |s| s[k]);
     let [mr, mg, mb] = [0, 1, 2].map(|k| median(channel(k)).unwrap_or(0.0));
-    // The flattest texels are those with the most blue: the top 5 %.
-    let cut = quantile(channel(2), 0.95).unwrap_or(f32::INFINITY);
-    let flat: Vec<&[f32; 3]> = samples.iter().filter(|s| s[2] >= cut).collect();
-    let flat_median = |k: usize| median(flat.iter().map(|s| s[k])).unwrap_or(0.0);
+    let flat = flat_texel(&samples);
     let mean_b = mean(channel(2)).unwrap_or(0.0);
     let grey = samples
         .iter()
@@ -261,8 +262,42 @@ fn channel_stats(t: &Texture) -> ChannelStats {
         mean_b,
         grey,
         looks_normal: !grey && mb > 0.75 && (mr - 0.5).abs() < 0.15 && (mg - 0.5).abs() < 0.15,
-        flat_rgb: [q(flat_median(0)), q(flat_median(1)), q(flat_median(2))],
+        flat_rgb: flat.map(q),
     }
+}
+
+/// Bins per axis of the direction histogram of [`flat_texel`]: about 3.5° each, an odd count
+/// so that one bin is centred on the flat direction.
+const FLAT_BINS: usize = 33;
+
+/// What a map stores for a flat surface: the median stored red, green and blue of the texels
+/// whose renormalised direction is the most common one. Most of a surface is flat, and
+/// renormalising first makes this work on maps whose vectors are not unit length, where
+/// "the most blue" picks a bevel (a long vector tilted towards green can hold more blue than a
+/// short flat one).
+fn flat_texel(samples: &[[f32; 3]]) -> [f32; 3] {
+    use crate::stats::median;
+    let bin = |s: &[f32; 3]| -> Option<usize> {
+        let v = Vec3::new(s[0], s[1], s[2]) * 2.0 - 1.0;
+        let n = v.try_normalize()?;
+        let q = |a: f32| (((a + 1.0) * 0.5 * FLAT_BINS as f32) as usize).min(FLAT_BINS - 1);
+        Some(q(n.y) * FLAT_BINS + q(n.x))
+    };
+    let mut counts = vec![0u32; FLAT_BINS * FLAT_BINS];
+    for s in samples {
+        if let Some(b) = bin(s) {
+            counts[b] += 1;
+        }
+    }
+    let Some((mode, _)) = counts
+        .iter()
+        .enumerate()
+        .max_by_key(|(i, c)| (**c, usize::MAX - i))
+    else {
+        return [0.0; 3];
+    };
+    let chosen: Vec<&[f32; 3]> = samples.iter().filter(|s| bin(s) == Some(mode)).collect();
+    [0, 1, 2].map(|k| median(chosen.iter().map(|s| s[k])).unwrap_or(0.0))
 }
 
 fn decode_all(t: &Texture, encoding: NormalEncoding, srgb: bool) -> Vec<Vec3> {

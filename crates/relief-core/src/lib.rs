@@ -12,6 +12,7 @@ pub mod choice;
 pub mod color;
 pub mod doctor;
 pub mod files;
+pub mod fix;
 pub mod light;
 pub mod load;
 pub mod maps;

@@ -1,39 +1,56 @@
-//! `relief bake`: height map to tangent-space normal map, or back with `--to-height`.
+//! `relief bake`: height map to tangent-space normal map, or back with `--to-height`, for one
+//! file or a batch.
 
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 use std::time::Duration;
 
 use super::choice::choice;
 use anyhow::Context;
 use clap::builder::{PossibleValuesParser, TypedValueParser};
 use indicatif::{ProgressBar, ProgressStyle};
-use relief_core::bake::io::{BakeFileOptions, BakeStage, bake_file};
-use relief_core::bake::{BakeOptions, BitDepth, Kernel, Wrap};
+use relief_core::bake::io::{BakeFileOptions, BakeStage};
+use relief_core::bake::{BakeOptions, BitDepth, Kernel, Wrap, bake_to};
+use relief_core::doctor::{Finding, Looks};
 use relief_core::material::NormalConvention;
 
-/// Images at least this large (in texels) get a progress bar.
+/// Images at least this large (in texels) get a progress bar of their own.
 const PROGRESS_TEXELS: u64 = 2048 * 2048;
+
+/// The default relief depth: a full-range height map rising by 2% of the texture's width
+/// gives the tilt of a typical shipped map (about 10° on average; see the README).
+pub const DEFAULT_DEPTH: f32 = 0.02;
 
 #[derive(Debug, clap::Args)]
 pub struct Args {
-    /// Height map to read (white = high), or a normal map with --to-height.
-    pub input: PathBuf,
-    /// Where to write the result (PNG), `-` for standard output; never the input itself.
+    /// Height maps to read (white = high), or normal maps with --to-height; folders stand for
+    /// the images in them.
+    #[arg(required = true, num_args = 1..)]
+    pub inputs: Vec<PathBuf>,
+    /// Output: a file (its extension picks PNG, TGA or EXR), `-` for standard output, a folder,
+    /// or a pattern with {stem} (e.g. out/{stem}_normal.png); several inputs need a folder or
+    /// a pattern. Never an input.
     #[arg(short, long)]
     pub output: PathBuf,
-    /// Slope scale: n = normalize(−s·∂h/∂x, −s·∂h/∂y, 1), derivatives in height units per texel.
-    #[arg(long, default_value_t = 1.0, value_parser = parse_strength)]
-    pub strength: f32,
+    /// Relief depth as a fraction of the texture's width: how far the full height range rises
+    /// (0.02: by 2% of the width). The unit of `relief procedural` and of a scene's parallax
+    /// height scale, so the same number gives the same look at any resolution.
+    #[arg(long, value_parser = parse_depth, conflicts_with = "strength")]
+    pub depth: Option<f32>,
+    /// Slope scale in height units per texel instead of --depth:
+    /// n = normalize(−s·∂h/∂x, −s·∂h/∂y, 1). Depends on the resolution.
+    #[arg(long, value_parser = parse_strength)]
+    pub strength: Option<f32>,
     /// Derivative estimate.
     #[arg(long, default_value = "central", value_parser = choice::<Kernel>())]
     pub kernel: Kernel,
     /// What lies beyond the edges: repeat for tiling maps, clamp otherwise.
     #[arg(long, default_value = "repeat", value_parser = choice::<Wrap>())]
     pub wrap: Wrap,
-    /// Green channel convention of the normal map: opengl (green up) or directx (green down).
-    #[arg(long, default_value = "opengl", value_parser = choice::<NormalConvention>())]
-    pub convention: NormalConvention,
-    /// Bits per channel of the written PNG.
+    /// Green channel convention: opengl (green up) or directx (green down). Written maps
+    /// default to opengl; with --to-height the doctor detects it unless given.
+    #[arg(long, value_parser = choice::<NormalConvention>())]
+    pub convention: Option<NormalConvention>,
+    /// Bits per channel of the written image (EXR is always 32-bit float).
     #[arg(long, default_value = "8",
         value_parser = PossibleValuesParser::new(["8", "16"])
             .map(|s| if s == "16" { BitDepth::Sixteen } else { BitDepth::Eight }))]
@@ -47,32 +64,78 @@ pub struct Args {
 }
 
 /// A finite number: `nan` and `inf` parse as `f32` but would bake nothing meaningful.
-fn parse_strength(s: &str) -> Result<f32, String> {
+fn finite(what: &str, s: &str) -> Result<f32, String> {
     match s.trim().parse::<f32>() {
         Ok(v) if v.is_finite() => Ok(v),
-        _ => Err(format!("invalid strength '{s}': expected a finite number")),
+        _ => Err(format!("invalid {what} '{s}': expected a finite number")),
     }
 }
 
+fn parse_strength(s: &str) -> Result<f32, String> {
+    finite("strength", s)
+}
+
+fn parse_depth(s: &str) -> Result<f32, String> {
+    finite("depth", s)
+}
+
 pub fn run(args: Args) -> anyhow::Result<()> {
-    relief_core::files::claim_stdout(&args.output);
+    let (inputs, batch) = super::batch::expand(&args.inputs)?;
+    let default = if args.to_height {
+        "{stem}_height.png"
+    } else {
+        "{stem}_normal.png"
+    };
+    let jobs = super::batch::plan(&inputs, &args.output, batch, default)?;
+    if !batch {
+        relief_core::files::claim_stdout(&jobs[0].1);
+    }
+    let verb = if args.to_height {
+        "integrated"
+    } else {
+        "baked"
+    };
+    super::batch::run(
+        &jobs,
+        |(i, _)| i.display().to_string(),
+        verb,
+        batch,
+        |(input, output)| {
+            bake_one(&args, input, output, !batch)
+                .with_context(|| format!("relief bake {}", input.display()))
+        },
+    )
+}
+
+/// Bakes one file; returns its status line. Warnings about what the input looks like go to
+/// the log before the bake.
+fn bake_one(args: &Args, input: &Path, output: &Path, show_bar: bool) -> anyhow::Result<String> {
+    let (w, h) = relief_core::texture::dimensions(input).unwrap_or((0, 0));
+    let convention = match (args.convention, args.to_height) {
+        (Some(c), _) => c,
+        (None, false) => NormalConvention::OpenGl,
+        (None, true) => detected_convention(input),
+    };
+    if !args.to_height {
+        warn_unless_height(input);
+    }
+    let strength = match (args.strength, args.depth) {
+        (Some(s), _) => s,
+        (None, d) => d.unwrap_or(DEFAULT_DEPTH) * w as f32,
+    };
     let opts = BakeFileOptions {
         bake: BakeOptions {
-            strength: args.strength,
+            strength,
             kernel: args.kernel,
             wrap: args.wrap,
-            convention: args.convention,
+            convention,
             invert: args.invert,
         },
         bits: args.bits,
         to_height: args.to_height,
     };
-    // The header alone says whether a progress bar is worth drawing; a bad file is reported by
-    // the bake itself.
-    let big = relief_core::texture::dimensions(&args.input)
-        .map(|(w, h)| w as u64 * h as u64 >= PROGRESS_TEXELS)
-        .unwrap_or(false);
-    let bar = if big {
+    let big = w as u64 * h as u64 >= PROGRESS_TEXELS;
+    let bar = if big && show_bar {
         ProgressBar::new(BakeStage::ALL.len() as u64)
     } else {
         ProgressBar::hidden()
@@ -84,7 +147,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     );
     bar.enable_steady_tick(Duration::from_millis(100));
     let mut first = true;
-    let report = bake_file(&args.input, &args.output, &opts, |stage| {
+    let report = bake_to(input, output, &opts, |stage| {
         if !first {
             bar.inc(1);
         }
@@ -92,30 +155,99 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         bar.set_message(stage.name());
     });
     bar.finish_and_clear();
-    let report = report.with_context(|| format!("relief bake {}", args.input.display()))?;
-    let bits = match args.bits {
-        BitDepth::Eight => 8,
-        BitDepth::Sixteen => 16,
+    let report = report?;
+    let bits = if output
+        .extension()
+        .is_some_and(|e| e.eq_ignore_ascii_case("exr"))
+    {
+        "32-bit float"
+    } else if args.bits == BitDepth::Sixteen {
+        "16-bit"
+    } else {
+        "8-bit"
     };
-    match report.strength {
-        Some(s) => crate::output::status!(
-            "wrote {} ({}×{}, {bits}-bit height); bake it back with --strength {s:.3}",
-            args.output.display(),
-            report.width,
-            report.height
-        ),
-        None => crate::output::status!(
-            "wrote {} ({}×{}, {} kernel, strength {}, {}, {bits}-bit)",
-            args.output.display(),
+    let name = match convention {
+        NormalConvention::OpenGl => "OpenGL",
+        NormalConvention::DirectX => "DirectX",
+    };
+    Ok(match report.strength {
+        Some(s) => format!(
+            "wrote {} ({}×{}, {bits} height, read as {name}); bake it back with --depth {:.4} (--strength {s:.3})",
+            output.display(),
             report.width,
             report.height,
-            args.kernel,
-            args.strength,
-            match args.convention {
-                NormalConvention::OpenGl => "OpenGL",
-                NormalConvention::DirectX => "DirectX",
-            }
+            s / report.width.max(1) as f32,
+        ),
+        None => {
+            let depth = match (args.strength, args.depth) {
+                (Some(s), _) => format!("strength {s}"),
+                (None, d) => format!("depth {}", d.unwrap_or(DEFAULT_DEPTH)),
+            };
+            let tilt = report.tilt.map(|t| format!(", {t}")).unwrap_or_default();
+            format!(
+                "wrote {} ({}×{}, {} kernel, {depth}, {name}, {bits}){tilt}",
+                output.display(),
+                report.width,
+                report.height,
+                args.kernel,
+            )
+        }
+    })
+}
+
+/// The convention the doctor reads in a normal map, OpenGL when it cannot tell; said in the
+/// log either way. An unreadable file is left for the bake to report.
+fn detected_convention(input: &Path) -> NormalConvention {
+    use relief_core::texture::{Texture, TextureRole};
+    let Ok(t) = Texture::load_for(input, TextureRole::Normal) else {
+        return NormalConvention::OpenGl;
+    };
+    match relief_core::doctor::classify(&t) {
+        Looks::NormalMap => {}
+        other => log::warn!(
+            "{} looks like {}, not a normal map: integrating it anyway",
+            input.display(),
+            other.describe()
         ),
     }
-    Ok(())
+    match relief_core::doctor::detect_convention(&t) {
+        Finding::Convention {
+            convention,
+            confidence,
+            ..
+        } => {
+            log::info!(
+                "{}: the doctor reads {convention} (confidence {:.0}%)",
+                input.display(),
+                confidence * 100.0
+            );
+            convention
+        }
+        _ => {
+            log::warn!(
+                "{}: the doctor cannot tell OpenGL from DirectX; integrating as OpenGL (give --convention to choose)",
+                input.display()
+            );
+            NormalConvention::OpenGl
+        }
+    }
+}
+
+/// Warns when a bake's input does not look like a height map.
+fn warn_unless_height(input: &Path) {
+    use relief_core::texture::{Texture, TextureRole};
+    let Ok(t) = Texture::load_for(input, TextureRole::Height) else {
+        return;
+    };
+    match relief_core::doctor::classify(&t) {
+        Looks::HeightMap => {}
+        Looks::NormalMap => log::warn!(
+            "{} looks like a normal map, not heights: did you mean --to-height?",
+            input.display()
+        ),
+        Looks::ColourPhoto => log::warn!(
+            "{} looks like a colour photo: baking its red channel as heights",
+            input.display()
+        ),
+    }
 }

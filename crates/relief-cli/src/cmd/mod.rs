@@ -1,10 +1,12 @@
 //! One module per subcommand, plus the argument types they share.
 
 pub mod bake;
+pub mod batch;
 pub mod bench;
 pub mod choice;
 pub mod compare;
 pub mod doctor;
+pub mod fix;
 pub mod info;
 pub mod measure;
 pub mod preview;

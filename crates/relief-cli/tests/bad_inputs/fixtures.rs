@@ -45,6 +45,8 @@ impl Fixtures {
         h.write_to(&mut std::io::Cursor::new(&mut png), image::ImageFormat::Png)
             .expect("encode");
         self.write("h.png", &png);
+        std::fs::create_dir(self.dir().join("sub")).expect("sub folder");
+        self.write("sub/h.png", &png);
         self.write("cut.png", &png[..100]);
         self.write("empty.png", b"");
         self.write("text.png", b"this is not an image\n");

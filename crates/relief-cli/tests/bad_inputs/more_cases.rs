@@ -129,5 +129,67 @@ pub(super) fn argument_cases() -> Vec<Case> {
             &["bench", "--frames", "0"],
             "--frames must be at least 1",
         ),
+        case(
+            "bake-output-unknown-format",
+            &["bake", "h.png", "-o", "out-u.bmp"],
+            "cannot write out-u.bmp: unknown output format \".bmp\" (supported: .png, .tga, .exr, .jpg/.jpeg)",
+        ),
+        case(
+            "bake-output-jpeg",
+            &["bake", "h.png", "-o", "out-j.jpg"],
+            "cannot write out-j.jpg: JPEG is lossy and for colour maps only",
+        ),
+        case(
+            "bake-output-tga-16-bit",
+            &["bake", "h.png", "--bits", "16", "-o", "out-t.tga"],
+            "cannot write out-t.tga: TGA holds 8 bits per channel; use .png or .exr for 16-bit",
+        ),
+        case(
+            "bake-batch-to-one-file",
+            &["bake", "h.png", "cut.png", "-o", "out-b.png"],
+            "with several inputs, -o must be a folder or a pattern with {stem}",
+        ),
+        case(
+            "bake-batch-same-output",
+            &["bake", "h.png", "sub/h.png", "-o", "out-batch/"],
+            "h.png and sub/h.png would both be written to out-batch/h_normal.png",
+        ),
+        case(
+            "bake-batch-one-bad",
+            &["bake", "h.png", "cut.png", "-o", "out-one/{stem}_n.png"],
+            "1 of 2 files failed: cut.png",
+        ),
+        case(
+            "procedural-output-named-like-a-file",
+            &["procedural", "bricks", "--size", "8", "-o", "out-p.png"],
+            "-o out-p.png looks like a file name, but relief procedural writes three maps",
+        ),
+        case(
+            "procedural-pattern-without-map",
+            &[
+                "procedural",
+                "bricks",
+                "--size",
+                "8",
+                "-o",
+                "out-{kind}.png",
+            ],
+            "the pattern out-{kind}.png needs {map} too",
+        ),
+        case(
+            "doctor-strict-warning",
+            &["doctor", "--strict", "--role", "normal", "h.png"],
+            "--strict: 1 of 1 maps have warnings",
+        ),
+        case(
+            "fix-output-unknown-format",
+            &["fix", "flip-green", "h.png", "-o", "out-f.webp"],
+            "cannot write out-f.webp: unknown output format \".webp\"",
+        ),
+        case(
+            "fix-output-is-input",
+            &["fix", "renormalise", "h.png", "-o", "h.png"],
+            "refusing to overwrite the input h.png with the output",
+        ),
     ]
 }

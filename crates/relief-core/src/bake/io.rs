@@ -21,6 +21,8 @@ use crate::texture::{
 pub enum BakeError {
     #[error(transparent)]
     Texture(#[from] TextureError),
+    #[error(transparent)]
+    Format(#[from] crate::texture::FormatError),
     #[error("refusing to overwrite the input {path} with the output")]
     SameFile { path: String },
     #[error("cannot encode {path} as PNG")]
@@ -157,6 +159,8 @@ pub struct BakeReport {
     pub height: u32,
     /// For `to_height`: the strength that bakes the written height back into the input.
     pub strength: Option<f32>,
+    /// For a normal bake: how steep the written normals are.
+    pub tilt: Option<super::tilt::TiltStats>,
 }
 
 /// The whole of `relief bake`: height map to normal map (or back with `to_height`), calling
@@ -195,6 +199,7 @@ pub fn bake_file(
     let mut file = OutputFile::create(output).map_err(write_err)?;
     let mut out = BufWriter::with_capacity(1 << 20, &mut file);
     let sixteen = opts.bits == BitDepth::Sixteen;
+    let mut tilts = super::tilt::TiltHistogram::default();
     stage(BakeStage::Bake);
     let strength = if opts.to_height {
         let solved = {
@@ -224,8 +229,14 @@ pub fn bake_file(
                     opts.bits,
                     |r, row| samples.red_row(w as usize, r, row),
                     |band| match band {
-                        Encoded::Eight(v) => png.write8(v),
-                        Encoded::Sixteen(v) => png.write16(v),
+                        Encoded::Eight(v) => {
+                            tilts.add_encoded(v, 255.0);
+                            png.write8(v)
+                        }
+                        Encoded::Sixteen(v) => {
+                            tilts.add_encoded(v, 65535.0);
+                            png.write16(v)
+                        }
                     },
                 )
                 .map_err(write_err)
@@ -242,6 +253,7 @@ pub fn bake_file(
         width: w,
         height: h,
         strength,
+        tilt: tilts.stats(),
     })
 }
 

@@ -17,10 +17,12 @@
 //! estimates, and [`normal_to_height`] for the way back.
 
 mod bands;
+mod formats;
 mod integrate;
 pub mod io;
 mod kernel;
 mod samples;
+mod tilt;
 
 use glam::Vec3;
 use rayon::prelude::*;
@@ -31,8 +33,10 @@ use crate::shading::height_value;
 use crate::texture::{ColorSpace, Texels, Texture, TextureError};
 
 pub(crate) use bands::{BAND_ROWS, BandBaker, band_bytes};
+pub use formats::bake_to;
 pub use integrate::{IntegrateOptions, IntegratedHeight, normal_to_height};
 pub use kernel::{height_to_normal, height_to_normal_into};
+pub use tilt::{TiltHistogram, TiltStats, tilt_stats};
 
 /// A scalar field of heights, one `f32` per texel, row 0 at the top of the image.
 #[derive(Debug, Clone, PartialEq)]

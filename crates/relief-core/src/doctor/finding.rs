@@ -38,6 +38,10 @@ pub enum Finding {
     ColourHeight,
     /// A height map whose texels look like a tangent-space normal map.
     LooksLikeNormalMap,
+    /// How steep the relief is: mean and 95th percentile of the angle from flat.
+    Tilt(crate::bake::TiltStats),
+    /// The texels look like a colour photo (albedo), not data.
+    ColourPhoto,
     /// A floating-point map holds NaN or infinite values (`count` of them), read as 0.
     NonFinite { count: usize },
 }
@@ -46,7 +50,7 @@ impl Finding {
     /// Whether the finding asks for action.
     pub fn is_problem(&self) -> bool {
         match self {
-            Self::Convention { .. } | Self::TwoChannel => false,
+            Self::Convention { .. } | Self::TwoChannel | Self::Tilt(_) => false,
             Self::ConventionUnclear { .. } => false,
             Self::Normalisation {
                 mean_length,
@@ -57,6 +61,7 @@ impl Finding {
             | Self::Grey
             | Self::ColourHeight
             | Self::LooksLikeNormalMap
+            | Self::ColourPhoto
             | Self::NonFinite { .. } => true,
             Self::HeightRange { min, max, .. } => max - min < 0.5,
         }
@@ -126,6 +131,10 @@ impl fmt::Display for Finding {
             Self::ColourHeight => f.write_str("colour image used as a height map: only its red channel is read"),
             Self::LooksLikeNormalMap => f.write_str(
                 "texels look like a tangent-space normal map (blue high, red and green around half), not heights",
+            ),
+            Self::Tilt(t) => write!(f, "{t}"),
+            Self::ColourPhoto => f.write_str(
+                "looks like a colour photo (albedo), not a normal or height map: a bake would read its red channel as heights",
             ),
             Self::NonFinite { count } => write!(
                 f,

@@ -16,7 +16,7 @@ use rayon::prelude::*;
 
 mod stream;
 
-pub use stream::{reserve, stream_bytes, write_pngs};
+pub use stream::{reserve, stream_bytes, write_pngs, write_pngs_to};
 
 use crate::bake::{BakeOptions, BitDepth, HeightField, Kernel, Wrap, height_to_normal};
 use crate::shading::linear_to_srgb;

@@ -43,10 +43,21 @@ pub fn write_pngs(
     dir: &Path,
     name: &str,
 ) -> Result<([PathBuf; 3], f32), TextureError> {
-    let size = size.max(1);
-    let reservation = reserve(kind, size)?;
     let path = |map: &str| dir.join(format!("{name}_{map}.png"));
     let paths = [path("albedo"), path("height"), path("normal")];
+    let strength = write_pngs_to(kind, size, seed, &paths)?;
+    Ok((paths, strength))
+}
+
+/// [`write_pngs`] to the three given paths (albedo, height, normal); returns the strength.
+pub fn write_pngs_to(
+    kind: ProceduralKind,
+    size: u32,
+    seed: u64,
+    paths: &[PathBuf; 3],
+) -> Result<f32, TextureError> {
+    let size = size.max(1);
+    let reservation = reserve(kind, size)?;
     let err = |i: usize| {
         let shown = paths[i].display().to_string();
         move |source| TextureError::Write {
@@ -77,7 +88,7 @@ pub fn write_pngs(
     // All three or none: a failure on the last leaves the first two unwritten.
     crate::files::commit_all(vec![fa, fh, fn_]).map_err(|(i, e)| err(i)(e))?;
     drop(reservation);
-    Ok((paths, bake_options(kind, size).strength))
+    Ok(bake_options(kind, size).strength)
 }
 
 /// Generates, bakes and encodes the material band by band into the three PNGs.

@@ -8,6 +8,7 @@
 //! Texels keep the precision of their file ([`Texels`]): a 16-bit height map quantised to 8 bits
 //! shows terraces under parallax mapping, and HDR/EXR data is not in [0, 1] at all.
 
+mod format;
 mod jpeg;
 mod load;
 mod mip;
@@ -20,6 +21,7 @@ use thiserror::Error;
 
 use crate::color::srgb_to_linear;
 
+pub use format::{Content, FormatError, OutputFormat, SUPPORTED_EXTENSIONS};
 pub(crate) use load::{HeaderFault, check_header};
 pub use load::{
     ImageHeader, MAX_DECODED_BYTES, MAX_DIMENSION, decode_file, decode_file_admitted, dimensions,
