@@ -266,38 +266,34 @@ fn channel_stats(t: &Texture) -> ChannelStats {
     }
 }
 
-/// Bins per axis of the direction histogram of [`flat_texel`]: about 3.5° each, an odd count
-/// so that one bin is centred on the flat direction.
-const FLAT_BINS: usize = 33;
-
-/// What a map stores for a flat surface: the median stored red, green and blue of the texels
-/// whose renormalised direction is the most common one. Most of a surface is flat, and
-/// renormalising first makes this work on maps whose vectors are not unit length, where
-/// "the most blue" picks a bevel (a long vector tilted towards green can hold more blue than a
-/// short flat one).
+/// What a map stores for a flat surface: the median stored red, green and blue of the tenth
+/// of the texels whose renormalised direction is nearest the median direction. Most of a
+/// surface is flat, and renormalising first makes this work on maps whose vectors are not unit
+/// length, where "the most blue" picks a bevel (a long vector tilted towards green can hold
+/// more blue than a short flat one).
 fn flat_texel(samples: &[[f32; 3]]) -> [f32; 3] {
     use crate::stats::median;
-    let bin = |s: &[f32; 3]| -> Option<usize> {
-        let v = Vec3::new(s[0], s[1], s[2]) * 2.0 - 1.0;
-        let n = v.try_normalize()?;
-        let q = |a: f32| (((a + 1.0) * 0.5 * FLAT_BINS as f32) as usize).min(FLAT_BINS - 1);
-        Some(q(n.y) * FLAT_BINS + q(n.x))
-    };
-    let mut counts = vec![0u32; FLAT_BINS * FLAT_BINS];
-    for s in samples {
-        if let Some(b) = bin(s) {
-            counts[b] += 1;
-        }
-    }
-    let Some((mode, _)) = counts
+    let dirs: Vec<(glam::Vec2, &[f32; 3])> = samples
         .iter()
-        .enumerate()
-        .max_by_key(|(i, c)| (**c, usize::MAX - i))
-    else {
+        .filter_map(|s| {
+            let n = (Vec3::new(s[0], s[1], s[2]) * 2.0 - 1.0).try_normalize()?;
+            Some((n.truncate(), s))
+        })
+        .collect();
+    if dirs.is_empty() {
         return [0.0; 3];
-    };
-    let chosen: Vec<&[f32; 3]> = samples.iter().filter(|s| bin(s) == Some(mode)).collect();
-    [0, 1, 2].map(|k| median(chosen.iter().map(|s| s[k])).unwrap_or(0.0))
+    }
+    let centre = glam::Vec2::new(
+        median(dirs.iter().map(|d| d.0.x)).unwrap_or(0.0),
+        median(dirs.iter().map(|d| d.0.y)).unwrap_or(0.0),
+    );
+    let mut by_distance: Vec<(f32, &[f32; 3])> = dirs
+        .iter()
+        .map(|(d, s)| (d.distance_squared(centre), *s))
+        .collect();
+    by_distance.sort_by(|a, b| a.0.total_cmp(&b.0));
+    let near = &by_distance[..(by_distance.len() / 10).max(1)];
+    [0, 1, 2].map(|k| median(near.iter().map(|(_, s)| s[k])).unwrap_or(0.0))
 }
 
 fn decode_all(t: &Texture, encoding: NormalEncoding, srgb: bool) -> Vec<Vec3> {

@@ -116,4 +116,15 @@ mod tests {
             .collect();
         assert_eq!(classify_samples(&photo), Looks::ColourPhoto);
     }
+
+    #[test]
+    fn the_flat_texel_of_an_unnormalised_map_is_the_common_direction() {
+        // Short flat vectors (blue 230) on most of the map, long bevels tilted towards green
+        // with more blue (the toy box's (133, 213, 248)): "most blue" would call the bevel flat.
+        let e = |v: u8| v as f32 / 255.0;
+        let mut samples = vec![[e(128), e(128), e(230)]; 70];
+        samples.extend(vec![[e(133), e(213), e(248)]; 30]);
+        let flat = super::super::flat_texel(&samples).map(|v| (v * 255.0).round() as u8);
+        assert_eq!(flat, [128, 128, 230]);
+    }
 }

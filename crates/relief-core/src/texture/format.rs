@@ -200,9 +200,15 @@ mod tests {
         let img = DynamicImage::ImageRgb8(image::RgbImage::from_fn(8, 8, |x, y| {
             image::Rgb([(x * 30) as u8, (y * 30) as u8, 200])
         }));
-        for f in [OutputFormat::Png, OutputFormat::Tga, OutputFormat::Exr] {
+        for (f, format) in [
+            (OutputFormat::Png, image::ImageFormat::Png),
+            (OutputFormat::Tga, image::ImageFormat::Tga),
+            (OutputFormat::Exr, image::ImageFormat::OpenExr),
+        ] {
             let bytes = f.encode(&img, "t").unwrap();
-            let back = image::load_from_memory(&bytes).unwrap().to_rgb8();
+            let back = image::load_from_memory_with_format(&bytes, format)
+                .unwrap()
+                .to_rgb8();
             assert_eq!(back.as_raw(), img.to_rgb8().as_raw(), "{f:?}");
         }
         let jpeg = OutputFormat::Jpeg.encode(&img, "t").unwrap();
