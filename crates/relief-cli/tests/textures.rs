@@ -79,7 +79,7 @@ fn procedural_then_bake_then_doctor() {
     );
     assert!(o.status.success(), "{}", text(&o.stderr));
     assert!(
-        text(&o.stdout).contains("bake it back with --strength"),
+        text(&o.stdout).contains("bake it back with --depth "),
         "{}",
         text(&o.stdout)
     );
