@@ -255,23 +255,21 @@ fn doctor_json_lists_the_findings() {
     let o = relief(dir.path(), &["doctor", "n.png", "--json"]);
     ok(&o);
     let v = json(&o);
-    assert_eq!(v["kind"], "normal map");
-    let findings: Vec<String> = v["findings"]
-        .as_array()
-        .unwrap()
-        .iter()
-        .map(|f| format!("  {}", f.as_str().unwrap()))
-        .collect();
+    let report = &v.as_array().expect("one object per map")[0];
+    assert_eq!(report["file"], "n.png");
+    assert_eq!(report["looks"], "normal-map");
+    let plain = String::from_utf8_lossy(&plain.stdout).into_owned();
+    let findings = report["findings"].as_array().unwrap();
     assert!(!findings.is_empty());
-    let lines: Vec<&str> = std::str::from_utf8(&plain.stdout)
-        .unwrap()
-        .lines()
-        .skip(1)
-        .collect();
-    assert_eq!(
-        findings, lines,
-        "the JSON holds the same findings as the text"
-    );
+    for f in findings {
+        let text = f["text"].as_str().unwrap();
+        assert!(
+            plain.contains(text),
+            "the JSON holds the same findings as the text: {text:?} not in {plain}"
+        );
+    }
+    let warnings = findings.iter().filter(|f| f["warning"] == true).count();
+    assert_eq!(report["warnings"], warnings);
 }
 
 /// The scene is about Phong's cut-off, so Phong is what it renders; `--lighting` still wins.

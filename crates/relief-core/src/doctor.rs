@@ -37,7 +37,11 @@ use crate::material::{NormalConvention, NormalEncoding};
 use crate::shading::srgb_to_linear;
 use crate::texture::{ColorSpace, Texels, Texture, TextureError, TextureRole};
 
+mod classify;
+mod examine;
 mod finding;
+pub use classify::{Looks, classify};
+pub use examine::{Examination, examine, examine_file};
 pub use finding::Finding;
 
 /// What a map handed to the doctor is.
@@ -126,6 +130,15 @@ pub fn diagnose_normal_map(texture: &Texture) -> Vec<Finding> {
             mean_length,
             within,
         });
+    }
+    if let Some(t) = crate::bake::tilt_stats(&crate::bake::NormalField {
+        width: texture.width,
+        height: texture.height,
+        x: normals.iter().map(|n| n.x).collect(),
+        y: normals.iter().map(|n| n.y).collect(),
+        z: normals.iter().map(|n| n.z).collect(),
+    }) {
+        findings.push(Finding::Tilt(t));
     }
     findings.push(convention_finding(
         &normals,
@@ -227,31 +240,19 @@ struct ChannelStats {
     mean_b: f32,
     grey: bool,
     looks_normal: bool,
-    /// Median red, green and blue of the bluest texels: what the map stores for "flat".
+    /// What the map stores for "flat" (see [`flat_texel`]).
     flat_rgb: [u8; 3],
 }
 
 /// Statistics of a strided sample of the texels whose red, green and blue are all finite
 /// (a float map may hold NaN anywhere); a map with none reads as black.
 fn channel_stats(t: &Texture) -> ChannelStats {
-    use crate::stats::{mean, median, quantile};
-    let n = t.width as usize * t.height as usize;
+    use crate::stats::{mean, median};
     // A strided sample is plenty for medians and means, and keeps this cheap on 16k maps.
-    let step = (n / 65536).max(1);
-    let samples: Vec<[f32; 3]> = (0..n)
-        .step_by(step)
-        .map(|i| {
-            let c = t.texels.raw(i);
-            [c.x, c.y, c.z]
-        })
-        .filter(|s| s.iter().all(|v| v.is_finite()))
-        .collect();
+    let samples = classify::sample(t);
     let channel = |k: usize| samples.iter().map(move |s| s[k]);
     let [mr, mg, mb] = [0, 1, 2].map(|k| median(channel(k)).unwrap_or(0.0));
-    // The flattest texels are those with the most blue: the top 5 %.
-    let cut = quantile(channel(2), 0.95).unwrap_or(f32::INFINITY);
-    let flat: Vec<&[f32; 3]> = samples.iter().filter(|s| s[2] >= cut).collect();
-    let flat_median = |k: usize| median(flat.iter().map(|s| s[k])).unwrap_or(0.0);
+    let flat = flat_texel(&samples);
     let mean_b = mean(channel(2)).unwrap_or(0.0);
     let grey = samples
         .iter()
@@ -261,8 +262,38 @@ fn channel_stats(t: &Texture) -> ChannelStats {
         mean_b,
         grey,
         looks_normal: !grey && mb > 0.75 && (mr - 0.5).abs() < 0.15 && (mg - 0.5).abs() < 0.15,
-        flat_rgb: [q(flat_median(0)), q(flat_median(1)), q(flat_median(2))],
+        flat_rgb: flat.map(q),
     }
+}
+
+/// What a map stores for a flat surface: the median stored red, green and blue of the tenth
+/// of the texels whose renormalised direction is nearest the median direction. Most of a
+/// surface is flat, and renormalising first makes this work on maps whose vectors are not unit
+/// length, where "the most blue" picks a bevel (a long vector tilted towards green can hold
+/// more blue than a short flat one).
+fn flat_texel(samples: &[[f32; 3]]) -> [f32; 3] {
+    use crate::stats::median;
+    let dirs: Vec<(glam::Vec2, &[f32; 3])> = samples
+        .iter()
+        .filter_map(|s| {
+            let n = (Vec3::new(s[0], s[1], s[2]) * 2.0 - 1.0).try_normalize()?;
+            Some((n.truncate(), s))
+        })
+        .collect();
+    if dirs.is_empty() {
+        return [0.0; 3];
+    }
+    let centre = glam::Vec2::new(
+        median(dirs.iter().map(|d| d.0.x)).unwrap_or(0.0),
+        median(dirs.iter().map(|d| d.0.y)).unwrap_or(0.0),
+    );
+    let mut by_distance: Vec<(f32, &[f32; 3])> = dirs
+        .iter()
+        .map(|(d, s)| (d.distance_squared(centre), *s))
+        .collect();
+    by_distance.sort_by(|a, b| a.0.total_cmp(&b.0));
+    let near = &by_distance[..(by_distance.len() / 10).max(1)];
+    [0, 1, 2].map(|k| median(near.iter().map(|(_, s)| s[k])).unwrap_or(0.0))
 }
 
 fn decode_all(t: &Texture, encoding: NormalEncoding, srgb: bool) -> Vec<Vec3> {

@@ -54,6 +54,8 @@ impl Fixtures {
             )
             .expect("encode");
         self.write("small.png", &small_png);
+        std::fs::create_dir(self.dir().join("sub")).expect("sub folder");
+        self.write("sub/h.png", &png);
         self.write("cut.png", &png[..100]);
         self.write("empty.png", b"");
         self.write("text.png", b"this is not an image\n");
