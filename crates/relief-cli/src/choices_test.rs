@@ -13,7 +13,8 @@ use relief_core::material::{
 use relief_core::procedural::ProceduralKind;
 use relief_core::texture::{ColorSpace, VOrigin};
 use relief_core::{
-    Backend, Choice, DebugView, LightingModel, OutputEncoding, Scene, TbnStrategy, Toggle,
+    Backend, Choice, DebugView, LightingModel, OutputEncoding, Scene, ShadowFilter, TbnStrategy,
+    Toggle,
 };
 
 use crate::cmd::choice::or_list;
@@ -84,6 +85,8 @@ fn every_choice_parses_on_the_command_line_and_is_listed_by_help() {
     check_cli::<OutputEncoding>("render", &[], "--encoding", |c| r(c).encoding);
     check_cli::<ParallaxMethod>("render", &[], "--parallax", |c| r(c).parallax);
     check_cli::<Toggle>("render", &[], "--self-shadows", |c| r(c).self_shadows);
+    check_cli::<Toggle>("render", &[], "--shadows", |c| r(c).shadows);
+    check_cli::<ShadowFilter>("render", &[], "--shadow-filter", |c| r(c).shadow_filter);
     check_cli::<Backend>("render", &[], "--backend", |c| c.backend);
     let files = ["in.png", "-o", "out.png"];
     let bake = |c: &Cli| match &c.command {
@@ -175,6 +178,22 @@ fn every_choice_parses_in_a_scene_file() {
     check_scene::<OutputEncoding>(r("output = {}"), |s| s.settings.output);
     check_scene::<TbnStrategy>(r("tbn = {}"), |s| s.settings.tbn);
     check_scene::<DebugView>(r("debug = {}"), |s| s.settings.debug);
+    check_scene::<ShadowFilter>(r("shadow_filter = {}"), |s| s.settings.shadow_filter);
+    for kind in [
+        "kind = \"directional\"\ndirection = [0, -1, 0]",
+        "kind = \"point\"\nposition = [0, 2, 0]",
+        "kind = \"spot\"\nposition = [0, 2, 0]\ndirection = [0, -1, 0]\ninner_deg = 10\nouter_deg = 20",
+    ] {
+        check_scene::<Toggle>(
+            |v| {
+                format!(
+                    "{}\n[[lights]]\n{kind}\nshadows = {v}\n",
+                    scene_with("", "")
+                )
+            },
+            |s| s.lights[0].shadow.enabled.into(),
+        );
+    }
     check_scene::<ParallaxMethod>(m("parallax = { method = {} }"), |s| {
         first(s).parallax.method
     });
@@ -278,6 +297,7 @@ fn the_viewer_panel_offers_every_value() {
         of::<TbnStrategy>(),
         of::<ParallaxMethod>(),
         of::<EdgeMode>(),
+        of::<ShadowFilter>(),
     ] {
         check(what, names);
     }

@@ -235,6 +235,16 @@ fn model_cases() -> Vec<Case> {
             "segments.toml: object 0: segments must be within 3..=2048, not 4000000000",
         ),
         case(
+            "scene-shadow-bias",
+            &r("shadow-bias.toml"),
+            "shadow-bias.toml: light 0: shadow.bias -1 must be within 0..=100 (texels)",
+        ),
+        case(
+            "scene-shadow-map-size",
+            &r("shadow-size.toml"),
+            "shadow-size.toml: render: shadow_map_size 100000 must be within 16..=8192",
+        ),
+        case(
             "scene-nan",
             &r("nan.toml"),
             "nan.toml: object 0: translate must be finite",

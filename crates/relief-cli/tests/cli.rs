@@ -261,7 +261,8 @@ fn compare_needs_a_figure_and_takes_only_one() {
     let o = relief(dir.path(), &["compare"]);
     assert_eq!(o.status.code(), Some(1));
     assert!(
-        stderr(&o).contains("choose a comparison: --lighting, --parallax or --parallax-all"),
+        stderr(&o)
+            .contains("choose a comparison: --lighting, --parallax, --parallax-all or --shadows"),
         "{}",
         stderr(&o)
     );

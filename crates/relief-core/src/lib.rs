@@ -30,12 +30,12 @@ pub mod texture;
 
 pub use camera::{Camera, Projection};
 pub use choice::{Backend, Choice, ParseNameError, Toggle};
-pub use light::{Attenuation, Light, LightKind, MAX_LIGHTS};
+pub use light::{Attenuation, Light, LightKind, MAX_LIGHTS, ShadowSettings};
 pub use maps::MapSlot;
 pub use material::{LightingModel, Material};
 pub use mesh::{Mesh, MeshError};
 pub use scene::{
-    DebugView, Object, OutputEncoding, RenderSettings, Scene, SceneError, TbnStrategy,
+    DebugView, Object, OutputEncoding, RenderSettings, Scene, SceneError, ShadowFilter, TbnStrategy,
 };
 pub use tangents::{
     AngleStats, TangentError, TangentMethod, TangentPolicy, TangentReport, compare_tangents,

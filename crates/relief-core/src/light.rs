@@ -41,11 +41,49 @@ pub enum LightKind {
     },
 }
 
+/// Whether and how a light casts shadows through a shadow map. The offsets are in texels of
+/// the light's shadow map at the shaded point, so one setting holds at any map size and
+/// distance: a point is looked up `normal_offset` texels out along its geometric normal and
+/// `bias + slope_bias · tan θ` texels towards the light (θ between normal and light).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ShadowSettings {
+    pub enabled: bool,
+    pub bias: f32,
+    pub slope_bias: f32,
+    pub normal_offset: f32,
+}
+
+impl ShadowSettings {
+    /// Enough for the widest filter (5×5 taps of 2×2 comparisons) on a plane lit at up to
+    /// 85° from its normal without acne (tested), small enough that contact shadows stay
+    /// attached.
+    pub const DEFAULT: Self = Self {
+        enabled: false,
+        bias: 0.5,
+        slope_bias: 1.5,
+        normal_offset: 1.0,
+    };
+
+    /// The default offsets, casting.
+    pub const ON: Self = Self {
+        enabled: true,
+        ..Self::DEFAULT
+    };
+}
+
+impl Default for ShadowSettings {
+    fn default() -> Self {
+        Self::DEFAULT
+    }
+}
+
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Light {
     pub kind: LightKind,
     /// Linear RGB colour, already multiplied by intensity.
     pub color: Vec3,
+    /// Off unless asked for (a scene file's `shadows = true`, `--shadows on`, a preset).
+    pub shadow: ShadowSettings,
 }
 
 impl Light {
@@ -56,6 +94,7 @@ impl Light {
                 attenuation: Attenuation::NONE,
             },
             color,
+            shadow: ShadowSettings::DEFAULT,
         }
     }
 
@@ -65,6 +104,7 @@ impl Light {
                 direction: direction.normalize(),
             },
             color,
+            shadow: ShadowSettings::DEFAULT,
         }
     }
 
@@ -78,6 +118,7 @@ impl Light {
                 attenuation: Attenuation::NONE,
             },
             color,
+            shadow: ShadowSettings::DEFAULT,
         }
     }
 
@@ -88,6 +129,12 @@ impl Light {
             }
             LightKind::Directional { .. } => {}
         }
+        self
+    }
+
+    /// The same light, casting shadows with the default offsets.
+    pub fn with_shadows(mut self) -> Self {
+        self.shadow.enabled = true;
         self
     }
 

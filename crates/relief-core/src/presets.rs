@@ -94,7 +94,8 @@ pub fn procedural_material(
 
 /// relief's built-in scene: a riveted sphere, a brick cube with parallax occlusion and a
 /// cobblestone floor, under a warm key light, a spot and a cool fill, chosen so that diffuse
-/// falloff, highlights, normal maps, parallax and the spot's cone all show.
+/// falloff, highlights, normal maps, parallax and the spot's cone all show. Every light casts
+/// shadows, so the sphere and the cube stand on the floor.
 pub fn default_scene() -> Scene {
     let mut scene = Scene::new(Camera::look_at(
         Vec3::new(0.0, 2.4, 5.6),
@@ -154,15 +155,17 @@ pub fn default_scene() -> Scene {
     };
     scene.lights = vec![
         Light::point(Vec3::new(2.8, 3.2, 2.6), Vec3::new(1.0, 0.86, 0.70) * 1.6)
-            .with_attenuation(falloff),
+            .with_attenuation(falloff)
+            .with_shadows(),
         Light::spot(
             Vec3::new(-3.2, 3.8, 1.8),
             Vec3::new(3.2, -3.8, -1.8),
             12f32.to_radians(),
             20f32.to_radians(),
             Vec3::new(0.9, 0.95, 1.0) * 0.75,
-        ),
-        Light::directional(Vec3::new(0.4, -1.0, -0.6), Vec3::new(0.22, 0.27, 0.38)),
+        )
+        .with_shadows(),
+        Light::directional(Vec3::new(0.4, -1.0, -0.6), Vec3::new(0.22, 0.27, 0.38)).with_shadows(),
     ];
     scene.settings.clear_color = Vec4::new(0.015, 0.017, 0.022, 1.0);
     scene

@@ -26,6 +26,8 @@ pub enum SceneError {
     Transform { index: usize, name: String },
     #[error("MSAA sample count {0} is not supported (use 1 or 4)")]
     Msaa(u32),
+    #[error("shadow map size {0} is not supported (use 16 to 8192)")]
+    ShadowMapSize(u32),
 }
 
 /// The smallest scale of an object's axis: below it, a transform is treated as degenerate.
@@ -85,6 +87,9 @@ pub enum DebugView {
     ParallaxOffset,
     /// Ray-march steps per pixel as a heat map (blue few, red many).
     ParallaxLayers,
+    /// What the shadow maps let through: red, green and blue are the first three
+    /// shadow-casting lights' visibility (white: reached by all, black: blocked from all).
+    ShadowMap,
 }
 
 crate::choice!(DebugView, "debug view", {
@@ -97,7 +102,37 @@ crate::choice!(DebugView, "debug view", {
     Tbn => "tbn",
     ParallaxOffset => "parallax-offset",
     ParallaxLayers => "parallax-layers",
+    ShadowMap => "shadow-map",
 });
+
+/// How a shadow map is filtered: each tap is a 2×2 bilinear comparison (percentage-closer
+/// filtering), taken once or on a 3×3 or 5×5 grid of texels.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Hash)]
+pub enum ShadowFilter {
+    /// One 2×2 comparison: edges one texel wide.
+    Hard,
+    #[default]
+    Pcf3,
+    /// Softer and wider (25 taps): needs the widest bias.
+    Pcf5,
+}
+
+crate::choice!(ShadowFilter, "shadow filter", {
+    Hard => "hard",
+    Pcf3 => "pcf3" | "pcf",
+    Pcf5 => "pcf5",
+});
+
+impl ShadowFilter {
+    /// Taps along each side of the filter's grid.
+    pub fn width(self) -> u32 {
+        match self {
+            Self::Hard => 1,
+            Self::Pcf3 => 3,
+            Self::Pcf5 => 5,
+        }
+    }
+}
 
 /// How shaded values become stored pixels.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Hash)]
@@ -133,7 +168,13 @@ pub struct RenderSettings {
     /// Off by default: Mesa's software rasterisers filter anisotropically about 5× slower
     /// (1024² default scene: 3.0 s → 14 s on lavapipe, 97 s on llvmpipe GL, measured).
     pub anisotropy: u16,
+    pub shadow_filter: ShadowFilter,
+    /// Side of each shadow map layer in texels (a point light takes six layers).
+    pub shadow_map_size: u32,
 }
+
+/// The smallest and largest shadow map sides accepted.
+pub const SHADOW_MAP_SIZES: std::ops::RangeInclusive<u32> = 16..=8192;
 
 impl Default for RenderSettings {
     fn default() -> Self {
@@ -147,6 +188,8 @@ impl Default for RenderSettings {
             gram_schmidt: true,
             debug: DebugView::None,
             anisotropy: 1,
+            shadow_filter: ShadowFilter::Pcf3,
+            shadow_map_size: 1024,
         }
     }
 }
@@ -208,6 +251,9 @@ impl Scene {
         }
         if !matches!(self.settings.msaa, 1 | 4) {
             return Err(SceneError::Msaa(self.settings.msaa));
+        }
+        if !SHADOW_MAP_SIZES.contains(&self.settings.shadow_map_size) {
+            return Err(SceneError::ShadowMapSize(self.settings.shadow_map_size));
         }
         for (index, o) in self.objects.iter().enumerate() {
             o.mesh.validate().map_err(|source| SceneError::Mesh {

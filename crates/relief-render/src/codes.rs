@@ -7,6 +7,7 @@
 use relief_core::maps::MapSlot;
 use relief_core::material::ParallaxMethod;
 use relief_core::shading::parallax::{MAX_PARALLAX_STEPS, MAX_REFINE_STEPS, SHADOW_SHARPNESS};
+use relief_core::shading::shadow::{MAX_SHADOW_VIEWS, MIN_BIAS_COS};
 use relief_core::{DebugView, LightKind, LightingModel, MAX_LIGHTS, TbnStrategy};
 
 /// What the fragment shader applies so the stored pixel is right for the target's format.
@@ -53,6 +54,12 @@ pub const DRAW_BINDING: u32 = 0;
 pub const SAMPLER_BINDING: u32 = 1;
 const _: () = assert!(relief_core::maps::FIRST_MAP_BINDING == SAMPLER_BINDING + 1);
 
+/// The shadow maps' group and its bindings.
+pub const SHADOW_GROUP: u32 = 2;
+pub const SHADOW_UNIFORM_BINDING: u32 = 0;
+pub const SHADOW_MAP_BINDING: u32 = 1;
+pub const SHADOW_SAMPLER_BINDING: u32 = 2;
+
 pub fn parallax_code(m: ParallaxMethod) -> u32 {
     match m {
         ParallaxMethod::None => 0,
@@ -75,6 +82,7 @@ pub fn debug_view_code(d: DebugView) -> u32 {
         DebugView::Tbn => 6,
         DebugView::ParallaxOffset => 7,
         DebugView::ParallaxLayers => 8,
+        DebugView::ShadowMap => 9,
     }
 }
 
@@ -129,6 +137,8 @@ pub fn constants() -> Vec<(String, ConstValue)> {
         ("MAX_PARALLAX_STEPS", U32(MAX_PARALLAX_STEPS)),
         ("MAX_REFINE_STEPS", U32(MAX_REFINE_STEPS)),
         ("SHADOW_SHARPNESS", F32(SHADOW_SHARPNESS)),
+        ("MAX_SHADOW_VIEWS", U32(MAX_SHADOW_VIEWS as u32)),
+        ("MIN_BIAS_COS", F32(MIN_BIAS_COS)),
     ]
     .into_iter()
     .map(|(n, v)| (n.to_owned(), v))
@@ -170,6 +180,15 @@ pub fn prelude() -> String {
             slot.shader_name()
         );
     }
+    s += &format!(
+        "@group({SHADOW_GROUP}) @binding({SHADOW_UNIFORM_BINDING}) var<uniform> shadow: ShadowUniform;\n"
+    );
+    s += &format!(
+        "@group({SHADOW_GROUP}) @binding({SHADOW_MAP_BINDING}) var shadow_map: texture_depth_2d_array;\n"
+    );
+    s += &format!(
+        "@group({SHADOW_GROUP}) @binding({SHADOW_SAMPLER_BINDING}) var shadow_sampler: sampler_comparison;\n"
+    );
     s
 }
 

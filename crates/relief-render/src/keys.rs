@@ -92,6 +92,10 @@ pub struct FrameKey {
     pub gram_schmidt: bool,
     /// The material sampler filters anisotropically.
     pub anisotropic: bool,
+    /// Bit `i`: light slot `i` casts shadows ([`relief_core::shading::shadow::shadow_casters`]).
+    pub shadow_maps: u32,
+    /// Taps per side of the shadow filter.
+    pub shadow_pcf: u32,
 }
 
 const _: () = assert!(
@@ -115,6 +119,8 @@ impl FrameKey {
             tbn: s.tbn,
             gram_schmidt: s.gram_schmidt,
             anisotropic: s.anisotropy > 1,
+            shadow_maps: relief_core::shading::shadow::shadow_casters(scene),
+            shadow_pcf: s.shadow_filter.width(),
         }
     }
 
@@ -162,6 +168,8 @@ pub const OVERRIDES: &[Override] = &[
     ("SPEC_TRANSFER", |f, _| f.transfer as u32 as f64),
     ("SPEC_FRAME_FLAGS", |f, _| f.flags() as f64),
     ("SPEC_ANISOTROPIC", |f, _| flag(f.anisotropic)),
+    ("SPEC_SHADOW_MAPS", |f, _| f.shadow_maps as f64),
+    ("SPEC_SHADOW_PCF", |f, _| f.shadow_pcf as f64),
 ];
 
 impl ShaderKey {

@@ -13,6 +13,7 @@ pub mod keys;
 mod pipeline;
 mod resources;
 pub mod shaders;
+pub mod shadow;
 mod timing;
 pub mod uniforms;
 

@@ -26,6 +26,10 @@ pub struct PipelineKey {
 pub struct Pipelines {
     pub frame_layout: wgpu::BindGroupLayout,
     pub draw_layout: wgpu::BindGroupLayout,
+    pub shadow_layout: wgpu::BindGroupLayout,
+    pub shadow_pass_layout: wgpu::BindGroupLayout,
+    /// Depth only, the mesh shader's vertex stage: draws one shadow-map layer.
+    pub shadow_pass: wgpu::RenderPipeline,
     layout: wgpu::PipelineLayout,
     shader: wgpu::ShaderModule,
     cache: HashMap<PipelineKey, wgpu::RenderPipeline>,
@@ -82,18 +86,28 @@ impl Pipelines {
             label: Some("draw"),
             entries: &draw_entries(),
         });
+        let shadow_layout = crate::shadow::group_layout(device);
+        let shadow_pass_layout = crate::shadow::pass_layout(device);
         let layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
             label: Some("mesh"),
-            bind_group_layouts: &[Some(&frame_layout), Some(&draw_layout)],
+            bind_group_layouts: &[
+                Some(&frame_layout),
+                Some(&draw_layout),
+                Some(&shadow_layout),
+            ],
             immediate_size: 0,
         });
         let shader = device.create_shader_module(wgpu::ShaderModuleDescriptor {
             label: Some("mesh.wgsl"),
             source: wgpu::ShaderSource::Wgsl(crate::shaders::mesh_source().into()),
         });
+        let shadow_pass = shadow_pass_pipeline(device, &shadow_pass_layout, &draw_layout, &shader);
         Self {
             frame_layout,
             draw_layout,
+            shadow_layout,
+            shadow_pass_layout,
+            shadow_pass,
             layout,
             shader,
             cache: HashMap::new(),
@@ -163,6 +177,47 @@ impl Pipelines {
             })
         })
     }
+}
+
+/// Every face is drawn (no culling): a single-sided caster seen from behind by the light
+/// still blocks it, and acne is the receiver's biases' business.
+fn shadow_pass_pipeline(
+    device: &wgpu::Device,
+    pass_layout: &wgpu::BindGroupLayout,
+    draw_layout: &wgpu::BindGroupLayout,
+    shader: &wgpu::ShaderModule,
+) -> wgpu::RenderPipeline {
+    let layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
+        label: Some("shadow pass"),
+        bind_group_layouts: &[Some(pass_layout), Some(draw_layout)],
+        immediate_size: 0,
+    });
+    device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
+        label: Some("shadow pass"),
+        layout: Some(&layout),
+        vertex: wgpu::VertexState {
+            module: shader,
+            entry_point: Some("vs_main"),
+            compilation_options: Default::default(),
+            buffers: &[Some(Vertex::layout())],
+        },
+        primitive: wgpu::PrimitiveState {
+            topology: wgpu::PrimitiveTopology::TriangleList,
+            cull_mode: None,
+            ..Default::default()
+        },
+        depth_stencil: Some(wgpu::DepthStencilState {
+            format: crate::shadow::SHADOW_FORMAT,
+            depth_write_enabled: Some(true),
+            depth_compare: Some(wgpu::CompareFunction::Less),
+            stencil: Default::default(),
+            bias: Default::default(),
+        }),
+        multisample: Default::default(),
+        fragment: None,
+        multiview_mask: None,
+        cache: None,
+    })
 }
 
 #[cfg(test)]

@@ -12,6 +12,7 @@ use crate::health::{DeviceHealth, scoped};
 use crate::keys::{FrameKey, MaterialKey, ShaderKey};
 use crate::pipeline::{PipelineKey, Pipelines};
 use crate::resources::{GpuTexture, Resources};
+use crate::shadow::ShadowMaps;
 use crate::timing::FrameTimer;
 use crate::uniforms::{DrawUniform, FrameUniform};
 
@@ -70,6 +71,7 @@ pub struct Renderer {
     /// lives.
     draw_groups: HashMap<DrawGroupKey, (wgpu::BindGroup, [Arc<GpuTexture>; MapSlot::COUNT])>,
     attachments: AttachmentCache,
+    shadows: ShadowMaps,
     timer: Option<FrameTimer>,
     health: Arc<DeviceHealth>,
 }
@@ -109,7 +111,9 @@ impl Renderer {
         });
         let align = device.limits().min_uniform_buffer_offset_alignment as u64;
         let draw_stride = (size_of::<DrawUniform>() as u64).div_ceil(align) * align;
+        let shadows = ShadowMaps::new(device, &pipelines.shadow_pass_layout);
         let mut renderer = Self {
+            shadows,
             device: device.clone(),
             queue: queue.clone(),
             resources: Resources::new(device, queue),
@@ -216,6 +220,14 @@ impl Renderer {
             self.queue.write_buffer(&self.draw_buffer, 0, &staging);
         }
 
+        let plan = relief_core::shading::shadow::ShadowPlan::of(scene);
+        self.shadows.prepare(
+            &self.device,
+            &self.queue,
+            &self.pipelines.shadow_layout,
+            &plan,
+        );
+
         let attachments = self.attachments.current();
         let c = scene.settings.clear_color.as_dvec4();
         // The clear colour is given in shading space; apply the same transfer the shader does.
@@ -235,6 +247,15 @@ impl Renderer {
             None => (target, None),
         };
         let mut encoder = self.device.create_command_encoder(&Default::default());
+        self.shadows
+            .encode(&mut encoder, &plan, &self.pipelines.shadow_pass, |pass| {
+                for (mesh, group_key, offset, _) in &draws {
+                    pass.set_bind_group(1, &self.draw_groups[group_key].0, &[*offset]);
+                    pass.set_vertex_buffer(0, mesh.vertices.slice(..));
+                    pass.set_index_buffer(mesh.indices.slice(..), wgpu::IndexFormat::Uint32);
+                    pass.draw_indexed(0..mesh.index_count, 0, 0..1);
+                }
+            });
         {
             let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
                 label: Some("scene"),
@@ -269,6 +290,7 @@ impl Renderer {
                 multiview_mask: None,
             });
             pass.set_bind_group(0, &self.frame_group, &[]);
+            pass.set_bind_group(crate::codes::SHADOW_GROUP, self.shadows.group(), &[]);
             for (mesh, group_key, offset, key) in &draws {
                 pass.set_pipeline(self.pipelines.get(&self.device, *key));
                 pass.set_bind_group(1, &self.draw_groups[group_key].0, &[*offset]);

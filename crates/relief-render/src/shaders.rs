@@ -8,6 +8,7 @@ pub const MESH_FILES: &[(&str, &str)] = &[
     ("lighting.wgsl", include_str!("shaders/lighting.wgsl")),
     ("normal_map.wgsl", include_str!("shaders/normal_map.wgsl")),
     ("parallax.wgsl", include_str!("shaders/parallax.wgsl")),
+    ("shadow.wgsl", include_str!("shaders/shadow.wgsl")),
     ("mesh.wgsl", include_str!("shaders/mesh.wgsl")),
 ];
 
@@ -25,6 +26,7 @@ pub fn mesh_source() -> String {
 /// for a shader function that is.
 pub fn twins() -> Vec<(&'static str, *const ())> {
     use relief_core::shading::parallax::{self as p, ParallaxParams, ParallaxResult};
+    use relief_core::shading::shadow as sh;
     use relief_core::shading::{self as s};
     use relief_core::tangents as t;
     type Depth = fn(glam::Vec2) -> f32;
@@ -57,6 +59,16 @@ pub fn twins() -> Vec<(&'static str, *const ())> {
         ("parallax_march", p::parallax_march as Uv as *const ()),
         ("parallax_uv", p::parallax_uv as Uv as *const ()),
         ("parallax_shadow", p::parallax_shadow as Shadow as *const ()),
+        ("cube_face", sh::cube_face as *const ()),
+        ("shadow_texel_world", sh::shadow_texel_world as *const ()),
+        ("shadow_lookup_point", sh::shadow_lookup_point as *const ()),
+        ("shadow_project", sh::shadow_project as *const ()),
+        ("shadow_receiver", sh::shadow_receiver as *const ()),
+        (
+            "shadow_pcf",
+            sh::shadow_pcf::<fn(u32, u32) -> f32> as *const (),
+        ),
+        ("combine_shadows", sh::combine_shadows as *const ()),
     ]
 }
 

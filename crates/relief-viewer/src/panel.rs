@@ -117,6 +117,7 @@ fn lighting_section(ui: &mut Ui, state: &mut ViewState) {
                 ui.radio_value(&mut s.msaa, 4, "4");
             });
             choices::combo(ui, "debug view (V)", &mut s.debug);
+            choices::combo(ui, "shadow filter", &mut s.shadow_filter);
         });
 }
 
@@ -362,6 +363,7 @@ fn lights_section(ui: &mut Ui, state: &mut ViewState) {
                         c = unit.map(|x| x * intensity);
                         light.color = Vec3::from_array(c);
                     }
+                    ui.checkbox(&mut light.shadow.enabled, "shadows");
                     if ui.small_button("remove").clicked() {
                         remove = Some(i);
                     }

@@ -132,6 +132,26 @@ pub fn run(args: Args, backend: Option<Backend>) -> Result<()> {
     Ok(())
 }
 
+/// Every preset, and beside each one whose lights cast shadows the same preset without them,
+/// so the suite gives the cost of shadow mapping.
+fn suite_scenes(args: &Args) -> Result<Vec<(String, Scene)>> {
+    let mut out = Vec::new();
+    for name in relief_core::presets::NAMES {
+        let mut scene = super::preset(name)?;
+        args.scene.apply(&mut scene);
+        let shadowed = scene.lights.iter().any(|l| l.shadow.enabled);
+        let mut off = scene.clone();
+        out.push((name.to_string(), scene));
+        if shadowed {
+            for l in &mut off.lights {
+                l.shadow.enabled = false;
+            }
+            out.push((format!("{name} --shadows off"), off));
+        }
+    }
+    Ok(out)
+}
+
 fn suite(args: &Args, backend: Option<Backend>) -> Result<()> {
     // With the JSON on standard output, the table is status and goes to stderr.
     relief_core::files::claim_stdout(&args.json);
@@ -162,14 +182,12 @@ fn suite(args: &Args, backend: Option<Backend>) -> Result<()> {
                 continue;
             }
         };
-        for name in relief_core::presets::NAMES {
-            let mut scene = super::preset(name)?;
-            args.scene.apply(&mut scene);
+        for (name, scene) in suite_scenes(args)? {
             for size in sizes {
                 let mut r = measure(
                     &ctx,
                     &mut renderer,
-                    name,
+                    &name,
                     &scene,
                     size,
                     args.frames,

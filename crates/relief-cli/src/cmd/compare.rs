@@ -23,6 +23,10 @@ pub struct Args {
     /// Every parallax method on a wall seen at a grazing angle, each labelled with its frame time.
     #[arg(long, group = "figure")]
     pub parallax_all: bool,
+    /// The default scene without shadows | with shadow maps | the `shadow-map` debug view,
+    /// each labelled with its frame time.
+    #[arg(long, group = "figure")]
+    pub shadows: bool,
     /// Size of each panel.
     #[arg(long, default_value = "480x360")]
     pub size: Size,
@@ -74,6 +78,23 @@ fn course_figure() -> Vec<(String, Scene)> {
     ]
 }
 
+/// The `--shadows` figure's panels: the default scene as it is, without its shadows, and
+/// what its shadow maps let through.
+pub fn shadow_panels() -> Vec<(String, Scene)> {
+    let on = presets::default_scene();
+    let mut off = on.clone();
+    for l in &mut off.lights {
+        l.shadow.enabled = false;
+    }
+    let mut debug = on.clone();
+    debug.settings.debug = relief_core::DebugView::ShadowMap;
+    vec![
+        ("shadows off".into(), off),
+        ("shadow maps".into(), on),
+        ("debug shadow-map".into(), debug),
+    ]
+}
+
 fn render_panels(
     ctx: &GpuContext,
     renderer: &mut Renderer,
@@ -109,12 +130,14 @@ pub fn run(args: Args, backend: Option<Backend>) -> Result<()> {
         course_figure()
     } else if args.parallax_all {
         parallax_all_panels()
+    } else if args.shadows {
+        shadow_panels()
     } else {
-        bail!("choose a comparison: --lighting, --parallax or --parallax-all");
+        bail!("choose a comparison: --lighting, --parallax, --parallax-all or --shadows");
     };
     let (ctx, mut renderer) = open_renderer(backend)?;
     check_size(&ctx, args.size)?;
-    let timed = args.parallax_all.then_some(args.frames.max(1));
+    let timed = (args.parallax_all || args.shadows).then_some(args.frames.max(1));
     let images = render_panels(&ctx, &mut renderer, panels, args.size, timed)?;
     write_png(&labelled_row(&images), &args.output)?;
     crate::output::status!("wrote {}", args.output.display());

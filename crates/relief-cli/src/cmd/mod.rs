@@ -16,7 +16,7 @@ pub mod view;
 use anyhow::{Context, Result, bail};
 use choice::choice;
 use relief_core::material::ParallaxMethod;
-use relief_core::{DebugView, LightingModel, OutputEncoding, TbnStrategy, Toggle};
+use relief_core::{DebugView, LightingModel, OutputEncoding, ShadowFilter, TbnStrategy, Toggle};
 use relief_render::{Backend, GpuContext, Renderer};
 
 /// `WIDTHxHEIGHT`, each 1..=16384.
@@ -147,6 +147,16 @@ pub struct SceneArgs {
     /// Parallax self-shadowing on or off for every material with a height map.
     #[arg(long, value_name = "on|off", value_parser = choice::<Toggle>())]
     pub self_shadows: Option<Toggle>,
+    /// Shadow maps on or off for every light (objects shadowing each other; the height
+    /// field's own shadows are --self-shadows).
+    #[arg(long, value_name = "on|off", value_parser = choice::<Toggle>())]
+    pub shadows: Option<Toggle>,
+    /// How shadow maps are filtered.
+    #[arg(long, value_parser = choice::<ShadowFilter>())]
+    pub shadow_filter: Option<ShadowFilter>,
+    /// Side of each shadow map layer in texels, 16 to 8192.
+    #[arg(long, value_name = "TEXELS", value_parser = clap::value_parser!(u32).range(16..=8192))]
+    pub shadow_map_size: Option<u32>,
 }
 
 /// A texture set to preview on a sphere, a cube and a plane, in place of a scene.
@@ -255,6 +265,17 @@ impl SceneArgs {
         }
         if let Some(a) = self.anisotropy {
             s.anisotropy = a;
+        }
+        if let Some(f) = self.shadow_filter {
+            s.shadow_filter = f;
+        }
+        if let Some(n) = self.shadow_map_size {
+            s.shadow_map_size = n;
+        }
+        if let Some(on) = self.shadows {
+            for l in &mut scene.lights {
+                l.shadow.enabled = on.into();
+            }
         }
         for o in &mut scene.objects {
             let p = &mut o.material.parallax;

@@ -99,6 +99,11 @@ impl Fixtures {
             "[[objects]]\nprimitive = \"sphere\"\nsegments = 4000000000\n",
         );
         self.write(
+            "shadow-bias.toml",
+            "[[lights]]\nkind = \"directional\"\ndirection = [0, -1, 0]\nshadows = true\nshadow = { bias = -1 }\n",
+        );
+        self.write("shadow-size.toml", "[render]\nshadow_map_size = 100000\n");
+        self.write(
             "nan.toml",
             "[[objects]]\nprimitive = \"cube\"\ntranslate = [nan, 0.0, 0.0]\n",
         );

@@ -105,6 +105,11 @@ pub(super) fn argument_cases() -> Vec<Case> {
             "invalid MSAA sample count '3': use 1 or 4",
         ),
         usage(
+            "shadow-map-size-giant",
+            &["render", "--shadow-map-size", "9000"],
+            "9000 is not in 16..=8192",
+        ),
+        usage(
             "strength-nan",
             &["bake", "h.png", "--strength", "nan", "-o", "out-s.png"],
             "invalid strength 'nan': expected a finite number",
@@ -122,7 +127,7 @@ pub(super) fn argument_cases() -> Vec<Case> {
         case(
             "compare-no-figure",
             &["compare", "-o", "out-c.png"],
-            "choose a comparison: --lighting, --parallax or --parallax-all",
+            "choose a comparison: --lighting, --parallax, --parallax-all or --shadows",
         ),
         case(
             "bench-zero-frames",

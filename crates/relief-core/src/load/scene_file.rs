@@ -19,7 +19,8 @@ use super::scene_object_material::{override_model_materials, position, primitive
 use super::scene_schema::*;
 use super::{LoadError, LoadOptions, framing_camera, load_model_in, read_file, unmirror};
 use crate::camera::{Camera, Projection};
-use crate::light::{Attenuation, Light, LightKind};
+use crate::choice::Toggle;
+use crate::light::{Attenuation, Light, LightKind, ShadowSettings};
 use crate::material::Material;
 use crate::mesh::Mesh;
 use crate::primitives;
@@ -177,7 +178,46 @@ fn render(ctx: &Ctx, r: &RenderSpec, scene: &mut Scene) -> Result<(), LoadError>
     s.tbn = r.tbn.unwrap_or(s.tbn);
     s.gram_schmidt = r.gram_schmidt.unwrap_or(s.gram_schmidt);
     s.debug = r.debug.unwrap_or(s.debug);
+    s.shadow_filter = r.shadow_filter.unwrap_or(s.shadow_filter);
+    if let Some(n) = r.shadow_map_size {
+        if !crate::scene::SHADOW_MAP_SIZES.contains(&n) {
+            return Err(ctx.invalid(
+                "render",
+                format!("shadow_map_size {n} must be within 16..=8192"),
+            ));
+        }
+        s.shadow_map_size = n;
+    }
     Ok(())
+}
+
+/// A light's `shadows` switch and `shadow` offsets, each offset finite and not negative.
+fn shadow(
+    ctx: &Ctx,
+    el: &str,
+    on: Option<Toggle>,
+    spec: &Option<ShadowSpec>,
+) -> Result<ShadowSettings, LoadError> {
+    let mut s = ShadowSettings::DEFAULT;
+    s.enabled = on.is_some_and(bool::from);
+    if let Some(spec) = spec {
+        for (name, value, field) in [
+            ("bias", spec.bias, &mut s.bias),
+            ("slope_bias", spec.slope_bias, &mut s.slope_bias),
+            ("normal_offset", spec.normal_offset, &mut s.normal_offset),
+        ] {
+            if let Some(v) = value {
+                if !(v.is_finite() && (0.0..=100.0).contains(&v)) {
+                    return Err(ctx.invalid(
+                        el,
+                        format!("shadow.{name} {v} must be within 0..=100 (texels)"),
+                    ));
+                }
+                *field = v;
+            }
+        }
+    }
+    Ok(s)
 }
 
 fn light(ctx: &Ctx, index: usize, l: &LightSpec) -> Result<Light, LoadError> {
@@ -214,12 +254,13 @@ fn light(ctx: &Ctx, index: usize, l: &LightSpec) -> Result<Light, LoadError> {
             .try_normalize()
             .ok_or_else(|| ctx.invalid(&el, "direction is zero"))
     };
-    Ok(match l {
+    let mut light = match l {
         LightSpec::Point {
             position,
             color,
             intensity,
             attenuation,
+            ..
         } => Light::point(
             finite(ctx, &el, "position", *position)?.into(),
             colour(*color, *intensity)?,
@@ -229,6 +270,7 @@ fn light(ctx: &Ctx, index: usize, l: &LightSpec) -> Result<Light, LoadError> {
             direction: d,
             color,
             intensity,
+            ..
         } => Light::directional(direction(*d)?, colour(*color, *intensity)?),
         LightSpec::Spot {
             position,
@@ -239,6 +281,7 @@ fn light(ctx: &Ctx, index: usize, l: &LightSpec) -> Result<Light, LoadError> {
             color,
             intensity,
             attenuation,
+            ..
         } => {
             let p = Vec3::from(finite(ctx, &el, "position", *position)?);
             let dir = match (d, target) {
@@ -262,7 +305,18 @@ fn light(ctx: &Ctx, index: usize, l: &LightSpec) -> Result<Light, LoadError> {
             )
             .with_attenuation(atten(attenuation)?)
         }
-    })
+    };
+    let (LightSpec::Point {
+        shadows, shadow: s, ..
+    }
+    | LightSpec::Directional {
+        shadows, shadow: s, ..
+    }
+    | LightSpec::Spot {
+        shadows, shadow: s, ..
+    }) = l;
+    light.shadow = shadow(ctx, &el, *shadows, s)?;
+    Ok(light)
 }
 
 fn transform(ctx: &Ctx, el: &str, o: &ObjectSpec) -> Result<Mat4, LoadError> {

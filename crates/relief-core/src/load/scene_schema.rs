@@ -13,7 +13,7 @@ use crate::choice::Toggle;
 use crate::material::{
     Channel, EdgeMode, HeightKind, LightingModel, NormalConvention, NormalEncoding, ParallaxMethod,
 };
-use crate::scene::{DebugView, OutputEncoding, TbnStrategy};
+use crate::scene::{DebugView, OutputEncoding, ShadowFilter, TbnStrategy};
 use crate::texture::{ColorSpace, VOrigin};
 
 #[derive(Debug, Deserialize)]
@@ -53,6 +53,8 @@ pub(crate) struct RenderSpec {
     pub tbn: Option<TbnStrategy>,
     pub gram_schmidt: Option<bool>,
     pub debug: Option<DebugView>,
+    pub shadow_filter: Option<ShadowFilter>,
+    pub shadow_map_size: Option<u32>,
 }
 
 fn one() -> f32 {
@@ -73,6 +75,8 @@ pub(crate) enum LightSpec {
         #[serde(default = "one")]
         intensity: f32,
         attenuation: Option<AttenuationSpec>,
+        shadows: Option<Toggle>,
+        shadow: Option<ShadowSpec>,
     },
     Directional {
         direction: [f32; 3],
@@ -80,6 +84,8 @@ pub(crate) enum LightSpec {
         color: [f32; 3],
         #[serde(default = "one")]
         intensity: f32,
+        shadows: Option<Toggle>,
+        shadow: Option<ShadowSpec>,
     },
     Spot {
         position: [f32; 3],
@@ -92,7 +98,18 @@ pub(crate) enum LightSpec {
         #[serde(default = "one")]
         intensity: f32,
         attenuation: Option<AttenuationSpec>,
+        shadows: Option<Toggle>,
+        shadow: Option<ShadowSpec>,
     },
+}
+
+/// A light's shadow-map offsets, in texels (`relief_core::ShadowSettings`).
+#[derive(Debug, Clone, Copy, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(crate) struct ShadowSpec {
+    pub bias: Option<f32>,
+    pub slope_bias: Option<f32>,
+    pub normal_offset: Option<f32>,
 }
 
 #[derive(Debug, Clone, Copy, Deserialize)]

@@ -15,6 +15,7 @@ mod normal;
 use glam::{Vec3, Vec4};
 
 pub mod parallax;
+pub mod shadow;
 pub mod surface;
 
 pub use normal::{decode_normal, encode_normal, height_value, uv_tangent};

@@ -77,6 +77,11 @@ override SPEC_OCCLUSION_MAP: bool = false;
 override SPEC_EMISSIVE: bool = false;
 // The sampler filters anisotropically, which explicit mip levels would switch off.
 override SPEC_ANISOTROPIC: bool = false;
+// Bit i: light slot i casts shadows through a shadow map (shadow.wgsl). SPEC_SHADOWS above is
+// the height field's self-shadowing.
+override SPEC_SHADOW_MAPS: u32 = 0u;
+// Taps per side of the shadow filter (ShadowFilter::width).
+override SPEC_SHADOW_PCF: u32 = 3u;
 
 // A light with its kind taken from the pipeline, so the kind's branches fold away.
 fn frame_light(i: u32) -> LightUniform {

@@ -162,6 +162,13 @@ fn shade(in: VertexOut, front: bool) -> Shaded {
     }
     var color = ambient_term(albedo, draw.ambient, occlusion);
     let n_world = normalize(tbn * n_tangent);
+    // The point the parallax ray hit (the polygon's own point without parallax): shadow maps
+    // are looked up there, and fs_depth_offset writes its depth. The depth converts from UV
+    // units to world units with the local UV density, so it follows the material's scale.
+    let world_per_uv = length(dpdx(in.world_pos)) / max(length(g.dx), 1e-8);
+    let along = p.depth * draw.height_scale * world_per_uv / max(v_tangent.z, 1e-3);
+    let hit_world = in.world_pos - v_world * along;
+    var shadow_debug = vec3<f32>(1.0);
     for (var i = 0u; i < SPEC_LIGHTS; i++) {
         let light = frame_light(i);
         var n = n_world;
@@ -178,10 +185,17 @@ fn shade(in: VertexOut, front: bool) -> Shaded {
             n = n_tangent;
             v = v_tangent;
         }
-        var lit = light_falloff(light, in.world_pos);
+        var visibility = 1.0;
         if shadows {
-            lit *= parallax_shadow(uv, p.depth, l_tangent, g);
+            visibility = parallax_shadow(uv, p.depth, l_tangent, g);
         }
+        if casts_shadow(i) {
+            let map = shadow_visibility(i, light, hit_world, in.world_pos, tbn[2]);
+            visibility = combine_shadows(visibility, map);
+            let rank = countOneBits(SPEC_SHADOW_MAPS & ((1u << i) - 1u));
+            shadow_debug = select(shadow_debug, vec3<f32>(map), vec3<u32>(rank) == vec3<u32>(0u, 1u, 2u));
+        }
+        let lit = light_falloff(light, in.world_pos) * visibility;
         color += shade_light(n, l, v, surface, light.color, lit);
     }
     if SPEC_EMISSIVE {
@@ -207,6 +221,7 @@ fn shade(in: VertexOut, front: bool) -> Shaded {
             let t = clamp(p.steps / max(draw.max_layers, 1.0), 0.0, 1.0);
             color = clamp(vec3<f32>(1.5 - abs(4.0 * t - 3.0), 1.5 - abs(4.0 * t - 2.0), 1.5 - abs(4.0 * t - 1.0)), vec3<f32>(0.0), vec3<f32>(1.0));
         }
+        case DEBUG_SHADOW_MAP: { color = shadow_debug; }
         default: {}
     }
     var stored = output_transfer(color);
@@ -215,11 +230,7 @@ fn shade(in: VertexOut, front: bool) -> Shaded {
         stored = select(color, srgb_to_linear(color), has_flag(SPEC_FRAME_FLAGS, FRAME_TARGET_SRGB));
     }
 
-    // The hit lies below the surface along the view ray; converting the depth from UV units to
-    // world units uses the local UV density, so the offset follows the material's scale.
-    let world_per_uv = length(dpdx(in.world_pos)) / max(length(g.dx), 1e-8);
-    let along = p.depth * draw.height_scale * world_per_uv / max(v_tangent.z, 1e-3);
-    return Shaded(vec4<f32>(stored, 1.0), in.world_pos - v_world * along);
+    return Shaded(vec4<f32>(stored, 1.0), hit_world);
 }
 
 @fragment
