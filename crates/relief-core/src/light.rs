@@ -44,7 +44,8 @@ pub enum LightKind {
 /// Whether and how a light casts shadows through a shadow map. The offsets are in texels of
 /// the light's shadow map at the shaded point, so one setting holds at any map size and
 /// distance: a point is looked up `normal_offset` texels out along its geometric normal and
-/// `bias + slope_bias · tan θ` texels towards the light (θ between normal and light).
+/// `bias + slope_bias · tan θ · reach` texels towards the light (θ between normal and light,
+/// `reach` the filter's reach in texels: 1, 2 or 3).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct ShadowSettings {
     pub enabled: bool,
@@ -54,13 +55,13 @@ pub struct ShadowSettings {
 }
 
 impl ShadowSettings {
-    /// Enough for the widest filter (5×5 taps of 2×2 comparisons) on a plane lit at up to
-    /// 85° from its normal without acne (tested), small enough that contact shadows stay
-    /// attached.
+    /// Enough for every filter on a plane lit at up to 85° from its normal without acne
+    /// (tested), small enough that contact shadows stay attached. The slope term is per texel
+    /// of the filter's reach, so a wider filter gets more.
     pub const DEFAULT: Self = Self {
         enabled: false,
         bias: 0.5,
-        slope_bias: 1.5,
+        slope_bias: 0.75,
         normal_offset: 1.0,
     };
 

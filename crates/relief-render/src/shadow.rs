@@ -104,6 +104,18 @@ pub fn pass_layout(device: &wgpu::Device) -> wgpu::BindGroupLayout {
     })
 }
 
+/// wgpu's GL backend picks a texture's target from its shape: one layer makes a plain 2D
+/// texture and a multiple of six square layers a cube map, neither of which can be viewed as
+/// a 2D array (one point light's six layers read back as nothing there). One spare layer
+/// avoids both.
+fn gl_safe_layers(layers: u32) -> u32 {
+    if layers < 2 || layers % 6 == 0 {
+        layers + 1
+    } else {
+        layers
+    }
+}
+
 struct Maps {
     key: (u32, u32),
     layers: Vec<wgpu::TextureView>,
@@ -200,12 +212,10 @@ impl ShadowMaps {
         if !frames.is_empty() {
             queue.write_buffer(&self.pass_buffer, 0, &frames);
         }
-        // Two layers at least: GL makes a one-layer texture a plain 2D one, which cannot be
-        // viewed as an array.
         let key = if plan.layers == 0 {
             (1, 2)
         } else {
-            (plan.size, plan.layers.max(2))
+            (plan.size, gl_safe_layers(plan.layers))
         };
         if self.maps.as_ref().is_some_and(|m| m.key == key) {
             return;
@@ -320,6 +330,14 @@ mod tests {
                 *span,
             ),
             other => panic!("{name} is not a struct: {other:?}"),
+        }
+    }
+
+    #[test]
+    fn no_layer_count_reads_as_a_plain_or_cube_texture_on_gl() {
+        for n in 1..=48 {
+            let k = gl_safe_layers(n);
+            assert!(k >= n && k >= 2 && k % 6 != 0, "{n} -> {k}");
         }
     }
 

@@ -209,14 +209,24 @@ pub fn shadow_texel_world(texel: f32, distance: f32) -> f32 {
 }
 
 /// The point whose depth is compared: `p` moved `normal_offset` texels along the geometric
-/// normal `n` and `bias + slope_bias · tan θ` texels towards the light `l` (both unit). The
-/// normal offset keeps a surface's own texels from shadowing it where it turns from the light;
-/// the slope term grows with the depth a filter's footprint spans on a tilted surface.
+/// normal `n` and `bias + slope_bias · tan θ · reach` texels towards the light `l` (both
+/// unit), where `reach = (filter_width + 1) / 2` is how many texels the filter reaches from
+/// its centre (1, 2, 3 for 1, 3, 5 taps a side). The normal offset keeps a surface's own
+/// texels from shadowing it where it turns from the light; the slope term covers the depth a
+/// filter's footprint spans on a tilted surface, which grows with the footprint.
 /// `offsets` are (bias, slope bias, normal offset).
-pub fn shadow_lookup_point(p: Vec3, n: Vec3, l: Vec3, offsets: Vec3, texel_world: f32) -> Vec3 {
+pub fn shadow_lookup_point(
+    p: Vec3,
+    n: Vec3,
+    l: Vec3,
+    offsets: Vec3,
+    texel_world: f32,
+    filter_width: u32,
+) -> Vec3 {
     let c = n.dot(l).clamp(MIN_BIAS_COS, 1.0);
     let tan = (1.0 - c * c).sqrt() / c;
-    p + n * (offsets.z * texel_world) + l * ((offsets.x + offsets.y * tan) * texel_world)
+    let reach = (filter_width + 1) as f32 * 0.5;
+    p + n * (offsets.z * texel_world) + l * ((offsets.x + offsets.y * tan * reach) * texel_world)
 }
 
 /// Where the ray from a parallax hit towards the light `l` leaves the polygon's plane (through
@@ -395,14 +405,16 @@ mod tests {
     fn biases_grow_with_the_slope_and_stay_bounded() {
         let n = Vec3::Y;
         let o = Vec3::new(0.5, 1.5, 1.0);
-        let head_on = shadow_lookup_point(Vec3::ZERO, n, Vec3::Y, o, 0.01);
-        assert!((head_on - Vec3::new(0.0, 0.02 + 0.005, 0.0)).length() < 1e-6);
+        let head_on = shadow_lookup_point(Vec3::ZERO, n, Vec3::Y, o, 0.01, 3);
+        assert!((head_on - Vec3::new(0.0, 0.01 + 0.005, 0.0)).length() < 1e-6);
         let l = Vec3::new(1.0, 1.0, 0.0).normalize();
-        let at45 = shadow_lookup_point(Vec3::ZERO, n, l, o, 0.01);
-        let expect = n * 0.01 + l * (0.5 + 1.5) * 0.01;
+        let at45 = shadow_lookup_point(Vec3::ZERO, n, l, o, 0.01, 3);
+        let expect = n * 0.01 + l * (0.5 + 1.5 * 2.0) * 0.01;
         assert!((at45 - expect).length() < 1e-6);
-        let grazing = shadow_lookup_point(Vec3::ZERO, n, Vec3::X, o, 0.01);
-        assert!(grazing.is_finite() && grazing.length() < 0.2);
+        let wider = shadow_lookup_point(Vec3::ZERO, n, l, o, 0.01, 5);
+        assert!(wider.dot(l) > at45.dot(l), "a wider filter needs more bias");
+        let grazing = shadow_lookup_point(Vec3::ZERO, n, Vec3::X, o, 0.01, 5);
+        assert!(grazing.is_finite() && grazing.length() < 0.5);
         assert_eq!(shadow_texel_world(0.01, 3.0), 0.03);
         assert_eq!(shadow_texel_world(0.01, f32::INFINITY), 0.01);
     }

@@ -45,10 +45,11 @@ fn shadow_texel_world(texel: f32, distance: f32) -> f32 {
     return select(texel * distance, texel, distance < 0.0);
 }
 
-fn shadow_lookup_point(p: vec3<f32>, n: vec3<f32>, l: vec3<f32>, offsets: vec3<f32>, texel_world: f32) -> vec3<f32> {
+fn shadow_lookup_point(p: vec3<f32>, n: vec3<f32>, l: vec3<f32>, offsets: vec3<f32>, texel_world: f32, filter_width: u32) -> vec3<f32> {
     let c = clamp(dot(n, l), MIN_BIAS_COS, 1.0);
     let t = sqrt(1.0 - c * c) / c;
-    return p + n * (offsets.z * texel_world) + l * ((offsets.x + offsets.y * t) * texel_world);
+    let reach = f32(filter_width + 1u) * 0.5;
+    return p + n * (offsets.z * texel_world) + l * ((offsets.x + offsets.y * t * reach) * texel_world);
 }
 
 // Texture coordinates (v down) and depth of p in a view.
@@ -89,7 +90,7 @@ fn shadow_visibility(i: u32, light: LightUniform, hit: vec3<f32>, surface: vec3<
     let s = shadow.lights[i];
     let p = shadow_receiver(hit, surface, n, light_vector(light, hit).xyz);
     let lv = light_vector(light, p);
-    let q = shadow_lookup_point(p, n, lv.xyz, s.offsets.xyz, shadow_texel_world(s.offsets.w, lv.w));
+    let q = shadow_lookup_point(p, n, lv.xyz, s.offsets.xyz, shadow_texel_world(s.offsets.w, lv.w), SPEC_SHADOW_PCF);
     let layer = s.first_layer + select(0u, cube_face(q - light.position), light.kind == LIGHT_POINT);
     return shadow_pcf(shadow_project(shadow.views[layer], q), layer);
 }
