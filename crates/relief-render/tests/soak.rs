@@ -1,6 +1,7 @@
 //! One renderer, 1000 frames, 50 different scenes: every scene brings new meshes and textures
 //! (new `Arc`s, so the renderer's caches fill and must be pruned), other lights and materials.
-//! What selects a pipeline (preset, parallax methods, light count, MSAA, TBN, debug view)
+//! What selects a pipeline (preset, parallax methods, light count, MSAA, TBN, debug view,
+//! which lights cast shadows and the shadow filter)
 //! cycles every 5 scenes (100 frames), so that by frame 200 every pipeline is built and the
 //! allocator has seen every transition twice: later growth can only be a leak. Resident memory
 //! may not grow by 5% or more from frames 101–200 to frames 901–1000, no pipeline may be built
@@ -14,7 +15,9 @@ use glam::Vec3;
 use relief_core::material::ParallaxMethod;
 use relief_core::presets;
 use relief_core::procedural::ProceduralKind;
-use relief_core::{DebugView, Light, LightingModel, Scene, TbnStrategy};
+use relief_core::{
+    DebugView, Light, LightingModel, Scene, ShadowFilter, ShadowSettings, TbnStrategy,
+};
 use relief_render::HeadlessTarget;
 
 const SCENES: usize = 50;
@@ -74,7 +77,7 @@ fn scene(i: usize) -> Scene {
         .map(|l| {
             let a = (i * 3 + l) as f32;
             let colour = Vec3::new(0.3 + 0.1 * (l as f32), 0.8, 1.0 - 0.1 * (l as f32));
-            match l % 3 {
+            let light = match l % 3 {
                 0 => Light::point(Vec3::new(a.sin() * 3.0, 2.0, a.cos() * 3.0), colour),
                 1 => Light::directional(Vec3::new(-0.3, -1.0, -0.2 * a.cos()), colour),
                 _ => Light::spot(
@@ -84,10 +87,20 @@ fn scene(i: usize) -> Scene {
                     0.35,
                     colour,
                 ),
+            };
+            // Shadow maps in every variant but the first, so their layers come and go.
+            Light {
+                shadow: ShadowSettings {
+                    enabled: (v + l) % 2 == 1,
+                    ..light.shadow
+                },
+                ..light
             }
         })
         .collect();
     let st = &mut s.settings;
+    st.shadow_map_size = 128;
+    st.shadow_filter = ShadowFilter::ALL[v % ShadowFilter::ALL.len()];
     st.msaa = if v.is_multiple_of(5) { 4 } else { 1 };
     st.anisotropy = [1, 4, 16][v % 3];
     st.tbn = if v.is_multiple_of(2) {
