@@ -109,7 +109,7 @@ pub fn pass_layout(device: &wgpu::Device) -> wgpu::BindGroupLayout {
 /// a 2D array (one point light's six layers read back as nothing there). One spare layer
 /// avoids both.
 fn gl_safe_layers(layers: u32) -> u32 {
-    if layers < 2 || layers % 6 == 0 {
+    if layers < 2 || layers.is_multiple_of(6) {
         layers + 1
     } else {
         layers
@@ -337,7 +337,7 @@ mod tests {
     fn no_layer_count_reads_as_a_plain_or_cube_texture_on_gl() {
         for n in 1..=48 {
             let k = gl_safe_layers(n);
-            assert!(k >= n && k >= 2 && k % 6 != 0, "{n} -> {k}");
+            assert!(k >= n && k >= 2 && !k.is_multiple_of(6), "{n} -> {k}");
         }
     }
 

@@ -273,13 +273,13 @@ fn shadows_turn_off_per_light_and_change_nothing_else() {
     let darker = a
         .pixels()
         .zip(b.pixels())
-        .filter(|(a, b)| a[0] + 8 < b[0])
+        .filter(|(a, b)| (a[0] as i32) + 8 < b[0] as i32)
         .count();
     assert!(darker > 1000, "the occluder's shadow: {darker} pixels");
     let brighter = a
         .pixels()
         .zip(b.pixels())
-        .filter(|(a, b)| a[0] > b[0] + 1)
+        .filter(|(a, b)| a[0] as i32 > b[0] as i32 + 1)
         .count();
     assert_eq!(brighter, 0, "a shadow only ever darkens");
     on.lights.clear();

@@ -256,8 +256,9 @@ pub fn shadow_project(view_proj: Mat4, p: Vec3) -> Vec3 {
 /// each a 2×2 bilinear blend of comparisons `depth ≤ stored`, averaged. 1 is lit. Outside the
 /// layer (or beyond its far plane) nothing is known to block the light: 1.
 pub fn shadow_pcf<F: Fn(u32, u32) -> f32>(c: Vec3, size: u32, width: u32, stored: F) -> f32 {
-    let outside = c.x < 0.0 || c.y < 0.0 || c.x > 1.0 || c.y > 1.0 || c.z > 1.0;
-    if outside {
+    let unit = 0.0..=1.0;
+    let inside = unit.contains(&c.x) && unit.contains(&c.y) && c.z <= 1.0;
+    if !inside {
         return 1.0;
     }
     let n = size as f32;
