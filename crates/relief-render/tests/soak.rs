@@ -88,7 +88,7 @@ fn scene(i: usize) -> Scene {
                     colour,
                 ),
             };
-            // Shadow maps in every variant but the first, so their layers come and go.
+            // Shadow maps in three of the five variants, so their layers come and go.
             Light {
                 shadow: ShadowSettings {
                     enabled: (v + l) % 2 == 1,
