@@ -29,6 +29,7 @@ mod keys;
 mod pipeline;
 mod resources;
 mod shaders;
+mod shadow;
 mod timing;
 mod uniforms;
 

@@ -41,6 +41,10 @@ pub struct Args {
     /// Every --debug view of the default scene, with a legend where colours count something.
     #[arg(long, group = "figure")]
     pub debug_views: bool,
+    /// The default scene without shadows | with shadow maps | the `shadow-map` debug view,
+    /// each labelled with its frame time.
+    #[arg(long, group = "figure")]
+    pub shadows: bool,
     /// Size of each panel.
     #[arg(long, default_value = "480x360")]
     pub size: Size,
@@ -114,6 +118,21 @@ pub fn frame_to_fill(scene: &mut Scene, size: Size) {
         let aspect = size.width as f32 / size.height as f32;
         scene.camera = fill_view(&scene.camera, &corners, aspect);
     }
+/// The `--shadows` figure's panels: the default scene as it is, without its shadows, and
+/// what its shadow maps let through.
+pub fn shadow_panels() -> Vec<(String, Scene)> {
+    let on = presets::default_scene();
+    let mut off = on.clone();
+    for l in &mut off.lights {
+        l.shadow.enabled = false;
+    }
+    let mut debug = on.clone();
+    debug.settings.debug = relief_core::DebugView::ShadowMap;
+    vec![
+        ("shadows off".into(), off),
+        ("shadow maps".into(), on),
+        ("debug shadow-map".into(), debug),
+    ]
 }
 
 fn render_panels(
@@ -156,10 +175,12 @@ pub fn run(args: Args, backend: Option<Backend>) -> Result<()> {
         teaching::convention_scenes()
     } else if args.debug_views {
         teaching::debug_scenes()
+    } else if args.shadows {
+        shadow_panels()
     } else {
         bail!(
-            "choose a comparison: --lighting, --parallax, --parallax-all, --tbn, --convention or \
-             --debug-views"
+            "choose a comparison: --lighting, --parallax, --parallax-all, --tbn, --convention, \
+             --debug-views or --shadows"
         );
     };
     for (_, scene) in &mut scenes {
