@@ -137,6 +137,9 @@ pub enum ParallaxMethod {
     Occlusion,
     /// Relief mapping: steep, then a binary search.
     Relief,
+    /// Parallax occlusion mapping with empty-space skipping: a maximum mipmap of the height map
+    /// lets the march cross, in one step, layers the ray cannot hit. Occlusion's result.
+    MaxMip,
 }
 
 impl ParallaxMethod {
@@ -152,6 +155,7 @@ crate::choice!(ParallaxMethod, "parallax method", {
     Steep => "steep",
     Occlusion => "occlusion",
     Relief => "relief",
+    MaxMip => "maxmip" | "max-mip",
 });
 
 /// What happens where displaced coordinates leave the [0, 1]² square.

@@ -6,6 +6,7 @@
 
 use relief_core::maps::MapSlot;
 use relief_core::material::ParallaxMethod;
+use relief_core::shading::maxmip::{BOUND_MARGIN, SKIP_LAYERS};
 use relief_core::shading::parallax::{MAX_PARALLAX_STEPS, MAX_REFINE_STEPS, SHADOW_SHARPNESS};
 use relief_core::{DebugView, LightKind, LightingModel, MAX_LIGHTS, TbnStrategy};
 
@@ -52,6 +53,9 @@ pub const MAT_DOUBLE_SIDED: u32 = 16;
 pub const DRAW_BINDING: u32 = 0;
 pub const SAMPLER_BINDING: u32 = 1;
 const _: () = assert!(relief_core::maps::FIRST_MAP_BINDING == SAMPLER_BINDING + 1);
+/// The height map's maximum mipmap (`relief_core::texture::bounds`), after the maps: it is no
+/// map of its own but derived from the height map at upload.
+pub const BOUNDS_BINDING: u32 = relief_core::maps::FIRST_MAP_BINDING + MapSlot::COUNT as u32;
 
 pub fn parallax_code(m: ParallaxMethod) -> u32 {
     match m {
@@ -61,6 +65,7 @@ pub fn parallax_code(m: ParallaxMethod) -> u32 {
         ParallaxMethod::Steep => 3,
         ParallaxMethod::Occlusion => 4,
         ParallaxMethod::Relief => 5,
+        ParallaxMethod::MaxMip => 6,
     }
 }
 
@@ -129,6 +134,8 @@ pub fn constants() -> Vec<(String, ConstValue)> {
         ("MAX_PARALLAX_STEPS", U32(MAX_PARALLAX_STEPS)),
         ("MAX_REFINE_STEPS", U32(MAX_REFINE_STEPS)),
         ("SHADOW_SHARPNESS", F32(SHADOW_SHARPNESS)),
+        ("SKIP_LAYERS", F32(SKIP_LAYERS)),
+        ("BOUND_MARGIN", F32(BOUND_MARGIN)),
     ]
     .into_iter()
     .map(|(n, v)| (n.to_owned(), v))
@@ -170,6 +177,7 @@ pub fn prelude() -> String {
             slot.shader_name()
         );
     }
+    s += &format!("@group(1) @binding({BOUNDS_BINDING}) var height_bounds: texture_2d<f32>;\n");
     s
 }
 

@@ -57,7 +57,8 @@ fn texture_entry(binding: u32) -> wgpu::BindGroupLayoutEntry {
     }
 }
 
-/// The per-draw group: the draw uniform, the sampler and one texture per [`MapSlot`].
+/// The per-draw group: the draw uniform, the sampler, one texture per [`MapSlot`] and the
+/// height map's bounds.
 fn draw_entries() -> Vec<wgpu::BindGroupLayoutEntry> {
     let mut entries = vec![
         uniform_entry(DRAW_BINDING, true, size_of::<DrawUniform>()),
@@ -69,6 +70,7 @@ fn draw_entries() -> Vec<wgpu::BindGroupLayoutEntry> {
         },
     ];
     entries.extend(MapSlot::ALL.map(|slot| texture_entry(slot.binding())));
+    entries.push(texture_entry(crate::codes::BOUNDS_BINDING));
     entries
 }
 
@@ -184,6 +186,6 @@ mod tests {
         shader.sort();
         ours.sort();
         assert_eq!(ours, shader);
-        assert_eq!(ours.len(), 2 + MapSlot::COUNT);
+        assert_eq!(ours.len(), 3 + MapSlot::COUNT);
     }
 }

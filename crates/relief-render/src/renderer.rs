@@ -142,6 +142,11 @@ impl Renderer {
         self.timer.is_some()
     }
 
+    /// Turns the timestamps off again: reading them waits for the GPU once more per frame.
+    pub fn disable_timing(&mut self) {
+        self.timer = None;
+    }
+
     /// GPU time of the last rendered frame's pass, waiting for it to finish.
     pub fn last_gpu_ms(&self) -> Option<Result<f64, RenderError>> {
         self.timer.as_ref().map(|t| t.read_ms(&self.device))
@@ -376,6 +381,12 @@ impl Renderer {
                     resource: wgpu::BindingResource::TextureView(&view.view),
                 }
             }));
+            entries.push(wgpu::BindGroupEntry {
+                binding: crate::codes::BOUNDS_BINDING,
+                resource: wgpu::BindingResource::TextureView(
+                    self.resources.bounds(&views[MapSlot::Height.index()]),
+                ),
+            });
             let group = self.device.create_bind_group(&wgpu::BindGroupDescriptor {
                 label: Some("draw"),
                 layout: &self.pipelines.draw_layout,

@@ -24,12 +24,15 @@ pub fn mesh_source() -> String {
 /// each twin's address makes one that is renamed or removed a compile error, and a test fails
 /// for a shader function that is.
 pub fn twins() -> Vec<(&'static str, *const ())> {
+    use relief_core::shading::maxmip as mm;
     use relief_core::shading::parallax::{self as p, ParallaxParams, ParallaxResult};
     use relief_core::shading::{self as s};
     use relief_core::tangents as t;
     type Depth = fn(glam::Vec2) -> f32;
     type Uv = fn(glam::Vec2, glam::Vec3, &ParallaxParams, Depth) -> ParallaxResult;
     type Shadow = fn(glam::Vec2, f32, glam::Vec3, &ParallaxParams, Depth) -> f32;
+    type MaxMip =
+        fn(glam::Vec2, glam::Vec3, &ParallaxParams, Option<&mm::Skip>, Depth) -> ParallaxResult;
     vec![
         ("light_vector", s::light_vector as *const ()),
         ("attenuation_factor", s::attenuation_factor as *const ()),
@@ -56,6 +59,11 @@ pub fn twins() -> Vec<(&'static str, *const ())> {
         ("layer_count", p::layer_count as *const ()),
         ("parallax_march", p::parallax_march as Uv as *const ()),
         ("parallax_uv", p::parallax_uv as Uv as *const ()),
+        (
+            "parallax_maxmip",
+            mm::parallax_maxmip as MaxMip as *const (),
+        ),
+        ("skip_plan", mm::skip_plan as *const ()),
         ("parallax_shadow", p::parallax_shadow as Shadow as *const ()),
     ]
 }

@@ -16,7 +16,9 @@ use std::sync::Arc;
 
 use glam::{Mat4, Vec2, Vec3, Vec4};
 use relief_core::material::{EdgeMode, HeightKind, HeightMap, Parallax, ParallaxMethod};
+use relief_core::shading::maxmip::{Skip, parallax_maxmip};
 use relief_core::shading::parallax::{ParallaxParams, parallax_uv};
+use relief_core::texture::bounds::HeightBounds;
 use relief_core::texture::{ColorSpace, Texture};
 use relief_core::{
     Camera, DebugView, Light, Material, Object, OutputEncoding, Projection, Scene, primitives,
@@ -114,6 +116,13 @@ fn compare(method: ParallaxMethod) {
         .unwrap()
         .texture
         .clone();
+    // The accelerated march's twin reads the same maximum mipmap the uploader builds.
+    let bounds = HeightBounds::build(&tex, 0);
+    let skip = Skip {
+        bounds: &bounds,
+        height_is_depth: true,
+        lod: 0.0,
+    };
     let (mut total, mut count, mut outliers, mut err_sum) = (0usize, 0usize, 0usize, 0f64);
     for y in 0..H {
         for x in 0..W {
@@ -121,7 +130,11 @@ fn compare(method: ParallaxMethod) {
             total += 1;
             let uv = (p.truncate() + Vec2::ONE) * 0.5;
             let v = (s.camera.position - p).normalize();
-            let r = parallax_uv(uv, v, &params, |uv| tex.sample_bilinear(uv).x);
+            let depth = |uv| tex.sample_bilinear(uv).x;
+            let r = match method {
+                ParallaxMethod::MaxMip => parallax_maxmip(uv, v, &params, Some(&skip), depth),
+                _ => parallax_uv(uv, v, &params, depth),
+            };
             let expect =
                 (Vec2::splat(0.5) + 10.0 * (r.uv - uv)).clamp(Vec2::ZERO, Vec2::ONE) * 255.0;
             let px = image.get_pixel(x, y);
@@ -184,6 +197,61 @@ fn occlusion_matches_cpu() {
 #[test]
 fn relief_matches_cpu() {
     compare(ParallaxMethod::Relief);
+}
+
+#[test]
+fn maxmip_matches_cpu() {
+    compare(ParallaxMethod::MaxMip);
+}
+
+/// The accelerated march lands where occlusion does on the GPU too, in fewer steps: the
+/// `parallax-layers` heat map (blue few, red many) is bluer, so the bounds are really read.
+#[test]
+fn maxmip_lands_with_occlusion_in_fewer_steps() {
+    let (_ctx, mut renderer) = common::gpu();
+    let render = |renderer: &mut relief_render::Renderer, method, debug| {
+        let mut s = scene(method, Vec3::new(0.9, 0.5, 1.6), EdgeMode::Repeat);
+        s.settings.debug = debug;
+        render_to_image(renderer, &s, W, H).unwrap()
+    };
+    let heat = |img: &image::RgbaImage| {
+        img.pixels().map(|p| p[0] as f64 - p[2] as f64).sum::<f64>() / img.pixels().len() as f64
+    };
+    let pom = render(
+        &mut renderer,
+        ParallaxMethod::Occlusion,
+        DebugView::ParallaxLayers,
+    );
+    let fast = render(
+        &mut renderer,
+        ParallaxMethod::MaxMip,
+        DebugView::ParallaxLayers,
+    );
+    assert!(
+        heat(&fast) < heat(&pom) - 20.0,
+        "steps heat {:.1} against occlusion's {:.1}",
+        heat(&fast),
+        heat(&pom)
+    );
+    let pom = render(
+        &mut renderer,
+        ParallaxMethod::Occlusion,
+        DebugView::ParallaxOffset,
+    );
+    let fast = render(
+        &mut renderer,
+        ParallaxMethod::MaxMip,
+        DebugView::ParallaxOffset,
+    );
+    let off = pom
+        .pixels()
+        .zip(fast.pixels())
+        .filter(|(a, b)| (0..3).any(|c| (a[c] as i32 - b[c] as i32).abs() > 3))
+        .count();
+    assert!(
+        off * 100 <= pom.pixels().len(),
+        "{off} pixels displaced differently from occlusion"
+    );
 }
 
 /// With `clamp`, fragments whose displaced UV leaves [0,1]² show the (blue) background along the

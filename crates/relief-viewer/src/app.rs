@@ -13,9 +13,10 @@ use winit::event_loop::{ActiveEventLoop, ControlFlow, EventLoop};
 use winit::window::{Window, WindowId};
 
 use crate::capture::{self, Summary};
+use crate::dynres::{self, DynamicResolution, Plan};
 use crate::gpu::{Presented, WindowGpu};
 use crate::panel::{self, FrameInfo};
-use crate::state::ViewState;
+use crate::state::{Action, ViewState};
 use crate::view::{self, ViewRect};
 use crate::{ViewerError, ViewerEvent, ViewerOptions, ViewerReport, dropped};
 
@@ -61,6 +62,14 @@ struct App {
     ready_sent: bool,
     minimised: bool,
     repaint_at: Option<Instant>,
+    dynres: DynamicResolution,
+    /// What the last frame drew, for the scale of the next.
+    last_plan: Option<Plan>,
+    /// Internal scale of each measured frame.
+    scales: Vec<f64>,
+    /// When the scripted orbit last moved the camera.
+    last_orbit: Option<Instant>,
+    refined_ms: Option<f64>,
 }
 
 impl App {
@@ -73,7 +82,6 @@ impl App {
         }
         Self {
             state,
-            options,
             running: None,
             error: None,
             frames: 0,
@@ -87,7 +95,18 @@ impl App {
             ready_sent: false,
             minimised: false,
             repaint_at: None,
+            dynres: DynamicResolution::new(options.dynamic_resolution),
+            last_plan: None,
+            scales: Vec::new(),
+            last_orbit: None,
+            refined_ms: None,
+            options,
         }
+    }
+
+    /// Internal scale of the frame drawn last.
+    fn last_plan_scale(&self) -> Option<f64> {
+        self.last_plan.map(|p| p.scale as f64)
     }
 
     fn benchmarking(&self) -> bool {
@@ -103,6 +122,9 @@ impl App {
             frame_ms: Summary::of(&self.frame_ms),
             gpu_ms: Summary::of(&self.gpu_ms),
             screenshots: self.screenshots.clone(),
+            mean_scale: (!self.scales.is_empty())
+                .then(|| self.scales.iter().sum::<f64>() / self.scales.len() as f64),
+            refined_ms: self.refined_ms,
         }
     }
 
@@ -133,6 +155,7 @@ impl App {
             window.clone(),
             self.options.backend,
             !self.benchmarking(),
+            self.benchmarking(),
         )?;
         self.info.adapter = gpu.ctx.describe();
         self.info.present_mode = format!("{:?}", gpu.present_mode());
@@ -161,13 +184,27 @@ impl App {
             return Ok(());
         }
         let started = Instant::now();
+        if let (Some(prev), Some(plan)) = (self.last_start, self.last_plan) {
+            self.dynres.measured(&plan, ms(started - prev));
+        }
+        // A scripted orbit ends once its frames are measured; the viewer then waits for the
+        // full-quality frame before closing.
+        let mut orbiting = None;
         if let Some(n) = self.options.frames {
+            let measuring = (self.frame_ms.len() as u32) < n;
             if self.frames > WARMUP_FRAMES
+                && measuring
                 && let Some(prev) = self.last_start
             {
                 self.frame_ms.push(ms(started - prev));
+                if let Some(p) = self.last_plan_scale() {
+                    self.scales.push(p);
+                }
             }
-            if self.frame_ms.len() as u32 >= n {
+            let measuring = (self.frame_ms.len() as u32) < n;
+            orbiting = self.options.script_orbit.filter(|_| measuring);
+            let settled = self.options.script_orbit.is_none() || self.refined_ms.is_some();
+            if !measuring && settled {
                 if self.options.screenshot.is_some() {
                     self.screenshot()?;
                 }
@@ -179,6 +216,14 @@ impl App {
         let Some(run) = &mut self.running else {
             return Ok(());
         };
+
+        if let Some(deg) = orbiting {
+            self.state.apply(Action::Orbit {
+                yaw: deg.to_radians(),
+                pitch: 0.0,
+            });
+            self.last_orbit = Some(started);
+        }
 
         let raw = run.egui.take_egui_input(&run.window);
         let ids = [run.gpu.texture_id(0), run.gpu.texture_id(1)];
@@ -203,11 +248,17 @@ impl App {
 
         let size = (rect.width, rect.height);
         let mut gpu_total = Some(0.0);
+        let mut plan = None;
         if size.0 > 0 && size.1 > 0 {
             let sides = if self.state.wipe.is_some() { 2 } else { 1 };
+            let p = self
+                .dynres
+                .plan(&self.state.render_scene(0), size, Instant::now());
+            plan = Some(p);
+            self.info.drawn = p.size;
             for side in 0..sides {
-                let scene = self.state.render_scene(side);
-                match run.gpu.render_view(side, &scene, size) {
+                let scene = dynres::scene_for(self.state.render_scene(side), &p);
+                match run.gpu.render_view(side, &scene, p.size, p.reduced) {
                     Ok(ms) => gpu_total = gpu_total.zip(ms).map(|(a, b)| a + b),
                     // A setting the device rejects should not close the window: say so.
                     Err(e) => {
@@ -227,6 +278,15 @@ impl App {
             .get(&egui::ViewportId::ROOT)
             .map(|v| v.repaint_delay);
         let window = run.window.clone();
+        if presented == Presented::Yes
+            && self.refined_ms.is_none()
+            && plan.is_some_and(|p| !p.reduced)
+            && orbiting.is_none()
+            && let Some(t) = self.last_orbit
+        {
+            self.refined_ms = Some(ms(t.elapsed()));
+        }
+        self.last_plan = plan;
         self.frames += 1;
         self.info.cpu_ms = ms(started.elapsed());
         self.info.gpu_ms = gpu_total.filter(|_| run.gpu.timing);
@@ -257,6 +317,9 @@ impl App {
             Some(d) if d.is_zero() => window.request_redraw(),
             Some(d) if d < Duration::from_secs(3600) => self.repaint_at = Some(Instant::now() + d),
             _ => {}
+        }
+        if let Some(at) = self.dynres.refine_at() {
+            self.repaint_at = Some(self.repaint_at.map_or(at, |r| r.min(at)));
         }
         Ok(())
     }

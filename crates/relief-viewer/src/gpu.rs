@@ -52,6 +52,7 @@ impl WindowGpu {
         window: Arc<Window>,
         backend: Option<Backend>,
         vsync: bool,
+        timestamps: bool,
     ) -> Result<Self, ViewerError> {
         // Without the display handle, GL through EGL cannot find an adapter for the window.
         let mut desc = wgpu::InstanceDescriptor::new_with_display_handle_from_env(Box::new(
@@ -79,7 +80,9 @@ impl WindowGpu {
         surface.configure(&ctx.device, &config);
 
         let mut renderer = Renderer::for_context(&ctx);
-        let timing = renderer.enable_timing();
+        // Reading timestamps back waits for the GPU after every frame; only measured runs
+        // (`--frames`) pay for that.
+        let timing = timestamps && renderer.enable_timing();
         let mut egui = egui_wgpu::Renderer::new(
             &ctx.device,
             config.format,
@@ -135,12 +138,14 @@ impl WindowGpu {
     }
 
     /// Draws `scene` into side `side`'s offscreen view at `size` and returns the GPU time of
-    /// the pass where timestamps exist.
+    /// the pass where timestamps exist. `stretched`: the image is smaller than the view it is
+    /// shown in (dynamic resolution) and is filtered linearly on the way up.
     pub fn render_view(
         &mut self,
         side: usize,
         scene: &Scene,
         size: (u32, u32),
+        stretched: bool,
     ) -> Result<Option<f64>, RenderError> {
         let limit = self.ctx.device.limits().max_texture_dimension_2d;
         let size = (size.0.clamp(1, limit), size.1.clamp(1, limit));
@@ -152,12 +157,14 @@ impl WindowGpu {
         }
         if (t.shown.width(), t.shown.height()) != size {
             let (shown, view) = texture(device, size, wgpu::TextureFormat::Rgba8Unorm, true);
-            self.egui.update_egui_texture_from_wgpu_texture(
-                device,
-                &view,
-                wgpu::FilterMode::Nearest,
-                t.id,
-            );
+            // Full-size images map pixel to pixel, so the screen shows exactly what was drawn.
+            let filter = if stretched {
+                wgpu::FilterMode::Linear
+            } else {
+                wgpu::FilterMode::Nearest
+            };
+            self.egui
+                .update_egui_texture_from_wgpu_texture(device, &view, filter, t.id);
             t.shown = shown;
         }
         let renderer = &mut self.renderer;

@@ -9,6 +9,7 @@ mod app;
 mod capture;
 pub mod choices;
 mod dropped;
+mod dynres;
 mod gpu;
 mod lights;
 mod orbit;
@@ -72,6 +73,11 @@ pub struct ViewerOptions {
     pub wipe: Option<WipePreset>,
     /// Called with each [`ViewerEvent`].
     pub on_event: Option<EventSink>,
+    /// With `frames`: orbit the camera by this many degrees every frame, as a steady drag
+    /// would, then stop and wait for the full-quality frame (to measure frames while moving).
+    pub script_orbit: Option<f32>,
+    /// While the camera or a light moves, draw the 3D view smaller and without MSAA.
+    pub dynamic_resolution: bool,
 }
 
 impl Default for ViewerOptions {
@@ -86,6 +92,8 @@ impl Default for ViewerOptions {
             panel: true,
             wipe: None,
             on_event: None,
+            script_orbit: None,
+            dynamic_resolution: true,
         }
     }
 }
@@ -102,6 +110,8 @@ impl std::fmt::Debug for ViewerOptions {
             .field("panel", &self.panel)
             .field("wipe", &self.wipe)
             .field("on_event", &self.on_event.is_some())
+            .field("script_orbit", &self.script_orbit)
+            .field("dynamic_resolution", &self.dynamic_resolution)
             .finish()
     }
 }
@@ -120,6 +130,11 @@ pub struct ViewerReport {
     /// GPU time of the 3D passes, where the adapter has timestamps.
     pub gpu_ms: Option<Summary>,
     pub screenshots: Vec<PathBuf>,
+    /// Mean internal scale of the measured frames' 3D view (1 at full resolution).
+    pub mean_scale: Option<f64>,
+    /// With a scripted orbit: from the last orbit step to the end of the first full-quality
+    /// frame after it.
+    pub refined_ms: Option<f64>,
 }
 
 /// Opens a window on `scene` and returns when it is closed (or after `options.frames`).

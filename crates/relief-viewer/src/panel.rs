@@ -15,6 +15,8 @@ pub struct FrameInfo {
     pub cpu_ms: f64,
     pub gpu_ms: Option<f64>,
     pub view: (u32, u32),
+    /// Internal size the 3D view was last drawn at (smaller while moving: `dynres`).
+    pub drawn: (u32, u32),
 }
 
 pub fn show(ui: &mut Ui, state: &mut ViewState, info: &FrameInfo) {
@@ -26,8 +28,11 @@ pub fn show(ui: &mut Ui, state: &mut ViewState, info: &FrameInfo) {
         };
         ui.label(format!("frame {:.2} ms CPU{gpu}", info.cpu_ms));
         ui.label(format!(
-            "view {}×{}, {}",
-            info.view.0, info.view.1, info.present_mode
+            "view {}×{} drawn at {:.0}%, {}",
+            info.view.0,
+            info.view.1,
+            100.0 * info.drawn.0 as f64 / info.view.0.max(1) as f64,
+            info.present_mode
         ))
         .on_hover_text(&info.adapter);
         if !state.message.is_empty() {

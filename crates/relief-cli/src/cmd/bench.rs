@@ -33,6 +33,10 @@ pub struct Args {
     /// timestamp queries, where the adapter has them).
     #[arg(long, value_enum, default_value_t = Clock::Wall)]
     pub clock: Clock,
+    /// Also read the pass's GPU timestamps (where the adapter has them) for the GPU-timestamp
+    /// column: one more map and wait per frame, so off by default. `--clock gpu` implies it.
+    #[arg(long)]
+    pub timestamps: bool,
     /// Also measure image quality: mean FLIP of each frame against a 256-layer relief-mapped
     /// render of the same view (scenes with parallax materials only).
     #[arg(long)]
@@ -57,6 +61,24 @@ pub fn relief_reference(scene: &Scene) -> Option<Scene> {
         }
     }
     any.then_some(reference)
+}
+
+/// `scene` with every occlusion-mapped or steep material marched with empty-space skipping
+/// instead (`ParallaxMethod::MaxMip`), for the suite's accelerated rows; `None` when there is
+/// none.
+pub fn accelerated(scene: &Scene) -> Option<Scene> {
+    use relief_core::material::ParallaxMethod;
+    let mut fast = scene.clone();
+    let mut any = false;
+    for o in &mut fast.objects {
+        let m = &mut o.material;
+        let method = m.effective_parallax().method;
+        if matches!(method, ParallaxMethod::Occlusion | ParallaxMethod::Steep) {
+            m.parallax.method = ParallaxMethod::MaxMip;
+            any = true;
+        }
+    }
+    any.then_some(fast)
 }
 
 /// Mean FLIP of `scene` against [`relief_reference`], both rendered at `size`.
@@ -107,6 +129,7 @@ pub fn run(args: Args, backend: Option<Backend>) -> Result<()> {
         args.frames,
         args.warmup,
         args.clock,
+        args.timestamps,
     )?;
     if args.quality {
         r.flip_vs_relief256 = quality(&mut renderer, &scene, args.size)?;
@@ -165,19 +188,25 @@ fn suite(args: &Args, backend: Option<Backend>) -> Result<()> {
         for name in relief_core::presets::NAMES {
             let mut scene = super::preset(name)?;
             args.scene.apply(&mut scene);
-            for size in sizes {
+            let mut variants = vec![(name.to_string(), scene.clone())];
+            variants.extend(accelerated(&scene).map(|s| (format!("{name} --parallax maxmip"), s)));
+            for ((name, scene), size) in variants
+                .iter()
+                .flat_map(|v| sizes.iter().map(move |s| (v, *s)))
+            {
                 let mut r = measure(
                     &ctx,
                     &mut renderer,
                     name,
-                    &scene,
+                    scene,
                     size,
                     args.frames,
                     args.warmup,
                     args.clock,
+                    args.timestamps,
                 )?;
                 if args.quality {
-                    r.flip_vs_relief256 = quality(&mut renderer, &scene, size)?;
+                    r.flip_vs_relief256 = quality(&mut renderer, scene, size)?;
                 }
                 crate::output::status!(
                     "| {} | {} | {size} | {:.2} | {:.2} | {:.2} | {:.2} | {} | {} | {} |",

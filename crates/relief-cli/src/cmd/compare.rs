@@ -85,7 +85,17 @@ fn render_panels(
     for (label, scene) in panels {
         let label = match timed {
             Some(frames) => {
-                let row = measure(ctx, renderer, &label, &scene, size, frames, 3, Clock::Wall)?;
+                let row = measure(
+                    ctx,
+                    renderer,
+                    &label,
+                    &scene,
+                    size,
+                    frames,
+                    3,
+                    Clock::Wall,
+                    false,
+                )?;
                 format!("{label} {:.1}ms", row.median_ms)
             }
             None => label,

@@ -52,6 +52,9 @@ pub fn summarize(samples: &mut [f64]) -> (f64, f64, f64) {
 }
 
 /// Renders `warmup + frames` frames of `scene`, each waited for, and times the last `frames`.
+/// With `timestamps` (implied by [`Clock::Gpu`]) each frame also carries GPU timestamp
+/// queries, read back after it: one more map and wait per frame, so they are off unless asked
+/// for.
 #[allow(clippy::too_many_arguments)]
 pub fn measure(
     ctx: &GpuContext,
@@ -62,8 +65,14 @@ pub fn measure(
     frames: usize,
     warmup: usize,
     clock: Clock,
+    timestamps: bool,
 ) -> Result<Row> {
-    let gpu_timing = renderer.enable_timing();
+    let gpu_timing = if timestamps || clock == Clock::Gpu {
+        renderer.enable_timing()
+    } else {
+        renderer.disable_timing();
+        false
+    };
     if clock == Clock::Gpu && !gpu_timing {
         bail!(
             "--clock gpu: {} has no timestamp queries; use --clock wall",

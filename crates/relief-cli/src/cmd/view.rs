@@ -42,11 +42,28 @@ pub struct Args {
     /// Start in wipe-compare mode.
     #[arg(long, value_enum)]
     pub wipe: Option<WipeArg>,
+    /// With --frames: orbit the camera this many degrees every frame (as a steady drag), then
+    /// stop and wait for the full-quality frame; --report says how long that took.
+    #[arg(
+        long,
+        value_name = "DEG_PER_FRAME",
+        requires = "frames",
+        allow_negative_numbers = true
+    )]
+    pub script_orbit: Option<f32>,
+    /// Draw at full resolution and quality while the camera or a light moves, too.
+    #[arg(long)]
+    pub no_dynamic_resolution: bool,
 }
 
 pub fn run(args: Args, backend: Option<Backend>) -> Result<()> {
     if args.frames == Some(0) {
         bail!("--frames must be at least 1");
+    }
+    if let Some(d) = args.script_orbit
+        && !(d.is_finite() && d.abs() <= 360.0)
+    {
+        bail!("--script-orbit must be a number of degrees between -360 and 360, not {d}");
     }
     let scene = args.scene.scene()?;
     let options = ViewerOptions {
@@ -62,6 +79,8 @@ pub fn run(args: Args, backend: Option<Backend>) -> Result<()> {
             WipeArg::NormalMap => WipePreset::NormalMapping,
         }),
         on_event: Some(Box::new(announce)),
+        script_orbit: args.script_orbit,
+        dynamic_resolution: !args.no_dynamic_resolution,
     };
     let report = relief_viewer::run(scene, options)?;
     if args.report {
@@ -109,5 +128,16 @@ fn print_report(args: &Args, report: &ViewerReport) {
     match &report.gpu_ms {
         Some(s) => crate::output::out!("3D pass (GPU timestamps): {s}"),
         None => crate::output::out!("3D pass (GPU timestamps): not available on this adapter"),
+    }
+    if let Some(s) = report.mean_scale {
+        crate::output::out!("3D view drawn at {:.0}% of its size on average", 100.0 * s);
+    }
+    if let Some(d) = args.script_orbit {
+        match report.refined_ms {
+            Some(ms) => {
+                crate::output::out!("orbit {d}°/frame: full quality {ms:.0} ms after the last step")
+            }
+            None => crate::output::out!("orbit {d}°/frame: full quality not reached"),
+        }
     }
 }

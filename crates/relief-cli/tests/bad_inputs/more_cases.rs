@@ -129,5 +129,10 @@ pub(super) fn argument_cases() -> Vec<Case> {
             &["bench", "--frames", "0"],
             "--frames must be at least 1",
         ),
+        case(
+            "view-script-orbit-nan",
+            &["view", "--frames", "1", "--script-orbit", "nan"],
+            "--script-orbit must be a number of degrees between -360 and 360, not NaN",
+        ),
     ]
 }

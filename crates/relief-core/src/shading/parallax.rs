@@ -174,6 +174,9 @@ pub fn parallax_uv(
         ParallaxMethod::Steep | ParallaxMethod::Occlusion | ParallaxMethod::Relief => {
             parallax_march(uv, v, p, depth_at)
         }
+        // Without the height map's bounds it skips nothing; the GPU twin of the skipping march
+        // is `maxmip::parallax_maxmip` with them.
+        ParallaxMethod::MaxMip => super::maxmip::parallax_maxmip(uv, v, p, None, depth_at),
     }
 }
 

@@ -8,6 +8,7 @@
 //! Texels keep the precision of their file ([`Texels`]): a 16-bit height map quantised to 8 bits
 //! shows terraces under parallax mapping, and HDR/EXR data is not in [0, 1] at all.
 
+pub mod bounds;
 mod jpeg;
 mod load;
 mod mip;

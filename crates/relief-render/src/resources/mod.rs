@@ -10,6 +10,7 @@ use bytemuck::{Pod, Zeroable};
 use relief_core::texture::{ColorSpace, Texture, TextureRole};
 use relief_core::{MapSlot, Mesh};
 
+mod bounds;
 mod texture;
 use wgpu::util::DeviceExt;
 
@@ -45,6 +46,8 @@ pub struct GpuMesh {
 #[derive(Debug)]
 pub struct GpuTexture {
     pub view: wgpu::TextureView,
+    /// A height map's maximum mipmap, for the accelerated march.
+    pub bounds: Option<wgpu::TextureView>,
 }
 
 struct Cached<T, G> {
@@ -64,6 +67,7 @@ pub struct Resources {
     /// 1×1 stand-ins bound where a material has no map, one per slot
     /// ([`MapSlot::fallback_texel`]).
     fallbacks: [Arc<GpuTexture>; MapSlot::COUNT],
+    fallback_bounds: wgpu::TextureView,
 }
 
 impl std::fmt::Debug for Resources {
@@ -93,12 +97,19 @@ impl Resources {
             meshes: HashMap::new(),
             textures: HashMap::new(),
             fallbacks,
+            fallback_bounds: bounds::fallback(device, queue),
         }
     }
 
     /// What is bound in `slot` for a material without such a map.
     pub fn fallback(&self, slot: MapSlot) -> Arc<GpuTexture> {
         self.fallbacks[slot.index()].clone()
+    }
+
+    /// The bounds bound with `height` (the height slot's texture): its own, or bounds that
+    /// skip nothing.
+    pub fn bounds<'a>(&'a self, height: &'a GpuTexture) -> &'a wgpu::TextureView {
+        height.bounds.as_ref().unwrap_or(&self.fallback_bounds)
     }
 
     pub fn mesh(&mut self, device: &wgpu::Device, mesh: &Arc<Mesh>) -> Arc<GpuMesh> {

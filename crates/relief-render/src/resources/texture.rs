@@ -252,8 +252,14 @@ pub fn upload(
         tex.name,
         layout.format(),
     );
+    // Built from the fitted texture, so its cells match what the march samples.
+    let bounds = match (role, channel) {
+        (TextureRole::Height, Some(c)) => Some(super::bounds::upload_bounds(device, queue, tex, c)),
+        _ => None,
+    };
     GpuTexture {
         view: texture.create_view(&wgpu::TextureViewDescriptor::default()),
+        bounds,
     }
 }
 

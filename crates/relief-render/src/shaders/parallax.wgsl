@@ -1,8 +1,9 @@
 // Parallax (displacement) mapping of texture coordinates: the course's offset formula, offset
 // limiting, and the layered ray marches (steep, occlusion, relief), plus self-shadowing.
 // The displacement functions (parallax_offset, parallax_offset_limited, layer_count,
-// parallax_march, parallax_uv, parallax_shadow) have CPU twins of the same name in
-// relief_core::shading::parallax; the sampling helpers (mip_level, uv_grad, depth_at, ...)
+// parallax_march, parallax_maxmip, skip_plan, parallax_uv, parallax_shadow) have CPU twins of the same name in
+// relief_core::shading::parallax (parallax_maxmip and skip_plan in relief_core::shading::maxmip);
+// the sampling helpers (mip_level, uv_grad, depth_at, ...)
 // stand for the CPU's `depth_at` closure.
 //
 // Everything works on depth (0 at the surface, 1 deepest) in tangent space, where V points from
@@ -61,7 +62,7 @@ fn texel_depth(v: f32) -> f32 {
 }
 
 fn parallax_marches() -> bool {
-    return SPEC_PARALLAX == PARALLAX_STEEP || SPEC_PARALLAX == PARALLAX_OCCLUSION || SPEC_PARALLAX == PARALLAX_RELIEF;
+    return SPEC_PARALLAX == PARALLAX_STEEP || SPEC_PARALLAX == PARALLAX_OCCLUSION || SPEC_PARALLAX == PARALLAX_RELIEF || SPEC_PARALLAX == PARALLAX_MAX_MIP;
 }
 
 // The depth at the undisplaced UV, for the single-offset methods: in uniform control flow, so
@@ -142,11 +143,97 @@ fn parallax_march(uv: vec2<f32>, v: vec3<f32>, g: UvGrad, method: u32) -> Parall
     return ParallaxResult(cur_uv, cur_layer, f32(steps));
 }
 
+// Least depth (less BOUND_MARGIN) over the cell of 2^level texels under `uv` and its eight
+// neighbours: level `level - 1` of the height map's maximum mipmap (relief_core::texture::bounds,
+// whose `HeightBounds::at` is the CPU's twin of this fetch).
+fn height_bound(uv: vec2<f32>, level: u32) -> f32 {
+    let j = level - 1u;
+    let dims = vec2<i32>(textureDimensions(height_bounds, j));
+    let size = vec2<f32>(textureDimensions(height_map));
+    let t = fract(uv) * size / exp2(f32(level));
+    let c = min(vec2<i32>(floor(t)), dims - 1);
+    let b = textureLoad(height_bounds, c, i32(j)).rg;
+    return select(1.0 - b.g, b.r, has_flag(SPEC_MATERIAL_FLAGS, MAT_HEIGHT_IS_DEPTH)) - BOUND_MARGIN;
+}
+
+struct SkipPlan {
+    level: u32,
+    most: f32,
+}
+
+// The bounds' level the march reads and how many layers one bound covers beyond where it is
+// fetched, so that no skipped layer leaves the 3 × 3 block of cells the bound is over (with
+// the sampler's reach).
+fn skip_plan(step_texels: f32, lod: f32, levels: u32) -> SkipPlan {
+    // A sample at mip level k blends texels up to about 1.5 · 2^k away from its point.
+    let reach = 2.0 * exp2(ceil(max(lod, 0.0)));
+    let want = ceil(log2(max(SKIP_LAYERS * step_texels + reach, 2.0)));
+    let level = clamp(u32(want), 1u, max(levels, 1u));
+    let cell = exp2(f32(level));
+    let most = max(floor((cell - reach) / max(step_texels, 1e-6)), 1.0);
+    return SkipPlan(level, most);
+}
+
+// Parallax occlusion mapping with empty-space skipping: layers above the bound are crossed in
+// one step without sampling, so it stops at occlusion's layer and interpolates as occlusion.
+fn parallax_maxmip(uv: vec2<f32>, v: vec3<f32>, g: UvGrad) -> ParallaxResult {
+    let layers = layer_count(v.z);
+    let layer_depth = 1.0 / layers;
+    let full = v.xy / max(v.z, 1e-3) * draw.height_scale;
+    let delta = full / layers;
+    let size = vec2<f32>(textureDimensions(height_map));
+    let step = abs(delta * size);
+    let plan = skip_plan(max(step.x, step.y), g.height_lod, textureNumLevels(height_bounds));
+    var i = 0.0;
+    var cur_layer = 0.0;
+    var cur_uv = uv;
+    var cur_depth = depth_at(cur_uv, g);
+    var prev_depth = cur_depth;
+    var last = 1.0;
+    var steps = 0u;
+    // The bound fetched last and the last layer it covers: one fetch serves every layer
+    // within `plan.most` of where it was taken.
+    var bound = 0.0;
+    var covered = -1.0;
+    loop {
+        if cur_layer >= cur_depth || steps >= MAX_PARALLAX_STEPS || cur_layer >= 1.0 {
+            break;
+        }
+        if i >= covered {
+            bound = height_bound(cur_uv, plan.level);
+            covered = i + plan.most;
+        }
+        // Layers above the bound cannot hit; every layer skipped is one the bound covers.
+        let n = clamp(ceil((bound - cur_layer) / layer_depth), 1.0, covered - i + 1.0);
+        prev_depth = cur_depth;
+        i += n;
+        last = n;
+        cur_layer = i * layer_depth;
+        cur_uv = uv - i * delta;
+        cur_depth = depth_at(cur_uv, g);
+        steps += 1u;
+    }
+    if steps == 0u {
+        return ParallaxResult(cur_uv, cur_layer, 0.0);
+    }
+    let prev_uv = cur_uv + delta;
+    if last > 1.0 {
+        // The layer above the hit was skipped, so never sampled.
+        prev_depth = depth_at(prev_uv, g);
+    }
+    let after = cur_depth - cur_layer;
+    let before = prev_depth - cur_layer + layer_depth;
+    let denom = after - before;
+    let w = select(0.0, after / denom, abs(denom) > 1e-6);
+    return ParallaxResult(mix(cur_uv, prev_uv, w), mix(cur_layer, cur_layer - layer_depth, w), f32(steps));
+}
+
 fn parallax_uv(uv: vec2<f32>, v: vec3<f32>, g: UvGrad) -> ParallaxResult {
     switch SPEC_PARALLAX {
         case PARALLAX_OFFSET: { return parallax_offset(uv, v, g); }
         case PARALLAX_OFFSET_LIMITED: { return parallax_offset_limited(uv, v, g); }
         case PARALLAX_STEEP, PARALLAX_OCCLUSION, PARALLAX_RELIEF: { return parallax_march(uv, v, g, SPEC_PARALLAX); }
+        case PARALLAX_MAX_MIP: { return parallax_maxmip(uv, v, g); }
         default: { return ParallaxResult(uv, 0.0, 0.0); }
     }
 }
