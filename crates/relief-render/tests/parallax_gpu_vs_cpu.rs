@@ -204,53 +204,82 @@ fn maxmip_matches_cpu() {
     compare(ParallaxMethod::MaxMip);
 }
 
-/// The accelerated march lands where occlusion does on the GPU too, in fewer steps: the
-/// `parallax-layers` heat map (blue few, red many) is bluer, so the bounds are really read.
+/// The `parallax-layers` colour (`steps / max_layers` through the shader's jet map) back to
+/// a step count: the nearest of the map's colours.
+fn decode_steps(p: &image::Rgba<u8>, max_layers: f32) -> f32 {
+    let jet = |t: f32| {
+        [3.0, 2.0, 1.0].map(|c: f32| ((1.5 - (4.0 * t - c).abs()).clamp(0.0, 1.0) * 255.0))
+    };
+    let t = (0..=1024)
+        .map(|k| k as f32 / 1024.0)
+        .min_by(|a, b| {
+            let d = |t: f32| {
+                let c = jet(t);
+                (0..3).map(|i| (c[i] - p[i] as f32).powi(2)).sum::<f32>()
+            };
+            d(*a).total_cmp(&d(*b))
+        })
+        .unwrap();
+    t * max_layers
+}
+
+/// On the GPU the accelerated march takes the steps its twin takes (read back through the
+/// `parallax-layers` view), and the twin takes fewer than occlusion: the bounds are really read.
 #[test]
-fn maxmip_lands_with_occlusion_in_fewer_steps() {
+fn maxmip_takes_its_twins_steps_fewer_than_occlusion() {
     let (_ctx, mut renderer) = common::gpu();
-    let render = |renderer: &mut relief_render::Renderer, method, debug| {
-        let mut s = scene(method, Vec3::new(0.9, 0.5, 1.6), EdgeMode::Repeat);
-        s.settings.debug = debug;
-        render_to_image(renderer, &s, W, H).unwrap()
-    };
-    let heat = |img: &image::RgbaImage| {
-        img.pixels().map(|p| p[0] as f64 - p[2] as f64).sum::<f64>() / img.pixels().len() as f64
-    };
-    let pom = render(
-        &mut renderer,
-        ParallaxMethod::Occlusion,
-        DebugView::ParallaxLayers,
-    );
-    let fast = render(
-        &mut renderer,
+    let mut s = scene(
         ParallaxMethod::MaxMip,
-        DebugView::ParallaxLayers,
+        Vec3::new(0.9, 0.5, 1.6),
+        EdgeMode::Repeat,
+    );
+    s.settings.debug = DebugView::ParallaxLayers;
+    let image = render_to_image(&mut renderer, &s, W, H).unwrap();
+    let tex = s.objects[0]
+        .material
+        .height_map
+        .as_ref()
+        .unwrap()
+        .texture
+        .clone();
+    let bounds = HeightBounds::build(&tex, 0);
+    let skip = Skip {
+        bounds: &bounds,
+        height_is_depth: true,
+        lod: 0.0,
+    };
+    let params = ParallaxParams::of(&s.objects[0].material);
+    let pom_params = ParallaxParams {
+        method: ParallaxMethod::Occlusion,
+        ..params
+    };
+    let (mut n, mut gpu, mut twin, mut pom, mut off) = (0, 0.0, 0.0, 0.0, 0.0f32);
+    for y in 0..H {
+        for x in 0..W {
+            let Some(p) = hit(&s, x, y) else { continue };
+            let uv = (p.truncate() + Vec2::ONE) * 0.5;
+            let v = (s.camera.position - p).normalize();
+            let depth = |uv| tex.sample_bilinear(uv).x;
+            let ours = parallax_maxmip(uv, v, &params, Some(&skip), depth).steps;
+            let g = decode_steps(image.get_pixel(x, y), params.max_layers);
+            n += 1;
+            gpu += g;
+            twin += ours;
+            off = off.max((g - ours).abs());
+            pom += parallax_uv(uv, v, &pom_params, depth).steps;
+        }
+    }
+    let (gpu, twin, pom) = (gpu / n as f32, twin / n as f32, pom / n as f32);
+    eprintln!("steps per pixel: GPU {gpu:.2}, twin {twin:.2}, occlusion {pom:.2}");
+    // The GPU's mip level comes from its derivatives, the twin's is 0: where the quad is far,
+    // the GPU may read a coarser bound and skip a little less (measured 4.42 against 4.25).
+    assert!(
+        (gpu - twin).abs() < 0.05 * twin + 0.1,
+        "the GPU takes {gpu:.2} steps a pixel, its twin {twin:.2} (worst pixel {off:.1} apart)"
     );
     assert!(
-        heat(&fast) < heat(&pom) - 20.0,
-        "steps heat {:.1} against occlusion's {:.1}",
-        heat(&fast),
-        heat(&pom)
-    );
-    let pom = render(
-        &mut renderer,
-        ParallaxMethod::Occlusion,
-        DebugView::ParallaxOffset,
-    );
-    let fast = render(
-        &mut renderer,
-        ParallaxMethod::MaxMip,
-        DebugView::ParallaxOffset,
-    );
-    let off = pom
-        .pixels()
-        .zip(fast.pixels())
-        .filter(|(a, b)| (0..3).any(|c| (a[c] as i32 - b[c] as i32).abs() > 3))
-        .count();
-    assert!(
-        off * 100 <= pom.pixels().len(),
-        "{off} pixels displaced differently from occlusion"
+        twin < 0.8 * pom && gpu < 0.8 * pom,
+        "{gpu:.2} (GPU) and {twin:.2} steps a pixel against occlusion's {pom:.2}: nothing was skipped"
     );
 }
 

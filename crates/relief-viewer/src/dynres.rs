@@ -146,7 +146,7 @@ mod tests {
 
     #[test]
     fn motion_reduces_and_stillness_refines_in_time() {
-        let mut scene = presets::preset("default").unwrap();
+        let mut scene = presets::default_scene();
         let mut d = DynamicResolution::new(true);
         let t0 = Instant::now();
         let view = (930, 800);
@@ -176,14 +176,15 @@ mod tests {
 
     #[test]
     fn a_moving_light_counts_and_disabled_never_reduces() {
-        let mut scene = presets::preset("default").unwrap();
+        let mut scene = presets::default_scene();
         let t0 = Instant::now();
         let mut on = DynamicResolution::new(true);
         let mut off = DynamicResolution::new(false);
         on.plan(&scene, (100, 100), t0);
         off.plan(&scene, (100, 100), t0);
         if let LightKind::Point { position, .. } = &mut scene.lights[0].kind {
-            *position += Vec3::Y;
+            let moved: &mut Vec3 = position;
+            *moved += Vec3::Y;
         } else {
             panic!("the default scene's first light is a point light");
         }
