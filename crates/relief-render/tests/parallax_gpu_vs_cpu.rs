@@ -207,9 +207,8 @@ fn maxmip_matches_cpu() {
 /// The `parallax-layers` colour (`steps / max_layers` through the shader's jet map) back to
 /// a step count: the nearest of the map's colours.
 fn decode_steps(p: &image::Rgba<u8>, max_layers: f32) -> f32 {
-    let jet = |t: f32| {
-        [3.0, 2.0, 1.0].map(|c: f32| ((1.5 - (4.0 * t - c).abs()).clamp(0.0, 1.0) * 255.0))
-    };
+    let jet =
+        |t: f32| [3.0, 2.0, 1.0].map(|c: f32| (1.5 - (4.0 * t - c).abs()).clamp(0.0, 1.0) * 255.0);
     let t = (0..=1024)
         .map(|k| k as f32 / 1024.0)
         .min_by(|a, b| {
