@@ -174,9 +174,16 @@ pub fn parallax_uv(
         ParallaxMethod::Steep | ParallaxMethod::Occlusion | ParallaxMethod::Relief => {
             parallax_march(uv, v, p, depth_at)
         }
-        // Without the height map's bounds it skips nothing; the GPU twin of the skipping march
-        // is `maxmip::parallax_maxmip` with them.
-        ParallaxMethod::MaxMip => super::maxmip::parallax_maxmip(uv, v, p, None, depth_at),
+        // Without the height map's bounds the accelerated march skips nothing and is occlusion
+        // (`maxmip::tests::without_bounds_it_is_occlusion`); its twin with the bounds is
+        // `maxmip::parallax_maxmip`, which imports this module, not the other way round.
+        ParallaxMethod::MaxMip => {
+            let occlusion = ParallaxParams {
+                method: ParallaxMethod::Occlusion,
+                ..*p
+            };
+            parallax_march(uv, v, &occlusion, depth_at)
+        }
     }
 }
 
