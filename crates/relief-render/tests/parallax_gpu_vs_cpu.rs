@@ -16,7 +16,9 @@ use std::sync::Arc;
 
 use glam::{Mat4, Vec2, Vec3, Vec4};
 use relief_core::material::{EdgeMode, HeightKind, HeightMap, Parallax, ParallaxMethod};
+use relief_core::shading::maxmip::{Skip, parallax_maxmip};
 use relief_core::shading::parallax::{ParallaxParams, parallax_uv};
+use relief_core::texture::bounds::HeightBounds;
 use relief_core::texture::{ColorSpace, Texture};
 use relief_core::{
     Camera, DebugView, Light, Material, Object, OutputEncoding, Projection, Scene, primitives,
@@ -114,6 +116,13 @@ fn compare(method: ParallaxMethod) {
         .unwrap()
         .texture
         .clone();
+    // The accelerated march's twin reads the same maximum mipmap the uploader builds.
+    let bounds = HeightBounds::build(&tex, 0);
+    let skip = Skip {
+        bounds: &bounds,
+        height_is_depth: true,
+        lod: 0.0,
+    };
     let (mut total, mut count, mut outliers, mut err_sum) = (0usize, 0usize, 0usize, 0f64);
     for y in 0..H {
         for x in 0..W {
@@ -121,7 +130,11 @@ fn compare(method: ParallaxMethod) {
             total += 1;
             let uv = (p.truncate() + Vec2::ONE) * 0.5;
             let v = (s.camera.position - p).normalize();
-            let r = parallax_uv(uv, v, &params, |uv| tex.sample_bilinear(uv).x);
+            let depth = |uv| tex.sample_bilinear(uv).x;
+            let r = match method {
+                ParallaxMethod::MaxMip => parallax_maxmip(uv, v, &params, Some(&skip), depth),
+                _ => parallax_uv(uv, v, &params, depth),
+            };
             let expect =
                 (Vec2::splat(0.5) + 10.0 * (r.uv - uv)).clamp(Vec2::ZERO, Vec2::ONE) * 255.0;
             let px = image.get_pixel(x, y);
@@ -184,6 +197,89 @@ fn occlusion_matches_cpu() {
 #[test]
 fn relief_matches_cpu() {
     compare(ParallaxMethod::Relief);
+}
+
+#[test]
+fn maxmip_matches_cpu() {
+    compare(ParallaxMethod::MaxMip);
+}
+
+/// The `parallax-layers` colour (`steps / max_layers` through the shader's jet map) back to
+/// a step count: the nearest of the map's colours.
+fn decode_steps(p: &image::Rgba<u8>, max_layers: f32) -> f32 {
+    let jet =
+        |t: f32| [3.0, 2.0, 1.0].map(|c: f32| (1.5 - (4.0 * t - c).abs()).clamp(0.0, 1.0) * 255.0);
+    let t = (0..=1024)
+        .map(|k| k as f32 / 1024.0)
+        .min_by(|a, b| {
+            let d = |t: f32| {
+                let c = jet(t);
+                (0..3).map(|i| (c[i] - p[i] as f32).powi(2)).sum::<f32>()
+            };
+            d(*a).total_cmp(&d(*b))
+        })
+        .unwrap();
+    t * max_layers
+}
+
+/// On the GPU the accelerated march takes the steps its twin takes (read back through the
+/// `parallax-layers` view), and the twin takes fewer than occlusion: the bounds are really read.
+#[test]
+fn maxmip_takes_its_twins_steps_fewer_than_occlusion() {
+    let (_ctx, mut renderer) = common::gpu();
+    let mut s = scene(
+        ParallaxMethod::MaxMip,
+        Vec3::new(0.9, 0.5, 1.6),
+        EdgeMode::Repeat,
+    );
+    s.settings.debug = DebugView::ParallaxLayers;
+    let image = render_to_image(&mut renderer, &s, W, H).unwrap();
+    let tex = s.objects[0]
+        .material
+        .height_map
+        .as_ref()
+        .unwrap()
+        .texture
+        .clone();
+    let bounds = HeightBounds::build(&tex, 0);
+    let skip = Skip {
+        bounds: &bounds,
+        height_is_depth: true,
+        lod: 0.0,
+    };
+    let params = ParallaxParams::of(&s.objects[0].material);
+    let pom_params = ParallaxParams {
+        method: ParallaxMethod::Occlusion,
+        ..params
+    };
+    let (mut n, mut gpu, mut twin, mut pom, mut off) = (0, 0.0, 0.0, 0.0, 0.0f32);
+    for y in 0..H {
+        for x in 0..W {
+            let Some(p) = hit(&s, x, y) else { continue };
+            let uv = (p.truncate() + Vec2::ONE) * 0.5;
+            let v = (s.camera.position - p).normalize();
+            let depth = |uv| tex.sample_bilinear(uv).x;
+            let ours = parallax_maxmip(uv, v, &params, Some(&skip), depth).steps;
+            let g = decode_steps(image.get_pixel(x, y), params.max_layers);
+            n += 1;
+            gpu += g;
+            twin += ours;
+            off = off.max((g - ours).abs());
+            pom += parallax_uv(uv, v, &pom_params, depth).steps;
+        }
+    }
+    let (gpu, twin, pom) = (gpu / n as f32, twin / n as f32, pom / n as f32);
+    eprintln!("steps per pixel: GPU {gpu:.2}, twin {twin:.2}, occlusion {pom:.2}");
+    // The GPU's mip level comes from its derivatives, the twin's is 0: where the quad is far,
+    // the GPU may read a coarser bound and skip a little less (measured 4.42 against 4.25).
+    assert!(
+        (gpu - twin).abs() < 0.05 * twin + 0.1,
+        "the GPU takes {gpu:.2} steps a pixel, its twin {twin:.2} (worst pixel {off:.1} apart)"
+    );
+    assert!(
+        twin < 0.8 * pom && gpu < 0.8 * pom,
+        "{gpu:.2} (GPU) and {twin:.2} steps a pixel against occlusion's {pom:.2}: nothing was skipped"
+    );
 }
 
 /// With `clamp`, fragments whose displaced UV leaves [0,1]² show the (blue) background along the

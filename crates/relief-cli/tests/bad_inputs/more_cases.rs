@@ -171,6 +171,11 @@ pub(super) fn argument_cases() -> Vec<Case> {
             "--frames must be at least 1",
         ),
         case(
+            "view-script-orbit-nan",
+            &["view", "--frames", "1", "--script-orbit", "nan"],
+            "--script-orbit must be a number of degrees between -360 and 360, not NaN",
+        ),
+        case(
             "bake-output-unknown-format",
             &["bake", "h.png", "-o", "out-u.bmp"],
             "cannot write out-u.bmp: unknown output format \".bmp\" (supported: .png, .tga, .exr, .jpg/.jpeg)",
