@@ -12,8 +12,11 @@ use std::fmt;
 #[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
 #[error("unknown {what} {found:?}: expected one of {expected}")]
 pub struct ParseNameError {
+    /// What was being chosen, as [`Choice::WHAT`] spells it.
     pub what: &'static str,
+    /// The name as given, trimmed.
     pub found: String,
+    /// Every accepted name, comma-separated, for the message.
     pub expected: String,
 }
 
@@ -134,8 +137,10 @@ macro_rules! choice {
 /// `shadows = "on"` or `shadows = true` in a scene file).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default)]
 pub enum Toggle {
+    /// Off: the feature is not used.
     #[default]
     Off,
+    /// On: the feature is used.
     On,
 }
 

@@ -16,9 +16,13 @@ use super::ImageFault;
 /// A written image's file format.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
 pub enum OutputFormat {
+    /// PNG: lossless, 8 or 16 bits per channel.
     Png,
+    /// TGA: lossless, 8 bits per channel.
     Tga,
+    /// OpenEXR: floating point, for heights and data beyond 16 bits.
     Exr,
+    /// JPEG: lossy, so colour maps only.
     Jpeg,
 }
 
@@ -34,26 +38,52 @@ pub enum Content {
     Data,
 }
 
+/// Why an image cannot be written in the format its path asks for.
 #[derive(Debug, Error)]
 pub enum FormatError {
+    /// The extension names no supported format.
     #[error(
         "cannot write {path}: unknown output format {ext:?} (supported: {SUPPORTED_EXTENSIONS})"
     )]
-    Unknown { path: String, ext: String },
+    Unknown {
+        /// The file to be written.
+        path: String,
+        /// The extension found, with its dot.
+        ext: String,
+    },
+    /// The path has no extension to choose a format by.
     #[error(
         "cannot write {path}: no extension to choose the format by (supported: {SUPPORTED_EXTENSIONS})"
     )]
-    NoExtension { path: String },
+    NoExtension {
+        /// The file to be written.
+        path: String,
+    },
+    /// JPEG was asked for a normal, height or other data map, which its lossy compression would
+    /// corrupt.
     #[error(
         "cannot write {path}: JPEG is lossy and for colour maps only; write normal and height maps as .png, .tga or .exr"
     )]
-    JpegData { path: String },
+    JpegData {
+        /// The file to be written.
+        path: String,
+    },
+    /// 16-bit data was asked for in a format that holds only 8 bits per channel.
     #[error("cannot write {path}: {format} holds 8 bits per channel; use .png or .exr for 16-bit")]
-    EightBitOnly { path: String, format: &'static str },
+    EightBitOnly {
+        /// The file to be written.
+        path: String,
+        /// The format's name.
+        format: &'static str,
+    },
+    /// The encoder refused the image.
     #[error("cannot encode {path} as {format}")]
     Encode {
+        /// The file to be written.
         path: String,
+        /// The format's name.
         format: &'static str,
+        /// The encoder's failure.
         source: ImageFault,
     },
 }
@@ -87,6 +117,7 @@ impl OutputFormat {
         })
     }
 
+    /// The format's name in messages: "PNG", "TGA", "EXR" or "JPEG".
     pub fn name(self) -> &'static str {
         match self {
             Self::Png => "PNG",

@@ -74,14 +74,18 @@ pub fn decode_file(path: &Path) -> Result<(DynamicImage, String), TextureError> 
 pub struct ImageHeader {
     /// The path as shown in messages.
     pub shown: String,
+    /// Width in pixels.
     pub width: u32,
+    /// Height in pixels.
     pub height: u32,
+    /// The file's channels and precision.
     pub color: image::ColorType,
     /// The encoded file's size, held while it is decoded.
     pub file_bytes: u64,
 }
 
 impl ImageHeader {
+    /// The number of pixels: width × height.
     pub fn texels(&self) -> u64 {
         self.width as u64 * self.height as u64
     }

@@ -15,8 +15,11 @@ use crate::color::{linear_to_srgb, srgb_to_linear};
 /// One level of a mip chain, in the storage format of the level above it.
 #[derive(Debug, Clone, PartialEq)]
 pub struct MipLevel {
+    /// Width in texels.
     pub width: u32,
+    /// Height in texels.
     pub height: u32,
+    /// The level's RGBA values, row by row.
     pub texels: Texels,
 }
 

@@ -35,57 +35,108 @@ pub(crate) use png_read::PngRowReader;
 /// Messages never repeat their `source`: error chains (`{:#}` in the binary) print it once.
 #[derive(Debug, Error)]
 pub enum TextureError {
+    /// The file could not be read.
     #[error("cannot read texture {path}")]
     Io {
+        /// The file, as shown in messages.
         path: String,
+        /// The I/O failure.
         source: std::io::Error,
     },
+    /// The file was read but its contents would not decode.
     #[error("cannot decode texture {path}")]
-    Decode { path: String, source: ImageFault },
+    Decode {
+        /// The file, as shown in messages.
+        path: String,
+        /// The decoder's failure.
+        source: ImageFault,
+    },
+    /// The file's bytes match none of the supported image formats.
     #[error("cannot decode texture {path}: not a PNG, JPEG, TGA, HDR or EXR image")]
-    UnknownFormat { path: String },
+    UnknownFormat {
+        /// The file, as shown in messages.
+        path: String,
+    },
+    /// A texture with no texels, which no sampler can read.
     #[error("texture {name} is empty ({width}×{height})")]
     Empty {
+        /// The texture's name.
         name: String,
+        /// Width in texels.
         width: u32,
+        /// Height in texels.
         height: u32,
     },
+    /// The header declares an image wider or taller than the limit, refused before decoding.
     #[error(
         "texture {path} is too large: {width}×{height} exceeds the limit of {max}×{max} pixels"
     )]
     TooLarge {
+        /// The file, as shown in messages.
         path: String,
+        /// Width in texels, from the header.
         width: u32,
+        /// Height in texels, from the header.
         height: u32,
+        /// The largest width or height accepted.
         max: u32,
     },
+    /// The header declares an image whose decoded size exceeds the byte limit, refused before
+    /// decoding.
     #[error(
         "texture {path} is too large: {width}×{height} decodes to {bytes} bytes, over the limit of {max_bytes} decoded bytes"
     )]
     TooManyBytes {
+        /// The file, as shown in messages.
         path: String,
+        /// Width in texels, from the header.
         width: u32,
+        /// Height in texels, from the header.
         height: u32,
+        /// Bytes the image would take once decoded.
         bytes: u64,
+        /// The most decoded bytes accepted.
         max_bytes: u64,
     },
+    /// The file decoded only partly or inconsistently (truncated data, mismatched sizes).
     #[error("cannot decode texture {path}: {fault}")]
-    Incomplete { path: String, fault: &'static str },
+    Incomplete {
+        /// The file, as shown in messages.
+        path: String,
+        /// What was wrong with the data.
+        fault: &'static str,
+    },
+    /// The texel buffer's length does not match four values per texel of the given size.
     #[error("texture {name}: {found} values for {width}×{height} RGBA, expected {expected}")]
     Size {
+        /// The texture's name.
         name: String,
+        /// Width in texels.
         width: u32,
+        /// Height in texels.
         height: u32,
+        /// Values supplied.
         found: usize,
+        /// Values needed: width × height × 4.
         expected: usize,
     },
+    /// The PNG encoder refused the texture.
     #[error("cannot encode texture {name} as PNG")]
-    Encode { name: String, source: ImageFault },
+    Encode {
+        /// The texture's name.
+        name: String,
+        /// The encoder's failure.
+        source: ImageFault,
+    },
+    /// The encoded image could not be written.
     #[error("cannot write {path}")]
     Write {
+        /// The file, as shown in messages.
         path: String,
+        /// The I/O failure.
         source: std::io::Error,
     },
+    /// Decoding would exceed the run's memory budget.
     #[error(transparent)]
     Budget(#[from] crate::budget::BudgetError),
 }
@@ -139,6 +190,7 @@ pub enum TextureRole {
 }
 
 impl TextureRole {
+    /// The colour space a texture in this role is stored in: sRGB for albedo, linear for the rest.
     pub fn color_space(self) -> ColorSpace {
         match self {
             Self::Albedo => ColorSpace::Srgb,
@@ -182,6 +234,7 @@ impl Texels {
         }
     }
 
+    /// Whether there are no stored values at all.
     pub fn is_empty(&self) -> bool {
         self.len() == 0
     }
@@ -224,11 +277,17 @@ impl Texels {
 /// An RGBA image tagged with its colour space and v origin.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Texture {
+    /// The name shown in messages: the file path for loaded textures.
     pub name: String,
+    /// Width in texels.
     pub width: u32,
+    /// Height in texels.
     pub height: u32,
+    /// The RGBA values, row by row, four per texel.
     pub texels: Texels,
+    /// How the stored values map to shading values.
     pub color_space: ColorSpace,
+    /// Which edge row 0 of [`Texture::texels`] lies at, so v runs the way the mesh's UVs expect.
     pub v_origin: VOrigin,
 }
 
@@ -269,6 +328,8 @@ impl Texture {
         })
     }
 
+    /// An 8-bit texture from RGBA bytes, row by row; fails if the size is zero or the length does
+    /// not match.
     pub fn from_rgba8(
         name: impl Into<String>,
         width: u32,
@@ -279,6 +340,8 @@ impl Texture {
         Self::from_texels(name, width, height, Texels::Rgba8(rgba8), color_space)
     }
 
+    /// A 16-bit texture from RGBA values, row by row; fails if the size is zero or the length does
+    /// not match.
     pub fn from_rgba16(
         name: impl Into<String>,
         width: u32,
@@ -289,6 +352,8 @@ impl Texture {
         Self::from_texels(name, width, height, Texels::Rgba16(rgba16), color_space)
     }
 
+    /// A floating-point texture from RGBA values, row by row; fails if the size is zero or the
+    /// length does not match.
     pub fn from_rgba_f32(
         name: impl Into<String>,
         width: u32,
@@ -311,6 +376,7 @@ impl Texture {
         }
     }
 
+    /// The same texture with its v origin set, for images stored top row first.
     pub fn with_v_origin(mut self, v_origin: VOrigin) -> Self {
         self.v_origin = v_origin;
         self

@@ -14,8 +14,11 @@ use super::{Texels, Texture, TextureError};
 pub enum PngLayout {
     /// Red only (height maps).
     Grey,
+    /// Red and alpha.
     GreyAlpha,
+    /// Red, green and blue (normal maps, opaque colour).
     Rgb,
+    /// All four channels.
     Rgba,
 }
 
