@@ -4,6 +4,8 @@
 //! reference shading in [`shading`]: a twin of every WGSL function the renderer runs, used as
 //! the test oracle for GPU output.
 
+#![warn(missing_docs)]
+
 pub mod assets;
 pub mod bake;
 pub mod budget;

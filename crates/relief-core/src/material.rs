@@ -62,16 +62,21 @@ crate::choice!(NormalEncoding, "normal encoding", {
     Xy => "xy",
 });
 
+/// A tangent-space normal map and how to read it.
 #[derive(Debug, Clone, PartialEq)]
 pub struct NormalMap {
+    /// The texture holding the encoded normals, linear.
     pub texture: Arc<Texture>,
     /// Scales the tangent-space XY before renormalising (glTF's `normalTexture.scale`).
     pub strength: f32,
+    /// Which way the green channel points.
     pub convention: NormalConvention,
+    /// Whether the texture holds XYZ or only XY.
     pub encoding: NormalEncoding,
 }
 
 impl NormalMap {
+    /// A normal map read the OpenGL way (green up, XYZ) at full strength.
     pub fn new(texture: Arc<Texture>) -> Self {
         Self {
             texture,
@@ -100,6 +105,7 @@ crate::choice!(HeightKind, "height kind", {
 /// The texture channel a height or depth value is read from.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Hash)]
 pub enum Channel {
+    /// Height in the red channel: a greyscale height or depth texture.
     #[default]
     R,
     /// Height packed in a normal map's alpha.
@@ -111,10 +117,14 @@ crate::choice!(Channel, "channel", {
     A => "a",
 });
 
+/// A height or depth map driving parallax mapping.
 #[derive(Debug, Clone, PartialEq)]
 pub struct HeightMap {
+    /// The texture holding the heights, linear.
     pub texture: Arc<Texture>,
+    /// Whether white means raised or sunken.
     pub kind: HeightKind,
+    /// The channel the value is read from.
     pub channel: Channel,
     /// Depth of the relief in UV units (LearnOpenGL's `heightScale`).
     pub scale: f32,
@@ -125,6 +135,7 @@ pub struct HeightMap {
 /// How texture coordinates are displaced by the height map.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Hash)]
 pub enum ParallaxMethod {
+    /// No displacement: the height map is loaded but UVs are used as interpolated.
     #[default]
     None,
     /// The course's `uv − V.xy / V.z · h · scale`.
@@ -169,15 +180,21 @@ crate::choice!(EdgeMode, "edge mode", {
     Clamp => "clamp",
 });
 
+/// How a material's UVs are displaced by its height map, and what the march does along the way.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Parallax {
+    /// Which displacement the height map drives.
     pub method: ParallaxMethod,
+    /// Ray-march layers when looking straight at the surface; the steep methods use more at grazing
+    /// angles.
     pub min_layers: f32,
+    /// Ray-march layers at grazing angles, the most any fragment takes.
     pub max_layers: f32,
     /// Binary-search steps of relief mapping.
     pub refine_steps: u32,
     /// March towards each light through the height field.
     pub shadows: bool,
+    /// What happens where displaced UVs leave the [0, 1]² square.
     pub edge: EdgeMode,
     /// Write the displaced depth so the relief intersects other geometry correctly.
     pub depth_offset: bool,
@@ -209,21 +226,35 @@ pub enum SurfaceParams {
     /// glTF's metallic-roughness: `albedo` is the base colour factor; `specular_strength` and
     /// `shininess` are unused until [`Material::make_blinn_phong`] turns the material into a
     /// Blinn-Phong one (editors call it before changing them).
-    MetallicRoughness { metallic: f32, roughness: f32 },
+    MetallicRoughness {
+        /// glTF's `metallicFactor`: 0 dielectric, 1 metal.
+        metallic: f32,
+        /// glTF's `roughnessFactor`: 0 mirror-smooth, 1 fully rough.
+        roughness: f32,
+    },
 }
 
+/// How a surface is lit: its colour, specular response, detail maps and parallax settings.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Material {
     /// Linear RGB; multiplied with the albedo map when there is one.
     pub albedo: Vec3,
+    /// sRGB colour texture, multiplied with `albedo`.
     pub albedo_map: Option<Arc<Texture>>,
     /// Ambient term as a fraction of the albedo.
     pub ambient: f32,
+    /// Scale of the specular term.
     pub specular_strength: f32,
+    /// Specular exponent: higher gives a smaller, sharper highlight.
     pub shininess: f32,
+    /// Which specular term lights the surface.
     pub lighting: LightingModel,
+    /// Tangent-space normals perturbing the interpolated normal.
     pub normal_map: Option<NormalMap>,
+    /// Heights or depths for parallax mapping.
     pub height_map: Option<HeightMap>,
+    /// How the height map displaces UVs; only in effect with a height map
+    /// ([`Material::effective_parallax`]).
     pub parallax: Parallax,
     /// Applied to UVs before every texture lookup (glTF's `KHR_texture_transform`).
     pub uv_transform: Mat3,
@@ -243,6 +274,7 @@ pub struct Material {
 /// An ambient-occlusion map: R holds how much ambient light reaches the point (1 = all).
 #[derive(Debug, Clone, PartialEq)]
 pub struct OcclusionMap {
+    /// The texture holding the occlusion in red, linear.
     pub texture: Arc<Texture>,
     /// glTF's `occlusionTexture.strength`: `1 + strength · (R − 1)`, so 0 turns the map off.
     pub strength: f32,
@@ -285,6 +317,7 @@ impl Material {
         p
     }
 
+    /// The default material with its albedo set to `albedo` (linear RGB).
     pub fn colored(albedo: Vec3) -> Self {
         Self {
             albedo,

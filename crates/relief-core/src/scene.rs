@@ -10,20 +10,33 @@ use crate::light::{Light, MAX_LIGHTS};
 use crate::material::{LightingModel, Material};
 use crate::mesh::{Mesh, MeshError};
 
+/// Why a scene cannot be rendered as it stands.
 #[derive(Debug, Error, PartialEq)]
 pub enum SceneError {
+    /// More lights than the renderer's fixed-size light array holds.
     #[error("scene has {0} lights; at most {MAX_LIGHTS} are supported")]
     TooManyLights(usize),
+    /// An object's mesh fails the mesh checks.
     #[error("object {index} ({name})")]
     Mesh {
+        /// The object's position in [`Scene::objects`].
         index: usize,
+        /// The object's name.
         name: String,
+        /// The failed check.
         source: MeshError,
     },
+    /// An object's transform cannot be drawn or its normals transformed.
     #[error(
         "object {index} ({name}): transform is not finite, has an axis scaled below {MIN_AXIS_SCALE} or is not invertible"
     )]
-    Transform { index: usize, name: String },
+    Transform {
+        /// The object's position in [`Scene::objects`].
+        index: usize,
+        /// The object's name.
+        name: String,
+    },
+    /// An MSAA sample count other than 1 or 4.
     #[error("MSAA sample count {0} is not supported (use 1 or 4)")]
     Msaa(u32),
 }
@@ -67,6 +80,7 @@ crate::choice!(TbnStrategy, "TBN strategy", {
 /// A false-colour view of one shading input instead of the lit image.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Hash)]
 pub enum DebugView {
+    /// The lit image, no debug view.
     #[default]
     None,
     /// Final shading normal (world), `0.5 + 0.5·n`.
@@ -114,10 +128,13 @@ crate::choice!(OutputEncoding, "output encoding", {
     Linear => "linear",
 });
 
+/// How a scene is drawn, independent of what is in it: output encoding, MSAA, size, TBN handling
+/// and debug view.
 #[derive(Debug, Clone, PartialEq)]
 pub struct RenderSettings {
     /// Background, in the same space as shaded values (linear when the output is sRGB).
     pub clear_color: Vec4,
+    /// How shaded values become stored pixels.
     pub output: OutputEncoding,
     /// 1 or 4.
     pub msaa: u32,
@@ -125,9 +142,11 @@ pub struct RenderSettings {
     pub lighting_override: Option<LightingModel>,
     /// Image size in pixels when the scene decides it (a preset, a scene file).
     pub size: UVec2,
+    /// Where the shader builds the TBN frame and does the lighting.
     pub tbn: TbnStrategy,
     /// Re-orthogonalise T against N per fragment (and per vertex for the tangent strategy).
     pub gram_schmidt: bool,
+    /// A false-colour view of one shading input instead of the lit image.
     pub debug: DebugView,
     /// Maximum anisotropic filtering (1 = off, up to 16); devices without it filter trilinearly.
     /// Off by default: Mesa's software rasterisers filter anisotropically about 5× slower
@@ -151,16 +170,21 @@ impl Default for RenderSettings {
     }
 }
 
+/// One mesh placed in the world with its material.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Object {
+    /// The name shown in messages and the viewer.
     pub name: String,
+    /// The mesh in model space, shared so scenes and presets can clone objects cheaply.
     pub mesh: Arc<Mesh>,
     /// Model → world.
     pub transform: Mat4,
+    /// How the mesh's surface is lit.
     pub material: Material,
 }
 
 impl Object {
+    /// An object from a mesh, its model → world transform and its material.
     pub fn new(name: impl Into<String>, mesh: Mesh, transform: Mat4, material: Material) -> Self {
         Self {
             name: name.into(),
@@ -178,11 +202,17 @@ impl Object {
     }
 }
 
+/// Everything one image is rendered from: the camera, the lights, the objects and the render
+/// settings.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Scene {
+    /// The viewpoint and projection.
     pub camera: Camera,
+    /// The lights, at most [`MAX_LIGHTS`](crate::light::MAX_LIGHTS) of them.
     pub lights: Vec<Light>,
+    /// The objects drawn.
     pub objects: Vec<Object>,
+    /// How the scene is drawn.
     pub settings: RenderSettings,
 }
 

@@ -90,64 +90,108 @@ impl Default for LoadOptions {
 /// not repeated in it (error chains print it after the message).
 #[derive(Debug, Error)]
 pub enum LoadError {
+    /// A file could not be read.
     #[error("cannot read {path}")]
     Io {
+        /// The file, as shown in messages.
         path: String,
+        /// The I/O failure.
         source: std::io::Error,
     },
+    /// The file's extension names no format this loader reads.
     #[error("{path}: unknown file type (expected {expected})")]
     UnknownFormat {
+        /// The file, as shown in messages.
         path: String,
+        /// The extensions that are read, for the message.
         expected: &'static str,
     },
+    /// A file refers to a path outside the asset folder, which is refused unless allowed explicitly
+    /// so a scene cannot read arbitrary files.
     #[error(
         "{file}: {reference} is outside the asset folder {root} (use --allow-outside-paths to load it)"
     )]
     OutsideAssetFolder {
+        /// The file holding the reference.
         file: String,
+        /// The path as the file writes it.
         reference: String,
+        /// The asset folder references must stay inside.
         root: String,
     },
+    /// A file refers to a texture, buffer or material file that does not exist.
     #[error("{file}: missing {what} {reference} (looked for {path})")]
     Missing {
+        /// The file holding the reference.
         file: String,
+        /// What kind of file was referred to, for the message.
         what: &'static str,
+        /// The path as the file writes it.
         reference: String,
+        /// Where it was looked for, after resolving against the referring file.
         path: String,
     },
+    /// The file is not well-formed in its own format (bad JSON, a malformed OBJ line).
     #[error("{file}: {message}")]
-    Format { file: String, message: String },
+    Format {
+        /// The file at fault.
+        file: String,
+        /// What the parser found wrong.
+        message: String,
+    },
+    /// The file is well-formed but one element of it is unusable (an index out of range, a wrong
+    /// accessor type).
     #[error("{file}: {element}: {message}")]
     Invalid {
+        /// The file at fault.
         file: String,
+        /// The element, as the file names or numbers it.
         element: String,
+        /// What is wrong with it.
         message: String,
     },
+    /// A mesh the file describes fails relief's mesh checks.
     #[error("{file}: {element}")]
     Mesh {
+        /// The file at fault.
         file: String,
+        /// The mesh or primitive, as the file names or numbers it.
         element: String,
+        /// The failed check.
         source: MeshError,
     },
+    /// An image the file refers to or embeds cannot be used as a texture.
     #[error("{file}: image {image}: {message}")]
     Image {
+        /// The file at fault.
         file: String,
+        /// The image, by its URI or index.
         image: String,
+        /// Why it cannot be used.
         message: String,
     },
+    /// The file uses a feature relief does not read yet; refused rather than rendered wrongly.
     #[error("{file}: not supported yet: {what}")]
-    Unsupported { file: String, what: String },
+    Unsupported {
+        /// The file at fault.
+        file: String,
+        /// The feature.
+        what: String,
+    },
 }
 
 /// What a model file holds, in world space.
 #[derive(Debug, Clone, Default, PartialEq)]
 pub struct LoadedScene {
+    /// Every mesh primitive, with its world transform and material.
     pub objects: Vec<Object>,
     /// The name the file gives each object's material, index for index with `objects` (glTF:
     /// the material's name or `material N`, `default` where a primitive has none; OBJ: the MTL
     /// name, `default` without one). Scene files override models' materials by these names.
     pub material_names: Vec<String>,
+    /// The file's punctual lights, in world space.
     pub lights: Vec<Light>,
+    /// The file's camera, if it defines one.
     pub camera: Option<Camera>,
     /// Everything that was ignored or approximated, one line each (also logged).
     pub warnings: Vec<String>,
