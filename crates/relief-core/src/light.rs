@@ -8,8 +8,11 @@ pub const MAX_LIGHTS: usize = 8;
 /// Distance falloff `1 / (constant + linear·d + quadratic·d²)`.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Attenuation {
+    /// The constant term, 1 for physical falloff.
     pub constant: f32,
+    /// The term proportional to distance.
     pub linear: f32,
+    /// The term proportional to distance squared.
     pub quadratic: f32,
 }
 
@@ -22,33 +25,48 @@ impl Attenuation {
     };
 }
 
+/// Where a light is and which way it shines.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum LightKind {
+    /// Light from one point in all directions.
     Point {
+        /// Where the light is, in world space.
         position: Vec3,
+        /// Falloff with distance.
         attenuation: Attenuation,
     },
     /// `direction` is where the light travels (from the light towards the scene).
-    Directional { direction: Vec3 },
+    Directional {
+        /// Unit direction the light travels in, world space.
+        direction: Vec3,
+    },
     /// A point light restricted to a cone; full intensity inside `inner`, none outside `outer`
     /// (half-angles, radians), smooth in between.
     Spot {
+        /// Where the light is, in world space.
         position: Vec3,
+        /// Unit axis of the cone, the way the light travels.
         direction: Vec3,
+        /// Half-angle of the fully lit core, radians.
         inner: f32,
+        /// Half-angle beyond which nothing is lit, radians.
         outer: f32,
+        /// Falloff with distance.
         attenuation: Attenuation,
     },
 }
 
+/// One light: its kind and placement, and its colour.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Light {
+    /// Where the light is and which way it shines.
     pub kind: LightKind,
     /// Linear RGB colour, already multiplied by intensity.
     pub color: Vec3,
 }
 
 impl Light {
+    /// A point light at `position` with no falloff.
     pub fn point(position: Vec3, color: Vec3) -> Self {
         Self {
             kind: LightKind::Point {
@@ -59,6 +77,7 @@ impl Light {
         }
     }
 
+    /// A directional light travelling along `direction` (normalised here).
     pub fn directional(direction: Vec3, color: Vec3) -> Self {
         Self {
             kind: LightKind::Directional {
@@ -68,6 +87,8 @@ impl Light {
         }
     }
 
+    /// A spot light at `position` along `direction` (normalised here), cone half-angles `inner` and
+    /// `outer` in radians, with no falloff.
     pub fn spot(position: Vec3, direction: Vec3, inner: f32, outer: f32, color: Vec3) -> Self {
         Self {
             kind: LightKind::Spot {
@@ -81,6 +102,7 @@ impl Light {
         }
     }
 
+    /// The same light with falloff `a`; directional lights have none and are returned unchanged.
     pub fn with_attenuation(mut self, a: Attenuation) -> Self {
         match &mut self.kind {
             LightKind::Point { attenuation, .. } | LightKind::Spot { attenuation, .. } => {

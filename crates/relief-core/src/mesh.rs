@@ -6,47 +6,74 @@ use thiserror::Error;
 /// Why a mesh cannot be rendered.
 #[derive(Debug, Error, PartialEq)]
 pub enum MeshError {
+    /// No indices: there is nothing to draw.
     #[error("mesh has no triangles")]
     Empty,
+    /// The index list does not split into triangles.
     #[error("index count {0} is not a multiple of 3")]
     RaggedIndices(usize),
+    /// An index names a vertex the mesh does not have.
     #[error("index {index} at position {at} is out of range (mesh has {vertices} vertices)")]
     IndexOutOfRange {
+        /// Position of the index in [`Mesh::indices`].
         at: usize,
+        /// The index found.
         index: u32,
+        /// The number of vertices.
         vertices: usize,
     },
+    /// A vertex attribute has a different length from [`Mesh::positions`].
     #[error("{attribute} has {found} entries but the mesh has {expected} vertices")]
     AttributeLength {
+        /// The attribute: "normals", "uvs" or "tangents".
         attribute: &'static str,
+        /// Entries the attribute has.
         found: usize,
+        /// Entries it needs: one per vertex.
         expected: usize,
     },
+    /// A vertex attribute holds a NaN or an infinity.
     #[error("{attribute} of vertex {vertex} is not finite")]
     NotFinite {
+        /// The attribute: "positions", "normals", "uvs" or "tangents".
         attribute: &'static str,
+        /// The vertex.
         vertex: usize,
     },
+    /// A tangent's `w` is not a bitangent sign.
     #[error("tangent of vertex {vertex} has handedness w = {w}, expected +1 or -1")]
-    BadHandedness { vertex: usize, w: f32 },
+    BadHandedness {
+        /// The vertex.
+        vertex: usize,
+        /// The `w` found.
+        w: f32,
+    },
 }
 
 /// An indexed triangle list. Normals and UVs are per vertex and required; tangents are
 /// optional and carry the bitangent sign in `w`, so that `B = w · cross(N, T)`.
 #[derive(Debug, Clone, Default, PartialEq)]
 pub struct Mesh {
+    /// Vertex positions in model space.
     pub positions: Vec<Vec3>,
+    /// Vertex normals in model space, one per position.
     pub normals: Vec<Vec3>,
+    /// Texture coordinates, one per position.
     pub uvs: Vec<Vec2>,
+    /// Tangents with the bitangent sign in `w`, one per position; `None` until supplied or
+    /// generated.
     pub tangents: Option<Vec<Vec4>>,
+    /// Triangle list: three indices per triangle, into the vertex attributes.
     pub indices: Vec<u32>,
 }
 
 impl Mesh {
+    /// The number of vertices.
     pub fn vertex_count(&self) -> usize {
         self.positions.len()
     }
 
+    /// The number of triangles.
     pub fn triangle_count(&self) -> usize {
         self.indices.len() / 3
     }

@@ -18,22 +18,35 @@ use crate::texture::{
     encode_png16, write_png,
 };
 
+/// Why a bake failed.
 #[derive(Debug, Error)]
 pub enum BakeError {
+    /// The input could not be read or decoded, or the budget refused it.
     #[error(transparent)]
     Texture(#[from] TextureError),
+    /// The output path names no format that can hold the map.
     #[error(transparent)]
     Format(#[from] crate::texture::FormatError),
+    /// The output path leads to the input file.
     #[error("refusing to overwrite the input {path} with the output")]
-    SameFile { path: String },
+    SameFile {
+        /// The input, as shown in messages.
+        path: String,
+    },
+    /// The encoder refused the map.
     #[error("cannot encode {path} as PNG")]
     Encode {
+        /// The output, as shown in messages.
         path: String,
+        /// The encoder's failure.
         source: crate::texture::ImageFault,
     },
+    /// The encoded map could not be written.
     #[error("cannot write {path}")]
     Write {
+        /// The output, as shown in messages.
         path: String,
+        /// The I/O failure.
         source: std::io::Error,
     },
 }
@@ -41,7 +54,9 @@ pub enum BakeError {
 /// What a bake turns into what.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct BakeFileOptions {
+    /// How heights become normals (and, for `to_height`, the strength and convention read back).
     pub bake: BakeOptions,
+    /// Bits per channel of the written map.
     pub bits: BitDepth,
     /// Integrate a normal map into a height map instead of the other way round.
     pub to_height: bool,
@@ -50,15 +65,21 @@ pub struct BakeFileOptions {
 /// The steps of [`bake_file`], reported as each begins.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
 pub enum BakeStage {
+    /// Reading and decoding the input.
     Decode,
+    /// Computing the output map.
     Bake,
+    /// Encoding the output.
     Encode,
+    /// Writing the output file.
     Write,
 }
 
 impl BakeStage {
+    /// Every stage, in the order they run.
     pub const ALL: [BakeStage; 4] = [Self::Decode, Self::Bake, Self::Encode, Self::Write];
 
+    /// The stage as a progress message shows it: "decoding", "baking", "encoding", "writing".
     pub fn name(self) -> &'static str {
         match self {
             Self::Decode => "decoding",
@@ -156,7 +177,9 @@ pub fn write_output(path: &Path, bytes: &[u8]) -> Result<(), BakeError> {
 /// What [`bake_file`] did.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct BakeReport {
+    /// Width of the written map in texels.
     pub width: u32,
+    /// Height of the written map in texels.
     pub height: u32,
     /// For `to_height`: the strength that bakes the written height back into the input.
     pub strength: Option<f32>,

@@ -41,12 +41,17 @@ pub use tilt::{TiltHistogram, TiltStats, tilt_stats};
 /// A scalar field of heights, one `f32` per texel, row 0 at the top of the image.
 #[derive(Debug, Clone, PartialEq)]
 pub struct HeightField {
+    /// Width in texels.
     pub width: u32,
+    /// Height in texels.
     pub height: u32,
+    /// The heights, row by row.
     pub data: Vec<f32>,
 }
 
 impl HeightField {
+    /// A field from row-by-row heights; fails if the size is zero or the length is not width ×
+    /// height.
     pub fn new(width: u32, height: u32, data: Vec<f32>) -> Result<Self, TextureError> {
         let expected = width as usize * height as usize;
         if width == 0 || height == 0 {
@@ -108,6 +113,7 @@ impl HeightField {
         }
     }
 
+    /// The height at column `x`, row `y` (row 0 at the top); both must be in range.
     #[inline]
     pub fn get(&self, x: u32, y: u32) -> f32 {
         self.data[y as usize * self.width as usize + x as usize]
@@ -158,14 +164,20 @@ impl HeightField {
 /// component, row 0 at the top.
 #[derive(Debug, Clone, PartialEq)]
 pub struct NormalField {
+    /// Width in texels.
     pub width: u32,
+    /// Height in texels.
     pub height: u32,
+    /// X components, row by row.
     pub x: Vec<f32>,
+    /// Y components, row by row.
     pub y: Vec<f32>,
+    /// Z components, row by row.
     pub z: Vec<f32>,
 }
 
 impl NormalField {
+    /// The vector at column `x`, row `y` (row 0 at the top); both must be in range.
     #[inline]
     pub fn get(&self, x: u32, y: u32) -> Vec3 {
         let i = y as usize * self.width as usize + x as usize;
@@ -199,6 +211,8 @@ impl NormalField {
         self.encode_rgb(quantize8)
     }
 
+    /// Interleaved 16-bit RGB samples of the encoded normals, like [`NormalField::encode_rgb8`]
+    /// with finer steps.
     pub fn encode_rgb16(&self) -> Vec<u16> {
         self.encode_rgb(quantize16)
     }
@@ -252,8 +266,10 @@ pub(crate) fn quantize16(v: f32) -> u16 {
 /// Bits per channel of a written map.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default)]
 pub enum BitDepth {
+    /// 8 bits: the common format, enough for most normal maps.
     #[default]
     Eight,
+    /// 16 bits: avoids banding on gentle slopes.
     Sixteen,
 }
 
@@ -272,9 +288,12 @@ pub enum BitDepth {
 /// and more).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default)]
 pub enum Kernel {
+    /// Central differences: sharpest, and inverted exactly by [`normal_to_height`].
     #[default]
     Central,
+    /// Sobel: smooths across the derivative's direction.
     Sobel,
+    /// Scharr: smooths like Sobel with better rotational symmetry.
     Scharr,
 }
 
@@ -319,7 +338,9 @@ pub fn parse_convention(s: &str) -> Result<NormalConvention, ParseNameError> {
 pub struct BakeOptions {
     /// `s` in `normalize(−s·∂h/∂x, −s·∂h/∂y, 1)`, with derivatives per texel.
     pub strength: f32,
+    /// How the derivatives are estimated.
     pub kernel: Kernel,
+    /// What lies beyond the image's edges.
     pub wrap: Wrap,
     /// Which way the written green channel points.
     pub convention: NormalConvention,
