@@ -35,7 +35,7 @@ pub enum MeshError {
     /// A vertex attribute holds a NaN or an infinity.
     #[error("{attribute} of vertex {vertex} is not finite")]
     NotFinite {
-        /// The attribute: "positions", "normals", "uvs" or "tangents".
+        /// The attribute: "position", "normal", "uv" or "tangent".
         attribute: &'static str,
         /// The vertex.
         vertex: usize,
