@@ -7,20 +7,40 @@ use glam::{Mat4, Vec3};
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum Projection {
     /// `fov_y` is the vertical field of view in radians.
-    Perspective { fov_y: f32, near: f32, far: f32 },
+    Perspective {
+        /// Vertical field of view, radians.
+        fov_y: f32,
+        /// Distance to the near clipping plane.
+        near: f32,
+        /// Distance to the far clipping plane.
+        far: f32,
+    },
     /// `height` is the world-space height of the view volume; its width follows the aspect.
-    Orthographic { height: f32, near: f32, far: f32 },
+    Orthographic {
+        /// World-space height of the view volume.
+        height: f32,
+        /// Distance to the near clipping plane.
+        near: f32,
+        /// Distance to the far clipping plane.
+        far: f32,
+    },
 }
 
+/// A viewpoint: where the camera is, what it looks at, which way is up, and how it projects.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Camera {
+    /// Eye position, world space.
     pub position: Vec3,
+    /// The point looked at, world space.
     pub target: Vec3,
+    /// World-space up, which fixes the roll.
     pub up: Vec3,
+    /// How view space is projected.
     pub projection: Projection,
 }
 
 impl Camera {
+    /// A camera at `position` looking at `target` with +Y up.
     pub fn look_at(position: Vec3, target: Vec3, projection: Projection) -> Self {
         Self {
             position,
@@ -43,10 +63,12 @@ impl Camera {
         )
     }
 
+    /// World → view matrix (right-handed, the camera looking down −Z).
     pub fn view(&self) -> Mat4 {
         glam::camera::rh::view::look_at_mat4(self.position, self.target, self.up)
     }
 
+    /// View → clip matrix for an image of width / height `aspect`, depth in [0, 1].
     pub fn projection(&self, aspect: f32) -> Mat4 {
         use glam::camera::rh::proj::directx;
         match self.projection {
@@ -60,6 +82,7 @@ impl Camera {
         }
     }
 
+    /// World → clip matrix: [`Camera::projection`] × [`Camera::view`].
     pub fn view_projection(&self, aspect: f32) -> Mat4 {
         self.projection(aspect) * self.view()
     }

@@ -35,17 +35,27 @@ crate::choice!(FixOp, "fix", {
     StretchHeight => "stretch-height",
 });
 
+/// Why a fix failed.
 #[derive(Debug, Error)]
 pub enum FixError {
+    /// The input could not be read or decoded, or the budget refused it.
     #[error(transparent)]
     Texture(#[from] TextureError),
+    /// The output path names no format that can hold the map.
     #[error(transparent)]
     Format(#[from] FormatError),
+    /// The output path leads to the input file.
     #[error("refusing to overwrite the input {path} with the output")]
-    SameFile { path: String },
+    SameFile {
+        /// The input, as shown in messages.
+        path: String,
+    },
+    /// The fixed map could not be encoded or written.
     #[error("cannot write {path}")]
     Write {
+        /// The output, as shown in messages.
         path: String,
+        /// The I/O failure.
         source: std::io::Error,
     },
 }
@@ -53,7 +63,9 @@ pub enum FixError {
 /// What a fix did.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct FixReport {
+    /// Width of the map in texels.
     pub width: u32,
+    /// Height of the map in texels.
     pub height: u32,
     /// Texels changed.
     pub changed: u64,

@@ -9,21 +9,39 @@ use crate::material::NormalConvention;
 pub enum Finding {
     /// The green convention the map's slopes agree with.
     Convention {
+        /// The convention whose reading leaves less curl.
         convention: NormalConvention,
+        /// How clearly it wins, 0 to 1.
         confidence: f32,
+        /// Mean absolute curl of the slopes read as OpenGL (green up).
         curl_gl: f32,
+        /// Mean absolute curl of the slopes read as DirectX (green down).
         curl_dx: f32,
     },
     /// Neither reading is more consistent (flat map, or relief along the axes only).
-    ConventionUnclear { curl_gl: f32, curl_dx: f32 },
+    ConventionUnclear {
+        /// Mean absolute curl of the slopes read as OpenGL (green up).
+        curl_gl: f32,
+        /// Mean absolute curl of the slopes read as DirectX (green down).
+        curl_dx: f32,
+    },
     /// Lengths of the decoded vectors: `within` is the fraction within 5% of unit length.
     /// Compression spreads lengths without shifting their mean, so the mean decides.
-    Normalisation { mean_length: f32, within: f32 },
+    Normalisation {
+        /// Mean length of the decoded vectors.
+        mean_length: f32,
+        /// Fraction of texels within 5% of unit length.
+        within: f32,
+    },
     /// Whether the stored values look like linear data or like an sRGB encoding of it.
     Encoding {
+        /// Whether the sRGB reading is the better one.
         srgb: bool,
+        /// The stored colour of the flattest texels; (128, 128, 255) for linear data.
         flat_rgb: [u8; 3],
+        /// Mean deviation from unit length of the vectors read as linear data.
         error_linear: f32,
+        /// Mean deviation from unit length of the vectors read after an sRGB decode.
         error_srgb: f32,
     },
     /// Blue is (almost) empty: a two-channel map whose z must be reconstructed.
@@ -33,7 +51,14 @@ pub enum Finding {
     /// Red, green and blue are equal: a height map (or other grey data), not a normal map.
     Grey,
     /// The height values used.
-    HeightRange { min: f32, max: f32, levels: u32 },
+    HeightRange {
+        /// The lowest height, 0 to 1.
+        min: f32,
+        /// The highest height, 0 to 1.
+        max: f32,
+        /// Distinct values among the texels, a measure of quantisation.
+        levels: u32,
+    },
     /// Colour channels differ in a height map: only red is read.
     ColourHeight,
     /// A height map whose texels look like a tangent-space normal map.
@@ -43,7 +68,10 @@ pub enum Finding {
     /// The texels look like a colour photo (albedo), not data.
     ColourPhoto,
     /// A floating-point map holds NaN or infinite values (`count` of them), read as 0.
-    NonFinite { count: usize },
+    NonFinite {
+        /// Texels holding NaN or an infinity.
+        count: usize,
+    },
 }
 
 impl Finding {

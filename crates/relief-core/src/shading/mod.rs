@@ -35,6 +35,8 @@ pub fn light_vector(light: &Light, frag_pos: Vec3) -> (Vec3, f32) {
     }
 }
 
+/// The distance falloff `1 / (constant + linear·d + quadratic·d²)`; 1 at infinite distance
+/// (directional lights).
 pub fn attenuation_factor(a: Attenuation, distance: f32) -> f32 {
     if !distance.is_finite() {
         return 1.0;
@@ -48,6 +50,7 @@ pub fn spot_factor(spot_direction: Vec3, l: Vec3, cos_inner: f32, cos_outer: f32
     ((cos_theta - cos_outer) / (cos_inner - cos_outer).max(1e-6)).clamp(0.0, 1.0)
 }
 
+/// Lambert's cosine term `max(N·L, 0)`.
 pub fn diffuse_term(n: Vec3, l: Vec3) -> f32 {
     n.dot(l).max(0.0)
 }
@@ -70,6 +73,7 @@ pub fn blinn_phong_specular(n: Vec3, l: Vec3, v: Vec3, shininess: f32) -> f32 {
     n.dot(h).max(0.0).powf(shininess)
 }
 
+/// The specular term of `model`: [`phong_specular`] or [`blinn_phong_specular`].
 pub fn specular_term(model: LightingModel, n: Vec3, l: Vec3, v: Vec3, shininess: f32) -> f32 {
     match model {
         LightingModel::Phong => phong_specular(n, l, v, shininess),
@@ -80,13 +84,19 @@ pub fn specular_term(model: LightingModel, n: Vec3, l: Vec3, v: Vec3, shininess:
 /// Everything one fragment's lighting depends on, in one space (world or tangent).
 #[derive(Debug, Clone, Copy)]
 pub struct Surface {
+    /// Fragment position.
     pub position: Vec3,
     /// Unit shading normal.
     pub normal: Vec3,
+    /// Linear RGB base colour, the albedo map already applied.
     pub albedo: Vec3,
+    /// Ambient term as a fraction of the albedo.
     pub ambient: f32,
+    /// Scale of the specular term.
     pub specular_strength: f32,
+    /// Specular exponent.
     pub shininess: f32,
+    /// Which specular term is used.
     pub model: LightingModel,
 }
 
@@ -106,9 +116,13 @@ impl Surface {
 /// the same name.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct BlinnPhongInputs {
+    /// Linear RGB base colour.
     pub albedo: Vec3,
+    /// Scale of the specular term.
     pub specular_strength: f32,
+    /// Specular exponent.
     pub shininess: f32,
+    /// Which specular term is used.
     pub model: LightingModel,
 }
 

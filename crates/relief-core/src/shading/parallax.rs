@@ -20,15 +20,23 @@ pub const SHADOW_SHARPNESS: f32 = 8.0;
 /// The parallax inputs of one material, as the shader's `DrawUniform` carries them.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct ParallaxParams {
+    /// Which displacement is applied.
     pub method: ParallaxMethod,
+    /// Depth of the relief in UV units (the height map's scale).
     pub height_scale: f32,
+    /// Added to the height before scaling, for the offset methods.
     pub height_bias: f32,
+    /// Ray-march layers looking straight at the surface.
     pub min_layers: f32,
+    /// Ray-march layers at grazing angles.
     pub max_layers: f32,
+    /// Binary-search steps of relief mapping.
     pub refine_steps: u32,
 }
 
 impl ParallaxParams {
+    /// The parameters `material` is drawn with: its effective parallax, and scale and bias 0
+    /// without a height map.
     pub fn of(material: &Material) -> Self {
         let (scale, bias) = material
             .height_map
@@ -49,8 +57,11 @@ impl ParallaxParams {
 /// Where the view ray lands: displaced UV, the depth of the hit, and the steps it took.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct ParallaxResult {
+    /// The displaced texture coordinates.
     pub uv: Vec2,
+    /// Depth below the top surface at the hit, 0 to 1.
     pub depth: f32,
+    /// Ray-march steps taken, for the layers debug view.
     pub steps: f32,
 }
 
