@@ -25,9 +25,11 @@ pub const ENV_VAR: &str = "RELIEF_MAX_MEMORY";
 pub struct BudgetError {
     /// What was being admitted, e.g. `3 procedural materials at 16384²`.
     pub what: String,
+    /// Bytes the refused charge asked for.
     pub needed: u64,
     /// Already charged when this charge was refused.
     pub in_use: u64,
+    /// The budget in bytes.
     pub limit: u64,
 }
 
@@ -47,6 +49,7 @@ impl fmt::Display for BudgetError {
     "invalid memory size {found:?}: expected a number with an optional unit, e.g. 4G, 512M, 1.5GiB"
 )]
 pub struct ParseSizeError {
+    /// The value as given.
     pub found: String,
 }
 
@@ -58,6 +61,7 @@ pub struct Budget {
 }
 
 impl Budget {
+    /// A budget of `limit` bytes with nothing charged.
     pub const fn new(limit: u64) -> Self {
         Self {
             limit: AtomicU64::new(limit),
@@ -65,10 +69,12 @@ impl Budget {
         }
     }
 
+    /// The limit in bytes.
     pub fn limit(&self) -> u64 {
         self.limit.load(Ordering::Relaxed)
     }
 
+    /// Changes the limit; charges already admitted stand.
     pub fn set_limit(&self, limit: u64) {
         self.limit.store(limit, Ordering::Relaxed);
     }
@@ -134,6 +140,7 @@ pub struct Reservation<'b> {
 }
 
 impl Reservation<'_> {
+    /// Bytes held by this reservation.
     pub fn bytes(&self) -> u64 {
         self.bytes
     }

@@ -47,7 +47,9 @@ pub use finding::Finding;
 /// What a map handed to the doctor is.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
 pub enum MapKind {
+    /// A tangent-space normal map.
     Normal,
+    /// A height or depth map.
     Height,
 }
 

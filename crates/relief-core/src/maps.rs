@@ -30,11 +30,14 @@ pub enum MapSlot {
 /// A map as a material holds it: the texture and the one channel uploaded, if not all four.
 #[derive(Debug, Clone, Copy)]
 pub struct MapRef<'a> {
+    /// The texture.
     pub texture: &'a Arc<Texture>,
+    /// The channel uploaded alone (0 = R … 3 = A), or `None` for all four.
     pub channel: Option<usize>,
 }
 
 impl MapSlot {
+    /// Every slot, in binding order.
     pub const ALL: [Self; 5] = [
         Self::Albedo,
         Self::Normal,
@@ -42,8 +45,10 @@ impl MapSlot {
         Self::Occlusion,
         Self::Emissive,
     ];
+    /// The number of slots.
     pub const COUNT: usize = Self::ALL.len();
 
+    /// The slot's name in messages and labels.
     pub fn name(self) -> &'static str {
         match self {
             Self::Albedo => "albedo",

@@ -22,12 +22,16 @@ pub struct Orbit {
     pub distance: Option<f32>,
 }
 
+/// Why an `--orbit` value cannot be read.
 #[derive(Debug, Clone, PartialEq, Error)]
 pub enum OrbitError {
+    /// Not two or three comma-separated numbers.
     #[error("invalid orbit '{0}': expected AZIMUTH,ELEVATION[,DISTANCE] in degrees, e.g. 60,0,3.5")]
     Malformed(String),
+    /// An elevation outside [−90°, 90°].
     #[error("invalid orbit '{0}': elevation must be between -90 and 90 degrees")]
     Elevation(String),
+    /// A distance that is not positive.
     #[error("invalid orbit '{0}': distance must be a positive number")]
     Distance(String),
 }
@@ -61,6 +65,8 @@ impl std::str::FromStr for Orbit {
 }
 
 impl Orbit {
+    /// A view from `azimuth_deg` and `elevation_deg` (degrees), keeping the camera's distance from
+    /// its target.
     pub const fn new(azimuth_deg: f32, elevation_deg: f32) -> Self {
         Self {
             azimuth_deg,

@@ -22,16 +22,25 @@ use crate::procedural::{self, ProceduralKind};
 use crate::scene::{Object, Scene};
 use crate::texture::TextureError;
 
+/// Why a preset cannot be built.
 #[derive(Debug, Error)]
 pub enum PresetError {
+    /// No preset has this name.
     #[error("unknown preset '{name}'; known presets: {}", NAMES.join(", "))]
-    Unknown { name: String },
+    Unknown {
+        /// The name asked for.
+        name: String,
+    },
+    /// A texture the preset uses could not be loaded.
     #[error(
         "preset '{preset}' needs {path} (set RELIEF_SHARED to the folder holding assets/learnopengl/)"
     )]
     Asset {
+        /// The preset's name.
         preset: String,
+        /// The texture, as shown in messages.
         path: String,
+        /// Why it could not be loaded.
         source: Box<TextureError>,
     },
 }

@@ -19,7 +19,9 @@ pub struct TiltHistogram {
 /// Mean and 95th percentile of the tilt, in degrees.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct TiltStats {
+    /// Mean angle from flat.
     pub mean_deg: f32,
+    /// 95th percentile of the angle from flat.
     pub p95_deg: f32,
 }
 
@@ -66,6 +68,7 @@ impl TiltHistogram {
         }
     }
 
+    /// Adds every vector of a normal field.
     pub fn add_field(&mut self, n: &NormalField) {
         for i in 0..n.x.len() {
             self.add(n.x[i], n.y[i], n.z[i]);

@@ -11,12 +11,16 @@ use crate::texture::Texture;
 /// The doctor's opinion of what an image holds.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
 pub enum Looks {
+    /// A colour photograph: albedo rather than data.
     ColourPhoto,
+    /// Grey data: a height or depth map.
     HeightMap,
+    /// A tangent-space normal map.
     NormalMap,
 }
 
 impl Looks {
+    /// The opinion as prose, for messages: "a colour photo (albedo)".
     pub fn describe(self) -> &'static str {
         match self {
             Self::ColourPhoto => "a colour photo (albedo)",

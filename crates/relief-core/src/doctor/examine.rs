@@ -14,10 +14,12 @@ pub struct Examination {
     /// What the map was checked as: the role asked for, else what it looks like (none for a
     /// colour photo, which is neither).
     pub kind: Option<MapKind>,
+    /// The verdicts, one per check made.
     pub findings: Vec<Finding>,
 }
 
 impl Examination {
+    /// How many findings ask for action.
     pub fn warnings(&self) -> usize {
         self.findings.iter().filter(|f| f.is_problem()).count()
     }
@@ -30,6 +32,8 @@ pub fn examine_file(path: &Path, role: Option<MapKind>) -> Result<Examination, T
     Ok(examine(&texture, role))
 }
 
+/// Classifies `texture` and diagnoses it as `role` or as what it looks like; [`examine_file`] for a
+/// file.
 pub fn examine(texture: &Texture, role: Option<MapKind>) -> Examination {
     let looks = classify(texture);
     let kind = role.or(match looks {

@@ -381,6 +381,8 @@ fn open_sink(path: &Path) -> std::io::Result<Sink> {
 pub struct OutputFile(Sink);
 
 impl OutputFile {
+    /// Opens `path` for writing as the [module docs](self) describe: directly for streams and
+    /// devices, atomically for regular files.
     pub fn create(path: &Path) -> std::io::Result<Self> {
         open_sink(path).map(Self)
     }

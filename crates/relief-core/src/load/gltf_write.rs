@@ -41,6 +41,7 @@ const UNSIGNED_INT: u32 = 5125;
 /// The GLB and what went into it.
 #[derive(Debug, Clone, PartialEq, Default)]
 pub struct GlbWritten {
+    /// The GLB file's bytes.
     pub bytes: Vec<u8>,
     /// Primitives that got new tangents.
     pub primitives_written: usize,

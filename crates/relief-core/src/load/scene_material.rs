@@ -19,8 +19,11 @@ pub enum MapSource {
     File(PathBuf),
     /// A generated map: `procedural = { kind = "bricks", size = 512, seed = 1 }`.
     Procedural {
+        /// The pattern generated.
         kind: ProceduralKind,
+        /// Width and height of the generated map in texels.
         size: u32,
+        /// Seed of the pattern's randomness, so the same scene gives the same map.
         seed: u64,
     },
 }

@@ -95,6 +95,8 @@ pub struct VoronoiHit {
     pub border: f32,
 }
 
+/// The nearest site to `p` (uv units, periodic over [0, 1]²) of the diagram with `cells × cells`
+/// sites jittered by `jitter`, placed from `seed`.
 pub fn voronoi(p: Vec2, cells: u32, jitter: f32, seed: u64) -> VoronoiHit {
     let n = cells.max(1) as i64;
     let size = 1.0 / n as f32;

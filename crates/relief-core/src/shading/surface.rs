@@ -26,8 +26,11 @@ use crate::material::{Material, SurfaceParams};
 /// What the Blinn-Phong/Phong lighting of a material reads.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct BlinnPhongParams {
+    /// Linear RGB diffuse colour.
     pub albedo: Vec3,
+    /// Scale of the specular term.
     pub specular_strength: f32,
+    /// Specular exponent.
     pub shininess: f32,
 }
 

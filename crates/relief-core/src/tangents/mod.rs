@@ -68,6 +68,7 @@ pub enum TangentMethod {
 }
 
 impl TangentMethod {
+    /// Every method, in the order lists show them.
     pub const ALL: [TangentMethod; 2] = [TangentMethod::MikkTSpace, TangentMethod::PerTriangle];
 
     /// The name used on the command line and in scene files.
@@ -109,16 +110,22 @@ pub enum TangentPolicy {
     AsSupplied,
 }
 
+/// Why tangents could not be generated or compared.
 #[derive(Debug, Error, PartialEq)]
 pub enum TangentError {
+    /// The mesh fails the mesh checks.
     #[error("invalid mesh")]
     Mesh(#[from] MeshError),
+    /// A method name that is neither `mikktspace` nor `per-triangle`.
     #[error("unknown tangent method {0:?} (use mikktspace or per-triangle)")]
     UnknownMethod(String),
+    /// The MikkTSpace generator gave up, with its reason.
     #[error("MikkTSpace failed: {0}")]
     MikkTSpace(String),
+    /// One of the meshes compared has no tangents: "first" or "second".
     #[error("cannot compare tangents: {0} mesh has no tangents")]
     MissingTangents(&'static str),
+    /// The meshes compared differ in vertex count or layout, so their tangents do not correspond.
     #[error("cannot compare tangents: {0}")]
     LayoutMismatch(String),
 }

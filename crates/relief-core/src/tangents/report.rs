@@ -10,15 +10,19 @@ use crate::mesh::Mesh;
 /// The outcome of [`generate_tangents`](super::generate_tangents).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub struct TangentReport {
+    /// The method the tangents were generated with.
     pub method: TangentMethod,
     /// After splitting.
     pub vertices: usize,
+    /// Triangles in the mesh.
     pub triangles: usize,
     /// Faces with (nearly) zero area or a singular UV mapping.
     pub degenerate_faces: usize,
     /// Vertices added because faces sharing a vertex disagreed on its frame (mirrored seams).
     pub split_vertices: usize,
+    /// Vertices with `w = +1`.
     pub positive_w: usize,
+    /// Vertices with `w = −1` (mirrored UVs).
     pub negative_w: usize,
 }
 
@@ -42,9 +46,11 @@ impl fmt::Display for TangentReport {
 pub struct AngleStats {
     /// How many tangent pairs were compared.
     pub compared: usize,
+    /// Median angle.
     pub median_deg: f32,
     /// Nearest-rank 99th percentile.
     pub p99_deg: f32,
+    /// Largest angle.
     pub max_deg: f32,
     /// Pairs whose `w` signs differ.
     pub handedness_mismatches: usize,
@@ -213,6 +219,7 @@ pub const WORST_FACES: usize = 5;
 /// Regenerating a mesh's tangents, and how the regenerated ones compare with any it supplied.
 #[derive(Debug, Clone, PartialEq)]
 pub struct TangentSummary {
+    /// What the regeneration did.
     pub report: TangentReport,
     /// `None` when the mesh supplied no tangents.
     pub supplied_vs_regenerated: Option<AngleStats>,
