@@ -82,7 +82,7 @@ impl Camera {
         }
     }
 
-    /// World → clip matrix: [`Camera::projection`] × [`Camera::view`].
+    /// World → clip matrix: [`Camera::projection()`] × [`Camera::view()`].
     pub fn view_projection(&self, aspect: f32) -> Mat4 {
         self.projection(aspect) * self.view()
     }

@@ -208,7 +208,7 @@ impl Object {
 pub struct Scene {
     /// The viewpoint and projection.
     pub camera: Camera,
-    /// The lights, at most [`MAX_LIGHTS`](crate::light::MAX_LIGHTS) of them.
+    /// The lights, at most [`MAX_LIGHTS`] of them.
     pub lights: Vec<Light>,
     /// The objects drawn.
     pub objects: Vec<Object>,
