@@ -8,7 +8,7 @@ pub const MAX_LIGHTS: usize = 8;
 /// Distance falloff `1 / (constant + linear·d + quadratic·d²)`.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Attenuation {
-    /// The constant term, 1 for physical falloff.
+    /// The constant term; 1 with the others 0 means no falloff.
     pub constant: f32,
     /// The term proportional to distance.
     pub linear: f32,

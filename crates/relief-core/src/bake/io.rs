@@ -54,7 +54,7 @@ pub enum BakeError {
 /// What a bake turns into what.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct BakeFileOptions {
-    /// How heights become normals (and, for `to_height`, the strength and convention read back).
+    /// The bake's own settings: strength, kernel, edge handling, convention and inversion.
     pub bake: BakeOptions,
     /// Bits per channel of the written map.
     pub bits: BitDepth,

@@ -291,7 +291,7 @@ pub enum Kernel {
     /// Central differences: sharpest, and inverted exactly by [`normal_to_height`].
     #[default]
     Central,
-    /// Sobel: smooths across the derivative's direction.
+    /// Sobel: smooths across the edge direction, hiding noise and JPEG blocks.
     Sobel,
     /// Scharr: smooths like Sobel with better rotational symmetry.
     Scharr,

@@ -139,8 +139,8 @@ pub enum LoadError {
         /// What the parser found wrong.
         message: String,
     },
-    /// The file is well-formed but one element of it is unusable (an index out of range, a wrong
-    /// accessor type).
+    /// The file is well-formed but one element of it is unusable (a bad index, a value out of
+    /// range).
     #[error("{file}: {element}: {message}")]
     Invalid {
         /// The file at fault.

@@ -98,7 +98,7 @@ pub enum TextureError {
         /// The most decoded bytes accepted.
         max_bytes: u64,
     },
-    /// The file decoded only partly or inconsistently (truncated data, mismatched sizes).
+    /// The file decoded only partly (its image data ends before its last row, for one).
     #[error("cannot decode texture {path}: {fault}")]
     Incomplete {
         /// The file, as shown in messages.
@@ -287,7 +287,8 @@ pub struct Texture {
     pub texels: Texels,
     /// How the stored values map to shading values.
     pub color_space: ColorSpace,
-    /// Which edge row 0 of [`Texture::texels`] lies at, so v runs the way the mesh's UVs expect.
+    /// Which image row lands at `v = 0`: the bottom (relief's convention) or, as LearnOpenGL's
+    /// loader has it, the top.
     pub v_origin: VOrigin,
 }
 
@@ -376,7 +377,7 @@ impl Texture {
         }
     }
 
-    /// The same texture with its v origin set, for images stored top row first.
+    /// The same texture with row `v = 0` taken from `v_origin` instead of the bottom.
     pub fn with_v_origin(mut self, v_origin: VOrigin) -> Self {
         self.v_origin = v_origin;
         self
