@@ -118,6 +118,8 @@ pub fn frame_to_fill(scene: &mut Scene, size: Size) {
         let aspect = size.width as f32 / size.height as f32;
         scene.camera = fill_view(&scene.camera, &corners, aspect);
     }
+}
+
 /// The `--shadows` figure's panels: the default scene as it is, without its shadows, and
 /// what its shadow maps let through.
 pub fn shadow_panels() -> Vec<(String, Scene)> {
