@@ -10,6 +10,8 @@ use image::{Rgba, RgbaImage};
 const BACKGROUND: Rgba<u8> = Rgba([24, 24, 28, 255]);
 const INK: Rgba<u8> = Rgba([235, 235, 235, 255]);
 const GAP: u32 = 4;
+/// `--parallax-all` shows every method, one panel each.
+const ALL_PANELS: u32 = relief_core::material::ParallaxMethod::ALL.len() as u32;
 
 fn compare(dir: &std::path::Path, args: &[&str], out: &str) -> RgbaImage {
     let mut all = vec!["compare"];
@@ -44,7 +46,7 @@ fn parallax_all_labels_stay_inside_their_panels_and_walls_fill_them_at_three_siz
     for (w, h) in [(112, 84), (200, 150), (320, 240)] {
         let size = format!("{w}x{h}");
         let img = compare(dir.path(), &["--parallax-all", "--size", &size], "all.png");
-        let n = 6;
+        let n = ALL_PANELS;
         let header = img.height() - h;
         assert!(header >= 10, "{size}: header {header}");
         for i in 0..n {
@@ -124,7 +126,7 @@ fn figures_are_the_same_from_run_to_run_unless_timed() {
         "t.png",
     );
     assert!(
-        panels(&a, 6, 96, 72) == panels(&timed, 6, 96, 72),
+        panels(&a, ALL_PANELS, 96, 72) == panels(&timed, ALL_PANELS, 96, 72),
         "timing changed the images"
     );
     assert!(a != timed, "the labels carry no times");

@@ -39,6 +39,7 @@ pub enum SceneError {
     /// An MSAA sample count other than 1 or 4.
     #[error("MSAA sample count {0} is not supported (use 1 or 4)")]
     Msaa(u32),
+    /// A shadow map side outside what relief allocates.
     #[error("shadow map size {0} is not supported (use 16 to 8192)")]
     ShadowMapSize(u32),
 }
@@ -125,6 +126,7 @@ crate::choice!(DebugView, "debug view", {
 pub enum ShadowFilter {
     /// One 2×2 comparison: edges one texel wide.
     Hard,
+    /// Nine taps, the default: soft enough to hide the map's texels at a small bias.
     #[default]
     Pcf3,
     /// Softer and wider (25 taps): needs the widest bias.
@@ -187,6 +189,7 @@ pub struct RenderSettings {
     /// Off by default: Mesa's software rasterisers filter anisotropically about 5× slower
     /// (1024² default scene: 3.0 s → 14 s on lavapipe, 97 s on llvmpipe GL, measured).
     pub anisotropy: u16,
+    /// How shadow maps are filtered where they are looked up.
     pub shadow_filter: ShadowFilter,
     /// Side of each shadow map layer in texels (a point light takes six layers).
     pub shadow_map_size: u32,

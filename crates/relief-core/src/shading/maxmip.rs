@@ -24,6 +24,7 @@ pub const BOUND_MARGIN: f32 = 1.0 / 512.0;
 /// What the march knows of the height map beyond its samples.
 #[derive(Debug, Clone, Copy)]
 pub struct Skip<'a> {
+    /// The height map's per-cell bounds, as uploaded beside it.
     pub bounds: &'a HeightBounds,
     /// The map stores depth (white deep), not height.
     pub height_is_depth: bool,

@@ -39,6 +39,7 @@ pub struct LightShadow {
     /// World size of a texel: absolute for a directional light, at unit distance for spots
     /// and point lights.
     pub texel: f32,
+    /// The light's bias and offsets, and whether it casts at all.
     pub settings: ShadowSettings,
 }
 
@@ -69,6 +70,7 @@ pub fn shadow_casters(scene: &Scene) -> u32 {
 }
 
 impl ShadowPlan {
+    /// The views of every casting light in `scene`, fitted to its bounds.
     pub fn of(scene: &Scene) -> Self {
         let size = scene.settings.shadow_map_size;
         let casters = shadow_casters(scene);

@@ -18,7 +18,9 @@ use super::{Texels, Texture, VOrigin};
 /// One level: cells of `2^(index + 1)` texels.
 #[derive(Debug, Clone, PartialEq)]
 pub struct BoundsLevel {
+    /// Cells across.
     pub width: u32,
+    /// Cells down.
     pub height: u32,
     /// `[least, greatest]` raw channel value (0..1) over each cell and its neighbours, row-major.
     pub texels: Vec<[f32; 2]>,
@@ -27,8 +29,9 @@ pub struct BoundsLevel {
 /// The chain of [`BoundsLevel`]s of one channel of a texture.
 #[derive(Debug, Clone, PartialEq)]
 pub struct HeightBounds {
-    /// Size of the texture the bounds are of (level 0, in texels).
+    /// Width of the texture the bounds are of (level 0, in texels).
     pub width: u32,
+    /// Height of that texture, in texels.
     pub height: u32,
     /// The channel holds 8-bit data: every bound is a multiple of 1/255 and fits 8 bits exactly.
     pub eight_bit: bool,
