@@ -36,8 +36,9 @@ impl Decoded {
         if self.textures.fetch_add(1, Ordering::Relaxed) > 0 {
             let (w, h) = self.image.dimensions();
             let bytes = super::admit::texture_bytes(w, h, self.image.color());
-            crate::budget::run()
-                .charge(bytes, || format!("{name} as {color_space:?} data as well"))?;
+            crate::budget::run().charge(bytes, || {
+                format!("a second texture of it, as {color_space} data,")
+            })?;
         }
         // The size was checked when decoding, so this cannot fail; a 1×1 magenta stands in if
         // it ever did, rather than a panic.
