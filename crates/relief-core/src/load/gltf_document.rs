@@ -84,7 +84,7 @@ pub(crate) fn load_buffers(
     doc.buffers()
         .map(|buffer| {
             let element = format!("buffer {}", buffer.index());
-            let data = match buffer.source() {
+            let mut data = match buffer.source() {
                 gltf::buffer::Source::Bin => {
                     bin.map(<[u8]>::to_vec).ok_or_else(|| LoadError::Invalid {
                         file: file.to_owned(),
@@ -101,6 +101,10 @@ pub(crate) fn load_buffers(
                     message: format!("has {} bytes but declares {}", data.len(), buffer.length()),
                 });
             }
+            // Only the declared bytes exist for the views: whoever reads the buffer later (the
+            // loader's views, the GLB writer) then sees the same bytes, and a view past the
+            // declared length (or a buffer with none declared) is an error, not data.
+            data.truncate(buffer.length());
             Ok(data)
         })
         .collect()
