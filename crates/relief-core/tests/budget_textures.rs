@@ -9,13 +9,12 @@ use relief_core::budget;
 use relief_core::load::{LoadOptions, load_model};
 use serde_json::json;
 
-/// Writes a quad whose material uses one 64×64 image for the slots in `material` and returns
-/// the bytes its load charged to the budget.
-fn charged(
+/// Writes a quad whose material uses one 64×64 image for the slots in `material`.
+fn quad_gltf(
     dir: &std::path::Path,
     name: &str,
     material: impl Fn(usize) -> serde_json::Value,
-) -> u64 {
+) -> std::path::PathBuf {
     let mut g = Gltf::new();
     let img = g.image_in_buffer(&png(64, 64, &[128u8; 64 * 64 * 4]));
     let tex = g.texture(img);
@@ -27,7 +26,16 @@ fn charged(
     .write(&mut g);
     let m = g.mesh(vec![prim]);
     g.node(json!({ "mesh": m }), true);
-    let path = g.write_gltf(dir, name, BufferMode::DataUri);
+    g.write_gltf(dir, name, BufferMode::DataUri)
+}
+
+/// The bytes loading [`quad_gltf`] charged to the budget.
+fn charged(
+    dir: &std::path::Path,
+    name: &str,
+    material: impl Fn(usize) -> serde_json::Value,
+) -> u64 {
+    let path = quad_gltf(dir, name, material);
     let before = budget::run().used();
     load_model(&path, &LoadOptions::default()).expect("loads");
     budget::run().used() - before
@@ -53,18 +61,7 @@ fn a_second_texture_of_one_image_is_charged_and_can_be_refused() {
     // A budget with room for the first texture but not the second refuses the load, naming it.
     let limit = budget::run().used() + one + (two - one) / 2;
     budget::run().set_limit(limit);
-    let mut g = Gltf::new();
-    let img = g.image_in_buffer(&png(64, 64, &[128u8; 64 * 64 * 4]));
-    let tex = g.texture(img);
-    let mat = g.material(both(tex));
-    let prim = Prim {
-        material: Some(mat),
-        ..Prim::quad()
-    }
-    .write(&mut g);
-    let m = g.mesh(vec![prim]);
-    g.node(json!({ "mesh": m }), true);
-    let path = g.write_gltf(dir.path(), "refused", BufferMode::DataUri);
+    let path = quad_gltf(dir.path(), "refused", both);
     let e = load_model(&path, &LoadOptions::default()).unwrap_err();
     let message = e.to_string();
     assert!(

@@ -350,32 +350,6 @@ fn images_without_a_mime_type_or_a_source_are_errors() {
     }
 }
 
-/// A GLB of `g` whose buffer entry is `buffer` instead of the true byte length.
-fn glb_declaring(g: &Gltf, buffer: serde_json::Value) -> Vec<u8> {
-    let mut json = g.json.clone();
-    json["buffers"] = json!([buffer]);
-    let mut j = serde_json::to_vec(&json).unwrap();
-    while !j.len().is_multiple_of(4) {
-        j.push(b' ');
-    }
-    let mut b = g.bin.clone();
-    while !b.len().is_multiple_of(4) {
-        b.push(0);
-    }
-    let total = 12 + 8 + j.len() + 8 + b.len();
-    let mut out = Vec::with_capacity(total);
-    out.extend(b"glTF");
-    out.extend(2u32.to_le_bytes());
-    out.extend((total as u32).to_le_bytes());
-    out.extend((j.len() as u32).to_le_bytes());
-    out.extend(0x4E4F_534Au32.to_le_bytes());
-    out.extend(&j);
-    out.extend((b.len() as u32).to_le_bytes());
-    out.extend(0x004E_4942u32.to_le_bytes());
-    out.extend(&b);
-    out
-}
-
 #[test]
 fn views_past_a_buffers_declared_length_are_errors() {
     // Found by fuzzing: a buffer without byteLength loaded (its views read the BIN chunk) and
@@ -388,7 +362,7 @@ fn views_past_a_buffers_declared_length_are_errors() {
         ("short", json!({ "byteLength": half })),
     ] {
         let path = dir.path().join(format!("{name}.glb"));
-        std::fs::write(&path, glb_declaring(&g, buffer)).unwrap();
+        std::fs::write(&path, g.glb_bytes_declaring(buffer)).unwrap();
         let m = message(&load_err(&path));
         assert!(m.starts_with(&path.display().to_string()), "{m}");
         let declared = if name == "none" { 0 } else { half };

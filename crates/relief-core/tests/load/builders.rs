@@ -176,8 +176,13 @@ impl Gltf {
 
     /// The `.glb` bytes: header, JSON chunk, BIN chunk.
     pub fn glb_bytes(&self) -> Vec<u8> {
+        self.glb_bytes_declaring(json!({ "byteLength": self.bin.len() }))
+    }
+
+    /// [`Gltf::glb_bytes`] with `buffer` as the buffer's entry (for broken declarations).
+    pub fn glb_bytes_declaring(&self, buffer: Value) -> Vec<u8> {
         let mut json = self.json.clone();
-        json["buffers"] = json!([{ "byteLength": self.bin.len() }]);
+        json["buffers"] = json!([buffer]);
         let mut j = serde_json::to_vec(&json).expect("json");
         while !j.len().is_multiple_of(4) {
             j.push(b' ');

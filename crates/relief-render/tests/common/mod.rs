@@ -32,25 +32,11 @@ pub fn output_dir() -> PathBuf {
     dir
 }
 
-/// Mean FLIP error between two images (0 = identical, 1 = maximal), and the error map.
+/// Mean FLIP error between two images (0 = identical, 1 = maximal), and the error map in
+/// magma colours: the library's `relief diff`, so tests and users judge alike.
 pub fn flip(reference: &RgbaImage, test: &RgbaImage) -> (f32, RgbaImage) {
-    let rgb = |img: &RgbaImage| {
-        let data: Vec<u8> = img.pixels().flat_map(|p| [p[0], p[1], p[2]]).collect();
-        nv_flip::FlipImageRgb8::with_data(img.width(), img.height(), &data)
-    };
-    let map = nv_flip::flip(
-        rgb(reference),
-        rgb(test),
-        nv_flip::DEFAULT_PIXELS_PER_DEGREE,
-    );
-    let mean = nv_flip::FlipPool::from_image(&map).mean();
-    let colored = map.apply_color_lut(&nv_flip::magma_lut());
-    let rgb = colored.to_vec();
-    let diff = RgbaImage::from_fn(colored.width(), colored.height(), |x, y| {
-        let i = ((y * colored.width() + x) * 3) as usize;
-        image::Rgba([rgb[i], rgb[i + 1], rgb[i + 2], 255])
-    });
-    (mean, diff)
+    let d = relief_core::image_diff::diff(reference, test).expect("images of one size");
+    (d.mean_flip, d.heat_map())
 }
 
 /// Compares `image` with `tests/reference/NAME.png` by mean FLIP. `RELIEF_UPDATE_REFERENCES=1`
