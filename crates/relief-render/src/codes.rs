@@ -49,6 +49,9 @@ pub const MAT_NORMAL_XY: u32 = 2;
 pub const MAT_HEIGHT_IS_DEPTH: u32 = 4;
 pub const MAT_EDGE_CLAMP: u32 = 8;
 pub const MAT_DOUBLE_SIDED: u32 = 16;
+/// Every map the material samples has the height map's size, so the march's mip level serves
+/// them all.
+pub const MAT_MAPS_AT_HEIGHT_SIZE: u32 = 32;
 
 /// Bindings of the per-draw group (group 1); the maps follow from [`MapSlot::binding`].
 pub const DRAW_BINDING: u32 = 0;
@@ -139,6 +142,7 @@ pub fn constants() -> Vec<(String, ConstValue)> {
         ("MAT_HEIGHT_IS_DEPTH", U32(MAT_HEIGHT_IS_DEPTH)),
         ("MAT_EDGE_CLAMP", U32(MAT_EDGE_CLAMP)),
         ("MAT_DOUBLE_SIDED", U32(MAT_DOUBLE_SIDED)),
+        ("MAT_MAPS_AT_HEIGHT_SIZE", U32(MAT_MAPS_AT_HEIGHT_SIZE)),
         ("MAX_PARALLAX_STEPS", U32(MAX_PARALLAX_STEPS)),
         ("MAX_REFINE_STEPS", U32(MAX_REFINE_STEPS)),
         ("SHADOW_SHARPNESS", F32(SHADOW_SHARPNESS)),

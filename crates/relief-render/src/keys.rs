@@ -7,14 +7,16 @@
 //! Uniforms carry only the numbers the shader computes with.
 
 use glam::Vec3;
+use relief_core::light::{Attenuation, LightKind};
+use relief_core::maps::MapSlot;
 use relief_core::material::{EdgeMode, HeightKind, NormalConvention, NormalEncoding};
 use relief_core::material::{Material, ParallaxMethod};
 use relief_core::{DebugView, LightingModel, MAX_LIGHTS, Scene, TbnStrategy};
 
 use crate::codes::{
     FRAME_GRAM_SCHMIDT, FRAME_TARGET_SRGB, MAT_DOUBLE_SIDED, MAT_EDGE_CLAMP, MAT_HEIGHT_IS_DEPTH,
-    MAT_NORMAL_DIRECTX, MAT_NORMAL_XY, OutputTransfer, debug_view_code, light_code, model_code,
-    parallax_code, tbn_code,
+    MAT_MAPS_AT_HEIGHT_SIZE, MAT_NORMAL_DIRECTX, MAT_NORMAL_XY, OutputTransfer, debug_view_code,
+    light_code, model_code, parallax_code, tbn_code,
 };
 
 /// The code paths a material takes, as bevy's `StandardMaterialKey`.
@@ -36,6 +38,21 @@ pub struct MaterialKey {
     pub occlusion_map: bool,
     /// The material emits light (a non-black emissive factor).
     pub emissive: bool,
+    /// Every map has the height map's size ([`maps_at_height_size`]).
+    pub maps_at_height_size: bool,
+}
+
+/// Whether every map of `m` has its height map's width and height: the march's mip level is
+/// then every final fetch's too, and the shader works it out once instead of once per map.
+fn maps_at_height_size(m: &Material) -> bool {
+    let Some(height) = m.map(MapSlot::Height) else {
+        return false;
+    };
+    let size = |t: &relief_core::Texture| (t.width, t.height);
+    m.maps()
+        .iter()
+        .flatten()
+        .all(|r| size(r.texture) == size(height.texture))
 }
 
 impl MaterialKey {
@@ -53,6 +70,7 @@ impl MaterialKey {
             lighting,
             occlusion_map: m.occlusion_map.is_some(),
             emissive: m.emissive != Vec3::ZERO,
+            maps_at_height_size: maps_at_height_size(m),
         }
     }
 
@@ -75,6 +93,9 @@ impl MaterialKey {
         if self.double_sided {
             f |= MAT_DOUBLE_SIDED;
         }
+        if self.maps_at_height_size {
+            f |= MAT_MAPS_AT_HEIGHT_SIZE;
+        }
         f
     }
 }
@@ -85,6 +106,9 @@ pub struct FrameKey {
     pub lights: u32,
     /// Two bits per light slot: its `LIGHT_*` kind.
     pub light_kinds: u32,
+    /// Bit `i`: light slot `i` falls off with distance (its attenuation is not
+    /// [`Attenuation::NONE`](relief_core::light::Attenuation::NONE)).
+    pub attenuated: u32,
     pub transfer: OutputTransfer,
     pub target_srgb: bool,
     pub debug: DebugView,
@@ -113,6 +137,11 @@ impl FrameKey {
                 .iter()
                 .enumerate()
                 .fold(0, |bits, (i, l)| bits | (light_code(&l.kind) << (2 * i))),
+            attenuated: lights
+                .iter()
+                .enumerate()
+                .filter(|(_, l)| falls_off(&l.kind))
+                .fold(0, |bits, (i, _)| bits | (1 << i)),
             transfer,
             target_srgb,
             debug: s.debug,
@@ -134,6 +163,17 @@ impl FrameKey {
         } else {
             0
         }
+    }
+}
+
+/// Whether a light's distance attenuation changes anything: without it the shader skips the
+/// distance and the division per fragment (the result, `1 / max(1, 1e-6)`, is exactly 1).
+fn falls_off(kind: &LightKind) -> bool {
+    match kind {
+        LightKind::Point { attenuation, .. } | LightKind::Spot { attenuation, .. } => {
+            *attenuation != Attenuation::NONE
+        }
+        LightKind::Directional { .. } => false,
     }
 }
 
@@ -165,6 +205,7 @@ pub const OVERRIDES: &[Override] = &[
     ("SPEC_TBN", |f, _| tbn_code(f.tbn) as f64),
     ("SPEC_LIGHTS", |f, _| f.lights as f64),
     ("SPEC_LIGHT_KINDS", |f, _| f.light_kinds as f64),
+    ("SPEC_LIGHT_ATTENUATED", |f, _| f.attenuated as f64),
     ("SPEC_TRANSFER", |f, _| f.transfer as u32 as f64),
     ("SPEC_FRAME_FLAGS", |f, _| f.flags() as f64),
     ("SPEC_ANISOTROPIC", |f, _| flag(f.anisotropic)),

@@ -60,6 +60,7 @@ pub fn twins() -> Vec<(&'static str, *const ())> {
             p::parallax_offset_limited as Uv as *const (),
         ),
         ("layer_count", p::layer_count as *const ()),
+        ("brilinear_lod", p::brilinear_lod as *const ()),
         ("parallax_march", p::parallax_march as Uv as *const ()),
         ("parallax_uv", p::parallax_uv as Uv as *const ()),
         (

@@ -65,8 +65,8 @@ pub fn parallax_maxmip(
 ) -> ParallaxResult {
     let layers = layer_count(p, v.z);
     let layer_depth = 1.0 / layers;
-    let full = v.truncate() / v.z.max(1e-3) * p.height_scale;
-    let delta = full / layers;
+    let full = v.truncate() * (p.height_scale / v.z.max(1e-3));
+    let delta = full * layer_depth;
     let plan = skip.map(|s| {
         let size = Vec2::new(s.bounds.width as f32, s.bounds.height as f32);
         let step = (delta * size).abs().max_element();

@@ -73,7 +73,7 @@ pub fn parallax_offset(
     depth_at: impl Fn(Vec2) -> f32,
 ) -> ParallaxResult {
     let d = depth_at(uv);
-    let shift = v.truncate() / v.z.max(1e-3) * (d * p.height_scale + p.height_bias);
+    let shift = v.truncate() * ((d * p.height_scale + p.height_bias) / v.z.max(1e-3));
     ParallaxResult {
         uv: uv - shift,
         depth: d,
@@ -97,6 +97,14 @@ pub fn parallax_offset_limited(
     }
 }
 
+/// A mip level that blends two levels only within a quarter level of halfway between them and
+/// is a whole level elsewhere (brilinear filtering): the level the shader's march and its
+/// final fetches sample at, since a whole level is a single-level fetch.
+pub fn brilinear_lod(lod: f32) -> f32 {
+    let whole = lod.floor();
+    whole + ((lod - whole - 0.5) * 2.0 + 0.5).clamp(0.0, 1.0)
+}
+
 /// More layers at grazing angles, where the ray crosses more texels per layer.
 pub fn layer_count(p: &ParallaxParams, cos_angle: f32) -> f32 {
     let t = cos_angle.abs();
@@ -112,8 +120,8 @@ pub fn parallax_march(
 ) -> ParallaxResult {
     let layers = layer_count(p, v.z);
     let layer_depth = 1.0 / layers;
-    let full = v.truncate() / v.z.max(1e-3) * p.height_scale;
-    let delta = full / layers;
+    let full = v.truncate() * (p.height_scale / v.z.max(1e-3));
+    let delta = full * layer_depth;
     let (mut cur_uv, mut cur_layer) = (uv, 0.0f32);
     let mut cur_depth = depth_at(cur_uv);
     // Carried from the march so that occlusion's interpolation needs no extra fetch.
@@ -235,6 +243,36 @@ pub fn parallax_shadow(
 
 #[cfg(test)]
 mod tests {
+
+    #[test]
+    fn brilinear_lod_is_whole_away_from_halfway_and_continuous() {
+        for (lod, want) in [
+            (0.0, 0.0),
+            (0.2, 0.0),
+            (0.25, 0.0),
+            (0.5, 0.5),
+            (0.75, 1.0),
+            (0.9, 1.0),
+            (2.1, 2.0),
+            (2.6, 2.7),
+        ] {
+            assert!(
+                (brilinear_lod(lod) - want).abs() < 1e-5,
+                "{lod} gave {}",
+                brilinear_lod(lod)
+            );
+        }
+        let mut last = brilinear_lod(0.0);
+        for k in 1..=400 {
+            let v = brilinear_lod(k as f32 * 0.01);
+            assert!(
+                v >= last && v - last <= 0.021,
+                "jump at {}",
+                k as f32 * 0.01
+            );
+            last = v;
+        }
+    }
     use super::*;
 
     /// A raised square: depth 0 (surface) inside [0.4, 0.6]², depth 1 elsewhere.

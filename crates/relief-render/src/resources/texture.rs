@@ -25,6 +25,11 @@ enum Layout {
     Rgba16Float,
     /// One channel (its index) of 8-bit data: height maps, which the shader reads from R.
     R8(usize),
+    /// The same channel in all four of an RGBA8 texture, for software rasterisers: Mesa's
+    /// samplers have a fast path for four 8-bit channels that one channel does not take, so a
+    /// parallax step fetching R8 costs about 1.7× one fetching RGBA8 there (llvmpipe,
+    /// instructions per fetch). GPUs get [`Layout::R8`], a quarter of the memory.
+    R8InRgba8(usize),
     R16Unorm(usize),
     R16Float(usize),
 }
@@ -36,6 +41,7 @@ impl Layout {
             Self::Rgba16Unorm => wgpu::TextureFormat::Rgba16Unorm,
             Self::Rgba16Float => wgpu::TextureFormat::Rgba16Float,
             Self::R8(_) => wgpu::TextureFormat::R8Unorm,
+            Self::R8InRgba8(_) => wgpu::TextureFormat::Rgba8Unorm,
             Self::R16Unorm(_) => wgpu::TextureFormat::R16Unorm,
             Self::R16Float(_) => wgpu::TextureFormat::R16Float,
         }
@@ -43,7 +49,7 @@ impl Layout {
 
     fn bytes_per_texel(self) -> u32 {
         match self {
-            Self::Rgba8(_) => 4,
+            Self::Rgba8(_) | Self::R8InRgba8(_) => 4,
             Self::Rgba16Unorm | Self::Rgba16Float => 8,
             Self::R8(_) => 1,
             Self::R16Unorm(_) | Self::R16Float(_) => 2,
@@ -79,7 +85,9 @@ fn layout_for(
     let unorm16 = device
         .features()
         .contains(wgpu::Features::TEXTURE_FORMAT_16BIT_NORM);
+    let software = device.adapter_info().device_type == wgpu::DeviceType::Cpu;
     match (&tex.texels, channel) {
+        (Texels::Rgba8(_), Some(c)) if software => Layout::R8InRgba8(c),
         (Texels::Rgba8(_), Some(c)) => Layout::R8(c),
         (Texels::Rgba16(_), Some(c)) if unorm16 => Layout::R16Unorm(c),
         (Texels::Rgba16(_) | Texels::RgbaF32(_), Some(c)) => Layout::R16Float(c),
@@ -104,6 +112,9 @@ fn append_row(texels: &Texels, layout: Layout, width: usize, y: usize, out: &mut
     match (texels, layout) {
         (Texels::Rgba8(b), Layout::Rgba8(_)) => out.extend_from_slice(&b[span]),
         (Texels::Rgba8(b), Layout::R8(c)) => out.extend(b[span].chunks_exact(4).map(|p| p[c])),
+        (Texels::Rgba8(b), Layout::R8InRgba8(c)) => {
+            out.extend(b[span].chunks_exact(4).flat_map(|p| [p[c]; 4]))
+        }
         // 16-bit colour sampled as sRGB goes through 8 bits (there is no 16-bit sRGB format).
         (Texels::Rgba16(v), Layout::Rgba8(_)) => out.extend(v[span].iter().map(|&x| u16_to_u8(x))),
         (Texels::Rgba16(v), Layout::Rgba16Unorm) => {
@@ -200,8 +211,9 @@ fn write_level(
 
 /// Uploads `tex` with its whole mip chain, filtered for `role` (colour averaged in linear
 /// space, normals renormalised). Textures larger than the device allows are halved first.
-/// With `channel`, only that channel (0–3) goes up, into R of a one-channel texture: a
-/// quarter of the memory and of the bytes each parallax step fetches.
+/// With `channel`, only that channel (0–3) goes up, into R: of a one-channel texture on a GPU
+/// (a quarter of the memory and of the bytes each parallax step fetches), replicated into
+/// RGBA8 on a software rasteriser (see [`Layout::R8InRgba8`]).
 ///
 /// Peak memory is kept near the GPU texture's own size: levels are computed one at a time and
 /// rows are converted and staged one band ([`BAND_BYTES`]) at a time.
@@ -305,13 +317,16 @@ mod tests {
     #[test]
     fn one_channel_uploads_take_that_channel_at_its_depth() {
         let t8 = Texture::solid("8", [1, 2, 3, 4], ColorSpace::Linear);
-        assert_eq!(
+        assert!(matches!(
             upload_channel_as(&t8, TextureRole::Height, Some(3)),
-            wgpu::TextureFormat::R8Unorm
-        );
+            wgpu::TextureFormat::R8Unorm | wgpu::TextureFormat::Rgba8Unorm
+        ));
         let mut bytes = Vec::new();
         append_row(&t8.texels, Layout::R8(3), 1, 0, &mut bytes);
         assert_eq!(bytes, [4]);
+        bytes.clear();
+        append_row(&t8.texels, Layout::R8InRgba8(3), 1, 0, &mut bytes);
+        assert_eq!(bytes, [4, 4, 4, 4]);
         let t16 =
             Texture::from_rgba16("16", 1, 1, vec![1, 2, 3000, 4], ColorSpace::Linear).unwrap();
         let f = upload_channel_as(&t16, TextureRole::Height, Some(2));

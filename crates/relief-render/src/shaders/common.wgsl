@@ -72,6 +72,8 @@ override SPEC_MATERIAL_FLAGS: u32 = 0u;
 override SPEC_LIGHTING_MODEL: u32 = 1u;
 // LIGHT_* kind of each light, two bits per slot.
 override SPEC_LIGHT_KINDS: u32 = 0u;
+// Bit i: light slot i falls off with distance.
+override SPEC_LIGHT_ATTENUATED: u32 = 255u;
 // The material has an occlusion map / a non-black emissive factor.
 override SPEC_OCCLUSION_MAP: bool = false;
 override SPEC_EMISSIVE: bool = false;

@@ -10,9 +10,13 @@ fn light_vector(light: LightUniform, frag_pos: vec3<f32>) -> vec4<f32> {
     if light.kind == LIGHT_DIRECTIONAL {
         return vec4<f32>(-light.direction, -1.0);
     }
+    // One reciprocal square root and multiplies instead of a square root and three divisions
+    // (a software rasteriser's divisions are its slowest arithmetic); the distance, when
+    // nothing needs it, folds away.
     let d = light.position - frag_pos;
-    let len = length(d);
-    return vec4<f32>(select(vec3<f32>(0.0), d / len, len > 0.0), len);
+    let len2 = dot(d, d);
+    let inv = select(0.0, inverseSqrt(len2), len2 > 0.0);
+    return vec4<f32>(d * inv, len2 * inv);
 }
 
 fn attenuation_factor(a: vec3<f32>, distance: f32) -> f32 {
@@ -38,7 +42,8 @@ fn phong_specular(n: vec3<f32>, l: vec3<f32>, v: vec3<f32>, shininess: f32) -> f
 
 fn blinn_phong_specular(n: vec3<f32>, l: vec3<f32>, v: vec3<f32>, shininess: f32) -> f32 {
     let hv = l + v;
-    let h = select(vec3<f32>(0.0), normalize(hv), dot(hv, hv) > 0.0);
+    let len2 = dot(hv, hv);
+    let h = hv * select(0.0, inverseSqrt(len2), len2 > 0.0);
     return pow(max(dot(n, h), 0.0), shininess);
 }
 

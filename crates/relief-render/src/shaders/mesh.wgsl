@@ -109,13 +109,82 @@ fn sample_material(map: texture_2d<f32>, uv: vec2<f32>, g: UvGrad) -> vec4<f32> 
     if !parallax_marches() {
         return textureSample(map, material_sampler, uv);
     }
-    return textureSampleGrad(map, material_sampler, uv, g.dx, g.dy);
+    if SPEC_ANISOTROPIC {
+        return textureSampleGrad(map, material_sampler, uv, g.dx, g.dy);
+    }
+    // The level the gradients would give this map, isotropically, made brilinear as the
+    // march's (see brilinear_lod): an explicit whole level is the cheapest fetch there is.
+    var lod = g.height_lod;
+    if !has_flag(SPEC_MATERIAL_FLAGS, MAT_MAPS_AT_HEIGHT_SIZE) {
+        lod = brilinear_lod(mip_level(g.dx, g.dy, vec2<f32>(textureDimensions(map))));
+    }
+    return textureSampleLevel(map, material_sampler, uv, lod);
 }
 
 struct Shaded {
     color: vec4<f32>,
     // World position of the point the parallax ray hit, for the depth-offset entry point.
     hit_world: vec3<f32>,
+}
+
+// What every light needs of the shaded point.
+struct ShadePoint {
+    in: VertexOut,
+    n_world: vec3<f32>,
+    n_tangent: vec3<f32>,
+    v_world: vec3<f32>,
+    v_tangent: vec3<f32>,
+    world_to_tangent: mat3x3<f32>,
+    // The polygon's normal, for the shadow lookup's normal offset.
+    n_surface: vec3<f32>,
+    uv: vec2<f32>,
+    depth: f32,
+    g: UvGrad,
+    surface: BlinnPhongInputs,
+    back: bool,
+    hit_world: vec3<f32>,
+}
+
+// Light slot i's contribution at `at`; records its shadow-map visibility in `shadow_debug`
+// for the shadow-map debug view.
+fn light_contribution(i: u32, at: ShadePoint, shadow_debug: ptr<function, vec3<f32>>) -> vec3<f32> {
+    let light = frame_light(i);
+    var n = at.n_world;
+    var l = light_vector(light, at.in.world_pos).xyz;
+    var v = at.v_world;
+    var l_tangent = at.world_to_tangent * l;
+    if SPEC_TBN == TBN_TANGENT {
+        let tl = tangent_light(at.in, i);
+        // The kind comes from the pipeline, so only one of these is computed.
+        if light.kind == LIGHT_DIRECTIONAL {
+            l = normalize(tl.xyz);
+        } else {
+            l = normalize(tl.xyz - at.in.t_frag);
+        }
+        if at.back {
+            l = mirror_yz(l);
+        }
+        l_tangent = l;
+        n = at.n_tangent;
+        v = at.v_tangent;
+    }
+    var visibility = 1.0;
+    if SPEC_SHADOWS && SPEC_PARALLAX != PARALLAX_NONE {
+        visibility = parallax_shadow(at.uv, at.depth, l_tangent, at.g);
+    }
+    if casts_shadow(i) {
+        let map = shadow_visibility(i, light, at.hit_world, at.in.world_pos, at.n_surface);
+        visibility = combine_shadows(visibility, map);
+        let rank = countOneBits(SPEC_SHADOW_MAPS & ((1u << i) - 1u));
+        *shadow_debug = select(*shadow_debug, vec3<f32>(map), vec3<u32>(rank) == vec3<u32>(0u, 1u, 2u));
+    }
+    var falloff = 1.0;
+    // A point light without attenuation has nothing to fall off: no distance per fragment.
+    if has_flag(SPEC_LIGHT_ATTENUATED, 1u << i) || light.kind == LIGHT_SPOT {
+        falloff = light_falloff(light, at.in.world_pos);
+    }
+    let lit = falloff * visibility;
+    return shade_light(n, l, v, at.surface, light.color, lit);
 }
 
 fn shade(in: VertexOut, front: bool) -> Shaded {
@@ -153,7 +222,6 @@ fn shade(in: VertexOut, front: bool) -> Shaded {
         n_tangent = decode_normal(sample_material(normal_map, uv, g), SPEC_MATERIAL_FLAGS, draw.normal_strength);
     }
     let albedo = draw.albedo.rgb * sample_material(albedo_map, uv, g).rgb;
-    let shadows = SPEC_SHADOWS && SPEC_PARALLAX != PARALLAX_NONE;
     let surface = BlinnPhongInputs(albedo, draw.specular_strength, draw.shininess, SPEC_LIGHTING_MODEL);
 
     var occlusion = 1.0;
@@ -168,36 +236,20 @@ fn shade(in: VertexOut, front: bool) -> Shaded {
     let world_per_uv = length(dpdx(in.world_pos)) / max(length(g.dx), 1e-8);
     let along = p.depth * draw.height_scale * world_per_uv / max(v_tangent.z, 1e-3);
     let hit_world = in.world_pos - v_world * along;
+    let at = ShadePoint(in, n_world, n_tangent, v_world, v_tangent, world_to_tangent, tbn[2], uv, p.depth, g, surface, back, hit_world);
     var shadow_debug = vec3<f32>(1.0);
-    for (var i = 0u; i < SPEC_LIGHTS; i++) {
-        let light = frame_light(i);
-        var n = n_world;
-        var l = light_vector(light, in.world_pos).xyz;
-        var v = v_world;
-        var l_tangent = world_to_tangent * l;
-        if tangent_mode {
-            let tl = tangent_light(in, i);
-            l = select(normalize(tl.xyz), normalize(tl.xyz - in.t_frag), tl.w > 0.5);
-            if back {
-                l = mirror_yz(l);
-            }
-            l_tangent = l;
-            n = n_tangent;
-            v = v_tangent;
-        }
-        var visibility = 1.0;
-        if shadows {
-            visibility = parallax_shadow(uv, p.depth, l_tangent, g);
-        }
-        if casts_shadow(i) {
-            let map = shadow_visibility(i, light, hit_world, in.world_pos, tbn[2]);
-            visibility = combine_shadows(visibility, map);
-            let rank = countOneBits(SPEC_SHADOW_MAPS & ((1u << i) - 1u));
-            shadow_debug = select(shadow_debug, vec3<f32>(map), vec3<u32>(rank) == vec3<u32>(0u, 1u, 2u));
-        }
-        let lit = light_falloff(light, in.world_pos) * visibility;
-        color += shade_light(n, l, v, surface, light.color, lit);
-    }
+    // One call per slot with a constant index, not a loop: Mesa's GLSL compiler leaves naga's
+    // loop form rolled once the shader can discard (every parallax material with clamped
+    // edges), and a rolled loop fetches each light's uniforms per lane at a computed offset
+    // and keeps every light kind's branches. Unrolled, each slot folds to its own light.
+    if SPEC_LIGHTS > 0u { color += light_contribution(0u, at, &shadow_debug); }
+    if SPEC_LIGHTS > 1u { color += light_contribution(1u, at, &shadow_debug); }
+    if SPEC_LIGHTS > 2u { color += light_contribution(2u, at, &shadow_debug); }
+    if SPEC_LIGHTS > 3u { color += light_contribution(3u, at, &shadow_debug); }
+    if SPEC_LIGHTS > 4u { color += light_contribution(4u, at, &shadow_debug); }
+    if SPEC_LIGHTS > 5u { color += light_contribution(5u, at, &shadow_debug); }
+    if SPEC_LIGHTS > 6u { color += light_contribution(6u, at, &shadow_debug); }
+    if SPEC_LIGHTS > 7u { color += light_contribution(7u, at, &shadow_debug); }
     if SPEC_EMISSIVE {
         color += draw.emissive * sample_material(emissive_map, uv, g).rgb;
     }
