@@ -7,6 +7,7 @@
 //! thread scheduling.
 
 pub mod noise;
+mod params;
 mod patterns;
 
 use std::path::{Path, PathBuf};
@@ -16,7 +17,8 @@ use rayon::prelude::*;
 
 mod stream;
 
-pub use stream::{reserve, stream_bytes, write_pngs, write_pngs_to};
+pub use params::{ParamError, PatternParams, Recipe};
+pub use stream::{reserve, stream_bytes, write_pngs, write_pngs_to, write_recipe};
 
 use crate::bake::{BakeOptions, BitDepth, HeightField, Kernel, Wrap, height_to_normal};
 use crate::shading::linear_to_srgb;
@@ -55,14 +57,15 @@ impl ProceduralKind {
     }
 }
 
-/// The three maps of one generated material, all `size × size`.
+/// The three maps of one generated material, all the recipe's size.
 #[derive(Debug, Clone, PartialEq)]
 pub struct ProceduralMaterial {
     /// sRGB colour, RGBA8.
     pub albedo: Texture,
     /// Linear grey heights (1 = top), RGBA16.
     pub height: Texture,
-    /// OpenGL-convention tangent-space normals baked from `height`, linear RGBA8.
+    /// Tangent-space normals baked from `height` (OpenGL convention, RGBA8 unless the recipe
+    /// says otherwise), linear.
     pub normal: Texture,
     /// The strength the normals were baked with (derivatives per texel).
     pub strength: f32,
@@ -74,28 +77,40 @@ pub(crate) struct Sample {
     pub albedo: Vec3,
 }
 
-/// The pattern of `kind` at texel `(c, r)` of a `size × size` image (texel centres).
-fn sampler(kind: ProceduralKind, size: u32, seed: u64) -> impl Fn(u32, u32) -> Sample + Sync {
+/// The pattern of `recipe` at texel `(c, r)` of its `width × height` image (texel centres).
+/// The pattern spans the image once whatever its shape, so a non-square image tiles too (its
+/// elements are stretched along the longer side: give more of them there to compensate).
+fn sampler(recipe: &Recipe) -> impl Fn(u32, u32) -> Sample + Sync + use<> {
+    let Recipe {
+        kind,
+        width,
+        height,
+        seed,
+        params,
+        ..
+    } = *recipe;
     move |c: u32, r: u32| {
         let p = Vec2::new(
-            (c as f32 + 0.5) / size as f32,
-            (r as f32 + 0.5) / size as f32,
+            (c as f32 + 0.5) / width as f32,
+            (r as f32 + 0.5) / height as f32,
         );
         match kind {
-            ProceduralKind::Bricks => patterns::bricks(p, seed),
-            ProceduralKind::Tiles => patterns::tiles(p, seed),
-            ProceduralKind::Cobblestones => patterns::cobblestones(p, seed),
-            ProceduralKind::Rivets => patterns::rivets(p, seed),
+            ProceduralKind::Bricks => patterns::bricks(p, seed, &params),
+            ProceduralKind::Tiles => patterns::tiles(p, seed, &params),
+            ProceduralKind::Cobblestones => patterns::cobblestones(p, seed, &params),
+            ProceduralKind::Rivets => patterns::rivets(p, seed, &params),
         }
     }
 }
 
-/// The bake of a material's normals: central differences, tiling, strength by depth.
-fn bake_options(kind: ProceduralKind, size: u32) -> BakeOptions {
+/// The bake of a material's normals: central differences, tiling, strength by depth (a
+/// fraction of the width, as `relief bake --depth` reads it).
+fn bake_options(recipe: &Recipe) -> BakeOptions {
     BakeOptions {
-        strength: kind.depth() * size as f32,
+        strength: recipe.kind.depth() * recipe.width as f32,
         kernel: Kernel::Central,
         wrap: Wrap::Repeat,
+        convention: recipe.convention,
         ..Default::default()
     }
 }
@@ -116,14 +131,21 @@ pub fn generated_bytes(size: u32) -> u64 {
 
 /// Generates `kind` at `size × size` texels (at least 1) from `seed`.
 pub fn generate(kind: ProceduralKind, size: u32, seed: u64) -> ProceduralMaterial {
-    let size = size.max(1);
-    let n = size as usize * size as usize;
-    let sample = sampler(kind, size, seed);
+    generate_recipe(&Recipe::new(kind, size, seed))
+}
+
+/// Generates the material of `recipe`.
+pub fn generate_recipe(recipe: &Recipe) -> ProceduralMaterial {
+    let recipe = recipe.sized(recipe.width, recipe.height);
+    let (kind, seed) = (recipe.kind, recipe.seed);
+    let (width, height) = (recipe.width, recipe.height);
+    let n = width as usize * height as usize;
+    let sample = sampler(&recipe);
     let mut heights = vec![0.0f32; n];
     let mut albedo = vec![0u8; n * 4];
     heights
-        .par_chunks_mut(size as usize)
-        .zip(albedo.par_chunks_mut(size as usize * 4))
+        .par_chunks_mut(width as usize)
+        .zip(albedo.par_chunks_mut(width as usize * 4))
         .enumerate()
         .for_each(|(r, (hrow, arow))| {
             for (c, (h, a)) in hrow.iter_mut().zip(arow.chunks_exact_mut(4)).enumerate() {
@@ -134,25 +156,30 @@ pub fn generate(kind: ProceduralKind, size: u32, seed: u64) -> ProceduralMateria
             }
         });
     let field = HeightField {
-        width: size,
-        height: size,
+        width,
+        height,
         data: heights,
     };
-    let opts = bake_options(kind, size);
+    let opts = bake_options(&recipe);
     let normals = height_to_normal(&field, &opts);
+    let size = if width == height {
+        width.to_string()
+    } else {
+        format!("{width}x{height}")
+    };
     let name = |map: &str| format!("{}-{size}-{seed}-{map}", kind.name());
     let albedo = Texture::from_texels(
         name("albedo"),
-        size,
-        size,
+        width,
+        height,
         Texels::Rgba8(albedo),
         ColorSpace::Srgb,
     )
-    .expect("size × size RGBA");
+    .expect("width × height RGBA");
     ProceduralMaterial {
         albedo,
         height: field.to_texture(name("height"), BitDepth::Sixteen),
-        normal: normals.to_texture(name("normal"), BitDepth::Eight),
+        normal: normals.to_texture(name("normal"), recipe.bits),
         strength: opts.strength,
     }
 }

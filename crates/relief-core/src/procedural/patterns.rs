@@ -4,6 +4,7 @@
 use glam::{Vec2, Vec3};
 
 use super::Sample;
+use super::params::PatternParams;
 use super::noise::{fbm, hash2, value_noise, voronoi};
 use crate::shading::srgb_to_linear;
 
@@ -38,29 +39,30 @@ fn pick(palette: &[Vec3], r: f32) -> Vec3 {
     palette[((r * palette.len() as f32) as usize).min(palette.len() - 1)]
 }
 
-pub(super) fn bricks(p: Vec2, seed: u64) -> Sample {
-    const ROWS: i64 = 10;
-    const COLS: i64 = 4;
-    const MORTAR: f32 = 0.0055;
-    let row = ((p.y * ROWS as f32).floor() as i64).rem_euclid(ROWS);
+pub(super) fn bricks(p: Vec2, seed: u64, k: &PatternParams) -> Sample {
+    let rows = k.count as i64;
+    let cols = k.per_row as i64;
+    let mortar = k.joint;
+    let rough = k.roughness;
+    let row = ((p.y * rows as f32).floor() as i64).rem_euclid(rows);
     // Running bond: odd rows shift by half a brick, every row by a little more at random.
     let shift = if row % 2 == 1 { 0.5 } else { 0.0 } + (hash2(row, 0, seed, 1) - 0.5) * 0.12;
-    let bu = p.x * COLS as f32 + shift;
-    let col = (bu.floor() as i64).rem_euclid(COLS);
+    let bu = p.x * cols as f32 + shift;
+    let col = (bu.floor() as i64).rem_euclid(cols);
     let local = Vec2::new(
-        (bu - bu.floor() - 0.5) / COLS as f32,
-        (p.y * ROWS as f32 - (p.y * ROWS as f32).floor() - 0.5) / ROWS as f32,
+        (bu - bu.floor() - 0.5) / cols as f32,
+        (p.y * rows as f32 - (p.y * rows as f32).floor() - 0.5) / rows as f32,
     );
-    let half = Vec2::new(0.5 / COLS as f32, 0.5 / ROWS as f32) - MORTAR;
+    let half = Vec2::new(0.5 / cols as f32, 0.5 / rows as f32) - mortar;
     // Edges wobble a little, so no brick is a perfect box.
-    let wobble = (fbm(p, 16, 3, seed, 20) - 0.5) * 0.006;
+    let wobble = (fbm(p, 16, 3, seed, 20) - 0.5) * (0.006 * rough);
     let inside = -rounded_box(local, half, 0.004) + wobble;
     let id = (col, row);
     let rnd = |salt| hash2(id.0, id.1, seed, salt);
     let grain = fbm(p, 24, 5, seed, 30);
     let fine = value_noise(p, (160, 160), seed, 40);
 
-    let mortar_h = 0.06 + 0.10 * grain;
+    let mortar_h = 0.06 + (0.10 * rough) * grain;
     let mortar_c = srgb(152, 146, 134) * (0.8 + 0.35 * fine);
     if inside <= 0.0 {
         return Sample {
@@ -70,9 +72,11 @@ pub(super) fn bricks(p: Vec2, seed: u64) -> Sample {
     }
     // Chips: where noise runs low near an edge the brick is broken away.
     let chip = smoothstep(0.25, 0.4, fbm(p, 32, 3, seed, 50) + inside * 18.0);
-    let profile = rounded_edge(inside, 0.010) * chip;
-    let tilt = (rnd(2) - 0.5) * 0.06 * (local.x * COLS as f32 * 2.0);
-    let surface = 0.78 + 0.10 * (grain - 0.5) + 0.04 * (fine - 0.5) + 0.08 * (rnd(3) - 0.5) + tilt;
+    let profile = rounded_edge(inside, k.bevel) * chip;
+    let tilt = (rnd(2) - 0.5) * 0.06 * (local.x * cols as f32 * 2.0);
+    let surface = 0.78
+        + (0.10 * rough) * (grain - 0.5)
+        + (0.04 * rough) * (fine - 0.5) + 0.08 * (rnd(3) - 0.5) + tilt;
     let height = mortar_h + (surface - mortar_h) * profile;
 
     let palette = [
@@ -91,31 +95,32 @@ pub(super) fn bricks(p: Vec2, seed: u64) -> Sample {
     Sample { height, albedo }
 }
 
-pub(super) fn tiles(p: Vec2, seed: u64) -> Sample {
-    const N: i64 = 4;
-    const GROUT: f32 = 0.004;
-    let g = p * N as f32;
+pub(super) fn tiles(p: Vec2, seed: u64, k: &PatternParams) -> Sample {
+    let n = k.count as i64;
+    let grout = k.joint;
+    let rough = k.roughness;
+    let g = p * n as f32;
     let id = (
-        (g.x.floor() as i64).rem_euclid(N),
-        (g.y.floor() as i64).rem_euclid(N),
+        (g.x.floor() as i64).rem_euclid(n),
+        (g.y.floor() as i64).rem_euclid(n),
     );
-    let local = (g - g.floor() - 0.5) / N as f32;
-    let half = Vec2::splat(0.5 / N as f32 - GROUT);
+    let local = (g - g.floor() - 0.5) / n as f32;
+    let half = Vec2::splat(0.5 / n as f32 - grout);
     let inside = -rounded_box(local, half, 0.006);
     let rnd = |salt| hash2(id.0, id.1, seed, salt);
     let mottle = fbm(p, 12, 4, seed, 70);
     let grout_c = srgb(120, 118, 112) * (0.85 + 0.3 * value_noise(p, (200, 200), seed, 71));
-    let grout_h = 0.1 + 0.05 * mottle;
+    let grout_h = 0.1 + (0.05 * rough) * mottle;
     if inside <= 0.0 {
         return Sample {
             height: grout_h,
             albedo: grout_c,
         };
     }
-    let profile = rounded_edge(inside, 0.008);
+    let profile = rounded_edge(inside, k.bevel);
     // Tiles sit slightly unevenly in their bed: a tiny random slope per tile.
     let lean = Vec2::new(rnd(2) - 0.5, rnd(3) - 0.5) * 0.25;
-    let top = 0.9 + lean.dot(local * N as f32) * 0.2 + 0.015 * (mottle - 0.5);
+    let top = 0.9 + lean.dot(local * n as f32) * 0.2 + (0.015 * rough) * (mottle - 0.5);
     let palette = [
         srgb(222, 216, 200),
         srgb(206, 212, 214),
@@ -135,16 +140,17 @@ pub(super) fn tiles(p: Vec2, seed: u64) -> Sample {
     }
 }
 
-pub(super) fn cobblestones(p: Vec2, seed: u64) -> Sample {
-    const CELLS: u32 = 7;
-    const GAP: f32 = 0.006;
+pub(super) fn cobblestones(p: Vec2, seed: u64, k: &PatternParams) -> Sample {
+    let cells = k.count;
+    let gap = k.joint;
+    let rough = k.roughness;
     let warp = Vec2::new(fbm(p, 6, 3, seed, 80), fbm(p, 6, 3, seed, 81)) - 0.5;
-    let hit = voronoi(p + warp * 0.02, CELLS, 0.85, seed);
+    let hit = voronoi(p + warp * (0.02 * rough), cells, 0.85, seed);
     let rnd = |salt| hash2(hit.cell.0, hit.cell.1, seed, salt);
     let grain = fbm(p, 20, 5, seed, 82);
-    let dirt_h = 0.05 + 0.12 * grain;
+    let dirt_h = 0.05 + (0.12 * rough) * grain;
     let dirt_c = srgb(92, 78, 62) * (0.7 + 0.5 * grain);
-    let inside = hit.border - GAP - 0.004 * (rnd(2) - 0.5);
+    let inside = hit.border - gap - 0.004 * (rnd(2) - 0.5);
     if inside <= 0.0 {
         return Sample {
             height: dirt_h,
@@ -153,10 +159,10 @@ pub(super) fn cobblestones(p: Vec2, seed: u64) -> Sample {
     }
     // Worn cobbles are pillow-shaped: a rounded rim, and a paraboloid over the site distance
     // (smooth inside the cell, unlike the border distance, whose ridges would show as creases).
-    let cell = 1.0 / CELLS as f32;
+    let cell = 1.0 / cells as f32;
     let rim = rounded_edge(inside, 0.18 * cell);
     let crown = 1.0 - (hit.f1 / (0.75 * cell)).powi(2).min(1.0);
-    let top = 0.62 + 0.25 * crown + 0.16 * (rnd(3) - 0.5) + 0.08 * (grain - 0.5);
+    let top = 0.62 + 0.25 * crown + 0.16 * (rnd(3) - 0.5) + (0.08 * rough) * (grain - 0.5);
     let dome = rim;
     let height = dirt_h + (top - dirt_h) * dome;
     let palette = [
@@ -172,19 +178,21 @@ pub(super) fn cobblestones(p: Vec2, seed: u64) -> Sample {
     Sample { height, albedo }
 }
 
-pub(super) fn rivets(p: Vec2, seed: u64) -> Sample {
-    const PANELS: i64 = 2;
-    const SEAM: f32 = 0.005;
-    const RADIUS: f32 = 0.011;
-    const INSET: f32 = 0.022;
-    const PER_SIDE: i64 = 8;
-    let g = p * PANELS as f32;
+pub(super) fn rivets(p: Vec2, seed: u64, k: &PatternParams) -> Sample {
+    let panels = k.count as i64;
+    let seam = k.joint;
+    // Rivets shrink with their panels (the defaults are for two panels a side).
+    let scale = 2.0 / panels as f32;
+    let radius = 0.011 * scale;
+    let inset = 0.022 * scale;
+    let per_side = k.rivets as i64;
+    let g = p * panels as f32;
     let id = (
-        (g.x.floor() as i64).rem_euclid(PANELS),
-        (g.y.floor() as i64).rem_euclid(PANELS),
+        (g.x.floor() as i64).rem_euclid(panels),
+        (g.y.floor() as i64).rem_euclid(panels),
     );
-    let local = (g - g.floor()) / PANELS as f32; // [0, 1/PANELS)² within the panel
-    let panel = 1.0 / PANELS as f32;
+    let local = (g - g.floor()) / panels as f32; // [0, 1/panels)² within the panel
+    let panel = 1.0 / panels as f32;
     let rnd = |salt| hash2(id.0, id.1, seed, salt);
 
     // Brushed steel: streaks along u, fine across v, with a per-panel brushing direction.
@@ -192,7 +200,7 @@ pub(super) fn rivets(p: Vec2, seed: u64) -> Sample {
     let bp = if along_v { Vec2::new(p.y, p.x) } else { p };
     let brush =
         0.6 * value_noise(bp, (4, 700), seed, 90) + 0.4 * value_noise(bp, (12, 300), seed, 91);
-    let plate_h = 0.3 + 0.012 * (brush - 0.5);
+    let plate_h = 0.3 + (0.012 * k.roughness) * (brush - 0.5);
     let tint = 0.92 + 0.12 * rnd(3);
     let steel = srgb(150, 154, 158) * tint * (0.88 + 0.24 * brush);
 
@@ -201,33 +209,33 @@ pub(super) fn rivets(p: Vec2, seed: u64) -> Sample {
         .x
         .min(panel - local.x)
         .min(local.y.min(panel - local.y));
-    let groove = rounded_edge(edge - SEAM, 0.004);
+    let groove = rounded_edge(edge - seam, 0.004);
     let mut height = 0.05 + (plate_h - 0.05) * groove;
     let mut albedo = steel * (0.45 + 0.55 * groove);
 
-    // Rivets in a ring along the panel border, `PER_SIDE` per side.
-    let spacing = (panel - 2.0 * INSET) / PER_SIDE as f32;
+    // Rivets in a ring along the panel border, `per_side` per side.
+    let spacing = (panel - 2.0 * inset) / per_side as f32;
     let mut nearest = f32::INFINITY;
     for side in 0..4 {
-        for k in 0..PER_SIDE {
-            let t = INSET + k as f32 * spacing;
+        for i in 0..per_side {
+            let t = inset + i as f32 * spacing;
             let c = match side {
-                0 => Vec2::new(t, INSET),
-                1 => Vec2::new(panel - INSET, t),
-                2 => Vec2::new(panel - t, panel - INSET),
-                _ => Vec2::new(INSET, panel - t),
+                0 => Vec2::new(t, inset),
+                1 => Vec2::new(panel - inset, t),
+                2 => Vec2::new(panel - t, panel - inset),
+                _ => Vec2::new(inset, panel - t),
             };
             nearest = nearest.min((local - c).length());
         }
     }
-    if nearest < RADIUS * 1.5 {
+    if nearest < radius * 1.5 {
         // A shallow dished ring around each head, then the dome.
-        let ring = smoothstep(RADIUS * 1.5, RADIUS, nearest);
+        let ring = smoothstep(radius * 1.5, radius, nearest);
         height -= 0.03 * ring;
         albedo *= 1.0 - 0.25 * ring;
     }
-    if nearest < RADIUS {
-        let d = nearest / RADIUS;
+    if nearest < radius {
+        let d = nearest / radius;
         let dome = (1.0 - d * d).max(0.0).sqrt();
         height = height.max(plate_h - 0.03 + 0.55 * dome);
         albedo = srgb(136, 138, 140) * tint * (0.8 + 0.25 * dome);

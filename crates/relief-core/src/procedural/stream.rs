@@ -7,8 +7,8 @@ use std::path::{Path, PathBuf};
 
 use rayon::prelude::*;
 
-use super::{ProceduralKind, albedo8, bake_options, sampler};
-use crate::bake::{BAND_ROWS, BandBaker, band_bytes, quantize16};
+use super::{ProceduralKind, Recipe, albedo8, bake_options, sampler};
+use crate::bake::{BAND_ROWS, BandBaker, BitDepth, band_bytes, quantize16};
 use crate::budget::Reservation;
 use crate::files::OutputFile;
 use crate::texture::{PngRows, TextureError, write_png};
@@ -56,8 +56,15 @@ pub fn write_pngs_to(
     seed: u64,
     paths: &[PathBuf; 3],
 ) -> Result<f32, TextureError> {
-    let size = size.max(1);
-    let reservation = reserve(kind, size)?;
+    write_recipe(&Recipe::new(kind, size, seed), paths)
+}
+
+/// Writes the material of `recipe` to the three given paths (albedo, height, normal) as
+/// [`write_pngs_to`] does; the normal map in the recipe's convention and bit depth. Returns
+/// the normals' bake strength.
+pub fn write_recipe(recipe: &Recipe, paths: &[PathBuf; 3]) -> Result<f32, TextureError> {
+    let recipe = recipe.sized(recipe.width, recipe.height);
+    let reservation = reserve(recipe.kind, recipe.width.max(recipe.height))?;
     let err = |i: usize| {
         let shown = paths[i].display().to_string();
         move |source| TextureError::Write {
@@ -73,11 +80,12 @@ pub fn write_pngs_to(
         BufWriter::with_capacity(1 << 20, &mut fh),
         BufWriter::with_capacity(1 << 20, &mut fn_),
     );
-    let dims = (size, size);
+    let dims = (recipe.width, recipe.height);
+    let sixteen = recipe.bits == BitDepth::Sixteen;
     write_png(&mut oa, dims, 3, false, err(0), |albedo_png| {
         write_png(&mut oh, dims, 1, true, err(1), |height_png| {
-            write_png(&mut on, dims, 3, false, err(2), |normal_png| {
-                bands(kind, size, seed, albedo_png, height_png, normal_png, &err)
+            write_png(&mut on, dims, 3, sixteen, err(2), |normal_png| {
+                bands(&recipe, albedo_png, height_png, normal_png, &err)
             })
         })
     })?;
@@ -88,27 +96,26 @@ pub fn write_pngs_to(
     // All three or none: a failure on the last leaves the first two unwritten.
     crate::files::commit_all(vec![fa, fh, fn_]).map_err(|(i, e)| err(i)(e))?;
     drop(reservation);
-    Ok(bake_options(kind, size).strength)
+    Ok(bake_options(&recipe).strength)
 }
 
 /// Generates, bakes and encodes the material band by band into the three PNGs.
 fn bands<W: Write + Send, F: Fn(std::io::Error) -> TextureError>(
-    kind: ProceduralKind,
-    size: u32,
-    seed: u64,
+    recipe: &Recipe,
     albedo_png: &mut PngRows<'_, W>,
     height_png: &mut PngRows<'_, W>,
     normal_png: &mut PngRows<'_, W>,
     err: &impl Fn(usize) -> F,
 ) -> Result<(), TextureError> {
-    let sample = sampler(kind, size, seed);
-    let mut baker = BandBaker::new(size, size, &bake_options(kind, size));
-    let w = size as usize;
+    let sample = sampler(recipe);
+    let (width, rows) = (recipe.width, recipe.height);
+    let mut baker = BandBaker::new(width, rows, &bake_options(recipe));
+    let w = width as usize;
     let mut heights = Vec::new();
     let mut albedo = Vec::new();
     let mut height16 = Vec::new();
-    for r0 in (0..size).step_by(BAND_ROWS as usize) {
-        let r1 = (r0 + BAND_ROWS).min(size);
+    for r0 in (0..rows).step_by(BAND_ROWS as usize) {
+        let r1 = (r0 + BAND_ROWS).min(rows);
         let n = (r1 - r0) as usize;
         heights.resize(n * w, 0.0f32);
         albedo.resize(n * w * 3, 0u8);
@@ -137,13 +144,16 @@ fn bands<W: Write + Send, F: Fn(std::io::Error) -> TextureError>(
                 }
             }
         });
-        let normals = baker.encode_rgb8();
+        let write_normals = |png: &mut PngRows<'_, W>| match recipe.bits {
+            BitDepth::Eight => png.write8(&baker.encode_rgb8()),
+            BitDepth::Sixteen => png.write16(&baker.encode_rgb16()),
+        };
         let (ra, (rh, rn)) = rayon::join(
             || albedo_png.write8(&albedo),
             || {
                 rayon::join(
                     || height_png.write16(&height16),
-                    || normal_png.write8(&normals),
+                    || write_normals(normal_png),
                 )
             },
         );
