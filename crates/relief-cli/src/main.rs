@@ -61,6 +61,9 @@ enum Command {
     Preview(cmd::preview::Args),
     /// Generate a seamless material (albedo, height, normal) from a seed.
     Procedural(cmd::procedural::Args),
+    /// Make a whole material from albedo photos: height, normal, ambient occlusion, cavity,
+    /// specular and gloss maps, and a scene-file material referencing them.
+    Material(cmd::material::Args),
     /// Generate tangents for a primitive or an OBJ model and report on them.
     Tangents(cmd::tangents::Args),
     /// Compare an image with a reference: mean and max FLIP, channel differences, a heat map;
@@ -187,6 +190,7 @@ fn main() {
         Some(Command::Fix(args)) => cmd::fix::run(args),
         Some(Command::Preview(args)) => cmd::preview::run(args, backend),
         Some(Command::Procedural(args)) => cmd::procedural::run(args),
+        Some(Command::Material(args)) => cmd::material::run(args, backend),
         Some(Command::Tangents(args)) => cmd::tangents::run(args),
         Some(Command::Diff(args)) => cmd::diff::run(args),
         Some(Command::View(args)) => cmd::view::run(args, backend),

@@ -22,6 +22,7 @@ pub mod maps;
 pub mod material;
 pub mod mesh;
 pub mod orbit;
+pub mod photo;
 pub mod presets;
 pub mod preview;
 pub mod primitives;

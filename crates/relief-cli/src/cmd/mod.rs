@@ -9,6 +9,7 @@ pub mod diff;
 pub mod doctor;
 pub mod fix;
 pub mod info;
+pub mod material;
 pub mod measure;
 pub mod preview;
 pub mod procedural;

@@ -120,3 +120,20 @@ pub fn run(args: Args, backend: Option<Backend>) -> Result<()> {
     }
     Ok(())
 }
+
+/// Renders `scene` at `size`: what `relief preview` does with its scene, for commands that
+/// make their own.
+pub fn render_image(
+    scene: &relief_core::Scene,
+    size: Size,
+    backend: Option<Backend>,
+) -> Result<image::RgbaImage> {
+    let ctx = GpuContext::headless(backend)?;
+    check_size(&ctx, size)?;
+    let mut renderer = Renderer::for_context(&ctx);
+    let target = HeadlessTarget::new(&ctx.device, size.width, size.height, scene.settings.output)?;
+    renderer.prepare(scene, target.texture.format())?;
+    renderer.upload(scene)?;
+    renderer.render(scene, &target.view)?;
+    Ok(target.read(&ctx.device, &ctx.queue)?)
+}
