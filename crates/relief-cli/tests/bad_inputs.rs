@@ -19,7 +19,7 @@ use std::path::{Path, PathBuf};
 use std::process::Command;
 
 use fixtures::Fixtures;
-use more_cases::{argument_cases, diff_cases, tangents_cases};
+use more_cases::{argument_cases, diff_cases, material_cases, tangents_cases};
 
 /// One catalogue entry.
 struct Case {
@@ -422,6 +422,13 @@ fn bad_images_to_compare() {
 }
 
 #[test]
+fn bad_photos_and_outputs_for_material() {
+    let fx = Fixtures::new();
+    run_all(&fx, material_cases());
+    assert!(fx.dir().join("h.png").is_file(), "the input must stay");
+}
+
+#[test]
 fn bad_outputs() {
     let fx = Fixtures::new();
     run_all(&fx, output_cases());
@@ -445,6 +452,9 @@ fn hardened_inputs_and_outputs() {
     }
     for partial in [
         "blocked/bricks_albedo.png",
+        "blocked/h_albedo.png",
+        "blocked/h_height.png",
+        "blocked/h.toml",
         "full/bricks_albedo.png",
         "full/bricks_height.png",
     ] {
@@ -480,6 +490,7 @@ fn the_catalogue_lists_every_case() {
         argument_cases(),
         diff_cases(),
         output_cases(),
+        material_cases(),
         hardening::cases(),
         budget::cases(),
     ];

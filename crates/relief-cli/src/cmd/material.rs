@@ -204,10 +204,6 @@ fn plan(args: &Args) -> Result<(Vec<Job>, bool)> {
             stem,
         });
     }
-    for job in &jobs {
-        std::fs::create_dir_all(&job.dir)
-            .with_context(|| format!("cannot create {}", job.dir.display()))?;
-    }
     Ok((jobs, batch))
 }
 
@@ -240,6 +236,9 @@ fn make(job: &Job, options: &PhotoOptions, args: &Args, backend: Option<Backend>
         .input
         .file_name()
         .map_or_else(|| "a photo".into(), |n| n.to_string_lossy().into_owned());
+    // Made only now: a photo that cannot be read leaves no empty folder behind.
+    std::fs::create_dir_all(&job.dir)
+        .with_context(|| format!("cannot create {}", job.dir.display()))?;
     let paths = m.save(&job.dir, &job.stem, &source)?;
     let (specular, shininess) = m.scalars();
     let mut line = format!(

@@ -149,6 +149,11 @@ pub fn cases() -> Vec<Case> {
             "bricks_height.png: it is a directory",
         ),
         case(
+            "material-third-output-fails",
+            &["material", "h.png", "-o", "blocked"],
+            "relief material h.png: cannot write blocked/h_normal.png: it is a directory",
+        ),
+        case(
             "procedural-output-is-a-device-that-fails",
             &["procedural", "bricks", "--size", "8", "-o", "full"],
             "cannot write full/bricks_normal.png: No space left on device",
@@ -268,6 +273,7 @@ pub fn make(dir: &Path) {
     );
 
     std::fs::create_dir_all(dir.join("blocked/bricks_height.png")).unwrap();
+    std::fs::create_dir_all(dir.join("blocked/h_normal.png")).unwrap();
     std::fs::create_dir(dir.join("full")).unwrap();
     std::os::unix::fs::symlink("/dev/full", dir.join("full/bricks_normal.png")).unwrap();
     w("toml-model.toml", b"[[objects]]\nmodel = \"ok.toml\"\n");

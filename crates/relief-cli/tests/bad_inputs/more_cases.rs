@@ -1,4 +1,5 @@
-//! The catalogue's cases for `relief tangents`, `relief diff` and for bad arguments.
+//! The catalogue's cases for `relief tangents`, `relief diff`, `relief material` and for bad
+//! arguments.
 
 use super::{Case, case, usage};
 
@@ -271,6 +272,46 @@ pub(super) fn diff_cases() -> Vec<Case> {
             "diff-one-image",
             &["diff", "h.png"],
             "the following required arguments were not provided",
+        ),
+    ]
+}
+
+pub(super) fn material_cases() -> Vec<Case> {
+    vec![
+        case(
+            "material-missing",
+            &["material", "missing.png", "-o", "out-m"],
+            "relief material missing.png: cannot read texture missing.png: No such file or directory",
+        ),
+        case(
+            "material-not-an-image",
+            &["material", "text.png", "-o", "out-m"],
+            "relief material text.png: cannot decode texture text.png: Format error decoding Png: Invalid PNG signature.",
+        ),
+        case(
+            "material-output-is-a-file",
+            &["material", "h.png", "-o", "notes.bin"],
+            "cannot write into notes.bin: it is not a directory",
+        ),
+        case(
+            "material-output-named-like-a-file",
+            &["material", "h.png", "small.png", "-o", "out-m.png"],
+            "-o out-m.png looks like a file name, but relief material writes a folder of maps: give a folder (e.g. out/) or a pattern with {stem} (e.g. materials/{stem})",
+        ),
+        case(
+            "material-one-preview-for-several",
+            &["material", "h.png", "small.png", "-o", "out-m", "--preview", "out-p.png"],
+            "with several photos, --preview needs {stem} (e.g. previews/{stem}.png), not the one file out-p.png",
+        ),
+        case(
+            "material-option-out-of-range",
+            &["material", "h.png", "-o", "out-m", "--gloss", "2"],
+            "--gloss 2 must be within 0 to 1",
+        ),
+        case(
+            "material-photo-is-its-own-output",
+            &["material", "h.png", "-o", ".", "--preview", "h.png"],
+            "output h.png is also an input; refusing to overwrite it",
         ),
     ]
 }
