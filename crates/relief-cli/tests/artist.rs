@@ -300,7 +300,10 @@ fn column_step(img: &image::DynamicImage, a: u32, b: u32) -> f32 {
 fn procedural_sizes_bits_conventions_and_parameters() {
     let dir = tempfile::tempdir().unwrap();
     let d = dir.path();
-    ok(&relief(d, &["procedural", "bricks", "--size", "300x200", "-o", "wide"]));
+    ok(&relief(
+        d,
+        &["procedural", "bricks", "--size", "300x200", "-o", "wide"],
+    ));
     for map in ["albedo", "height", "normal"] {
         let img = image::open(d.join(format!("wide/bricks_{map}.png"))).unwrap();
         assert_eq!((img.width(), img.height()), (300, 200), "{map}");
@@ -318,43 +321,104 @@ fn procedural_sizes_bits_conventions_and_parameters() {
         assert!(seam <= inner * 1.05 + 1e-4, "{map} down: {seam} vs {inner}");
     }
     // 16-bit normals, and DirectX is OpenGL with green flipped.
-    ok(&relief(d, &["procedural", "rivets", "--size", "64", "-o", "gl"]));
     ok(&relief(
         d,
-        &["procedural", "rivets", "--size", "64", "--bits", "16", "-o", "b16"],
+        &["procedural", "rivets", "--size", "64", "-o", "gl"],
     ));
     ok(&relief(
         d,
-        &["procedural", "rivets", "--size", "64", "--convention", "dx", "-o", "dx"],
+        &[
+            "procedural",
+            "rivets",
+            "--size",
+            "64",
+            "--bits",
+            "16",
+            "-o",
+            "b16",
+        ],
+    ));
+    ok(&relief(
+        d,
+        &[
+            "procedural",
+            "rivets",
+            "--size",
+            "64",
+            "--convention",
+            "dx",
+            "-o",
+            "dx",
+        ],
     ));
     let n16 = image::open(d.join("b16/rivets_normal.png")).unwrap();
     assert_eq!(n16.color(), image::ColorType::Rgb16);
-    let gl = image::open(d.join("gl/rivets_normal.png")).unwrap().into_rgb8();
-    let dx = image::open(d.join("dx/rivets_normal.png")).unwrap().into_rgb8();
+    let gl = image::open(d.join("gl/rivets_normal.png"))
+        .unwrap()
+        .into_rgb8();
+    let dx = image::open(d.join("dx/rivets_normal.png"))
+        .unwrap()
+        .into_rgb8();
     let n16 = n16.into_rgb16();
     for ((a, b), c) in gl.pixels().zip(dx.pixels()).zip(n16.pixels()) {
         assert_eq!((a.0[0], a.0[2]), (b.0[0], b.0[2]));
-        assert!((a.0[1] as i32 + b.0[1] as i32 - 255).abs() <= 1, "{a:?} {b:?}");
-        assert!((c.0[1] as f32 / 257.0 - a.0[1] as f32).abs() <= 0.51, "{a:?} {c:?}");
+        assert!(
+            (a.0[1] as i32 + b.0[1] as i32 - 255).abs() <= 1,
+            "{a:?} {b:?}"
+        );
+        assert!(
+            (c.0[1] as f32 / 257.0 - a.0[1] as f32).abs() <= 0.51,
+            "{a:?} {c:?}"
+        );
     }
     // The defaults spelled out give the same bytes; other values another pattern.
     let defaults = [
-        "--count", "10", "--per-row", "4", "--joint", "0.0055", "--bevel", "0.010",
-        "--roughness", "1",
+        "--count",
+        "10",
+        "--per-row",
+        "4",
+        "--joint",
+        "0.0055",
+        "--bevel",
+        "0.010",
+        "--roughness",
+        "1",
     ];
     let mut args = vec!["procedural", "bricks", "--size", "64", "-o", "spelled"];
     args.extend(defaults);
     ok(&relief(d, &args));
-    ok(&relief(d, &["procedural", "bricks", "--size", "64", "-o", "plain"]));
     ok(&relief(
         d,
-        &["procedural", "bricks", "--size", "64", "--count", "5", "--roughness", "0", "-o", "other"],
+        &["procedural", "bricks", "--size", "64", "-o", "plain"],
+    ));
+    ok(&relief(
+        d,
+        &[
+            "procedural",
+            "bricks",
+            "--size",
+            "64",
+            "--count",
+            "5",
+            "--roughness",
+            "0",
+            "-o",
+            "other",
+        ],
     ));
     let read = |p: &str| std::fs::read(d.join(p)).unwrap();
     for map in ["albedo", "height", "normal"] {
         let f = format!("bricks_{map}.png");
-        assert_eq!(read(&format!("spelled/{f}")), read(&format!("plain/{f}")), "{map}");
-        assert_ne!(read(&format!("other/{f}")), read(&format!("plain/{f}")), "{map}");
+        assert_eq!(
+            read(&format!("spelled/{f}")),
+            read(&format!("plain/{f}")),
+            "{map}"
+        );
+        assert_ne!(
+            read(&format!("other/{f}")),
+            read(&format!("plain/{f}")),
+            "{map}"
+        );
     }
     // A parameter the pattern has no use for is named.
     let o = relief(d, &["procedural", "tiles", "--rivets", "3", "-o", "x"]);

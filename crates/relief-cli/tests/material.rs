@@ -56,7 +56,11 @@ fn a_photo_gives_every_map_and_a_material_file_the_same_each_time() {
             .output()
             .unwrap();
         ok(&o);
-        assert!(text(&o.stdout).contains("wrote 7 maps and"), "{}", text(&o.stdout));
+        assert!(
+            text(&o.stdout).contains("wrote 7 maps and"),
+            "{}",
+            text(&o.stdout)
+        );
     }
     let mut want: Vec<String> = MAPS.iter().map(|m| format!("wall_{m}.png")).collect();
     want.push("wall.toml".into());
@@ -75,18 +79,29 @@ fn a_photo_gives_every_map_and_a_material_file_the_same_each_time() {
     assert_eq!(colour("wall_height.png"), image::ColorType::L16);
     assert_eq!(colour("wall_normal.png"), image::ColorType::Rgb8);
     for g in ["ao", "cavity", "specular", "gloss"] {
-        assert_eq!(colour(&format!("wall_{g}.png")), image::ColorType::L8, "{g}");
+        assert_eq!(
+            colour(&format!("wall_{g}.png")),
+            image::ColorType::L8,
+            "{g}"
+        );
     }
     // The heights use the range; mortar (dark, recessed) is occluded and concave.
     let h = grey(&m.join("wall_height.png"));
     let ao = grey(&m.join("wall_ao.png"));
     let cav = grey(&m.join("wall_cavity.png"));
-    let (lo, hi) = h.iter().fold((1f32, 0f32), |(a, b), &v| (a.min(v), b.max(v)));
+    let (lo, hi) = h
+        .iter()
+        .fold((1f32, 0f32), |(a, b), &v| (a.min(v), b.max(v)));
     assert!(lo < 0.1 && hi > 0.9, "{lo} {hi}");
     let low: Vec<usize> = (0..h.len()).filter(|&i| h[i] < 0.2).collect();
     let high: Vec<usize> = (0..h.len()).filter(|&i| h[i] > 0.6).collect();
     let avg = |v: &[f32], idx: &[usize]| idx.iter().map(|&i| v[i]).sum::<f32>() / idx.len() as f32;
-    assert!(avg(&ao, &low) + 0.1 < avg(&ao, &high), "AO low {} high {}", avg(&ao, &low), avg(&ao, &high));
+    assert!(
+        avg(&ao, &low) + 0.1 < avg(&ao, &high),
+        "AO low {} high {}",
+        avg(&ao, &low),
+        avg(&ao, &high)
+    );
     assert!(avg(&cav, &low) > avg(&cav, &high) + 0.1);
     // The material file loads as a scene, with every map and the documented scalars.
     let scene = relief_core::load::open(&m.join("wall.toml"), &Default::default()).unwrap();
@@ -94,18 +109,34 @@ fn a_photo_gives_every_map_and_a_material_file_the_same_each_time() {
     assert!(mat.albedo_map.is_some() && mat.occlusion_map.is_some());
     assert_eq!(mat.height_map.as_ref().unwrap().scale, 0.02);
     let spec = mean(&grey(&m.join("wall_specular.png")));
-    assert!((mat.specular_strength - spec).abs() < 2.0 / 255.0, "{} {spec}", mat.specular_strength);
+    assert!(
+        (mat.specular_strength - spec).abs() < 2.0 / 255.0,
+        "{} {spec}",
+        mat.specular_strength
+    );
     let gloss = mean(&grey(&m.join("wall_gloss.png")));
     let n = relief_core::photo::shininess(gloss);
-    assert!((mat.shininess / n - 1.0).abs() < 0.05, "{} {n}", mat.shininess);
+    assert!(
+        (mat.shininess / n - 1.0).abs() < 0.05,
+        "{} {n}",
+        mat.shininess
+    );
 
     // DirectX is OpenGL with green flipped; 16 bits when asked.
-    ok(&relief(d, &["material", p, "-o", "dx", "--convention", "dx"]));
+    ok(&relief(
+        d,
+        &["material", p, "-o", "dx", "--convention", "dx"],
+    ));
     let gl = image::open(m.join("wall_normal.png")).unwrap().into_rgb8();
-    let dx = image::open(d.join("dx/wall_normal.png")).unwrap().into_rgb8();
+    let dx = image::open(d.join("dx/wall_normal.png"))
+        .unwrap()
+        .into_rgb8();
     for (a, b) in gl.pixels().zip(dx.pixels()) {
         assert_eq!((a.0[0], a.0[2]), (b.0[0], b.0[2]));
-        assert!((a.0[1] as i32 + b.0[1] as i32 - 255).abs() <= 1, "{a:?} {b:?}");
+        assert!(
+            (a.0[1] as i32 + b.0[1] as i32 - 255).abs() <= 1,
+            "{a:?} {b:?}"
+        );
     }
     ok(&relief(d, &["material", p, "-o", "b16", "--bits", "16"]));
     assert_eq!(
@@ -127,19 +158,36 @@ fn a_batch_writes_the_good_photos_and_fails_for_the_bad_one() {
     assert_eq!(o.status.code(), Some(1), "{}", stderr(&o));
     let err = stderr(&o);
     assert!(
-        err.lines().any(|l| l.starts_with("failed: relief material photos/broken.png: cannot decode")),
+        err.lines()
+            .any(|l| l.starts_with("failed: relief material photos/broken.png: cannot decode")),
         "{err}"
     );
-    assert!(err.contains("error: 1 of 3 files failed: photos/broken.png"), "{err}");
+    assert!(
+        err.contains("error: 1 of 3 files failed: photos/broken.png"),
+        "{err}"
+    );
     assert!(text(&o.stdout).contains("made materials from 2 of 3 files"));
     assert_eq!(files_in(&d.join("mats")), ["bricks", "stones"]);
     for s in ["bricks", "stones"] {
         assert_eq!(files_in(&d.join("mats").join(s)).len(), 8, "{s}");
     }
     // Several photos and one named file are refused before any work.
-    let o = relief(d, &["material", "photos/bricks.png", "photos/stones.png", "-o", "one.png"]);
+    let o = relief(
+        d,
+        &[
+            "material",
+            "photos/bricks.png",
+            "photos/stones.png",
+            "-o",
+            "one.png",
+        ],
+    );
     assert_eq!(o.status.code(), Some(1));
-    assert!(stderr(&o).contains("looks like a file name"), "{}", stderr(&o));
+    assert!(
+        stderr(&o).contains("looks like a file name"),
+        "{}",
+        stderr(&o)
+    );
     assert!(!d.join("one.png").exists());
 }
 
@@ -163,9 +211,18 @@ fn row_gap(img: &image::RgbImage, a: u32, b: u32) -> f32 {
 /// The wrap-around steps against the largest interior steps, across and down.
 fn seams(img: &image::RgbImage) -> (f32, f32, f32, f32) {
     let (w, h) = img.dimensions();
-    let inner_x = (0..w - 1).map(|c| column_gap(img, c, c + 1)).fold(0.0, f32::max);
-    let inner_y = (0..h - 1).map(|r| row_gap(img, r, r + 1)).fold(0.0, f32::max);
-    (column_gap(img, w - 1, 0), inner_x, row_gap(img, h - 1, 0), inner_y)
+    let inner_x = (0..w - 1)
+        .map(|c| column_gap(img, c, c + 1))
+        .fold(0.0, f32::max);
+    let inner_y = (0..h - 1)
+        .map(|r| row_gap(img, r, r + 1))
+        .fold(0.0, f32::max);
+    (
+        column_gap(img, w - 1, 0),
+        inner_x,
+        row_gap(img, h - 1, 0),
+        inner_y,
+    )
 }
 
 #[test]
@@ -181,12 +238,22 @@ fn seamless_blends_a_photo_that_does_not_tile() {
     let (sx, ix, _, _) = seams(&img);
     assert!(sx > 4.0 * ix, "the input must not tile: {sx} {ix}");
     ok(&relief(d, &["material", "grad.png", "-o", "plain"]));
-    let plain = image::open(d.join("plain/grad_albedo.png")).unwrap().into_rgb8();
+    let plain = image::open(d.join("plain/grad_albedo.png"))
+        .unwrap()
+        .into_rgb8();
     assert_eq!(plain, img, "without --seamless the albedo is the photo");
-    ok(&relief(d, &["material", "grad.png", "-o", "tiled", "--seamless", "0.25"]));
-    let tiled = image::open(d.join("tiled/grad_albedo.png")).unwrap().into_rgb8();
+    ok(&relief(
+        d,
+        &["material", "grad.png", "-o", "tiled", "--seamless", "0.25"],
+    ));
+    let tiled = image::open(d.join("tiled/grad_albedo.png"))
+        .unwrap()
+        .into_rgb8();
     let (sx, ix, sy, iy) = seams(&tiled);
-    assert!(sx <= ix * 1.05 + 0.5 && sy <= iy * 1.05 + 0.5, "{sx} {ix} {sy} {iy}");
+    assert!(
+        sx <= ix * 1.05 + 0.5 && sy <= iy * 1.05 + 0.5,
+        "{sx} {ix} {sy} {iy}"
+    );
     // The middle is the photo's own.
     assert_eq!(tiled.get_pixel(37, 28), img.get_pixel(37, 28));
 }
@@ -226,7 +293,10 @@ fn the_material_file_renders_and_the_preview_and_sheet_show_it() {
             })
             .collect();
         let m = mean(&v);
-        (m, (v.iter().map(|x| (x - m).powi(2)).sum::<f32>() / v.len() as f32).sqrt())
+        (
+            m,
+            (v.iter().map(|x| (x - m).powi(2)).sum::<f32>() / v.len() as f32).sqrt(),
+        )
     };
     let (sky, sky_var) = patch(74, 2);
     let (sphere, _) = patch(38, 50);
@@ -236,9 +306,17 @@ fn the_material_file_renders_and_the_preview_and_sheet_show_it() {
     assert!(floor > sky + 20.0 && floor_var > 2.0, "{floor} {floor_var}");
     // The sheet: eight labelled panels of 48, four across.
     let sheet = image::open(d.join("sheet.png")).unwrap();
-    assert!(sheet.width() >= 4 * 48 && sheet.height() >= 2 * 48, "{}x{}", sheet.width(), sheet.height());
+    assert!(
+        sheet.width() >= 4 * 48 && sheet.height() >= 2 * 48,
+        "{}x{}",
+        sheet.width(),
+        sheet.height()
+    );
     // The material file is a scene of its own.
-    ok(&relief(d, &["render", "m/tiles.toml", "--size", "64x64", "-o", "r.png"]));
+    ok(&relief(
+        d,
+        &["render", "m/tiles.toml", "--size", "64x64", "-o", "r.png"],
+    ));
     let r = image::open(d.join("r.png")).unwrap().into_rgb8();
     let c = r.get_pixel(32, 32).0;
     assert!(c.iter().map(|&v| v as u32).sum::<u32>() > 60, "{c:?}");

@@ -146,14 +146,11 @@ struct Job {
 fn folder(output: &Path, input: &Path) -> Result<PathBuf> {
     let text = output.to_string_lossy();
     let dir = PathBuf::from(text.replace("{stem}", &stem(input)));
-    let looks_like_file = dir
-        .extension()
-        .and_then(|e| e.to_str())
-        .is_some_and(|e| {
-            ["png", "jpg", "jpeg", "tga", "exr", "hdr", "toml"]
-                .iter()
-                .any(|x| x.eq_ignore_ascii_case(e))
-        });
+    let looks_like_file = dir.extension().and_then(|e| e.to_str()).is_some_and(|e| {
+        ["png", "jpg", "jpeg", "tga", "exr", "hdr", "toml"]
+            .iter()
+            .any(|x| x.eq_ignore_ascii_case(e))
+    });
     if dir.exists() && !dir.is_dir() {
         bail!("cannot write into {}: it is not a directory", dir.display());
     }
@@ -222,12 +219,17 @@ pub fn run(args: Args, backend: Option<Backend>) -> Result<()> {
     )
 }
 
-fn make(job: &Job, options: &PhotoOptions, args: &Args, backend: Option<Backend>) -> Result<String> {
+fn make(
+    job: &Job,
+    options: &PhotoOptions,
+    args: &Args,
+    backend: Option<Backend>,
+) -> Result<String> {
     let photo = Texture::load_for(&job.input, TextureRole::Albedo)?;
-    let _reservation = relief_core::budget::run().reserve(
-        photo_bytes(photo.width, photo.height),
-        || format!("a material from {}×{}", photo.width, photo.height),
-    )?;
+    let _reservation = relief_core::budget::run()
+        .reserve(photo_bytes(photo.width, photo.height), || {
+            format!("a material from {}×{}", photo.width, photo.height)
+        })?;
     for p in job.preview.iter().chain(&job.sheet) {
         crate::output::check_not_input(p)?;
     }
@@ -273,12 +275,31 @@ fn sheet(
     use image::imageops::{FilterType, resize};
     let load = |p: &Path| -> Result<image::RgbaImage> {
         let img = image::open(p).with_context(|| format!("cannot read {}", p.display()))?;
-        Ok(resize(&img.into_rgba8(), panel, panel, FilterType::Triangle))
+        Ok(resize(
+            &img.into_rgba8(),
+            panel,
+            panel,
+            FilterType::Triangle,
+        ))
     };
     // The preview is rendered at twice the panel's size and filtered down: smoother edges.
-    let render = preview(paths, Size { width: panel * 2, height: panel * 2 }, backend)?;
+    let render = preview(
+        paths,
+        Size {
+            width: panel * 2,
+            height: panel * 2,
+        },
+        backend,
+    )?;
     let mut panels = vec![Panel::new("photo", load(photo)?)];
-    for (label, i) in [("height", 1), ("normal", 2), ("AO", 3), ("cavity", 4), ("specular", 5), ("gloss", 6)] {
+    for (label, i) in [
+        ("height", 1),
+        ("normal", 2),
+        ("AO", 3),
+        ("cavity", 4),
+        ("specular", 5),
+        ("gloss", 6),
+    ] {
         panels.push(Panel::new(label, load(&paths[i])?));
     }
     panels.push(Panel::new(

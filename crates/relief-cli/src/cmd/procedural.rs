@@ -201,8 +201,8 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         |(recipe, paths)| {
             let kind = recipe.kind;
             // Band by band into the files: no map is held whole, whatever the size.
-            let strength = write_recipe(recipe, paths)
-                .with_context(|| format!("relief procedural {kind}"))?;
+            let strength =
+                write_recipe(recipe, paths).with_context(|| format!("relief procedural {kind}"))?;
             let mut s = String::new();
             for p in paths {
                 s.push_str(&format!("wrote {}\n", p.display()));

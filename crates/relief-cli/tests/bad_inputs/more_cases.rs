@@ -300,7 +300,15 @@ pub(super) fn material_cases() -> Vec<Case> {
         ),
         case(
             "material-one-preview-for-several",
-            &["material", "h.png", "small.png", "-o", "out-m", "--preview", "out-p.png"],
+            &[
+                "material",
+                "h.png",
+                "small.png",
+                "-o",
+                "out-m",
+                "--preview",
+                "out-p.png",
+            ],
             "with several photos, --preview needs {stem} (e.g. previews/{stem}.png), not the one file out-p.png",
         ),
         case(

@@ -86,8 +86,8 @@ fn box_radii(sigma: f32) -> [isize; 3] {
     }
     let upper = lower + 2;
     let l = lower as f32;
-    let m = ((12.0 * sigma * sigma - n * l * l - 4.0 * n * l - 3.0 * n) / (-4.0 * l - 4.0))
-        .round() as isize;
+    let m = ((12.0 * sigma * sigma - n * l * l - 4.0 * n * l - 3.0 * n) / (-4.0 * l - 4.0)).round()
+        as isize;
     std::array::from_fn(|i| {
         let width = if (i as isize) < m { lower } else { upper };
         (width - 1) / 2
@@ -126,7 +126,10 @@ mod tests {
             let var: f32 = (0..w * h)
                 .map(|i| b[i] * ((i % w) as f32 - 20.0).powi(2))
                 .sum();
-            assert!((var / (sigma * sigma) - 1.0).abs() < 0.12, "σ {sigma}: {var}");
+            assert!(
+                (var / (sigma * sigma) - 1.0).abs() < 0.12,
+                "σ {sigma}: {var}"
+            );
         }
     }
 }

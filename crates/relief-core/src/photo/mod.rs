@@ -16,7 +16,9 @@ use std::path::{Path, PathBuf};
 
 use rayon::prelude::*;
 
-use crate::bake::{BakeOptions, BitDepth, HeightField, Kernel, NormalField, Wrap, height_to_normal};
+use crate::bake::{
+    BakeOptions, BitDepth, HeightField, Kernel, NormalField, Wrap, height_to_normal,
+};
 use crate::material::NormalConvention;
 use crate::texture::{ColorSpace, PngLayout, Texels, Texture, TextureError};
 
@@ -163,7 +165,10 @@ pub fn from_photo(photo: &Texture, options: &PhotoOptions) -> PhotoMaterial {
                 .flat_map(|i| photo.texels.raw(i).to_array())
                 .collect();
             let blended = seamless::tile_blend(&raw, w as usize, h as usize, border);
-            let bytes = blended.par_iter().map(|&v| crate::bake::quantize8(v)).collect();
+            let bytes = blended
+                .par_iter()
+                .map(|&v| crate::bake::quantize8(v))
+                .collect();
             Texture::from_texels(
                 format!("{}-seamless", photo.name),
                 w,

@@ -69,6 +69,9 @@ mod tests {
             assert!((px(x, h - 1, 1) - px(x, 0, 1)).abs() < 0.05, "column {x}");
         }
         // The middle is the photo's own.
-        assert_eq!(px(w / 2 - 3, h / 2 + 2, 0), img[((h / 2 + 2) * w + w / 2 - 3) * 4]);
+        assert_eq!(
+            px(w / 2 - 3, h / 2 + 2, 0),
+            img[((h / 2 + 2) * w + w / 2 - 3) * 4]
+        );
     }
 }

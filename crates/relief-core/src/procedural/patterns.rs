@@ -4,8 +4,8 @@
 use glam::{Vec2, Vec3};
 
 use super::Sample;
-use super::params::PatternParams;
 use super::noise::{fbm, hash2, value_noise, voronoi};
+use super::params::PatternParams;
 use crate::shading::srgb_to_linear;
 
 /// An sRGB colour as a designer picks it, to linear.
@@ -76,7 +76,9 @@ pub(super) fn bricks(p: Vec2, seed: u64, k: &PatternParams) -> Sample {
     let tilt = (rnd(2) - 0.5) * 0.06 * (local.x * cols as f32 * 2.0);
     let surface = 0.78
         + (0.10 * rough) * (grain - 0.5)
-        + (0.04 * rough) * (fine - 0.5) + 0.08 * (rnd(3) - 0.5) + tilt;
+        + (0.04 * rough) * (fine - 0.5)
+        + 0.08 * (rnd(3) - 0.5)
+        + tilt;
     let height = mortar_h + (surface - mortar_h) * profile;
 
     let palette = [
