@@ -19,7 +19,7 @@ use std::path::{Path, PathBuf};
 use std::process::Command;
 
 use fixtures::Fixtures;
-use more_cases::{argument_cases, diff_cases, tangents_cases};
+use more_cases::{argument_cases, diff_cases, material_cases, tangents_cases};
 
 /// One catalogue entry.
 struct Case {
@@ -425,6 +425,7 @@ fn bad_images_to_compare() {
 fn bad_outputs() {
     let fx = Fixtures::new();
     run_all(&fx, output_cases());
+    run_all(&fx, material_cases());
     assert_eq!(
         std::fs::read(fx.dir().join("ok.toml")).unwrap(),
         fixtures::OK_SCENE.as_bytes(),
@@ -445,6 +446,7 @@ fn hardened_inputs_and_outputs() {
     }
     for partial in [
         "blocked/bricks_albedo.png",
+        "blocked/h_albedo.png",
         "full/bricks_albedo.png",
         "full/bricks_height.png",
     ] {
@@ -480,6 +482,7 @@ fn the_catalogue_lists_every_case() {
         argument_cases(),
         diff_cases(),
         output_cases(),
+        material_cases(),
         hardening::cases(),
         budget::cases(),
     ];
