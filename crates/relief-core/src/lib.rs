@@ -42,7 +42,7 @@ pub use camera::{Camera, Projection};
 pub use choice::{Backend, Choice, ParseNameError, Toggle};
 pub use light::{Attenuation, Light, LightKind, MAX_LIGHTS, ShadowSettings};
 pub use maps::MapSlot;
-pub use material::{LightingModel, Material};
+pub use material::{LightingModel, Material, SpecularAa};
 pub use mesh::{Mesh, MeshError};
 pub use orbit::{NamedView, Orbit};
 pub use scene::{

@@ -87,6 +87,32 @@ impl NormalMap {
     }
 }
 
+/// How a normal-mapped surface keeps its highlight from aliasing where the map is minified.
+///
+/// A mip level's texel stands for many texels of the map; the average of their unit normals is
+/// shorter than one the more they disagree. Without anti-aliasing the shader renormalises it and
+/// keeps the full-resolution exponent, so a distant or grazing surface shows a few pixel-sized
+/// glints, different in every frame, where its texels' highlights would have spread.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Hash)]
+pub enum SpecularAa {
+    /// The exponent stays as sharp as at full resolution, whatever the mip level.
+    Off,
+    /// Toksvig (2005): the length `|Nₐ|` of the fetched, filtered normal widens the lobe,
+    /// `s' = |Nₐ| / (|Nₐ| + s·(1 − |Nₐ|)) · s`
+    /// ([`crate::shading::specular_aa::toksvig_shininess`]), the specular term scaled by
+    /// `(s' + 2)/(s + 2)` so the wider lobe reflects the same light. The default: on the
+    /// minified floor of `relief compare --specular-aa` it roughly halves the mean FLIP
+    /// against a 16× supersampled render and cuts the frame-to-frame flicker, and it leaves
+    /// a magnified or flat map's highlight as it was.
+    #[default]
+    Toksvig,
+}
+
+crate::choice!(SpecularAa, "specular anti-aliasing", {
+    Off => "off" | "false",
+    Toksvig => "toksvig" | "on" | "true",
+});
+
 /// Whether white in a height texture means raised or sunken.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Hash)]
 pub enum HeightKind {
@@ -273,6 +299,9 @@ pub struct Material {
     pub emissive_map: Option<Arc<Texture>>,
     /// How `albedo`, `specular_strength` and `shininess` are to be read.
     pub surface: SurfaceParams,
+    /// Specular anti-aliasing of the normal map; only in effect with one
+    /// ([`Material::effective_specular_aa`]).
+    pub specular_aa: SpecularAa,
 }
 
 /// An ambient-occlusion map: R holds how much ambient light reaches the point (1 = all).
@@ -302,6 +331,7 @@ impl Default for Material {
             emissive: Vec3::ZERO,
             emissive_map: None,
             surface: SurfaceParams::BlinnPhong,
+            specular_aa: SpecularAa::default(),
         }
     }
 }
@@ -319,6 +349,16 @@ impl Material {
         p.shadows &= marching;
         p.depth_offset &= marching;
         p
+    }
+
+    /// The specular anti-aliasing the surface is shaded with: without a normal map every
+    /// fetched normal is the flat one, of length one, so there is nothing to widen.
+    pub fn effective_specular_aa(&self) -> SpecularAa {
+        if self.normal_map.is_some() {
+            self.specular_aa
+        } else {
+            SpecularAa::Off
+        }
     }
 
     /// The default material with its albedo set to `albedo` (linear RGB).

@@ -50,6 +50,9 @@ pub(crate) fn material(ctx: &mut Ctx, m: &MaterialSpec, el: &str) -> Result<Mate
     if let Some(d) = m.double_sided {
         out.double_sided = d;
     }
+    if let Some(a) = m.specular_aa {
+        out.specular_aa = a;
+    }
     if let Some(uv) = &m.uv {
         let scale = Vec2::from(finite(ctx, el, "uv.scale", uv.scale.unwrap_or([1.0, 1.0]))?);
         let offset = Vec2::from(finite(

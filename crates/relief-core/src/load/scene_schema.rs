@@ -12,6 +12,7 @@ use serde::{Deserialize, Deserializer};
 use crate::choice::Toggle;
 use crate::material::{
     Channel, EdgeMode, HeightKind, LightingModel, NormalConvention, NormalEncoding, ParallaxMethod,
+    SpecularAa,
 };
 use crate::scene::{DebugView, OutputEncoding, ShadowFilter, TbnStrategy};
 use crate::texture::{ColorSpace, VOrigin};
@@ -140,6 +141,7 @@ pub(crate) struct MaterialSpec {
     pub ambient: Option<f32>,
     pub double_sided: Option<bool>,
     pub uv: Option<UvSpec>,
+    pub specular_aa: Option<SpecularAa>,
 }
 
 #[derive(Debug, Clone, Deserialize)]

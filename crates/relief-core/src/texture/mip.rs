@@ -1,8 +1,11 @@
 //! Mip levels computed on the CPU, filtered according to what the texels mean.
 //!
 //! A GPU's own mip generation averages stored values: right for data, wrong for sRGB colour
-//! (averaging encoded values darkens every edge between light and dark) and wrong for normals
-//! (the average of unit vectors is shorter than one, which dims and flattens distant relief).
+//! (averaging encoded values darkens every edge between light and dark). Normals are averaged as
+//! vectors in [−1, 1]³ and kept unnormalised: the average of unit vectors is shorter than one
+//! the more they disagree, which is what specular anti-aliasing reads
+//! ([`crate::shading::specular_aa`], where the choice is explained); the shader normalises
+//! after the fetch, so the relief neither dims nor flattens.
 
 use std::sync::OnceLock;
 
@@ -29,9 +32,16 @@ enum Filter {
     Plain,
     /// Decode RGB to linear, average, encode again; alpha is averaged as stored.
     Srgb,
-    /// Decode RGB to vectors in [−1, 1]³, average, renormalise, encode again.
+    /// Decode RGB to vectors in [−1, 1]³, average, encode again unnormalised (no shorter
+    /// than [`MIN_NORMAL_LENGTH`]).
     Normal,
 }
+
+/// The shortest averaged normal a level stores. Where a texel's normals cancel (opposite
+/// slopes), the average's direction would be lost in 8-bit rounding: it is kept this long, along
+/// its own direction, or straight out where it has none. Toksvig's exponent there is about
+/// `s/(16 s)`, a fully spread lobe, as it should be.
+pub const MIN_NORMAL_LENGTH: f32 = 1.0 / 16.0;
 
 fn filter_for(color_space: ColorSpace, role: TextureRole) -> Filter {
     match (role, color_space) {
@@ -46,8 +56,9 @@ impl Texture {
     /// the size of the one before (rounded down, at least 1). Odd sizes fold their last row or
     /// column into the box of the texel beside it, so every source texel is counted.
     ///
-    /// `role` chooses the filter: normal maps are renormalised, sRGB colour is averaged in
-    /// linear space, anything else as stored.
+    /// `role` chooses the filter: normal maps average their vectors and keep the shortened
+    /// average (its length measures the spread, see [`crate::shading::specular_aa`]), sRGB
+    /// colour is averaged in linear space, anything else as stored.
     pub fn mip_chain(&self, role: TextureRole) -> Vec<MipLevel> {
         let mut levels = Vec::new();
         self.visit_mip_chain(role, |width, height, texels| {
@@ -217,8 +228,14 @@ fn downsample<T: Chan>(src: &[T], w: u32, h: u32, ow: u32, oh: u32, filter: Filt
                         avg.w,
                     ),
                     Filter::Normal => {
-                        // Opposite normals cancel: a flat normal is the least wrong answer.
-                        let n = avg.truncate().try_normalize().unwrap_or(Vec3::Z);
+                        let v = avg.truncate();
+                        let n = if v.length() >= MIN_NORMAL_LENGTH {
+                            v
+                        } else {
+                            // Opposite normals cancel: the least wrong answer is a fully spread
+                            // lobe around the average's direction, or around the flat normal.
+                            v.try_normalize().unwrap_or(Vec3::Z) * MIN_NORMAL_LENGTH
+                        };
                         (n * 0.5 + 0.5).extend(avg.w)
                     }
                 };
