@@ -110,6 +110,42 @@ pub fn mean_flip(reference: &RgbaImage, test: &RgbaImage) -> f32 {
     flip(reference, test).1
 }
 
+/// `img` shrunk by `factor` on each side, each pixel the mean of its `factor × factor` box:
+/// averaged as light (decoded from sRGB and encoded again) when `srgb`, as stored otherwise,
+/// so a supersampled render keeps the brightness a larger sensor would have seen. Sides must be
+/// multiples of `factor`; a remainder is dropped.
+pub fn downsample(img: &RgbaImage, factor: u32, srgb: bool) -> RgbaImage {
+    use crate::color::{linear_to_srgb, srgb_to_linear};
+    let f = factor.max(1);
+    let decode = |v: u8| {
+        let x = f32::from(v) / 255.0;
+        if srgb { srgb_to_linear(x) } else { x }
+    };
+    let encode = |x: f32| {
+        let x = if srgb { linear_to_srgb(x) } else { x };
+        (x.clamp(0.0, 1.0) * 255.0).round() as u8
+    };
+    RgbaImage::from_fn(img.width() / f, img.height() / f, |x, y| {
+        let mut sum = [0f32; 4];
+        for dy in 0..f {
+            for dx in 0..f {
+                let p = img.get_pixel(x * f + dx, y * f + dy);
+                for c in 0..3 {
+                    sum[c] += decode(p[c]);
+                }
+                sum[3] += f32::from(p[3]) / 255.0;
+            }
+        }
+        let n = (f * f) as f32;
+        Rgba([
+            encode(sum[0] / n),
+            encode(sum[1] / n),
+            encode(sum[2] / n),
+            (sum[3] / n * 255.0).round() as u8,
+        ])
+    })
+}
+
 /// The FLIP error map, its mean and its maximum.
 fn flip(reference: &RgbaImage, test: &RgbaImage) -> (Vec<f32>, f32, f32) {
     let rgb = |img: &RgbaImage| {
@@ -178,6 +214,23 @@ mod tests {
         b.put_pixel(0, 0, Rgba([1, 2, 3, 0]));
         let d = diff(&a, &b).unwrap();
         assert_eq!((d.max_channel, d.differing_pixels), (255, 1));
+    }
+
+    #[test]
+    fn downsampling_averages_light_not_encoded_values() {
+        let mut img = RgbaImage::from_pixel(4, 2, Rgba([0, 0, 0, 255]));
+        for y in 0..2 {
+            img.put_pixel(0, y, Rgba([255, 255, 255, 255]));
+            img.put_pixel(2, y, Rgba([255, 255, 255, 255]));
+        }
+        let srgb = downsample(&img, 2, true);
+        assert_eq!(srgb.dimensions(), (2, 1));
+        // Half white, half black is linear 0.5: sRGB 188, not 128.
+        assert_eq!(srgb.get_pixel(0, 0), &Rgba([188, 188, 188, 255]));
+        assert_eq!(
+            downsample(&img, 2, false).get_pixel(1, 0),
+            &Rgba([128, 128, 128, 255])
+        );
     }
 
     #[test]

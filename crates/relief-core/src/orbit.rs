@@ -110,6 +110,36 @@ impl Orbit {
     }
 }
 
+impl Orbit {
+    /// The orbit `camera` sits on about its target, its distance included: applying it puts
+    /// the camera back where it is.
+    pub fn of(camera: &Camera) -> Self {
+        let d = camera.position - camera.target;
+        let distance = d.length().max(1e-6);
+        Self {
+            azimuth_deg: d.x.atan2(d.z).to_degrees(),
+            elevation_deg: (d.y / distance).clamp(-1.0, 1.0).asin().to_degrees(),
+            distance: Some(distance),
+        }
+    }
+}
+
+/// `count` views of `camera`'s target along a short orbit: the camera itself, then turned
+/// `step_deg` of azimuth further each time, distance and elevation kept. What a camera sees
+/// while it moves slowly, for measuring how much a render flickers from frame to frame.
+pub fn sweep(camera: &Camera, count: usize, step_deg: f32) -> Vec<Camera> {
+    let start = Orbit::of(camera);
+    (0..count)
+        .map(|i| {
+            Orbit {
+                azimuth_deg: start.azimuth_deg + i as f32 * step_deg,
+                ..start
+            }
+            .apply(camera)
+        })
+        .collect()
+}
+
 /// A named direction to look from, each one [`Orbit`] (the table in [`NamedView::orbit`]).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
 pub enum NamedView {
@@ -276,5 +306,33 @@ mod tests {
             (lo + 1.0).abs() < 1e-3 && (hi - 1.0).abs() < 1e-3,
             "{lo} {hi}"
         );
+    }
+
+    #[test]
+    fn a_sweep_starts_at_the_camera_and_turns_by_its_step() {
+        let camera = Camera::look_at(
+            Vec3::new(1.0, 0.55, 2.0),
+            Vec3::new(0.0, 0.0, -4.0),
+            Projection::Perspective {
+                fov_y: 0.8,
+                near: 0.1,
+                far: 60.0,
+            },
+        );
+        let views = sweep(&camera, 3, 0.25);
+        assert_eq!(views.len(), 3);
+        assert!(views[0].position.abs_diff_eq(camera.position, 1e-5));
+        for pair in views.windows(2) {
+            let (a, b) = (
+                pair[0].position - camera.target,
+                pair[1].position - camera.target,
+            );
+            let turned = a.angle_between(b).to_degrees();
+            assert!(
+                (turned - 0.25 * (1.0 - 0.09f32.powi(2)).sqrt()).abs() < 0.01,
+                "{turned}"
+            );
+            assert!((a.length() - b.length()).abs() < 1e-4);
+        }
     }
 }

@@ -9,6 +9,7 @@ use relief_core::material::ParallaxMethod;
 use relief_core::shading::maxmip::{BOUND_MARGIN, SKIP_LAYERS};
 use relief_core::shading::parallax::{MAX_PARALLAX_STEPS, MAX_REFINE_STEPS, SHADOW_SHARPNESS};
 use relief_core::shading::shadow::{MAX_SHADOW_VIEWS, MIN_BIAS_COS};
+use relief_core::shading::specular_aa::LENGTH_ALLOWANCE;
 use relief_core::{DebugView, LightKind, LightingModel, MAX_LIGHTS, TbnStrategy};
 
 /// What the fragment shader applies so the stored pixel is right for the target's format.
@@ -49,6 +50,8 @@ pub const MAT_NORMAL_XY: u32 = 2;
 pub const MAT_HEIGHT_IS_DEPTH: u32 = 4;
 pub const MAT_EDGE_CLAMP: u32 = 8;
 pub const MAT_DOUBLE_SIDED: u32 = 16;
+/// Toksvig's specular anti-aliasing ([`relief_core::shading::specular_aa`]).
+pub const MAT_SPECULAR_AA: u32 = 32;
 
 /// Bindings of the per-draw group (group 1); the maps follow from [`MapSlot::binding`].
 pub const DRAW_BINDING: u32 = 0;
@@ -139,6 +142,8 @@ pub fn constants() -> Vec<(String, ConstValue)> {
         ("MAT_HEIGHT_IS_DEPTH", U32(MAT_HEIGHT_IS_DEPTH)),
         ("MAT_EDGE_CLAMP", U32(MAT_EDGE_CLAMP)),
         ("MAT_DOUBLE_SIDED", U32(MAT_DOUBLE_SIDED)),
+        ("MAT_SPECULAR_AA", U32(MAT_SPECULAR_AA)),
+        ("LENGTH_ALLOWANCE", F32(LENGTH_ALLOWANCE)),
         ("MAX_PARALLAX_STEPS", U32(MAX_PARALLAX_STEPS)),
         ("MAX_REFINE_STEPS", U32(MAX_REFINE_STEPS)),
         ("SHADOW_SHARPNESS", F32(SHADOW_SHARPNESS)),

@@ -141,3 +141,19 @@ pub fn render_to_image(
     renderer.render(scene, &target.view)?;
     target.read(renderer.device(), renderer.queue())
 }
+
+/// `scene` rendered at `factor` times `width` and `height` and box-filtered back down in linear
+/// light ([`relief_core::image_diff::downsample`]): `factor²` shading samples per pixel, the
+/// reference that anti-aliasing of shading (not only of edges, which MSAA covers) is judged by.
+pub fn render_supersampled(
+    renderer: &mut Renderer,
+    scene: &Scene,
+    width: u32,
+    height: u32,
+    factor: u32,
+) -> Result<RgbaImage, RenderError> {
+    let f = factor.max(1);
+    let big = render_to_image(renderer, scene, width * f, height * f)?;
+    let srgb = scene.settings.output == relief_core::OutputEncoding::Srgb;
+    Ok(relief_core::image_diff::downsample(&big, f, srgb))
+}

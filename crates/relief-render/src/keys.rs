@@ -8,13 +8,13 @@
 
 use glam::Vec3;
 use relief_core::material::{EdgeMode, HeightKind, NormalConvention, NormalEncoding};
-use relief_core::material::{Material, ParallaxMethod};
+use relief_core::material::{Material, ParallaxMethod, SpecularAa};
 use relief_core::{DebugView, LightingModel, MAX_LIGHTS, Scene, TbnStrategy};
 
 use crate::codes::{
     FRAME_GRAM_SCHMIDT, FRAME_TARGET_SRGB, MAT_DOUBLE_SIDED, MAT_EDGE_CLAMP, MAT_HEIGHT_IS_DEPTH,
-    MAT_NORMAL_DIRECTX, MAT_NORMAL_XY, OutputTransfer, debug_view_code, light_code, model_code,
-    parallax_code, tbn_code,
+    MAT_NORMAL_DIRECTX, MAT_NORMAL_XY, MAT_SPECULAR_AA, OutputTransfer, debug_view_code,
+    light_code, model_code, parallax_code, tbn_code,
 };
 
 /// The code paths a material takes, as bevy's `StandardMaterialKey`.
@@ -36,6 +36,8 @@ pub struct MaterialKey {
     pub occlusion_map: bool,
     /// The material emits light (a non-black emissive factor).
     pub emissive: bool,
+    /// Effective: `Off` without a normal map ([`Material::effective_specular_aa`]).
+    pub specular_aa: SpecularAa,
 }
 
 impl MaterialKey {
@@ -53,6 +55,7 @@ impl MaterialKey {
             lighting,
             occlusion_map: m.occlusion_map.is_some(),
             emissive: m.emissive != Vec3::ZERO,
+            specular_aa: m.effective_specular_aa(),
         }
     }
 
@@ -74,6 +77,9 @@ impl MaterialKey {
         }
         if self.double_sided {
             f |= MAT_DOUBLE_SIDED;
+        }
+        if self.specular_aa == SpecularAa::Toksvig {
+            f |= MAT_SPECULAR_AA;
         }
         f
     }

@@ -37,7 +37,7 @@ mod renderer;
 
 pub use context::GpuContext;
 pub use gpu::{Backend, RenderError};
-pub use headless::{HeadlessTarget, render_to_image};
+pub use headless::{HeadlessTarget, render_supersampled, render_to_image};
 pub use health::DeviceHealth;
 /// The vector and image crates of the API, as relief-core re-exports them.
 pub use relief_core::{glam, image};

@@ -1,11 +1,13 @@
 //! Scenes of `relief compare`'s teaching figures: what the two TBN strategies do differently,
-//! and what a normal map read with the wrong green channel looks like.
+//! what a normal map read with the wrong green channel looks like, and a normal-mapped floor
+//! whose highlight aliases when minified.
 
 use glam::{Mat4, UVec2, Vec3};
 
 use crate::camera::{Camera, Projection};
 use crate::light::Light;
-use crate::material::{Material, NormalConvention, ParallaxMethod};
+use crate::material::NormalMap;
+use crate::material::{Material, NormalConvention, ParallaxMethod, SpecularAa};
 use crate::primitives;
 use crate::procedural::ProceduralKind;
 use crate::scene::{Object, Scene, TbnStrategy};
@@ -76,6 +78,49 @@ pub fn convention_panel(read_as: NormalConvention) -> Scene {
         material,
     ));
     scene.lights = vec![Light::point(Vec3::new(-0.9, 0.9, 0.3), Vec3::splat(1.4))];
+    scene.settings.size = UVec2::new(480, 360);
+    scene
+}
+
+/// A glossy cobblestone floor seen from 40° above, lit from the far side at the same
+/// elevation so its highlight glances towards the eye, with `aa` specular anti-aliasing. Each
+/// pixel covers several texels of the normal map: minified enough that the mip chain averages
+/// many normals, little enough that a 4×4-supersampled render reads the map near its own
+/// resolution and so shows the true sheen. Without anti-aliasing the
+/// averaged normals keep the full exponent and the highlight breaks into glints that change
+/// from frame to frame; with it the highlight spreads the way the texels' own highlights
+/// average. No albedo map, so the highlight is all there is to see.
+pub fn specular_aa_floor(aa: SpecularAa) -> Scene {
+    let elevation = 40f32.to_radians();
+    let mut scene = Scene::new(Camera::look_at(
+        Vec3::new(0.0, elevation.sin(), elevation.cos()) * 3.0,
+        Vec3::ZERO,
+        Projection::Perspective {
+            fov_y: 40f32.to_radians(),
+            near: 0.05,
+            far: 30.0,
+        },
+    ));
+    let cobbles = crate::procedural::generate(ProceduralKind::Cobblestones, 256, 5);
+    let material = Material {
+        shininess: 16.0,
+        specular_strength: 1.0,
+        ambient: 0.05,
+        normal_map: Some(NormalMap::new(std::sync::Arc::new(cobbles.normal))),
+        specular_aa: aa,
+        ..Material::colored(Vec3::new(0.12, 0.1, 0.09))
+    };
+    scene.objects.push(Object::new(
+        "floor",
+        primitives::plane(8.0, 24.0),
+        Mat4::IDENTITY,
+        material,
+    ));
+    // Opposite the camera at its elevation: the mirror direction reaches the eye at the centre.
+    scene.lights = vec![Light::directional(
+        Vec3::new(0.0, -elevation.sin(), elevation.cos()),
+        Vec3::new(1.0, 0.95, 0.85),
+    )];
     scene.settings.size = UVec2::new(480, 360);
     scene
 }

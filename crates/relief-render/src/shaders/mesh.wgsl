@@ -149,12 +149,20 @@ fn shade(in: VertexOut, front: bool) -> Shaded {
     let uv = p.uv;
 
     var n_tangent = vec3<f32>(0.0, 0.0, 1.0);
+    var shininess = draw.shininess;
+    var specular_strength = draw.specular_strength;
     if SPEC_NORMAL_MAP {
-        n_tangent = decode_normal(sample_material(normal_map, uv, g), SPEC_MATERIAL_FLAGS, draw.normal_strength);
+        let texel = sample_material(normal_map, uv, g);
+        n_tangent = decode_normal(texel, SPEC_MATERIAL_FLAGS, draw.normal_strength);
+        if has_flag(SPEC_MATERIAL_FLAGS, MAT_SPECULAR_AA) {
+            // The filtered texel's length is the spread of the normals under the pixel.
+            shininess = toksvig_shininess(draw.shininess, normal_length(texel, SPEC_MATERIAL_FLAGS));
+            specular_strength *= toksvig_scale(draw.shininess, shininess);
+        }
     }
     let albedo = draw.albedo.rgb * sample_material(albedo_map, uv, g).rgb;
     let shadows = SPEC_SHADOWS && SPEC_PARALLAX != PARALLAX_NONE;
-    let surface = BlinnPhongInputs(albedo, draw.specular_strength, draw.shininess, SPEC_LIGHTING_MODEL);
+    let surface = BlinnPhongInputs(albedo, specular_strength, shininess, SPEC_LIGHTING_MODEL);
 
     var occlusion = 1.0;
     if SPEC_OCCLUSION_MAP {

@@ -1,5 +1,5 @@
 // Tangent frames and normal maps. CPU twins: relief_core::tangents (orthonormalize, bitangent)
-// and relief_core::shading (decode_normal).
+// and relief_core::shading (decode_normal; normal_length and toksvig_shininess in specular_aa).
 
 // Gram-Schmidt: removes from T its component along N, so that T, B, N are orthonormal even
 // after interpolation or a shear from the model matrix.
@@ -51,4 +51,27 @@ fn decode_normal(texel: vec4<f32>, flags: u32, strength: f32) -> vec3<f32> {
     let n = vec3<f32>(xy * strength, z);
     let len2 = dot(n, n);
     return select(vec3<f32>(0.0, 0.0, 1.0), n * inverseSqrt(len2), len2 > 1e-12);
+}
+
+// Toksvig's |Na|: the length of the fetched texel's vector before strength, rounding allowance
+// taken off, in [0, 1]. Normal-map mips keep their averages unnormalised, so a short vector says
+// the texels under the pixel disagree. Two-channel maps reconstruct a unit z: always 1.
+fn normal_length(texel: vec4<f32>, flags: u32) -> f32 {
+    let xy = texel.xy * 2.0 - 1.0;
+    var len = length(vec3<f32>(xy, texel.z * 2.0 - 1.0));
+    if has_flag(flags, MAT_NORMAL_XY) {
+        len = max(length(xy), 1.0);
+    }
+    return clamp(len / (1.0 - LENGTH_ALLOWANCE), 0.0, 1.0);
+}
+
+// Toksvig (2005): the exponent of a lobe widened by the normals' spread.
+fn toksvig_shininess(shininess: f32, len: f32) -> f32 {
+    let l = clamp(len, 0.0, 1.0);
+    return l / max(l + shininess * (1.0 - l), 1e-6) * shininess;
+}
+
+// Scales the specular term so the widened lobe reflects the energy the sharp one did.
+fn toksvig_scale(shininess: f32, widened: f32) -> f32 {
+    return (2.0 + widened) / max(2.0 + shininess, 1e-6);
 }
