@@ -13,8 +13,8 @@ use relief_core::material::{
 use relief_core::procedural::ProceduralKind;
 use relief_core::texture::{ColorSpace, VOrigin};
 use relief_core::{
-    Backend, Choice, DebugView, LightingModel, OutputEncoding, Scene, ShadowFilter, TbnStrategy,
-    Toggle,
+    Backend, Choice, DebugView, LightingModel, OutputEncoding, Scene, ShadowFilter, SpecularAa,
+    TbnStrategy, Toggle,
 };
 
 use crate::cmd::choice::or_list;
@@ -88,6 +88,11 @@ fn every_choice_parses_on_the_command_line_and_is_listed_by_help() {
     check_cli::<relief_core::NamedView>("render", &[], "--view", |c| r(c).views.view);
     check_cli::<Toggle>("render", &[], "--shadows", |c| r(c).shadows);
     check_cli::<ShadowFilter>("render", &[], "--shadow-filter", |c| r(c).shadow_filter);
+    check_cli::<SpecularAa>("render", &[], "--specular-aa", |c| r(c).specular_aa);
+    check_cli::<SpecularAa>("bench", &[], "--specular-aa", |c| match &c.command {
+        Some(Command::Bench(a)) => a.scene.specular_aa,
+        other => panic!("not a bench command: {other:?}"),
+    });
     check_cli::<Backend>("render", &[], "--backend", |c| c.backend);
     let files = ["in.png", "-o", "out.png"];
     let bake = |c: &Cli| match &c.command {
@@ -199,6 +204,7 @@ fn every_choice_parses_in_a_scene_file() {
         first(s).parallax.method
     });
     check_scene::<EdgeMode>(m("parallax = { edge = {} }"), |s| first(s).parallax.edge);
+    check_scene::<SpecularAa>(m("specular_aa = {}"), |s| first(s).specular_aa);
     check_scene::<Toggle>(m("parallax = { shadows = {} }"), |s| {
         first(s).parallax.shadows.into()
     });
@@ -299,6 +305,7 @@ fn the_viewer_panel_offers_every_value() {
         of::<ParallaxMethod>(),
         of::<EdgeMode>(),
         of::<ShadowFilter>(),
+        of::<SpecularAa>(),
     ] {
         check(what, names);
     }

@@ -3,7 +3,9 @@
 
 use egui::{ComboBox, Response, Ui};
 use relief_core::material::{EdgeMode, NormalConvention, ParallaxMethod};
-use relief_core::{Choice, DebugView, LightingModel, OutputEncoding, ShadowFilter, TbnStrategy};
+use relief_core::{
+    Choice, DebugView, LightingModel, OutputEncoding, ShadowFilter, SpecularAa, TbnStrategy,
+};
 
 /// What the panel offers: each choice's subject and the values its widget lists, in order.
 /// The widgets below are the only way the panel shows a choice, and each takes its values
@@ -21,6 +23,7 @@ pub fn offered() -> Vec<(&'static str, Vec<&'static str>)> {
         names::<ParallaxMethod>(),
         names::<EdgeMode>(),
         names::<ShadowFilter>(),
+        names::<SpecularAa>(),
     ]
 }
 

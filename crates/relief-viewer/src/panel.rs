@@ -252,6 +252,18 @@ fn normal_section(ui: &mut Ui, state: &mut ViewState) {
                     },
                     |ui, v| choices::radio(ui, "green", v),
                 );
+                edit(
+                    ui,
+                    state,
+                    |m| m.specular_aa,
+                    |m, v| m.specular_aa = v,
+                    |ui, v| {
+                        choices::radio(ui, "specular AA", v).on_hover_text(
+                            "toksvig widens the highlight where the minified map's normals \
+                             disagree, so distant surfaces do not sparkle",
+                        )
+                    },
+                );
             } else {
                 ui.weak("no normal map here: drop one with role \"normal\"");
             }

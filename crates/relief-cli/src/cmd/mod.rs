@@ -20,7 +20,9 @@ pub mod views;
 use anyhow::{Context, Result, bail};
 use choice::choice;
 use relief_core::material::ParallaxMethod;
-use relief_core::{DebugView, LightingModel, OutputEncoding, ShadowFilter, TbnStrategy, Toggle};
+use relief_core::{
+    DebugView, LightingModel, OutputEncoding, ShadowFilter, SpecularAa, TbnStrategy, Toggle,
+};
 use relief_render::{Backend, GpuContext, Renderer};
 
 /// `WIDTHxHEIGHT`, each 1..=16384.
@@ -172,6 +174,10 @@ pub struct SceneArgs {
     /// Parallax self-shadowing on or off for every material with a height map.
     #[arg(long, value_name = "on|off", value_parser = choice::<Toggle>())]
     pub self_shadows: Option<Toggle>,
+    /// Specular anti-aliasing for every normal-mapped material: off, or Toksvig's (the
+    /// averaged normal's length in each mip level widens the highlight).
+    #[arg(long, value_parser = choice::<SpecularAa>())]
+    pub specular_aa: Option<SpecularAa>,
     /// Shadow maps on or off for every light (objects shadowing each other; the height
     /// field's own shadows are --self-shadows).
     #[arg(long, value_name = "on|off", value_parser = choice::<Toggle>())]
@@ -310,6 +316,9 @@ impl SceneArgs {
             }
             if let Some(on) = self.self_shadows {
                 p.shadows = on.into();
+            }
+            if let Some(a) = self.specular_aa {
+                o.material.specular_aa = a;
             }
         }
         if let Some(e) = self.encoding {

@@ -128,7 +128,7 @@ pub(super) fn argument_cases() -> Vec<Case> {
             "compare-no-figure",
             &["compare", "-o", "out-c.png"],
             "choose a comparison: --lighting, --parallax, --parallax-all, --tbn, --convention, \
-             --debug-views or --shadows",
+             --debug-views, --shadows or --specular-aa",
         ),
         usage(
             "orbit-malformed",

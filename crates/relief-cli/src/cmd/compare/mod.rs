@@ -4,6 +4,7 @@
 //! change from run to run, so they go into the labels only with `--timings`.
 
 pub mod layout;
+pub mod specular_aa;
 mod teaching;
 
 use std::path::PathBuf;
@@ -45,6 +46,11 @@ pub struct Args {
     /// each labelled with its frame time.
     #[arg(long, group = "figure")]
     pub shadows: bool,
+    /// A shiny normal-mapped floor to the horizon: specular AA off | toksvig | a 16×
+    /// supersampled reference, each labelled with its mean FLIP against the reference and its
+    /// frame-to-frame FLIP over a short orbit (flicker).
+    #[arg(long, group = "figure")]
+    pub specular_aa: bool,
     /// Size of each panel.
     #[arg(long, default_value = "480x360")]
     pub size: Size,
@@ -171,6 +177,24 @@ fn render_panels(
 
 pub fn run(args: Args, backend: Option<Backend>) -> Result<()> {
     relief_core::files::claim_stdout(&args.output);
+    if args.specular_aa {
+        let (ctx, mut renderer) = open_renderer(backend)?;
+        check_size(&ctx, args.size)?;
+        let (panels, m) = specular_aa::panels(&mut renderer, args.size, &args.views)?;
+        let (figure, _) = compose(&panels, panels.len());
+        write_png(&figure, &args.output)?;
+        crate::output::status!(
+            "mean FLIP vs reference: off {:.4}, toksvig {:.4}; frame to frame: off {:.4}, \
+             toksvig {:.4}, reference {:.4}",
+            m.flip[0],
+            m.flip[1],
+            m.flicker[0],
+            m.flicker[1],
+            m.flicker[2]
+        );
+        crate::output::status!("wrote {}", args.output.display());
+        return Ok(());
+    }
     let walls = args.parallax || args.parallax_all;
     let mut scenes: Vec<(String, Scene)> = if args.lighting {
         LightingModel::ALL
@@ -192,7 +216,7 @@ pub fn run(args: Args, backend: Option<Backend>) -> Result<()> {
     } else {
         bail!(
             "choose a comparison: --lighting, --parallax, --parallax-all, --tbn, --convention, \
-             --debug-views or --shadows"
+             --debug-views, --shadows or --specular-aa"
         );
     };
     for (_, scene) in &mut scenes {
