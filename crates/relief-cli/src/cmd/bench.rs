@@ -159,8 +159,24 @@ pub fn run(args: Args, backend: Option<Backend>) -> Result<()> {
     Ok(())
 }
 
+/// `scene` with specular anti-aliasing off wherever it is in effect; `None` where no material
+/// uses it.
+pub fn without_specular_aa(scene: &Scene) -> Option<Scene> {
+    use relief_core::SpecularAa;
+    let mut off = scene.clone();
+    let mut any = false;
+    for o in &mut off.objects {
+        if o.material.effective_specular_aa() != SpecularAa::Off {
+            o.material.specular_aa = SpecularAa::Off;
+            any = true;
+        }
+    }
+    any.then_some(off)
+}
+
 /// Every preset, and beside each one whose lights cast shadows the same preset without them,
-/// so the suite gives the cost of shadow mapping.
+/// and beside each one with specular anti-aliasing the same preset without it, so the suite
+/// gives the cost of shadow mapping and of specular anti-aliasing.
 fn suite_scenes(args: &Args) -> Result<Vec<(String, Scene)>> {
     let mut out = Vec::new();
     for name in relief_core::presets::NAMES {
@@ -168,12 +184,16 @@ fn suite_scenes(args: &Args) -> Result<Vec<(String, Scene)>> {
         args.scene.apply(&mut scene);
         let shadowed = scene.lights.iter().any(|l| l.shadow.enabled);
         let mut off = scene.clone();
+        let no_aa = without_specular_aa(&scene);
         out.push((name.to_string(), scene));
         if shadowed {
             for l in &mut off.lights {
                 l.shadow.enabled = false;
             }
             out.push((format!("{name} --shadows off"), off));
+        }
+        if let Some(no_aa) = no_aa {
+            out.push((format!("{name} --specular-aa off"), no_aa));
         }
     }
     Ok(out)
