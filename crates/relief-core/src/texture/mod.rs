@@ -54,7 +54,8 @@ crate::choice!(ColorSpace, "colour space", {
 pub enum TextureRole {
     /// Colour: sRGB-encoded (floating-point files excepted, which hold linear values already).
     Albedo,
-    /// Tangent-space normals: linear, mip levels renormalised.
+    /// Tangent-space normals: linear, mip levels the unnormalised average of the level above
+    /// (their length is what specular anti-aliasing reads).
     Normal,
     /// Height or depth: linear, plain averages.
     Height,

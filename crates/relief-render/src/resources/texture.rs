@@ -199,7 +199,8 @@ fn write_level(
 }
 
 /// Uploads `tex` with its whole mip chain, filtered for `role` (colour averaged in linear
-/// space, normals renormalised). Textures larger than the device allows are halved first.
+/// space, normals averaged and kept unnormalised). Textures larger than the device allows are
+/// halved first.
 /// With `channel`, only that channel (0–3) goes up, into R of a one-channel texture: a
 /// quarter of the memory and of the bytes each parallax step fetches.
 ///
