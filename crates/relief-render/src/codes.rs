@@ -9,6 +9,7 @@ use relief_core::material::ParallaxMethod;
 use relief_core::shading::maxmip::{BOUND_MARGIN, SKIP_LAYERS};
 use relief_core::shading::parallax::{MAX_PARALLAX_STEPS, MAX_REFINE_STEPS, SHADOW_SHARPNESS};
 use relief_core::shading::shadow::{MAX_SHADOW_VIEWS, MIN_BIAS_COS};
+use relief_core::shading::specular_aa::LENGTH_ALLOWANCE;
 use relief_core::{DebugView, LightKind, LightingModel, MAX_LIGHTS, TbnStrategy};
 
 /// What the fragment shader applies so the stored pixel is right for the target's format.
@@ -51,7 +52,9 @@ pub const MAT_EDGE_CLAMP: u32 = 8;
 pub const MAT_DOUBLE_SIDED: u32 = 16;
 /// Every map the material samples has the height map's size, so the march's mip level serves
 /// them all.
-pub const MAT_MAPS_AT_HEIGHT_SIZE: u32 = 32;
+pub const MAT_MAPS_AT_HEIGHT_SIZE: u32 = 64;
+/// Toksvig's specular anti-aliasing ([`relief_core::shading::specular_aa`]).
+pub const MAT_SPECULAR_AA: u32 = 32;
 
 /// Bindings of the per-draw group (group 1); the maps follow from [`MapSlot::binding`].
 pub const DRAW_BINDING: u32 = 0;
@@ -143,6 +146,8 @@ pub fn constants() -> Vec<(String, ConstValue)> {
         ("MAT_EDGE_CLAMP", U32(MAT_EDGE_CLAMP)),
         ("MAT_DOUBLE_SIDED", U32(MAT_DOUBLE_SIDED)),
         ("MAT_MAPS_AT_HEIGHT_SIZE", U32(MAT_MAPS_AT_HEIGHT_SIZE)),
+        ("MAT_SPECULAR_AA", U32(MAT_SPECULAR_AA)),
+        ("LENGTH_ALLOWANCE", F32(LENGTH_ALLOWANCE)),
         ("MAX_PARALLAX_STEPS", U32(MAX_PARALLAX_STEPS)),
         ("MAX_REFINE_STEPS", U32(MAX_REFINE_STEPS)),
         ("SHADOW_SHARPNESS", F32(SHADOW_SHARPNESS)),

@@ -10,12 +10,13 @@ use glam::Vec3;
 use relief_core::light::{Attenuation, LightKind};
 use relief_core::maps::MapSlot;
 use relief_core::material::{EdgeMode, HeightKind, NormalConvention, NormalEncoding};
-use relief_core::material::{Material, ParallaxMethod};
+use relief_core::material::{Material, ParallaxMethod, SpecularAa};
 use relief_core::{DebugView, LightingModel, MAX_LIGHTS, Scene, TbnStrategy};
 
 use crate::codes::{
     FRAME_GRAM_SCHMIDT, FRAME_TARGET_SRGB, MAT_DOUBLE_SIDED, MAT_EDGE_CLAMP, MAT_HEIGHT_IS_DEPTH,
-    MAT_MAPS_AT_HEIGHT_SIZE, MAT_NORMAL_DIRECTX, MAT_NORMAL_XY, OutputTransfer, debug_view_code,
+    MAT_MAPS_AT_HEIGHT_SIZE, MAT_NORMAL_DIRECTX, MAT_NORMAL_XY, MAT_SPECULAR_AA, OutputTransfer,
+    debug_view_code,
     light_code, model_code, parallax_code, tbn_code,
 };
 
@@ -38,6 +39,8 @@ pub struct MaterialKey {
     pub occlusion_map: bool,
     /// The material emits light (a non-black emissive factor).
     pub emissive: bool,
+    /// Effective: `Off` without a normal map ([`Material::effective_specular_aa`]).
+    pub specular_aa: SpecularAa,
     /// Every map has the height map's size ([`maps_at_height_size`]).
     pub maps_at_height_size: bool,
 }
@@ -71,6 +74,7 @@ impl MaterialKey {
             occlusion_map: m.occlusion_map.is_some(),
             emissive: m.emissive != Vec3::ZERO,
             maps_at_height_size: maps_at_height_size(m),
+            specular_aa: m.effective_specular_aa(),
         }
     }
 
@@ -95,6 +99,9 @@ impl MaterialKey {
         }
         if self.maps_at_height_size {
             f |= MAT_MAPS_AT_HEIGHT_SIZE;
+        }
+        if self.specular_aa == SpecularAa::Toksvig {
+            f |= MAT_SPECULAR_AA;
         }
         f
     }
