@@ -10,6 +10,7 @@ use crate::camera::Camera;
 use crate::light::Light;
 use crate::material::{
     EdgeMode, HeightKind, HeightMap, LightingModel, Material, NormalMap, Parallax, ParallaxMethod,
+    SpecularAa,
 };
 use crate::primitives;
 use crate::scene::{Object, OutputEncoding, RenderSettings, Scene, TbnStrategy};
@@ -110,6 +111,9 @@ fn wall_material(albedo: Arc<Texture>, normal: Arc<Texture>) -> Material {
         shininess: 32.0,
         lighting: LightingModel::BlinnPhong,
         normal_map: Some(NormalMap::new(normal)),
+        // The tutorial has no specular anti-aliasing: these presets reproduce its images (and
+        // its cost) as they are. `--specular-aa toksvig` turns it on.
+        specular_aa: SpecularAa::Off,
         ..Material::default()
     }
 }
