@@ -16,8 +16,7 @@ use relief_core::{DebugView, LightingModel, MAX_LIGHTS, Scene, TbnStrategy};
 use crate::codes::{
     FRAME_GRAM_SCHMIDT, FRAME_TARGET_SRGB, MAT_DOUBLE_SIDED, MAT_EDGE_CLAMP, MAT_HEIGHT_IS_DEPTH,
     MAT_MAPS_AT_HEIGHT_SIZE, MAT_NORMAL_DIRECTX, MAT_NORMAL_XY, MAT_SPECULAR_AA, OutputTransfer,
-    debug_view_code,
-    light_code, model_code, parallax_code, tbn_code,
+    debug_view_code, light_code, model_code, parallax_code, tbn_code,
 };
 
 /// The code paths a material takes, as bevy's `StandardMaterialKey`.
@@ -288,6 +287,34 @@ mod tests {
     }
 
     #[test]
+    fn maps_share_the_height_lod_only_at_the_height_maps_size() {
+        let tex = |w, h| {
+            Arc::new(
+                Texture::from_rgba8("t", w, h, vec![0; (4 * w * h) as usize], ColorSpace::Linear)
+                    .unwrap(),
+            )
+        };
+        let mut m = Material {
+            albedo_map: Some(tex(4, 4)),
+            ..Material::default()
+        };
+        assert!(!maps_at_height_size(&m), "no height map, no shared level");
+        m.height_map = Some(HeightMap {
+            texture: tex(4, 4),
+            kind: HeightKind::Height,
+            channel: Default::default(),
+            scale: 0.1,
+            bias: 0.0,
+        });
+        assert!(maps_at_height_size(&m));
+        m.albedo_map = Some(tex(8, 4));
+        assert!(
+            !maps_at_height_size(&m),
+            "an albedo of another size has its own level"
+        );
+    }
+
+    #[test]
     fn parallax_and_its_shadows_need_a_height_map() {
         let mut m = Material::default();
         m.parallax.method = ParallaxMethod::Occlusion;
@@ -318,7 +345,11 @@ mod tests {
             parallax_code(ParallaxMethod::Occlusion) as f64
         );
         assert_eq!(get("SPEC_SHADOWS"), 1.0);
-        assert_eq!(get("SPEC_MATERIAL_FLAGS"), MAT_HEIGHT_IS_DEPTH as f64);
+        // The only map is the height map, so every map has its size.
+        assert_eq!(
+            get("SPEC_MATERIAL_FLAGS"),
+            (MAT_HEIGHT_IS_DEPTH | MAT_MAPS_AT_HEIGHT_SIZE) as f64
+        );
         assert_eq!(
             get("SPEC_LIGHTING_MODEL"),
             model_code(LightingModel::Phong) as f64

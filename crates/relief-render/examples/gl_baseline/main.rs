@@ -11,9 +11,12 @@
 //! relief bench --preset learnopengl-pom --size 1920x1080 --backend gl
 //! ```
 //!
-//! Arguments: `SCENE [WxH] [FRAMES] [--png OUT]` with SCENE one of phong, blinn, normal,
-//! parallax, steep, pom. `--png` writes the last frame, to check it against relief's render of
-//! the same preset (`relief diff`). Runs headless on EGL (Mesa's surfaceless platform).
+//! Arguments: `SCENE [WxH] [FRAMES] [--png OUT] [--march FORM] [--r8-heights]` with SCENE one
+//! of phong, blinn, normal, parallax, steep, pom. `--png` writes the last frame, to check it
+//! against relief's render of the same preset (`relief diff`). `--march implicit|lod|whole-lod|
+//! grad` changes how the march fetches (the tutorial's `texture()` by default) and
+//! `--r8-heights` uploads the depth map as one channel, to measure what each costs. Runs
+//! headless on EGL (Mesa's surfaceless platform).
 
 // Raw OpenGL through glow is unsafe by nature; that directness is the point of a yardstick.
 #![allow(unsafe_code)]
@@ -25,218 +28,9 @@ use glow::HasContext;
 use khronos_egl as egl;
 use relief_core::glam::{self as glam, Mat4, Vec3};
 
-const VERTEX_FLOOR: &str = r"#version 330 core
-layout (location = 0) in vec3 aPos;
-layout (location = 1) in vec3 aNormal;
-layout (location = 2) in vec2 aTexCoords;
-out VS_OUT { vec3 FragPos; vec3 Normal; vec2 TexCoords; } vs_out;
-uniform mat4 projection;
-uniform mat4 view;
-void main() {
-    vs_out.FragPos = aPos;
-    vs_out.Normal = aNormal;
-    vs_out.TexCoords = aTexCoords;
-    gl_Position = projection * view * vec4(aPos, 1.0);
-}";
+mod shaders;
 
-const FRAGMENT_FLOOR: &str = r"#version 330 core
-out vec4 FragColor;
-in VS_OUT { vec3 FragPos; vec3 Normal; vec2 TexCoords; } fs_in;
-uniform sampler2D floorTexture;
-uniform vec3 lightPos;
-uniform vec3 viewPos;
-uniform bool blinn;
-void main() {
-    vec3 color = texture(floorTexture, fs_in.TexCoords).rgb;
-    vec3 ambient = 0.05 * color;
-    vec3 lightDir = normalize(lightPos - fs_in.FragPos);
-    vec3 normal = normalize(fs_in.Normal);
-    float diff = max(dot(lightDir, normal), 0.0);
-    vec3 diffuse = diff * color;
-    vec3 viewDir = normalize(viewPos - fs_in.FragPos);
-    vec3 reflectDir = reflect(-lightDir, normal);
-    float spec = 0.0;
-    if (blinn) {
-        vec3 halfwayDir = normalize(lightDir + viewDir);
-        spec = pow(max(dot(normal, halfwayDir), 0.0), 32.0);
-    } else {
-        spec = pow(max(dot(viewDir, reflectDir), 0.0), 8.0);
-    }
-    FragColor = vec4(ambient + diffuse + vec3(0.3) * spec, 1.0);
-}";
-
-const VERTEX_WALL: &str = r"#version 330 core
-layout (location = 0) in vec3 aPos;
-layout (location = 1) in vec3 aNormal;
-layout (location = 2) in vec2 aTexCoords;
-layout (location = 3) in vec3 aTangent;
-layout (location = 4) in vec3 aBitangent;
-out VS_OUT {
-    vec3 FragPos; vec2 TexCoords;
-    vec3 TangentLightPos; vec3 TangentViewPos; vec3 TangentFragPos;
-} vs_out;
-uniform mat4 projection;
-uniform mat4 view;
-uniform mat4 model;
-uniform vec3 lightPos;
-uniform vec3 viewPos;
-uniform bool gramSchmidt;
-void main() {
-    vs_out.FragPos = vec3(model * vec4(aPos, 1.0));
-    vs_out.TexCoords = aTexCoords;
-    mat3 TBN;
-    if (gramSchmidt) {
-        mat3 normalMatrix = transpose(inverse(mat3(model)));
-        vec3 T = normalize(normalMatrix * aTangent);
-        vec3 N = normalize(normalMatrix * aNormal);
-        T = normalize(T - dot(T, N) * N);
-        TBN = transpose(mat3(T, cross(N, T), N));
-    } else {
-        vec3 T = normalize(mat3(model) * aTangent);
-        vec3 B = normalize(mat3(model) * aBitangent);
-        vec3 N = normalize(mat3(model) * aNormal);
-        TBN = transpose(mat3(T, B, N));
-    }
-    vs_out.TangentLightPos = TBN * lightPos;
-    vs_out.TangentViewPos = TBN * viewPos;
-    vs_out.TangentFragPos = TBN * vs_out.FragPos;
-    gl_Position = projection * view * model * vec4(aPos, 1.0);
-}";
-
-/// The wall's fragment shader; `PARALLAX` is replaced by the scene's displacement function.
-const FRAGMENT_WALL: &str = r"#version 330 core
-out vec4 FragColor;
-in VS_OUT {
-    vec3 FragPos; vec2 TexCoords;
-    vec3 TangentLightPos; vec3 TangentViewPos; vec3 TangentFragPos;
-} fs_in;
-uniform sampler2D diffuseMap;
-uniform sampler2D normalMap;
-uniform sampler2D depthMap;
-uniform float heightScale;
-PARALLAX
-void main() {
-    vec3 viewDir = normalize(fs_in.TangentViewPos - fs_in.TangentFragPos);
-    vec2 texCoords = ParallaxMapping(fs_in.TexCoords, viewDir);
-    DISCARD
-    vec3 normal = texture(normalMap, texCoords).rgb;
-    normal = normalize(normal * 2.0 - 1.0);
-    vec3 color = texture(diffuseMap, texCoords).rgb;
-    vec3 ambient = 0.1 * color;
-    vec3 lightDir = normalize(fs_in.TangentLightPos - fs_in.TangentFragPos);
-    float diff = max(dot(lightDir, normal), 0.0);
-    vec3 diffuse = diff * color;
-    vec3 halfwayDir = normalize(lightDir + viewDir);
-    float spec = pow(max(dot(normal, halfwayDir), 0.0), 32.0);
-    FragColor = vec4(ambient + diffuse + vec3(0.2) * spec, 1.0);
-}";
-
-const DISCARD: &str = "if (texCoords.x > 1.0 || texCoords.y > 1.0 || texCoords.x < 0.0 || texCoords.y < 0.0) discard;";
-
-const NO_PARALLAX: &str =
-    "vec2 ParallaxMapping(vec2 texCoords, vec3 viewDir) { return texCoords; }";
-
-const PARALLAX: &str = r"vec2 ParallaxMapping(vec2 texCoords, vec3 viewDir) {
-    float height = texture(depthMap, texCoords).r;
-    return texCoords - viewDir.xy * (height * heightScale);
-}";
-
-/// Steep parallax; `POM` is replaced by the occlusion step or by nothing.
-const STEEP: &str = r"vec2 ParallaxMapping(vec2 texCoords, vec3 viewDir) {
-    const float minLayers = 8.0;
-    const float maxLayers = 32.0;
-    float numLayers = mix(maxLayers, minLayers, abs(dot(vec3(0.0, 0.0, 1.0), viewDir)));
-    float layerDepth = 1.0 / numLayers;
-    float currentLayerDepth = 0.0;
-    vec2 P = viewDir.xy / viewDir.z * heightScale;
-    vec2 deltaTexCoords = P / numLayers;
-    vec2 currentTexCoords = texCoords;
-    float currentDepthMapValue = texture(depthMap, currentTexCoords).r;
-    while (currentLayerDepth < currentDepthMapValue) {
-        currentTexCoords -= deltaTexCoords;
-        currentDepthMapValue = texture(depthMap, currentTexCoords).r;
-        currentLayerDepth += layerDepth;
-    }
-    POM
-    return currentTexCoords;
-}";
-
-const POM: &str = r"vec2 prevTexCoords = currentTexCoords + deltaTexCoords;
-    float afterDepth = currentDepthMapValue - currentLayerDepth;
-    float beforeDepth = texture(depthMap, prevTexCoords).r - currentLayerDepth + layerDepth;
-    float weight = afterDepth / (afterDepth - beforeDepth);
-    currentTexCoords = prevTexCoords * weight + currentTexCoords * (1.0 - weight);";
-
-#[derive(Clone, Copy, PartialEq)]
-enum SceneKind {
-    Phong,
-    Blinn,
-    Normal,
-    Parallax,
-    Steep,
-    Pom,
-}
-
-impl SceneKind {
-    fn parse(name: &str) -> anyhow::Result<Self> {
-        Ok(match name {
-            "phong" => Self::Phong,
-            "blinn" => Self::Blinn,
-            "normal" => Self::Normal,
-            "parallax" => Self::Parallax,
-            "steep" => Self::Steep,
-            "pom" => Self::Pom,
-            _ => bail!("unknown scene {name:?}: phong, blinn, normal, parallax, steep or pom"),
-        })
-    }
-
-    fn fragment_source(self) -> String {
-        let (parallax, discard) = match self {
-            Self::Phong | Self::Blinn => return FRAGMENT_FLOOR.to_owned(),
-            Self::Normal => (NO_PARALLAX.to_owned(), ""),
-            Self::Parallax => (PARALLAX.to_owned(), DISCARD),
-            Self::Steep => (STEEP.replace("POM", ""), DISCARD),
-            Self::Pom => (STEEP.replace("POM", POM), DISCARD),
-        };
-        let mut src = FRAGMENT_WALL
-            .replace("PARALLAX", &parallax)
-            .replace("DISCARD", discard);
-        match std::env::var("GLB_MARCH").as_deref() {
-            Ok("lod") => {
-                src = src.replace("float numLayers", "vec2 gdx = dFdx(texCoords) * vec2(textureSize(depthMap, 0)); vec2 gdy = dFdy(texCoords) * vec2(textureSize(depthMap, 0)); float lod = max(0.5 * log2(max(dot(gdx, gdx), dot(gdy, gdy))), 0.0);\n    float numLayers")
-                    .replace("texture(depthMap, currentTexCoords)", "textureLod(depthMap, currentTexCoords, lod)")
-                    .replace("texture(depthMap, prevTexCoords)", "textureLod(depthMap, prevTexCoords, lod)");
-            }
-            Ok("lod0") => {
-                src = src
-                    .replace(
-                        "texture(depthMap, currentTexCoords)",
-                        "textureLod(depthMap, currentTexCoords, 0.0)",
-                    )
-                    .replace(
-                        "texture(depthMap, prevTexCoords)",
-                        "textureLod(depthMap, prevTexCoords, 0.0)",
-                    );
-            }
-            Ok("lodr") => {
-                src = src.replace("float numLayers", "vec2 gdx = dFdx(texCoords) * vec2(textureSize(depthMap, 0)); vec2 gdy = dFdy(texCoords) * vec2(textureSize(depthMap, 0)); float lod = floor(max(0.5 * log2(max(dot(gdx, gdx), dot(gdy, gdy))), 0.0) + 0.5);\n    float numLayers")
-                    .replace("texture(depthMap, currentTexCoords)", "textureLod(depthMap, currentTexCoords, lod)")
-                    .replace("texture(depthMap, prevTexCoords)", "textureLod(depthMap, prevTexCoords, lod)");
-            }
-            Ok("grad") => {
-                src = src.replace("float numLayers", "vec2 gdx = dFdx(texCoords); vec2 gdy = dFdy(texCoords);\n    float numLayers")
-                    .replace("texture(depthMap, currentTexCoords)", "textureGrad(depthMap, currentTexCoords, gdx, gdy)")
-                    .replace("texture(depthMap, prevTexCoords)", "textureGrad(depthMap, prevTexCoords, gdx, gdy)");
-            }
-            _ => {}
-        }
-        if std::env::var("GLB_FINAL_GRAD").is_ok() {
-            src = src.replace("texture(normalMap, texCoords)", "textureGrad(normalMap, texCoords, dFdx(fs_in.TexCoords), dFdy(fs_in.TexCoords))")
-                .replace("texture(diffuseMap, texCoords)", "textureGrad(diffuseMap, texCoords, dFdx(fs_in.TexCoords), dFdy(fs_in.TexCoords))");
-        }
-        src
-    }
-}
+use shaders::{March, SceneKind, VERTEX_FLOOR, VERTEX_WALL};
 
 struct Args {
     scene: SceneKind,
@@ -244,17 +38,20 @@ struct Args {
     height: i32,
     frames: usize,
     png: Option<String>,
+    march: March,
+    r8_heights: bool,
 }
 
 fn parse_args() -> anyhow::Result<Args> {
     let mut args = std::env::args().skip(1);
     let mut positional = Vec::new();
-    let mut png = None;
+    let (mut png, mut march, mut r8_heights) = (None, March::Implicit, false);
     while let Some(a) = args.next() {
-        if a == "--png" {
-            png = Some(args.next().context("--png needs a file name")?);
-        } else {
-            positional.push(a);
+        match a.as_str() {
+            "--png" => png = Some(args.next().context("--png needs a file name")?),
+            "--march" => march = March::parse(&args.next().context("--march needs a form")?)?,
+            "--r8-heights" => r8_heights = true,
+            _ => positional.push(a),
         }
     }
     let scene = SceneKind::parse(positional.first().map_or("blinn", String::as_str))?;
@@ -272,6 +69,8 @@ fn parse_args() -> anyhow::Result<Args> {
         height,
         frames,
         png,
+        march,
+        r8_heights,
     })
 }
 
@@ -354,7 +153,7 @@ fn program(gl: &glow::Context, vertex: &str, fragment: &str) -> anyhow::Result<g
 
 /// Loads a texture as the tutorial does: unflipped (file row 0 at v = 0), linear, mipmapped,
 /// trilinear, repeating.
-fn texture(gl: &glow::Context, file: &str) -> anyhow::Result<glow::Texture> {
+fn texture(gl: &glow::Context, file: &str, r8_heights: bool) -> anyhow::Result<glow::Texture> {
     let root = std::env::var("RELIEF_SHARED").unwrap_or_else(|_| "../shared".into());
     let path = std::path::Path::new(&root)
         .join("assets/learnopengl")
@@ -362,43 +161,30 @@ fn texture(gl: &glow::Context, file: &str) -> anyhow::Result<glow::Texture> {
     let image = image::open(&path)
         .with_context(|| format!("cannot read {} (set RELIEF_SHARED)", path.display()))?
         .to_rgba8();
-    let r8 = file.contains("disp") && std::env::var("GLB_DEPTH_R8").is_ok();
-    let image = if r8 {
-        image::RgbaImage::from_raw(
-            image.width() / 2,
-            image.height() / 2,
-            image.pixels().map(|p| p[0]).collect(),
-        )
-        .unwrap()
+    let (width, height) = (image.width() as i32, image.height() as i32);
+    // One channel, as relief uploads heights to GPUs, or RGBA8 as the tutorial does.
+    let (internal, format, texels) = if r8_heights {
+        let red = image.pixels().map(|p| p[0]).collect::<Vec<u8>>();
+        (glow::R8, glow::RED, red)
     } else {
-        image
+        (glow::RGBA8, glow::RGBA, image.into_raw())
     };
-    // SAFETY: plain GL calls on the current context; the pixel slice outlives the upload.
+    // SAFETY: plain GL calls on the current context; the texels outlive the upload.
     unsafe {
         let t = gl.create_texture().map_err(anyhow::Error::msg)?;
         gl.bind_texture(glow::TEXTURE_2D, Some(t));
+        // Rows of one-byte texels need not be 4-byte aligned.
+        gl.pixel_store_i32(glow::UNPACK_ALIGNMENT, 1);
         gl.tex_image_2d(
             glow::TEXTURE_2D,
             0,
-            if r8 {
-                glow::R8 as i32
-            } else {
-                glow::RGBA8 as i32
-            },
-            if r8 {
-                image.width() as i32 * 2
-            } else {
-                image.width() as i32
-            },
-            if r8 {
-                image.height() as i32 * 2
-            } else {
-                image.height() as i32
-            },
+            internal as i32,
+            width,
+            height,
             0,
-            if r8 { glow::RED } else { glow::RGBA },
+            format,
             glow::UNSIGNED_BYTE,
-            glow::PixelUnpackData::Slice(Some(image.as_raw())),
+            glow::PixelUnpackData::Slice(Some(&texels)),
         );
         gl.generate_mipmap(glow::TEXTURE_2D);
         for (p, v) in [
@@ -478,11 +264,11 @@ fn main() -> anyhow::Result<()> {
     let view = glam::camera::rh::view::look_at_mat4(eye, Vec3::ZERO, Vec3::Y);
     let floor = matches!(args.scene, SceneKind::Phong | SceneKind::Blinn);
     let vertex = if floor { VERTEX_FLOOR } else { VERTEX_WALL };
-    let program = program(&gl, vertex, &args.scene.fragment_source())?;
+    let program = program(&gl, vertex, &args.scene.fragment_source(args.march))?;
     let (vao, textures) = if floor {
         (
             mesh(&gl, &FLOOR, &[3, 3, 2])?,
-            vec![("floorTexture", texture(&gl, "wood.png")?)],
+            vec![("floorTexture", texture(&gl, "wood.png", false)?)],
         )
     } else {
         let (diffuse, normal) = if args.scene == SceneKind::Normal {
@@ -491,11 +277,14 @@ fn main() -> anyhow::Result<()> {
             ("bricks2.jpg", "bricks2_normal.jpg")
         };
         let mut t = vec![
-            ("diffuseMap", texture(&gl, diffuse)?),
-            ("normalMap", texture(&gl, normal)?),
+            ("diffuseMap", texture(&gl, diffuse, false)?),
+            ("normalMap", texture(&gl, normal, false)?),
         ];
         if args.scene != SceneKind::Normal {
-            t.push(("depthMap", texture(&gl, "bricks2_disp.jpg")?));
+            t.push((
+                "depthMap",
+                texture(&gl, "bricks2_disp.jpg", args.r8_heights)?,
+            ));
         }
         (mesh(&gl, &quad(), &[3, 3, 2, 3, 3])?, t)
     };
@@ -505,14 +294,7 @@ fn main() -> anyhow::Result<()> {
         gl.bind_framebuffer(glow::FRAMEBUFFER, Some(fbo));
         for (format, attachment) in [
             (glow::RGBA8, glow::COLOR_ATTACHMENT0),
-            (
-                if std::env::var("GLB_DEPTH32F").is_ok() {
-                    glow::DEPTH_COMPONENT32F
-                } else {
-                    glow::DEPTH_COMPONENT24
-                },
-                glow::DEPTH_ATTACHMENT,
-            ),
+            (glow::DEPTH_COMPONENT24, glow::DEPTH_ATTACHMENT),
         ] {
             let rb = gl.create_renderbuffer().map_err(anyhow::Error::msg)?;
             gl.bind_renderbuffer(glow::RENDERBUFFER, Some(rb));
