@@ -237,7 +237,12 @@ fn shade(in: VertexOut, front: bool) -> Shaded {
         occlusion = occlusion_factor(sample_material(occlusion_map, uv, g).r, draw.occlusion_strength);
     }
     var color = ambient_term(albedo, draw.ambient, occlusion);
-    let n_world = normalize(tbn * n_tangent);
+    // Without a normal map the frame's N is the normal, already unit: normalising it again is
+    // a reciprocal square root per fragment for nothing.
+    var n_world = tbn[2];
+    if SPEC_NORMAL_MAP {
+        n_world = normalize(tbn * n_tangent);
+    }
     // The point the parallax ray hit (the polygon's own point without parallax): shadow maps
     // are looked up there, and fs_depth_offset writes its depth. The depth converts from UV
     // units to world units with the local UV density, so it follows the material's scale.
