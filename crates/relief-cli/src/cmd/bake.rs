@@ -6,7 +6,6 @@ use std::time::Duration;
 
 use super::choice::choice;
 use anyhow::Context;
-use clap::builder::{PossibleValuesParser, TypedValueParser};
 use indicatif::{ProgressBar, ProgressStyle};
 use relief_core::bake::io::{BakeFileOptions, BakeStage};
 use relief_core::bake::{BakeOptions, BitDepth, Kernel, Wrap, bake_to};
@@ -51,9 +50,7 @@ pub struct Args {
     #[arg(long, value_parser = choice::<NormalConvention>())]
     pub convention: Option<NormalConvention>,
     /// Bits per channel of the written image (EXR is always 32-bit float).
-    #[arg(long, default_value = "8",
-        value_parser = PossibleValuesParser::new(["8", "16"])
-            .map(|s| if s == "16" { BitDepth::Sixteen } else { BitDepth::Eight }))]
+    #[arg(long, default_value = "8", value_parser = super::choice::bits())]
     pub bits: BitDepth,
     /// The input is a depth map (white = deep); with --to-height, write depth.
     #[arg(long)]

@@ -16,6 +16,17 @@ pub fn choice<T: Choice + Send + Sync>() -> ChoiceParser<T> {
 #[derive(Debug, Clone, Copy)]
 pub struct ChoiceParser<T>(PhantomData<T>);
 
+/// The value parser of `--bits 8|16`.
+pub fn bits() -> impl TypedValueParser<Value = relief_core::bake::BitDepth> {
+    clap::builder::PossibleValuesParser::new(["8", "16"]).map(|s| {
+        if s == "16" {
+            relief_core::bake::BitDepth::Sixteen
+        } else {
+            relief_core::bake::BitDepth::Eight
+        }
+    })
+}
+
 /// `a, b or c`.
 pub fn or_list(names: &[&str]) -> String {
     match names {

@@ -6,7 +6,6 @@ use std::path::{Path, PathBuf};
 use std::sync::Arc;
 
 use anyhow::{Context, Result, bail};
-use clap::builder::{PossibleValuesParser, TypedValueParser};
 use relief_core::bake::{BitDepth, Wrap};
 use relief_core::material::NormalConvention;
 use relief_core::photo::{PhotoOptions, from_photo, photo_bytes};
@@ -54,9 +53,7 @@ pub struct Args {
     #[arg(long, default_value = "opengl", value_parser = choice::<NormalConvention>())]
     pub convention: NormalConvention,
     /// Bits per channel of the normal map (the height map is always 16-bit, the others 8).
-    #[arg(long, default_value = "8",
-        value_parser = PossibleValuesParser::new(["8", "16"])
-            .map(|s| if s == "16" { BitDepth::Sixteen } else { BitDepth::Eight }))]
+    #[arg(long, default_value = "8", value_parser = super::choice::bits())]
     pub bits: BitDepth,
     /// Whether the photo tiles (repeat: blurs, occlusion and normals wrap around its edges)
     /// or not (clamp). --seamless makes it tile.

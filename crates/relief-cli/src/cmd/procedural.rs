@@ -3,7 +3,6 @@
 use std::path::{Path, PathBuf};
 
 use anyhow::{Context, bail};
-use clap::builder::{PossibleValuesParser, TypedValueParser};
 use relief_core::bake::BitDepth;
 use relief_core::material::NormalConvention;
 use relief_core::procedural::{PatternParams, ProceduralKind, Recipe, write_recipe};
@@ -60,9 +59,7 @@ pub struct Args {
     #[arg(long, default_value = "opengl", value_parser = choice::<NormalConvention>())]
     pub convention: NormalConvention,
     /// Bits per channel of the normal map (the height map is always 16-bit).
-    #[arg(long, default_value = "8",
-        value_parser = PossibleValuesParser::new(["8", "16"])
-            .map(|s| if s == "16" { BitDepth::Sixteen } else { BitDepth::Eight }))]
+    #[arg(long, default_value = "8", value_parser = super::choice::bits())]
     pub bits: BitDepth,
     /// How many elements across the texture: bricks' courses top to bottom (default 10),
     /// tiles per side (4), cobblestones per side (7), rivet panels per side (2).

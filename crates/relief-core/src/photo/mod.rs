@@ -283,15 +283,7 @@ impl PhotoMaterial {
             bytes.push(t.encode_png(layout)?);
         }
         bytes.push(toml_out::material_file(self, stem, source).into_bytes());
-        let outputs: Vec<(&Path, &[u8])> = paths
-            .iter()
-            .zip(&bytes)
-            .map(|(p, b)| (p.as_path(), b.as_slice()))
-            .collect();
-        crate::files::write_all_atomic(&outputs).map_err(|(i, source)| TextureError::Write {
-            path: paths[i].display().to_string(),
-            source,
-        })?;
+        crate::texture::write_all_or_none(&paths, &bytes)?;
         Ok(paths)
     }
 }

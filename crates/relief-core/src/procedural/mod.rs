@@ -196,15 +196,7 @@ impl ProceduralMaterial {
             self.normal.encode_png(PngLayout::Rgb)?,
         ];
         // All three or none: a full disk on the third leaves the first two unwritten.
-        let outputs: Vec<(&Path, &[u8])> = paths
-            .iter()
-            .zip(&bytes)
-            .map(|(p, b)| (p.as_path(), b.as_slice()))
-            .collect();
-        crate::files::write_all_atomic(&outputs).map_err(|(i, source)| TextureError::Write {
-            path: paths[i].display().to_string(),
-            source,
-        })?;
+        crate::texture::write_all_or_none(&paths, &bytes)?;
         Ok(paths)
     }
 }

@@ -130,3 +130,20 @@ impl From<image::ImageError> for ImageFault {
         Self(e)
     }
 }
+
+/// Writes each of `bytes` to the path beside it, all or none ([`crate::files::write_all_atomic`]),
+/// a failure named by the file it was writing.
+pub(crate) fn write_all_or_none(
+    paths: &[std::path::PathBuf],
+    bytes: &[Vec<u8>],
+) -> Result<(), TextureError> {
+    let outputs: Vec<(&std::path::Path, &[u8])> = paths
+        .iter()
+        .zip(bytes)
+        .map(|(p, b)| (p.as_path(), b.as_slice()))
+        .collect();
+    crate::files::write_all_atomic(&outputs).map_err(|(i, source)| TextureError::Write {
+        path: paths[i].display().to_string(),
+        source,
+    })
+}

@@ -23,6 +23,7 @@ use glam::{Vec2, Vec4};
 
 use crate::color::srgb_to_linear;
 
+pub(crate) use error::write_all_or_none;
 pub use error::{ImageFault, TextureError};
 pub use format::{Content, FormatError, OutputFormat, SUPPORTED_EXTENSIONS};
 pub(crate) use load::{HeaderFault, check_header};
