@@ -269,15 +269,24 @@ impl Renderer {
             None => (target, None),
         };
         let mut encoder = self.device.create_command_encoder(&Default::default());
-        self.shadows
-            .encode(&mut encoder, &plan, &self.pipelines.shadow_pass, |pass| {
+        let casters = crate::shadow::Casters {
+            draws: &staging,
+            meshes: draws.iter().map(|d| d.0.clone()).collect(),
+        };
+        self.shadows.encode(
+            &mut encoder,
+            &plan,
+            &self.pipelines.shadow_pass,
+            casters,
+            |pass| {
                 for (mesh, group_key, offset, _) in &draws {
                     pass.set_bind_group(1, &self.draw_groups[group_key].0, &[*offset]);
                     pass.set_vertex_buffer(0, mesh.vertices.slice(..));
                     pass.set_index_buffer(mesh.indices.slice(..), wgpu::IndexFormat::Uint32);
                     pass.draw_indexed(0..mesh.index_count, 0, 0..1);
                 }
-            });
+            },
+        );
         {
             let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
                 label: Some("scene"),

@@ -7,7 +7,10 @@ use bytemuck::{Pod, Zeroable};
 use relief_core::MAX_LIGHTS;
 use relief_core::shading::shadow::{MAX_SHADOW_VIEWS, ShadowPlan};
 
+use std::sync::Arc;
+
 use crate::codes::{SHADOW_MAP_BINDING, SHADOW_SAMPLER_BINDING, SHADOW_UNIFORM_BINDING};
+use crate::resources::GpuMesh;
 use crate::uniforms::FrameUniform;
 
 /// The shadow maps' texel format: the depth pass writes it, the receivers compare against it.
@@ -132,6 +135,42 @@ pub struct ShadowMaps {
     pass_group: wgpu::BindGroup,
     pass_stride: u64,
     maps: Option<Maps>,
+    /// The layers' views written by the last `prepare`.
+    views: Vec<u8>,
+    /// What the maps hold now, if they were drawn and nothing has changed them since.
+    drawn: Option<Drawn>,
+}
+
+/// Everything a shadow map's texels depend on: the layers' views, every caster's draw
+/// uniforms (its model matrix among them) and its mesh. Holding the meshes keeps their
+/// addresses from being reused by others while compared.
+struct Drawn {
+    views: Vec<u8>,
+    draws: Vec<u8>,
+    meshes: Vec<*const GpuMesh>,
+    _held: Vec<Arc<GpuMesh>>,
+}
+
+impl std::fmt::Debug for Drawn {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("Drawn")
+            .field("casters", &self.meshes.len())
+            .finish()
+    }
+}
+
+impl PartialEq for Drawn {
+    fn eq(&self, other: &Self) -> bool {
+        self.views == other.views && self.draws == other.draws && self.meshes == other.meshes
+    }
+}
+
+/// The scene's draws as the shadow passes see them.
+pub struct Casters<'a> {
+    /// Every draw's uniforms, as uploaded for this frame.
+    pub draws: &'a [u8],
+    /// Every draw's mesh, in draw order.
+    pub meshes: Vec<Arc<GpuMesh>>,
 }
 
 impl std::fmt::Debug for Maps {
@@ -180,6 +219,8 @@ impl ShadowMaps {
             pass_group,
             pass_stride,
             maps: None,
+            views: Vec::new(),
+            drawn: None,
         }
     }
 
@@ -212,6 +253,7 @@ impl ShadowMaps {
         if !frames.is_empty() {
             queue.write_buffer(&self.pass_buffer, 0, &frames);
         }
+        self.views = frames;
         let key = if plan.layers == 0 {
             (1, 2)
         } else {
@@ -220,6 +262,7 @@ impl ShadowMaps {
         if self.maps.as_ref().is_some_and(|m| m.key == key) {
             return;
         }
+        self.drawn = None;
         let texture = device.create_texture(&wgpu::TextureDescriptor {
             label: Some("shadow maps"),
             size: wgpu::Extent3d {
@@ -275,15 +318,28 @@ impl ShadowMaps {
     }
 
     /// Draws every layer of `plan`: `draw` issues the scene's draws into a pass whose group 0
-    /// is already the layer's view.
+    /// is already the layer's view. Maps that already hold these casters seen from these views
+    /// are kept as they are: a camera that moves (the viewer's orbit, a benchmark's frames)
+    /// changes nothing a shadow map holds, and on a software rasteriser the passes cost more
+    /// than the scene itself (six layers a point light).
     pub fn encode(
-        &self,
+        &mut self,
         encoder: &mut wgpu::CommandEncoder,
         plan: &ShadowPlan,
         pipeline: &wgpu::RenderPipeline,
+        casters: Casters<'_>,
         mut draw: impl FnMut(&mut wgpu::RenderPass<'_>),
     ) {
         let Some(maps) = &self.maps else { return };
+        let now = Drawn {
+            views: self.views.clone(),
+            draws: casters.draws.to_vec(),
+            meshes: casters.meshes.iter().map(Arc::as_ptr).collect(),
+            _held: casters.meshes,
+        };
+        if self.drawn.as_ref() == Some(&now) {
+            return;
+        }
         for layer in 0..plan.layers {
             let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
                 label: Some("shadow map"),
@@ -305,6 +361,7 @@ impl ShadowMaps {
             pass.set_bind_group(0, &self.pass_group, &[offset]);
             draw(&mut pass);
         }
+        self.drawn = Some(now);
     }
 }
 

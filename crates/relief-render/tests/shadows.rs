@@ -285,3 +285,54 @@ fn shadows_turn_off_per_light_and_change_nothing_else() {
     on.lights.clear();
     assert!(ShadowPlan::of(&on).lights.is_empty());
 }
+
+/// The shadow maps are kept between frames while nothing they hold changes: a renderer that
+/// drew one scene and then another (the light moved, then the occluder, then only the camera)
+/// must give exactly what a fresh renderer gives for each, never a stale shadow.
+#[test]
+fn kept_shadow_maps_follow_every_change_of_lights_and_casters() {
+    let (_ctx, mut reused) = common::gpu();
+    let first = scene(
+        Light::directional(Vec3::new(1.2, -0.8, -1.0), Vec3::ONE),
+        true,
+    );
+    let mut light_moved = first.clone();
+    light_moved.lights[0] =
+        Light::directional(Vec3::new(-1.0, 0.9, -1.0), Vec3::ONE).with_shadows();
+    let mut occluder_moved = light_moved.clone();
+    occluder_moved.objects[1].transform = Mat4::from_translation(Vec3::new(0.6, -0.5, HEIGHT));
+    let mut camera_moved = occluder_moved.clone();
+    camera_moved.camera = Camera::look_at(
+        Vec3::new(0.3, -0.2, 5.0),
+        Vec3::new(0.3, -0.2, 0.0),
+        camera_moved.camera.projection,
+    );
+    let mut previous = None;
+    for (what, s, changed) in [
+        ("first", &first, true),
+        ("light moved", &light_moved, true),
+        ("occluder moved", &occluder_moved, true),
+        ("camera moved", &camera_moved, true),
+        ("nothing moved", &camera_moved, false),
+    ] {
+        let kept = render_to_image(&mut reused, s, SIZE, SIZE).unwrap();
+        let (_ctx, mut fresh) = common::gpu();
+        let want = render_to_image(&mut fresh, s, SIZE, SIZE).unwrap();
+        let differ = kept
+            .pixels()
+            .zip(want.pixels())
+            .filter(|(a, b)| a != b)
+            .count();
+        assert_eq!(
+            differ, 0,
+            "{what}: {differ} pixels differ from a fresh renderer's"
+        );
+        if let Some(p) = previous.replace(kept.clone()) {
+            assert_eq!(
+                p != kept,
+                changed,
+                "{what}: the image should change exactly when the scene does"
+            );
+        }
+    }
+}
