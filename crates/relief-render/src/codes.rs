@@ -53,6 +53,10 @@ pub const MAT_DOUBLE_SIDED: u32 = 16;
 /// Every map the material samples has the height map's size, so the march's mip level serves
 /// them all.
 pub const MAT_MAPS_AT_HEIGHT_SIZE: u32 = 64;
+/// The albedo factor is exactly white, so the albedo is the map's texel as it is.
+pub const MAT_WHITE_ALBEDO: u32 = 128;
+/// The normal map's strength is exactly 1.
+pub const MAT_UNIT_NORMAL_STRENGTH: u32 = 256;
 /// Toksvig's specular anti-aliasing ([`relief_core::shading::specular_aa`]).
 pub const MAT_SPECULAR_AA: u32 = 32;
 
@@ -146,6 +150,8 @@ pub fn constants() -> Vec<(String, ConstValue)> {
         ("MAT_EDGE_CLAMP", U32(MAT_EDGE_CLAMP)),
         ("MAT_DOUBLE_SIDED", U32(MAT_DOUBLE_SIDED)),
         ("MAT_MAPS_AT_HEIGHT_SIZE", U32(MAT_MAPS_AT_HEIGHT_SIZE)),
+        ("MAT_WHITE_ALBEDO", U32(MAT_WHITE_ALBEDO)),
+        ("MAT_UNIT_NORMAL_STRENGTH", U32(MAT_UNIT_NORMAL_STRENGTH)),
         ("MAT_SPECULAR_AA", U32(MAT_SPECULAR_AA)),
         ("LENGTH_ALLOWANCE", F32(LENGTH_ALLOWANCE)),
         ("MAX_PARALLAX_STEPS", U32(MAX_PARALLAX_STEPS)),

@@ -15,8 +15,9 @@ use relief_core::{DebugView, LightingModel, MAX_LIGHTS, Scene, TbnStrategy};
 
 use crate::codes::{
     FRAME_GRAM_SCHMIDT, FRAME_TARGET_SRGB, MAT_DOUBLE_SIDED, MAT_EDGE_CLAMP, MAT_HEIGHT_IS_DEPTH,
-    MAT_MAPS_AT_HEIGHT_SIZE, MAT_NORMAL_DIRECTX, MAT_NORMAL_XY, MAT_SPECULAR_AA, OutputTransfer,
-    debug_view_code, light_code, model_code, parallax_code, tbn_code,
+    MAT_MAPS_AT_HEIGHT_SIZE, MAT_NORMAL_DIRECTX, MAT_NORMAL_XY, MAT_SPECULAR_AA,
+    MAT_UNIT_NORMAL_STRENGTH, MAT_WHITE_ALBEDO, OutputTransfer, debug_view_code, light_code,
+    model_code, parallax_code, tbn_code,
 };
 
 /// The code paths a material takes, as bevy's `StandardMaterialKey`.
@@ -42,6 +43,10 @@ pub struct MaterialKey {
     pub specular_aa: SpecularAa,
     /// Every map has the height map's size ([`maps_at_height_size`]).
     pub maps_at_height_size: bool,
+    /// The albedo factor (as the lighting model sees it) is exactly white.
+    pub white_albedo: bool,
+    /// The normal map's strength is exactly 1 (or there is no normal map).
+    pub unit_normal_strength: bool,
 }
 
 /// Whether every map of `m` has its height map's width and height: the march's mip level is
@@ -73,6 +78,10 @@ impl MaterialKey {
             occlusion_map: m.occlusion_map.is_some(),
             emissive: m.emissive != Vec3::ZERO,
             maps_at_height_size: maps_at_height_size(m),
+            // Factors that are exactly one fold out of the shader: a multiply per channel
+            // per fragment that changes nothing.
+            white_albedo: m.blinn_phong().albedo == Vec3::ONE,
+            unit_normal_strength: m.normal_map.as_ref().is_none_or(|n| n.strength == 1.0),
             specular_aa: m.effective_specular_aa(),
         }
     }
@@ -99,6 +108,12 @@ impl MaterialKey {
         if self.maps_at_height_size {
             f |= MAT_MAPS_AT_HEIGHT_SIZE;
         }
+        if self.white_albedo {
+            f |= MAT_WHITE_ALBEDO;
+        }
+        if self.unit_normal_strength {
+            f |= MAT_UNIT_NORMAL_STRENGTH;
+        }
         if self.specular_aa == SpecularAa::Toksvig {
             f |= MAT_SPECULAR_AA;
         }
@@ -115,6 +130,8 @@ pub struct FrameKey {
     /// Bit `i`: light slot `i` falls off with distance (its attenuation is not
     /// [`Attenuation::NONE`](relief_core::light::Attenuation::NONE)).
     pub attenuated: u32,
+    /// Bit `i`: light slot `i`'s colour is exactly white.
+    pub white_lights: u32,
     pub transfer: OutputTransfer,
     pub target_srgb: bool,
     pub debug: DebugView,
@@ -147,6 +164,11 @@ impl FrameKey {
                 .iter()
                 .enumerate()
                 .filter(|(_, l)| falls_off(&l.kind))
+                .fold(0, |bits, (i, _)| bits | (1 << i)),
+            white_lights: lights
+                .iter()
+                .enumerate()
+                .filter(|(_, l)| l.color == Vec3::ONE)
                 .fold(0, |bits, (i, _)| bits | (1 << i)),
             transfer,
             target_srgb,
@@ -212,6 +234,7 @@ pub const OVERRIDES: &[Override] = &[
     ("SPEC_LIGHTS", |f, _| f.lights as f64),
     ("SPEC_LIGHT_KINDS", |f, _| f.light_kinds as f64),
     ("SPEC_LIGHT_ATTENUATED", |f, _| f.attenuated as f64),
+    ("SPEC_LIGHT_WHITE", |f, _| f.white_lights as f64),
     ("SPEC_TRANSFER", |f, _| f.transfer as u32 as f64),
     ("SPEC_FRAME_FLAGS", |f, _| f.flags() as f64),
     ("SPEC_ANISOTROPIC", |f, _| flag(f.anisotropic)),
@@ -345,10 +368,11 @@ mod tests {
             parallax_code(ParallaxMethod::Occlusion) as f64
         );
         assert_eq!(get("SPEC_SHADOWS"), 1.0);
-        // The only map is the height map, so every map has its size.
+        // The only map is the height map, so every map has its size; without a normal map
+        // its strength is the neutral 1.
         assert_eq!(
             get("SPEC_MATERIAL_FLAGS"),
-            (MAT_HEIGHT_IS_DEPTH | MAT_MAPS_AT_HEIGHT_SIZE) as f64
+            (MAT_HEIGHT_IS_DEPTH | MAT_MAPS_AT_HEIGHT_SIZE | MAT_UNIT_NORMAL_STRENGTH) as f64
         );
         assert_eq!(
             get("SPEC_LIGHTING_MODEL"),

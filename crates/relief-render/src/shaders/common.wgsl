@@ -74,6 +74,8 @@ override SPEC_LIGHTING_MODEL: u32 = 1u;
 override SPEC_LIGHT_KINDS: u32 = 0u;
 // Bit i: light slot i falls off with distance.
 override SPEC_LIGHT_ATTENUATED: u32 = 255u;
+// Bit i: light slot i's colour is exactly white.
+override SPEC_LIGHT_WHITE: u32 = 0u;
 // The material has an occlusion map / a non-black emissive factor.
 override SPEC_OCCLUSION_MAP: bool = false;
 override SPEC_EMISSIVE: bool = false;

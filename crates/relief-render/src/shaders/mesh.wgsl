@@ -184,7 +184,11 @@ fn light_contribution(i: u32, at: ShadePoint, shadow_debug: ptr<function, vec3<f
         falloff = light_falloff(light, at.in.world_pos);
     }
     let lit = falloff * visibility;
-    return shade_light(n, l, v, at.surface, light.color, lit);
+    var color = light.color;
+    if has_flag(SPEC_LIGHT_WHITE, 1u << i) {
+        color = vec3<f32>(1.0);
+    }
+    return shade_light(n, l, v, at.surface, color, lit);
 }
 
 fn shade(in: VertexOut, front: bool) -> Shaded {
@@ -222,14 +226,18 @@ fn shade(in: VertexOut, front: bool) -> Shaded {
     var specular_strength = draw.specular_strength;
     if SPEC_NORMAL_MAP {
         let texel = sample_material(normal_map, uv, g);
-        n_tangent = decode_normal(texel, SPEC_MATERIAL_FLAGS, draw.normal_strength);
+        let strength = select(draw.normal_strength, 1.0, has_flag(SPEC_MATERIAL_FLAGS, MAT_UNIT_NORMAL_STRENGTH));
+        n_tangent = decode_normal(texel, SPEC_MATERIAL_FLAGS, strength);
         if has_flag(SPEC_MATERIAL_FLAGS, MAT_SPECULAR_AA) {
             // The filtered texel's length is the spread of the normals under the pixel.
             shininess = toksvig_shininess(draw.shininess, normal_length(texel, SPEC_MATERIAL_FLAGS));
             specular_strength *= toksvig_scale(draw.shininess, shininess);
         }
     }
-    let albedo = draw.albedo.rgb * sample_material(albedo_map, uv, g).rgb;
+    var albedo = sample_material(albedo_map, uv, g).rgb;
+    if !has_flag(SPEC_MATERIAL_FLAGS, MAT_WHITE_ALBEDO) {
+        albedo *= draw.albedo.rgb;
+    }
     let surface = BlinnPhongInputs(albedo, specular_strength, shininess, SPEC_LIGHTING_MODEL);
 
     var occlusion = 1.0;
