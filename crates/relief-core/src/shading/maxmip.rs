@@ -108,24 +108,19 @@ pub fn parallax_maxmip(
             steps: 0.0,
         };
     }
-    let prev_uv = cur_uv + delta;
     if last > 1.0 {
         // The layer above the hit was skipped, so never sampled.
-        prev_depth = depth_at(prev_uv);
+        prev_depth = depth_at(cur_uv + delta);
     }
-    let after = cur_depth - cur_layer;
-    let before = prev_depth - cur_layer + layer_depth;
-    let denom = after - before;
-    let w = if denom.abs() > 1e-6 {
-        after / denom
-    } else {
-        0.0
-    };
-    ParallaxResult {
-        uv: cur_uv.lerp(prev_uv, w),
-        depth: cur_layer + (cur_layer - layer_depth - cur_layer) * w,
-        steps: steps as f32,
-    }
+    super::parallax::occlusion_step(
+        cur_uv,
+        delta,
+        cur_layer,
+        layer_depth,
+        cur_depth,
+        prev_depth,
+        steps,
+    )
 }
 
 #[cfg(test)]

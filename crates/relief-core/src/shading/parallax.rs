@@ -111,6 +111,35 @@ pub fn layer_count(p: &ParallaxParams, cos_angle: f32) -> f32 {
     (p.max_layers + (p.min_layers - p.max_layers) * t).clamp(1.0, MAX_PARALLAX_STEPS as f32)
 }
 
+/// Occlusion's last step: between the layer the march stopped at (`cur_*`, below the surface)
+/// and the one before it (`prev_depth`, above), the point where the ray meets the straight line
+/// joining the two sampled depths. Shared by occlusion and the max-mip march, whose result is
+/// occlusion's.
+pub(crate) fn occlusion_step(
+    cur_uv: Vec2,
+    delta: Vec2,
+    cur_layer: f32,
+    layer_depth: f32,
+    cur_depth: f32,
+    prev_depth: f32,
+    steps: u32,
+) -> ParallaxResult {
+    let prev_uv = cur_uv + delta;
+    let after = cur_depth - cur_layer;
+    let before = prev_depth - cur_layer + layer_depth;
+    let denom = after - before;
+    let w = if denom.abs() > 1e-6 {
+        after / denom
+    } else {
+        0.0
+    };
+    ParallaxResult {
+        uv: cur_uv.lerp(prev_uv, w),
+        depth: cur_layer + (cur_layer - layer_depth - cur_layer) * w,
+        steps: steps as f32,
+    }
+}
+
 /// Steep parallax, then occlusion's linear step or relief's binary search.
 pub fn parallax_march(
     uv: Vec2,
@@ -135,20 +164,15 @@ pub fn parallax_march(
         steps += 1;
     }
     if p.method == ParallaxMethod::Occlusion && steps > 0 {
-        let prev_uv = cur_uv + delta;
-        let after = cur_depth - cur_layer;
-        let before = prev_depth - cur_layer + layer_depth;
-        let denom = after - before;
-        let w = if denom.abs() > 1e-6 {
-            after / denom
-        } else {
-            0.0
-        };
-        return ParallaxResult {
-            uv: cur_uv.lerp(prev_uv, w),
-            depth: cur_layer + (cur_layer - layer_depth - cur_layer) * w,
-            steps: steps as f32,
-        };
+        return occlusion_step(
+            cur_uv,
+            delta,
+            cur_layer,
+            layer_depth,
+            cur_depth,
+            prev_depth,
+            steps,
+        );
     }
     if p.method == ParallaxMethod::Relief && steps > 0 {
         let (mut lo_uv, mut lo_layer) = (cur_uv + delta, cur_layer - layer_depth);
