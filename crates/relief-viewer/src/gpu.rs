@@ -8,6 +8,7 @@ use winit::event_loop::ActiveEventLoop;
 use winit::window::Window;
 
 use crate::ViewerError;
+use crate::paint::{Painter, Screen};
 
 /// An offscreen 3D view and the copy of it that egui shows.
 ///
@@ -38,7 +39,7 @@ pub struct WindowGpu {
     config: wgpu::SurfaceConfiguration,
     /// Draws both wipe sides, so they share one cache of meshes, textures and pipelines.
     pub renderer: Renderer,
-    pub egui: egui_wgpu::Renderer,
+    pub egui: Painter,
     targets: [ViewTarget; 2],
     /// GPU timestamps are available for the 3D passes.
     pub timing: bool,
@@ -83,23 +84,12 @@ impl WindowGpu {
         // Reading timestamps back waits for the GPU after every frame; only measured runs
         // (`--frames`) pay for that.
         let timing = timestamps && renderer.enable_timing();
-        let mut egui = egui_wgpu::Renderer::new(
-            &ctx.device,
-            config.format,
-            egui_wgpu::RendererOptions {
-                msaa_samples: 1,
-                depth_stencil_format: None,
-                // Dither noise would change the 3D view's pixels on screen.
-                dithering: false,
-                predictable_texture_filtering: false,
-            },
-        );
+        let mut egui = Painter::new(&ctx.device, config.format);
         let targets = [0, 1].map(|_| {
             let format = wgpu::TextureFormat::Rgba8Unorm;
             let (render, render_view) = texture(&ctx.device, (1, 1), format, false);
             let (shown, shown_view) = texture(&ctx.device, (1, 1), format, true);
-            let id =
-                egui.register_native_texture(&ctx.device, &shown_view, wgpu::FilterMode::Nearest);
+            let id = egui.register_native(&ctx.device, &shown_view, wgpu::FilterMode::Nearest);
             ViewTarget {
                 render,
                 render_view,
@@ -163,8 +153,7 @@ impl WindowGpu {
             } else {
                 wgpu::FilterMode::Nearest
             };
-            self.egui
-                .update_egui_texture_from_wgpu_texture(device, &view, filter, t.id);
+            self.egui.replace_native(device, &view, filter, t.id);
             t.shown = shown;
         }
         let renderer = &mut self.renderer;
@@ -198,16 +187,10 @@ impl WindowGpu {
         pixels_per_point: f32,
         clear: [f64; 3],
     ) -> Result<Presented, ViewerError> {
-        for (id, deltas) in textures.set.drain() {
-            for delta in &deltas {
-                self.egui
-                    .update_texture(&self.ctx.device, &self.ctx.queue, id, delta);
-            }
-        }
+        self.egui
+            .set_textures(&self.ctx.device, &self.ctx.queue, &mut textures);
         let result = self.draw(jobs, pixels_per_point, clear);
-        for id in textures.free.drain() {
-            self.egui.free_texture(&id);
-        }
+        self.egui.free_textures(&mut textures);
         result
     }
 
@@ -247,20 +230,15 @@ impl WindowGpu {
             }
         };
         let target = frame.texture.create_view(&Default::default());
-        let screen = egui_wgpu::ScreenDescriptor {
-            size_in_pixels: [self.config.width, self.config.height],
+        let screen = Screen {
+            size: [self.config.width, self.config.height],
             pixels_per_point,
         };
+        self.egui
+            .prepare(&self.ctx.device, &self.ctx.queue, jobs, screen);
         let mut encoder = self.ctx.device.create_command_encoder(&Default::default());
-        let uploads = self.egui.update_buffers(
-            &self.ctx.device,
-            &self.ctx.queue,
-            &mut encoder,
-            jobs,
-            &screen,
-        );
         {
-            let pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
+            let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
                 label: Some("egui"),
                 color_attachments: &[Some(wgpu::RenderPassColorAttachment {
                     view: &target,
@@ -281,13 +259,9 @@ impl WindowGpu {
                 occlusion_query_set: None,
                 multiview_mask: None,
             });
-            // egui-wgpu wants a pass that does not borrow the encoder.
-            let mut pass = pass.forget_lifetime();
-            self.egui.render(&mut pass, jobs, &screen);
+            self.egui.render(&mut pass);
         }
-        self.ctx
-            .queue
-            .submit(uploads.into_iter().chain([encoder.finish()]));
+        self.ctx.queue.submit([encoder.finish()]);
         self.window.pre_present_notify();
         self.ctx.queue.present(frame);
         if std::mem::take(&mut self.stale) {

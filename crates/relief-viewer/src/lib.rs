@@ -13,6 +13,7 @@ mod dynres;
 mod gpu;
 mod lights;
 mod orbit;
+pub mod paint;
 mod panel;
 mod state;
 mod view;
