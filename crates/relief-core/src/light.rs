@@ -71,6 +71,9 @@ pub struct ShadowSettings {
     pub slope_bias: f32,
     /// Offset along the geometric normal, in texels, applied before the lookup.
     pub normal_offset: f32,
+    /// The light's radius in world units (a directional light's: the tangent of its angular
+    /// radius), from which the `pcss` filter widens penumbrae; other filters ignore it.
+    pub size: f32,
 }
 
 impl ShadowSettings {
@@ -82,6 +85,7 @@ impl ShadowSettings {
         bias: 0.5,
         slope_bias: 0.75,
         normal_offset: 1.0,
+        size: 0.1,
     };
 
     /// The default offsets, casting.

@@ -120,32 +120,43 @@ crate::choice!(DebugView, "debug view", {
     ShadowMap => "shadow-map",
 });
 
-/// How a shadow map is filtered: each tap is a 2×2 bilinear comparison (percentage-closer
-/// filtering), taken once or on a 3×3 or 5×5 grid of texels.
+/// How a shadow map is filtered (`relief_core::shading::shadow_filter`): every tap is a 2×2
+/// bilinear comparison (percentage-closer filtering).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Hash)]
 pub enum ShadowFilter {
     /// One 2×2 comparison: edges one texel wide.
     Hard,
-    /// Nine taps, the default: soft enough to hide the map's texels at a small bias.
+    /// A 3×3 tent in 4 taps, the default: soft enough to hide the map's texels at a small bias.
     #[default]
     Pcf3,
-    /// Softer and wider (25 taps): needs the widest bias.
+    /// A 5×5 tent in 9 taps: softer and wider, needs more bias.
     Pcf5,
+    /// 16 taps on a Poisson disk of 3 texels, turned per pixel: a wider, grainy edge.
+    Poisson,
+    /// Percentage-closer soft shadows: penumbrae that widen with the distance from the blocker
+    /// and the light's `size`, up to 6 texels (32 search taps, 16 filter taps).
+    Pcss,
 }
 
 crate::choice!(ShadowFilter, "shadow filter", {
     Hard => "hard",
     Pcf3 => "pcf3" | "pcf",
     Pcf5 => "pcf5",
+    Poisson => "poisson",
+    Pcss => "pcss",
 });
 
 impl ShadowFilter {
-    /// Taps along each side of the filter's grid.
-    pub fn width(self) -> u32 {
+    /// Texels the filter reads from its centre at most, bilinear footprint included: the
+    /// slope bias grows with it.
+    pub fn reach(self) -> f32 {
+        use crate::shading::shadow_filter::{PCSS_MAX_RADIUS, POISSON_RADIUS};
         match self {
-            Self::Hard => 1,
-            Self::Pcf3 => 3,
-            Self::Pcf5 => 5,
+            Self::Hard => 1.0,
+            Self::Pcf3 => 2.0,
+            Self::Pcf5 => 3.0,
+            Self::Poisson => POISSON_RADIUS + 1.0,
+            Self::Pcss => PCSS_MAX_RADIUS + 1.0,
         }
     }
 }

@@ -9,8 +9,11 @@ use relief_core::material::ParallaxMethod;
 use relief_core::shading::maxmip::{BOUND_MARGIN, SKIP_LAYERS};
 use relief_core::shading::parallax::{MAX_PARALLAX_STEPS, MAX_REFINE_STEPS, SHADOW_SHARPNESS};
 use relief_core::shading::shadow::{MAX_SHADOW_VIEWS, MIN_BIAS_COS};
+use relief_core::shading::shadow_filter::{
+    PCSS_LEVELS, PCSS_MAX_RADIUS, PCSS_SEARCH_TAPS, POISSON_DISK, POISSON_RADIUS,
+};
 use relief_core::shading::specular_aa::LENGTH_ALLOWANCE;
-use relief_core::{DebugView, LightKind, LightingModel, MAX_LIGHTS, TbnStrategy};
+use relief_core::{DebugView, LightKind, LightingModel, MAX_LIGHTS, ShadowFilter, TbnStrategy};
 
 /// What the fragment shader applies so the stored pixel is right for the target's format.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
@@ -101,6 +104,16 @@ pub fn debug_view_code(d: DebugView) -> u32 {
     }
 }
 
+pub fn shadow_filter_code(f: ShadowFilter) -> u32 {
+    match f {
+        ShadowFilter::Hard => 0,
+        ShadowFilter::Pcf3 => 1,
+        ShadowFilter::Pcf5 => 2,
+        ShadowFilter::Poisson => 3,
+        ShadowFilter::Pcss => 4,
+    }
+}
+
 pub fn tbn_code(t: TbnStrategy) -> u32 {
     match t {
         TbnStrategy::World => 0,
@@ -120,6 +133,8 @@ pub fn model_code(m: LightingModel) -> u32 {
 pub enum ConstValue {
     U32(u32),
     F32(f32),
+    /// An `array<vec2<f32>, N>`.
+    Vec2s(&'static [[f32; 2]]),
 }
 
 /// `ParallaxOffset` → `PARALLAX_OFFSET`: the shader's spelling of a Rust variant.
@@ -161,6 +176,12 @@ pub fn constants() -> Vec<(String, ConstValue)> {
         ("MIN_BIAS_COS", F32(MIN_BIAS_COS)),
         ("SKIP_LAYERS", F32(SKIP_LAYERS)),
         ("BOUND_MARGIN", F32(BOUND_MARGIN)),
+        ("POISSON_DISK", ConstValue::Vec2s(&POISSON_DISK)),
+        ("POISSON_TAPS", U32(POISSON_DISK.len() as u32)),
+        ("POISSON_RADIUS", F32(POISSON_RADIUS)),
+        ("PCSS_MAX_RADIUS", F32(PCSS_MAX_RADIUS)),
+        ("PCSS_SEARCH_TAPS", U32(PCSS_SEARCH_TAPS)),
+        ("PCSS_LEVELS", U32(PCSS_LEVELS)),
     ]
     .into_iter()
     .map(|(n, v)| (n.to_owned(), v))
@@ -180,6 +201,9 @@ pub fn constants() -> Vec<(String, ConstValue)> {
     for p in ParallaxMethod::ALL.iter().copied() {
         out.push((screaming("PARALLAX", p), U32(parallax_code(p))));
     }
+    for f in ShadowFilter::ALL.iter().copied() {
+        out.push((screaming("SHADOW_FILTER", f), U32(shadow_filter_code(f))));
+    }
     out
 }
 
@@ -191,6 +215,14 @@ pub fn prelude() -> String {
         match value {
             ConstValue::U32(v) => s += &format!("const {name}: u32 = {v}u;\n"),
             ConstValue::F32(v) => s += &format!("const {name}: f32 = {v:?};\n"),
+            ConstValue::Vec2s(v) => {
+                let items: Vec<String> = v
+                    .iter()
+                    .map(|[x, y]| format!("vec2<f32>({x:?}, {y:?})"))
+                    .collect();
+                let ty = format!("array<vec2<f32>, {}>", v.len());
+                s += &format!("const {name}: {ty} = {ty}({});\n", items.join(", "));
+            }
         }
     }
     s += &format!("@group(1) @binding({DRAW_BINDING}) var<uniform> draw: DrawUniform;\n");
@@ -245,13 +277,14 @@ mod tests {
             "TBN_",
             "DEBUG_",
             "PARALLAX_",
+            "SHADOW_FILTER_",
         ] {
             let mut codes: Vec<u32> = all
                 .iter()
                 .filter(|(n, _)| n.starts_with(prefix))
                 .filter_map(|(_, v)| match v {
                     ConstValue::U32(v) => Some(*v),
-                    ConstValue::F32(_) => None,
+                    _ => None,
                 })
                 .collect();
             let n = codes.len();

@@ -11,13 +11,13 @@ use relief_core::light::{Attenuation, LightKind};
 use relief_core::maps::MapSlot;
 use relief_core::material::{EdgeMode, HeightKind, NormalConvention, NormalEncoding};
 use relief_core::material::{Material, ParallaxMethod, SpecularAa};
-use relief_core::{DebugView, LightingModel, MAX_LIGHTS, Scene, TbnStrategy};
+use relief_core::{DebugView, LightingModel, MAX_LIGHTS, Scene, ShadowFilter, TbnStrategy};
 
 use crate::codes::{
     FRAME_GRAM_SCHMIDT, FRAME_TARGET_SRGB, MAT_DOUBLE_SIDED, MAT_EDGE_CLAMP, MAT_HEIGHT_IS_DEPTH,
     MAT_MAPS_AT_HEIGHT_SIZE, MAT_NORMAL_DIRECTX, MAT_NORMAL_XY, MAT_SPECULAR_AA,
     MAT_UNIT_NORMAL_STRENGTH, MAT_WHITE_ALBEDO, OutputTransfer, debug_view_code, light_code,
-    model_code, parallax_code, tbn_code,
+    model_code, parallax_code, shadow_filter_code, tbn_code,
 };
 
 /// The code paths a material takes, as bevy's `StandardMaterialKey`.
@@ -141,8 +141,8 @@ pub struct FrameKey {
     pub anisotropic: bool,
     /// Bit `i`: light slot `i` casts shadows ([`relief_core::shading::shadow::shadow_casters`]).
     pub shadow_maps: u32,
-    /// Taps per side of the shadow filter.
-    pub shadow_pcf: u32,
+    /// How shadow maps are filtered.
+    pub shadow_filter: ShadowFilter,
 }
 
 const _: () = assert!(
@@ -177,7 +177,7 @@ impl FrameKey {
             gram_schmidt: s.gram_schmidt,
             anisotropic: s.anisotropy > 1,
             shadow_maps: relief_core::shading::shadow::shadow_casters(scene),
-            shadow_pcf: s.shadow_filter.width(),
+            shadow_filter: s.shadow_filter,
         }
     }
 
@@ -239,7 +239,10 @@ pub const OVERRIDES: &[Override] = &[
     ("SPEC_FRAME_FLAGS", |f, _| f.flags() as f64),
     ("SPEC_ANISOTROPIC", |f, _| flag(f.anisotropic)),
     ("SPEC_SHADOW_MAPS", |f, _| f.shadow_maps as f64),
-    ("SPEC_SHADOW_PCF", |f, _| f.shadow_pcf as f64),
+    ("SPEC_SHADOW_FILTER", |f, _| {
+        shadow_filter_code(f.shadow_filter) as f64
+    }),
+    ("SPEC_SHADOW_REACH", |f, _| f.shadow_filter.reach() as f64),
 ];
 
 impl ShaderKey {

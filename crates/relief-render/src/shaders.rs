@@ -29,9 +29,11 @@ pub fn twins() -> Vec<(&'static str, *const ())> {
     use relief_core::shading::maxmip as mm;
     use relief_core::shading::parallax::{self as p, ParallaxParams, ParallaxResult};
     use relief_core::shading::shadow as sh;
+    use relief_core::shading::shadow_filter as sf;
     use relief_core::shading::{self as s};
     use relief_core::tangents as t;
     type Depth = fn(glam::Vec2) -> f32;
+    type Stored = fn(u32, u32) -> f32;
     type Uv = fn(glam::Vec2, glam::Vec3, &ParallaxParams, Depth) -> ParallaxResult;
     type Shadow = fn(glam::Vec2, f32, glam::Vec3, &ParallaxParams, Depth) -> f32;
     type MaxMip =
@@ -74,9 +76,26 @@ pub fn twins() -> Vec<(&'static str, *const ())> {
         ("shadow_lookup_point", sh::shadow_lookup_point as *const ()),
         ("shadow_project", sh::shadow_project as *const ()),
         ("shadow_receiver", sh::shadow_receiver as *const ()),
+        ("shadow_pcf", sf::shadow_pcf::<Stored> as *const ()),
+        ("shadow_outside", sf::shadow_outside as *const ()),
         (
-            "shadow_pcf",
-            sh::shadow_pcf::<fn(u32, u32) -> f32> as *const (),
+            "compare_bilinear",
+            sf::compare_bilinear::<Stored> as *const (),
+        ),
+        (
+            "interleaved_gradient_noise",
+            sf::interleaved_gradient_noise as *const (),
+        ),
+        ("shadow_rotation", sf::shadow_rotation as *const ()),
+        ("poisson_offset", sf::poisson_offset as *const ()),
+        ("poisson_taps", sf::poisson_taps::<Stored> as *const ()),
+        ("shadow_poisson", sf::shadow_poisson::<Stored> as *const ()),
+        ("pcss_reach", sf::pcss_reach as *const ()),
+        ("pcss_radius", sf::pcss_radius as *const ()),
+        ("pcss_blocked", sf::pcss_blocked::<Stored> as *const ()),
+        (
+            "shadow_pcss",
+            sf::shadow_pcss::<Stored, fn(f32) -> f32> as *const (),
         ),
         ("combine_shadows", sh::combine_shadows as *const ()),
     ]

@@ -22,7 +22,8 @@ pub struct ShadowLight {
     /// Constant bias, slope bias, normal offset (texels), world size of a texel.
     pub offsets: [f32; 4],
     pub first_layer: u32,
-    pub _pad0: u32,
+    /// The light's size for `pcss` (world units).
+    pub size: f32,
     pub _pad1: u32,
     pub _pad2: u32,
 }
@@ -47,6 +48,7 @@ impl ShadowUniform {
             let s = l.settings;
             slot.offsets = [s.bias, s.slope_bias, s.normal_offset, l.texel];
             slot.first_layer = l.first_layer;
+            slot.size = s.size;
             for (k, v) in l.views.iter().enumerate() {
                 u.views[l.first_layer as usize + k] = v.to_cols_array_2d();
             }
@@ -410,7 +412,7 @@ mod tests {
                 "first_layer".into(),
                 offset_of!(ShadowLight, first_layer) as u32,
             ),
-            ("_pad0".into(), offset_of!(ShadowLight, _pad0) as u32),
+            ("size".into(), offset_of!(ShadowLight, size) as u32),
             ("_pad1".into(), offset_of!(ShadowLight, _pad1) as u32),
             ("_pad2".into(), offset_of!(ShadowLight, _pad2) as u32),
         ];

@@ -258,10 +258,27 @@ mod tests {
                 .iter()
                 .find(|(n, _)| n == name)
                 .unwrap_or_else(|| panic!("shader constant {name} is not generated from Rust"));
-            let got = match m.global_expressions[c.init] {
-                naga::Expression::Literal(naga::Literal::U32(v)) => ConstValue::U32(v),
-                naga::Expression::Literal(naga::Literal::F32(v)) => ConstValue::F32(v),
-                ref e => panic!("{name} is not a literal: {e:?}"),
+            let literal = |h: naga::Handle<naga::Expression>| match m.global_expressions[h] {
+                naga::Expression::Literal(naga::Literal::F32(v)) => v,
+                ref e => panic!("{name}: not an f32 literal: {e:?}"),
+            };
+            let got = match (&m.global_expressions[c.init], want) {
+                (naga::Expression::Literal(naga::Literal::U32(v)), _) => ConstValue::U32(*v),
+                (naga::Expression::Literal(naga::Literal::F32(v)), _) => ConstValue::F32(*v),
+                (naga::Expression::Compose { components, .. }, ConstValue::Vec2s(w)) => {
+                    let got: Vec<[f32; 2]> = components
+                        .iter()
+                        .map(|h| match &m.global_expressions[*h] {
+                            naga::Expression::Compose { components: xy, .. } => {
+                                [literal(xy[0]), literal(xy[1])]
+                            }
+                            e => panic!("{name}: not a vec2: {e:?}"),
+                        })
+                        .collect();
+                    assert_eq!(got, w.to_vec(), "{name}");
+                    *want
+                }
+                (e, _) => panic!("{name} is not a literal: {e:?}"),
             };
             assert_eq!(got, *want, "{name}");
         }
@@ -281,6 +298,7 @@ mod tests {
                 "TBN_",
                 "DEBUG_",
                 "PARALLAX_",
+                "SHADOW_FILTER_",
             ]
             .iter()
             .any(|p| name.starts_with(p));

@@ -191,7 +191,7 @@ fn render(ctx: &Ctx, r: &RenderSpec, scene: &mut Scene) -> Result<(), LoadError>
     Ok(())
 }
 
-/// A light's `shadows` switch and `shadow` offsets, each offset finite and not negative.
+/// A light's `shadows` switch, `shadow` offsets and size, each finite and not negative.
 fn shadow(
     ctx: &Ctx,
     el: &str,
@@ -215,6 +215,15 @@ fn shadow(
                 }
                 *field = v;
             }
+        }
+        if let Some(v) = spec.size {
+            if !(v.is_finite() && (0.0..=100.0).contains(&v)) {
+                return Err(ctx.invalid(
+                    el,
+                    format!("shadow.size {v} must be within 0..=100 (world units)"),
+                ));
+            }
+            s.size = v;
         }
     }
     Ok(s)

@@ -104,13 +104,15 @@ pub(crate) enum LightSpec {
     },
 }
 
-/// A light's shadow-map offsets, in texels (`relief_core::ShadowSettings`).
+/// A light's shadow-map offsets, in texels, and its size for `pcss`, in world units
+/// (`relief_core::ShadowSettings`).
 #[derive(Debug, Clone, Copy, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub(crate) struct ShadowSpec {
     pub bias: Option<f32>,
     pub slope_bias: Option<f32>,
     pub normal_offset: Option<f32>,
+    pub size: Option<f32>,
 }
 
 #[derive(Debug, Clone, Copy, Deserialize)]

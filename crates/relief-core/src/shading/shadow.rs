@@ -1,8 +1,8 @@
 //! Shadow maps: how each light sees the scene ([`ShadowPlan`], used by the renderer to fill
 //! its uniforms, so both sides use one projection), and the CPU twins of the shadow test in
 //! `relief-render/src/shaders/shadow.wgsl`: the lookup point with its biases, the projection
-//! into a layer, the percentage-closer filter and the rule that combines a shadow map with
-//! the height field's self-shadowing.
+//! into a layer and the rule that combines a shadow map with the height field's
+//! self-shadowing. The filters are in [`super::shadow_filter`].
 //!
 //! A directional light gets one orthographic view fitted to the scene's bounds, a spot one
 //! perspective view covering its outer cone, a point light six 90° views (the faces of a cube,
@@ -10,7 +10,7 @@
 
 use glam::camera::rh::proj::directx::{orthographic, perspective};
 use glam::camera::rh::view::look_to_mat4;
-use glam::{Mat4, Vec2, Vec3};
+use glam::{Mat4, Vec3};
 
 use crate::light::{Light, LightKind, MAX_LIGHTS, ShadowSettings};
 use crate::scene::Scene;
@@ -25,9 +25,15 @@ pub const MAX_SHADOW_VIEWS: usize = POINT_FACES * MAX_LIGHTS;
 /// edge-on by the light gets a bounded bias (tan ≈ 10) instead of an infinite one.
 pub const MIN_BIAS_COS: f32 = 0.1;
 
-/// Texels of margin each perspective view has beyond what it must cover, so the widest filter
-/// (5×5 taps of 2×2 texels) never reads past a view's edge where the next face takes over.
+/// Texels of margin each view has at least beyond what it must cover, so a filter (5×5 taps
+/// of 2×2 texels, a 3-texel Poisson disk) never reads past a view's edge where the next face
+/// takes over; wider filters get their reach ([`view_margin`]).
 pub const VIEW_MARGIN_TEXELS: f32 = 4.0;
+
+/// The margin of every view for a filter reaching `reach` texels from its centre.
+pub fn view_margin(reach: f32) -> f32 {
+    VIEW_MARGIN_TEXELS.max(reach + 1.0)
+}
 
 /// How one light's shadow is stored and looked up.
 #[derive(Debug, Clone, PartialEq)]
@@ -83,7 +89,8 @@ impl ShadowPlan {
             .enumerate()
             .map(|(i, light)| {
                 let bounds = bounds.filter(|_| casters & (1 << i) != 0)?;
-                let (views, texel) = light_views(light, bounds, size);
+                let margin = view_margin(scene.settings.shadow_filter.reach());
+                let (views, texel) = light_views(light, bounds, size, margin);
                 let first_layer = layers;
                 layers += views.len() as u32;
                 Some(LightShadow {
@@ -116,8 +123,14 @@ fn up_for(dir: Vec3) -> Vec3 {
     if dir.y.abs() > 0.99 { Vec3::Z } else { Vec3::Y }
 }
 
-/// The views of `light` over a scene within `bounds`, and the world size of one texel.
-pub fn light_views(light: &Light, bounds: (Vec3, Vec3), size: u32) -> (Vec<Mat4>, f32) {
+/// The views of `light` over a scene within `bounds`, with `margin` texels to spare at their
+/// edges ([`view_margin`]), and the world size of one texel.
+pub fn light_views(
+    light: &Light,
+    bounds: (Vec3, Vec3),
+    size: u32,
+    margin: f32,
+) -> (Vec<Mat4>, f32) {
     let (lo, hi) = bounds;
     let corners: Vec<Vec3> = (0..8)
         .map(|i| {
@@ -129,7 +142,7 @@ pub fn light_views(light: &Light, bounds: (Vec3, Vec3), size: u32) -> (Vec<Mat4>
         })
         .collect();
     let size = size.max(1) as f32;
-    let margin = 1.0 + VIEW_MARGIN_TEXELS * 2.0 / size;
+    let margin = 1.0 + margin * 2.0 / size;
     // Near and far planes of a light at `p`: everything in the bounds lies between them.
     let depth_range = |p: Vec3| {
         let far = corners.iter().map(|c| c.distance(p)).fold(0.0, f32::max) * 1.01 + 1e-3;
@@ -212,8 +225,8 @@ pub fn shadow_texel_world(texel: f32, distance: f32) -> f32 {
 
 /// The point whose depth is compared: `p` moved `normal_offset` texels along the geometric
 /// normal `n` and `bias + slope_bias · tan θ · reach` texels towards the light `l` (both
-/// unit), where `reach = (filter_width + 1) / 2` is how many texels the filter reaches from
-/// its centre (1, 2, 3 for 1, 3, 5 taps a side). The normal offset keeps a surface's own
+/// unit), where `reach` is how many texels the filter reaches from its centre
+/// ([`crate::ShadowFilter::reach`]). The normal offset keeps a surface's own
 /// texels from shadowing it where it turns from the light; the slope term covers the depth a
 /// filter's footprint spans on a tilted surface, which grows with the footprint.
 /// `offsets` are (bias, slope bias, normal offset).
@@ -223,11 +236,10 @@ pub fn shadow_lookup_point(
     l: Vec3,
     offsets: Vec3,
     texel_world: f32,
-    filter_width: u32,
+    reach: f32,
 ) -> Vec3 {
     let c = n.dot(l).clamp(MIN_BIAS_COS, 1.0);
     let tan = (1.0 - c * c).sqrt() / c;
-    let reach = (filter_width + 1) as f32 * 0.5;
     p + n * (offsets.z * texel_world) + l * ((offsets.x + offsets.y * tan * reach) * texel_world)
 }
 
@@ -251,44 +263,6 @@ pub fn shadow_project(view_proj: Mat4, p: Vec3) -> Vec3 {
     let clip = view_proj * p.extend(1.0);
     let ndc = clip.truncate() / clip.w;
     Vec3::new(ndc.x * 0.5 + 0.5, 0.5 - ndc.y * 0.5, ndc.z)
-}
-
-/// Percentage-closer filtering of one layer whose stored depth at texel (x, y) is `stored`
-/// (coordinates clamped to the layer, as the sampler clamps): `width`² taps one texel apart,
-/// each a 2×2 bilinear blend of comparisons `depth ≤ stored`, averaged. 1 is lit. Outside the
-/// layer (or beyond its far plane) nothing is known to block the light: 1.
-pub fn shadow_pcf<F: Fn(u32, u32) -> f32>(c: Vec3, size: u32, width: u32, stored: F) -> f32 {
-    let unit = 0.0..=1.0;
-    let inside = unit.contains(&c.x) && unit.contains(&c.y) && c.z <= 1.0;
-    if !inside {
-        return 1.0;
-    }
-    let n = size as f32;
-    let half = (width as f32 - 1.0) * 0.5;
-    let pass = |x: f32, y: f32| {
-        let at = |v: f32| (v.max(0.0) as u32).min(size - 1);
-        if c.z <= stored(at(x), at(y)) {
-            1.0
-        } else {
-            0.0
-        }
-    };
-    let mut sum = 0.0;
-    for j in 0..width {
-        for i in 0..width {
-            let uv = c.truncate() + (Vec2::new(i as f32, j as f32) - half) / n;
-            let t = uv * n - 0.5;
-            let (i0, f) = (t.floor(), t - t.floor());
-            let c00 = pass(i0.x, i0.y);
-            let c10 = pass(i0.x + 1.0, i0.y);
-            let c01 = pass(i0.x, i0.y + 1.0);
-            let c11 = pass(i0.x + 1.0, i0.y + 1.0);
-            let top = c00 + (c10 - c00) * f.x;
-            let bottom = c01 + (c11 - c01) * f.x;
-            sum += top + (bottom - top) * f.y;
-        }
-    }
-    sum / (width * width) as f32
 }
 
 /// A height field's self-shadowing and a shadow map both say how much of a light reaches the
@@ -327,7 +301,7 @@ mod tests {
             Light::spot(Vec3::new(0.0, 3.0, 0.0), Vec3::NEG_Y, 0.5, 0.8, Vec3::ONE),
         ];
         for light in lights {
-            let (views, _) = light_views(&light, bounds, 512);
+            let (views, _) = light_views(&light, bounds, 512, VIEW_MARGIN_TEXELS);
             for i in 0..8 {
                 let c = Vec3::new(
                     if i & 1 == 0 { -2.0 } else { 2.0 },
@@ -352,7 +326,7 @@ mod tests {
     fn a_point_light_face_sees_every_direction_of_its_axis() {
         let light = Light::point(Vec3::new(0.5, 1.0, 0.0), Vec3::ONE);
         let bounds = (Vec3::splat(-3.0), Vec3::splat(3.0));
-        let (views, texel) = light_views(&light, bounds, 256);
+        let (views, texel) = light_views(&light, bounds, 256, VIEW_MARGIN_TEXELS);
         assert_eq!(views.len(), POINT_FACES);
         assert!((texel - 2.0 * (1.0 + 8.0 / 256.0) / 256.0).abs() < 1e-6);
         for d in [
@@ -371,7 +345,7 @@ mod tests {
     #[test]
     fn projection_puts_the_top_of_the_view_at_v_zero() {
         let light = Light::directional(Vec3::NEG_Y, Vec3::ONE);
-        let (views, _) = light_views(&light, (Vec3::splat(-1.0), Vec3::splat(1.0)), 64);
+        let (views, _) = light_views(&light, (Vec3::splat(-1.0), Vec3::splat(1.0)), 64, 4.0);
         // Looking down −Y with +Z up (up_for), +Z is the top of the image.
         let top = shadow_project(views[0], Vec3::new(0.0, 0.0, 0.9));
         let bottom = shadow_project(views[0], Vec3::new(0.0, 0.0, -0.9));
@@ -382,41 +356,18 @@ mod tests {
     }
 
     #[test]
-    fn pcf_weights_sum_to_one_and_edges_blend() {
-        let size = 16;
-        let all_far = |_, _| 1.0;
-        for w in [1, 3, 5] {
-            let lit = shadow_pcf(Vec3::new(0.37, 0.61, 0.5), size, w, all_far);
-            assert!((lit - 1.0).abs() < 1e-6, "width {w}: {lit}");
-            let dark = shadow_pcf(Vec3::new(0.37, 0.61, 0.5), size, w, |_, _| 0.2);
-            assert_eq!(dark, 0.0);
-        }
-        // An occluder over the left half: one texel's width of blend per tap row.
-        let half = |x: u32, _| if x < 8 { 0.2 } else { 1.0 };
-        let at = |u: f32, w| shadow_pcf(Vec3::new(u, 0.5, 0.5), size, w, half);
-        assert_eq!(at(0.5, 1), 0.5, "exactly between texels 7 and 8");
-        assert_eq!(at(0.25, 3), 0.0);
-        assert_eq!(at(0.75, 3), 1.0);
-        assert!((at(0.5, 3) - 0.5).abs() < 1e-6);
-        assert!(at(0.47, 5) < at(0.5, 5) && at(0.5, 5) < at(0.53, 5));
-        // Outside the layer nothing is known to block.
-        assert_eq!(shadow_pcf(Vec3::new(1.2, 0.5, 0.5), size, 3, half), 1.0);
-        assert_eq!(shadow_pcf(Vec3::new(0.1, 0.5, 1.5), size, 3, half), 1.0);
-    }
-
-    #[test]
     fn biases_grow_with_the_slope_and_stay_bounded() {
         let n = Vec3::Y;
         let o = Vec3::new(0.5, 1.5, 1.0);
-        let head_on = shadow_lookup_point(Vec3::ZERO, n, Vec3::Y, o, 0.01, 3);
+        let head_on = shadow_lookup_point(Vec3::ZERO, n, Vec3::Y, o, 0.01, 2.0);
         assert!((head_on - Vec3::new(0.0, 0.01 + 0.005, 0.0)).length() < 1e-6);
         let l = Vec3::new(1.0, 1.0, 0.0).normalize();
-        let at45 = shadow_lookup_point(Vec3::ZERO, n, l, o, 0.01, 3);
+        let at45 = shadow_lookup_point(Vec3::ZERO, n, l, o, 0.01, 2.0);
         let expect = n * 0.01 + l * (0.5 + 1.5 * 2.0) * 0.01;
         assert!((at45 - expect).length() < 1e-6);
-        let wider = shadow_lookup_point(Vec3::ZERO, n, l, o, 0.01, 5);
+        let wider = shadow_lookup_point(Vec3::ZERO, n, l, o, 0.01, 3.0);
         assert!(wider.dot(l) > at45.dot(l), "a wider filter needs more bias");
-        let grazing = shadow_lookup_point(Vec3::ZERO, n, Vec3::X, o, 0.01, 5);
+        let grazing = shadow_lookup_point(Vec3::ZERO, n, Vec3::X, o, 0.01, 3.0);
         assert!(grazing.is_finite() && grazing.length() < 0.5);
         assert_eq!(shadow_texel_world(0.01, 3.0), 0.03);
         assert_eq!(shadow_texel_world(0.01, f32::INFINITY), 0.01);

@@ -84,8 +84,10 @@ override SPEC_ANISOTROPIC: bool = false;
 // Bit i: light slot i casts shadows through a shadow map (shadow.wgsl). SPEC_SHADOWS above is
 // the height field's self-shadowing.
 override SPEC_SHADOW_MAPS: u32 = 0u;
-// Taps per side of the shadow filter (ShadowFilter::width).
-override SPEC_SHADOW_PCF: u32 = 3u;
+// The shadow filter's SHADOW_FILTER_* code, and how many texels it reaches from its centre
+// (ShadowFilter::reach), which the slope bias grows with.
+override SPEC_SHADOW_FILTER: u32 = 1u;
+override SPEC_SHADOW_REACH: f32 = 2.0;
 
 // A light with its kind taken from the pipeline, so the kind's branches fold away.
 fn frame_light(i: u32) -> LightUniform {

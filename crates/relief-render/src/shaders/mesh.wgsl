@@ -173,7 +173,7 @@ fn light_contribution(i: u32, at: ShadePoint, shadow_debug: ptr<function, vec3<f
         visibility = parallax_shadow(at.uv, at.depth, l_tangent, at.g);
     }
     if casts_shadow(i) {
-        let map = shadow_visibility(i, light, at.hit_world, at.in.world_pos, at.n_surface);
+        let map = shadow_visibility(i, light, at.hit_world, at.in.world_pos, at.n_surface, floor(at.in.clip.xy));
         visibility = combine_shadows(visibility, map);
         let rank = countOneBits(SPEC_SHADOW_MAPS & ((1u << i) - 1u));
         *shadow_debug = select(*shadow_debug, vec3<f32>(map), vec3<u32>(rank) == vec3<u32>(0u, 1u, 2u));

@@ -4,6 +4,7 @@
 //! change from run to run, so they go into the labels only with `--timings`.
 
 pub mod layout;
+pub mod shadow_filters;
 pub mod specular_aa;
 mod teaching;
 
@@ -46,6 +47,9 @@ pub struct Args {
     /// each labelled with its frame time.
     #[arg(long, group = "figure")]
     pub shadows: bool,
+    /// One contact shadow under every --shadow-filter (hard | pcf3 | pcf5 | poisson | pcss).
+    #[arg(long, group = "figure")]
+    pub shadow_filters: bool,
     /// A shiny normal-mapped floor to the horizon: specular AA off | toksvig | a 16×
     /// supersampled reference, each labelled with its mean FLIP against the reference and its
     /// frame-to-frame FLIP over a short orbit (flicker).
@@ -213,10 +217,12 @@ pub fn run(args: Args, backend: Option<Backend>) -> Result<()> {
         teaching::debug_scenes()
     } else if args.shadows {
         shadow_panels()
+    } else if args.shadow_filters {
+        shadow_filters::panels()
     } else {
         bail!(
             "choose a comparison: --lighting, --parallax, --parallax-all, --tbn, --convention, \
-             --debug-views, --shadows or --specular-aa"
+             --debug-views, --shadows, --shadow-filters or --specular-aa"
         );
     };
     for (_, scene) in &mut scenes {
