@@ -394,6 +394,13 @@ fn lights_section(ui: &mut Ui, state: &mut ViewState) {
                         light.color = Vec3::from_array(c);
                     }
                     ui.checkbox(&mut light.shadow.enabled, "shadows");
+                    // The light's size widens pcss penumbrae only.
+                    ui.add(
+                        egui::DragValue::new(&mut light.shadow.size)
+                            .speed(0.005)
+                            .range(0.0..=2.0)
+                            .prefix("size "),
+                    );
                     if ui.small_button("remove").clicked() {
                         remove = Some(i);
                     }

@@ -8,8 +8,8 @@ use relief_core::{Camera, Light, Material, Object, Projection, Scene, ShadowFilt
 /// under `pcss`. Coarse 512² maps, so each filter's footprint shows.
 fn contact_scene() -> Scene {
     let mut scene = Scene::new(Camera::look_at(
-        Vec3::new(0.2, 2.6, 2.4),
-        Vec3::new(0.7, 0.0, -0.1),
+        Vec3::new(0.5, 2.4, 2.9),
+        Vec3::new(0.5, 0.0, 0.0),
         Projection::Perspective {
             fov_y: 45f32.to_radians(),
             near: 0.1,
@@ -25,7 +25,7 @@ fn contact_scene() -> Scene {
     scene.objects.push(Object::new(
         "floor",
         primitives::plane(4.0, 1.0),
-        Mat4::from_translation(Vec3::new(-2.0, 0.0, 2.0)),
+        Mat4::IDENTITY,
         plain.clone(),
     ));
     scene.objects.push(Object::new(
