@@ -33,6 +33,8 @@ pub struct Pipelines {
     layout: wgpu::PipelineLayout,
     shader: wgpu::ShaderModule,
     cache: HashMap<PipelineKey, wgpu::RenderPipeline>,
+    /// Shadow passes of depth-offset materials, specialised like their main pipelines.
+    shadow_cache: HashMap<ShaderKey, wgpu::RenderPipeline>,
 }
 
 fn uniform_entry(binding: u32, dynamic: bool, size: usize) -> wgpu::BindGroupLayoutEntry {
@@ -103,7 +105,8 @@ impl Pipelines {
             label: Some("mesh.wgsl"),
             source: wgpu::ShaderSource::Wgsl(crate::shaders::mesh_source().into()),
         });
-        let shadow_pass = shadow_pass_pipeline(device, &shadow_pass_layout, &draw_layout, &shader);
+        let shadow_pass =
+            shadow_pass_pipeline(device, &shadow_pass_layout, &draw_layout, &shader, None);
         Self {
             frame_layout,
             draw_layout,
@@ -113,6 +116,27 @@ impl Pipelines {
             layout,
             shader,
             cache: HashMap::new(),
+            shadow_cache: HashMap::new(),
+        }
+    }
+
+    /// Makes sure the shadow pass of a draw with `key` exists ([`Self::shadow_pipeline`]).
+    pub fn prepare_shadow(&mut self, device: &wgpu::Device, key: ShaderKey) {
+        if !key.material.depth_offset {
+            return;
+        }
+        let (pass, draw, shader) = (&self.shadow_pass_layout, &self.draw_layout, &self.shader);
+        self.shadow_cache
+            .entry(key)
+            .or_insert_with(|| shadow_pass_pipeline(device, pass, draw, shader, Some(key)));
+    }
+
+    /// The shadow pass of a draw with `key`: the vertex stage alone, or for a depth-offset
+    /// material the relief's own depth ([`Self::prepare_shadow`] first).
+    pub fn shadow_pipeline(&self, key: ShaderKey) -> &wgpu::RenderPipeline {
+        match self.shadow_cache.get(&key) {
+            Some(p) if key.material.depth_offset => p,
+            _ => &self.shadow_pass,
         }
     }
 
@@ -182,25 +206,33 @@ impl Pipelines {
 }
 
 /// Every face is drawn (no culling): a single-sided caster seen from behind by the light
-/// still blocks it, and acne is the receiver's biases' business.
+/// still blocks it, and acne is the receiver's biases' business. A depth-offset material
+/// (`depth_offset`, specialised by its key) also gets a fragment stage that writes the depth
+/// of its relief as the light sees it (`fs_shadow_depth_offset`).
 fn shadow_pass_pipeline(
     device: &wgpu::Device,
     pass_layout: &wgpu::BindGroupLayout,
     draw_layout: &wgpu::BindGroupLayout,
     shader: &wgpu::ShaderModule,
+    relief: Option<ShaderKey>,
 ) -> wgpu::RenderPipeline {
     let layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
         label: Some("shadow pass"),
         bind_group_layouts: &[Some(pass_layout), Some(draw_layout)],
         immediate_size: 0,
     });
+    let constants = relief.map(|k| k.constants()).unwrap_or_default();
+    let options = wgpu::PipelineCompilationOptions {
+        constants: &constants,
+        ..Default::default()
+    };
     device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
         label: Some("shadow pass"),
         layout: Some(&layout),
         vertex: wgpu::VertexState {
             module: shader,
             entry_point: Some("vs_main"),
-            compilation_options: Default::default(),
+            compilation_options: options.clone(),
             buffers: &[Some(Vertex::layout())],
         },
         primitive: wgpu::PrimitiveState {
@@ -216,7 +248,12 @@ fn shadow_pass_pipeline(
             bias: Default::default(),
         }),
         multisample: Default::default(),
-        fragment: None,
+        fragment: relief.map(|_| wgpu::FragmentState {
+            module: shader,
+            entry_point: Some("fs_shadow_depth_offset"),
+            compilation_options: options,
+            targets: &[],
+        }),
         multiview_mask: None,
         cache: None,
     })

@@ -216,6 +216,7 @@ impl Renderer {
         self.ensure_draw_capacity(scene.objects.len() as u64);
         let mut draws = Vec::with_capacity(scene.objects.len());
         let mut staging = vec![0u8; (self.draw_stride * scene.objects.len() as u64) as usize];
+        let casting = frame_key.shadow_maps != 0;
         for (i, object) in scene.objects.iter().enumerate() {
             let m = &object.material;
             let uniform = DrawUniform::new(object.transform, m);
@@ -236,6 +237,9 @@ impl Renderer {
             let group_key = self.draw_group(views, scene.settings.anisotropy);
             let key = pipeline_key(format, scene, frame_key, m);
             self.pipelines.get(&self.device, key);
+            if casting {
+                self.pipelines.prepare_shadow(&self.device, key.shader);
+            }
             draws.push((mesh, group_key, (i as u64 * self.draw_stride) as u32, key));
         }
         if !staging.is_empty() {
@@ -248,6 +252,7 @@ impl Renderer {
             &self.queue,
             &self.pipelines.shadow_layout,
             &plan,
+            &scene.lights,
         );
 
         let attachments = self.attachments.current();
@@ -273,20 +278,16 @@ impl Renderer {
             draws: &staging,
             meshes: draws.iter().map(|d| d.0.clone()).collect(),
         };
-        self.shadows.encode(
-            &mut encoder,
-            &plan,
-            &self.pipelines.shadow_pass,
-            casters,
-            |pass| {
-                for (mesh, group_key, offset, _) in &draws {
-                    pass.set_bind_group(1, &self.draw_groups[group_key].0, &[*offset]);
-                    pass.set_vertex_buffer(0, mesh.vertices.slice(..));
-                    pass.set_index_buffer(mesh.indices.slice(..), wgpu::IndexFormat::Uint32);
-                    pass.draw_indexed(0..mesh.index_count, 0, 0..1);
-                }
-            },
-        );
+        let pipelines = &self.pipelines;
+        self.shadows.encode(&mut encoder, &plan, casters, |pass| {
+            for (mesh, group_key, offset, key) in &draws {
+                pass.set_pipeline(pipelines.shadow_pipeline(key.shader));
+                pass.set_bind_group(1, &self.draw_groups[group_key].0, &[*offset]);
+                pass.set_vertex_buffer(0, mesh.vertices.slice(..));
+                pass.set_index_buffer(mesh.indices.slice(..), wgpu::IndexFormat::Uint32);
+                pass.draw_indexed(0..mesh.index_count, 0, 0..1);
+            }
+        });
         {
             let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
                 label: Some("scene"),
@@ -354,6 +355,9 @@ impl Renderer {
             for o in &scene.objects {
                 let key = pipeline_key(format, scene, frame, &o.material);
                 self.pipelines.get(&self.device, key);
+                if frame.shadow_maps != 0 {
+                    self.pipelines.prepare_shadow(&self.device, key.shader);
+                }
             }
         })
     }

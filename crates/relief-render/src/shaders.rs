@@ -124,7 +124,15 @@ mod tests {
             .map(|e| e.name.as_str())
             .collect();
         names.sort();
-        assert_eq!(names, ["fs_depth_offset", "fs_main", "vs_main"]);
+        assert_eq!(
+            names,
+            [
+                "fs_depth_offset",
+                "fs_main",
+                "fs_shadow_depth_offset",
+                "vs_main"
+            ]
+        );
     }
 
     #[test]

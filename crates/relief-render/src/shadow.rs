@@ -11,7 +11,8 @@ use std::sync::Arc;
 
 use crate::codes::{SHADOW_MAP_BINDING, SHADOW_SAMPLER_BINDING, SHADOW_UNIFORM_BINDING};
 use crate::resources::GpuMesh;
-use crate::uniforms::FrameUniform;
+use crate::uniforms::{FrameUniform, LightUniform};
+use relief_core::Light;
 
 /// The shadow maps' texel format: the depth pass writes it, the receivers compare against it.
 pub const SHADOW_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Depth32Float;
@@ -234,6 +235,7 @@ impl ShadowMaps {
         queue: &wgpu::Queue,
         layout: &wgpu::BindGroupLayout,
         plan: &ShadowPlan,
+        lights: &[Light],
     ) {
         queue.write_buffer(
             &self.uniform,
@@ -241,12 +243,17 @@ impl ShadowMaps {
             bytemuck::bytes_of(&ShadowUniform::new(plan)),
         );
         let mut frames = vec![0u8; (self.pass_stride * plan.layers as u64) as usize];
-        for l in plan.lights.iter().flatten() {
+        for (slot, l) in plan.lights.iter().enumerate() {
+            let Some(l) = l else { continue };
             for (k, v) in l.views.iter().enumerate() {
-                let frame = FrameUniform {
+                // The layer's light in slot 0: a depth-offset caster marches along its rays.
+                let mut frame = FrameUniform {
                     view_proj: v.to_cols_array_2d(),
                     ..FrameUniform::zeroed()
                 };
+                if let Some(light) = lights.get(slot) {
+                    frame.lights[0] = LightUniform::from(light);
+                }
                 let at = (l.first_layer as usize + k) * self.pass_stride as usize;
                 frames[at..at + size_of::<FrameUniform>()]
                     .copy_from_slice(bytemuck::bytes_of(&frame));
@@ -319,8 +326,8 @@ impl ShadowMaps {
         &self.maps.as_ref().expect("prepared before use").group
     }
 
-    /// Draws every layer of `plan`: `draw` issues the scene's draws into a pass whose group 0
-    /// is already the layer's view. Maps that already hold these casters seen from these views
+    /// Draws every layer of `plan`: `draw` sets each draw's shadow pipeline and issues the
+    /// scene's draws into a pass whose group 0 is already the layer's view. Maps that already hold these casters seen from these views
     /// are kept as they are: a camera that moves (the viewer's orbit, a benchmark's frames)
     /// changes nothing a shadow map holds, and on a software rasteriser the passes cost more
     /// than the scene itself (six layers a point light).
@@ -328,7 +335,6 @@ impl ShadowMaps {
         &mut self,
         encoder: &mut wgpu::CommandEncoder,
         plan: &ShadowPlan,
-        pipeline: &wgpu::RenderPipeline,
         casters: Casters<'_>,
         mut draw: impl FnMut(&mut wgpu::RenderPass<'_>),
     ) {
@@ -358,7 +364,6 @@ impl ShadowMaps {
                 occlusion_query_set: None,
                 multiview_mask: None,
             });
-            pass.set_pipeline(pipeline);
             let offset = (layer as u64 * self.pass_stride) as u32;
             pass.set_bind_group(0, &self.pass_group, &[offset]);
             draw(&mut pass);
