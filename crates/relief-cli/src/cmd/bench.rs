@@ -3,7 +3,7 @@
 use std::path::PathBuf;
 
 use anyhow::{Result, bail};
-use relief_core::Scene;
+use relief_core::{Scene, ShadowFilter};
 use relief_render::{Backend, Renderer, render_to_image};
 
 use super::measure::{Clock, Row, measure};
@@ -26,6 +26,10 @@ pub struct Args {
     /// Every preset at 800x600 and 1920x1080 on Vulkan and GL: one table and a JSON file.
     #[arg(long)]
     pub suite: bool,
+    /// With --suite: only the rows whose name contains this (and the rows without shadows
+    /// they are compared with), e.g. `--rows shadow`.
+    #[arg(long, value_name = "TEXT", requires = "suite")]
+    pub rows: Option<String>,
     /// Where `--suite` writes its figures as JSON; `-` for standard output.
     #[arg(short, long, value_name = "FILE", default_value = "bench.json")]
     pub output: PathBuf,
@@ -174,29 +178,65 @@ pub fn without_specular_aa(scene: &Scene) -> Option<Scene> {
     any.then_some(off)
 }
 
-/// Every preset, and beside each one whose lights cast shadows the same preset without them,
-/// and beside each one with specular anti-aliasing the same preset without it, so the suite
-/// gives the cost of shadow mapping and of specular anti-aliasing.
-fn suite_scenes(args: &Args) -> Result<Vec<(String, Scene)>> {
+/// A suite row: its name, its scene, and for a row that casts shadows the name of the row
+/// with every shadow map off, which comes before it.
+type SuiteRow = (String, Scene, Option<String>);
+
+/// Every preset; before each one whose lights cast shadows the same preset without them, and
+/// after it the preset under every other shadow filter, each with its cost over the row
+/// without; beside each one with specular anti-aliasing the same preset without it. So the
+/// suite gives the cost of shadow mapping, of each filter and of specular anti-aliasing.
+fn suite_scenes(args: &Args) -> Result<Vec<SuiteRow>> {
     let mut out = Vec::new();
     for name in relief_core::presets::NAMES {
         let mut scene = super::preset(name)?;
         args.scene.apply(&mut scene);
         let shadowed = scene.lights.iter().any(|l| l.shadow.enabled);
-        let mut off = scene.clone();
         let no_aa = without_specular_aa(&scene);
-        out.push((name.to_string(), scene));
         if shadowed {
+            let off_name = format!("{name} --shadows off");
+            let mut off = scene.clone();
             for l in &mut off.lights {
                 l.shadow.enabled = false;
             }
-            out.push((format!("{name} --shadows off"), off));
+            out.push((off_name.clone(), off, None));
+            let own = scene.settings.shadow_filter;
+            out.push((name.to_string(), scene.clone(), Some(off_name.clone())));
+            for f in ShadowFilter::ALL.iter().copied().filter(|f| *f != own) {
+                let mut s = scene.clone();
+                s.settings.shadow_filter = f;
+                let row = format!("{name} --shadow-filter {}", f.name());
+                out.push((row, s, Some(off_name.clone())));
+            }
+        } else {
+            out.push((name.to_string(), scene, None));
         }
         if let Some(no_aa) = no_aa {
-            out.push((format!("{name} --specular-aa off"), no_aa));
+            out.push((format!("{name} --specular-aa off"), no_aa, None));
         }
     }
     Ok(out)
+}
+
+/// The rows whose name contains `filter` (all without one), and those they compare with.
+fn selected(all: Vec<SuiteRow>, filter: Option<&str>) -> Vec<SuiteRow> {
+    let Some(filter) = filter else { return all };
+    let wanted: Vec<&SuiteRow> = all.iter().filter(|r| r.0.contains(filter)).collect();
+    let needed = |r: &SuiteRow| {
+        wanted
+            .iter()
+            .any(|w| w.0 == r.0 || w.2.as_deref() == Some(&r.0))
+    };
+    all.iter().filter(|r| needed(r)).cloned().collect()
+}
+
+/// `r`'s median over that of the row named `off` measured on the same backend at its size.
+fn over_shadows_off(rows: &[Row], r: &Row, off: &str) -> Option<f64> {
+    rows.iter()
+        .find(|o| {
+            o.preset == off && o.backend == r.backend && (o.width, o.height) == (r.width, r.height)
+        })
+        .map(|o| r.median_ms / o.median_ms)
 }
 
 fn suite(args: &Args, backend: Option<Backend>) -> Result<()> {
@@ -223,9 +263,9 @@ fn suite(args: &Args, backend: Option<Backend>) -> Result<()> {
     };
     let mut rows = Vec::new();
     crate::output::status!(
-        "| preset | backend | size | min ms | median ms | max ms | ms/Mpx | timing | GPU-timestamp median ms | FLIP vs 256-layer relief |"
+        "| preset | backend | size | min ms | median ms | max ms | ms/Mpx | timing | GPU-timestamp median ms | FLIP vs 256-layer relief | × shadows off |"
     );
-    crate::output::status!("|---|---|---|---|---|---|---|---|---|---|");
+    crate::output::status!("|---|---|---|---|---|---|---|---|---|---|---|");
     for b in backends {
         let (ctx, mut renderer) = match open_renderer(Some(b)) {
             Ok(r) => r,
@@ -234,7 +274,7 @@ fn suite(args: &Args, backend: Option<Backend>) -> Result<()> {
                 continue;
             }
         };
-        for (name, scene) in suite_scenes(args)? {
+        for (name, scene, off) in selected(suite_scenes(args)?, args.rows.as_deref()) {
             let mut variants = vec![(name.clone(), scene.clone())];
             // The accelerated march beside each layered preset as it is (not its variants).
             if !name.contains(" --") {
@@ -259,8 +299,11 @@ fn suite(args: &Args, backend: Option<Backend>) -> Result<()> {
                 if args.quality {
                     r.flip_vs_relief256 = quality(&mut renderer, scene, size)?;
                 }
+                if let Some(off) = off.as_deref().filter(|_| !name.contains("maxmip")) {
+                    r.vs_shadows_off = over_shadows_off(&rows, &r, off);
+                }
                 crate::output::status!(
-                    "| {} | {} | {size} | {:.2} | {:.2} | {:.2} | {:.2} | {} | {} | {} |",
+                    "| {} | {} | {size} | {:.2} | {:.2} | {:.2} | {:.2} | {} | {} | {} | {} |",
                     r.preset,
                     r.backend,
                     r.min_ms,
@@ -270,6 +313,8 @@ fn suite(args: &Args, backend: Option<Backend>) -> Result<()> {
                     r.timing,
                     gpu_column(&r),
                     flip_column(&r),
+                    r.vs_shadows_off
+                        .map_or("–".to_owned(), |x| format!("×{x:.2}")),
                 );
                 rows.push(r);
             }

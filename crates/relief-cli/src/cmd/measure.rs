@@ -37,6 +37,9 @@ pub struct Row {
     pub gpu_median_ms: Option<f64>,
     /// Mean FLIP against the 256-layer relief reference (`--quality`).
     pub flip_vs_relief256: Option<f32>,
+    /// Median frame time over the same scene's with every shadow map off, for the suite's
+    /// rows that cast shadows (the off row measured on the same backend at the same size).
+    pub vs_shadows_off: Option<f64>,
 }
 
 /// min, median and max of `samples`.
@@ -119,5 +122,6 @@ pub fn measure(
         .to_owned(),
         gpu_median_ms,
         flip_vs_relief256: None,
+        vs_shadows_off: None,
     })
 }
