@@ -12,6 +12,7 @@ pub mod budget;
 pub mod camera;
 pub mod choice;
 pub mod color;
+pub mod curvature;
 pub mod doctor;
 pub mod files;
 pub mod fix;
@@ -43,7 +44,7 @@ pub use camera::{Camera, Projection};
 pub use choice::{Backend, Choice, ParseNameError, Toggle};
 pub use light::{Attenuation, Light, LightKind, MAX_LIGHTS, ShadowSettings};
 pub use maps::MapSlot;
-pub use material::{LightingModel, Material, SpecularAa};
+pub use material::{LightingModel, Material, Silhouette, SpecularAa};
 pub use mesh::{Mesh, MeshError};
 pub use orbit::{NamedView, Orbit};
 pub use scene::{

@@ -210,6 +210,27 @@ crate::choice!(EdgeMode, "edge mode", {
     Clamp => "clamp",
 });
 
+/// What a layered parallax march does with the mesh's own curvature.
+///
+/// A march under a flat tangent plane keeps the mesh's silhouette: near the outline of a
+/// sphere the ray runs through relief that the curved surface has long left behind.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Hash)]
+pub enum Silhouette {
+    /// The surface is taken as its tangent plane: the mesh's own outline.
+    #[default]
+    Flat,
+    /// Curved relief mapping (Oliveira & Policarpo 2005): the per-vertex curvature along T and
+    /// B ([`crate::curvature::vertex_curvature`]) bends the surface away from the ray, and a
+    /// ray that leaves the relief without hitting it discards its fragment, so the outline
+    /// follows the relief. Implies the depth offset.
+    Curved,
+}
+
+crate::choice!(Silhouette, "silhouette", {
+    Flat => "flat" | "off" | "false",
+    Curved => "curved" | "clip" | "on" | "true",
+});
+
 /// How a material's UVs are displaced by its height map, and what the march does along the way.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Parallax {
@@ -228,6 +249,9 @@ pub struct Parallax {
     pub edge: EdgeMode,
     /// Write the displaced depth so the relief intersects other geometry correctly.
     pub depth_offset: bool,
+    /// Whether the march follows the mesh's curvature and clips the silhouette; only in effect
+    /// with a layered march ([`Material::effective_parallax`]).
+    pub silhouette: Silhouette,
 }
 
 impl Default for Parallax {
@@ -240,6 +264,7 @@ impl Default for Parallax {
             shadows: false,
             edge: EdgeMode::Repeat,
             depth_offset: false,
+            silhouette: Silhouette::Flat,
         }
     }
 }
@@ -339,7 +364,8 @@ impl Default for Material {
 impl Material {
     /// The parallax settings the surface is shaded with, decided here once: without a height
     /// map there is nothing to march through, so no parallax, and self-shadows and the depth
-    /// offset need a parallax hit.
+    /// offset need a parallax hit. A curved silhouette needs a layered march (the single
+    /// offsets have no ray to bend) and writes the hit's depth, so it turns the depth offset on.
     pub fn effective_parallax(&self) -> Parallax {
         let mut p = self.parallax;
         if self.height_map.is_none() {
@@ -348,6 +374,14 @@ impl Material {
         let marching = p.method != ParallaxMethod::None;
         p.shadows &= marching;
         p.depth_offset &= marching;
+        let layered = !matches!(
+            p.method,
+            ParallaxMethod::None | ParallaxMethod::Offset | ParallaxMethod::OffsetLimited
+        );
+        if !layered {
+            p.silhouette = Silhouette::Flat;
+        }
+        p.depth_offset |= p.silhouette == Silhouette::Curved;
         p
     }
 

@@ -59,6 +59,9 @@ pub const MAT_WHITE_ALBEDO: u32 = 128;
 pub const MAT_UNIT_NORMAL_STRENGTH: u32 = 256;
 /// Toksvig's specular anti-aliasing ([`relief_core::shading::specular_aa`]).
 pub const MAT_SPECULAR_AA: u32 = 32;
+/// A curved silhouette ([`relief_core::shading::silhouette`]): the march bends with the mesh's
+/// curvature and discards rays that leave the relief.
+pub const MAT_SILHOUETTE: u32 = 512;
 
 /// Bindings of the per-draw group (group 1); the maps follow from [`MapSlot::binding`].
 pub const DRAW_BINDING: u32 = 0;
@@ -153,6 +156,7 @@ pub fn constants() -> Vec<(String, ConstValue)> {
         ("MAT_WHITE_ALBEDO", U32(MAT_WHITE_ALBEDO)),
         ("MAT_UNIT_NORMAL_STRENGTH", U32(MAT_UNIT_NORMAL_STRENGTH)),
         ("MAT_SPECULAR_AA", U32(MAT_SPECULAR_AA)),
+        ("MAT_SILHOUETTE", U32(MAT_SILHOUETTE)),
         ("LENGTH_ALLOWANCE", F32(LENGTH_ALLOWANCE)),
         ("MAX_PARALLAX_STEPS", U32(MAX_PARALLAX_STEPS)),
         ("MAX_REFINE_STEPS", U32(MAX_REFINE_STEPS)),

@@ -10,12 +10,12 @@ use glam::Vec3;
 use relief_core::light::{Attenuation, LightKind};
 use relief_core::maps::MapSlot;
 use relief_core::material::{EdgeMode, HeightKind, NormalConvention, NormalEncoding};
-use relief_core::material::{Material, ParallaxMethod, SpecularAa};
+use relief_core::material::{Material, ParallaxMethod, Silhouette, SpecularAa};
 use relief_core::{DebugView, LightingModel, MAX_LIGHTS, Scene, TbnStrategy};
 
 use crate::codes::{
     FRAME_GRAM_SCHMIDT, FRAME_TARGET_SRGB, MAT_DOUBLE_SIDED, MAT_EDGE_CLAMP, MAT_HEIGHT_IS_DEPTH,
-    MAT_MAPS_AT_HEIGHT_SIZE, MAT_NORMAL_DIRECTX, MAT_NORMAL_XY, MAT_SPECULAR_AA,
+    MAT_MAPS_AT_HEIGHT_SIZE, MAT_NORMAL_DIRECTX, MAT_NORMAL_XY, MAT_SILHOUETTE, MAT_SPECULAR_AA,
     MAT_UNIT_NORMAL_STRENGTH, MAT_WHITE_ALBEDO, OutputTransfer, debug_view_code, light_code,
     model_code, parallax_code, tbn_code,
 };
@@ -47,6 +47,9 @@ pub struct MaterialKey {
     pub white_albedo: bool,
     /// The normal map's strength is exactly 1 (or there is no normal map).
     pub unit_normal_strength: bool,
+    /// Effective: `Curved` only with a layered march, and then with `depth_offset`; drawn
+    /// with `vs_curved`/`fs_curved` and the mesh's curvature buffer.
+    pub silhouette: Silhouette,
 }
 
 /// Whether every map of `m` has its height map's width and height: the march's mip level is
@@ -83,6 +86,7 @@ impl MaterialKey {
             white_albedo: m.blinn_phong().albedo == Vec3::ONE,
             unit_normal_strength: m.normal_map.as_ref().is_none_or(|n| n.strength == 1.0),
             specular_aa: m.effective_specular_aa(),
+            silhouette: p.silhouette,
         }
     }
 
@@ -116,6 +120,9 @@ impl MaterialKey {
         }
         if self.specular_aa == SpecularAa::Toksvig {
             f |= MAT_SPECULAR_AA;
+        }
+        if self.silhouette == Silhouette::Curved {
+            f |= MAT_SILHOUETTE;
         }
         f
     }

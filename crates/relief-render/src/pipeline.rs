@@ -8,7 +8,7 @@ use relief_core::MapSlot;
 
 use crate::codes::{DRAW_BINDING, SAMPLER_BINDING};
 use crate::keys::ShaderKey;
-use crate::resources::Vertex;
+use crate::resources::{Vertex, curvature_layout};
 use crate::uniforms::{DrawUniform, FrameUniform};
 
 pub const DEPTH_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Depth32Float;
@@ -126,6 +126,8 @@ impl Pipelines {
         self.cache.entry(key).or_insert_with(|| {
             let constants = key.shader.constants();
             let material = &key.shader.material;
+            let curved = material.silhouette == relief_core::Silhouette::Curved;
+            let buffers = [Some(Vertex::layout()), Some(curvature_layout())];
             let options = wgpu::PipelineCompilationOptions {
                 constants: &constants,
                 ..Default::default()
@@ -135,9 +137,9 @@ impl Pipelines {
                 layout: Some(layout),
                 vertex: wgpu::VertexState {
                     module: shader,
-                    entry_point: Some("vs_main"),
+                    entry_point: Some(if curved { "vs_curved" } else { "vs_main" }),
                     compilation_options: options.clone(),
-                    buffers: &[Some(Vertex::layout())],
+                    buffers: &buffers[..if curved { 2 } else { 1 }],
                 },
                 primitive: wgpu::PrimitiveState {
                     topology: wgpu::PrimitiveTopology::TriangleList,
@@ -162,7 +164,9 @@ impl Pipelines {
                 },
                 fragment: Some(wgpu::FragmentState {
                     module: shader,
-                    entry_point: Some(if material.depth_offset {
+                    entry_point: Some(if curved {
+                        "fs_curved"
+                    } else if material.depth_offset {
                         "fs_depth_offset"
                     } else {
                         "fs_main"

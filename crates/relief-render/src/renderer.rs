@@ -236,7 +236,15 @@ impl Renderer {
             let group_key = self.draw_group(views, scene.settings.anisotropy);
             let key = pipeline_key(format, scene, frame_key, m);
             self.pipelines.get(&self.device, key);
-            draws.push((mesh, group_key, (i as u64 * self.draw_stride) as u32, key));
+            let curvature = (key.shader.material.silhouette == relief_core::Silhouette::Curved)
+                .then(|| self.resources.curvature(&self.device, &object.mesh));
+            draws.push((
+                mesh,
+                group_key,
+                (i as u64 * self.draw_stride) as u32,
+                key,
+                curvature,
+            ));
         }
         if !staging.is_empty() {
             self.queue.write_buffer(&self.draw_buffer, 0, &staging);
@@ -279,7 +287,7 @@ impl Renderer {
             &self.pipelines.shadow_pass,
             casters,
             |pass| {
-                for (mesh, group_key, offset, _) in &draws {
+                for (mesh, group_key, offset, _, _) in &draws {
                     pass.set_bind_group(1, &self.draw_groups[group_key].0, &[*offset]);
                     pass.set_vertex_buffer(0, mesh.vertices.slice(..));
                     pass.set_index_buffer(mesh.indices.slice(..), wgpu::IndexFormat::Uint32);
@@ -322,10 +330,13 @@ impl Renderer {
             });
             pass.set_bind_group(0, &self.frame_group, &[]);
             pass.set_bind_group(crate::codes::SHADOW_GROUP, self.shadows.group(), &[]);
-            for (mesh, group_key, offset, key) in &draws {
+            for (mesh, group_key, offset, key, curvature) in &draws {
                 pass.set_pipeline(self.pipelines.get(&self.device, *key));
                 pass.set_bind_group(1, &self.draw_groups[group_key].0, &[*offset]);
                 pass.set_vertex_buffer(0, mesh.vertices.slice(..));
+                if let Some(k) = curvature {
+                    pass.set_vertex_buffer(1, k.slice(..));
+                }
                 pass.set_index_buffer(mesh.indices.slice(..), wgpu::IndexFormat::Uint32);
                 pass.draw_indexed(0..mesh.index_count, 0, 0..1);
             }

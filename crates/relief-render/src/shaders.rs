@@ -8,6 +8,7 @@ pub const MESH_FILES: &[(&str, &str)] = &[
     ("lighting.wgsl", include_str!("shaders/lighting.wgsl")),
     ("normal_map.wgsl", include_str!("shaders/normal_map.wgsl")),
     ("parallax.wgsl", include_str!("shaders/parallax.wgsl")),
+    ("silhouette.wgsl", include_str!("shaders/silhouette.wgsl")),
     ("shadow.wgsl", include_str!("shaders/shadow.wgsl")),
     ("mesh.wgsl", include_str!("shaders/mesh.wgsl")),
 ];
@@ -29,11 +30,19 @@ pub fn twins() -> Vec<(&'static str, *const ())> {
     use relief_core::shading::maxmip as mm;
     use relief_core::shading::parallax::{self as p, ParallaxParams, ParallaxResult};
     use relief_core::shading::shadow as sh;
+    use relief_core::shading::silhouette as si;
     use relief_core::shading::{self as s};
     use relief_core::tangents as t;
     type Depth = fn(glam::Vec2) -> f32;
     type Uv = fn(glam::Vec2, glam::Vec3, &ParallaxParams, Depth) -> ParallaxResult;
     type Shadow = fn(glam::Vec2, f32, glam::Vec3, &ParallaxParams, Depth) -> f32;
+    type Curved = fn(
+        glam::Vec2,
+        glam::Vec3,
+        &ParallaxParams,
+        glam::Vec2,
+        Depth,
+    ) -> si::CurvedResult;
     type MaxMip =
         fn(glam::Vec2, glam::Vec3, &ParallaxParams, Option<&mm::Skip>, Depth) -> ParallaxResult;
     vec![
@@ -69,6 +78,13 @@ pub fn twins() -> Vec<(&'static str, *const ())> {
         ),
         ("skip_plan", mm::skip_plan as *const ()),
         ("parallax_shadow", p::parallax_shadow as Shadow as *const ()),
+        ("world_curvature", si::world_curvature as *const ()),
+        ("silhouette_bend", si::silhouette_bend as *const ()),
+        ("curve_depth", si::curve_depth as *const ()),
+        (
+            "parallax_curved",
+            si::parallax_curved as Curved as *const (),
+        ),
         ("cube_face", sh::cube_face as *const ()),
         ("shadow_texel_world", sh::shadow_texel_world as *const ()),
         ("shadow_lookup_point", sh::shadow_lookup_point as *const ()),
@@ -105,7 +121,7 @@ mod tests {
             .map(|e| e.name.as_str())
             .collect();
         names.sort();
-        assert_eq!(names, ["fs_depth_offset", "fs_main", "vs_main"]);
+        assert_eq!(names, ["fs_curved", "fs_depth_offset", "fs_main", "vs_curved", "vs_main"]);
     }
 
     #[test]

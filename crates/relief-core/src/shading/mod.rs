@@ -17,6 +17,7 @@ use glam::{Vec3, Vec4};
 pub mod maxmip;
 pub mod parallax;
 pub mod shadow;
+pub mod silhouette;
 pub mod specular_aa;
 pub mod surface;
 

@@ -36,6 +36,21 @@ impl Vertex {
     }
 }
 
+/// Location of the per-vertex curvature (along T and B) in `vs_curved`, in a buffer of its
+/// own so that only curved-silhouette draws upload and fetch it.
+pub const CURVATURE_LOCATION: u32 = 4;
+const CURVATURE_ATTRIBUTES: [wgpu::VertexAttribute; 1] =
+    wgpu::vertex_attr_array![CURVATURE_LOCATION => Float32x2];
+
+/// The second vertex buffer of a curved silhouette: [`relief_core::curvature::vertex_curvature`].
+pub fn curvature_layout() -> wgpu::VertexBufferLayout<'static> {
+    wgpu::VertexBufferLayout {
+        array_stride: size_of::<[f32; 2]>() as u64,
+        step_mode: wgpu::VertexStepMode::Vertex,
+        attributes: &CURVATURE_ATTRIBUTES,
+    }
+}
+
 #[derive(Debug)]
 pub struct GpuMesh {
     pub vertices: wgpu::Buffer,
@@ -62,6 +77,9 @@ type TextureKey = (usize, TextureRole, Option<usize>);
 /// Uploads and caches the GPU side of scene data.
 pub struct Resources {
     meshes: HashMap<usize, Cached<Mesh, Arc<GpuMesh>>>,
+    /// Per-vertex curvature, estimated and uploaded the first time a curved silhouette draws
+    /// the mesh.
+    curvatures: HashMap<usize, Cached<Mesh, Arc<wgpu::Buffer>>>,
     /// Keyed by role too: the same image filtered as colour and as normals gives other mips.
     textures: HashMap<TextureKey, Cached<Texture, Arc<GpuTexture>>>,
     /// 1×1 stand-ins bound where a material has no map, one per slot
@@ -95,6 +113,7 @@ impl Resources {
         });
         Self {
             meshes: HashMap::new(),
+            curvatures: HashMap::new(),
             textures: HashMap::new(),
             fallbacks,
             fallback_bounds: bounds::fallback(device, queue),
@@ -121,6 +140,32 @@ impl Resources {
         }
         let gpu = Arc::new(upload_mesh(device, mesh));
         self.meshes.insert(
+            key,
+            Cached {
+                source: Arc::downgrade(mesh),
+                gpu: gpu.clone(),
+            },
+        );
+        gpu
+    }
+
+    /// The curvature buffer of `mesh` ([`curvature_layout`]).
+    pub fn curvature(&mut self, device: &wgpu::Device, mesh: &Arc<Mesh>) -> Arc<wgpu::Buffer> {
+        let key = Arc::as_ptr(mesh) as usize;
+        if let Some(c) = self.curvatures.get(&key)
+            && c.source.upgrade().is_some_and(|m| Arc::ptr_eq(&m, mesh))
+        {
+            return c.gpu.clone();
+        }
+        let k = relief_core::curvature::vertex_curvature(mesh);
+        let gpu = Arc::new(
+            device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
+                label: Some("curvature"),
+                contents: bytemuck::cast_slice(&k),
+                usage: wgpu::BufferUsages::VERTEX,
+            }),
+        );
+        self.curvatures.insert(
             key,
             Cached {
                 source: Arc::downgrade(mesh),
@@ -163,6 +208,7 @@ impl Resources {
     /// Drops GPU copies whose CPU data is gone, so long sessions do not grow without bound.
     pub fn prune(&mut self) {
         self.meshes.retain(|_, c| c.source.strong_count() > 0);
+        self.curvatures.retain(|_, c| c.source.strong_count() > 0);
         self.textures.retain(|_, c| c.source.strong_count() > 0);
     }
 }

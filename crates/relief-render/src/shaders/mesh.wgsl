@@ -48,6 +48,10 @@ fn tangent_space_light(light: LightUniform, world_to_tangent: mat3x3<f32>) -> ve
 
 @vertex
 fn vs_main(v: VertexIn) -> VertexOut {
+    return vertex(v);
+}
+
+fn vertex(v: VertexIn) -> VertexOut {
     var out: VertexOut;
     let world = draw.model * vec4<f32>(v.position, 1.0);
     out.clip = frame.view_proj * world;
@@ -191,7 +195,9 @@ fn light_contribution(i: u32, at: ShadePoint, shadow_debug: ptr<function, vec3<f
     return shade_light(n, l, v, at.surface, color, lit);
 }
 
-fn shade(in: VertexOut, front: bool) -> Shaded {
+// `curvature`: the mesh's along T and B in world units, read only by a curved silhouette
+// (MAT_SILHOUETTE).
+fn shade(in: VertexOut, front: bool, curvature: vec2<f32>) -> Shaded {
     // Already in the material's texture space (see vs_main).
     let uv0 = in.uv;
     let g = uv_grad(dpdx(uv0), dpdy(uv0));
@@ -211,9 +217,27 @@ fn shade(in: VertexOut, front: bool) -> Shaded {
         }
     }
 
+    // World length of one UV unit, the local texture density: the hit's depth converts from UV
+    // units to world units with it (so it follows the material's scale), and so does a curved
+    // surface's bend.
+    let world_per_uv = length(dpdx(in.world_pos)) / max(length(g.dx), 1e-8);
     var p = ParallaxResult(uv0, 0.0, 0.0);
+    // Depth of the hit below the polygon along the view ray.
+    var ray_depth = 0.0;
     if SPEC_PARALLAX != PARALLAX_NONE {
-        p = parallax_uv(uv0, v_tangent, g);
+        if has_flag(SPEC_MATERIAL_FLAGS, MAT_SILHOUETTE) {
+            // Seen from behind, a convex surface is a concave one.
+            let k = select(curvature, -curvature, back);
+            let c = parallax_curved(uv0, v_tangent, g, silhouette_bend(k, world_per_uv, draw.height_scale), SPEC_PARALLAX);
+            if c.exits {
+                discard;
+            }
+            p = ParallaxResult(c.uv, c.depth, c.steps);
+            ray_depth = c.ray_depth;
+        } else {
+            p = parallax_uv(uv0, v_tangent, g);
+            ray_depth = p.depth;
+        }
         let outside = any(p.uv < vec2<f32>(0.0)) || any(p.uv > vec2<f32>(1.0));
         if has_flag(SPEC_MATERIAL_FLAGS, MAT_EDGE_CLAMP) && outside {
             discard;
@@ -252,10 +276,8 @@ fn shade(in: VertexOut, front: bool) -> Shaded {
         n_world = normalize(tbn * n_tangent);
     }
     // The point the parallax ray hit (the polygon's own point without parallax): shadow maps
-    // are looked up there, and fs_depth_offset writes its depth. The depth converts from UV
-    // units to world units with the local UV density, so it follows the material's scale.
-    let world_per_uv = length(dpdx(in.world_pos)) / max(length(g.dx), 1e-8);
-    let along = p.depth * draw.height_scale * world_per_uv / max(v_tangent.z, 1e-3);
+    // are looked up there, and fs_depth_offset writes its depth.
+    let along = ray_depth * draw.height_scale * world_per_uv / max(v_tangent.z, 1e-3);
     let hit_world = in.world_pos - v_world * along;
     let at = ShadePoint(in, n_world, n_tangent, v_world, v_tangent, world_to_tangent, tbn[2], uv, p.depth, g, surface, back, hit_world);
     var shadow_debug = vec3<f32>(1.0);
@@ -308,7 +330,7 @@ fn shade(in: VertexOut, front: bool) -> Shaded {
 
 @fragment
 fn fs_main(in: VertexOut, @builtin(front_facing) front: bool) -> @location(0) vec4<f32> {
-    return shade(in, front).color;
+    return shade(in, front, vec2<f32>(0.0)).color;
 }
 
 struct DepthOut {
@@ -320,7 +342,51 @@ struct DepthOut {
 // the relief is, not where the flat polygon is. Costs early depth testing for these draws.
 @fragment
 fn fs_depth_offset(in: VertexOut, @builtin(front_facing) front: bool) -> DepthOut {
-    let s = shade(in, front);
+    return depth_out(shade(in, front, vec2<f32>(0.0)));
+}
+
+fn depth_out(s: Shaded) -> DepthOut {
     let clip = frame.view_proj * vec4<f32>(s.hit_world, 1.0);
     return DepthOut(s.color, clamp(clip.z / clip.w, 0.0, 1.0));
+}
+
+// A curved silhouette's stages: the mesh's per-vertex curvature (a second vertex buffer, bound
+// only for these pipelines) reaches the fragment as one more interpolant.
+struct CurvedVertexOut {
+    @builtin(position) clip: vec4<f32>,
+    @location(0) world_pos: vec3<f32>,
+    @location(1) world_normal: vec3<f32>,
+    @location(2) world_tangent: vec4<f32>,
+    @location(3) uv: vec2<f32>,
+    @location(4) t_frag: vec3<f32>,
+    @location(5) t_view: vec3<f32>,
+    @location(6) t_light0: vec4<f32>,
+    @location(7) t_light1: vec4<f32>,
+    @location(8) t_light2: vec4<f32>,
+    @location(9) t_light3: vec4<f32>,
+    @location(10) t_light4: vec4<f32>,
+    @location(11) t_light5: vec4<f32>,
+    @location(12) t_light6: vec4<f32>,
+    @location(13) t_light7: vec4<f32>,
+    @location(14) curvature: vec2<f32>,
+}
+
+@vertex
+fn vs_curved(v: VertexIn, @location(4) curvature: vec2<f32>) -> CurvedVertexOut {
+    let o = vertex(v);
+    // The lengths the model matrix gives unit T, B and N (N's through the inverse transpose).
+    let n = normalize(v.normal);
+    let t = normalize(v.tangent.xyz);
+    let b = bitangent(n, vec4<f32>(t, select(-1.0, 1.0, v.tangent.w >= 0.0)));
+    let along_t = length((draw.model * vec4<f32>(t, 0.0)).xyz);
+    let along_b = length((draw.model * vec4<f32>(b, 0.0)).xyz);
+    let along_n = 1.0 / max(length(draw.normal_matrix * n), 1e-12);
+    let k = world_curvature(curvature, along_t, along_b, along_n);
+    return CurvedVertexOut(o.clip, o.world_pos, o.world_normal, o.world_tangent, o.uv, o.t_frag, o.t_view, o.t_light0, o.t_light1, o.t_light2, o.t_light3, o.t_light4, o.t_light5, o.t_light6, o.t_light7, k);
+}
+
+// Always writes the hit's depth: the clipped relief meets other geometry where it is.
+@fragment
+fn fs_curved(in: VertexOut, @location(14) curvature: vec2<f32>, @builtin(front_facing) front: bool) -> DepthOut {
+    return depth_out(shade(in, front, curvature));
 }
