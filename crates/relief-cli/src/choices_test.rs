@@ -13,8 +13,8 @@ use relief_core::material::{
 use relief_core::procedural::ProceduralKind;
 use relief_core::texture::{ColorSpace, VOrigin};
 use relief_core::{
-    Backend, Choice, DebugView, LightingModel, OutputEncoding, Scene, ShadowFilter, SpecularAa,
-    TbnStrategy, Toggle,
+    Backend, Choice, DebugView, LightingModel, OutputEncoding, Scene, ShadowFilter, Silhouette,
+    SpecularAa, TbnStrategy, Toggle,
 };
 
 use crate::cmd::choice::or_list;
@@ -91,6 +91,11 @@ fn every_choice_parses_on_the_command_line_and_is_listed_by_help() {
     check_cli::<SpecularAa>("render", &[], "--specular-aa", |c| r(c).specular_aa);
     check_cli::<SpecularAa>("bench", &[], "--specular-aa", |c| match &c.command {
         Some(Command::Bench(a)) => a.scene.specular_aa,
+        other => panic!("not a bench command: {other:?}"),
+    });
+    check_cli::<Silhouette>("render", &[], "--silhouette", |c| r(c).silhouette);
+    check_cli::<Silhouette>("bench", &[], "--silhouette", |c| match &c.command {
+        Some(Command::Bench(a)) => a.scene.silhouette,
         other => panic!("not a bench command: {other:?}"),
     });
     check_cli::<Backend>("render", &[], "--backend", |c| c.backend);
@@ -205,6 +210,9 @@ fn every_choice_parses_in_a_scene_file() {
     });
     check_scene::<EdgeMode>(m("parallax = { edge = {} }"), |s| first(s).parallax.edge);
     check_scene::<SpecularAa>(m("specular_aa = {}"), |s| first(s).specular_aa);
+    check_scene::<Silhouette>(m("parallax = { silhouette = {} }"), |s| {
+        first(s).parallax.silhouette
+    });
     check_scene::<Toggle>(m("parallax = { shadows = {} }"), |s| {
         first(s).parallax.shadows.into()
     });
@@ -306,6 +314,7 @@ fn the_viewer_panel_offers_every_value() {
         of::<EdgeMode>(),
         of::<ShadowFilter>(),
         of::<SpecularAa>(),
+        of::<Silhouette>(),
     ] {
         check(what, names);
     }

@@ -42,10 +42,10 @@ pub fn vertex_curvature(mesh: &Mesh) -> Vec<Vec2> {
     }
     (0..n)
         .map(|i| {
-            let t = mesh
-                .tangents
-                .as_ref()
-                .map_or_else(|| crate::tangents::fallback_tangent(mesh.normals[i]), |t| t[i]);
+            let t = mesh.tangents.as_ref().map_or_else(
+                || crate::tangents::fallback_tangent(mesh.normals[i]),
+                |t| t[i],
+            );
             let p = mesh.positions[i];
             let neighbours = ring[welded[i] as usize]
                 .iter()
@@ -223,7 +223,10 @@ mod tests {
             t.w = -t.w;
         }
         for k in vertex_curvature(&mesh) {
-            assert!((k.x + 0.5).abs() < 0.01 && (k.y + 0.5).abs() < 0.01, "{k:?}");
+            assert!(
+                (k.x + 0.5).abs() < 0.01 && (k.y + 0.5).abs() < 0.01,
+                "{k:?}"
+            );
         }
     }
 

@@ -10,7 +10,9 @@ use thiserror::Error;
 mod learnopengl;
 mod teaching;
 pub use learnopengl::{learnopengl_floor, learnopengl_normal, learnopengl_parallax};
-pub use teaching::{convention_panel, specular_aa_floor, tbn_sphere};
+pub use teaching::{
+    SILHOUETTE_SPHERE_DEPTH, convention_panel, silhouette_sphere, specular_aa_floor, tbn_sphere,
+};
 
 use crate::camera::{Camera, Projection};
 use crate::light::{Attenuation, Light};

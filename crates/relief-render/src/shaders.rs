@@ -36,13 +36,8 @@ pub fn twins() -> Vec<(&'static str, *const ())> {
     type Depth = fn(glam::Vec2) -> f32;
     type Uv = fn(glam::Vec2, glam::Vec3, &ParallaxParams, Depth) -> ParallaxResult;
     type Shadow = fn(glam::Vec2, f32, glam::Vec3, &ParallaxParams, Depth) -> f32;
-    type Curved = fn(
-        glam::Vec2,
-        glam::Vec3,
-        &ParallaxParams,
-        glam::Vec2,
-        Depth,
-    ) -> si::CurvedResult;
+    type Curved =
+        fn(glam::Vec2, glam::Vec3, &ParallaxParams, glam::Vec2, Depth) -> si::CurvedResult;
     type MaxMip =
         fn(glam::Vec2, glam::Vec3, &ParallaxParams, Option<&mm::Skip>, Depth) -> ParallaxResult;
     vec![
@@ -121,7 +116,16 @@ mod tests {
             .map(|e| e.name.as_str())
             .collect();
         names.sort();
-        assert_eq!(names, ["fs_curved", "fs_depth_offset", "fs_main", "vs_curved", "vs_main"]);
+        assert_eq!(
+            names,
+            [
+                "fs_curved",
+                "fs_depth_offset",
+                "fs_main",
+                "vs_curved",
+                "vs_main"
+            ]
+        );
     }
 
     #[test]

@@ -4,7 +4,8 @@
 use egui::{ComboBox, Response, Ui};
 use relief_core::material::{EdgeMode, NormalConvention, ParallaxMethod};
 use relief_core::{
-    Choice, DebugView, LightingModel, OutputEncoding, ShadowFilter, SpecularAa, TbnStrategy,
+    Choice, DebugView, LightingModel, OutputEncoding, ShadowFilter, Silhouette, SpecularAa,
+    TbnStrategy,
 };
 
 /// What the panel offers: each choice's subject and the values its widget lists, in order.
@@ -24,6 +25,7 @@ pub fn offered() -> Vec<(&'static str, Vec<&'static str>)> {
         names::<EdgeMode>(),
         names::<ShadowFilter>(),
         names::<SpecularAa>(),
+        names::<Silhouette>(),
     ]
 }
 

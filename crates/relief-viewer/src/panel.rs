@@ -356,6 +356,17 @@ fn parallax_section(ui: &mut Ui, state: &mut ViewState) {
                 |m, v| m.parallax.depth_offset = v,
                 |ui, v| ui.checkbox(v, "write displaced depth"),
             );
+            edit(
+                ui,
+                state,
+                |m| m.parallax.silhouette,
+                |m, v| m.parallax.silhouette = v,
+                |ui, v| {
+                    choices::radio(ui, "silhouette", v).on_hover_text(
+                        "curved bends the march with the mesh and clips its outline to the relief",
+                    )
+                },
+            );
         });
 }
 

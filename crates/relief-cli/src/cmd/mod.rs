@@ -22,7 +22,8 @@ use anyhow::{Context, Result, bail};
 use choice::choice;
 use relief_core::material::ParallaxMethod;
 use relief_core::{
-    DebugView, LightingModel, OutputEncoding, ShadowFilter, SpecularAa, TbnStrategy, Toggle,
+    DebugView, LightingModel, OutputEncoding, ShadowFilter, Silhouette, SpecularAa, TbnStrategy,
+    Toggle,
 };
 use relief_render::{Backend, GpuContext, Renderer};
 
@@ -179,6 +180,11 @@ pub struct SceneArgs {
     /// averaged normal's length in each mip level widens the highlight).
     #[arg(long, value_parser = choice::<SpecularAa>())]
     pub specular_aa: Option<SpecularAa>,
+    /// Parallax silhouettes for every material with a layered march: flat (the mesh's
+    /// outline) or curved (the march bends with the mesh's curvature and clips the outline
+    /// to the relief; writes the relief's depth).
+    #[arg(long, value_parser = choice::<Silhouette>())]
+    pub silhouette: Option<Silhouette>,
     /// Shadow maps on or off for every light (objects shadowing each other; the height
     /// field's own shadows are --self-shadows).
     #[arg(long, value_name = "on|off", value_parser = choice::<Toggle>())]
@@ -317,6 +323,9 @@ impl SceneArgs {
             }
             if let Some(on) = self.self_shadows {
                 p.shadows = on.into();
+            }
+            if let Some(s) = self.silhouette {
+                p.silhouette = s;
             }
             if let Some(a) = self.specular_aa {
                 o.material.specular_aa = a;

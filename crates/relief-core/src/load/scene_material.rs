@@ -181,6 +181,7 @@ fn parallax(ctx: &Ctx, el: &str, p: &ParallaxSpec, out: &mut Material) -> Result
     }
     x.shadows = p.shadows.map_or(x.shadows, bool::from);
     x.depth_offset = p.depth_offset.unwrap_or(x.depth_offset);
+    x.silhouette = p.silhouette.unwrap_or(x.silhouette);
     x.edge = p.edge.unwrap_or(x.edge);
     if x.method != ParallaxMethod::None && out.height_map.is_none() {
         return Err(ctx.invalid(el, "a parallax method needs a height_map"));

@@ -12,7 +12,7 @@ use serde::{Deserialize, Deserializer};
 use crate::choice::Toggle;
 use crate::material::{
     Channel, EdgeMode, HeightKind, LightingModel, NormalConvention, NormalEncoding, ParallaxMethod,
-    SpecularAa,
+    Silhouette, SpecularAa,
 };
 use crate::scene::{DebugView, OutputEncoding, ShadowFilter, TbnStrategy};
 use crate::texture::{ColorSpace, VOrigin};
@@ -213,6 +213,7 @@ pub(crate) struct ParallaxSpec {
     pub shadows: Option<Toggle>,
     pub edge: Option<EdgeMode>,
     pub depth_offset: Option<bool>,
+    pub silhouette: Option<Silhouette>,
 }
 
 #[derive(Debug, Deserialize)]

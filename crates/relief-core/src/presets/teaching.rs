@@ -1,13 +1,14 @@
 //! Scenes of `relief compare`'s teaching figures: what the two TBN strategies do differently,
 //! what a normal map read with the wrong green channel looks like, and a normal-mapped floor
-//! whose highlight aliases when minified.
+//! whose highlight aliases when minified, and a parallax sphere whose silhouette is the
+//! mesh's or the relief's.
 
-use glam::{Mat4, UVec2, Vec3};
+use glam::{Mat3, Mat4, UVec2, Vec2, Vec3};
 
 use crate::camera::{Camera, Projection};
 use crate::light::Light;
 use crate::material::NormalMap;
-use crate::material::{Material, NormalConvention, ParallaxMethod, SpecularAa};
+use crate::material::{Material, NormalConvention, ParallaxMethod, Silhouette, SpecularAa};
 use crate::primitives;
 use crate::procedural::ProceduralKind;
 use crate::scene::{Object, Scene, TbnStrategy};
@@ -121,6 +122,54 @@ pub fn specular_aa_floor(aa: SpecularAa) -> Scene {
         Vec3::new(0.0, -elevation.sin(), elevation.cos()),
         Vec3::new(1.0, 0.95, 0.85),
     )];
+    scene.settings.size = UVec2::new(480, 360);
+    scene
+}
+
+/// Height scale of [`silhouette_sphere`]'s cobblestones in UV units: with the texture repeated
+/// 4 × 2 times the sphere's UV unit is π/2 world units at the equator, so the relief is about
+/// 0.079 deep on a unit sphere.
+pub const SILHOUETTE_SPHERE_DEPTH: f32 = 0.05;
+
+/// A cobblestone sphere with parallax occlusion, a little above eye level and lit from the
+/// upper left, with `silhouette`: flat keeps the smooth outline of the mesh, curved clips it
+/// to the stones, the mortar between them cutting notches into the outline.
+pub fn silhouette_sphere(silhouette: Silhouette) -> Scene {
+    let mut scene = Scene::new(Camera::look_at(
+        Vec3::new(0.0, 0.35, 3.1),
+        Vec3::ZERO,
+        Projection::Perspective {
+            fov_y: 42f32.to_radians(),
+            near: 0.1,
+            far: 20.0,
+        },
+    ));
+    let mut material = Material {
+        shininess: 24.0,
+        specular_strength: 0.3,
+        ambient: 0.08,
+        // Square texels at the equator: the circumference 2π over 4 repeats, the half meridian
+        // π over 2.
+        uv_transform: Mat3::from_scale(Vec2::new(4.0, 2.0)),
+        ..procedural_material(
+            ProceduralKind::Cobblestones,
+            512,
+            1,
+            ParallaxMethod::Occlusion,
+        )
+    };
+    if let Some(h) = &mut material.height_map {
+        h.scale = SILHOUETTE_SPHERE_DEPTH;
+    }
+    material.parallax.silhouette = silhouette;
+    scene.objects.push(Object::new(
+        "sphere",
+        primitives::uv_sphere(1.0, 96, 48),
+        Mat4::from_rotation_y(0.4),
+        material,
+    ));
+    scene.lights = vec![Light::point(Vec3::new(-2.0, 2.0, 3.0), Vec3::splat(1.2))];
+    scene.settings.clear_color = glam::Vec4::new(0.18, 0.2, 0.24, 1.0);
     scene.settings.size = UVec2::new(480, 360);
     scene
 }

@@ -4,6 +4,7 @@
 //! change from run to run, so they go into the labels only with `--timings`.
 
 pub mod layout;
+mod silhouette;
 pub mod specular_aa;
 mod teaching;
 
@@ -51,6 +52,10 @@ pub struct Args {
     /// frame-to-frame FLIP over a short orbit (flicker).
     #[arg(long, group = "figure")]
     pub specular_aa: bool,
+    /// A parallax-occlusion sphere with the mesh's flat silhouette | the curved one clipped to
+    /// the relief, labelled with the mean FLIP between them.
+    #[arg(long, group = "figure")]
+    pub silhouette: bool,
     /// Size of each panel.
     #[arg(long, default_value = "480x360")]
     pub size: Size,
@@ -195,6 +200,16 @@ pub fn run(args: Args, backend: Option<Backend>) -> Result<()> {
         crate::output::status!("wrote {}", args.output.display());
         return Ok(());
     }
+    if args.silhouette {
+        let (ctx, mut renderer) = open_renderer(backend)?;
+        check_size(&ctx, args.size)?;
+        let (panels, flip) = silhouette::panels(&mut renderer, args.size, &args.views)?;
+        let (figure, _) = compose(&panels, panels.len());
+        write_png(&figure, &args.output)?;
+        crate::output::status!("mean FLIP between flat and curved silhouettes: {flip:.4}");
+        crate::output::status!("wrote {}", args.output.display());
+        return Ok(());
+    }
     let walls = args.parallax || args.parallax_all;
     let mut scenes: Vec<(String, Scene)> = if args.lighting {
         LightingModel::ALL
@@ -216,7 +231,7 @@ pub fn run(args: Args, backend: Option<Backend>) -> Result<()> {
     } else {
         bail!(
             "choose a comparison: --lighting, --parallax, --parallax-all, --tbn, --convention, \
-             --debug-views, --shadows or --specular-aa"
+             --debug-views, --shadows, --specular-aa or --silhouette"
         );
     };
     for (_, scene) in &mut scenes {
