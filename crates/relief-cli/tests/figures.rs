@@ -239,3 +239,21 @@ fn an_orbit_renders_what_a_scene_file_camera_at_that_point_renders() {
     assert!(worst <= 1, "orbit and placed camera differ by {worst}/255");
     assert!(orbited != front, "the orbit did not move the camera");
 }
+
+/// `--silhouette`: the curved panel clips the sphere's outline, so it shows more of the clear
+/// colour than the flat one, and the figure is the same PNG from run to run.
+#[test]
+fn silhouette_figure_clips_the_outline_and_repeats() {
+    let dir = tempfile::tempdir().unwrap();
+    let (w, h) = (160, 120);
+    let args = ["--silhouette", "--size", "160x120"];
+    let img = compare(dir.path(), &args, "a.png");
+    let again = compare(dir.path(), &args, "b.png");
+    assert!(img == again, "the figure changed between runs");
+    let p = panels(&img, 2, w, h);
+    let (flat, curved) = (flat_share(&p[0]), flat_share(&p[1]));
+    assert!(
+        curved > flat + 0.01,
+        "background share: flat {flat:.3}, curved {curved:.3}"
+    );
+}

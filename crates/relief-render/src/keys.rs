@@ -388,6 +388,41 @@ mod tests {
     }
 
     #[test]
+    fn a_curved_silhouette_needs_a_layered_march_and_writes_depth() {
+        let mut m = Material {
+            height_map: Some(HeightMap {
+                texture: Arc::new(Texture::solid("h", [0; 4], ColorSpace::Linear)),
+                kind: HeightKind::Height,
+                channel: Default::default(),
+                scale: 0.1,
+                bias: 0.0,
+            }),
+            ..Material::default()
+        };
+        m.parallax.silhouette = Silhouette::Curved;
+        for method in ParallaxMethod::ALL.iter().copied() {
+            m.parallax.method = method;
+            let key = MaterialKey::new(&m, LightingModel::BlinnPhong);
+            let layered = !matches!(
+                method,
+                ParallaxMethod::None | ParallaxMethod::Offset | ParallaxMethod::OffsetLimited
+            );
+            assert_eq!(key.silhouette == Silhouette::Curved, layered, "{method:?}");
+            assert_eq!(key.flags() & MAT_SILHOUETTE != 0, layered, "{method:?}");
+            if layered {
+                assert!(
+                    key.depth_offset,
+                    "{method:?}: the clipped relief writes its depth"
+                );
+            }
+        }
+        m.parallax.silhouette = Silhouette::Flat;
+        m.parallax.method = ParallaxMethod::Occlusion;
+        let key = MaterialKey::new(&m, LightingModel::BlinnPhong);
+        assert!(key.flags() & MAT_SILHOUETTE == 0 && !key.depth_offset);
+    }
+
+    #[test]
     fn emission_and_occlusion_are_keyed_by_what_the_material_has() {
         let mut m = Material::default();
         let key = MaterialKey::new(&m, LightingModel::BlinnPhong);

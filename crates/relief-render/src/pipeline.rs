@@ -230,6 +230,64 @@ fn shadow_pass_pipeline(
 mod tests {
     use super::*;
 
+    /// `(location, components)` of every vertex input of `entry`: what its buffers must feed.
+    fn vertex_inputs(module: &naga::Module, entry: &str) -> Vec<(u32, u32)> {
+        let ep = module
+            .entry_points
+            .iter()
+            .find(|e| e.name == entry)
+            .unwrap_or_else(|| panic!("no entry point {entry}"));
+        let width = |ty: naga::Handle<naga::Type>| match module.types[ty].inner {
+            naga::TypeInner::Vector { size, .. } => size as u32,
+            naga::TypeInner::Scalar(_) => 1,
+            ref other => panic!("vertex input of type {other:?}"),
+        };
+        let mut out = Vec::new();
+        for arg in &ep.function.arguments {
+            match (&arg.binding, &module.types[arg.ty].inner) {
+                (Some(naga::Binding::Location { location, .. }), _) => {
+                    out.push((*location, width(arg.ty)))
+                }
+                (None, naga::TypeInner::Struct { members, .. }) => {
+                    for m in members {
+                        if let Some(naga::Binding::Location { location, .. }) = m.binding {
+                            out.push((location, width(m.ty)));
+                        }
+                    }
+                }
+                _ => {}
+            }
+        }
+        out.sort();
+        out
+    }
+
+    fn buffer_inputs(layouts: &[wgpu::VertexBufferLayout]) -> Vec<(u32, u32)> {
+        let mut out: Vec<(u32, u32)> = layouts
+            .iter()
+            .flat_map(|l| l.attributes.iter())
+            .map(|a| (a.shader_location, (a.format.size() / 4) as u32))
+            .collect();
+        out.sort();
+        out
+    }
+
+    /// The vertex buffers each pipeline binds feed exactly its entry point's inputs: the
+    /// mesh's for `vs_main`, and the curvature buffer as well for `vs_curved`.
+    #[test]
+    fn vertex_buffers_are_the_entry_points_inputs() {
+        let module = naga::front::wgsl::parse_str(&crate::shaders::mesh_source())
+            .expect("mesh shader parses");
+        assert_eq!(
+            vertex_inputs(&module, "vs_main"),
+            buffer_inputs(&[Vertex::layout()])
+        );
+        assert_eq!(
+            vertex_inputs(&module, "vs_curved"),
+            buffer_inputs(&[Vertex::layout(), curvature_layout()])
+        );
+    }
+
     /// The per-draw layout binds exactly what the shader declares in group 1.
     #[test]
     fn the_draw_group_layout_is_the_shaders() {
