@@ -240,7 +240,15 @@ impl Renderer {
             if casting {
                 self.pipelines.prepare_shadow(&self.device, key.shader);
             }
-            draws.push((mesh, group_key, (i as u64 * self.draw_stride) as u32, key));
+            let curvature = (key.shader.material.silhouette == relief_core::Silhouette::Curved)
+                .then(|| self.resources.curvature(&self.device, &object.mesh));
+            draws.push((
+                mesh,
+                group_key,
+                (i as u64 * self.draw_stride) as u32,
+                key,
+                curvature,
+            ));
         }
         if !staging.is_empty() {
             self.queue.write_buffer(&self.draw_buffer, 0, &staging);
@@ -280,7 +288,7 @@ impl Renderer {
         };
         let pipelines = &self.pipelines;
         self.shadows.encode(&mut encoder, &plan, casters, |pass| {
-            for (mesh, group_key, offset, key) in &draws {
+            for (mesh, group_key, offset, key, _) in &draws {
                 pass.set_pipeline(pipelines.shadow_pipeline(key.shader));
                 pass.set_bind_group(1, &self.draw_groups[group_key].0, &[*offset]);
                 pass.set_vertex_buffer(0, mesh.vertices.slice(..));
@@ -323,10 +331,13 @@ impl Renderer {
             });
             pass.set_bind_group(0, &self.frame_group, &[]);
             pass.set_bind_group(crate::codes::SHADOW_GROUP, self.shadows.group(), &[]);
-            for (mesh, group_key, offset, key) in &draws {
+            for (mesh, group_key, offset, key, curvature) in &draws {
                 pass.set_pipeline(self.pipelines.get(&self.device, *key));
                 pass.set_bind_group(1, &self.draw_groups[group_key].0, &[*offset]);
                 pass.set_vertex_buffer(0, mesh.vertices.slice(..));
+                if let Some(k) = curvature {
+                    pass.set_vertex_buffer(1, k.slice(..));
+                }
                 pass.set_index_buffer(mesh.indices.slice(..), wgpu::IndexFormat::Uint32);
                 pass.draw_indexed(0..mesh.index_count, 0, 0..1);
             }

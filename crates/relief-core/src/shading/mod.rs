@@ -18,6 +18,7 @@ pub mod maxmip;
 pub mod parallax;
 pub mod shadow;
 pub mod shadow_filter;
+pub mod silhouette;
 pub mod specular_aa;
 pub mod surface;
 
