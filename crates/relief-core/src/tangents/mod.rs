@@ -2,7 +2,8 @@
 //!
 //! Two generators fill [`Mesh::tangents`]:
 //! - [`TangentMethod::MikkTSpace`], the de-facto standard (Blender, xNormal, Substance and glTF
-//!   all bake normal maps against it), through `bevy_mikktspace`;
+//!   all bake normal maps against it): `bevy_mikktspace`'s results bit for bit, computed by
+//!   relief's own parallel implementation of the same steps (see `mikk`);
 //! - [`TangentMethod::PerTriangle`], the course's method: solve `E = ΔU·T + ΔV·B` per triangle,
 //!   accumulate per vertex, Gram-Schmidt against `N`.
 //!
@@ -30,8 +31,7 @@
 //! and the pole vertices get tangents far from the analytic ones, where the per-triangle method
 //! is off by half a segment.
 
-mod chunks;
-mod mikktspace;
+mod mikk;
 mod per_triangle;
 mod report;
 mod weld;
@@ -156,13 +156,7 @@ pub fn generate_tangents_tracked(
     let normals: Vec<Vec3> = mesh.normals.iter().map(|n| unit_normal(*n)).collect();
     let degenerate = degenerate_faces(mesh);
     let mut corners = match method {
-        TangentMethod::MikkTSpace => match mikktspace::corner_tangents(mesh, &normals) {
-            Ok(c) => c,
-            Err(e) => {
-                mesh.tangents = supplied;
-                return Err(e);
-            }
-        },
+        TangentMethod::MikkTSpace => mikk::corner_tangents(mesh, &normals),
         TangentMethod::PerTriangle => per_triangle::corner_tangents(mesh, &normals, &degenerate),
     };
     // MikkTSpace does give degenerate faces a frame, but one that can disagree with their healthy
