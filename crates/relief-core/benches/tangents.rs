@@ -1,9 +1,9 @@
 //! Tangent generation on a million triangles: `cargo bench -p relief-core --bench tangents`.
 //!
 //! Prints the median of several runs for each method, for the whole `generate_tangents` call
-//! (validation, corner frames, welding/splitting) and for the bare MikkTSpace library call, so
-//! that relief's own overhead can be read off: on one connected torus, which MikkTSpace must
-//! process in one piece, and on 16 separate tori, whose parts run in parallel.
+//! (validation, corner frames, welding/splitting), on all threads and on one, and for one call
+//! of the `bevy_mikktspace` library that relief's MikkTSpace reproduces bit for bit: on one
+//! connected torus and on 16 separate tori.
 
 use std::hint::black_box;
 use std::time::{Duration, Instant};

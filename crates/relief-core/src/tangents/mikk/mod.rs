@@ -1,6 +1,6 @@
 //! MikkTSpace for triangle meshes, step for step as `bevy_mikktspace` 1.0 computes it (with its
-//! `corrected-edge-sorting` and `corrected-vertex-welding` features), bit for bit, but in
-//! linear time apart from one parallel sort, and in parallel where the library's result allows.
+//! `corrected-edge-sorting` and `corrected-vertex-welding` features), bit for bit, but
+//! without its bookkeeping and in parallel where the library's result allows.
 //!
 //! The library spends most of its time on bookkeeping rather than on tangents: welding every
 //! face corner through a B-tree, a quadratic pass and a fresh allocation per corner to form
@@ -55,7 +55,14 @@ fn library_tangents(
     let mut faces = faces::faces(positions, uvs, indices);
     let across = groups::neighbours(&faces, &corner_ids);
     let groups = groups::groups(&mut faces, &corner_ids, &across);
-    let mut tangents = spaces::spaces(&faces, &groups, &corner_ids, positions, normals, indices);
+    let mut tangents = spaces::spaces(&spaces::Input {
+        faces: &faces,
+        groups: &groups,
+        corner_ids: &corner_ids,
+        positions,
+        normals,
+        indices,
+    });
     if !groups.vertex.is_empty() {
         copy_to_degenerate_faces(&mut tangents, &faces, &corner_ids, welded.len());
     }

@@ -20,40 +20,34 @@ struct Scratch {
     lists: Vec<u32>,
 }
 
+/// What every group reads.
+pub(super) struct Input<'a> {
+    pub faces: &'a [Face],
+    pub groups: &'a Groups,
+    /// Welded vertex id of every face corner.
+    pub corner_ids: &'a [u32],
+    pub positions: &'a [Vec3],
+    pub normals: &'a [Vec3],
+    pub indices: &'a [u32],
+}
+
 /// The library's tangent for every corner in a group, `None` for the rest (degenerate faces
 /// are filled in afterwards). Groups are independent once formed, so they run in parallel.
-pub(super) fn spaces(
-    faces: &[Face],
-    groups: &Groups,
-    corner_ids: &[u32],
-    positions: &[Vec3],
-    normals: &[Vec3],
-    indices: &[u32],
-) -> Vec<Option<Vec4>> {
-    let count = groups.vertex.len();
+pub(super) fn spaces(input: &Input) -> Vec<Option<Vec4>> {
+    let count = input.groups.vertex.len();
     let parts: Vec<Written> = (0..count)
         .into_par_iter()
         .with_min_len(2048)
         .fold(
             || (Written::new(), Scratch::default()),
             |(mut out, mut scratch), g| {
-                group(
-                    g,
-                    faces,
-                    groups,
-                    corner_ids,
-                    positions,
-                    normals,
-                    indices,
-                    &mut scratch,
-                    &mut out,
-                );
+                group(g, input, &mut scratch, &mut out);
                 (out, scratch)
             },
         )
         .map(|(out, _)| out)
         .collect();
-    let mut tangents = vec![None; corner_ids.len()];
+    let mut tangents = vec![None; input.corner_ids.len()];
     for (corner, s, preserving) in parts.into_iter().flatten() {
         let w = if preserving { 1.0 } else { -1.0 };
         tangents[corner as usize] = Some(Vec4::new(s[0], s[1], s[2], w));
@@ -61,22 +55,12 @@ pub(super) fn spaces(
     tangents
 }
 
-#[allow(clippy::too_many_arguments)]
-fn group(
-    g: usize,
-    faces: &[Face],
-    groups: &Groups,
-    corner_ids: &[u32],
-    positions: &[Vec3],
-    normals: &[Vec3],
-    indices: &[u32],
-    scratch: &mut Scratch,
-    out: &mut Written,
-) {
+fn group(g: usize, input: &Input, scratch: &mut Scratch, out: &mut Written) {
+    let (faces, groups) = (input.faces, input.groups);
     let members = &groups.members[groups.start[g] as usize..groups.start[g + 1] as usize];
     let vertex = groups.vertex[g];
     // Welded corners share the normal's bits, so the welded vertex's own normal is theirs.
-    let n = normals[vertex as usize].to_array();
+    let n = input.normals[vertex as usize].to_array();
     let corner_of = |f: u32| {
         let f = f as usize;
         (0..3)
@@ -114,15 +98,7 @@ fn group(
             .find(|&&(lo, hi, _)| scratch.lists[lo..hi] == scratch.subgroup[..])
             .map(|k| k.2);
         let s = known.unwrap_or_else(|| {
-            let s = evaluate(
-                &scratch.subgroup,
-                faces,
-                vertex,
-                n,
-                corner_ids,
-                positions,
-                indices,
-            );
+            let s = evaluate(&scratch.subgroup, input, vertex, n);
             let lo = scratch.lists.len();
             scratch.lists.extend_from_slice(&scratch.subgroup);
             scratch.found.push((lo, scratch.lists.len(), s));
@@ -134,15 +110,14 @@ fn group(
 
 /// The sum over a subgroup of each healthy face's tangent projected onto the normal's plane,
 /// weighted by the face's angle at the vertex, in face order; normalised.
-fn evaluate(
-    subgroup: &[u32],
-    faces: &[Face],
-    vertex: u32,
-    n: V3,
-    corner_ids: &[u32],
-    positions: &[Vec3],
-    indices: &[u32],
-) -> V3 {
+fn evaluate(subgroup: &[u32], input: &Input, vertex: u32, n: V3) -> V3 {
+    let Input {
+        faces,
+        corner_ids,
+        positions,
+        indices,
+        ..
+    } = *input;
     let mut sum = [0.0f32; 3];
     for &f in subgroup {
         let face = &faces[f as usize];
