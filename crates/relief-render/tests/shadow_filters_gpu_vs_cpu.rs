@@ -19,8 +19,7 @@ use relief_core::shading::shadow::{
 };
 use relief_core::shading::shadow_filter::{PcssLight, shadow_pcf, shadow_pcss, shadow_poisson};
 use relief_core::{
-    Camera, DebugView, Light, Material, Object, OutputEncoding, Projection, Scene, ShadowFilter,
-    primitives,
+    DebugView, Light, Material, Object, OutputEncoding, Scene, ShadowFilter, primitives,
 };
 use relief_render::render_to_image;
 
@@ -33,26 +32,12 @@ const CENTRE: Vec2 = Vec2::new(-0.3, 0.2);
 const TOLERANCE: f32 = 3.0 / 255.0;
 
 fn scene(light: Light, filter: ShadowFilter) -> Scene {
-    let mut scene = Scene::new(Camera::look_at(
-        Vec3::new(0.0, 0.0, 5.0),
-        Vec3::ZERO,
-        Projection::Orthographic {
-            height: 2.0 * HALF,
-            near: 0.1,
-            far: 10.0,
-        },
-    ));
     let m = Material {
         albedo: Vec3::ONE,
         specular_strength: 0.0,
         ..Material::default()
     };
-    scene.objects.push(Object::new(
-        "floor",
-        primitives::quad(2.0 * HALF, 2.0 * HALF),
-        Mat4::IDENTITY,
-        m.clone(),
-    ));
+    let mut scene = common::floor_from_above(HALF, m.clone());
     scene.objects.push(Object::new(
         "occluder",
         primitives::quad(1.0, 1.0),

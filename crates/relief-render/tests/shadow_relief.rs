@@ -19,7 +19,7 @@ use relief_core::shading::parallax::{ParallaxParams, parallax_uv};
 use relief_core::shading::shadow::ShadowPlan;
 use relief_core::shading::{diffuse_term, light_vector};
 use relief_core::texture::{ColorSpace, Texture};
-use relief_core::{Camera, Light, Material, Object, OutputEncoding, Projection, Scene, primitives};
+use relief_core::{Light, Material, Object, OutputEncoding, Scene, primitives};
 use relief_render::render_to_image;
 
 const SIZE: u32 = 192;
@@ -33,12 +33,7 @@ const DEPTH_TEXEL: u8 = 128;
 const SCALE: f32 = 0.5;
 
 fn white() -> Material {
-    Material {
-        albedo: Vec3::ONE,
-        ambient: 0.0,
-        specular_strength: 0.0,
-        ..Material::default()
-    }
+    common::matte_white()
 }
 
 fn relief(depth_offset: bool) -> Material {
@@ -62,21 +57,7 @@ fn relief(depth_offset: bool) -> Material {
 }
 
 fn scene(light: Light, depth_offset: bool) -> Scene {
-    let mut scene = Scene::new(Camera::look_at(
-        Vec3::new(0.0, 0.0, 5.0),
-        Vec3::ZERO,
-        Projection::Orthographic {
-            height: 2.0 * HALF,
-            near: 0.1,
-            far: 10.0,
-        },
-    ));
-    scene.objects.push(Object::new(
-        "floor",
-        primitives::quad(2.0 * HALF, 2.0 * HALF),
-        Mat4::IDENTITY,
-        white(),
-    ));
+    let mut scene = common::floor_from_above(HALF, white());
     scene.objects.push(Object::new(
         "relief",
         primitives::quad(1.0, 1.0),

@@ -16,7 +16,7 @@ use glam::{Mat4, UVec2, Vec2, Vec3};
 use relief_core::shading::shadow::{ShadowPlan, shadow_texel_world};
 use relief_core::shading::{diffuse_term, light_falloff, light_vector};
 use relief_core::{
-    Camera, Light, Material, Object, OutputEncoding, Projection, Scene, ShadowFilter, primitives,
+    Camera, Light, Material, Object, OutputEncoding, Scene, ShadowFilter, primitives,
 };
 use relief_render::render_to_image;
 
@@ -30,30 +30,11 @@ const HEIGHT: f32 = 0.5;
 const CENTRE: Vec2 = Vec2::new(-0.3, 0.2);
 
 fn white() -> Material {
-    Material {
-        albedo: Vec3::ONE,
-        ambient: 0.0,
-        specular_strength: 0.0,
-        ..Material::default()
-    }
+    common::matte_white()
 }
 
 fn scene(light: Light, occluder: bool) -> Scene {
-    let mut scene = Scene::new(Camera::look_at(
-        Vec3::new(0.0, 0.0, 5.0),
-        Vec3::ZERO,
-        Projection::Orthographic {
-            height: 2.0 * HALF,
-            near: 0.1,
-            far: 10.0,
-        },
-    ));
-    scene.objects.push(Object::new(
-        "floor",
-        primitives::quad(2.0 * HALF, 2.0 * HALF),
-        Mat4::IDENTITY,
-        white(),
-    ));
+    let mut scene = common::floor_from_above(HALF, white());
     if occluder {
         scene.objects.push(Object::new(
             "occluder",

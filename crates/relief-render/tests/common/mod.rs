@@ -71,3 +71,36 @@ pub fn assert_matches_reference(name: &str, image: &RgbaImage, max_mean_flip: f3
         );
     }
 }
+
+/// A matte white material with no ambient term: what a shadow test's receivers reflect is the
+/// light that reaches them, nothing else.
+pub fn matte_white() -> relief_core::Material {
+    relief_core::Material {
+        albedo: glam::Vec3::ONE,
+        ambient: 0.0,
+        specular_strength: 0.0,
+        ..relief_core::Material::default()
+    }
+}
+
+/// The shadow tests' stage: a camera looking straight down −Z (orthographic, `2·half` high)
+/// at a floor quad `2·half` wide lying in z = 0 with material `floor`.
+pub fn floor_from_above(half: f32, floor: relief_core::Material) -> relief_core::Scene {
+    use relief_core::{Camera, Object, Projection, Scene, primitives};
+    let mut scene = Scene::new(Camera::look_at(
+        glam::Vec3::new(0.0, 0.0, 5.0),
+        glam::Vec3::ZERO,
+        Projection::Orthographic {
+            height: 2.0 * half,
+            near: 0.1,
+            far: 10.0,
+        },
+    ));
+    scene.objects.push(Object::new(
+        "floor",
+        primitives::quad(2.0 * half, 2.0 * half),
+        glam::Mat4::IDENTITY,
+        floor,
+    ));
+    scene
+}
