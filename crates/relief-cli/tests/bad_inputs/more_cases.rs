@@ -129,7 +129,7 @@ pub(super) fn argument_cases() -> Vec<Case> {
             "compare-no-figure",
             &["compare", "-o", "out-c.png"],
             "choose a comparison: --lighting, --parallax, --parallax-all, --tbn, --convention, \
-             --debug-views, --shadows, --shadow-filters or --specular-aa",
+             --debug-views, --shadows, --shadow-filters, --specular-aa or --silhouette",
         ),
         usage(
             "orbit-malformed",

@@ -277,7 +277,10 @@ mod tests {
                     std::fs::rename(&file, &flip).unwrap();
                 }
             });
-            for _ in 0..20_000 {
+            // Bounded by time, not attempts: on a loaded machine the swapping thread can sleep
+            // through thousands of attempts with the link in place.
+            let start = std::time::Instant::now();
+            while start.elapsed() < std::time::Duration::from_secs(20) {
                 if read_inside >= 300 && refused >= 300 {
                     break;
                 }
