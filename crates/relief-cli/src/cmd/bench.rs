@@ -180,39 +180,44 @@ pub fn without_specular_aa(scene: &Scene) -> Option<Scene> {
 
 /// A suite row: its name, its scene, and for a row that casts shadows the name of the row
 /// with every shadow map off, which comes before it.
-type SuiteRow = (String, Scene, Option<String>);
+/// A suite row: its name, its scene and the rows it reports its cost over.
+type SuiteRow = (String, Scene, Vec<String>);
 
 /// Every preset; before each one whose lights cast shadows the same preset without them, and
 /// after it the preset under every other shadow filter, each with its cost over the row
-/// without; beside each one with specular anti-aliasing the same preset without it. So the
-/// suite gives the cost of shadow mapping, of each filter and of specular anti-aliasing.
+/// without; before each one with specular anti-aliasing the same preset without it, which the
+/// preset reports its cost over too. So the suite gives the cost of shadow mapping, of each
+/// filter and of specular anti-aliasing.
 fn suite_scenes(args: &Args) -> Result<Vec<SuiteRow>> {
     let mut out = Vec::new();
     for name in relief_core::presets::NAMES {
         let mut scene = super::preset(name)?;
         args.scene.apply(&mut scene);
+        let mut over = Vec::new();
         let shadowed = scene.lights.iter().any(|l| l.shadow.enabled);
-        let no_aa = without_specular_aa(&scene);
+        let off_name = format!("{name} --shadows off");
         if shadowed {
-            let off_name = format!("{name} --shadows off");
             let mut off = scene.clone();
             for l in &mut off.lights {
                 l.shadow.enabled = false;
             }
-            out.push((off_name.clone(), off, None));
+            out.push((off_name.clone(), off, Vec::new()));
+            over.push(off_name.clone());
+        }
+        if let Some(no_aa) = without_specular_aa(&scene) {
+            let row = format!("{name} --specular-aa off");
+            out.push((row.clone(), no_aa, Vec::new()));
+            over.push(row);
+        }
+        out.push((name.to_string(), scene.clone(), over));
+        if shadowed {
             let own = scene.settings.shadow_filter;
-            out.push((name.to_string(), scene.clone(), Some(off_name.clone())));
             for f in ShadowFilter::ALL.iter().copied().filter(|f| *f != own) {
                 let mut s = scene.clone();
                 s.settings.shadow_filter = f;
                 let row = format!("{name} --shadow-filter {}", f.name());
-                out.push((row, s, Some(off_name.clone())));
+                out.push((row, s, vec![off_name.clone()]));
             }
-        } else {
-            out.push((name.to_string(), scene, None));
-        }
-        if let Some(no_aa) = no_aa {
-            out.push((format!("{name} --specular-aa off"), no_aa, None));
         }
     }
     Ok(out)
@@ -222,21 +227,33 @@ fn suite_scenes(args: &Args) -> Result<Vec<SuiteRow>> {
 fn selected(all: Vec<SuiteRow>, filter: Option<&str>) -> Vec<SuiteRow> {
     let Some(filter) = filter else { return all };
     let wanted: Vec<&SuiteRow> = all.iter().filter(|r| r.0.contains(filter)).collect();
-    let needed = |r: &SuiteRow| {
-        wanted
-            .iter()
-            .any(|w| w.0 == r.0 || w.2.as_deref() == Some(&r.0))
-    };
+    let needed = |r: &SuiteRow| wanted.iter().any(|w| w.0 == r.0 || w.2.contains(&r.0));
     all.iter().filter(|r| needed(r)).cloned().collect()
 }
 
-/// `r`'s median over that of the row named `off` measured on the same backend at its size.
-fn over_shadows_off(rows: &[Row], r: &Row, off: &str) -> Option<f64> {
+/// `r`'s median over that of the row named `other` measured on the same backend at its size.
+fn cost_over(rows: &[Row], r: &Row, other: &str) -> Option<f64> {
     rows.iter()
         .find(|o| {
-            o.preset == off && o.backend == r.backend && (o.width, o.height) == (r.width, r.height)
+            o.preset == other
+                && o.backend == r.backend
+                && (o.width, o.height) == (r.width, r.height)
         })
         .map(|o| r.median_ms / o.median_ms)
+}
+
+/// The cost column: `×1.68 vs shadows off; ×1.02 vs specular-aa off`.
+fn cost_column(r: &Row) -> String {
+    if r.vs.is_empty() {
+        return "–".to_owned();
+    }
+    r.vs.iter()
+        .map(|(other, x)| {
+            let what = other.split_once(" --").map_or(other.as_str(), |(_, w)| w);
+            format!("×{x:.2} vs {what}")
+        })
+        .collect::<Vec<_>>()
+        .join("; ")
 }
 
 fn suite(args: &Args, backend: Option<Backend>) -> Result<()> {
@@ -263,7 +280,7 @@ fn suite(args: &Args, backend: Option<Backend>) -> Result<()> {
     };
     let mut rows = Vec::new();
     crate::output::status!(
-        "| preset | backend | size | min ms | median ms | max ms | ms/Mpx | timing | GPU-timestamp median ms | FLIP vs 256-layer relief | × shadows off |"
+        "| preset | backend | size | min ms | median ms | max ms | ms/Mpx | timing | GPU-timestamp median ms | FLIP vs 256-layer relief | cost over the feature off |"
     );
     crate::output::status!("|---|---|---|---|---|---|---|---|---|---|---|");
     for b in backends {
@@ -274,7 +291,7 @@ fn suite(args: &Args, backend: Option<Backend>) -> Result<()> {
                 continue;
             }
         };
-        for (name, scene, off) in selected(suite_scenes(args)?, args.rows.as_deref()) {
+        for (name, scene, over) in selected(suite_scenes(args)?, args.rows.as_deref()) {
             let mut variants = vec![(name.clone(), scene.clone())];
             // The accelerated march beside each layered preset as it is (not its variants).
             if !name.contains(" --") {
@@ -299,8 +316,12 @@ fn suite(args: &Args, backend: Option<Backend>) -> Result<()> {
                 if args.quality {
                     r.flip_vs_relief256 = quality(&mut renderer, scene, size)?;
                 }
-                if let Some(off) = off.as_deref().filter(|_| !name.contains("maxmip")) {
-                    r.vs_shadows_off = over_shadows_off(&rows, &r, off);
+                if !name.contains("maxmip") {
+                    for other in &over {
+                        if let Some(x) = cost_over(&rows, &r, other) {
+                            r.vs.insert(other.clone(), x);
+                        }
+                    }
                 }
                 crate::output::status!(
                     "| {} | {} | {size} | {:.2} | {:.2} | {:.2} | {:.2} | {} | {} | {} | {} |",
@@ -313,8 +334,7 @@ fn suite(args: &Args, backend: Option<Backend>) -> Result<()> {
                     r.timing,
                     gpu_column(&r),
                     flip_column(&r),
-                    r.vs_shadows_off
-                        .map_or("–".to_owned(), |x| format!("×{x:.2}")),
+                    cost_column(&r),
                 );
                 rows.push(r);
             }
@@ -325,4 +345,80 @@ fn suite(args: &Args, backend: Option<Backend>) -> Result<()> {
         crate::output::status!("wrote {}", json.display());
     }
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn rows() -> Vec<SuiteRow> {
+        let scene = super::super::preset("default").unwrap();
+        let row = |name: &str, over: &[&str]| {
+            let over = over.iter().map(|s| s.to_string()).collect();
+            (name.to_owned(), scene.clone(), over)
+        };
+        vec![
+            row("default --shadows off", &[]),
+            row("default --specular-aa off", &[]),
+            row(
+                "default",
+                &["default --shadows off", "default --specular-aa off"],
+            ),
+            row("default --shadow-filter hard", &["default --shadows off"]),
+            row("teaching", &[]),
+        ]
+    }
+
+    fn names(rows: &[SuiteRow]) -> Vec<&str> {
+        rows.iter().map(|r| r.0.as_str()).collect()
+    }
+
+    #[test]
+    fn a_selected_row_brings_the_rows_it_is_compared_with() {
+        let all = rows();
+        assert_eq!(names(&selected(all.clone(), None)).len(), 5);
+        assert_eq!(
+            names(&selected(all.clone(), Some("hard"))),
+            ["default --shadows off", "default --shadow-filter hard"]
+        );
+        assert_eq!(
+            names(&selected(all.clone(), Some("default"))),
+            names(&all[..4])
+        );
+        assert!(selected(all, Some("nothing")).is_empty());
+    }
+
+    #[test]
+    fn the_cost_column_names_each_feature() {
+        let mut r = Row {
+            preset: "default".into(),
+            backend: "Gl".into(),
+            adapter: String::new(),
+            width: 8,
+            height: 8,
+            frames: 1,
+            min_ms: 1.0,
+            median_ms: 2.0,
+            max_ms: 3.0,
+            ms_per_megapixel: 0.0,
+            timing: "wall-clock".into(),
+            gpu_median_ms: None,
+            flip_vs_relief256: None,
+            vs: Default::default(),
+        };
+        assert_eq!(cost_column(&r), "–");
+        let off = Row {
+            preset: "default --shadows off".into(),
+            median_ms: 1.25,
+            ..r.clone()
+        };
+        let x = cost_over(&[off], &r, "default --shadows off").unwrap();
+        assert!((x - 1.6).abs() < 1e-12);
+        r.vs.insert("default --shadows off".into(), x);
+        r.vs.insert("default --specular-aa off".into(), 1.02);
+        assert_eq!(
+            cost_column(&r),
+            "×1.60 vs shadows off; ×1.02 vs specular-aa off"
+        );
+    }
 }

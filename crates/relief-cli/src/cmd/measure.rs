@@ -37,9 +37,10 @@ pub struct Row {
     pub gpu_median_ms: Option<f64>,
     /// Mean FLIP against the 256-layer relief reference (`--quality`).
     pub flip_vs_relief256: Option<f32>,
-    /// Median frame time over the same scene's with every shadow map off, for the suite's
-    /// rows that cast shadows (the off row measured on the same backend at the same size).
-    pub vs_shadows_off: Option<f64>,
+    /// The suite's cost of a feature: this row's median frame time over that of each named
+    /// row (the same scene with shadow maps off, or without specular anti-aliasing), measured
+    /// on the same backend at the same size.
+    pub vs: std::collections::BTreeMap<String, f64>,
 }
 
 /// min, median and max of `samples`.
@@ -122,6 +123,6 @@ pub fn measure(
         .to_owned(),
         gpu_median_ms,
         flip_vs_relief256: None,
-        vs_shadows_off: None,
+        vs: Default::default(),
     })
 }
