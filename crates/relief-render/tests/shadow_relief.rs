@@ -8,6 +8,8 @@
 //! so light passes there. The GPU must agree with that prediction everywhere but within
 //! [`BAND_TEXELS`] shadow-map texels of either outline, and where the relief's prediction
 //! differs from the flat polygon's the same caster without `depth_offset` must still shadow.
+//! And the relief itself, lit from the side, must be no darker with its light's shadow map
+//! than without it.
 
 mod common;
 
@@ -149,5 +151,42 @@ fn a_depth_offset_caster_shadows_with_its_relief() {
     assert_eq!(
         flat_shadows_there, differ,
         "without depth offset the polygon casts the flat shadow there"
+    );
+}
+
+/// The relief casts into the map at its hit and looks the map up at its hit: lit from the
+/// side with nothing above it, its own entry must not darken it (no acne, no second
+/// darkening on top of its self-shadowing, which is on here too).
+#[test]
+fn a_relief_is_not_darkened_by_its_own_entry_in_the_map() {
+    let light = Light::directional(Vec3::new(1.2, -0.8, -1.0), Vec3::ONE);
+    let (_ctx, mut renderer) = common::gpu();
+    let mut mapped = scene(light, true);
+    mapped.objects[1].material.parallax.shadows = true;
+    let mut unmapped = mapped.clone();
+    unmapped.lights[0].shadow.enabled = false;
+    let a = render_to_image(&mut renderer, &mapped, SIZE, SIZE).unwrap();
+    let b = render_to_image(&mut renderer, &unmapped, SIZE, SIZE).unwrap();
+    let (mut inside, mut darker) = (0, 0);
+    for y in 0..SIZE {
+        for x in 0..SIZE {
+            let p = Vec2::new(
+                ((x as f32 + 0.5) / SIZE as f32 * 2.0 - 1.0) * HALF,
+                (1.0 - (y as f32 + 0.5) / SIZE as f32 * 2.0) * HALF,
+            );
+            // Away from the clamped edges, where the march may leave the texture.
+            if square_distance(p) > -0.1 {
+                continue;
+            }
+            inside += 1;
+            let (m, u) = (a.get_pixel(x, y)[0], b.get_pixel(x, y)[0]);
+            assert!(u > 40, "the relief must be lit at ({x}, {y}): {u}");
+            darker += usize::from(m + 2 < u);
+        }
+    }
+    assert!(inside > 1000, "{inside} pixels of relief checked");
+    assert_eq!(
+        darker, 0,
+        "{darker} of {inside} relief pixels darkened by the relief's own shadow-map entry"
     );
 }
