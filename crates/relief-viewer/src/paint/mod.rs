@@ -96,6 +96,9 @@ pub struct Painter {
     vertices: Growing,
     indices: Growing,
     draws: Vec<Draw>,
+    // The frame's shapes gathered for upload, kept so a frame allocates nothing.
+    vertex_data: Vec<Vertex>,
+    index_data: Vec<u32>,
     warned_callback: bool,
 }
 
@@ -194,6 +197,8 @@ impl Painter {
             vertices: Growing::new(device, wgpu::BufferUsages::VERTEX),
             indices: Growing::new(device, wgpu::BufferUsages::INDEX),
             draws: Vec::new(),
+            vertex_data: Vec::new(),
+            index_data: Vec::new(),
             warned_callback: false,
         }
     }
@@ -255,8 +260,9 @@ impl Painter {
             bytemuck::cast_slice(&[points[0], points[1], 0.0, 0.0]),
         );
         self.draws.clear();
-        let mut vertices: Vec<Vertex> = Vec::new();
-        let mut indices: Vec<u32> = Vec::new();
+        let (vertices, indices) = (&mut self.vertex_data, &mut self.index_data);
+        vertices.clear();
+        indices.clear();
         for job in jobs {
             let mesh = match &job.primitive {
                 Primitive::Mesh(mesh) => mesh,
@@ -284,9 +290,9 @@ impl Painter {
             indices.extend_from_slice(&mesh.indices);
         }
         self.vertices
-            .write(device, queue, bytemuck::cast_slice(&vertices));
+            .write(device, queue, bytemuck::cast_slice(vertices));
         self.indices
-            .write(device, queue, bytemuck::cast_slice(&indices));
+            .write(device, queue, bytemuck::cast_slice(indices));
     }
 
     /// Draws what [`Self::prepare`] uploaded into `pass`, which covers the whole target.

@@ -184,14 +184,41 @@ fn render_panels(
     Ok(out)
 }
 
+/// The figure flags, from the `figure` group clap already knows, so the message cannot fall
+/// behind the options: `--lighting, --parallax, … or --silhouette`.
+fn figure_flags() -> String {
+    let mut cmd = <Args as clap::Args>::augment_args(clap::Command::new("compare"));
+    // Groups named on their arguments are gathered when the command is built.
+    cmd.build();
+    let members: Vec<&clap::Id> = cmd
+        .get_groups()
+        .filter(|g| g.get_id() == "figure")
+        .flat_map(|g| g.get_args())
+        .collect();
+    let flags: Vec<String> = cmd
+        .get_arguments()
+        .filter(|a| members.contains(&a.get_id()))
+        .filter_map(|a| a.get_long().map(|l| format!("--{l}")))
+        .collect();
+    match flags.split_last() {
+        Some((last, rest)) if !rest.is_empty() => format!("{} or {last}", rest.join(", ")),
+        _ => flags.concat(),
+    }
+}
+
+/// Writes one row of panels as the figure.
+fn write_row(panels: &[Panel], output: &std::path::Path) -> Result<()> {
+    let (figure, _) = compose(panels, panels.len());
+    write_png(&figure, output)
+}
+
 pub fn run(args: Args, backend: Option<Backend>) -> Result<()> {
     relief_core::files::claim_stdout(&args.output);
     if args.specular_aa {
         let (ctx, mut renderer) = open_renderer(backend)?;
         check_size(&ctx, args.size)?;
         let (panels, m) = specular_aa::panels(&mut renderer, args.size, &args.views)?;
-        let (figure, _) = compose(&panels, panels.len());
-        write_png(&figure, &args.output)?;
+        write_row(&panels, &args.output)?;
         crate::output::status!(
             "mean FLIP vs reference: off {:.4}, toksvig {:.4}; frame to frame: off {:.4}, \
              toksvig {:.4}, reference {:.4}",
@@ -208,8 +235,7 @@ pub fn run(args: Args, backend: Option<Backend>) -> Result<()> {
         let (ctx, mut renderer) = open_renderer(backend)?;
         check_size(&ctx, args.size)?;
         let (panels, flip) = silhouette::panels(&mut renderer, args.size, &args.views)?;
-        let (figure, _) = compose(&panels, panels.len());
-        write_png(&figure, &args.output)?;
+        write_row(&panels, &args.output)?;
         crate::output::status!("mean FLIP between flat and curved silhouettes: {flip:.4}");
         crate::output::status!("wrote {}", args.output.display());
         return Ok(());
@@ -235,10 +261,7 @@ pub fn run(args: Args, backend: Option<Backend>) -> Result<()> {
     } else if args.shadow_filters {
         shadow_filters::panels()
     } else {
-        bail!(
-            "choose a comparison: --lighting, --parallax, --parallax-all, --tbn, --convention, \
-             --debug-views, --shadows, --shadow-filters, --specular-aa or --silhouette"
-        );
+        bail!("choose a comparison: {}", figure_flags());
     };
     for (_, scene) in &mut scenes {
         args.views.apply(&mut scene.camera);
