@@ -177,6 +177,10 @@ pub enum ParallaxMethod {
     /// Parallax occlusion mapping with empty-space skipping: a maximum mipmap of the height map
     /// lets the march cross, in one step, layers the ray cannot hit. Occlusion's result.
     MaxMip,
+    /// Cone step mapping: each step goes as far as the cone of empty space above the surface
+    /// under it reaches ([`crate::texture::cone`], built at upload or by `relief bake --cone`),
+    /// then occlusion's linear step. Near occlusion's result in a few fetches.
+    Cone,
 }
 
 impl ParallaxMethod {
@@ -193,6 +197,7 @@ crate::choice!(ParallaxMethod, "parallax method", {
     Occlusion => "occlusion",
     Relief => "relief",
     MaxMip => "maxmip" | "max-mip",
+    Cone => "cone",
 });
 
 /// What happens where displaced coordinates leave the [0, 1]² square.

@@ -89,6 +89,7 @@ pub fn parallax_code(m: ParallaxMethod) -> u32 {
         ParallaxMethod::Occlusion => 4,
         ParallaxMethod::Relief => 5,
         ParallaxMethod::MaxMip => 6,
+        ParallaxMethod::Cone => 7,
     }
 }
 
@@ -180,6 +181,23 @@ pub fn constants() -> Vec<(String, ConstValue)> {
         ("MIN_BIAS_COS", F32(MIN_BIAS_COS)),
         ("SKIP_LAYERS", F32(SKIP_LAYERS)),
         ("BOUND_MARGIN", F32(BOUND_MARGIN)),
+        ("CONE_MAX", F32(relief_core::texture::cone::CONE_MAX)),
+        (
+            "CONE_MIN_STEP",
+            F32(relief_core::shading::cone::CONE_MIN_STEP),
+        ),
+        (
+            "CONE_EXACT_TEXELS",
+            F32(relief_core::shading::cone::CONE_EXACT_TEXELS),
+        ),
+        (
+            "CONE_EXACT_DEPTH",
+            F32(relief_core::shading::cone::CONE_EXACT_DEPTH),
+        ),
+        (
+            "CONE_LOCAL_REACH",
+            F32(relief_core::shading::cone::CONE_LOCAL_REACH),
+        ),
         ("POISSON_DISK", ConstValue::Vec2s(&POISSON_DISK)),
         ("POISSON_TAPS", U32(POISSON_DISK.len() as u32)),
         ("POISSON_RADIUS", F32(POISSON_RADIUS)),

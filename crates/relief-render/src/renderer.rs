@@ -224,15 +224,9 @@ impl Renderer {
             staging[at..at + size_of::<DrawUniform>()]
                 .copy_from_slice(bytemuck::bytes_of(&uniform));
             let mesh = self.resources.mesh(&self.device, &object.mesh);
-            let views = MapSlot::ALL.map(|slot| match m.map(slot) {
-                Some(map) => self.resources.texture(
-                    &self.device,
-                    &self.queue,
-                    map.texture,
-                    slot.role(),
-                    map.channel,
-                ),
-                None => self.resources.fallback(slot),
+            let views = MapSlot::ALL.map(|slot| {
+                self.resources
+                    .material_map(&self.device, &self.queue, m, slot)
             });
             let group_key = self.draw_group(views, scene.settings.anisotropy);
             let key = pipeline_key(format, scene, frame_key, m);
@@ -383,16 +377,9 @@ impl Renderer {
     fn upload_all(&mut self, scene: &Scene) {
         for o in &scene.objects {
             self.resources.mesh(&self.device, &o.mesh);
-            for (slot, map) in MapSlot::ALL.into_iter().zip(o.material.maps()) {
-                if let Some(map) = map {
-                    self.resources.texture(
-                        &self.device,
-                        &self.queue,
-                        map.texture,
-                        slot.role(),
-                        map.channel,
-                    );
-                }
+            for slot in MapSlot::ALL {
+                self.resources
+                    .material_map(&self.device, &self.queue, &o.material, slot);
             }
         }
     }

@@ -27,6 +27,7 @@ pub fn mesh_source() -> String {
 /// for a shader function that is. Built outside tests too, so the compile error comes first.
 #[cfg_attr(not(test), allow(dead_code))]
 pub fn twins() -> Vec<(&'static str, *const ())> {
+    use relief_core::shading::cone as cn;
     use relief_core::shading::maxmip as mm;
     use relief_core::shading::parallax::{self as p, ParallaxParams, ParallaxResult};
     use relief_core::shading::shadow as sh;
@@ -40,6 +41,13 @@ pub fn twins() -> Vec<(&'static str, *const ())> {
     type Shadow = fn(glam::Vec2, f32, glam::Vec3, &ParallaxParams, Depth) -> f32;
     type Curved =
         fn(glam::Vec2, glam::Vec3, &ParallaxParams, glam::Vec2, Depth) -> si::CurvedResult;
+    type Cone = fn(
+        glam::Vec2,
+        glam::Vec3,
+        &ParallaxParams,
+        f32,
+        fn(glam::Vec2) -> glam::Vec3,
+    ) -> ParallaxResult;
     type MaxMip =
         fn(glam::Vec2, glam::Vec3, &ParallaxParams, Option<&mm::Skip>, Depth) -> ParallaxResult;
     vec![
@@ -74,6 +82,12 @@ pub fn twins() -> Vec<(&'static str, *const ())> {
             mm::parallax_maxmip as MaxMip as *const (),
         ),
         ("skip_plan", mm::skip_plan as *const ()),
+        ("parallax_cone", cn::parallax_cone as Cone as *const ()),
+        ("offset_is_exact", cn::offset_is_exact as *const ()),
+        (
+            "decode_cone",
+            relief_core::texture::cone::decode_cone as *const (),
+        ),
         ("parallax_shadow", p::parallax_shadow as Shadow as *const ()),
         ("world_curvature", si::world_curvature as *const ()),
         ("silhouette_bend", si::silhouette_bend as *const ()),

@@ -16,9 +16,11 @@ use std::sync::Arc;
 
 use glam::{Mat4, Vec2, Vec3, Vec4};
 use relief_core::material::{EdgeMode, HeightKind, HeightMap, Parallax, ParallaxMethod};
+use relief_core::shading::cone::parallax_cone;
 use relief_core::shading::maxmip::{Skip, parallax_maxmip};
 use relief_core::shading::parallax::{ParallaxParams, parallax_uv};
 use relief_core::texture::bounds::HeightBounds;
+use relief_core::texture::cone::ConeMap;
 use relief_core::texture::{ColorSpace, Texture};
 use relief_core::{
     Camera, DebugView, Light, Material, Object, OutputEncoding, Projection, Scene, primitives,
@@ -123,6 +125,9 @@ fn compare(method: ParallaxMethod) {
         height_is_depth: true,
         lod: 0.0,
     };
+    // The cone march's twin samples the cone map the uploader builds (level 0: the quad
+    // magnifies it everywhere).
+    let cones = ConeMap::build(&tex, 0, true).texture(0, "cones", &tex);
     let (mut total, mut count, mut outliers, mut err_sum) = (0usize, 0usize, 0usize, 0f64);
     for y in 0..H {
         for x in 0..W {
@@ -133,6 +138,9 @@ fn compare(method: ParallaxMethod) {
             let depth = |uv| tex.sample_bilinear(uv).x;
             let r = match method {
                 ParallaxMethod::MaxMip => parallax_maxmip(uv, v, &params, Some(&skip), depth),
+                ParallaxMethod::Cone => parallax_cone(uv, v, &params, TEX as f32, |uv| {
+                    cones.sample_bilinear(uv).truncate()
+                }),
                 _ => parallax_uv(uv, v, &params, depth),
             };
             let expect =
@@ -202,6 +210,11 @@ fn relief_matches_cpu() {
 #[test]
 fn maxmip_matches_cpu() {
     compare(ParallaxMethod::MaxMip);
+}
+
+#[test]
+fn cone_matches_cpu() {
+    compare(ParallaxMethod::Cone);
 }
 
 /// The `parallax-layers` colour (`steps / max_layers` through the shader's jet map) back to
@@ -279,6 +292,69 @@ fn maxmip_takes_its_twins_steps_fewer_than_occlusion() {
     assert!(
         twin < 0.8 * pom && gpu < 0.8 * pom,
         "{gpu:.2} (GPU) and {twin:.2} steps a pixel against occlusion's {pom:.2}: nothing was skipped"
+    );
+}
+
+/// On the GPU the cone march takes the steps its twin takes (through the `parallax-layers`
+/// view), one fetch does on much of the quad, and it takes fewer steps than occlusion.
+#[test]
+fn cone_takes_its_twins_steps_fewer_than_occlusion() {
+    let (_ctx, mut renderer) = common::gpu();
+    let mut s = scene(
+        ParallaxMethod::Cone,
+        Vec3::new(0.3, 0.2, 2.0),
+        EdgeMode::Repeat,
+    );
+    s.settings.debug = DebugView::ParallaxLayers;
+    let image = render_to_image(&mut renderer, &s, W, H).unwrap();
+    let tex = s.objects[0]
+        .material
+        .height_map
+        .as_ref()
+        .unwrap()
+        .texture
+        .clone();
+    let cones = ConeMap::build(&tex, 0, true).texture(0, "cones", &tex);
+    let params = ParallaxParams::of(&s.objects[0].material);
+    let pom_params = ParallaxParams {
+        method: ParallaxMethod::Occlusion,
+        ..params
+    };
+    let (mut n, mut gpu, mut twin, mut pom, mut single) = (0, 0.0, 0.0, 0.0, 0);
+    let mut apart = 0;
+    for y in 0..H {
+        for x in 0..W {
+            let Some(p) = hit(&s, x, y) else { continue };
+            let uv = (p.truncate() + Vec2::ONE) * 0.5;
+            let v = (s.camera.position - p).normalize();
+            let depth = |uv| tex.sample_bilinear(uv).x;
+            let ours = parallax_cone(uv, v, &params, TEX as f32, |uv| {
+                cones.sample_bilinear(uv).truncate()
+            })
+            .steps;
+            let g = decode_steps(image.get_pixel(x, y), params.max_layers);
+            n += 1;
+            gpu += g;
+            twin += ours;
+            single += usize::from(ours == 0.0);
+            // 8-bit filtering may tip a pixel over a decision the twin takes the other way.
+            apart += usize::from((g - ours).abs() > 0.5);
+            pom += parallax_uv(uv, v, &pom_params, depth).steps;
+        }
+    }
+    let (gpu, twin, pom) = (gpu / n as f32, twin / n as f32, pom / n as f32);
+    eprintln!(
+        "steps per pixel: GPU {gpu:.2}, twin {twin:.2}, occlusion {pom:.2}; one fetch on {single} of {n}; {apart} apart"
+    );
+    assert!(
+        (gpu - twin).abs() < 0.05 * twin + 0.1 && apart * 50 < n,
+        "the GPU takes {gpu:.2} steps a pixel, its twin {twin:.2} ({apart} of {n} pixels apart)"
+    );
+    // Measured: a tenth of this steep field, 0.36× occlusion's steps.
+    assert!(single * 20 > n, "one fetch on only {single} of {n} pixels");
+    assert!(
+        twin < 0.8 * pom,
+        "{twin:.2} steps a pixel against occlusion's {pom:.2}"
     );
 }
 

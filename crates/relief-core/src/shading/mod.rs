@@ -14,6 +14,7 @@ mod normal;
 
 use glam::{Vec3, Vec4};
 
+pub mod cone;
 pub mod maxmip;
 pub mod parallax;
 pub mod shadow;

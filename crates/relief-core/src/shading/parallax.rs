@@ -220,7 +220,9 @@ pub fn parallax_uv(
         // Without the height map's bounds the accelerated march skips nothing and is occlusion
         // (`maxmip::tests::without_bounds_it_is_occlusion`); its twin with the bounds is
         // `maxmip::parallax_maxmip`, which imports this module, not the other way round.
-        ParallaxMethod::MaxMip => {
+        // The cone march needs its cone map, which a depth sampler does not carry: its twin is
+        // `cone::parallax_cone`. Given only depths it is the march it approximates.
+        ParallaxMethod::MaxMip | ParallaxMethod::Cone => {
             let occlusion = ParallaxParams {
                 method: ParallaxMethod::Occlusion,
                 ..*p

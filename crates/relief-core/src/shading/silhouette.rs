@@ -119,7 +119,7 @@ pub fn parallax_curved(
         steps += 1;
     }
     let method = match p.method {
-        ParallaxMethod::MaxMip => ParallaxMethod::Occlusion,
+        ParallaxMethod::MaxMip | ParallaxMethod::Cone => ParallaxMethod::Occlusion,
         m => m,
     };
     let (mut hit_uv, mut ray_depth) = (cur_uv, cur_layer);

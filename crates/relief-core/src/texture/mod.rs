@@ -9,6 +9,7 @@
 //! shows terraces under parallax mapping, and HDR/EXR data is not in [0, 1] at all.
 
 pub mod bounds;
+pub mod cone;
 mod error;
 mod format;
 mod jpeg;

@@ -11,6 +11,7 @@ use relief_core::texture::{ColorSpace, Texture, TextureRole};
 use relief_core::{MapSlot, Mesh};
 
 mod bounds;
+mod cone;
 mod texture;
 use wgpu::util::DeviceExt;
 
@@ -82,6 +83,9 @@ pub struct Resources {
     curvatures: HashMap<usize, Cached<Mesh, Arc<wgpu::Buffer>>>,
     /// Keyed by role too: the same image filtered as colour and as normals gives other mips.
     textures: HashMap<TextureKey, Cached<Texture, Arc<GpuTexture>>>,
+    /// Cone maps, built and uploaded the first time a cone-stepped material draws the height
+    /// map: by address, channel and whether the channel holds depth.
+    cones: HashMap<(usize, usize, bool), Cached<Texture, Arc<GpuTexture>>>,
     /// 1×1 stand-ins bound where a material has no map, one per slot
     /// ([`MapSlot::fallback_texel`]).
     fallbacks: [Arc<GpuTexture>; MapSlot::COUNT],
@@ -115,6 +119,7 @@ impl Resources {
             meshes: HashMap::new(),
             curvatures: HashMap::new(),
             textures: HashMap::new(),
+            cones: HashMap::new(),
             fallbacks,
             fallback_bounds: bounds::fallback(device, queue),
         }
@@ -200,9 +205,65 @@ impl Resources {
         gpu
     }
 
-    /// Cached meshes and textures.
+    /// What is bound in `slot` for `m`: its map as uploaded for the slot's role (the cone map
+    /// for a cone-stepped height map), or the slot's stand-in.
+    pub fn material_map(
+        &mut self,
+        device: &wgpu::Device,
+        queue: &wgpu::Queue,
+        m: &relief_core::Material,
+        slot: MapSlot,
+    ) -> Arc<GpuTexture> {
+        let Some(map) = m.map(slot) else {
+            return self.fallback(slot);
+        };
+        match (slot, map.channel, &m.height_map) {
+            (MapSlot::Height, Some(c), Some(h))
+                if m.effective_parallax().method == relief_core::material::ParallaxMethod::Cone =>
+            {
+                let depth = h.kind == relief_core::material::HeightKind::Depth;
+                self.cone_texture(device, queue, map.texture, c, depth)
+            }
+            _ => self.texture(device, queue, map.texture, slot.role(), map.channel),
+        }
+    }
+
+    /// The cone map of channel `channel` of `tex` (read as depth when `height_is_depth`),
+    /// bound in the height slot of cone-stepped materials.
+    pub fn cone_texture(
+        &mut self,
+        device: &wgpu::Device,
+        queue: &wgpu::Queue,
+        tex: &Arc<Texture>,
+        channel: usize,
+        height_is_depth: bool,
+    ) -> Arc<GpuTexture> {
+        let key = (Arc::as_ptr(tex) as usize, channel, height_is_depth);
+        if let Some(c) = self.cones.get(&key)
+            && c.source.upgrade().is_some_and(|t| Arc::ptr_eq(&t, tex))
+        {
+            return c.gpu.clone();
+        }
+        let gpu = Arc::new(cone::upload_cones(
+            device,
+            queue,
+            tex,
+            channel,
+            height_is_depth,
+        ));
+        self.cones.insert(
+            key,
+            Cached {
+                source: Arc::downgrade(tex),
+                gpu: gpu.clone(),
+            },
+        );
+        gpu
+    }
+
+    /// Cached meshes and textures (cone maps among them).
     pub fn counts(&self) -> (usize, usize) {
-        (self.meshes.len(), self.textures.len())
+        (self.meshes.len(), self.textures.len() + self.cones.len())
     }
 
     /// Drops GPU copies whose CPU data is gone, so long sessions do not grow without bound.
@@ -210,6 +271,7 @@ impl Resources {
         self.meshes.retain(|_, c| c.source.strong_count() > 0);
         self.curvatures.retain(|_, c| c.source.strong_count() > 0);
         self.textures.retain(|_, c| c.source.strong_count() > 0);
+        self.cones.retain(|_, c| c.source.strong_count() > 0);
     }
 }
 

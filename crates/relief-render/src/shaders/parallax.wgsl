@@ -1,8 +1,10 @@
 // Parallax (displacement) mapping of texture coordinates: the course's offset formula, offset
 // limiting, and the layered ray marches (steep, occlusion, relief), plus self-shadowing.
 // The displacement functions (parallax_offset, parallax_offset_limited, layer_count,
-// parallax_march, parallax_maxmip, skip_plan, parallax_uv, parallax_shadow) have CPU twins of the same name in
-// relief_core::shading::parallax (parallax_maxmip and skip_plan in relief_core::shading::maxmip);
+// parallax_march, parallax_maxmip, skip_plan, parallax_cone, decode_cone, parallax_uv, parallax_shadow) have
+// CPU twins of the same name in relief_core::shading::parallax (parallax_maxmip and skip_plan in
+// relief_core::shading::maxmip, parallax_cone in relief_core::shading::cone, decode_cone in
+// relief_core::texture::cone);
 // the sampling helpers (mip_level, uv_grad, depth_at, ...)
 // stand for the CPU's `depth_at` closure.
 //
@@ -73,7 +75,7 @@ fn texel_depth(v: f32) -> f32 {
 }
 
 fn parallax_marches() -> bool {
-    return SPEC_PARALLAX == PARALLAX_STEEP || SPEC_PARALLAX == PARALLAX_OCCLUSION || SPEC_PARALLAX == PARALLAX_RELIEF || SPEC_PARALLAX == PARALLAX_MAX_MIP;
+    return SPEC_PARALLAX == PARALLAX_STEEP || SPEC_PARALLAX == PARALLAX_OCCLUSION || SPEC_PARALLAX == PARALLAX_RELIEF || SPEC_PARALLAX == PARALLAX_MAX_MIP || SPEC_PARALLAX == PARALLAX_CONE;
 }
 
 // The depth at the undisplaced UV, for the single-offset methods: in uniform control flow, so
@@ -240,12 +242,86 @@ fn parallax_maxmip(uv: vec2<f32>, v: vec3<f32>, g: UvGrad) -> ParallaxResult {
     return ParallaxResult(mix(cur_uv, prev_uv, w), mix(cur_layer, cur_layer - layer_depth, w), f32(steps));
 }
 
+// A cone map's stored value (G, beside the height in R) to the cone's ratio: horizontal UV per
+// unit of depth. Stored as a square root, so that narrow cones get most of the 8 bits.
+fn decode_cone(stored: f32) -> f32 {
+    return stored * stored * CONE_MAX;
+}
+
+// Depth (x), stored cone (y) and stored local bound (z) from a cone map bound as the height
+// map: one fetch for all three.
+fn cone_at(uv: vec2<f32>, g: UvGrad) -> vec3<f32> {
+    var texel: vec4<f32>;
+    if SPEC_ANISOTROPIC {
+        texel = textureSampleGrad(height_map, material_sampler, uv, g.dx, g.dy);
+    } else {
+        texel = textureSampleLevel(height_map, material_sampler, uv, g.height_lod);
+    }
+    return vec3<f32>(texel_depth(texel.r), texel.g, texel.b);
+}
+
+// Cone step mapping (relief_core::shading::cone explains the bounds): one fetch where the
+// local bound shows the course's offset is within CONE_EXACT_TEXELS of the hit; elsewhere,
+// from each point above the surface as far down the ray as the empty cone under it reaches,
+// never less than CONE_MIN_STEP of a layer, then occlusion's linear step between the last
+// point above the surface and the first below.
+fn parallax_cone(uv: vec2<f32>, v: vec3<f32>, g: UvGrad) -> ParallaxResult {
+    let full = v.xy * (draw.height_scale / max(v.z, 1e-3));
+    let slope = length(full);
+    let min_step = CONE_MIN_STEP / layer_count(v.z);
+    let dims = textureDimensions(height_map);
+    let texels = f32(max(dims.x, dims.y));
+    var d = 0.0;
+    var prev_d = 0.0;
+    var prev_depth = 0.0;
+    var steps = 0u;
+    // The first fetch is the loop's: a software rasteriser runs a loop's body at least once
+    // for every pixel, so a fetch before the loop would make two the least any pixel pays.
+    loop {
+        let t = cone_at(uv - full * d, g);
+        if steps == 0u {
+            if t.x <= 0.0 || offset_is_exact(t, slope, texels) {
+                return ParallaxResult(uv - full * t.x, t.x, 0.0);
+            }
+        } else if d >= t.x || steps >= MAX_PARALLAX_STEPS {
+            let after = t.x - d;
+            let before = prev_depth - prev_d;
+            let denom = after - before;
+            let w = select(0.0, after / denom, abs(denom) > 1e-6);
+            let hit = d + (prev_d - d) * w;
+            return ParallaxResult(uv - full * hit, hit, f32(steps));
+        }
+        prev_d = d;
+        prev_depth = t.x;
+        let cone = decode_cone(t.y);
+        d = min(d + max(cone * (t.x - d) / (cone + slope), min_step), 1.0);
+        steps += 1u;
+    }
+    // Never reached: the loop returns (WGSL wants a return after it all the same).
+    return ParallaxResult(uv, 0.0, 0.0);
+}
+
+// Whether a ray of horizontal `slope` (UV per unit depth) starting above the cone-map sample
+// `t` meets the surface within CONE_EXACT_TEXELS and CONE_EXACT_DEPTH of depth t.x's offset, by
+// the local bound in B.
+fn offset_is_exact(t: vec3<f32>, slope: f32, texels: f32) -> bool {
+    let bound = decode_cone(t.z);
+    if bound <= slope {
+        return false;
+    }
+    let lo = t.x * bound / (bound + slope);
+    let hi = t.x * bound / (bound - slope);
+    return slope * hi * texels <= CONE_LOCAL_REACH && slope * (hi - lo) * texels <= CONE_EXACT_TEXELS
+        && hi - lo <= CONE_EXACT_DEPTH;
+}
+
 fn parallax_uv(uv: vec2<f32>, v: vec3<f32>, g: UvGrad) -> ParallaxResult {
     switch SPEC_PARALLAX {
         case PARALLAX_OFFSET: { return parallax_offset(uv, v, g); }
         case PARALLAX_OFFSET_LIMITED: { return parallax_offset_limited(uv, v, g); }
         case PARALLAX_STEEP, PARALLAX_OCCLUSION, PARALLAX_RELIEF: { return parallax_march(uv, v, g, SPEC_PARALLAX); }
         case PARALLAX_MAX_MIP: { return parallax_maxmip(uv, v, g); }
+        case PARALLAX_CONE: { return parallax_cone(uv, v, g); }
         default: { return ParallaxResult(uv, 0.0, 0.0); }
     }
 }

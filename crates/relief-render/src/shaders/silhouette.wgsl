@@ -66,7 +66,7 @@ fn parallax_curved(uv: vec2<f32>, v: vec3<f32>, g: UvGrad, bend: vec2<f32>, meth
         cur_bend = curve_depth(uv - cur_uv, bend);
         steps += 1u;
     }
-    let method = select(method_in, PARALLAX_OCCLUSION, method_in == PARALLAX_MAX_MIP);
+    let method = select(method_in, PARALLAX_OCCLUSION, method_in == PARALLAX_MAX_MIP || method_in == PARALLAX_CONE);
     var hit_uv = cur_uv;
     var ray_depth = cur_layer;
     var taken = steps;
