@@ -136,3 +136,43 @@ fn errors_are_one_line_and_fail() {
     }
     assert!(!dir.path().join("n.png").exists());
 }
+
+/// `bake --cone` writes level 0 of the cone map the renderer builds: R the height as read,
+/// G and B the stored cone and local bound of `relief_core::texture::cone`.
+#[test]
+fn bake_cone_writes_the_renderer_s_cone_map() {
+    use relief_core::texture::cone::ConeMap;
+    use relief_core::texture::{Texture, TextureRole};
+    let dir = tempfile::tempdir().unwrap();
+    // A raised square on a floor: wide cones on top, narrow ones at its foot.
+    let img = image::GrayImage::from_fn(32, 32, |x, y| {
+        let inside = (10..20).contains(&x) && (12..18).contains(&y);
+        image::Luma([if inside { 230 } else { 40 }])
+    });
+    img.save(dir.path().join("h.png")).unwrap();
+    let o = relief(dir.path(), &["bake", "--cone", "h.png", "-o", "c.png"]);
+    assert!(o.status.success(), "{}", text(&o.stderr));
+    assert!(
+        text(&o.stdout).starts_with("wrote c.png (32×32 cone map, 8-bit"),
+        "{}",
+        text(&o.stdout)
+    );
+    let baked = image::open(dir.path().join("c.png")).unwrap().to_rgb8();
+    let tex = Texture::load_for(&dir.path().join("h.png"), TextureRole::Height).unwrap();
+    let want = ConeMap::build(&tex, 0, false).texture(0, "want", &tex);
+    for (x, y, p) in baked.enumerate_pixels() {
+        let w = want.texel(x, y);
+        assert_eq!(p.0, [w[0], w[1], w[2]], "texel ({x}, {y})");
+    }
+    // The top sees nothing above it; the floor beside the square sees its wall.
+    assert!(baked.get_pixel(15, 15)[1] > 200 && baked.get_pixel(8, 15)[1] < 60);
+
+    let o = relief(dir.path(), &["bake", "--cone", "h.png", "-o", "c.tga"]);
+    assert!(!o.status.success());
+    assert!(
+        text(&o.stderr).contains("a cone map is written as PNG: c.tga does not end in .png"),
+        "{}",
+        text(&o.stderr)
+    );
+    assert!(!dir.path().join("c.tga").exists());
+}

@@ -1,5 +1,5 @@
-//! `relief bake`: height map to tangent-space normal map, or back with `--to-height`, for one
-//! file or a batch.
+//! `relief bake`: height map to tangent-space normal map, or back with `--to-height`, or to
+//! the cone map of `--parallax cone` with `--cone`, for one file or a batch.
 
 use std::path::{Path, PathBuf};
 use std::time::Duration;
@@ -58,6 +58,12 @@ pub struct Args {
     /// Integrate a normal map into a height map (Frankot–Chellappa) instead.
     #[arg(long)]
     pub to_height: bool,
+    /// Bake the cone map `--parallax cone` marches instead (a PNG: R the height as read, G the
+    /// cone of empty space above each texel, B the local slope bound, each stored as the
+    /// square root of UV per unit of depth; level 0 of what the renderer builds at upload).
+    /// With --invert the input is read as depth.
+    #[arg(long, conflicts_with_all = ["to_height", "depth", "strength", "convention"])]
+    pub cone: bool,
 }
 
 /// A finite number: `nan` and `inf` parse as `f32` but would bake nothing meaningful.
@@ -80,6 +86,8 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     let (inputs, batch) = super::batch::expand(&args.inputs)?;
     let default = if args.to_height {
         "{stem}_height.png"
+    } else if args.cone {
+        "{stem}_cone.png"
     } else {
         "{stem}_normal.png"
     };
@@ -92,14 +100,17 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     } else {
         "baked"
     };
+    let bake = |input: &Path, output: &Path| match args.cone {
+        true => bake_cone(args.invert, input, output),
+        false => bake_one(&args, input, output, !batch),
+    };
     super::batch::run(
         &jobs,
         |(i, _)| i.display().to_string(),
         verb,
         batch,
         |(input, output)| {
-            bake_one(&args, input, output, !batch)
-                .with_context(|| format!("relief bake {}", input.display()))
+            bake(input, output).with_context(|| format!("relief bake {}", input.display()))
         },
     )
 }
@@ -190,6 +201,36 @@ fn bake_one(args: &Args, input: &Path, output: &Path, show_bar: bool) -> anyhow:
             )
         }
     })
+}
+
+/// Bakes the cone map of one height (or, `invert`, depth) map into a PNG.
+fn bake_cone(invert: bool, input: &Path, output: &Path) -> anyhow::Result<String> {
+    use relief_core::texture::cone::ConeMap;
+    use relief_core::texture::{PngLayout, Texture, TextureRole};
+    relief_core::bake::io::check_output(input, output)?;
+    let is_png = output
+        .extension()
+        .is_some_and(|e| e.eq_ignore_ascii_case("png"));
+    anyhow::ensure!(
+        is_png || relief_core::files::is_stdout(output),
+        "a cone map is written as PNG: {} does not end in .png",
+        output.display()
+    );
+    warn_unless_height(input);
+    let tex = Texture::load_for(input, TextureRole::Height)?;
+    let started = std::time::Instant::now();
+    let map = ConeMap::build(&tex, 0, invert);
+    let took = started.elapsed();
+    map.texture(0, &output.display().to_string(), &tex)
+        .save_png(output, PngLayout::Rgb)?;
+    Ok(format!(
+        "wrote {} ({}×{} cone map, {}-bit: R height, G cone, B local bound; built in {:.0?})",
+        output.display(),
+        tex.width,
+        tex.height,
+        if map.eight_bit { 8 } else { 16 },
+        took,
+    ))
 }
 
 /// The convention the doctor reads in a normal map, OpenGL when it cannot tell; said in the

@@ -72,18 +72,27 @@ pub fn relief_reference(scene: &Scene) -> Option<Scene> {
     any.then_some(reference)
 }
 
-/// `scene` with every occlusion-mapped or steep material marched with empty-space skipping
-/// instead (`ParallaxMethod::MaxMip`), for the suite's accelerated rows; `None` when there is
-/// none.
-pub fn accelerated(scene: &Scene) -> Option<Scene> {
+/// The accelerated marches the suite times beside every layered preset: empty-space skipping
+/// over a maximum mipmap, and cone step mapping.
+pub const ACCELERATED: [relief_core::material::ParallaxMethod; 2] = [
+    relief_core::material::ParallaxMethod::MaxMip,
+    relief_core::material::ParallaxMethod::Cone,
+];
+
+/// `scene` with every occlusion-mapped or steep material marched with `method` instead, for
+/// the suite's accelerated rows; `None` when there is none.
+pub fn accelerated(
+    scene: &Scene,
+    method: relief_core::material::ParallaxMethod,
+) -> Option<Scene> {
     use relief_core::material::ParallaxMethod;
     let mut fast = scene.clone();
     let mut any = false;
     for o in &mut fast.objects {
         let m = &mut o.material;
-        let method = m.effective_parallax().method;
-        if matches!(method, ParallaxMethod::Occlusion | ParallaxMethod::Steep) {
-            m.parallax.method = ParallaxMethod::MaxMip;
+        let was = m.effective_parallax().method;
+        if matches!(was, ParallaxMethod::Occlusion | ParallaxMethod::Steep) {
+            m.parallax.method = method;
             any = true;
         }
     }
@@ -280,7 +289,7 @@ fn suite(args: &Args, backend: Option<Backend>) -> Result<()> {
     };
     let mut rows = Vec::new();
     crate::output::status!(
-        "| preset | backend | size | min ms | median ms | max ms | ms/Mpx | timing | GPU-timestamp median ms | FLIP vs 256-layer relief | cost over the feature off |"
+        "| preset | backend | size | min ms | median ms | max ms | ms/Mpx | timing | GPU-timestamp median ms | FLIP vs 256-layer relief | cost over the row it is compared with |"
     );
     crate::output::status!("|---|---|---|---|---|---|---|---|---|---|---|");
     for b in backends {
@@ -292,13 +301,17 @@ fn suite(args: &Args, backend: Option<Backend>) -> Result<()> {
             }
         };
         for (name, scene, over) in selected(suite_scenes(args)?, args.rows.as_deref()) {
-            let mut variants = vec![(name.clone(), scene.clone())];
-            // The accelerated march beside each layered preset as it is (not its variants).
+            // An accelerated row is costed against the march it replaces; the preset's own
+            // rows against the rows they are compared with.
+            let mut variants = vec![(name.clone(), scene.clone(), over.clone())];
+            // The accelerated marches beside each layered preset as it is (not its variants).
             if !name.contains(" --") {
-                variants
-                    .extend(accelerated(&scene).map(|s| (format!("{name} --parallax maxmip"), s)));
+                variants.extend(ACCELERATED.iter().filter_map(|&m| {
+                    let row = format!("{name} --parallax {}", m.name());
+                    accelerated(&scene, m).map(|s| (row, s, vec![name.clone()]))
+                }));
             }
-            for ((name, scene), size) in variants
+            for ((name, scene, against), size) in variants
                 .iter()
                 .flat_map(|v| sizes.iter().map(move |s| (v, *s)))
             {
@@ -316,11 +329,9 @@ fn suite(args: &Args, backend: Option<Backend>) -> Result<()> {
                 if args.quality {
                     r.flip_vs_relief256 = quality(&mut renderer, scene, size)?;
                 }
-                if !name.contains("maxmip") {
-                    for other in &over {
-                        if let Some(x) = cost_over(&rows, &r, other) {
-                            r.vs.insert(other.clone(), x);
-                        }
+                for other in against {
+                    if let Some(x) = cost_over(&rows, &r, other) {
+                        r.vs.insert(other.clone(), x);
                     }
                 }
                 crate::output::status!(

@@ -187,6 +187,16 @@ pub(super) fn argument_cases() -> Vec<Case> {
             "cannot write out-j.jpg: JPEG is lossy and for colour maps only",
         ),
         case(
+            "bake-cone-not-png",
+            &["bake", "--cone", "h.png", "-o", "out-c.tga"],
+            "a cone map is written as PNG: out-c.tga does not end in .png",
+        ),
+        case(
+            "bake-cone-truncated",
+            &["bake", "--cone", "cut.png", "-o", "out-c.png"],
+            "cannot decode texture cut.png: unexpected end of file",
+        ),
+        case(
             "bake-output-tga-16-bit",
             &["bake", "h.png", "--bits", "16", "-o", "out-t.tga"],
             "cannot write out-t.tga: TGA holds 8 bits per channel; use .png or .exr for 16-bit",
