@@ -235,16 +235,26 @@ fn decode_steps(p: &image::Rgba<u8>, max_layers: f32) -> f32 {
     t * max_layers
 }
 
-/// On the GPU the accelerated march takes the steps its twin takes (read back through the
-/// `parallax-layers` view), and the twin takes fewer than occlusion: the bounds are really read.
-#[test]
-fn maxmip_takes_its_twins_steps_fewer_than_occlusion() {
+/// Steps per pixel of an accelerated march on the GPU (read back through the
+/// `parallax-layers` view) and of its twin, with occlusion's beside them.
+struct Steps {
+    pixels: usize,
+    gpu: f32,
+    twin: f32,
+    occlusion: f32,
+    /// Pixels where the twin took no step (one fetch).
+    single: usize,
+    /// Pixels where the GPU and the twin differ by a step or more.
+    apart: usize,
+}
+
+fn steps(
+    method: ParallaxMethod,
+    camera: Vec3,
+    twin: impl Fn(Vec2, Vec3, &ParallaxParams) -> f32,
+) -> Steps {
     let (_ctx, mut renderer) = common::gpu();
-    let mut s = scene(
-        ParallaxMethod::MaxMip,
-        Vec3::new(0.9, 0.5, 1.6),
-        EdgeMode::Repeat,
-    );
+    let mut s = scene(method, camera, EdgeMode::Repeat);
     s.settings.debug = DebugView::ParallaxLayers;
     let image = render_to_image(&mut renderer, &s, W, H).unwrap();
     let tex = s.objects[0]
@@ -254,107 +264,115 @@ fn maxmip_takes_its_twins_steps_fewer_than_occlusion() {
         .unwrap()
         .texture
         .clone();
+    let params = ParallaxParams::of(&s.objects[0].material);
+    let pom_params = ParallaxParams {
+        method: ParallaxMethod::Occlusion,
+        ..params
+    };
+    let mut r = Steps {
+        pixels: 0,
+        gpu: 0.0,
+        twin: 0.0,
+        occlusion: 0.0,
+        single: 0,
+        apart: 0,
+    };
+    for y in 0..H {
+        for x in 0..W {
+            let Some(p) = hit(&s, x, y) else { continue };
+            let uv = (p.truncate() + Vec2::ONE) * 0.5;
+            let v = (s.camera.position - p).normalize();
+            let ours = twin(uv, v, &params);
+            let g = decode_steps(image.get_pixel(x, y), params.max_layers);
+            r.pixels += 1;
+            r.gpu += g;
+            r.twin += ours;
+            r.single += usize::from(ours == 0.0);
+            r.apart += usize::from((g - ours).abs() > 0.5);
+            r.occlusion += parallax_uv(uv, v, &pom_params, |uv| tex.sample_bilinear(uv).x).steps;
+        }
+    }
+    let n = r.pixels as f32;
+    (r.gpu, r.twin, r.occlusion) = (r.gpu / n, r.twin / n, r.occlusion / n);
+    eprintln!(
+        "{method:?} steps per pixel: GPU {:.2}, twin {:.2}, occlusion {:.2}; one fetch on {} of {}; {} apart",
+        r.gpu, r.twin, r.occlusion, r.single, r.pixels, r.apart
+    );
+    r
+}
+
+/// On the GPU the accelerated march takes the steps its twin takes, and the twin takes fewer
+/// than occlusion: the bounds are really read.
+#[test]
+fn maxmip_takes_its_twins_steps_fewer_than_occlusion() {
+    let tex = depth_texture();
     let bounds = HeightBounds::build(&tex, 0);
     let skip = Skip {
         bounds: &bounds,
         height_is_depth: true,
         lod: 0.0,
     };
-    let params = ParallaxParams::of(&s.objects[0].material);
-    let pom_params = ParallaxParams {
-        method: ParallaxMethod::Occlusion,
-        ..params
-    };
-    let (mut n, mut gpu, mut twin, mut pom, mut off) = (0, 0.0, 0.0, 0.0, 0.0f32);
-    for y in 0..H {
-        for x in 0..W {
-            let Some(p) = hit(&s, x, y) else { continue };
-            let uv = (p.truncate() + Vec2::ONE) * 0.5;
-            let v = (s.camera.position - p).normalize();
-            let depth = |uv| tex.sample_bilinear(uv).x;
-            let ours = parallax_maxmip(uv, v, &params, Some(&skip), depth).steps;
-            let g = decode_steps(image.get_pixel(x, y), params.max_layers);
-            n += 1;
-            gpu += g;
-            twin += ours;
-            off = off.max((g - ours).abs());
-            pom += parallax_uv(uv, v, &pom_params, depth).steps;
-        }
-    }
-    let (gpu, twin, pom) = (gpu / n as f32, twin / n as f32, pom / n as f32);
-    eprintln!("steps per pixel: GPU {gpu:.2}, twin {twin:.2}, occlusion {pom:.2}");
+    let r = steps(
+        ParallaxMethod::MaxMip,
+        Vec3::new(0.9, 0.5, 1.6),
+        |uv, v, params| {
+            parallax_maxmip(uv, v, params, Some(&skip), |uv| tex.sample_bilinear(uv).x).steps
+        },
+    );
     // The GPU's mip level comes from its derivatives, the twin's is 0: where the quad is far,
     // the GPU may read a coarser bound and skip a little less (measured 4.42 against 4.25).
     assert!(
-        (gpu - twin).abs() < 0.05 * twin + 0.1,
-        "the GPU takes {gpu:.2} steps a pixel, its twin {twin:.2} (worst pixel {off:.1} apart)"
+        (r.gpu - r.twin).abs() < 0.05 * r.twin + 0.1,
+        "the GPU takes {:.2} steps a pixel, its twin {:.2}",
+        r.gpu,
+        r.twin
     );
     assert!(
-        twin < 0.8 * pom && gpu < 0.8 * pom,
-        "{gpu:.2} (GPU) and {twin:.2} steps a pixel against occlusion's {pom:.2}: nothing was skipped"
+        r.twin < 0.8 * r.occlusion && r.gpu < 0.8 * r.occlusion,
+        "{:.2} (GPU) and {:.2} steps a pixel against occlusion's {:.2}: nothing was skipped",
+        r.gpu,
+        r.twin,
+        r.occlusion
     );
 }
 
-/// On the GPU the cone march takes the steps its twin takes (through the `parallax-layers`
-/// view), one fetch does on much of the quad, and it takes fewer steps than occlusion.
+/// The cone march takes its twin's steps on the GPU, one fetch does on part of the quad, and
+/// it takes fewer steps than occlusion.
 #[test]
 fn cone_takes_its_twins_steps_fewer_than_occlusion() {
-    let (_ctx, mut renderer) = common::gpu();
-    let mut s = scene(
+    let tex = depth_texture();
+    let cones = ConeMap::build(&tex, 0, true).texture(0, "cones", &tex);
+    let r = steps(
         ParallaxMethod::Cone,
         Vec3::new(0.3, 0.2, 2.0),
-        EdgeMode::Repeat,
-    );
-    s.settings.debug = DebugView::ParallaxLayers;
-    let image = render_to_image(&mut renderer, &s, W, H).unwrap();
-    let tex = s.objects[0]
-        .material
-        .height_map
-        .as_ref()
-        .unwrap()
-        .texture
-        .clone();
-    let cones = ConeMap::build(&tex, 0, true).texture(0, "cones", &tex);
-    let params = ParallaxParams::of(&s.objects[0].material);
-    let pom_params = ParallaxParams {
-        method: ParallaxMethod::Occlusion,
-        ..params
-    };
-    let (mut n, mut gpu, mut twin, mut pom, mut single) = (0, 0.0, 0.0, 0.0, 0);
-    let mut apart = 0;
-    for y in 0..H {
-        for x in 0..W {
-            let Some(p) = hit(&s, x, y) else { continue };
-            let uv = (p.truncate() + Vec2::ONE) * 0.5;
-            let v = (s.camera.position - p).normalize();
-            let depth = |uv| tex.sample_bilinear(uv).x;
-            let ours = parallax_cone(uv, v, &params, TEX as f32, |uv| {
+        |uv, v, params| {
+            parallax_cone(uv, v, params, TEX as f32, |uv| {
                 cones.sample_bilinear(uv).truncate()
             })
-            .steps;
-            let g = decode_steps(image.get_pixel(x, y), params.max_layers);
-            n += 1;
-            gpu += g;
-            twin += ours;
-            single += usize::from(ours == 0.0);
-            // 8-bit filtering may tip a pixel over a decision the twin takes the other way.
-            apart += usize::from((g - ours).abs() > 0.5);
-            pom += parallax_uv(uv, v, &pom_params, depth).steps;
-        }
-    }
-    let (gpu, twin, pom) = (gpu / n as f32, twin / n as f32, pom / n as f32);
-    eprintln!(
-        "steps per pixel: GPU {gpu:.2}, twin {twin:.2}, occlusion {pom:.2}; one fetch on {single} of {n}; {apart} apart"
+            .steps
+        },
     );
+    // 8-bit filtering may tip a pixel over a decision the twin takes the other way.
     assert!(
-        (gpu - twin).abs() < 0.05 * twin + 0.1 && apart * 50 < n,
-        "the GPU takes {gpu:.2} steps a pixel, its twin {twin:.2} ({apart} of {n} pixels apart)"
+        (r.gpu - r.twin).abs() < 0.05 * r.twin + 0.1 && r.apart * 50 < r.pixels,
+        "the GPU takes {:.2} steps a pixel, its twin {:.2} ({} of {} pixels apart)",
+        r.gpu,
+        r.twin,
+        r.apart,
+        r.pixels
     );
     // Measured: a tenth of this steep field, 0.36× occlusion's steps.
-    assert!(single * 20 > n, "one fetch on only {single} of {n} pixels");
     assert!(
-        twin < 0.8 * pom,
-        "{twin:.2} steps a pixel against occlusion's {pom:.2}"
+        r.single * 20 > r.pixels,
+        "one fetch on only {} of {} pixels",
+        r.single,
+        r.pixels
+    );
+    assert!(
+        r.twin < 0.8 * r.occlusion,
+        "{:.2} steps a pixel against occlusion's {:.2}",
+        r.twin,
+        r.occlusion
     );
 }
 

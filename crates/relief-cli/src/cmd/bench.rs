@@ -81,10 +81,7 @@ pub const ACCELERATED: [relief_core::material::ParallaxMethod; 2] = [
 
 /// `scene` with every occlusion-mapped or steep material marched with `method` instead, for
 /// the suite's accelerated rows; `None` when there is none.
-pub fn accelerated(
-    scene: &Scene,
-    method: relief_core::material::ParallaxMethod,
-) -> Option<Scene> {
+pub fn accelerated(scene: &Scene, method: relief_core::material::ParallaxMethod) -> Option<Scene> {
     use relief_core::material::ParallaxMethod;
     let mut fast = scene.clone();
     let mut any = false;

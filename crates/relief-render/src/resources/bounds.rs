@@ -7,9 +7,7 @@
 use relief_core::texture::Texture;
 use relief_core::texture::bounds::HeightBounds;
 
-fn f16_bytes(x: f32) -> [u8; 2] {
-    half::f16::from_f32(x).to_le_bytes()
-}
+use super::levels::{Level, f16_bytes, upload_levels};
 
 /// Builds and uploads the bounds of channel `channel` of `tex` (already fitted to the device).
 pub fn upload_bounds(
@@ -45,27 +43,14 @@ fn upload(
     name: &str,
 ) -> wgpu::TextureView {
     let format = if bounds.eight_bit {
-        wgpu::TextureFormat::Rg8Unorm
+        (wgpu::TextureFormat::Rg8Unorm, 2)
     } else {
-        wgpu::TextureFormat::Rg16Float
+        (wgpu::TextureFormat::Rg16Float, 4)
     };
-    let first = &bounds.levels[0];
-    let texture = device.create_texture(&wgpu::TextureDescriptor {
-        label: Some(&format!("{name} bounds")),
-        size: wgpu::Extent3d {
-            width: first.width,
-            height: first.height,
-            depth_or_array_layers: 1,
-        },
-        mip_level_count: bounds.levels.len() as u32,
-        sample_count: 1,
-        dimension: wgpu::TextureDimension::D2,
-        format,
-        usage: wgpu::TextureUsages::TEXTURE_BINDING | wgpu::TextureUsages::COPY_DST,
-        view_formats: &[],
-    });
-    for (j, level) in bounds.levels.iter().enumerate() {
-        let bytes: Vec<u8> = if bounds.eight_bit {
+    let levels = bounds.levels.iter().map(|level| Level {
+        width: level.width,
+        height: level.height,
+        bytes: if bounds.eight_bit {
             level
                 .texels
                 .iter()
@@ -81,27 +66,7 @@ fn upload(
                     [a, b, c, d]
                 })
                 .collect()
-        };
-        let texel = if bounds.eight_bit { 2 } else { 4 };
-        queue.write_texture(
-            wgpu::TexelCopyTextureInfo {
-                texture: &texture,
-                mip_level: j as u32,
-                origin: wgpu::Origin3d::ZERO,
-                aspect: wgpu::TextureAspect::All,
-            },
-            &bytes,
-            wgpu::TexelCopyBufferLayout {
-                offset: 0,
-                bytes_per_row: Some(level.width * texel),
-                rows_per_image: Some(level.height),
-            },
-            wgpu::Extent3d {
-                width: level.width,
-                height: level.height,
-                depth_or_array_layers: 1,
-            },
-        );
-    }
-    texture.create_view(&wgpu::TextureViewDescriptor::default())
+        },
+    });
+    upload_levels(device, queue, &format!("{name} bounds"), format, levels)
 }

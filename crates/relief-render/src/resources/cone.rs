@@ -1,17 +1,14 @@
 //! Upload of a height map's cone map ([`ConeMap`]) in place of the height map, for materials
 //! drawn with cone step mapping: R holds the height channel (what every other read of the
-//! height map expects), G the stored cone, so each step of the march is one fetch. 8-bit
-//! heights go up as `Rg8Unorm`, or as `Rgba8Unorm` on software rasterisers (for the same
-//! reason as one-channel heights, [`super::texture`]'s `R8InRgba8`); others as 16-bit floats.
+//! height map expects), G the stored cone and B the local bound, so each step of the march is
+//! one fetch. 8-bit heights go up as `Rgba8Unorm` (the format software rasterisers fetch
+//! fastest, see [`super::texture`]'s `R8InRgba8`), others as `Rgba16Float`.
 
 use relief_core::texture::cone::ConeMap;
 use relief_core::texture::{Texture, TextureRole, VOrigin};
 
 use super::GpuTexture;
-
-fn f16_bytes(x: f32) -> [u8; 2] {
-    half::f16::from_f32(x).to_le_bytes()
-}
+use super::levels::{Level, f16_bytes, upload_levels};
 
 /// Builds and uploads the cone map of channel `channel` of `tex`, read as depth when
 /// `height_is_depth`.
@@ -22,16 +19,7 @@ pub fn upload_cones(
     channel: usize,
     height_is_depth: bool,
 ) -> GpuTexture {
-    let limit = device.limits().max_texture_dimension_2d;
-    let fitted;
-    let tex = if tex.width > limit || tex.height > limit {
-        let mut t = tex.clone();
-        t.downsample_to_fit(limit, TextureRole::Height);
-        fitted = t;
-        &fitted
-    } else {
-        tex
-    };
+    let tex = &*super::texture::fitted(device, tex, TextureRole::Height);
     let started = std::time::Instant::now();
     let cones = ConeMap::build(tex, channel, height_is_depth);
     log::debug!(
@@ -41,29 +29,14 @@ pub fn upload_cones(
         tex.height,
         started.elapsed()
     );
-    let (format, texel) = if cones.eight_bit {
+    let format = if cones.eight_bit {
         (wgpu::TextureFormat::Rgba8Unorm, 4)
     } else {
         (wgpu::TextureFormat::Rgba16Float, 8)
     };
-    let first = &cones.levels[0];
-    let texture = device.create_texture(&wgpu::TextureDescriptor {
-        label: Some(&format!("{} cones", tex.name)),
-        size: wgpu::Extent3d {
-            width: first.width,
-            height: first.height,
-            depth_or_array_layers: 1,
-        },
-        mip_level_count: cones.levels.len() as u32,
-        sample_count: 1,
-        dimension: wgpu::TextureDimension::D2,
-        format,
-        usage: wgpu::TextureUsages::TEXTURE_BINDING | wgpu::TextureUsages::COPY_DST,
-        view_formats: &[],
-    });
-    for (j, level) in cones.levels.iter().enumerate() {
+    let levels = cones.levels.iter().map(|level| {
         let (w, h) = (level.width as usize, level.height as usize);
-        let mut bytes = Vec::with_capacity(w * h * texel as usize);
+        let mut bytes = Vec::with_capacity(w * h * format.1 as usize);
         // wgpu samples v = 0 from the first row uploaded (as the height map's own upload).
         for y in 0..h {
             let src = match tex.v_origin {
@@ -81,28 +54,15 @@ pub fn upload_cones(
                 }
             }
         }
-        queue.write_texture(
-            wgpu::TexelCopyTextureInfo {
-                texture: &texture,
-                mip_level: j as u32,
-                origin: wgpu::Origin3d::ZERO,
-                aspect: wgpu::TextureAspect::All,
-            },
-            &bytes,
-            wgpu::TexelCopyBufferLayout {
-                offset: 0,
-                bytes_per_row: Some(level.width * texel),
-                rows_per_image: Some(level.height),
-            },
-            wgpu::Extent3d {
-                width: level.width,
-                height: level.height,
-                depth_or_array_layers: 1,
-            },
-        );
-    }
+        Level {
+            width: level.width,
+            height: level.height,
+            bytes,
+        }
+    });
+    let label = format!("{} cones", tex.name);
     GpuTexture {
-        view: texture.create_view(&wgpu::TextureViewDescriptor::default()),
+        view: upload_levels(device, queue, &label, format, levels),
         // The accelerated march that reads bounds is another method.
         bounds: None,
     }

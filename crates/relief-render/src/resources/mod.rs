@@ -12,6 +12,7 @@ use relief_core::{MapSlot, Mesh};
 
 mod bounds;
 mod cone;
+mod levels;
 mod texture;
 use wgpu::util::DeviceExt;
 

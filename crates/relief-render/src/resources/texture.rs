@@ -6,6 +6,7 @@ use relief_core::texture::{
 };
 
 use super::GpuTexture;
+use super::levels::f16_bytes;
 
 /// The format 8-bit data is sampled through: only colour (albedo) is ever decoded from sRGB.
 pub fn texture_format(space: ColorSpace) -> wgpu::TextureFormat {
@@ -99,10 +100,6 @@ fn layout_for(
         (Texels::Rgba16(_), None) if unorm16 => Layout::Rgba16Unorm,
         (Texels::Rgba16(_) | Texels::RgbaF32(_), None) => Layout::Rgba16Float,
     }
-}
-
-fn f16_bytes(x: f32) -> [u8; 2] {
-    half::f16::from_f32(x).to_le_bytes()
 }
 
 /// Appends row `y` of a `width`-texel level to `out`, converted to `layout`. Converting row by
@@ -209,6 +206,21 @@ fn write_level(
     }
 }
 
+/// `tex` halved until the device takes it (filtered for `role`), or `tex` itself.
+pub(super) fn fitted<'a>(
+    device: &wgpu::Device,
+    tex: &'a Texture,
+    role: TextureRole,
+) -> std::borrow::Cow<'a, Texture> {
+    let limit = device.limits().max_texture_dimension_2d;
+    if tex.width <= limit && tex.height <= limit {
+        return std::borrow::Cow::Borrowed(tex);
+    }
+    let mut t = tex.clone();
+    t.downsample_to_fit(limit, role);
+    std::borrow::Cow::Owned(t)
+}
+
 /// Uploads `tex` with its whole mip chain, filtered for `role` (colour averaged in linear
 /// space, normals averaged and kept unnormalised). Textures larger than the device allows are
 /// halved first.
@@ -225,16 +237,7 @@ pub fn upload(
     role: TextureRole,
     channel: Option<usize>,
 ) -> GpuTexture {
-    let limit = device.limits().max_texture_dimension_2d;
-    let fitted;
-    let tex = if tex.width > limit || tex.height > limit {
-        let mut t = tex.clone();
-        t.downsample_to_fit(limit, role);
-        fitted = t;
-        &fitted
-    } else {
-        tex
-    };
+    let tex = &*fitted(device, tex, role);
     let space = sampled_space(tex, role);
     let layout = layout_for(device, tex, space, channel);
     // Each level halves (rounding down, at least 1) until 1×1.
