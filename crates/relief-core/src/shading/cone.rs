@@ -48,17 +48,17 @@ pub type ConeSample = Vec3;
 
 /// Whether a ray of horizontal `slope` (UV per unit depth) starting above the sample `t` meets
 /// the surface within [`CONE_EXACT_TEXELS`] and [`CONE_EXACT_DEPTH`] of the offset to depth
-/// `t.x`. `texels`: the map's larger side.
+/// `t.x`. `texels`: the map's larger side. The hit lies in `[D·b/(b + s), D·b/(b − s)]`, a span
+/// of `2·D·b·s / (b² − s²)`; the tests are multiplied out, as the shader's (which runs them
+/// inside its loop) are.
 pub fn offset_is_exact(t: ConeSample, slope: f32, texels: f32) -> bool {
-    let bound = decode_cone(t.z);
-    if bound <= slope {
-        return false;
-    }
-    let lo = t.x * bound / (bound + slope);
-    let hi = t.x * bound / (bound - slope);
-    slope * hi * texels <= CONE_LOCAL_REACH
-        && slope * (hi - lo) * texels <= CONE_EXACT_TEXELS
-        && hi - lo <= CONE_EXACT_DEPTH
+    let b = decode_cone(t.z);
+    let room = b * b - slope * slope;
+    let span = 2.0 * t.x * b * slope;
+    b > slope
+        && slope * t.x * b * texels <= CONE_LOCAL_REACH * (b - slope)
+        && slope * span * texels <= CONE_EXACT_TEXELS * room
+        && span <= CONE_EXACT_DEPTH * room
 }
 
 /// Cone step mapping from `uv` along the tangent-space view vector `v`, on a cone map whose
@@ -75,40 +75,43 @@ pub fn parallax_cone(
     let slope = full.length();
     let min_step = CONE_MIN_STEP / layer_count(p, v.z);
     let (mut d, mut prev_d, mut prev_depth) = (0.0f32, 0.0f32, 0.0f32);
+    let mut depth;
     let mut steps = 0u32;
-    loop {
+    let exact = loop {
         let t = cone_at(uv - full * d);
-        if steps == 0 {
-            if t.x <= 0.0 || offset_is_exact(t, slope, texels) {
-                return ParallaxResult {
-                    uv: uv - full * t.x,
-                    depth: t.x,
-                    steps: 0.0,
-                };
-            }
-        } else if d >= t.x || steps >= MAX_PARALLAX_STEPS {
-            // Between the last point above the surface and the first at or below it, where
-            // the ray meets the straight line through the two sampled depths.
-            let after = t.x - d;
-            let before = prev_depth - prev_d;
-            let denom = after - before;
-            let w = if denom.abs() > 1e-6 {
-                after / denom
-            } else {
-                0.0
-            };
-            let hit = d + (prev_d - d) * w;
-            return ParallaxResult {
-                uv: uv - full * hit,
-                depth: hit,
-                steps: steps as f32,
-            };
+        depth = t.x;
+        let exact = steps == 0 && offset_is_exact(t, slope, texels);
+        if exact || d >= t.x || steps >= MAX_PARALLAX_STEPS {
+            break exact;
         }
         prev_d = d;
         prev_depth = t.x;
         let cone = decode_cone(t.y);
         d = (d + (cone * (t.x - d) / (cone + slope)).max(min_step)).min(1.0);
         steps += 1;
+    };
+    if exact || steps == 0 {
+        return ParallaxResult {
+            uv: uv - full * depth,
+            depth,
+            steps: 0.0,
+        };
+    }
+    // Between the last point above the surface and the first at or below it, where the ray
+    // meets the straight line through the two sampled depths.
+    let after = depth - d;
+    let before = prev_depth - prev_d;
+    let denom = after - before;
+    let w = if denom.abs() > 1e-6 {
+        after / denom
+    } else {
+        0.0
+    };
+    let hit = d + (prev_d - d) * w;
+    ParallaxResult {
+        uv: uv - full * hit,
+        depth: hit,
+        steps: steps as f32,
     }
 }
 

@@ -173,7 +173,8 @@ fn wrap(i: i64, n: i64) -> usize {
 
 /// The conservative cone ratio (UV per unit depth, at most [`CONE_MAX`]) of every texel of a
 /// `w × h` depth field that wraps at its edges, as the repeating sampler does:
-/// `min |q − p| / (depth(p) − depth(q))` over the texels `q` above `p`.
+/// `min |q − p| / (depth(p) − depth(q))` over the texels `q` above `p`, or at most a factor
+/// `1 + CELL_SHARE` narrower (see [`CELL_SHARE`]).
 pub fn cone_ratios(depth: &[f32], w: u32, h: u32) -> Vec<f32> {
     exact_cones_and_bounds(depth, w, h).0
 }
@@ -285,44 +286,73 @@ fn cone_at(pyramid: &Pyramid, px: u32, py: u32, dp: f32, shallowest: f32, first:
     };
     let top = pyramid.levels.len() - 1;
     let (tw, th, _) = pyramid.levels[top];
-    let mut cells: Vec<(f32, u32, u32)> = (0..th)
-        .flat_map(|cy| (0..tw).map(move |cx| (cx, cy)))
-        .map(|(cx, cy)| (gap(top, cx, cy), cx, cy))
-        .collect();
-    cells.sort_by(|a, b| b.0.total_cmp(&a.0));
-    let mut stack: Vec<(usize, u32, u32)> = Vec::with_capacity(64);
-    stack.extend(cells.iter().map(|&(_, x, y)| (top, x, y)));
-    while let Some((k, cx, cy)) = stack.pop() {
+    // A depth-first search holds at most the top level's cells and three siblings a level
+    // below them: a fixed stack, no allocation per texel. Each entry carries its gap.
+    let mut stack = [(0usize, 0u32, 0u32, 0f32); STACK];
+    let mut len = 0;
+    let mut top_cells = [(0f32, 0u32, 0u32); TOP_CELLS];
+    let mut n = 0;
+    for cy in 0..th {
+        for cx in 0..tw {
+            top_cells[n] = (gap(top, cx, cy), cx, cy);
+            n += 1;
+        }
+    }
+    let top_cells = &mut top_cells[..n];
+    top_cells.sort_unstable_by(|a, b| b.0.total_cmp(&a.0));
+    for &(g, x, y) in top_cells.iter() {
+        stack[len] = (top, x, y, g);
+        len += 1;
+    }
+    while len > 0 {
+        len -= 1;
+        let (k, cx, cy, d) = stack[len];
         let (lw, _, ref cells) = pyramid.levels[k];
         let m = cells[(cy * lw + cx) as usize];
-        if m >= dp {
+        if m >= dp || d >= best * (dp - m) {
             continue;
         }
-        let d = gap(k, cx, cy);
-        if d >= best * (dp - m) {
-            continue;
-        }
-        if k == 0 {
+        // A texel, or a cell small beside its distance: its nearest point over its highest
+        // is within a factor 1 + CELL_SHARE of the cell's own least ratio, and never above it.
+        let (cw, ch) = ((1u32 << k) as f32 * du, (1u32 << k) as f32 * dv);
+        if k == 0 || (cw * cw + ch * ch).sqrt() <= CELL_SHARE * d {
             best = d / (dp - m);
             continue;
         }
         // Children nearest last, so that they are opened first and narrow the bound early.
-        let mut children: [(f32, u32, u32); 4] = [(f32::INFINITY, 0, 0); 4];
-        let mut n = 0;
+        let mut children = [(f32::INFINITY, 0u32, 0u32); 4];
+        let mut c = 0;
         let (bw, bh, _) = pyramid.levels[k - 1];
         for (x, y) in [(0, 0), (1, 0), (0, 1), (1, 1)] {
             let (x, y) = (2 * cx + x, 2 * cy + y);
             if x < bw && y < bh {
-                children[n] = (gap(k - 1, x, y), x, y);
-                n += 1;
+                children[c] = (gap(k - 1, x, y), x, y);
+                c += 1;
             }
         }
-        let children = &mut children[..n];
-        children.sort_by(|a, b| b.0.total_cmp(&a.0));
-        stack.extend(children.iter().map(|&(_, x, y)| (k - 1, x, y)));
+        let children = &mut children[..c];
+        children.sort_unstable_by(|a, b| b.0.total_cmp(&a.0));
+        for &(g, x, y) in children.iter() {
+            stack[len] = (k - 1, x, y, g);
+            len += 1;
+        }
     }
     best
 }
+
+/// A cell whose diagonal is at most this share of its distance from the texel is taken whole
+/// (its nearest point over its highest), not opened: a cone comes out at most 1 + CELL_SHARE
+/// times narrower than exact, never wider. A narrower cone only costs steps (and never more
+/// than occlusion's, see `shading::cone::CONE_MIN_STEP`), while opening every cell a smooth
+/// field's cone reaches is what the build's time goes on: a 2048² map of long gentle slopes
+/// took 20 s exact, 12 s at a share of 0.5 and 8 s at 1 (2 threads).
+pub const CELL_SHARE: f32 = 1.0;
+
+/// Cells of the pyramid's top level at most (it stops at 4 × 4).
+const TOP_CELLS: usize = 16;
+
+/// The search's stack: the top level's cells, then at most three more entries a level.
+const STACK: usize = TOP_CELLS + 3 * 32;
 
 #[cfg(test)]
 mod tests {
@@ -363,17 +393,24 @@ mod tests {
     }
 
     #[test]
-    fn branch_and_bound_gives_the_pairwise_minimum() {
+    fn branch_and_bound_gives_the_pairwise_minimum_or_a_little_less() {
         for (w, h, seed) in [(16, 16, 1), (13, 7, 2), (1, 1, 3), (5, 32, 4), (33, 17, 5)] {
             let d = field(w, h, seed);
             let (fast, slow) = (cone_ratios(&d, w, h), brute_force(&d, w, h));
+            let mut narrower = 0;
             for (i, (a, b)) in fast.iter().zip(&slow).enumerate() {
-                // The bound's product and the ratio's quotient may round apart by an ulp.
+                // Never wider (the bound's product and the ratio's quotient may round apart by
+                // an ulp), and at most 1 + CELL_SHARE narrower.
                 assert!(
-                    (a - b).abs() <= 1e-6 * b,
+                    *a <= b * (1.0 + 1e-6) && *a >= b / (1.0 + CELL_SHARE) * (1.0 - 1e-6),
                     "{w}x{h} texel {i}: {a} against {b}"
                 );
+                narrower += usize::from(*a < b * (1.0 - 1e-6));
             }
+            eprintln!(
+                "{w}x{h}: {narrower} of {} cones narrower than exact",
+                fast.len()
+            );
         }
     }
 

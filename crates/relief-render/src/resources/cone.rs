@@ -22,12 +22,19 @@ pub fn upload_cones(
     let tex = &*super::texture::fitted(device, tex, TextureRole::Height);
     let started = std::time::Instant::now();
     let cones = ConeMap::build(tex, channel, height_is_depth);
-    log::debug!(
-        "cone map of {} ({}x{}) built in {:.0?}",
+    let took = started.elapsed();
+    // A long build stalls the first frame (or the viewer): say so where it is seen.
+    let level = if took.as_secs_f32() > 1.0 {
+        log::Level::Info
+    } else {
+        log::Level::Debug
+    };
+    log::log!(
+        level,
+        "cone map of {} ({}x{}) built in {took:.1?}; `relief bake --cone` shows it",
         tex.name,
         tex.width,
         tex.height,
-        started.elapsed()
     );
     let format = if cones.eight_bit {
         (wgpu::TextureFormat::Rgba8Unorm, 4)

@@ -272,24 +272,21 @@ fn parallax_cone(uv: vec2<f32>, v: vec3<f32>, g: UvGrad) -> ParallaxResult {
     let dims = textureDimensions(height_map);
     let texels = f32(max(dims.x, dims.y));
     var d = 0.0;
+    var depth = 0.0;
     var prev_d = 0.0;
     var prev_depth = 0.0;
     var steps = 0u;
+    var exact = false;
     // The first fetch is the loop's: a software rasteriser runs a loop's body at least once
     // for every pixel, so a fetch before the loop would make two the least any pixel pays.
+    // It also runs every branch of the body for every pixel, so the body is kept to the
+    // step; the last step's arithmetic waits until after the loop.
     loop {
         let t = cone_at(uv - full * d, g);
-        if steps == 0u {
-            if t.x <= 0.0 || offset_is_exact(t, slope, texels) {
-                return ParallaxResult(uv - full * t.x, t.x, 0.0);
-            }
-        } else if d >= t.x || steps >= MAX_PARALLAX_STEPS {
-            let after = t.x - d;
-            let before = prev_depth - prev_d;
-            let denom = after - before;
-            let w = select(0.0, after / denom, abs(denom) > 1e-6);
-            let hit = d + (prev_d - d) * w;
-            return ParallaxResult(uv - full * hit, hit, f32(steps));
+        depth = t.x;
+        exact = steps == 0u && offset_is_exact(t, slope, texels);
+        if exact || d >= t.x || steps >= MAX_PARALLAX_STEPS {
+            break;
         }
         prev_d = d;
         prev_depth = t.x;
@@ -297,22 +294,31 @@ fn parallax_cone(uv: vec2<f32>, v: vec3<f32>, g: UvGrad) -> ParallaxResult {
         d = min(d + max(cone * (t.x - d) / (cone + slope), min_step), 1.0);
         steps += 1u;
     }
-    // Never reached: the loop returns (WGSL wants a return after it all the same).
-    return ParallaxResult(uv, 0.0, 0.0);
+    if exact || steps == 0u {
+        return ParallaxResult(uv - full * depth, depth, 0.0);
+    }
+    // Between the last point above the surface and the first at or below it, where the ray
+    // meets the straight line through the two sampled depths.
+    let after = depth - d;
+    let before = prev_depth - prev_d;
+    let denom = after - before;
+    let w = select(0.0, after / denom, abs(denom) > 1e-6);
+    let hit = d + (prev_d - d) * w;
+    return ParallaxResult(uv - full * hit, hit, f32(steps));
 }
 
 // Whether a ray of horizontal `slope` (UV per unit depth) starting above the cone-map sample
-// `t` meets the surface within CONE_EXACT_TEXELS and CONE_EXACT_DEPTH of depth t.x's offset, by
-// the local bound in B.
+// `t` meets the surface within CONE_EXACT_TEXELS and CONE_EXACT_DEPTH of depth t.x's offset,
+// by the local bound b in B: the hit lies in [D·b/(b + s), D·b/(b − s)], a span of
+// 2·D·b·s / (b² − s²), compared here multiplied out (no division in the loop).
 fn offset_is_exact(t: vec3<f32>, slope: f32, texels: f32) -> bool {
-    let bound = decode_cone(t.z);
-    if bound <= slope {
-        return false;
-    }
-    let lo = t.x * bound / (bound + slope);
-    let hi = t.x * bound / (bound - slope);
-    return slope * hi * texels <= CONE_LOCAL_REACH && slope * (hi - lo) * texels <= CONE_EXACT_TEXELS
-        && hi - lo <= CONE_EXACT_DEPTH;
+    let b = decode_cone(t.z);
+    let room = b * b - slope * slope;
+    let span = 2.0 * t.x * b * slope;
+    return b > slope
+        && slope * t.x * b * texels <= CONE_LOCAL_REACH * (b - slope)
+        && slope * span * texels <= CONE_EXACT_TEXELS * room
+        && span <= CONE_EXACT_DEPTH * room;
 }
 
 fn parallax_uv(uv: vec2<f32>, v: vec3<f32>, g: UvGrad) -> ParallaxResult {
