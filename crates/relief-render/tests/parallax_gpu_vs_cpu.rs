@@ -474,3 +474,64 @@ fn height_in_alpha_displaces_like_height_in_red() {
         "the packed texture's red channel must displace differently (else the test is blind)"
     );
 }
+
+/// A 16-bit height map's cone map goes up as 16-bit floats (8-bit maps as RGBA8): the same
+/// depths at 16 bits displace as at 8 within the parallax-offset view's rounding. And a height
+/// packed in alpha gets the cone map of alpha, not of red.
+#[test]
+fn a_sixteen_bit_cone_map_displaces_as_the_eight_bit_one() {
+    use relief_core::material::Channel;
+    let (_ctx, mut renderer) = common::gpu();
+    let eight = depth_texture();
+    let relief_core::texture::Texels::Rgba8(bytes) = &eight.texels else {
+        unreachable!("built as RGBA8")
+    };
+    let wide: Vec<u16> = bytes.iter().map(|&b| b as u16 * 257).collect();
+    let sixteen =
+        Arc::new(Texture::from_rgba16("16-bit depth", TEX, TEX, wide, ColorSpace::Linear).unwrap());
+    // The depths in alpha, a constant in red: reading the wrong channel shows.
+    let packed: Vec<u8> = bytes
+        .chunks_exact(4)
+        .flat_map(|p| [40, 0, 0, p[0]])
+        .collect();
+    let packed =
+        Arc::new(Texture::from_rgba8("packed", TEX, TEX, packed, ColorSpace::Linear).unwrap());
+    let render = |renderer: &mut relief_render::Renderer, texture, channel| {
+        let mut s = scene(
+            ParallaxMethod::Cone,
+            Vec3::new(0.9, 0.5, 1.6),
+            EdgeMode::Repeat,
+        );
+        let h = s.objects[0].material.height_map.as_mut().unwrap();
+        h.texture = texture;
+        h.channel = channel;
+        s.settings.debug = DebugView::ParallaxOffset;
+        render_to_image(renderer, &s, W, H).unwrap()
+    };
+    let a = render(&mut renderer, eight, Channel::R);
+    let b = render(&mut renderer, sixteen, Channel::R);
+    let c = render(&mut renderer, packed, Channel::A);
+    let worst = |x: &image::RgbaImage, y: &image::RgbaImage| {
+        x.pixels()
+            .zip(y.pixels())
+            .map(|(p, q)| (0..3).map(|i| p[i].abs_diff(q[i])).max().unwrap())
+            .max()
+            .unwrap()
+    };
+    let close = a
+        .pixels()
+        .zip(b.pixels())
+        .filter(|(p, q)| (0..3).all(|i| p[i].abs_diff(q[i]) <= 3))
+        .count();
+    assert!(
+        close as f64 >= 0.98 * a.pixels().len() as f64,
+        "16-bit cones displace differently: {close} of {} pixels within 3/255 (worst {})",
+        a.pixels().len(),
+        worst(&a, &b)
+    );
+    assert_eq!(
+        worst(&a, &c),
+        0,
+        "the cone map of a packed channel is not the height's"
+    );
+}
