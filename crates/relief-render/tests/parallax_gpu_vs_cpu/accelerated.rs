@@ -178,23 +178,15 @@ fn a_sixteen_bit_cone_map_displaces_as_the_eight_bit_one() {
     let sixteen =
         Arc::new(Texture::from_rgba16("16-bit depth", TEX, TEX, wide, ColorSpace::Linear).unwrap());
     // The depths in alpha, a constant in red: reading the wrong channel shows.
-    let packed: Vec<u8> = bytes
-        .chunks_exact(4)
-        .flat_map(|p| [40, 0, 0, p[0]])
-        .collect();
-    let packed =
-        Arc::new(Texture::from_rgba8("packed", TEX, TEX, packed, ColorSpace::Linear).unwrap());
+    let packed = in_alpha(&eight, [40, 0, 0]);
     let render = |renderer: &mut relief_render::Renderer, texture, channel| {
-        let mut s = scene(
+        offsets(
+            renderer,
             ParallaxMethod::Cone,
             Vec3::new(0.9, 0.5, 1.6),
-            EdgeMode::Repeat,
-        );
-        let h = s.objects[0].material.height_map.as_mut().unwrap();
-        h.texture = texture;
-        h.channel = channel;
-        s.settings.debug = DebugView::ParallaxOffset;
-        render_to_image(renderer, &s, W, H).unwrap()
+            texture,
+            channel,
+        )
     };
     let a = render(&mut renderer, eight, Channel::R);
     let b = render(&mut renderer, sixteen, Channel::R);

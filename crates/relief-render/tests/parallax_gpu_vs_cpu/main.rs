@@ -276,6 +276,36 @@ fn grazing_views_have_no_black_speckle() {
     }
 }
 
+/// The depths of `depth` (an RGBA8 texture's red) in alpha, `rgb` in the other channels.
+fn in_alpha(depth: &Texture, rgb: [u8; 3]) -> Arc<Texture> {
+    let relief_core::texture::Texels::Rgba8(bytes) = &depth.texels else {
+        unreachable!("built as RGBA8")
+    };
+    let [r, g, b] = rgb;
+    let packed = bytes
+        .chunks_exact(4)
+        .flat_map(|p| [r, g, b, p[0]])
+        .collect();
+    Arc::new(Texture::from_rgba8("packed", TEX, TEX, packed, ColorSpace::Linear).unwrap())
+}
+
+/// The `parallax-offset` view of the quad under `method` with its heights from `channel` of
+/// `texture`.
+fn offsets(
+    renderer: &mut relief_render::Renderer,
+    method: ParallaxMethod,
+    camera: Vec3,
+    texture: Arc<Texture>,
+    channel: relief_core::material::Channel,
+) -> image::RgbaImage {
+    let mut s = scene(method, camera, EdgeMode::Repeat);
+    let h = s.objects[0].material.height_map.as_mut().unwrap();
+    h.texture = texture;
+    h.channel = channel;
+    s.settings.debug = DebugView::ParallaxOffset;
+    render_to_image(renderer, &s, W, H).unwrap()
+}
+
 /// Height packed in a normal map's alpha (channel A) displaces exactly as the same heights in
 /// the red channel of their own map: the uploader moves the chosen channel into the one-channel
 /// texture the march reads. The red channel of the packed texture holds other values, so
@@ -285,27 +315,17 @@ fn height_in_alpha_displaces_like_height_in_red() {
     use relief_core::material::Channel;
     let (_ctx, mut renderer) = common::gpu();
     let red = depth_texture();
-    let relief_core::texture::Texels::Rgba8(bytes) = &red.texels else {
-        unreachable!("built as RGBA8")
-    };
     // Alpha takes the depths; red, green, blue a flat-ish normal unrelated to them.
-    let packed: Vec<u8> = bytes
-        .chunks_exact(4)
-        .flat_map(|p| [128, 128, 255, p[0]])
-        .collect();
-    let packed =
-        Arc::new(Texture::from_rgba8("packed", TEX, TEX, packed, ColorSpace::Linear).unwrap());
+    let packed = in_alpha(&red, [128, 128, 255]);
     let render = |renderer: &mut relief_render::Renderer, texture, channel| {
-        let mut s = scene(
+        let camera = Vec3::new(1.0, 0.4, 1.4);
+        offsets(
+            renderer,
             ParallaxMethod::Occlusion,
-            Vec3::new(1.0, 0.4, 1.4),
-            EdgeMode::Repeat,
-        );
-        let h = s.objects[0].material.height_map.as_mut().unwrap();
-        h.texture = texture;
-        h.channel = channel;
-        s.settings.debug = DebugView::ParallaxOffset;
-        render_to_image(renderer, &s, W, H).unwrap()
+            camera,
+            texture,
+            channel,
+        )
     };
     let from_red = render(&mut renderer, red, Channel::R);
     let from_alpha = render(&mut renderer, packed.clone(), Channel::A);
