@@ -218,6 +218,10 @@ fn bake_cone(invert: bool, input: &Path, output: &Path) -> anyhow::Result<String
     );
     warn_unless_height(input);
     let tex = Texture::load_for(input, TextureRole::Height)?;
+    let _working = relief_core::budget::run()
+        .reserve(ConeMap::working_bytes(tex.width, tex.height), || {
+            format!("the cone map of {}", input.display())
+        })?;
     let started = std::time::Instant::now();
     let map = ConeMap::build(&tex, 0, invert);
     let took = started.elapsed();

@@ -122,6 +122,22 @@ pub fn cases() -> Vec<Case> {
                 over("16.0 MiB")
             ),
         ),
+        case(
+            "budget-bake-cone",
+            &[
+                "bake",
+                "--cone",
+                "big.png",
+                "-o",
+                "out-budget-c.png",
+                "--max-memory",
+                "100M",
+            ],
+            &format!(
+                "relief bake big.png: the cone map of big.png would need 256.0 MiB, {}",
+                over("100.0 MiB")
+            ),
+        ),
         Case {
             env: vec![("RELIEF_MAX_MEMORY", "4M")],
             ..case(

@@ -61,6 +61,14 @@ pub struct ConeMap {
 }
 
 impl ConeMap {
+    /// What building the cone map of a `width × height` map holds at its peak, beside the
+    /// texture itself: the depths, the minimum pyramid, both bounds exact and narrowed, and
+    /// the stored level, for every mip. Bytes a texel of level 0, measured at 43 (the whole
+    /// process of a 2048² bake peaked at 180 MB) and rounded up.
+    pub fn working_bytes(width: u32, height: u32) -> u64 {
+        crate::budget::with_mips(width as u64 * height as u64 * 48)
+    }
+
     /// The cones of channel `channel` (0–3) of `tex`, read as depth when `height_is_depth`
     /// and as height (white high) otherwise.
     pub fn build(tex: &Texture, channel: usize, height_is_depth: bool) -> Self {
