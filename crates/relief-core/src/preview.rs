@@ -8,6 +8,8 @@ use std::sync::Arc;
 
 use glam::{Mat4, Vec3, Vec4};
 
+use crate::bake::{BakeOptions, BitDepth, HeightField, height_to_normal};
+use crate::budget::{self, BudgetError};
 use crate::camera::{Camera, Projection};
 use crate::light::{Attenuation, Light};
 use crate::material::{HeightKind, HeightMap, Material, NormalMap, Parallax, ParallaxMethod};
@@ -29,8 +31,43 @@ pub struct PreviewMaps {
 /// Depth of the relief a height map gives, in UV units: what scene materials default to.
 pub const PREVIEW_HEIGHT_SCALE: f32 = 0.05;
 
+impl PreviewMaps {
+    /// The same maps, with a normal map baked from the heights when there are heights and no
+    /// normals (`None` when there is nothing to bake). Parallax only moves where the other
+    /// maps are read: with no normal map a white material shows nothing of its relief, and a
+    /// height map previewed alone would render as a flat white scene. The normals are those of
+    /// the displaced surface, [`PREVIEW_HEIGHT_SCALE`] deep, as `relief bake` computes them.
+    /// Charged to the run's budget: the bake's planes while it runs, the map after.
+    pub fn normals_from_heights(&self) -> Result<Option<Arc<Texture>>, BudgetError> {
+        let (Some(height), None) = (&self.height, &self.normal) else {
+            return Ok(None);
+        };
+        let texels = u64::from(height.width) * u64::from(height.height);
+        let what = || {
+            format!(
+                "normals baked from the {}×{} height map",
+                height.width, height.height
+            )
+        };
+        // A height plane and three normal planes of f32 while baking; RGBA8 afterwards.
+        let _working = budget::run().reserve(texels * 16, what)?;
+        budget::run().charge(texels * 4, what)?;
+        let field = HeightField::from_texture(height, HeightKind::Height, Default::default());
+        let normals = height_to_normal(
+            &field,
+            &BakeOptions {
+                strength: PREVIEW_HEIGHT_SCALE * height.width as f32,
+                ..BakeOptions::default()
+            },
+        );
+        let name = format!("{} (normals baked from heights)", height.name);
+        Ok(Some(Arc::new(normals.to_texture(name, BitDepth::Eight))))
+    }
+}
+
 /// The material the maps make: white albedo under the map, moderate highlights, parallax
-/// occlusion when there are heights.
+/// occlusion when there are heights. A height map shows only through the maps parallax moves:
+/// without normals, pass in those [`PreviewMaps::normals_from_heights`] bakes.
 pub fn preview_material(maps: &PreviewMaps) -> Material {
     Material {
         albedo: Vec3::ONE,
@@ -147,5 +184,52 @@ mod tests {
                     && o.material.height_map.is_some())
         );
         s.validate().unwrap();
+    }
+
+    /// A height map previewed alone is lit through the normals of its relief: a ramp rising to
+    /// the right tilts them left, as `relief bake` would, and given normals are kept.
+    #[test]
+    fn heights_alone_get_the_normals_of_their_relief() {
+        use crate::texture::Texels;
+        let (w, h) = (16u32, 4u32);
+        // h = x / 16, quantised: a steady ramp in +u (each row the same).
+        let texels: Vec<u8> = (0..w * h)
+            .flat_map(|i| {
+                let v = ((i % w) * 16) as u8;
+                [v, v, v, 255]
+            })
+            .collect();
+        let ramp = Arc::new(
+            Texture::from_texels("ramp", w, h, Texels::Rgba8(texels), ColorSpace::Linear).unwrap(),
+        );
+        let maps = PreviewMaps {
+            height: Some(Arc::clone(&ramp)),
+            ..PreviewMaps::default()
+        };
+        let normals = maps.normals_from_heights().unwrap().expect("baked");
+        let field = HeightField::from_texture(&ramp, HeightKind::Height, Default::default());
+        let expected = height_to_normal(
+            &field,
+            &BakeOptions {
+                strength: PREVIEW_HEIGHT_SCALE * w as f32,
+                ..BakeOptions::default()
+            },
+        )
+        .to_texture("expected", BitDepth::Eight);
+        assert_eq!(normals.texels, expected.texels);
+        // Away from the wrapped edge the slope is 16/255 a texel: n.x = −s·slope, normalised.
+        let s = PREVIEW_HEIGHT_SCALE * w as f32 * 16.0 / 255.0;
+        let nx = -s / (1.0 + s * s).sqrt();
+        let stored = normals.texel_value(5, 1);
+        assert!((stored[0] * 2.0 - 1.0 - nx).abs() < 1.0 / 127.0, "{stored:?} vs {nx}");
+        assert!((stored[1] - 0.5).abs() < 1.0 / 255.0 + 1e-6, "{stored:?}");
+        assert_eq!(normals.color_space, ColorSpace::Linear);
+
+        let given = PreviewMaps {
+            normal: Some(tex("n")),
+            ..maps.clone()
+        };
+        assert!(given.normals_from_heights().unwrap().is_none());
+        assert!(PreviewMaps::default().normals_from_heights().unwrap().is_none());
     }
 }

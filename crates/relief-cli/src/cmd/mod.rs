@@ -232,11 +232,17 @@ impl MapArgs {
                 .transpose()
                 .map_err(anyhow::Error::from)
         };
-        let maps = relief_core::preview::PreviewMaps {
+        let mut maps = relief_core::preview::PreviewMaps {
             albedo: load(&self.albedo, TextureRole::Albedo)?,
             normal: load(&self.normal, TextureRole::Normal)?,
             height: load(&self.height, TextureRole::Height)?,
         };
+        if let Some(normals) = maps.normals_from_heights()? {
+            log::info!(
+                "no normal map given: the relief is lit through normals baked from the height map"
+            );
+            maps.normal = Some(normals);
+        }
         if maps.height.is_some() {
             log::info!(
                 "height map given: parallax occlusion is on (another method with --parallax \
