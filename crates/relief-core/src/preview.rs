@@ -221,7 +221,10 @@ mod tests {
         let s = PREVIEW_HEIGHT_SCALE * w as f32 * 16.0 / 255.0;
         let nx = -s / (1.0 + s * s).sqrt();
         let stored = normals.texel_value(5, 1);
-        assert!((stored[0] * 2.0 - 1.0 - nx).abs() < 1.0 / 127.0, "{stored:?} vs {nx}");
+        assert!(
+            (stored[0] * 2.0 - 1.0 - nx).abs() < 1.0 / 127.0,
+            "{stored:?} vs {nx}"
+        );
         assert!((stored[1] - 0.5).abs() < 1.0 / 255.0 + 1e-6, "{stored:?}");
         assert_eq!(normals.color_space, ColorSpace::Linear);
 
@@ -230,6 +233,11 @@ mod tests {
             ..maps.clone()
         };
         assert!(given.normals_from_heights().unwrap().is_none());
-        assert!(PreviewMaps::default().normals_from_heights().unwrap().is_none());
+        assert!(
+            PreviewMaps::default()
+                .normals_from_heights()
+                .unwrap()
+                .is_none()
+        );
     }
 }

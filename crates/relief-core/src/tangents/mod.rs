@@ -40,6 +40,7 @@ use std::fmt;
 use std::str::FromStr;
 
 use glam::{Vec2, Vec3, Vec4};
+use rayon::prelude::*;
 use thiserror::Error;
 
 use crate::mesh::{Mesh, MeshError};
@@ -153,7 +154,7 @@ pub fn generate_tangents_tracked(
         return Err(e.into());
     }
     let vertices_before = mesh.vertex_count();
-    let normals: Vec<Vec3> = mesh.normals.iter().map(|n| unit_normal(*n)).collect();
+    let normals: Vec<Vec3> = mesh.normals.par_iter().map(|n| unit_normal(*n)).collect();
     let degenerate = degenerate_faces(mesh);
     let mut corners = match method {
         TangentMethod::MikkTSpace => mikk::corner_tangents(mesh, &normals),
@@ -260,8 +261,11 @@ fn unit_normal(n: Vec3) -> Vec3 {
 
 /// Faces with no usable tangent of their own: (nearly) zero area or a (nearly) singular UV map.
 fn degenerate_faces(mesh: &Mesh) -> Vec<bool> {
-    mesh.triangles()
-        .map(|[a, b, c]| {
+    mesh.indices
+        .par_chunks_exact(3)
+        .with_min_len(4096)
+        .map(|t| {
+            let [a, b, c] = [t[0], t[1], t[2]].map(|v| v as usize);
             let p = &mesh.positions;
             let uv = &mesh.uvs;
             is_degenerate_3d(p[b] - p[a], p[c] - p[a])

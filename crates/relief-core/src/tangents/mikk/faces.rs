@@ -1,8 +1,5 @@
 //! Per-face first-order tangents and the library's face flags, and vertex welding.
 
-use std::collections::HashMap;
-use std::hash::{BuildHasherDefault, Hasher};
-
 use glam::{Vec2, Vec3};
 use rayon::prelude::*;
 
@@ -77,53 +74,26 @@ fn face(p: [V3; 3], tx: [[f32; 2]; 3]) -> Face {
 
 /// For every vertex the first vertex with bit-identical position, normal and UV: the library
 /// welds face corners by exactly that equality (`f32::total_cmp`), and which corner of a class
-/// stands for it is never seen in its results, only whether two corners are one.
+/// stands for it is never seen in its results, only whether two corners are one. Sorting the
+/// keys with their indices puts each class together, lowest index first, and a sort runs on
+/// every thread where a hash table fills on one.
 pub(super) fn welded(positions: &[Vec3], normals: &[Vec3], uvs: &[Vec2]) -> Vec<u32> {
-    let mut first: HashMap<[u32; 8], u32, BuildHasherDefault<Mix>> =
-        HashMap::with_capacity_and_hasher(positions.len(), Default::default());
-    positions
-        .iter()
+    let mut keys: Vec<([u32; 8], u32)> = positions
+        .par_iter()
         .zip(normals)
         .zip(uvs)
         .enumerate()
         .map(|(v, ((p, n), uv))| {
             let key = [p.x, p.y, p.z, n.x, n.y, n.z, uv.x, uv.y].map(f32::to_bits);
-            *first.entry(key).or_insert(v as u32)
+            (key, v as u32)
         })
-        .collect()
-}
-
-/// A multiply-rotate hash: the keys are float bits, not attacker-chosen, and SipHash would cost
-/// more than the rest of welding.
-#[derive(Default)]
-struct Mix(u64);
-
-impl Hasher for Mix {
-    fn finish(&self) -> u64 {
-        // SplitMix64's finaliser: the table takes its bucket from the low bits.
-        let mut h = self.0;
-        h = (h ^ (h >> 30)).wrapping_mul(0xbf58_476d_1ce4_e5b9);
-        h = (h ^ (h >> 27)).wrapping_mul(0x94d0_49bb_1331_11eb);
-        h ^ (h >> 31)
-    }
-
-    fn write(&mut self, bytes: &[u8]) {
-        for b in bytes.chunks(8) {
-            let mut w = [0u8; 8];
-            w[..b.len()].copy_from_slice(b);
-            self.write_u64(u64::from_le_bytes(w));
+        .collect();
+    keys.par_sort_unstable();
+    let mut first = vec![0u32; positions.len()];
+    for class in keys.chunk_by(|a, b| a.0 == b.0) {
+        for &(_, v) in class {
+            first[v as usize] = class[0].1;
         }
     }
-
-    fn write_u64(&mut self, x: u64) {
-        self.0 = (self.0.rotate_left(5) ^ x).wrapping_mul(0x51_7c_c1_b7_27_22_0a_95);
-    }
-
-    fn write_u32(&mut self, x: u32) {
-        self.write_u64(u64::from(x));
-    }
-
-    fn write_usize(&mut self, x: usize) {
-        self.write_u64(x as u64);
-    }
+    first
 }

@@ -26,33 +26,65 @@ pub(super) fn neighbours(faces: &[Face], corner_ids: &[u32]) -> Vec<[u32; 3]> {
         })
         .collect();
     edges.par_sort_unstable();
-    let mut across = vec![[NONE; 3]; faces.len()];
     let forward = |slot: u32| {
         let (f, e) = ((slot >> 2) as usize, (slot & 3) as usize);
         corner_ids[f * 3 + e] < corner_ids[f * 3 + (e + 1) % 3]
     };
-    let mut start = 0;
-    while start < edges.len() {
-        let key = edges[start].0;
-        let end = start + edges[start..].partition_point(|e| e.0 == key);
-        let run = &edges[start..end];
-        for (i, &(_, a)) in run.iter().enumerate() {
-            let (fa, ea) = ((a >> 2) as usize, (a & 3) as usize);
-            if across[fa][ea] != NONE {
-                continue;
-            }
-            let partner = run[i + 1..].iter().map(|e| e.1).find(|&b| {
-                forward(b) != forward(a) && across[(b >> 2) as usize][(b & 3) as usize] == NONE
-            });
-            if let Some(b) = partner {
-                let (fb, eb) = ((b >> 2) as usize, (b & 3) as usize);
-                across[fa][ea] = fb as u32;
-                across[fb][eb] = fa as u32;
-            }
-        }
-        start = end;
+    // Every face edge is in exactly one run of equal keys, so the runs pair independently:
+    // in parallel, each in face order as the library pairs them.
+    let starts: Vec<usize> = (0..edges.len())
+        .into_par_iter()
+        .with_min_len(16384)
+        .filter(|&i| i == 0 || edges[i].0 != edges[i - 1].0)
+        .collect();
+    let pairs: Vec<(u32, u32)> = starts
+        .par_iter()
+        .enumerate()
+        .with_min_len(4096)
+        .fold(Vec::new, |mut out, (k, &start)| {
+            let end = starts.get(k + 1).copied().unwrap_or(edges.len());
+            pair_run(&edges[start..end], forward, &mut out);
+            out
+        })
+        .flatten_iter()
+        .collect();
+    let mut across = vec![[NONE; 3]; faces.len()];
+    for (a, b) in pairs {
+        across[(a >> 2) as usize][(a & 3) as usize] = b >> 2;
+        across[(b >> 2) as usize][(b & 3) as usize] = a >> 2;
     }
     across
+}
+
+/// The pairs (face · 4 + edge, both ways) of one run of edges between the same two welded
+/// vertices, in face order: each still unpaired edge with the first later unpaired one that
+/// runs the other way, pushed onto `out`.
+fn pair_run(run: &[(u64, u32)], forward: impl Fn(u32) -> bool, out: &mut Vec<(u32, u32)>) {
+    match run {
+        [] | [_] => {}
+        // The manifold case, nearly every run.
+        [(_, a), (_, b)] => {
+            if forward(*a) != forward(*b) {
+                out.push((*a, *b));
+            }
+        }
+        _ => {
+            let mut paired = vec![false; run.len()];
+            for i in 0..run.len() {
+                if paired[i] {
+                    continue;
+                }
+                let a = run[i].1;
+                let partner =
+                    (i + 1..run.len()).find(|&j| !paired[j] && forward(run[j].1) != forward(a));
+                if let Some(j) = partner {
+                    paired[i] = true;
+                    paired[j] = true;
+                    out.push((a, run[j].1));
+                }
+            }
+        }
+    }
 }
 
 /// The groups, in the library's order, with their member faces in the order it adds them.

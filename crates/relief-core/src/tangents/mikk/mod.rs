@@ -23,6 +23,7 @@ mod spaces;
 mod tests;
 
 use glam::{Vec2, Vec3, Vec4};
+use rayon::prelude::*;
 
 use super::try_orthonormalize;
 use crate::mesh::Mesh;
@@ -32,8 +33,9 @@ use crate::mesh::Mesh;
 /// only removes rounding so that `dot(T, N)` is as small as the other generator's.
 pub(super) fn corner_tangents(mesh: &Mesh, normals: &[Vec3]) -> Vec<Option<Vec4>> {
     let raw = library_tangents(&mesh.positions, normals, &mesh.uvs, &mesh.indices);
-    raw.into_iter()
-        .zip(&mesh.indices)
+    raw.into_par_iter()
+        .zip(mesh.indices.par_iter())
+        .with_min_len(4096)
         .map(|(t, &v)| {
             let t = t?;
             let w = if t.w < 0.0 { -1.0 } else { 1.0 };
@@ -51,7 +53,7 @@ fn library_tangents(
     indices: &[u32],
 ) -> Vec<Option<Vec4>> {
     let welded = faces::welded(positions, normals, uvs);
-    let corner_ids: Vec<u32> = indices.iter().map(|&v| welded[v as usize]).collect();
+    let corner_ids: Vec<u32> = indices.par_iter().map(|&v| welded[v as usize]).collect();
     let mut faces = faces::faces(positions, uvs, indices);
     let across = groups::neighbours(&faces, &corner_ids);
     let groups = groups::groups(&mut faces, &corner_ids, &across);
