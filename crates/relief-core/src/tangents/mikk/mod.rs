@@ -4,13 +4,14 @@
 //!
 //! The library spends most of its time on bookkeeping rather than on tangents: welding every
 //! face corner through a B-tree, a quadratic pass and a fresh allocation per corner to form
-//! subgroups. Here the welding is one hash per vertex, neighbours come from one parallel sort
-//! of the edges, and the expensive step, summing angle-weighted face tangents per group, runs
-//! on all threads. The arithmetic is the library's own, operation for operation ([`math`]): the
-//! same products and sums in the same order, the same `f64` arc cosine, the same face order in
-//! every sum. Two steps stay sequential because the library's output depends on their order:
-//! pairing faces across an edge (in face order) and forming groups (a face with no usable UV
-//! mapping takes the orientation of the first group that reaches it).
+//! subgroups. Here the welding is one parallel sort of the vertices' keys, neighbours come from
+//! one parallel sort of the edges, paired one run of equal edges at a time on all threads, and
+//! the expensive step, summing angle-weighted face tangents per group, runs on all threads.
+//! The arithmetic is the library's own, operation for operation ([`math`]): the same products
+//! and sums in the same order, the same `f64` arc cosine, the same face order in every sum.
+//! What depends on order stays in order: within a run of edges, faces pair in face order, and
+//! groups form in one pass (a face with no usable UV mapping takes the orientation of the first
+//! group that reaches it).
 //!
 //! Only triangles: relief's meshes have no quads, and the quad rules are all the library
 //! would add. The tests compare every corner's bits against one library call.
