@@ -89,17 +89,13 @@ fn sampler(recipe: &Recipe) -> impl Fn(u32, u32) -> Sample + Sync + use<> {
         params,
         ..
     } = *recipe;
+    let pattern = patterns::Pattern::new(kind, seed, params);
     move |c: u32, r: u32| {
         let p = Vec2::new(
             (c as f32 + 0.5) / width as f32,
             (r as f32 + 0.5) / height as f32,
         );
-        match kind {
-            ProceduralKind::Bricks => patterns::bricks(p, seed, &params),
-            ProceduralKind::Tiles => patterns::tiles(p, seed, &params),
-            ProceduralKind::Cobblestones => patterns::cobblestones(p, seed, &params),
-            ProceduralKind::Rivets => patterns::rivets(p, seed, &params),
-        }
+        pattern.sample(p)
     }
 }
 
