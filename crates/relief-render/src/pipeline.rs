@@ -6,6 +6,7 @@ use std::num::NonZeroU64;
 
 use relief_core::MapSlot;
 
+use crate::RenderError;
 use crate::codes::{DRAW_BINDING, SAMPLER_BINDING};
 use crate::keys::ShaderKey;
 use crate::resources::{Vertex, curvature_layout};
@@ -147,66 +148,118 @@ impl Pipelines {
 
     pub fn get(&mut self, device: &wgpu::Device, key: PipelineKey) -> &wgpu::RenderPipeline {
         let (layout, shader) = (&self.layout, &self.shader);
-        self.cache.entry(key).or_insert_with(|| {
-            let constants = key.shader.constants();
-            let material = &key.shader.material;
-            let curved = material.silhouette == relief_core::Silhouette::Curved;
-            let buffers = [Some(Vertex::layout()), Some(curvature_layout())];
-            let options = wgpu::PipelineCompilationOptions {
-                constants: &constants,
-                ..Default::default()
-            };
-            device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
-                label: Some("mesh"),
-                layout: Some(layout),
-                vertex: wgpu::VertexState {
-                    module: shader,
-                    entry_point: Some(if curved { "vs_curved" } else { "vs_main" }),
-                    compilation_options: options.clone(),
-                    buffers: &buffers[..if curved { 2 } else { 1 }],
-                },
-                primitive: wgpu::PrimitiveState {
-                    topology: wgpu::PrimitiveTopology::TriangleList,
-                    front_face: wgpu::FrontFace::Ccw,
-                    cull_mode: if material.double_sided {
-                        None
-                    } else {
-                        Some(wgpu::Face::Back)
-                    },
-                    ..Default::default()
-                },
-                depth_stencil: Some(wgpu::DepthStencilState {
-                    format: DEPTH_FORMAT,
-                    depth_write_enabled: Some(true),
-                    depth_compare: Some(wgpu::CompareFunction::Less),
-                    stencil: Default::default(),
-                    bias: Default::default(),
-                }),
-                multisample: wgpu::MultisampleState {
-                    count: key.samples,
-                    ..Default::default()
-                },
-                fragment: Some(wgpu::FragmentState {
-                    module: shader,
-                    entry_point: Some(if curved {
-                        "fs_curved"
-                    } else if material.depth_offset {
-                        "fs_depth_offset"
-                    } else {
-                        "fs_main"
-                    }),
-                    compilation_options: options,
-                    targets: &[Some(wgpu::ColorTargetState {
-                        format: key.format,
-                        blend: None,
-                        write_mask: wgpu::ColorWrites::ALL,
-                    })],
-                }),
-                multiview_mask: None,
-                cache: None,
-            })
-        })
+        self.cache
+            .entry(key)
+            .or_insert_with(|| mesh_pipeline(device, layout, shader, key))
     }
+
+    /// Builds every pipeline of `keys` not built yet, each on a thread of its own: a backend
+    /// that compiles at pipeline creation (lavapipe translates and optimises each
+    /// specialisation there) then uses every core for a scene's several materials. Each
+    /// thread checks its own pipeline's errors: error scopes belong to the thread that pushed
+    /// them.
+    pub fn build_all(
+        &mut self,
+        device: &wgpu::Device,
+        keys: impl IntoIterator<Item = PipelineKey>,
+    ) -> Result<(), RenderError> {
+        let mut missing: Vec<PipelineKey> = Vec::new();
+        for key in keys {
+            if !self.cache.contains_key(&key) && !missing.contains(&key) {
+                missing.push(key);
+            }
+        }
+        let (layout, shader) = (&self.layout, &self.shader);
+        let built: Vec<Result<wgpu::RenderPipeline, RenderError>> = std::thread::scope(|s| {
+            let threads: Vec<_> = missing
+                .iter()
+                .map(|&key| {
+                    s.spawn(move || {
+                        crate::health::scoped(device, None, || {
+                            mesh_pipeline(device, layout, shader, key)
+                        })
+                    })
+                })
+                .collect();
+            threads
+                .into_iter()
+                .map(|t| {
+                    t.join()
+                        .unwrap_or_else(|panic| std::panic::resume_unwind(panic))
+                })
+                .collect()
+        });
+        for (key, pipeline) in missing.into_iter().zip(built) {
+            self.cache.insert(key, pipeline?);
+        }
+        Ok(())
+    }
+}
+
+/// The main pass's pipeline for `key`.
+fn mesh_pipeline(
+    device: &wgpu::Device,
+    layout: &wgpu::PipelineLayout,
+    shader: &wgpu::ShaderModule,
+    key: PipelineKey,
+) -> wgpu::RenderPipeline {
+    let constants = key.shader.constants();
+    let material = &key.shader.material;
+    let curved = material.silhouette == relief_core::Silhouette::Curved;
+    let buffers = [Some(Vertex::layout()), Some(curvature_layout())];
+    let options = wgpu::PipelineCompilationOptions {
+        constants: &constants,
+        ..Default::default()
+    };
+    device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
+        label: Some("mesh"),
+        layout: Some(layout),
+        vertex: wgpu::VertexState {
+            module: shader,
+            entry_point: Some(if curved { "vs_curved" } else { "vs_main" }),
+            compilation_options: options.clone(),
+            buffers: &buffers[..if curved { 2 } else { 1 }],
+        },
+        primitive: wgpu::PrimitiveState {
+            topology: wgpu::PrimitiveTopology::TriangleList,
+            front_face: wgpu::FrontFace::Ccw,
+            cull_mode: if material.double_sided {
+                None
+            } else {
+                Some(wgpu::Face::Back)
+            },
+            ..Default::default()
+        },
+        depth_stencil: Some(wgpu::DepthStencilState {
+            format: DEPTH_FORMAT,
+            depth_write_enabled: Some(true),
+            depth_compare: Some(wgpu::CompareFunction::Less),
+            stencil: Default::default(),
+            bias: Default::default(),
+        }),
+        multisample: wgpu::MultisampleState {
+            count: key.samples,
+            ..Default::default()
+        },
+        fragment: Some(wgpu::FragmentState {
+            module: shader,
+            entry_point: Some(if curved {
+                "fs_curved"
+            } else if material.depth_offset {
+                "fs_depth_offset"
+            } else {
+                "fs_main"
+            }),
+            compilation_options: options,
+            targets: &[Some(wgpu::ColorTargetState {
+                format: key.format,
+                blend: None,
+                write_mask: wgpu::ColorWrites::ALL,
+            })],
+        }),
+        multiview_mask: None,
+        cache: None,
+    })
 }
 
 /// Every face is drawn (no culling): a single-sided caster seen from behind by the light

@@ -356,15 +356,19 @@ impl Renderer {
         scene.validate()?;
         let (device, health) = (self.device.clone(), self.health.clone());
         let frame = frame_key(scene, format);
+        let keys: Vec<_> = (scene.objects.iter())
+            .map(|o| pipeline_key(format, scene, frame, &o.material))
+            .collect();
         scoped(&device, Some(&health), || {
-            for o in &scene.objects {
-                let key = pipeline_key(format, scene, frame, &o.material);
-                self.pipelines.get(&self.device, key);
-                if frame.shadow_maps != 0 {
+            self.pipelines
+                .build_all(&self.device, keys.iter().copied())?;
+            if frame.shadow_maps != 0 {
+                for key in &keys {
                     self.pipelines.prepare_shadow(&self.device, key.shader);
                 }
             }
-        })
+            Ok(())
+        })?
     }
 
     /// Uploads every mesh and texture of `scene` that is not on the GPU yet.
