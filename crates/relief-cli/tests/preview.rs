@@ -83,6 +83,36 @@ fn preview_renders_the_maps_and_a_height_map_turns_parallax_on() {
     );
 }
 
+/// Parallax moves only where the other maps are read: a height map previewed alone is lit
+/// through normals baked from it, so its relief shows where a flat normal map shows none.
+#[test]
+fn a_height_map_alone_shows_its_relief() {
+    let dir = tempfile::tempdir().unwrap();
+    maps(dir.path());
+    image::RgbImage::from_pixel(64, 64, image::Rgb([128, 128, 255]))
+        .save(dir.path().join("flat_normal.png"))
+        .unwrap();
+    let render = |extra: &[&str], out: &str| {
+        let mut args = vec!["preview", "--height", "maps/bricks_height.png"];
+        args.extend_from_slice(extra);
+        args.extend_from_slice(&["--size", "160x120", "-o", out]);
+        let run = Command::new(env!("CARGO_BIN_EXE_relief"))
+            .args(&args)
+            .env("RUST_LOG", "info")
+            .current_dir(dir.path())
+            .output()
+            .unwrap();
+        ok(&run);
+        (image(dir.path(), out), stderr(&run))
+    };
+    let (alone, log) = render(&[], "alone.png");
+    assert!(log.contains("normals baked from the height map"), "{log}");
+    let (flat, log) = render(&["--normal", "flat_normal.png"], "flat.png");
+    assert!(!log.contains("normals baked"), "{log}");
+    let shown = differing_pixels(&alone, &flat);
+    assert!(shown > 1000, "the relief changed only {shown} pixels");
+}
+
 #[test]
 fn the_log_says_which_parallax_method_a_height_map_got() {
     let dir = tempfile::tempdir().unwrap();
