@@ -35,34 +35,48 @@ impl PreviewMaps {
     /// The same maps, with a normal map baked from the heights when there are heights and no
     /// normals (`None` when there is nothing to bake). Parallax only moves where the other
     /// maps are read: with no normal map a white material shows nothing of its relief, and a
-    /// height map previewed alone would render as a flat white scene. The normals are those of
-    /// the displaced surface, [`PREVIEW_HEIGHT_SCALE`] deep, as `relief bake` computes them.
-    /// Charged to the run's budget: the bake's planes while it runs, the map after.
+    /// height map previewed alone would render as a flat white scene.
     pub fn normals_from_heights(&self) -> Result<Option<Arc<Texture>>, BudgetError> {
-        let (Some(height), None) = (&self.height, &self.normal) else {
-            return Ok(None);
-        };
-        let texels = u64::from(height.width) * u64::from(height.height);
-        let what = || {
-            format!(
-                "normals baked from the {}×{} height map",
-                height.width, height.height
-            )
-        };
-        // A height plane and three normal planes of f32 while baking; RGBA8 afterwards.
-        let _working = budget::run().reserve(texels * 16, what)?;
-        budget::run().charge(texels * 4, what)?;
-        let field = HeightField::from_texture(height, HeightKind::Height, Default::default());
-        let normals = height_to_normal(
-            &field,
-            &BakeOptions {
-                strength: PREVIEW_HEIGHT_SCALE * height.width as f32,
-                ..BakeOptions::default()
-            },
-        );
-        let name = format!("{} (normals baked from heights)", height.name);
-        Ok(Some(Arc::new(normals.to_texture(name, BitDepth::Eight))))
+        match (&self.height, &self.normal) {
+            (Some(height), None) => normals_from_heights(&HeightMap {
+                texture: Arc::clone(height),
+                kind: HeightKind::Height,
+                channel: Default::default(),
+                scale: PREVIEW_HEIGHT_SCALE,
+                bias: 0.0,
+            })
+            .map(Some),
+            _ => Ok(None),
+        }
     }
+}
+
+/// The normal map of the surface `map` displaces (its heights or depths, from its channel,
+/// [`HeightMap::scale`] deep), as `relief bake` computes it: what lights a relief given no
+/// normal map of its own. Charged to the run's budget: the bake's planes while it runs, the
+/// map after.
+pub fn normals_from_heights(map: &HeightMap) -> Result<Arc<Texture>, BudgetError> {
+    let height = &map.texture;
+    let texels = u64::from(height.width) * u64::from(height.height);
+    let what = || {
+        format!(
+            "normals baked from the {}×{} height map",
+            height.width, height.height
+        )
+    };
+    // A height plane and three normal planes of f32 while baking; RGBA8 afterwards.
+    let _working = budget::run().reserve(texels * 16, what)?;
+    budget::run().charge(texels * 4, what)?;
+    let field = HeightField::from_texture(height, map.kind, map.channel);
+    let normals = height_to_normal(
+        &field,
+        &BakeOptions {
+            strength: map.scale * height.width as f32,
+            ..BakeOptions::default()
+        },
+    );
+    let name = format!("{} (normals baked from heights)", height.name);
+    Ok(Arc::new(normals.to_texture(name, BitDepth::Eight)))
 }
 
 /// The material the maps make: white albedo under the map, moderate highlights, parallax

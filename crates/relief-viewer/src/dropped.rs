@@ -3,6 +3,7 @@
 use std::path::Path;
 use std::sync::Arc;
 
+use relief_core::material::NormalMap;
 use relief_core::{ColorSpace, MapSlot, Texture};
 
 use crate::state::{Target, ViewState};
@@ -30,7 +31,35 @@ pub fn handle(state: &mut ViewState, path: &Path) -> String {
     };
     let role = state.role;
     let mut parallax_started = false;
-    state.edit_materials_both(|m| parallax_started |= m.set_map(role, texture.clone()));
+    // Parallax moves only where the other maps are read: a relief dropped on a material with
+    // no normal map is lit through normals baked from it, one bake per depth (both sides of
+    // the wipe share it).
+    let mut baked: Vec<(u32, Arc<Texture>)> = Vec::new();
+    let mut refused = None;
+    state.edit_materials_both(|m| {
+        parallax_started |= m.set_map(role, texture.clone());
+        let Some(height) = m.height_map.as_ref().filter(|_| role == MapSlot::Height) else {
+            return;
+        };
+        if m.normal_map.is_some() {
+            return;
+        }
+        let depth = height.scale.to_bits();
+        let normals = match baked.iter().find(|(d, _)| *d == depth) {
+            Some((_, n)) => Arc::clone(n),
+            None => match relief_core::preview::normals_from_heights(height) {
+                Ok(n) => {
+                    baked.push((depth, Arc::clone(&n)));
+                    n
+                }
+                Err(e) => {
+                    refused = Some(e);
+                    return;
+                }
+            },
+        };
+        m.normal_map = Some(NormalMap::new(normals));
+    });
     let on = match state.target {
         Target::All => "all objects".to_owned(),
         Target::Object(i) => state
@@ -49,11 +78,16 @@ pub fn handle(state: &mut ViewState, path: &Path) -> String {
             }
         ),
     };
-    let extra = if parallax_started {
-        ", parallax occlusion on"
+    let mut extra = if parallax_started {
+        ", parallax occlusion on".to_owned()
     } else {
-        ""
+        String::new()
     };
+    if let Some(e) = refused {
+        extra += &format!("; no normals baked: {e}");
+    } else if !baked.is_empty() {
+        extra += ", lit through normals baked from it";
+    }
     format!(
         "{name} ({}×{}): {role_name} on {on}{extra}",
         texture.width, texture.height
@@ -106,6 +140,51 @@ mod tests {
         state.role = MapSlot::Height;
         let msg = handle(&mut state, &path);
         assert!(msg.ends_with("parallax occlusion on"), "{msg}");
+        std::fs::remove_dir_all(&dir).unwrap();
+    }
+
+    /// A relief dropped on a material without normals is lit through normals baked from it,
+    /// once for both sides of the wipe; a material with a normal map keeps its own.
+    #[test]
+    fn heights_dropped_without_normals_bring_their_own() {
+        let dir = std::env::temp_dir().join(format!("relief-viewer-relief-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let path = dir.join("ramp.png");
+        image::GrayImage::from_fn(8, 8, |x, _| image::Luma([(x * 30) as u8]))
+            .save(&path)
+            .unwrap();
+        let scene = presets::by_name("learnopengl-blinn").unwrap();
+        assert!(scene.objects[0].material.normal_map.is_none());
+        let mut state = ViewState::new(scene);
+        state.target = Target::Object(0);
+        state.role = MapSlot::Height;
+        let msg = handle(&mut state, &path);
+        assert!(msg.ends_with("lit through normals baked from it"), "{msg}");
+        let normals: Vec<_> = state
+            .sides
+            .iter()
+            .map(|side| {
+                let m = &side.scene.objects[0].material;
+                Arc::clone(&m.normal_map.as_ref().expect("baked normals").texture)
+            })
+            .collect();
+        assert!(
+            Arc::ptr_eq(&normals[0], &normals[1]),
+            "one bake for both sides"
+        );
+        // The ramp rises along +u: its normals lean towards −u.
+        assert!(
+            normals[0].texel_value(3, 4).x < 0.49,
+            "{:?}",
+            normals[0].texel_value(3, 4)
+        );
+
+        let mut state = ViewState::new(presets::default_scene());
+        state.role = MapSlot::Height;
+        let before = state.sides[0].scene.objects[0].material.normal_map.clone();
+        let msg = handle(&mut state, &path);
+        assert!(!msg.contains("baked"), "{msg}");
+        assert_eq!(state.sides[0].scene.objects[0].material.normal_map, before);
         std::fs::remove_dir_all(&dir).unwrap();
     }
 
