@@ -153,11 +153,10 @@ impl Pipelines {
             .or_insert_with(|| mesh_pipeline(device, layout, shader, key))
     }
 
-    /// Builds every pipeline of `keys` not built yet, each on a thread of its own: a backend
-    /// that compiles at pipeline creation (lavapipe translates and optimises each
-    /// specialisation there) then uses every core for a scene's several materials. Each
-    /// thread checks its own pipeline's errors: error scopes belong to the thread that pushed
-    /// them.
+    /// Builds every pipeline of `keys` not built yet, spread over the cores: a backend that
+    /// compiles at pipeline creation (lavapipe translates and optimises each specialisation
+    /// there) then uses every core for a scene's several materials. Each thread checks its
+    /// own pipelines' errors: error scopes belong to the thread that pushed them.
     pub fn build_all(
         &mut self,
         device: &wgpu::Device,
@@ -170,25 +169,44 @@ impl Pipelines {
             }
         }
         let (layout, shader) = (&self.layout, &self.shader);
-        let built: Vec<Result<wgpu::RenderPipeline, RenderError>> = std::thread::scope(|s| {
-            let threads: Vec<_> = missing
-                .iter()
-                .map(|&key| {
+        // As many threads as cores, not one a material: each compile holds its own working
+        // memory, and a scene may have dozens of materials.
+        let cores = std::thread::available_parallelism().map_or(1, |n| n.get());
+        let workers = missing.len().min(cores).max(1);
+        let mut built: Vec<Option<Result<wgpu::RenderPipeline, RenderError>>> =
+            std::iter::repeat_with(|| None)
+                .take(missing.len())
+                .collect();
+        std::thread::scope(|s| {
+            let threads: Vec<_> = (0..workers)
+                .map(|w| {
+                    let missing = &missing;
                     s.spawn(move || {
-                        crate::health::scoped(device, None, || {
-                            mesh_pipeline(device, layout, shader, key)
-                        })
+                        (w..missing.len())
+                            .step_by(workers)
+                            .map(|i| {
+                                let key = missing[i];
+                                let made = crate::health::scoped(device, None, || {
+                                    mesh_pipeline(device, layout, shader, key)
+                                });
+                                (i, made)
+                            })
+                            .collect::<Vec<_>>()
                     })
                 })
                 .collect();
-            threads
-                .into_iter()
-                .map(|t| {
-                    t.join()
-                        .unwrap_or_else(|panic| std::panic::resume_unwind(panic))
-                })
-                .collect()
+            for t in threads {
+                let done = t
+                    .join()
+                    .unwrap_or_else(|panic| std::panic::resume_unwind(panic));
+                for (i, made) in done {
+                    built[i] = Some(made);
+                }
+            }
         });
+        let built = built
+            .into_iter()
+            .map(|b| b.expect("every key is built by one worker"));
         for (key, pipeline) in missing.into_iter().zip(built) {
             self.cache.insert(key, pipeline?);
         }
