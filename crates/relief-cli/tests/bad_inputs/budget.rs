@@ -138,6 +138,24 @@ pub fn cases() -> Vec<Case> {
                 over("100.0 MiB")
             ),
         ),
+        case(
+            "budget-preview-normals",
+            &[
+                "render",
+                "--height",
+                "big.png",
+                "--size",
+                "16x16",
+                "-o",
+                "out-budget-n.png",
+                "--max-memory",
+                "48M",
+            ],
+            &format!(
+                "normals baked from the 2048×2048 height map would need 64.0 MiB, {}",
+                over("48.0 MiB")
+            ),
+        ),
         Case {
             env: vec![("RELIEF_MAX_MEMORY", "4M")],
             ..case(
