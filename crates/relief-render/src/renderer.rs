@@ -197,6 +197,7 @@ impl Renderer {
         ) {
             return Err(RenderError::TargetFormat(format));
         }
+        self.resources.check_cone_budget(scene)?;
         let (device, health) = (self.device.clone(), self.health.clone());
         scoped(&device, Some(&health), || self.draw(scene, target))
     }
@@ -374,6 +375,7 @@ impl Renderer {
     /// Uploads every mesh and texture of `scene` that is not on the GPU yet.
     pub fn upload(&mut self, scene: &Scene) -> Result<(), RenderError> {
         scene.validate()?;
+        self.resources.check_cone_budget(scene)?;
         let (device, health) = (self.device.clone(), self.health.clone());
         scoped(&device, Some(&health), || self.upload_all(scene))
     }

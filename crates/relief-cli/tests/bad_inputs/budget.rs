@@ -17,6 +17,11 @@ pub fn write_fixtures(dir: &Path) {
     big.write_to(&mut std::io::Cursor::new(&mut png), image::ImageFormat::Png)
         .expect("encode");
     write("big.png", &png);
+    let flat = image::RgbImage::from_pixel(4, 4, image::Rgb([128, 128, 255]));
+    let mut png = Vec::new();
+    flat.write_to(&mut std::io::Cursor::new(&mut png), image::ImageFormat::Png)
+        .expect("encode");
+    write("flat-normal.png", &png);
     write(
         "big-tex.toml",
         b"[materials.m]\nalbedo_map = \"big.png\"\n\n[[objects]]\nprimitive = \"quad\"\nmaterial = \"m\"\n",
@@ -154,6 +159,28 @@ pub fn cases() -> Vec<Case> {
             &format!(
                 "normals baked from the 2048×2048 height map would need 64.0 MiB, {}",
                 over("48.0 MiB")
+            ),
+        ),
+        case(
+            "budget-render-cone",
+            &[
+                "render",
+                "--height",
+                "big.png",
+                "--normal",
+                "flat-normal.png",
+                "--parallax",
+                "cone",
+                "--size",
+                "16x16",
+                "-o",
+                "out-budget-k.png",
+                "--max-memory",
+                "100M",
+            ],
+            &format!(
+                "the cone map of big.png (2048×2048) for `plane` would need 256.0 MiB, {}",
+                over("100.0 MiB")
             ),
         ),
         Case {

@@ -46,4 +46,7 @@ pub enum RenderError {
     /// The device is gone (driver reset, GPU removed): this frame and every later one fail.
     #[error("the graphics device was lost: {0}")]
     DeviceLost(String),
+    /// Preparing the scene's GPU data would take the run over its memory budget.
+    #[error(transparent)]
+    Budget(#[from] relief_core::budget::BudgetError),
 }

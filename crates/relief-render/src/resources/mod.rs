@@ -7,6 +7,7 @@ use std::collections::HashMap;
 use std::sync::{Arc, Weak};
 
 use bytemuck::{Pod, Zeroable};
+use relief_core::budget::BudgetError;
 use relief_core::texture::{ColorSpace, Texture, TextureRole};
 use relief_core::{MapSlot, Mesh};
 
@@ -218,15 +219,49 @@ impl Resources {
         let Some(map) = m.map(slot) else {
             return self.fallback(slot);
         };
-        match (slot, map.channel, &m.height_map) {
-            (MapSlot::Height, Some(c), Some(h))
-                if m.effective_parallax().method == relief_core::material::ParallaxMethod::Cone =>
-            {
-                let depth = h.kind == relief_core::material::HeightKind::Depth;
-                self.cone_texture(device, queue, map.texture, c, depth)
+        match (slot, cone_source(m)) {
+            (MapSlot::Height, Some((tex, channel, depth))) => {
+                self.cone_texture(device, queue, tex, channel, depth)
             }
             _ => self.texture(device, queue, map.texture, slot.role(), map.channel),
         }
+    }
+
+    /// Whether the cone maps `scene` still needs built fit the run's memory budget: each
+    /// build's working set is many times its map ([`ConeMap::working_bytes`]), and a refusal
+    /// before the build is one error line instead of a machine swapping.
+    ///
+    /// [`ConeMap::working_bytes`]: relief_core::texture::cone::ConeMap::working_bytes
+    pub fn check_cone_budget(&self, scene: &relief_core::Scene) -> Result<(), BudgetError> {
+        for o in &scene.objects {
+            let Some((tex, channel, depth)) = cone_source(&o.material) else {
+                continue;
+            };
+            if self.cached_cones(tex, channel, depth).is_some() {
+                continue;
+            }
+            let bytes = relief_core::texture::cone::ConeMap::working_bytes(tex.width, tex.height);
+            relief_core::budget::run().check(bytes, || {
+                format!(
+                    "the cone map of {} ({}×{}) for `{}`",
+                    tex.name, tex.width, tex.height, o.name
+                )
+            })?;
+        }
+        Ok(())
+    }
+
+    fn cached_cones(
+        &self,
+        tex: &Arc<Texture>,
+        channel: usize,
+        depth: bool,
+    ) -> Option<Arc<GpuTexture>> {
+        let key = (Arc::as_ptr(tex) as usize, channel, depth);
+        self.cones
+            .get(&key)
+            .filter(|c| c.source.upgrade().is_some_and(|t| Arc::ptr_eq(&t, tex)))
+            .map(|c| c.gpu.clone())
     }
 
     /// The cone map of channel `channel` of `tex` (read as depth when `height_is_depth`),
@@ -239,12 +274,10 @@ impl Resources {
         channel: usize,
         height_is_depth: bool,
     ) -> Arc<GpuTexture> {
-        let key = (Arc::as_ptr(tex) as usize, channel, height_is_depth);
-        if let Some(c) = self.cones.get(&key)
-            && c.source.upgrade().is_some_and(|t| Arc::ptr_eq(&t, tex))
-        {
-            return c.gpu.clone();
+        if let Some(gpu) = self.cached_cones(tex, channel, height_is_depth) {
+            return gpu;
         }
+        let key = (Arc::as_ptr(tex) as usize, channel, height_is_depth);
         let gpu = Arc::new(cone::upload_cones(
             device,
             queue,
@@ -307,4 +340,17 @@ fn upload_mesh(device: &wgpu::Device, mesh: &Mesh) -> GpuMesh {
 
 fn fallback_tangent(n: glam::Vec3) -> [f32; 4] {
     n.any_orthonormal_vector().extend(1.0).to_array()
+}
+
+/// The height map a cone-stepped material binds as a cone map: its texture, channel and
+/// whether it holds depths.
+fn cone_source(m: &relief_core::Material) -> Option<(&Arc<Texture>, usize, bool)> {
+    let map = m.map(MapSlot::Height)?;
+    let h = m.height_map.as_ref()?;
+    let channel = map.channel?;
+    (m.effective_parallax().method == relief_core::material::ParallaxMethod::Cone).then_some((
+        map.texture,
+        channel,
+        h.kind == relief_core::material::HeightKind::Depth,
+    ))
 }
