@@ -173,41 +173,32 @@ impl Pipelines {
         // memory, and a scene may have dozens of materials.
         let cores = std::thread::available_parallelism().map_or(1, |n| n.get());
         let workers = missing.len().min(cores).max(1);
-        let mut built: Vec<Option<Result<wgpu::RenderPipeline, RenderError>>> =
-            std::iter::repeat_with(|| None)
-                .take(missing.len())
-                .collect();
-        std::thread::scope(|s| {
-            let threads: Vec<_> = (0..workers)
-                .map(|w| {
-                    let missing = &missing;
-                    s.spawn(move || {
-                        (w..missing.len())
-                            .step_by(workers)
-                            .map(|i| {
-                                let key = missing[i];
-                                let made = crate::health::scoped(device, None, || {
-                                    mesh_pipeline(device, layout, shader, key)
-                                });
-                                (i, made)
-                            })
-                            .collect::<Vec<_>>()
+        let built: Vec<(PipelineKey, Result<wgpu::RenderPipeline, RenderError>)> =
+            std::thread::scope(|s| {
+                let threads: Vec<_> = (0..workers)
+                    .map(|w| {
+                        let missing = &missing;
+                        s.spawn(move || {
+                            (missing.iter().skip(w).step_by(workers))
+                                .map(|&key| {
+                                    let made = crate::health::scoped(device, None, || {
+                                        mesh_pipeline(device, layout, shader, key)
+                                    });
+                                    (key, made)
+                                })
+                                .collect::<Vec<_>>()
+                        })
                     })
-                })
-                .collect();
-            for t in threads {
-                let done = t
-                    .join()
-                    .unwrap_or_else(|panic| std::panic::resume_unwind(panic));
-                for (i, made) in done {
-                    built[i] = Some(made);
-                }
-            }
-        });
-        let built = built
-            .into_iter()
-            .map(|b| b.expect("every key is built by one worker"));
-        for (key, pipeline) in missing.into_iter().zip(built) {
+                    .collect();
+                threads
+                    .into_iter()
+                    .flat_map(|t| {
+                        t.join()
+                            .unwrap_or_else(|panic| std::panic::resume_unwind(panic))
+                    })
+                    .collect()
+            });
+        for (key, pipeline) in built {
             self.cache.insert(key, pipeline?);
         }
         Ok(())
