@@ -44,13 +44,7 @@ fn steps(
     let mut s = scene(method, camera, EdgeMode::Repeat);
     s.settings.debug = DebugView::ParallaxLayers;
     let image = render_to_image(&mut renderer, &s, W, H).unwrap();
-    let tex = s.objects[0]
-        .material
-        .height_map
-        .as_ref()
-        .unwrap()
-        .texture
-        .clone();
+    let tex = height_texture(&s);
     let params = ParallaxParams::of(&s.objects[0].material);
     let pom_params = ParallaxParams {
         method: ParallaxMethod::Occlusion,

@@ -92,6 +92,12 @@ fn scene(method: ParallaxMethod, camera_pos: Vec3, edge: EdgeMode) -> Scene {
     scene
 }
 
+/// The test quad's height map, which the CPU twins sample.
+fn height_texture(scene: &Scene) -> Arc<Texture> {
+    let h = scene.objects[0].material.height_map.as_ref();
+    h.expect("the test quad has a height map").texture.clone()
+}
+
 /// The world point on the z = 0 plane under pixel `(x, y)`'s centre, if the ray hits the quad.
 fn hit(scene: &Scene, x: u32, y: u32) -> Option<Vec3> {
     let inv = scene.camera.view_projection(W as f32 / H as f32).inverse();
@@ -112,13 +118,7 @@ fn compare(method: ParallaxMethod) {
     s.settings.debug = DebugView::ParallaxOffset;
     let image = render_to_image(&mut renderer, &s, W, H).unwrap();
     let params = ParallaxParams::of(&s.objects[0].material);
-    let tex = s.objects[0]
-        .material
-        .height_map
-        .as_ref()
-        .unwrap()
-        .texture
-        .clone();
+    let tex = height_texture(&s);
     // The accelerated march's twin reads the same maximum mipmap the uploader builds.
     let bounds = HeightBounds::build(&tex, 0);
     let skip = Skip {
