@@ -3,7 +3,7 @@
 use std::path::Path;
 use std::sync::Arc;
 
-use relief_core::material::NormalMap;
+use relief_core::material::{Channel, HeightKind, NormalMap};
 use relief_core::{ColorSpace, MapSlot, Texture};
 
 use crate::state::{Target, ViewState};
@@ -32,9 +32,11 @@ pub fn handle(state: &mut ViewState, path: &Path) -> String {
     let role = state.role;
     let mut parallax_started = false;
     // Parallax moves only where the other maps are read: a relief dropped on a material with
-    // no normal map is lit through normals baked from it, one bake per depth (both sides of
-    // the wipe share it).
-    let mut baked: Vec<(u32, Arc<Texture>)> = Vec::new();
+    // no normal map is lit through normals baked from it, one bake per way of reading it
+    // (kind, channel, depth): materials that read it alike, both sides of the wipe among them,
+    // share one.
+    type Reading = (HeightKind, Channel, u32);
+    let mut baked: Vec<(Reading, Arc<Texture>)> = Vec::new();
     let mut refused = None;
     state.edit_materials_both(|m| {
         parallax_started |= m.set_map(role, texture.clone());
@@ -44,12 +46,12 @@ pub fn handle(state: &mut ViewState, path: &Path) -> String {
         if m.normal_map.is_some() {
             return;
         }
-        let depth = height.scale.to_bits();
-        let normals = match baked.iter().find(|(d, _)| *d == depth) {
+        let reading = (height.kind, height.channel, height.scale.to_bits());
+        let normals = match baked.iter().find(|(r, _)| *r == reading) {
             Some((_, n)) => Arc::clone(n),
             None => match relief_core::preview::normals_from_heights(height) {
                 Ok(n) => {
-                    baked.push((depth, Arc::clone(&n)));
+                    baked.push((reading, Arc::clone(&n)));
                     n
                 }
                 Err(e) => {
