@@ -14,6 +14,12 @@
 // PARALLAX_* codes, MAX_PARALLAX_STEPS, MAX_REFINE_STEPS and SHADOW_SHARPNESS come from Rust
 // (relief_core::shading::parallax, through the generated prelude).
 
+// Every loop here fetches first and decides after: a software rasteriser runs a loop's body
+// for a block of pixels until all of them have left, and a pass that every pixel leaves at its
+// top still runs the rest of the body, masked, fetch included. Deciding right after the fetch
+// makes the last pass the one that reads the last depth a pixel needs, one fetch fewer per
+// loop than testing first. The CPU twins test first; the result is the same.
+
 // Derivatives of the undisplaced UVs, taken once in uniform control flow: sampling inside the
 // loops with these (or the mip level they give) keeps mip selection stable (no aliasing when minified, no seams where
 // neighbouring pixels took different numbers of steps).
@@ -113,17 +119,17 @@ fn parallax_march(uv: vec2<f32>, v: vec3<f32>, g: UvGrad, method: u32) -> Parall
     let delta = full * layer_depth;
     var cur_uv = uv;
     var cur_layer = 0.0;
-    var cur_depth = depth_at(cur_uv, g);
+    var cur_depth = 0.0;
     // Carried from the march so that occlusion's interpolation needs no extra fetch.
-    var prev_depth = cur_depth;
+    var prev_depth = 0.0;
     var steps = 0u;
     loop {
+        cur_depth = depth_at(cur_uv, g);
         if cur_layer >= cur_depth || steps >= MAX_PARALLAX_STEPS || cur_layer >= 1.0 {
             break;
         }
         prev_depth = cur_depth;
         cur_uv -= delta;
-        cur_depth = depth_at(cur_uv, g);
         cur_layer += layer_depth;
         steps += 1u;
     }
@@ -141,15 +147,26 @@ fn parallax_march(uv: vec2<f32>, v: vec3<f32>, g: UvGrad, method: u32) -> Parall
         var lo_layer = cur_layer - layer_depth;
         var hi_uv = cur_uv;
         var hi_layer = cur_layer;
-        for (var i = 0u; i < draw.refine_steps && i < MAX_REFINE_STEPS; i++) {
+        // Counted at the bottom, so the pass that ends the search is the one that fetched the
+        // last midpoint (refine_steps 0 still reads one midpoint, and keeps nothing of it).
+        let count = min(draw.refine_steps, MAX_REFINE_STEPS);
+        var i = 0u;
+        loop {
             let mid_uv = 0.5 * (lo_uv + hi_uv);
             let mid_layer = 0.5 * (lo_layer + hi_layer);
-            if mid_layer >= depth_at(mid_uv, g) {
-                hi_uv = mid_uv;
-                hi_layer = mid_layer;
-            } else {
-                lo_uv = mid_uv;
-                lo_layer = mid_layer;
+            let below = mid_layer >= depth_at(mid_uv, g);
+            if i < count {
+                if below {
+                    hi_uv = mid_uv;
+                    hi_layer = mid_layer;
+                } else {
+                    lo_uv = mid_uv;
+                    lo_layer = mid_layer;
+                }
+            }
+            i += 1u;
+            if i >= count {
+                break;
             }
         }
         return ParallaxResult(hi_uv, hi_layer, f32(steps + draw.refine_steps));
@@ -201,40 +218,49 @@ fn parallax_maxmip(uv: vec2<f32>, v: vec3<f32>, g: UvGrad) -> ParallaxResult {
     var i = 0.0;
     var cur_layer = 0.0;
     var cur_uv = uv;
-    var cur_depth = depth_at(cur_uv, g);
-    var prev_depth = cur_depth;
+    var cur_depth = 0.0;
+    var prev_depth = 0.0;
     var last = 1.0;
     var steps = 0u;
     // The bound fetched last and the last layer it covers: one fetch serves every layer
     // within `plan.most` of where it was taken.
     var bound = 0.0;
     var covered = -1.0;
+    // Where the layer above a hit was skipped, and so never sampled, one more pass reads it,
+    // inside the loop: a fetch after it would cost every block of pixels a pass, this costs
+    // one only where the block's last pixel to stop needs it.
+    var rereading = false;
     loop {
-        if cur_layer >= cur_depth || steps >= MAX_PARALLAX_STEPS || cur_layer >= 1.0 {
+        let d = depth_at(select(cur_uv, cur_uv + delta, rereading), g);
+        if rereading {
+            prev_depth = d;
             break;
         }
-        if i >= covered {
-            bound = height_bound(cur_uv, plan.level);
-            covered = i + plan.most;
+        cur_depth = d;
+        if cur_layer >= cur_depth || steps >= MAX_PARALLAX_STEPS || cur_layer >= 1.0 {
+            if steps == 0u || last <= 1.0 {
+                break;
+            }
+            rereading = true;
+        } else {
+            if i >= covered {
+                bound = height_bound(cur_uv, plan.level);
+                covered = i + plan.most;
+            }
+            // Layers above the bound cannot hit; every layer skipped is one the bound covers.
+            let n = clamp(ceil((bound - cur_layer) / layer_depth), 1.0, covered - i + 1.0);
+            prev_depth = cur_depth;
+            i += n;
+            last = n;
+            cur_layer = i * layer_depth;
+            cur_uv = uv - i * delta;
+            steps += 1u;
         }
-        // Layers above the bound cannot hit; every layer skipped is one the bound covers.
-        let n = clamp(ceil((bound - cur_layer) / layer_depth), 1.0, covered - i + 1.0);
-        prev_depth = cur_depth;
-        i += n;
-        last = n;
-        cur_layer = i * layer_depth;
-        cur_uv = uv - i * delta;
-        cur_depth = depth_at(cur_uv, g);
-        steps += 1u;
     }
     if steps == 0u {
         return ParallaxResult(cur_uv, cur_layer, 0.0);
     }
     let prev_uv = cur_uv + delta;
-    if last > 1.0 {
-        // The layer above the hit was skipped, so never sampled.
-        prev_depth = depth_at(prev_uv, g);
-    }
     let after = cur_depth - cur_layer;
     let before = prev_depth - cur_layer + layer_depth;
     let denom = after - before;
@@ -354,17 +380,20 @@ fn parallax_shadow(uv: vec2<f32>, depth: f32, l: vec3<f32>, g: UvGrad) -> f32 {
     var cur_layer = depth - layer_depth;
     var worst = 0.0;
     var i = 1.0;
+    // Tested at the bottom (see the top of this file). A ray that starts at or above the
+    // surface (one step) still reads one depth, as it would with the test at the top, and
+    // keeps nothing of it; i ≤ steps and worst < 1 hold on the first pass.
     loop {
-        if cur_layer <= 0.0 || i > steps || worst >= 1.0 {
-            break;
-        }
         let d = depth_at(cur_uv, g);
-        if d < cur_layer {
+        if cur_layer > 0.0 && d < cur_layer {
             worst = max(worst, (cur_layer - d) * SHADOW_SHARPNESS * (1.0 - i / steps));
         }
         cur_uv += delta;
         cur_layer -= layer_depth;
         i += 1.0;
+        if cur_layer <= 0.0 || i > steps || worst >= 1.0 {
+            break;
+        }
     }
     return 1.0 - clamp(worst, 0.0, 1.0);
 }

@@ -43,13 +43,15 @@ fn parallax_curved(uv: vec2<f32>, v: vec3<f32>, g: UvGrad, bend: vec2<f32>, meth
     let delta = full * layer_depth;
     var cur_uv = uv;
     var cur_layer = 0.0;
-    var cur_depth = depth_at(cur_uv, g);
-    var prev_depth = cur_depth;
+    var cur_depth = 0.0;
+    var prev_depth = 0.0;
     var cur_bend = 0.0;
     var prev_bend = 0.0;
     var steps = 0u;
     var exits = false;
+    // Fetch first, decide after (see the top of parallax.wgsl).
     loop {
+        cur_depth = depth_at(cur_uv, g);
         let rel = cur_layer - cur_bend;
         if rel >= cur_depth || steps >= MAX_PARALLAX_STEPS || rel >= 1.0 {
             break;
@@ -61,7 +63,6 @@ fn parallax_curved(uv: vec2<f32>, v: vec3<f32>, g: UvGrad, bend: vec2<f32>, meth
         prev_depth = cur_depth;
         prev_bend = cur_bend;
         cur_uv -= delta;
-        cur_depth = depth_at(cur_uv, g);
         cur_layer += layer_depth;
         cur_bend = curve_depth(uv - cur_uv, bend);
         steps += 1u;
@@ -84,15 +85,25 @@ fn parallax_curved(uv: vec2<f32>, v: vec3<f32>, g: UvGrad, bend: vec2<f32>, meth
         var lo_layer = cur_layer - layer_depth;
         var hi_uv = cur_uv;
         var hi_layer = cur_layer;
-        for (var i = 0u; i < draw.refine_steps && i < MAX_REFINE_STEPS; i++) {
+        // Counted at the bottom, as parallax_march's search.
+        let count = min(draw.refine_steps, MAX_REFINE_STEPS);
+        var i = 0u;
+        loop {
             let mid_uv = 0.5 * (lo_uv + hi_uv);
             let mid_layer = 0.5 * (lo_layer + hi_layer);
-            if mid_layer - curve_depth(uv - mid_uv, bend) >= depth_at(mid_uv, g) {
-                hi_uv = mid_uv;
-                hi_layer = mid_layer;
-            } else {
-                lo_uv = mid_uv;
-                lo_layer = mid_layer;
+            let below = mid_layer - curve_depth(uv - mid_uv, bend) >= depth_at(mid_uv, g);
+            if i < count {
+                if below {
+                    hi_uv = mid_uv;
+                    hi_layer = mid_layer;
+                } else {
+                    lo_uv = mid_uv;
+                    lo_layer = mid_layer;
+                }
+            }
+            i += 1u;
+            if i >= count {
+                break;
             }
         }
         hit_uv = hi_uv;

@@ -339,3 +339,4 @@ fn height_in_alpha_displaces_like_height_in_red() {
 
 // The accelerated marches' own tests: their steps, and their maps' formats.
 mod accelerated;
+mod self_shadow;
