@@ -117,6 +117,16 @@ pub fn cases() -> Vec<Case> {
             "bright-colour.gltf: object 0 (tri): material colour is not finite",
         ),
         case(
+            "gltf-base-colour-negative",
+            &r("dark-colour.gltf", "out-7f.png"),
+            "dark-colour.gltf: object 0 (tri): material colour [1, -0.5, 1] is negative",
+        ),
+        case(
+            "scene-albedo-negative",
+            &r("dark-albedo.toml", "out-7g.png"),
+            "dark-albedo.toml: object 0 material: albedo must not be negative, not [0.5, -0.1, 0.5]",
+        ),
+        case(
             "jpeg-truncated",
             &["bake", "cut.jpg", "-o", "out-7d.png"],
             "cannot decode texture cut.jpg: the JPEG data ends before its end-of-image marker",
@@ -244,6 +254,12 @@ pub fn make(dir: &Path) {
         r#""pbrMetallicRoughness":{"baseColorFactor":[1e39,1,1,1],"#,
     );
     w("bright-colour.gltf", json.as_bytes());
+    let json = json.replace("[1e39,1,1,1]", "[1,-0.5,1,1]");
+    w("dark-colour.gltf", json.as_bytes());
+    w(
+        "dark-albedo.toml",
+        b"[[objects]]\nprimitive = \"quad\"\nmaterial = { albedo = [0.5, -0.1, 0.5] }\n",
+    );
     let nine: Vec<String> = (0..9)
         .map(|_| r#"{"type":"point","intensity":10}"#.to_owned())
         .collect();

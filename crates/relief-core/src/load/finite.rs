@@ -28,6 +28,14 @@ pub(crate) fn check(scene: &LoadedScene, file: &str) -> Result<(), LoadError> {
         if let Some(what) = material_fault(&o.material) {
             return Err(invalid(element(), &format!("material {what}")));
         }
+        // A negative colour has no meaning; a glTF factor or an MTL `Kd` can still carry one.
+        if o.material.albedo.min_element() < 0.0 {
+            return Err(LoadError::Invalid {
+                file: file.to_owned(),
+                element: element(),
+                message: format!("material colour {} is negative", o.material.albedo),
+            });
+        }
     }
     for (i, l) in scene.lights.iter().enumerate() {
         if let Some(what) = light_fault(l) {
@@ -126,6 +134,15 @@ mod tests {
         assert_eq!(
             e,
             "m.gltf: object 0 (wall): material texture transform is not finite"
+        );
+        scene.objects[0].material = Material {
+            albedo: Vec3::new(0.5, -0.1, 0.5),
+            ..Material::default()
+        };
+        let e = check(&scene, "m.gltf").unwrap_err().to_string();
+        assert_eq!(
+            e,
+            "m.gltf: object 0 (wall): material colour [0.5, -0.1, 0.5] is negative"
         );
         scene.objects.clear();
         scene

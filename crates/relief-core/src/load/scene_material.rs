@@ -33,7 +33,7 @@ const DEFAULT_HEIGHT_SCALE: f32 = 0.05;
 pub(crate) fn material(ctx: &mut Ctx, m: &MaterialSpec, el: &str) -> Result<Material, LoadError> {
     let mut out = Material::default();
     if let Some(a) = m.albedo {
-        out.albedo = finite(ctx, el, "albedo", a)?.into();
+        out.albedo = colour(ctx, el, "albedo", a)?;
     }
     if let Some(s) = m.shininess {
         out.shininess = positive(ctx, el, "shininess", s)?;
@@ -133,11 +133,7 @@ pub(crate) fn material(ctx: &mut Ctx, m: &MaterialSpec, el: &str) -> Result<Mate
         out.emissive = Vec3::ONE;
     }
     if let Some(e) = m.emissive {
-        let e = finite(ctx, el, "emissive", e)?;
-        if e.iter().any(|&c| c < 0.0) {
-            return Err(ctx.invalid(el, format!("emissive must not be negative, not {e:?}")));
-        }
-        out.emissive = e.into();
+        out.emissive = colour(ctx, el, "emissive", e)?;
     }
     if let Some(p) = &m.parallax {
         parallax(ctx, el, p, &mut out)?;
@@ -148,6 +144,15 @@ pub(crate) fn material(ctx: &mut Ctx, m: &MaterialSpec, el: &str) -> Result<Mate
         super::log_supplied_height(&format!("{}: {el}", ctx.file));
     }
     Ok(out)
+}
+
+/// A linear RGB colour: finite, and nowhere negative (light is added, never taken away).
+fn colour(ctx: &Ctx, el: &str, key: &str, v: [f32; 3]) -> Result<Vec3, LoadError> {
+    let v = finite(ctx, el, key, v)?;
+    if v.iter().any(|&c| c < 0.0) {
+        return Err(ctx.invalid(el, format!("{key} must not be negative, not {v:?}")));
+    }
+    Ok(v.into())
 }
 
 fn unit(ctx: &Ctx, el: &str, key: &str, v: f32, max: f32) -> Result<f32, LoadError> {
