@@ -7,7 +7,9 @@ use proptest::prelude::*;
 use relief_core::bake::{BakeOptions, HeightField, Kernel, Wrap, height_to_normal};
 use relief_core::material::{NormalConvention, ParallaxMethod};
 use relief_core::mesh::Mesh;
-use relief_core::shading::parallax::{ParallaxParams, parallax_uv};
+use relief_core::shading::parallax::{
+    ParallaxParams, SHADOW_SHARPNESS, layer_count, parallax_shadow, parallax_uv,
+};
 use relief_core::tangents::{TangentMethod, generate_tangents};
 
 /// 64 cases keep the suite fast; `PROPTEST_CASES=10000` runs a deeper search.
@@ -209,5 +211,82 @@ proptest! {
         };
         let r = parallax_uv(Vec2::new(uv.0, uv.1), v, &p, depth_at);
         prop_assert!(r.uv.is_finite() && r.depth.is_finite() && r.steps.is_finite(), "{:?}", r);
+    }
+}
+
+/// The self-shadow march as it was before it stopped early: every step to the top, or to full
+/// shadow.
+fn shadow_every_step(
+    uv: Vec2,
+    depth: f32,
+    l: Vec3,
+    p: &ParallaxParams,
+    depth_at: impl Fn(Vec2) -> f32,
+) -> f32 {
+    if l.z <= 0.0 {
+        return 0.0;
+    }
+    if depth <= 1e-4 {
+        return 1.0;
+    }
+    let steps = (layer_count(p, l.z) * depth).ceil().max(1.0);
+    let layer_depth = depth / steps;
+    let delta = l.truncate() / l.z * p.height_scale * layer_depth;
+    let (mut cur_uv, mut cur_layer) = (uv + delta, depth - layer_depth);
+    let (mut worst, mut i) = (0.0f32, 1.0);
+    while !(cur_layer <= 0.0 || i > steps || worst >= 1.0) {
+        let d = depth_at(cur_uv).max(0.0);
+        if d < cur_layer {
+            worst = worst.max((cur_layer - d) * SHADOW_SHARPNESS * (1.0 - i / steps));
+        }
+        cur_uv += delta;
+        cur_layer -= layer_depth;
+        i += 1.0;
+    }
+    1.0 - worst.clamp(0.0, 1.0)
+}
+
+proptest! {
+    // Cheap cases, and a bound that is wrong only somewhere along some rays: many of them.
+    #![proptest_config(ProptestConfig { cases: config().cases.max(4096), ..config() })]
+
+    /// The self-shadow march stops as soon as no later step could darken the point more, and
+    /// that changes no answer by a bit: random depth fields (a little outside [0, 1], as float
+    /// maps allow), start depths, layer counts and light directions down to grazing.
+    #[test]
+    fn self_shadows_stop_early_without_changing_the_answer(
+        uv in (-4.0f32..4.0, -4.0f32..4.0),
+        l in view(),
+        depth in 0.0f32..1.0,
+        layers in (1.0f32..64.0, 1.0f32..64.0),
+        scale in 0.0f32..0.3,
+        table in prop::collection::vec(-0.2f32..1.2, 16..64),
+    ) {
+        let n = table.len();
+        // Bilinear between the table's entries, so rays see slopes as well as steps.
+        let depth_at = |uv: Vec2| {
+            let (x, y) = (uv.x * 9.0, uv.y * 5.0);
+            let at = |i: f32, j: f32| {
+                let (i, j) = (i.rem_euclid(9.0) as usize, j.rem_euclid(7.0) as usize);
+                table[(i + j * 9) % n]
+            };
+            let (fx, fy) = (x - x.floor(), y - y.floor());
+            let (x0, y0) = (x.floor(), y.floor());
+            let top = at(x0, y0) * (1.0 - fx) + at(x0 + 1.0, y0) * fx;
+            let bottom = at(x0, y0 + 1.0) * (1.0 - fx) + at(x0 + 1.0, y0 + 1.0) * fx;
+            top * (1.0 - fy) + bottom * fy
+        };
+        let p = ParallaxParams {
+            method: ParallaxMethod::Occlusion,
+            height_scale: scale,
+            height_bias: 0.0,
+            min_layers: layers.0.min(layers.1),
+            max_layers: layers.0.max(layers.1),
+            refine_steps: 0,
+        };
+        let uv = Vec2::new(uv.0, uv.1);
+        let fast = parallax_shadow(uv, depth, l, &p, depth_at);
+        let plain = shadow_every_step(uv, depth, l, &p, depth_at);
+        prop_assert_eq!(fast.to_bits(), plain.to_bits(), "{} against {}", fast, plain);
     }
 }

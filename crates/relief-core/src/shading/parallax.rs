@@ -255,8 +255,13 @@ pub fn parallax_shadow(
     let (mut cur_uv, mut cur_layer) = (uv + delta, depth - layer_depth);
     let mut worst = 0.0f32;
     let mut i = 1.0;
-    while !(cur_layer <= 0.0 || i > steps || worst >= 1.0) {
-        let d = depth_at(cur_uv);
+    // The most any step can darken: its penetration is at most its own layer's depth (depths
+    // count from 0, the top), and the layer and the weight both fall along the ray, so once
+    // this is no more than the worst so far, no later step changes the answer.
+    let most = |layer: f32, i: f32| layer * SHADOW_SHARPNESS * (1.0 - i / steps);
+    while !(cur_layer <= 0.0 || i > steps || worst >= 1.0 || most(cur_layer, i) <= worst) {
+        // Nothing stands above the top: a float map's height over 1 shadows as the top does.
+        let d = depth_at(cur_uv).max(0.0);
         if d < cur_layer {
             worst = worst.max((cur_layer - d) * SHADOW_SHARPNESS * (1.0 - i / steps));
         }

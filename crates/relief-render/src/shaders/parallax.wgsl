@@ -384,14 +384,18 @@ fn parallax_shadow(uv: vec2<f32>, depth: f32, l: vec3<f32>, g: UvGrad) -> f32 {
     // surface (one step) still reads one depth, as it would with the test at the top, and
     // keeps nothing of it; i ≤ steps and worst < 1 hold on the first pass.
     loop {
-        let d = depth_at(cur_uv, g);
+        // Nothing stands above the top: a float map's height over 1 shadows as the top does.
+        let d = max(depth_at(cur_uv, g), 0.0);
         if cur_layer > 0.0 && d < cur_layer {
             worst = max(worst, (cur_layer - d) * SHADOW_SHARPNESS * (1.0 - i / steps));
         }
         cur_uv += delta;
         cur_layer -= layer_depth;
         i += 1.0;
-        if cur_layer <= 0.0 || i > steps || worst >= 1.0 {
+        // A step darkens by at most its layer's depth times its weight, and both fall along
+        // the ray: once that is no more than the worst so far, the answer is final. (This also
+        // ends the ray past its last step, where the weight turns negative.)
+        if cur_layer <= 0.0 || cur_layer * SHADOW_SHARPNESS * (1.0 - i / steps) <= worst || worst >= 1.0 {
             break;
         }
     }
