@@ -3,9 +3,11 @@
 //! What selects a pipeline (preset, parallax methods, light count, MSAA, TBN, debug view,
 //! which lights cast shadows and the shadow filter)
 //! cycles every 5 scenes (100 frames), so that by frame 200 every pipeline is built and the
-//! allocator has seen every transition twice: later growth can only be a leak. Resident memory
-//! may not grow by 5% or more from frames 101–200 to frames 901–1000, no pipeline may be built
-//! after frame 200, and the caches hold only what the last scene uses.
+//! allocator has seen every transition twice: later growth can only be a leak. The driver must
+//! hold as many objects (buffers, textures, views, bind groups, ...) and bytes after the last
+//! scene as after the tenth, no pipeline may be built after frame 200, the caches hold only
+//! what the last scene uses, and resident memory (each scene's lowest sample, summed over a
+//! cycle) may not grow by 5% or more from frames 101–200 to frames 901–1000.
 
 mod common;
 
@@ -24,8 +26,23 @@ const SCENES: usize = 50;
 const FRAMES_PER_SCENE: usize = 20;
 const SIZE: u32 = 64;
 
-/// Resident memory of this process in bytes.
+#[cfg(target_env = "gnu")]
+#[allow(unsafe_code)]
+unsafe extern "C" {
+    /// glibc: returns the free pages of every malloc arena to the system.
+    fn malloc_trim(pad: usize) -> std::ffi::c_int;
+}
+
+/// Resident memory of this process in bytes, after the allocator has handed back what it
+/// holds free: the driver's worker threads allocate in arenas of their own, and a freed block
+/// that stays resident in one of them is not a leak.
 fn rss_bytes() -> u64 {
+    // SAFETY: malloc_trim takes no pointers and may be called at any time.
+    #[cfg(target_env = "gnu")]
+    #[allow(unsafe_code)]
+    unsafe {
+        malloc_trim(0);
+    }
     let statm = std::fs::read_to_string("/proc/self/statm").expect("/proc/self/statm");
     let pages: u64 = statm
         .split_whitespace()
@@ -33,6 +50,24 @@ fn rss_bytes() -> u64 {
         .and_then(|v| v.parse().ok())
         .expect("resident pages");
     pages * 4096
+}
+
+/// The objects the driver holds now, by kind, and the bytes of its buffers and textures
+/// (wgpu's own counts).
+fn live_objects(device: &wgpu::Device) -> Vec<(&'static str, isize)> {
+    let c = device.get_internal_counters().hal;
+    vec![
+        ("buffers", c.buffers.read()),
+        ("textures", c.textures.read()),
+        ("texture views", c.texture_views.read()),
+        ("bind groups", c.bind_groups.read()),
+        ("samplers", c.samplers.read()),
+        ("render pipelines", c.render_pipelines.read()),
+        ("shader modules", c.shader_modules.read()),
+        ("query sets", c.query_sets.read()),
+        ("buffer bytes", c.buffer_memory.read()),
+        ("texture bytes", c.texture_memory.read()),
+    ]
 }
 
 const METHODS: &[ParallaxMethod] = &ParallaxMethod::ALL;
@@ -118,20 +153,23 @@ fn scene(i: usize) -> Scene {
 fn a_thousand_frames_over_fifty_scenes_do_not_grow_memory() {
     let (ctx, mut renderer) = common::gpu();
     let mut frame = 0;
-    let mut samples = Vec::with_capacity(SCENES);
+    let mut samples = Vec::with_capacity(SCENES * FRAMES_PER_SCENE);
     let mut pipelines_at_200 = 0;
+    let mut objects = Vec::with_capacity(SCENES);
     for i in 0..SCENES {
         let scene = scene(i);
         let target = HeadlessTarget::new(&ctx.device, SIZE, SIZE, scene.settings.output).unwrap();
         for _ in 0..FRAMES_PER_SCENE {
             renderer.render(&scene, &target.view).unwrap();
             frame += 1;
+            samples.push(rss_bytes());
             if frame == 200 {
                 pipelines_at_200 = renderer.cached().pipelines;
             }
         }
+        // Read back, so the GPU is done with the frames and what they dropped is gone.
         let image = target.read(&ctx.device, &ctx.queue).unwrap();
-        samples.push(rss_bytes());
+        objects.push(live_objects(&ctx.device));
         let first = image.get_pixel(0, 0);
         assert!(
             image.pixels().any(|p| p != first),
@@ -150,19 +188,51 @@ fn a_thousand_frames_over_fifty_scenes_do_not_grow_memory() {
         cached.pipelines, pipelines_at_200,
         "pipelines were built after every variant had been drawn"
     );
-    // Resident memory after each scene swings by ±10% with the allocator's mood; a leak grows
-    // it steadily. So compare the peaks of the windows ending at frame 200 (the second cycle
-    // of variants) and at frame 1000 (the last), which draw the same variants.
-    let window = PIPELINE_PERIOD;
-    let at_200 = *samples[window..2 * window].iter().max().unwrap();
-    let at_1000 = *samples[SCENES - window..].iter().max().unwrap();
-    let growth = at_1000 as f64 / at_200 as f64 - 1.0;
+    // The exact test: the driver holds as many objects and bytes after the last scene as
+    // after the last of the second cycle, which drew the same variants.
+    let (second, last) = (&objects[2 * PIPELINE_PERIOD - 1], &objects[SCENES - 1]);
+    assert!(
+        second.iter().any(|&(_, n)| n > 0),
+        "wgpu counts no objects at all: {second:?}"
+    );
+    for ((what, then), (_, now)) in second.iter().zip(last) {
+        // A kind whose count goes negative is one the backend counts only when it is
+        // destroyed (wgpu-hal's Vulkan textures, whose bytes and views still count).
+        if objects
+            .iter()
+            .any(|o| o.iter().any(|(w, n)| w == what && *n < 0))
+        {
+            eprintln!("{what}: not counted on creation by this backend; left out");
+            continue;
+        }
+        assert_eq!(
+            now,
+            then,
+            "{what}: {then} after scene {} but {now} after scene {}",
+            2 * PIPELINE_PERIOD - 1,
+            SCENES - 1
+        );
+    }
+    // Then resident memory, for what lives outside the driver's objects (lavapipe once kept
+    // 25–80 KB a frame of shader variants). It steps with the variant drawn (the two with
+    // shadow maps and MSAA hold 15–30 MiB more) and spikes within a scene, so a median or a
+    // peak over a window moves by 5–9% from run to run of one build. Each scene's lowest
+    // sample is steady to a MiB or two: compare their sums over the second cycle of variants
+    // (frames 101–200) and the last (901–1000), which draw the same variants.
+    let floors: Vec<u64> = samples
+        .chunks(FRAMES_PER_SCENE)
+        .map(|scene| *scene.iter().min().unwrap())
+        .collect();
+    let early: u64 = floors[PIPELINE_PERIOD..2 * PIPELINE_PERIOD].iter().sum();
+    let late: u64 = floors[SCENES - PIPELINE_PERIOD..].iter().sum();
+    let growth = late as f64 / early as f64 - 1.0;
+    let mib = |b: u64| b as f64 / 1048576.0;
     eprintln!(
-        "resident memory on {}: peak {:.1} MiB over frames 101–200, {:.1} MiB over frames 901–1000 ({:+.2}%)",
+        "resident memory on {}: {:.1} MiB over scenes 5–9 (each scene's lowest), {:.1} MiB over scenes 45–49 ({:+.2}%)",
         ctx.describe(),
-        at_200 as f64 / 1048576.0,
-        at_1000 as f64 / 1048576.0,
-        growth * 100.0
+        mib(early),
+        mib(late),
+        growth * 100.0,
     );
     assert!(growth < 0.05, "memory grew by {:.1}%", growth * 100.0);
 }
