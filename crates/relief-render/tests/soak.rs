@@ -26,23 +26,8 @@ const SCENES: usize = 50;
 const FRAMES_PER_SCENE: usize = 20;
 const SIZE: u32 = 64;
 
-#[cfg(target_env = "gnu")]
-#[allow(unsafe_code)]
-unsafe extern "C" {
-    /// glibc: returns the free pages of every malloc arena to the system.
-    fn malloc_trim(pad: usize) -> std::ffi::c_int;
-}
-
-/// Resident memory of this process in bytes, after the allocator has handed back what it
-/// holds free: the driver's worker threads allocate in arenas of their own, and a freed block
-/// that stays resident in one of them is not a leak.
+/// Resident memory of this process in bytes.
 fn rss_bytes() -> u64 {
-    // SAFETY: malloc_trim takes no pointers and may be called at any time.
-    #[cfg(target_env = "gnu")]
-    #[allow(unsafe_code)]
-    unsafe {
-        malloc_trim(0);
-    }
     let statm = std::fs::read_to_string("/proc/self/statm").expect("/proc/self/statm");
     let pages: u64 = statm
         .split_whitespace()
@@ -198,10 +183,7 @@ fn a_thousand_frames_over_fifty_scenes_do_not_grow_memory() {
     for ((what, then), (_, now)) in second.iter().zip(last) {
         // A kind whose count goes negative is one the backend counts only when it is
         // destroyed (wgpu-hal's Vulkan textures, whose bytes and views still count).
-        if objects
-            .iter()
-            .any(|o| o.iter().any(|(w, n)| w == what && *n < 0))
-        {
+        if *then < 0 || *now < 0 {
             eprintln!("{what}: not counted on creation by this backend; left out");
             continue;
         }
