@@ -176,6 +176,101 @@ mod tests {
         }
     }
 
+    /// The functions a set of roots call, directly or not, the roots included.
+    fn reachable<'a>(
+        module: &'a naga::Module,
+        roots: impl IntoIterator<Item = &'a naga::Function>,
+    ) -> Vec<&'a naga::Function> {
+        fn calls(block: &naga::Block, out: &mut Vec<naga::Handle<naga::Function>>) {
+            for statement in block.iter() {
+                match statement {
+                    naga::Statement::Block(b) => calls(b, out),
+                    naga::Statement::If { accept, reject, .. } => {
+                        calls(accept, out);
+                        calls(reject, out);
+                    }
+                    naga::Statement::Switch { cases, .. } => {
+                        cases.iter().for_each(|c| calls(&c.body, out));
+                    }
+                    naga::Statement::Loop {
+                        body, continuing, ..
+                    } => {
+                        calls(body, out);
+                        calls(continuing, out);
+                    }
+                    naga::Statement::Call { function, .. } => out.push(*function),
+                    _ => {}
+                }
+            }
+        }
+        let mut found: Vec<&naga::Function> = roots.into_iter().collect();
+        let mut seen = std::collections::HashSet::new();
+        let mut next = 0;
+        while next < found.len() {
+            let mut callees = Vec::new();
+            calls(&found[next].body, &mut callees);
+            for h in callees {
+                if seen.insert(h) {
+                    found.push(&module.functions[h]);
+                }
+            }
+            next += 1;
+        }
+        found
+    }
+
+    /// The draw's scalars that every fragment reads (`DrawScalars` in mesh.wgsl) reach the
+    /// fragment stage as flat inputs: no function a fragment entry point calls reads them from
+    /// the `draw` uniform, which Mesa's software rasterisers fetch afresh per block of
+    /// fragments. And every one of them is carried (the struct's fields are draw's).
+    #[test]
+    fn fragments_take_the_draw_scalars_from_their_inputs() {
+        let module = naga::front::wgsl::parse_str(&mesh_source()).expect("mesh shader parses");
+        let members = |name: &str| -> Vec<String> {
+            let (_, ty) = module
+                .types
+                .iter()
+                .find(|(_, t)| t.name.as_deref() == Some(name))
+                .unwrap_or_else(|| panic!("no struct {name}"));
+            match &ty.inner {
+                naga::TypeInner::Struct { members, .. } => members
+                    .iter()
+                    .map(|m| m.name.clone().unwrap_or_default())
+                    .collect(),
+                other => panic!("{name} is not a struct: {other:?}"),
+            }
+        };
+        let carried = members("DrawScalars");
+        let uniform = members("DrawUniform");
+        assert!(carried.iter().all(|c| uniform.contains(c)), "{carried:?}");
+        let (draw, _) = module
+            .global_variables
+            .iter()
+            .find(|(_, g)| g.name.as_deref() == Some("draw"))
+            .expect("the draw uniform");
+        let fragment = module
+            .entry_points
+            .iter()
+            .filter(|e| e.stage == naga::ShaderStage::Fragment)
+            .map(|e| &e.function);
+        let mut offenders = Vec::new();
+        for f in reachable(&module, fragment) {
+            for (_, e) in f.expressions.iter() {
+                if let naga::Expression::AccessIndex { base, index } = *e
+                    && matches!(f.expressions[base], naga::Expression::GlobalVariable(g) if g == draw)
+                    && carried.contains(&uniform[index as usize])
+                {
+                    offenders.push(format!(
+                        "{} reads draw.{}",
+                        f.name.as_deref().unwrap_or("an entry point"),
+                        uniform[index as usize]
+                    ));
+                }
+            }
+        }
+        assert!(offenders.is_empty(), "{offenders:?}");
+    }
+
     /// WebGPU guarantees 16 sampled textures per shader stage; every map slot is one.
     #[test]
     fn map_slots_fit_the_webgpu_texture_limit() {

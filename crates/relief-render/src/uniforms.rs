@@ -315,13 +315,13 @@ mod tests {
                 );
             }
         }
-        // The tangent-space strategy interpolates one light per slot.
+        // The vertex stage hands over one vector towards the light per slot.
         for i in 0..MAX_LIGHTS {
             assert!(
-                files.contains(&format!("t_light{i}:")),
+                files.contains(&format!("to_light{i}:")),
                 "slot {i} not interpolated"
             );
         }
-        assert!(!files.contains(&format!("t_light{MAX_LIGHTS}:")));
+        assert!(!files.contains(&format!("to_light{MAX_LIGHTS}:")));
     }
 }

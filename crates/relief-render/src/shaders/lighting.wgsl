@@ -10,10 +10,24 @@ fn light_vector(light: LightUniform, frag_pos: vec3<f32>) -> vec4<f32> {
     if light.kind == LIGHT_DIRECTIONAL {
         return vec4<f32>(-light.direction, -1.0);
     }
-    // One reciprocal square root and multiplies instead of a square root and three divisions
-    // (a software rasteriser's divisions are its slowest arithmetic); the distance, when
-    // nothing needs it, folds away.
-    let d = light.position - frag_pos;
+    return unit_and_length(light.position - frag_pos);
+}
+
+// light_vector from the vector towards the light the vertex stage interpolated (the light's
+// position less the point's, or the direction towards a directional light).
+fn light_vector_along(light: LightUniform, towards: vec3<f32>) -> vec4<f32> {
+    let lv = unit_and_length(towards);
+    if light.kind == LIGHT_DIRECTIONAL {
+        return vec4<f32>(lv.xyz, -1.0);
+    }
+    return lv;
+}
+
+// `d` as its unit direction (xyz, zero for a zero vector) and its length (w). One reciprocal
+// square root and multiplies instead of a square root and three divisions (a software
+// rasteriser's divisions are its slowest arithmetic); the length, when nothing needs it,
+// folds away.
+fn unit_and_length(d: vec3<f32>) -> vec4<f32> {
     let len2 = dot(d, d);
     let inv = select(0.0, inverseSqrt(len2), len2 > 0.0);
     return vec4<f32>(d * inv, len2 * inv);
@@ -57,7 +71,11 @@ fn specular_term(model: u32, n: vec3<f32>, l: vec3<f32>, v: vec3<f32>, shininess
 // Distance and cone falloff of a light at a world-space point (rotation-invariant, so the
 // tangent-space strategy evaluates it in world space too).
 fn light_falloff(light: LightUniform, world_pos: vec3<f32>) -> f32 {
-    let lv = light_vector(light, world_pos);
+    return falloff_along(light, light_vector(light, world_pos));
+}
+
+// light_falloff for the light vector `lv` (light_vector's form).
+fn falloff_along(light: LightUniform, lv: vec4<f32>) -> f32 {
     var f = attenuation_factor(light.attenuation, lv.w);
     if light.kind == LIGHT_SPOT {
         f *= spot_factor(light.direction, lv.xyz, light.cos_inner, light.cos_outer);

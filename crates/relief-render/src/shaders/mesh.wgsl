@@ -14,18 +14,49 @@ struct VertexOut {
     @location(1) world_normal: vec3<f32>,
     @location(2) world_tangent: vec4<f32>,
     @location(3) uv: vec2<f32>,
-    // Tangent-space strategy only: positions brought into tangent space per vertex.
-    @location(4) t_frag: vec3<f32>,
-    @location(5) t_view: vec3<f32>,
-    // xyz: light position (w = 1) or direction towards the light (w = 0), in tangent space.
-    @location(6) t_light0: vec4<f32>,
-    @location(7) t_light1: vec4<f32>,
-    @location(8) t_light2: vec4<f32>,
-    @location(9) t_light3: vec4<f32>,
-    @location(10) t_light4: vec4<f32>,
-    @location(11) t_light5: vec4<f32>,
-    @location(12) t_light6: vec4<f32>,
-    @location(13) t_light7: vec4<f32>,
+    // From the point towards the eye, and towards each light (from the point for point and
+    // spot lights, the light's direction for directional ones), unnormalised, in the
+    // shading space: tangent space for the tangent strategy, world space otherwise. Made per
+    // vertex: a difference of positions is affine in the point, so interpolating it is exact,
+    // and the fragment stage neither subtracts nor reads the lights' and camera's uniforms.
+    @location(4) to_view: vec3<f32>,
+    @location(5) to_light0: vec3<f32>,
+    @location(6) to_light1: vec3<f32>,
+    @location(7) to_light2: vec3<f32>,
+    @location(8) to_light3: vec3<f32>,
+    @location(9) to_light4: vec3<f32>,
+    @location(10) to_light5: vec3<f32>,
+    @location(11) to_light6: vec3<f32>,
+    @location(12) to_light7: vec3<f32>,
+    // The draw's scalars (see DrawScalars), constant over the draw.
+    @location(13) @interpolate(flat) scalars_lit: vec4<f32>,
+    @location(14) @interpolate(flat) scalars_relief: vec4<f32>,
+}
+
+// The per-draw values the fragment stage reads on every fragment. They reach it as flat inputs
+// from the vertex stage, not from the draw's uniform buffer: Mesa's software rasterisers
+// (llvmpipe, lavapipe) load a uniform afresh for every block of fragments, about 55
+// instructions a value per 4×4 block, where a flat input costs next to nothing. Values read
+// only on rarer paths (an albedo factor, emission, occlusion strength, relief's refine steps)
+// stay in the uniform; a test keeps these out of the fragment stage's reads of `draw`.
+struct DrawScalars {
+    ambient: f32,
+    specular_strength: f32,
+    shininess: f32,
+    normal_strength: f32,
+    height_scale: f32,
+    height_bias: f32,
+    min_layers: f32,
+    max_layers: f32,
+}
+
+// Set from the flat inputs at the start of every fragment entry point (begin_fragment).
+var<private> draw_fs: DrawScalars;
+
+fn begin_fragment(in: VertexOut) {
+    let a = in.scalars_lit;
+    let b = in.scalars_relief;
+    draw_fs = DrawScalars(a.x, a.y, a.z, a.w, b.x, b.y, b.z, b.w);
 }
 
 // World-space tangent frame of a vertex or fragment: columns T, B, N.
@@ -39,11 +70,13 @@ fn tangent_frame(n_in: vec3<f32>, t_in: vec4<f32>) -> mat3x3<f32> {
     return mat3x3<f32>(t, bitangent(n, vec4<f32>(t, handedness)), n);
 }
 
-fn tangent_space_light(light: LightUniform, world_to_tangent: mat3x3<f32>) -> vec4<f32> {
+// Towards the light from `world_pos`, brought into the shading space by `to_space` (see
+// VertexOut::to_light0).
+fn towards_light(light: LightUniform, to_space: mat3x3<f32>, world_pos: vec3<f32>) -> vec3<f32> {
     if light.kind == LIGHT_DIRECTIONAL {
-        return vec4<f32>(world_to_tangent * -light.direction, 0.0);
+        return to_space * -light.direction;
     }
-    return vec4<f32>(world_to_tangent * light.position, 1.0);
+    return to_space * (light.position - world_pos);
 }
 
 @vertex
@@ -64,34 +97,36 @@ fn vertex(v: VertexIn) -> VertexOut {
     let uv_linear = mat2x2<f32>(draw.uv_transform[0].xy, draw.uv_transform[1].xy);
     out.world_tangent = uv_tangent(out.world_normal, mesh_tangent, uv_linear);
     out.uv = (draw.uv_transform * vec3<f32>(v.uv, 1.0)).xy;
+    out.scalars_lit = vec4<f32>(draw.ambient, draw.specular_strength, draw.shininess, draw.normal_strength);
+    out.scalars_relief = vec4<f32>(draw.height_scale, draw.height_bias, draw.min_layers, draw.max_layers);
+    // The inverse of an orthonormal TBN is its transpose: one matrix per vertex instead of a
+    // matrix-vector product per fragment. The world strategy keeps world space (identity).
+    var to_space = mat3x3<f32>(vec3<f32>(1.0, 0.0, 0.0), vec3<f32>(0.0, 1.0, 0.0), vec3<f32>(0.0, 0.0, 1.0));
     if SPEC_TBN == TBN_TANGENT {
-        // The inverse of an orthonormal TBN is its transpose: one matrix per vertex instead of
-        // a matrix-vector product per fragment.
-        let to_tangent = transpose(tangent_frame(out.world_normal, out.world_tangent));
-        out.t_frag = to_tangent * out.world_pos;
-        out.t_view = to_tangent * frame.camera_position;
-        if SPEC_LIGHTS > 0u { out.t_light0 = tangent_space_light(frame_light(0u), to_tangent); }
-        if SPEC_LIGHTS > 1u { out.t_light1 = tangent_space_light(frame_light(1u), to_tangent); }
-        if SPEC_LIGHTS > 2u { out.t_light2 = tangent_space_light(frame_light(2u), to_tangent); }
-        if SPEC_LIGHTS > 3u { out.t_light3 = tangent_space_light(frame_light(3u), to_tangent); }
-        if SPEC_LIGHTS > 4u { out.t_light4 = tangent_space_light(frame_light(4u), to_tangent); }
-        if SPEC_LIGHTS > 5u { out.t_light5 = tangent_space_light(frame_light(5u), to_tangent); }
-        if SPEC_LIGHTS > 6u { out.t_light6 = tangent_space_light(frame_light(6u), to_tangent); }
-        if SPEC_LIGHTS > 7u { out.t_light7 = tangent_space_light(frame_light(7u), to_tangent); }
+        to_space = transpose(tangent_frame(out.world_normal, out.world_tangent));
     }
+    out.to_view = to_space * (frame.camera_position - out.world_pos);
+    if SPEC_LIGHTS > 0u { out.to_light0 = towards_light(frame_light(0u), to_space, out.world_pos); }
+    if SPEC_LIGHTS > 1u { out.to_light1 = towards_light(frame_light(1u), to_space, out.world_pos); }
+    if SPEC_LIGHTS > 2u { out.to_light2 = towards_light(frame_light(2u), to_space, out.world_pos); }
+    if SPEC_LIGHTS > 3u { out.to_light3 = towards_light(frame_light(3u), to_space, out.world_pos); }
+    if SPEC_LIGHTS > 4u { out.to_light4 = towards_light(frame_light(4u), to_space, out.world_pos); }
+    if SPEC_LIGHTS > 5u { out.to_light5 = towards_light(frame_light(5u), to_space, out.world_pos); }
+    if SPEC_LIGHTS > 6u { out.to_light6 = towards_light(frame_light(6u), to_space, out.world_pos); }
+    if SPEC_LIGHTS > 7u { out.to_light7 = towards_light(frame_light(7u), to_space, out.world_pos); }
     return out;
 }
 
-fn tangent_light(in: VertexOut, i: u32) -> vec4<f32> {
+fn to_light(in: VertexOut, i: u32) -> vec3<f32> {
     switch i {
-        case 0u: { return in.t_light0; }
-        case 1u: { return in.t_light1; }
-        case 2u: { return in.t_light2; }
-        case 3u: { return in.t_light3; }
-        case 4u: { return in.t_light4; }
-        case 5u: { return in.t_light5; }
-        case 6u: { return in.t_light6; }
-        default: { return in.t_light7; }
+        case 0u: { return in.to_light0; }
+        case 1u: { return in.to_light1; }
+        case 2u: { return in.to_light2; }
+        case 3u: { return in.to_light3; }
+        case 4u: { return in.to_light4; }
+        case 5u: { return in.to_light5; }
+        case 6u: { return in.to_light6; }
+        default: { return in.to_light7; }
     }
 }
 
@@ -153,18 +188,14 @@ struct ShadePoint {
 // for the shadow-map debug view.
 fn light_contribution(i: u32, at: ShadePoint, shadow_debug: ptr<function, vec3<f32>>) -> vec3<f32> {
     let light = frame_light(i);
+    // The world strategy's vector, with the distance for the falloff.
+    let lv = light_vector_along(light, to_light(at.in, i));
     var n = at.n_world;
-    var l = light_vector(light, at.in.world_pos).xyz;
+    var l = lv.xyz;
     var v = at.v_world;
     var l_tangent = at.world_to_tangent * l;
     if SPEC_TBN == TBN_TANGENT {
-        let tl = tangent_light(at.in, i);
-        // The kind comes from the pipeline, so only one of these is computed.
-        if light.kind == LIGHT_DIRECTIONAL {
-            l = normalize(tl.xyz);
-        } else {
-            l = normalize(tl.xyz - at.in.t_frag);
-        }
+        l = normalize(to_light(at.in, i));
         if at.back {
             l = mirror_yz(l);
         }
@@ -185,7 +216,13 @@ fn light_contribution(i: u32, at: ShadePoint, shadow_debug: ptr<function, vec3<f
     var falloff = 1.0;
     // A point light without attenuation has nothing to fall off: no distance per fragment.
     if has_flag(SPEC_LIGHT_ATTENUATED, 1u << i) || light.kind == LIGHT_SPOT {
-        falloff = light_falloff(light, at.in.world_pos);
+        if SPEC_TBN == TBN_TANGENT {
+            // A tangent frame is orthonormal only with Gram-Schmidt: distances come from world
+            // space.
+            falloff = light_falloff(light, at.in.world_pos);
+        } else {
+            falloff = falloff_along(light, lv);
+        }
     }
     let lit = falloff * visibility;
     var color = light.color;
@@ -198,6 +235,7 @@ fn light_contribution(i: u32, at: ShadePoint, shadow_debug: ptr<function, vec3<f
 // `curvature`: the mesh's along T and B in world units, read only by a curved silhouette
 // (MAT_SILHOUETTE).
 fn shade(in: VertexOut, front: bool, curvature: vec2<f32>) -> Shaded {
+    begin_fragment(in);
     // Already in the material's texture space (see vs_main).
     let uv0 = in.uv;
     let g = uv_grad(dpdx(uv0), dpdy(uv0));
@@ -208,10 +246,12 @@ fn shade(in: VertexOut, front: bool, curvature: vec2<f32>) -> Shaded {
     }
     let world_to_tangent = transpose(tbn);
     let tangent_mode = SPEC_TBN == TBN_TANGENT;
-    let v_world = normalize(frame.camera_position - in.world_pos);
+    var v_world = normalize(in.to_view);
     var v_tangent = world_to_tangent * v_world;
     if tangent_mode {
-        v_tangent = normalize(in.t_view - in.t_frag);
+        // Needed in world space only for the hit point (shadow maps, depth offsets).
+        v_world = normalize(frame.camera_position - in.world_pos);
+        v_tangent = normalize(in.to_view);
         if back {
             v_tangent = mirror_yz(v_tangent);
         }
@@ -228,7 +268,7 @@ fn shade(in: VertexOut, front: bool, curvature: vec2<f32>) -> Shaded {
         if has_flag(SPEC_MATERIAL_FLAGS, MAT_SILHOUETTE) {
             // Seen from behind, a convex surface is a concave one.
             let k = select(curvature, -curvature, back);
-            let c = parallax_curved(uv0, v_tangent, g, silhouette_bend(k, world_per_uv, draw.height_scale), SPEC_PARALLAX);
+            let c = parallax_curved(uv0, v_tangent, g, silhouette_bend(k, world_per_uv, draw_fs.height_scale), SPEC_PARALLAX);
             if c.exits {
                 discard;
             }
@@ -246,16 +286,16 @@ fn shade(in: VertexOut, front: bool, curvature: vec2<f32>) -> Shaded {
     let uv = p.uv;
 
     var n_tangent = vec3<f32>(0.0, 0.0, 1.0);
-    var shininess = draw.shininess;
-    var specular_strength = draw.specular_strength;
+    var shininess = draw_fs.shininess;
+    var specular_strength = draw_fs.specular_strength;
     if SPEC_NORMAL_MAP {
         let texel = sample_material(normal_map, uv, g);
-        let strength = select(draw.normal_strength, 1.0, has_flag(SPEC_MATERIAL_FLAGS, MAT_UNIT_NORMAL_STRENGTH));
+        let strength = select(draw_fs.normal_strength, 1.0, has_flag(SPEC_MATERIAL_FLAGS, MAT_UNIT_NORMAL_STRENGTH));
         n_tangent = decode_normal(texel, SPEC_MATERIAL_FLAGS, strength);
         if has_flag(SPEC_MATERIAL_FLAGS, MAT_SPECULAR_AA) {
             // The filtered texel's length is the spread of the normals under the pixel.
-            shininess = toksvig_shininess(draw.shininess, normal_length(texel, SPEC_MATERIAL_FLAGS));
-            specular_strength *= toksvig_scale(draw.shininess, shininess);
+            shininess = toksvig_shininess(draw_fs.shininess, normal_length(texel, SPEC_MATERIAL_FLAGS));
+            specular_strength *= toksvig_scale(draw_fs.shininess, shininess);
         }
     }
     var albedo = sample_material(albedo_map, uv, g).rgb;
@@ -268,7 +308,7 @@ fn shade(in: VertexOut, front: bool, curvature: vec2<f32>) -> Shaded {
     if SPEC_OCCLUSION_MAP {
         occlusion = occlusion_factor(sample_material(occlusion_map, uv, g).r, draw.occlusion_strength);
     }
-    var color = ambient_term(albedo, draw.ambient, occlusion);
+    var color = ambient_term(albedo, draw_fs.ambient, occlusion);
     // Without a normal map the frame's N is the normal, already unit: normalising it again is
     // a reciprocal square root per fragment for nothing.
     var n_world = tbn[2];
@@ -277,7 +317,7 @@ fn shade(in: VertexOut, front: bool, curvature: vec2<f32>) -> Shaded {
     }
     // The point the parallax ray hit (the polygon's own point without parallax): shadow maps
     // are looked up there, and fs_depth_offset writes its depth.
-    let along = ray_depth * draw.height_scale * world_per_uv / max(v_tangent.z, 1e-3);
+    let along = ray_depth * draw_fs.height_scale * world_per_uv / max(v_tangent.z, 1e-3);
     let hit_world = in.world_pos - v_world * along;
     let at = ShadePoint(in, n_world, n_tangent, v_world, v_tangent, world_to_tangent, tbn[2], uv, p.depth, g, surface, back, hit_world);
     var shadow_debug = vec3<f32>(1.0);
@@ -313,7 +353,7 @@ fn shade(in: VertexOut, front: bool, curvature: vec2<f32>) -> Shaded {
         }
         case DEBUG_PARALLAX_OFFSET: { color = vec3<f32>(0.5 + 10.0 * (uv - uv0), 0.5); }
         case DEBUG_PARALLAX_LAYERS: {
-            let t = clamp(p.steps / max(draw.max_layers, 1.0), 0.0, 1.0);
+            let t = clamp(p.steps / max(draw_fs.max_layers, 1.0), 0.0, 1.0);
             color = clamp(vec3<f32>(1.5 - abs(4.0 * t - 3.0), 1.5 - abs(4.0 * t - 2.0), 1.5 - abs(4.0 * t - 1.0)), vec3<f32>(0.0), vec3<f32>(1.0));
         }
         case DEBUG_SHADOW_MAP: { color = shadow_debug; }
@@ -358,6 +398,7 @@ fn depth_out(s: Shaded) -> DepthOut {
 // no relief to march: the polygon's own depth.
 @fragment
 fn fs_shadow_depth_offset(in: VertexOut) -> @builtin(frag_depth) f32 {
+    begin_fragment(in);
     let light = frame.lights[0];
     let towards = light_vector(light, in.world_pos).xyz;
     let g = uv_grad(dpdx(in.uv), dpdy(in.uv));
@@ -369,7 +410,7 @@ fn fs_shadow_depth_offset(in: VertexOut) -> @builtin(frag_depth) f32 {
         discard;
     }
     let world_per_uv = length(dpdx(in.world_pos)) / max(length(g.dx), 1e-8);
-    let along = p.depth * draw.height_scale * world_per_uv / max(v_tangent.z, 1e-3);
+    let along = p.depth * draw_fs.height_scale * world_per_uv / max(v_tangent.z, 1e-3);
     let hit = select(in.world_pos, in.world_pos - towards * along, facing);
     let clip = frame.view_proj * vec4<f32>(hit, 1.0);
     return clamp(clip.z / clip.w, 0.0, 1.0);
@@ -383,17 +424,18 @@ struct CurvedVertexOut {
     @location(1) world_normal: vec3<f32>,
     @location(2) world_tangent: vec4<f32>,
     @location(3) uv: vec2<f32>,
-    @location(4) t_frag: vec3<f32>,
-    @location(5) t_view: vec3<f32>,
-    @location(6) t_light0: vec4<f32>,
-    @location(7) t_light1: vec4<f32>,
-    @location(8) t_light2: vec4<f32>,
-    @location(9) t_light3: vec4<f32>,
-    @location(10) t_light4: vec4<f32>,
-    @location(11) t_light5: vec4<f32>,
-    @location(12) t_light6: vec4<f32>,
-    @location(13) t_light7: vec4<f32>,
-    @location(14) curvature: vec2<f32>,
+    @location(4) to_view: vec3<f32>,
+    @location(5) to_light0: vec3<f32>,
+    @location(6) to_light1: vec3<f32>,
+    @location(7) to_light2: vec3<f32>,
+    @location(8) to_light3: vec3<f32>,
+    @location(9) to_light4: vec3<f32>,
+    @location(10) to_light5: vec3<f32>,
+    @location(11) to_light6: vec3<f32>,
+    @location(12) to_light7: vec3<f32>,
+    @location(13) @interpolate(flat) scalars_lit: vec4<f32>,
+    @location(14) @interpolate(flat) scalars_relief: vec4<f32>,
+    @location(15) curvature: vec2<f32>,
 }
 
 @vertex
@@ -407,11 +449,11 @@ fn vs_curved(v: VertexIn, @location(4) curvature: vec2<f32>) -> CurvedVertexOut 
     let along_b = length((draw.model * vec4<f32>(b, 0.0)).xyz);
     let along_n = 1.0 / max(length(draw.normal_matrix * n), 1e-12);
     let k = world_curvature(curvature, along_t, along_b, along_n);
-    return CurvedVertexOut(o.clip, o.world_pos, o.world_normal, o.world_tangent, o.uv, o.t_frag, o.t_view, o.t_light0, o.t_light1, o.t_light2, o.t_light3, o.t_light4, o.t_light5, o.t_light6, o.t_light7, k);
+    return CurvedVertexOut(o.clip, o.world_pos, o.world_normal, o.world_tangent, o.uv, o.to_view, o.to_light0, o.to_light1, o.to_light2, o.to_light3, o.to_light4, o.to_light5, o.to_light6, o.to_light7, o.scalars_lit, o.scalars_relief, k);
 }
 
 // Always writes the hit's depth: the clipped relief meets other geometry where it is.
 @fragment
-fn fs_curved(in: VertexOut, @location(14) curvature: vec2<f32>, @builtin(front_facing) front: bool) -> DepthOut {
+fn fs_curved(in: VertexOut, @location(15) curvature: vec2<f32>, @builtin(front_facing) front: bool) -> DepthOut {
     return depth_out(shade(in, front, curvature));
 }

@@ -93,19 +93,19 @@ fn surface_depth(uv: vec2<f32>) -> f32 {
 // The course's formula: uv − V.xy / V.z · (depth · scale + bias).
 fn parallax_offset(uv: vec2<f32>, v: vec3<f32>, g: UvGrad) -> ParallaxResult {
     let d = surface_depth(uv);
-    let p = v.xy * ((d * draw.height_scale + draw.height_bias) / max(v.z, 1e-3));
+    let p = v.xy * ((d * draw_fs.height_scale + draw_fs.height_bias) / max(v.z, 1e-3));
     return ParallaxResult(uv - p, d, 1.0);
 }
 
 // Offset limiting: no division by V.z, so the offset never exceeds the depth at grazing angles.
 fn parallax_offset_limited(uv: vec2<f32>, v: vec3<f32>, g: UvGrad) -> ParallaxResult {
     let d = surface_depth(uv);
-    let p = v.xy * (d * draw.height_scale + draw.height_bias);
+    let p = v.xy * (d * draw_fs.height_scale + draw_fs.height_bias);
     return ParallaxResult(uv - p, d, 1.0);
 }
 
 fn layer_count(cos_angle: f32) -> f32 {
-    return clamp(mix(draw.max_layers, draw.min_layers, abs(cos_angle)), 1.0, f32(MAX_PARALLAX_STEPS));
+    return clamp(mix(draw_fs.max_layers, draw_fs.min_layers, abs(cos_angle)), 1.0, f32(MAX_PARALLAX_STEPS));
 }
 
 // Steep parallax: march the view ray down through layers until it is below the surface.
@@ -115,7 +115,7 @@ fn parallax_march(uv: vec2<f32>, v: vec3<f32>, g: UvGrad, method: u32) -> Parall
     let layer_depth = 1.0 / layers;
     // UV shift from the surface to depth 1 along the view ray. One division, not four: the
     // layer's share is a multiply by layer_depth (a software rasteriser divides slowly).
-    let full = v.xy * (draw.height_scale / max(v.z, 1e-3));
+    let full = v.xy * (draw_fs.height_scale / max(v.z, 1e-3));
     let delta = full * layer_depth;
     var cur_uv = uv;
     var cur_layer = 0.0;
@@ -210,7 +210,7 @@ fn skip_plan(step_texels: f32, lod: f32, levels: u32) -> SkipPlan {
 fn parallax_maxmip(uv: vec2<f32>, v: vec3<f32>, g: UvGrad) -> ParallaxResult {
     let layers = layer_count(v.z);
     let layer_depth = 1.0 / layers;
-    let full = v.xy * (draw.height_scale / max(v.z, 1e-3));
+    let full = v.xy * (draw_fs.height_scale / max(v.z, 1e-3));
     let delta = full * layer_depth;
     let size = vec2<f32>(textureDimensions(height_map));
     let step = abs(delta * size);
@@ -292,7 +292,7 @@ fn cone_at(uv: vec2<f32>, g: UvGrad) -> vec3<f32> {
 // never less than CONE_MIN_STEP of a layer, then occlusion's linear step between the last
 // point above the surface and the first below.
 fn parallax_cone(uv: vec2<f32>, v: vec3<f32>, g: UvGrad) -> ParallaxResult {
-    let full = v.xy * (draw.height_scale / max(v.z, 1e-3));
+    let full = v.xy * (draw_fs.height_scale / max(v.z, 1e-3));
     let slope = length(full);
     let min_step = CONE_MIN_STEP / layer_count(v.z);
     let dims = textureDimensions(height_map);
@@ -375,7 +375,7 @@ fn parallax_shadow(uv: vec2<f32>, depth: f32, l: vec3<f32>, g: UvGrad) -> f32 {
     // two from leaving the height field.
     let steps = max(ceil(layer_count(l.z) * depth), 1.0);
     let layer_depth = depth / steps;
-    let delta = l.xy / l.z * draw.height_scale * layer_depth;
+    let delta = l.xy / l.z * draw_fs.height_scale * layer_depth;
     var cur_uv = uv + delta;
     var cur_layer = depth - layer_depth;
     var worst = 0.0;

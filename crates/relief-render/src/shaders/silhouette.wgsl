@@ -39,7 +39,7 @@ fn curve_depth(offset: vec2<f32>, bend: vec2<f32>) -> f32 {
 fn parallax_curved(uv: vec2<f32>, v: vec3<f32>, g: UvGrad, bend: vec2<f32>, method_in: u32) -> CurvedResult {
     let layers = layer_count(v.z);
     let layer_depth = 1.0 / layers;
-    let full = v.xy * (draw.height_scale / max(v.z, 1e-3));
+    let full = v.xy * (draw_fs.height_scale / max(v.z, 1e-3));
     let delta = full * layer_depth;
     var cur_uv = uv;
     var cur_layer = 0.0;
