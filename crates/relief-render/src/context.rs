@@ -48,6 +48,11 @@ impl GpuContext {
             .map_err(|_| RenderError::NoAdapter {
                 backends: backend_names(backends),
             })?;
+        let has = adapter.limits().max_inter_stage_shader_variables;
+        let needs = crate::shaders::INTERSTAGE_VARIABLES;
+        if has < needs {
+            return Err(RenderError::TooFewInterstageVariables { has, needs });
+        }
         let wanted = wgpu::Features::TIMESTAMP_QUERY | wgpu::Features::TEXTURE_FORMAT_16BIT_NORM;
         let (device, queue) = adapter
             .request_device(&wgpu::DeviceDescriptor {

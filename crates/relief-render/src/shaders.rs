@@ -13,6 +13,11 @@ pub const MESH_FILES: &[(&str, &str)] = &[
     ("mesh.wgsl", include_str!("shaders/mesh.wgsl")),
 ];
 
+/// Values the surface shader's stages hand on, at most (the highest `@location` of a stage's
+/// inputs or outputs, plus one); a test derives it from the shader. An adapter with fewer gets
+/// a clear error before any pipeline is made.
+pub const INTERSTAGE_VARIABLES: u32 = 16;
+
 /// The whole surface shader as one WGSL module.
 pub fn mesh_source() -> String {
     let files: String = MESH_FILES
@@ -269,6 +274,48 @@ mod tests {
             }
         }
         assert!(offenders.is_empty(), "{offenders:?}");
+    }
+
+    /// INTERSTAGE_VARIABLES is what the shader's stages use: between the vertex and fragment
+    /// stages (not a vertex shader's inputs, which are vertex attributes, nor a fragment
+    /// shader's outputs, which are colour targets).
+    #[test]
+    fn interstage_variables_are_the_shaders() {
+        let module = naga::front::wgsl::parse_str(&mesh_source()).expect("mesh shader parses");
+        let locations = |ty: naga::Handle<naga::Type>, binding: &Option<naga::Binding>| {
+            let mut found = Vec::new();
+            if let Some(naga::Binding::Location { location, .. }) = binding {
+                found.push(*location);
+            }
+            if let naga::TypeInner::Struct { members, .. } = &module.types[ty].inner {
+                for m in members {
+                    if let Some(naga::Binding::Location { location, .. }) = m.binding {
+                        found.push(location);
+                    }
+                }
+            }
+            found
+        };
+        let mut highest = 0;
+        for e in &module.entry_points {
+            let used: Vec<u32> = match e.stage {
+                naga::ShaderStage::Vertex => e
+                    .function
+                    .result
+                    .iter()
+                    .flat_map(|r| locations(r.ty, &r.binding))
+                    .collect(),
+                naga::ShaderStage::Fragment => e
+                    .function
+                    .arguments
+                    .iter()
+                    .flat_map(|a| locations(a.ty, &a.binding))
+                    .collect(),
+                _ => Vec::new(),
+            };
+            highest = used.into_iter().fold(highest, |h, l| h.max(l + 1));
+        }
+        assert_eq!(highest, INTERSTAGE_VARIABLES);
     }
 
     /// WebGPU guarantees 16 sampled textures per shader stage; every map slot is one.

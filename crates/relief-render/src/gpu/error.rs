@@ -15,6 +15,18 @@ pub enum RenderError {
         /// The backends that were tried, as wgpu names them.
         backends: String,
     },
+    /// The adapter passes fewer values between shader stages than relief's surface shader
+    /// hands on.
+    #[error(
+        "the graphics adapter passes {has} values between shader stages; relief's surface \
+         shader needs {needs}"
+    )]
+    TooFewInterstageVariables {
+        /// The adapter's `max_inter_stage_shader_variables`.
+        has: u32,
+        /// What the surface shader hands on at most.
+        needs: u32,
+    },
     /// The adapter refused a device with the features and limits relief needs.
     #[error("cannot open the graphics device")]
     Device(#[from] wgpu::RequestDeviceError),
