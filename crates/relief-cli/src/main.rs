@@ -1,5 +1,9 @@
 //! `relief`: render, compare, bench and inspect surface-detail lighting from the command line.
 
+// clap's help text is these doc comments, and their brackets are usage syntax
+// (AZIMUTH,ELEVATION[,DISTANCE]), not links.
+#![allow(rustdoc::broken_intra_doc_links)]
+
 #[cfg(test)]
 mod choices_test;
 mod cmd;

@@ -27,7 +27,8 @@ pub fn plane(size: f32, repeat: f32) -> Mesh {
     )
 }
 
-/// A cube of edge `size` centred on the origin, each face carrying the whole [0,1]² UV square.
+/// A cube of edge `size` centred on the origin, each face carrying the whole `[0, 1]²` UV
+/// square.
 pub fn cube(size: f32) -> Mesh {
     let h = size * 0.5;
     // (normal, u axis): v = cross(normal, u) keeps w = +1 on every face.

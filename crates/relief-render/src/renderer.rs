@@ -50,8 +50,8 @@ pub struct CacheCounts {
     pub textures: usize,
     /// Bind groups of those textures, one per combination of maps and anisotropy.
     pub bind_groups: usize,
-    /// One per distinct [`PipelineKey`] drawn: bounded by the combinations of settings used,
-    /// never freed.
+    /// One per distinct pipeline key (`PipelineKey`) drawn: bounded by the combinations of
+    /// settings used, never freed.
     pub pipelines: usize,
 }
 

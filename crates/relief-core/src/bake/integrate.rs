@@ -1,28 +1,4 @@
 //! Normal map to height map: Frankot–Chellappa integration in the Fourier domain.
-//!
-//! A normal `n` implies the slopes `p = ∂h/∂x = −n.x / n.z` and `q = ∂h/∂y = −n.y / n.z`
-//! (OpenGL frame, `y` up). A real map's slope field is rarely exactly the gradient of anything
-//! (noise, compression, hand painting), so the height sought is the least-squares one: the `h`
-//! minimising `Σ |D_x h − p|² + |D_y h − q|²`. Diagonalised by the DFT, with `d_x(ω)` the
-//! frequency response of the derivative along x, this is, for every frequency but zero,
-//!
-//! ```text
-//! H = (conj(d_x)·P + conj(d_y)·Q) / (|d_x|² + |d_y|²)
-//! ```
-//!
-//! The derivative is the baker's central difference, `d(ω) = j·sin ω` (with a sign for `y`,
-//! which runs against the row index), so integration undoes [`super::height_to_normal`] exactly
-//! where the bake kept information. `sin ω` falls back to 0 at the Nyquist frequency, where
-//! dividing by it would amplify noise without bound; beyond `|ω| = π/2` (periods under four
-//! texels) the response is held at `±j`, which keeps the amplification at most 1 there.
-//!
-//! The DFT assumes the field tiles. With [`Wrap::Clamp`] the slope field is mirrored into a
-//! field twice as wide and high first (slopes change sign in the mirror), which makes it tile
-//! without a seam and lets the edges take whatever height the slopes say.
-//!
-//! The DC term (the mean height) is unknowable and set to 0; the result is then normalised to
-//! [0, 1], and the factor that normalisation removed is returned as the strength that bakes the
-//! result back into the same normals.
 
 use std::f32::consts::{FRAC_PI_2, PI};
 use std::sync::Arc;
@@ -57,7 +33,32 @@ pub struct IntegratedHeight {
 /// imply an unbounded slope and one texel would dominate the whole height field.
 const MIN_NZ: f32 = 0.05;
 
-/// Integrates `normals` into a height field (see the [module docs](self)).
+/// Integrates `normals` into a height field: Frankot–Chellappa integration in the Fourier
+/// domain.
+///
+/// A normal `n` implies the slopes `p = ∂h/∂x = −n.x / n.z` and `q = ∂h/∂y = −n.y / n.z`
+/// (OpenGL frame, `y` up). A real map's slope field is rarely exactly the gradient of anything
+/// (noise, compression, hand painting), so the height sought is the least-squares one: the `h`
+/// minimising `Σ |D_x h − p|² + |D_y h − q|²`. Diagonalised by the DFT, with `d_x(ω)` the
+/// frequency response of the derivative along x, this is, for every frequency but zero,
+///
+/// ```text
+/// H = (conj(d_x)·P + conj(d_y)·Q) / (|d_x|² + |d_y|²)
+/// ```
+///
+/// The derivative is the baker's central difference, `d(ω) = j·sin ω` (with a sign for `y`,
+/// which runs against the row index), so integration undoes [`super::height_to_normal`] exactly
+/// where the bake kept information. `sin ω` falls back to 0 at the Nyquist frequency, where
+/// dividing by it would amplify noise without bound; beyond `|ω| = π/2` (periods under four
+/// texels) the response is held at `±j`, which keeps the amplification at most 1 there.
+///
+/// The DFT assumes the field tiles. With [`Wrap::Clamp`] the slope field is mirrored into a
+/// field twice as wide and high first (slopes change sign in the mirror), which makes it tile
+/// without a seam and lets the edges take whatever height the slopes say.
+///
+/// The DC term (the mean height) is unknowable and set to 0; the result is then normalised to
+/// [0, 1], and the factor that normalisation removed is returned as the strength that bakes the
+/// result back into the same normals.
 pub fn normal_to_height(normals: &NormalField, opts: &IntegrateOptions) -> IntegratedHeight {
     let (w, h) = (normals.width as usize, normals.height as usize);
     let solved = Solved::new(w, h, opts, |r, c| normals.get(c as u32, r as u32).into());

@@ -1,10 +1,4 @@
 //! What an image is, from its texels: a colour photo (albedo), a height map or a normal map.
-//!
-//! Judged on a strided sample: grey data (red, green and blue within a few levels of each
-//! other almost everywhere) is a height map; a map whose decoded vectors nearly all point out
-//! of the surface (`z ≥ 0`) with lengths near one, and whose median is close to the flat
-//! `(0.5, 0.5, 1)`, is a normal map (two-channel maps: blue empty, `x² + y² ≤ 1`); anything
-//! else is colour, which for a texture means a photo or a painted albedo.
 
 use crate::texture::Texture;
 
@@ -57,7 +51,13 @@ pub(crate) fn sample(t: &Texture) -> Vec<[f32; 3]> {
         .collect()
 }
 
-/// What `t` looks like (see the [module docs](self)).
+/// What `t` looks like: a colour photo (albedo), a height map or a normal map.
+///
+/// Judged on a strided sample: grey data (red, green and blue within a few levels of each
+/// other almost everywhere) is a height map; a map whose decoded vectors nearly all point out
+/// of the surface (`z ≥ 0`) with lengths near one, and whose median is close to the flat
+/// `(0.5, 0.5, 1)`, is a normal map (two-channel maps: blue empty, `x² + y² ≤ 1`); anything
+/// else is colour, which for a texture means a photo or a painted albedo.
 pub fn classify(t: &Texture) -> Looks {
     classify_samples(&sample(t))
 }

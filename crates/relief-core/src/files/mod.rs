@@ -6,9 +6,9 @@
 //! refused ([`input_at`]).
 //!
 //! Every output goes through [`write_atomic`] or [`write_all_atomic`] (or [`AtomicFile`]): a
-//! temporary file in the target's folder, flushed to disk, then renamed over the target (see
-//! [`temp`] for how the temporary is made). While it has a name the temporary file is listed in
-//! a process-wide registry, so a signal handler can delete whatever is unfinished with
+//! temporary file in the target's folder, flushed to disk, then renamed over the target (the
+//! private `temp` module makes the temporary). While it has a name the temporary file is listed
+//! in a process-wide registry, so a signal handler can delete whatever is unfinished with
 //! [`abandon_in_flight`] before the process exits.
 //!
 //! What an output path may be:

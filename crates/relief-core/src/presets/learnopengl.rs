@@ -127,7 +127,7 @@ pub fn learnopengl_normal() -> Result<Scene, PresetError> {
 }
 
 /// LearnOpenGL 5.5 "Parallax Mapping": bricks2 with its depth map, heightScale 0.1, 8–32
-/// layers, fragments whose displaced UV leaves [0,1]² discarded. The tutorial's basic
+/// layers, fragments whose displaced UV leaves `[0, 1]²` discarded. The tutorial's basic
 /// parallax shader omits the division by V.z, so `learnopengl-parallax` is offset limiting.
 pub fn learnopengl_parallax(method: ParallaxMethod) -> Result<Scene, PresetError> {
     let p = match method {
