@@ -296,26 +296,18 @@ mod tests {
             }
             found
         };
-        let mut highest = 0;
-        for e in &module.entry_points {
-            let used: Vec<u32> = match e.stage {
-                naga::ShaderStage::Vertex => e
-                    .function
-                    .result
-                    .iter()
-                    .flat_map(|r| locations(r.ty, &r.binding))
-                    .collect(),
-                naga::ShaderStage::Fragment => e
-                    .function
-                    .arguments
-                    .iter()
-                    .flat_map(|a| locations(a.ty, &a.binding))
-                    .collect(),
+        let handed_on = module.entry_points.iter().flat_map(|e| {
+            let f = &e.function;
+            match e.stage {
+                naga::ShaderStage::Vertex => f.result.iter().map(|r| (r.ty, &r.binding)).collect(),
+                naga::ShaderStage::Fragment => {
+                    f.arguments.iter().map(|a| (a.ty, &a.binding)).collect()
+                }
                 _ => Vec::new(),
-            };
-            highest = used.into_iter().fold(highest, |h, l| h.max(l + 1));
-        }
-        assert_eq!(highest, INTERSTAGE_VARIABLES);
+            }
+        });
+        let highest = handed_on.flat_map(|(ty, b)| locations(ty, b)).max();
+        assert_eq!(highest.map(|l| l + 1), Some(INTERSTAGE_VARIABLES));
     }
 
     /// WebGPU guarantees 16 sampled textures per shader stage; every map slot is one.

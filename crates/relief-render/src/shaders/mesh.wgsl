@@ -188,14 +188,14 @@ struct ShadePoint {
 // for the shadow-map debug view.
 fn light_contribution(i: u32, at: ShadePoint, shadow_debug: ptr<function, vec3<f32>>) -> vec3<f32> {
     let light = frame_light(i);
-    // The world strategy's vector, with the distance for the falloff.
+    // Unit and in the shading space; its length is the distance only in world space, so the
+    // tangent strategy's falloff measures its own (below).
     let lv = light_vector_along(light, to_light(at.in, i));
     var n = at.n_world;
     var l = lv.xyz;
     var v = at.v_world;
     var l_tangent = at.world_to_tangent * l;
     if SPEC_TBN == TBN_TANGENT {
-        l = normalize(to_light(at.in, i));
         if at.back {
             l = mirror_yz(l);
         }
@@ -246,12 +246,14 @@ fn shade(in: VertexOut, front: bool, curvature: vec2<f32>) -> Shaded {
     }
     let world_to_tangent = transpose(tbn);
     let tangent_mode = SPEC_TBN == TBN_TANGENT;
-    var v_world = normalize(in.to_view);
-    var v_tangent = world_to_tangent * v_world;
+    // Towards the eye in the shading space (see VertexOut::to_view).
+    let v_shading = normalize(in.to_view);
+    var v_world = v_shading;
+    var v_tangent = world_to_tangent * v_shading;
     if tangent_mode {
         // Needed in world space only for the hit point (shadow maps, depth offsets).
         v_world = normalize(frame.camera_position - in.world_pos);
-        v_tangent = normalize(in.to_view);
+        v_tangent = v_shading;
         if back {
             v_tangent = mirror_yz(v_tangent);
         }
