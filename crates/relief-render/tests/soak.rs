@@ -26,8 +26,16 @@ const SCENES: usize = 50;
 const FRAMES_PER_SCENE: usize = 20;
 const SIZE: u32 = 64;
 
-/// Resident memory of this process in bytes.
+/// Resident memory of this process in bytes, after the allocator has handed back its free
+/// pages.
+///
+/// Without the trim, glibc keeps freed memory or not depending on the order of earlier frees
+/// (its mmap and trim thresholds rise with the largest block freed), so on llvmpipe the
+/// resident size of one build settled at 131 or at 148 MiB from run to run, and switched
+/// between the two within a run: a 13% step that is no leak. What a leak holds cannot be
+/// trimmed.
 fn rss_bytes() -> u64 {
+    trim_allocator();
     let statm = std::fs::read_to_string("/proc/self/statm").expect("/proc/self/statm");
     let pages: u64 = statm
         .split_whitespace()
@@ -36,6 +44,19 @@ fn rss_bytes() -> u64 {
         .expect("resident pages");
     pages * 4096
 }
+
+#[cfg(all(target_os = "linux", target_env = "gnu"))]
+#[allow(unsafe_code)]
+fn trim_allocator() {
+    // SAFETY: `malloc_trim` only returns free memory to the system; it touches no live
+    // allocation and is safe to call from any thread at any time.
+    unsafe {
+        libc::malloc_trim(0);
+    }
+}
+
+#[cfg(not(all(target_os = "linux", target_env = "gnu")))]
+fn trim_allocator() {}
 
 /// The objects the driver holds now, by kind, and the bytes of its buffers and textures
 /// (wgpu's own counts).
@@ -196,10 +217,10 @@ fn a_thousand_frames_over_fifty_scenes_do_not_grow_memory() {
         );
     }
     // Then resident memory, for what lives outside the driver's objects (lavapipe once kept
-    // 25–80 KB a frame of shader variants). It steps with the variant drawn (the two with
-    // shadow maps and MSAA hold 15–30 MiB more) and spikes within a scene, so a median or a
-    // peak over a window moves by 5–9% from run to run of one build. Each scene's lowest
-    // sample is steady to a MiB or two: compare their sums over the second cycle of variants
+    // 25–80 KB a frame of shader variants; a leak of 25 KB a frame fails here by 16%). It
+    // steps with the variant drawn (on llvmpipe one of the five holds 20 MiB more) and spikes within a
+    // scene, so a median or a peak over a window moves by 5–9% from run to run of one build.
+    // Each scene's lowest sample, trimmed, is steady to a MiB or two: compare their sums over the second cycle of variants
     // (frames 101–200) and the last (901–1000), which draw the same variants.
     let floors: Vec<u64> = samples
         .chunks(FRAMES_PER_SCENE)
@@ -216,5 +237,10 @@ fn a_thousand_frames_over_fifty_scenes_do_not_grow_memory() {
         mib(late),
         growth * 100.0,
     );
-    assert!(growth < 0.05, "memory grew by {:.1}%", growth * 100.0);
+    assert!(
+        growth < 0.05,
+        "memory grew by {:.1}%; each scene's lowest, in MiB: {:?}",
+        growth * 100.0,
+        floors.iter().map(|&b| b >> 20).collect::<Vec<_>>()
+    );
 }
