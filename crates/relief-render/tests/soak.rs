@@ -218,10 +218,11 @@ fn a_thousand_frames_over_fifty_scenes_do_not_grow_memory() {
     }
     // Then resident memory, for what lives outside the driver's objects (lavapipe once kept
     // 25–80 KB a frame of shader variants; a leak of 25 KB a frame fails here by 16%). It
-    // steps with the variant drawn (on llvmpipe one of the five holds 20 MiB more) and spikes within a
-    // scene, so a median or a peak over a window moves by 5–9% from run to run of one build.
-    // Each scene's lowest sample, trimmed, is steady to a MiB or two: compare their sums over the second cycle of variants
-    // (frames 101–200) and the last (901–1000), which draw the same variants.
+    // steps with the variant drawn (on llvmpipe one of the five holds 20 MiB more) and spikes
+    // within a scene, so a median or a peak over a window moves by 5–9% from run to run of
+    // one build. Each scene's lowest sample, trimmed, is steady to a MiB or two: compare their
+    // sums over the second cycle of variants (frames 101–200) and the last (901–1000), which
+    // draw the same variants.
     let floors: Vec<u64> = samples
         .chunks(FRAMES_PER_SCENE)
         .map(|scene| *scene.iter().min().unwrap())
