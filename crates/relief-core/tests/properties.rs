@@ -232,16 +232,17 @@ fn shadow_every_step(
     let steps = (layer_count(p, l.z) * depth).ceil().max(1.0);
     let layer_depth = depth / steps;
     let delta = l.truncate() / l.z * p.height_scale * layer_depth;
-    let (mut cur_uv, mut cur_layer) = (uv + delta, depth - layer_depth);
-    let (mut worst, mut i) = (0.0f32, 1.0);
-    while !(cur_layer <= 0.0 || i > steps || worst >= 1.0) {
+    let weight = SHADOW_SHARPNESS / steps;
+    let (mut cur_uv, mut r) = (uv + delta, steps - 1.0);
+    let mut worst = 0.0f32;
+    while !(r <= 0.0 || worst >= 1.0) {
         let d = depth_at(cur_uv).max(0.0);
+        let cur_layer = r * layer_depth;
         if d < cur_layer {
-            worst = worst.max((cur_layer - d) * SHADOW_SHARPNESS * (1.0 - i / steps));
+            worst = worst.max((cur_layer - d) * r * weight);
         }
         cur_uv += delta;
-        cur_layer -= layer_depth;
-        i += 1.0;
+        r -= 1.0;
     }
     1.0 - worst.clamp(0.0, 1.0)
 }

@@ -252,22 +252,26 @@ pub fn parallax_shadow(
     let steps = (layer_count(p, l.z) * depth).ceil().max(1.0);
     let layer_depth = depth / steps;
     let delta = l.truncate() / l.z * p.height_scale * layer_depth;
-    let (mut cur_uv, mut cur_layer) = (uv + delta, depth - layer_depth);
+    // Step i of the ray (1, 2, ...) is r = steps − i layers below the top, at depth
+    // r · layer_depth, and its penetration weighs r / steps (1 at the hit, 0 at the top).
+    // Counting r down, r reaches 0 exactly where the ray leaves the height field.
+    let weight = SHADOW_SHARPNESS / steps;
+    let (mut cur_uv, mut r) = (uv + delta, steps - 1.0);
     let mut worst = 0.0f32;
-    let mut i = 1.0;
     // The most any step can darken: its penetration is at most its own layer's depth (depths
     // count from 0, the top), and the layer and the weight both fall along the ray, so once
-    // this is no more than the worst so far, no later step changes the answer.
-    let most = |layer: f32, i: f32| layer * SHADOW_SHARPNESS * (1.0 - i / steps);
-    while !(cur_layer <= 0.0 || i > steps || worst >= 1.0 || most(cur_layer, i) <= worst) {
+    // r² · layer_depth · weight is no more than the worst so far, no later step changes the
+    // answer.
+    let most = layer_depth * weight;
+    while !(r <= 0.0 || worst >= 1.0 || r * r * most <= worst) {
         // Nothing stands above the top: a float map's height over 1 shadows as the top does.
         let d = depth_at(cur_uv).max(0.0);
+        let cur_layer = r * layer_depth;
         if d < cur_layer {
-            worst = worst.max((cur_layer - d) * SHADOW_SHARPNESS * (1.0 - i / steps));
+            worst = worst.max((cur_layer - d) * r * weight);
         }
         cur_uv += delta;
-        cur_layer -= layer_depth;
-        i += 1.0;
+        r -= 1.0;
     }
     1.0 - worst.clamp(0.0, 1.0)
 }

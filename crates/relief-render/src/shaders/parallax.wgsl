@@ -376,26 +376,28 @@ fn parallax_shadow(uv: vec2<f32>, depth: f32, l: vec3<f32>, g: UvGrad) -> f32 {
     let steps = max(ceil(layer_count(l.z) * depth), 1.0);
     let layer_depth = depth / steps;
     let delta = l.xy / l.z * draw_fs.height_scale * layer_depth;
+    // Step i of the ray (1, 2, ...) is r = steps − i layers below the top, at depth
+    // r · layer_depth, and its penetration weighs r / steps. Counting r down keeps the march to
+    // one counter, and r reaches 0 exactly, where the ray leaves the height field.
+    let weight = SHADOW_SHARPNESS / steps;
+    let most = layer_depth * weight;
     var cur_uv = uv + delta;
-    var cur_layer = depth - layer_depth;
+    var r = steps - 1.0;
     var worst = 0.0;
-    var i = 1.0;
     // Tested at the bottom (see the top of this file). A ray that starts at or above the
-    // surface (one step) still reads one depth, as it would with the test at the top, and
-    // keeps nothing of it; i ≤ steps and worst < 1 hold on the first pass.
+    // surface (one step, r = 0) still reads one depth, as it would with the test at the top,
+    // and its weight 0 keeps nothing of it.
     loop {
         // Nothing stands above the top: a float map's height over 1 shadows as the top does.
         let d = max(depth_at(cur_uv, g), 0.0);
-        if cur_layer > 0.0 && d < cur_layer {
-            worst = max(worst, (cur_layer - d) * SHADOW_SHARPNESS * (1.0 - i / steps));
-        }
+        // Nothing is kept where the ray is above the surface: the term is then ≤ 0 ≤ worst.
+        worst = max(worst, (r * layer_depth - d) * r * weight);
         cur_uv += delta;
-        cur_layer -= layer_depth;
-        i += 1.0;
-        // A step darkens by at most its layer's depth times its weight, and both fall along
-        // the ray: once that is no more than the worst so far, the answer is final. (This also
-        // ends the ray past its last step, where the weight turns negative.)
-        if cur_layer <= 0.0 || cur_layer * SHADOW_SHARPNESS * (1.0 - i / steps) <= worst || worst >= 1.0 {
+        r -= 1.0;
+        // A step darkens by at most its layer's depth times its weight, r² · most, and both
+        // fall along the ray: once that is no more than the worst so far, or the worst is
+        // total, the answer is final. r = 0 gives 0 and ends the ray at the top.
+        if min(r * r * most, 1.0) <= worst || r < 0.0 {
             break;
         }
     }
