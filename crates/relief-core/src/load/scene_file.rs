@@ -117,6 +117,9 @@ fn camera(ctx: &Ctx, c: &CameraSpec) -> Result<Camera, LoadError> {
     if (target - position).length() < 1e-6 {
         return Err(ctx.invalid(el, "position and target coincide"));
     }
+    if up.length() < 1e-6 {
+        return Err(ctx.invalid(el, "up must not be the zero vector"));
+    }
     if up.cross(target - position).length() < 1e-6 {
         return Err(ctx.invalid(el, "up is parallel to the view direction"));
     }

@@ -313,6 +313,14 @@ fn bad_values_are_errors_naming_the_element() {
             "camera: position and target coincide",
         ),
         (
+            "[camera]\nposition = [0, 0, 5]\nup = [0, 0, 0]\n",
+            "camera: up must not be the zero vector",
+        ),
+        (
+            "[camera]\nposition = [0, 0, 5]\nup = [0, 0, 2]\n",
+            "camera: up is parallel to the view direction",
+        ),
+        (
             "[render]\nmsaa = 3\n",
             "MSAA sample count 3 is not supported",
         ),
