@@ -264,7 +264,20 @@ pub fn load_model(path: &Path, opts: &LoadOptions) -> Result<LoadedScene, LoadEr
 pub fn open(path: &Path, opts: &LoadOptions) -> Result<Scene, LoadError> {
     match extension(path).as_deref() {
         Some("toml") => load_scene_file(path, opts),
-        Some("gltf" | "glb" | "obj") => Ok(load_model(path, opts)?.into_scene()),
+        Some("gltf" | "glb" | "obj") => {
+            let model = load_model(path, opts)?;
+            // A blank image that exits 0 would pass for a render of the model. (A model with
+            // only lights or a camera may still be part of a scene file.)
+            if model.objects.is_empty() {
+                return Err(LoadError::Format {
+                    file: path.display().to_string(),
+                    message: "no triangles to draw (points, lines and nodes of zero scale are \
+                              not drawn)"
+                        .to_owned(),
+                });
+            }
+            Ok(model.into_scene())
+        }
         _ => Err(LoadError::UnknownFormat {
             path: path.display().to_string(),
             expected: ".gltf, .glb, .obj or .toml",

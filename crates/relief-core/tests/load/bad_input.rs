@@ -1,6 +1,6 @@
 //! Broken or hostile files: each must give a one-line error naming the file and the element.
 
-use relief_core::load::{LoadError, LoadOptions, load_model};
+use relief_core::load::{LoadError, LoadOptions, load_model, open};
 use serde_json::json;
 
 use crate::builders::{BufferMode, Gltf, Prim, png};
@@ -70,6 +70,32 @@ fn buffer_shorter_than_its_accessors() {
         )),
         "{m}"
     );
+}
+
+#[test]
+fn nothing_to_draw() {
+    let dir = tempdir();
+    let lines = quad_doc(Prim::quad());
+    let mut lines_only = lines.clone();
+    lines_only.json["meshes"][0]["primitives"][0]["mode"] = json!(1);
+    let mut hidden = lines.clone();
+    hidden.json["nodes"][0]["scale"] = json!([0.0, 0.0, 0.0]);
+    let mut empty = lines;
+    empty.json["scenes"][0]["nodes"] = json!([]);
+    for (name, g) in [("lines", lines_only), ("hidden", hidden), ("empty", empty)] {
+        let path = g.write_glb(dir.path(), name);
+        // A model with nothing drawable loads (its lights may serve a scene file), but is
+        // refused as the whole scene.
+        assert!(load_model(&path, &LoadOptions::default()).is_ok(), "{name}");
+        let Err(e) = open(&path, &LoadOptions::default()) else {
+            panic!("{name}: opened");
+        };
+        let m = message(&e);
+        assert!(
+            m.starts_with(&path.display().to_string()) && m.contains("no triangles to draw"),
+            "{name}: {m}"
+        );
+    }
 }
 
 #[test]
