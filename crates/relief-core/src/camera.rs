@@ -1,6 +1,6 @@
 //! A right-handed, Y-up camera with perspective or orthographic projection.
 
-use glam::{Mat4, Vec3};
+use glam::{Mat4, Vec3, Vec4};
 
 /// How view space is projected. Depth maps to [0, 1] as wgpu expects; x and y are exactly
 /// those of an OpenGL projection with the same parameters, so images line up pixel for pixel.
@@ -91,12 +91,33 @@ impl Camera {
     pub fn forward(&self) -> Vec3 {
         (self.target - self.position).normalize_or(Vec3::NEG_Z)
     }
+
+    /// The viewer as the shaders take it, the way a directional light is taken: the camera's
+    /// position with w = 1, or for an orthographic camera, whose rays are all parallel, the
+    /// direction towards the viewer with w = 0. [`towards_eye`] turns it into V.
+    pub fn eye(&self) -> Vec4 {
+        match self.projection {
+            Projection::Perspective { .. } => self.position.extend(1.0),
+            Projection::Orthographic { .. } => (-self.forward()).extend(0.0),
+        }
+    }
+
+    /// Unit vector from `p` towards the viewer (V): the same everywhere for an orthographic
+    /// camera.
+    pub fn towards_eye(&self, p: Vec3) -> Vec3 {
+        towards_eye(self.eye(), p)
+    }
+}
+
+/// Unit vector from `p` towards an eye given as by [`Camera::eye`]: `eye.xyz − p · eye.w`,
+/// normalised (zero where the eye is at `p`).
+pub fn towards_eye(eye: Vec4, p: Vec3) -> Vec3 {
+    (eye.truncate() - p * eye.w).normalize_or_zero()
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
-    use glam::Vec4;
 
     #[test]
     fn target_projects_to_the_centre_and_up_is_up() {

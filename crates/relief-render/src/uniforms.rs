@@ -75,8 +75,9 @@ impl From<&Light> for LightUniform {
 #[derive(Debug, Clone, Copy, Pod, Zeroable)]
 pub struct FrameUniform {
     pub view_proj: [[f32; 4]; 4],
-    pub camera_position: [f32; 3],
-    pub _pad: f32,
+    /// [`relief_core::Camera::eye`]: the position (w = 1) or, orthographic, the direction
+    /// towards the viewer (w = 0).
+    pub eye: [f32; 4],
     pub lights: [LightUniform; MAX_LIGHTS],
 }
 
@@ -88,8 +89,7 @@ impl FrameUniform {
         }
         Self {
             view_proj: scene.camera.view_projection(aspect).to_cols_array_2d(),
-            camera_position: scene.camera.position.to_array(),
-            _pad: 0.0,
+            eye: scene.camera.eye().to_array(),
             lights,
         }
     }
@@ -210,12 +210,7 @@ mod tests {
                 _pad
             ]
         );
-        assert_layout!(
-            m,
-            FrameUniform,
-            "FrameUniform",
-            [view_proj, camera_position, _pad, lights]
-        );
+        assert_layout!(m, FrameUniform, "FrameUniform", [view_proj, eye, lights]);
         assert_layout!(
             m,
             DrawUniform,

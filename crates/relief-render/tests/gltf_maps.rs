@@ -120,7 +120,7 @@ fn gltf_occlusion_and_emission_render_as_the_cpu_reference() {
             };
             let occlusion = occlusion_factor(ao.texture.sample_bilinear(uv).x, ao.strength);
             let emission = m.emissive * glow.sample_bilinear(uv).truncate();
-            let c = shade_point(&s, &[], scene.camera.position, occlusion, emission);
+            let c = shade_point(&s, &[], scene.camera.eye(), occlusion, emission);
             let expect = to_rgba8(Vec4::from((c, 1.0)), true);
             let px = image.get_pixel(x, y);
             for i in 0..3 {

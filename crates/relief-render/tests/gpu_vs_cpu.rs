@@ -94,7 +94,7 @@ fn check(model: LightingModel, output: OutputEncoding) {
             shininess: m.shininess,
             model,
         };
-        let c = shade_surface(&s, &scene.lights, scene.camera.position);
+        let c = shade_surface(&s, &scene.lights, scene.camera.eye());
         let expect = to_rgba8(Vec4::from((c, 1.0)), output == OutputEncoding::Srgb);
         let err = (0..3)
             .map(|i| (px[i] as i32 - expect[i] as i32).abs())
@@ -151,5 +151,45 @@ fn light_in_front_lights_the_surface() {
     assert!(
         centre[0] > 200,
         "lit centre is {centre:?}, ambient alone would be {ambient}"
+    );
+}
+
+/// An orthographic camera's rays are parallel, so V is the same at every point, as a
+/// directional light's L is: a flat quad under a directional light then has one colour, its
+/// highlight included, however close the camera stands. A view vector taken towards the
+/// camera's position instead moves the highlight across the quad; in perspective it does
+/// move, which shows the check can fail.
+#[test]
+fn an_orthographic_view_sees_a_flat_quad_under_a_directional_light_as_one_colour() {
+    let (_ctx, mut renderer) = common::gpu();
+    let mut spread = |projection| {
+        let mut scene = analytic_scene(LightingModel::BlinnPhong, OutputEncoding::Linear);
+        // Close to the quad, where a position-based V would swing by ±45° across it.
+        scene.camera = Camera::look_at(Vec3::new(0.0, 0.0, 1.0), Vec3::ZERO, projection);
+        // Tilted so that the highlight's peak is not where V is symmetric.
+        scene.lights = vec![Light::directional(Vec3::new(0.3, -0.2, -1.0), Vec3::ONE)];
+        let image = render_to_image(&mut renderer, &scene, SIZE, SIZE).unwrap();
+        let (lo, hi) = image
+            .pixels()
+            .fold((255u8, 0u8), |(lo, hi), p| (lo.min(p[1]), hi.max(p[1])));
+        hi - lo
+    };
+    let ortho = spread(Projection::Orthographic {
+        height: 2.0 * HALF,
+        near: 0.1,
+        far: 10.0,
+    });
+    assert!(
+        ortho <= 1,
+        "orthographic: green spans {ortho}/255 across the quad"
+    );
+    let perspective = spread(Projection::Perspective {
+        fov_y: 90f32.to_radians(),
+        near: 0.1,
+        far: 10.0,
+    });
+    assert!(
+        perspective >= 20,
+        "perspective: green spans only {perspective}/255 across the quad"
     );
 }

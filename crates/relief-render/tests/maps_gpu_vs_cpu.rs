@@ -96,13 +96,7 @@ fn check(scene: &Scene) {
             * m.emissive_map
                 .as_ref()
                 .map_or(Vec3::ONE, |t| t.sample_bilinear(uv).truncate());
-        let c = shade_point(
-            &s,
-            &scene.lights,
-            scene.camera.position,
-            occlusion,
-            emission,
-        );
+        let c = shade_point(&s, &scene.lights, scene.camera.eye(), occlusion, emission);
         let expect = to_rgba8(Vec4::from((c, 1.0)), true);
         let err = (0..3)
             .map(|i| (px[i] as i32 - expect[i] as i32).abs())

@@ -205,7 +205,7 @@ fn predict(scene: &Scene) -> Vec<Option<(Vec2, CurvedResult)>> {
             let n = f.normal.normalize();
             let t = orthonormalize(f.tangent.truncate().normalize(), n);
             let b = bitangent(n, t.extend(f.tangent.w.signum()));
-            let view = (scene.camera.position - f.world).normalize();
+            let view = scene.camera.towards_eye(f.world);
             let v = Vec3::new(view.dot(t), view.dot(b), view.dot(n));
             let bend = silhouette_bend(f.curvature, f.world_per_uv, params.height_scale);
             let r = parallax_curved(f.uv, v, &params, bend, |uv| tex.sample_bilinear(uv).x);

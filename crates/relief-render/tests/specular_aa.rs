@@ -89,7 +89,7 @@ fn worst_against_cpu(scene: &Scene) -> i32 {
             shininess,
             model: m.lighting,
         };
-        let c = shade_surface(&s, &scene.lights, scene.camera.position);
+        let c = shade_surface(&s, &scene.lights, scene.camera.eye());
         let expect = to_rgba8(Vec4::from((c, 1.0)), true);
         for i in 0..3 {
             worst = worst.max((px[i] as i32 - expect[i] as i32).abs());

@@ -341,8 +341,8 @@ fn parallax_displacement_follows_a_rotated_transform() {
         let (t, b, n) = frame(a);
         let view = s.camera.view_projection(1.0);
         let inv = view.inverse();
-        // The shader's view vector points at the camera's position, orthographic or not.
-        let eye = (s.camera.position - s.camera.target).normalize();
+        // Orthographic: the view vector is the same everywhere, towards the camera.
+        let eye = s.camera.towards_eye(Vec3::ZERO);
         let (mut total, mut within, mut sum) = (0usize, 0usize, 0f64);
         let mut mean_offset = Vec2::ZERO;
         for y in 0..SIZE {
@@ -357,7 +357,7 @@ fn parallax_displacement_follows_a_rotated_transform() {
                 if p.x.abs() > 0.95 || p.y.abs() > 0.95 {
                     continue;
                 }
-                let to_eye = (s.camera.position - p).normalize();
+                let to_eye = s.camera.towards_eye(p);
                 let v = Vec3::new(to_eye.dot(t), to_eye.dot(b), to_eye.dot(n));
                 let uv = a.transform_point2((p.truncate() + Vec2::ONE) * 0.5);
                 let r = parallax_uv(uv, v, &params, |uv| tex.sample_bilinear(uv).x);

@@ -159,10 +159,13 @@ pub fn light_falloff(light: &Light, position: Vec3) -> f32 {
     }
 }
 
-/// The contribution of one light: `brdf · colour · falloff`.
-pub fn shade_light(s: &Surface, light: &Light, view_pos: Vec3) -> Vec3 {
+/// The contribution of one light: `brdf · colour · falloff`, seen from `eye` (a position with
+/// w = 1, or the direction towards an orthographic camera with w = 0: [`Camera::eye`]).
+///
+/// [`Camera::eye`]: crate::Camera::eye
+pub fn shade_light(s: &Surface, light: &Light, eye: Vec4) -> Vec3 {
     let (l, _) = light_vector(light, s.position);
-    let v = (view_pos - s.position).normalize_or_zero();
+    let v = crate::camera::towards_eye(eye, s.position);
     brdf(s.normal, l, v, &s.brdf_inputs()) * light.color * light_falloff(light, s.position)
 }
 
@@ -179,8 +182,8 @@ pub fn ambient_term(albedo: Vec3, ambient: f32, occlusion: f32) -> Vec3 {
 
 /// Ambient plus every light: what the fragment shader's `shade` sums for a surface without
 /// occlusion or emission maps (see [`shade_point`]).
-pub fn shade_surface(s: &Surface, lights: &[Light], view_pos: Vec3) -> Vec3 {
-    shade_point(s, lights, view_pos, 1.0, Vec3::ZERO)
+pub fn shade_surface(s: &Surface, lights: &[Light], eye: Vec4) -> Vec3 {
+    shade_point(s, lights, eye, 1.0, Vec3::ZERO)
 }
 
 /// The fragment shader's sum in full: ambient darkened by `occlusion` ([`occlusion_factor`]),
@@ -188,13 +191,13 @@ pub fn shade_surface(s: &Surface, lights: &[Light], view_pos: Vec3) -> Vec3 {
 pub fn shade_point(
     s: &Surface,
     lights: &[Light],
-    view_pos: Vec3,
+    eye: Vec4,
     occlusion: f32,
     emission: Vec3,
 ) -> Vec3 {
     let lit = lights.iter().fold(
         ambient_term(s.albedo, s.ambient, occlusion),
-        |acc, light| acc + shade_light(s, light, view_pos),
+        |acc, light| acc + shade_light(s, light, eye),
     );
     lit + emission
 }
@@ -300,9 +303,9 @@ mod tests {
         };
         let light = Light::point(Vec3::new(0.0, 1.0, 0.0), Vec3::ONE);
         // Light and eye straight above: diffuse 1, specular 1.
-        let c = shade_surface(&s, &[light], Vec3::new(0.0, 5.0, 0.0));
+        let c = shade_surface(&s, &[light], Vec4::new(0.0, 5.0, 0.0, 1.0));
         assert!(c.abs_diff_eq(Vec3::new(1.05 + 0.3, 0.525 + 0.3, 0.2625 + 0.3), 1e-5));
-        let dark = shade_surface(&s, &[], Vec3::Y);
+        let dark = shade_surface(&s, &[], Vec4::new(0.0, 1.0, 0.0, 1.0));
         assert!(dark.abs_diff_eq(s.albedo * 0.05, 1e-7));
     }
 
@@ -321,7 +324,7 @@ mod tests {
         assert_eq!(occlusion_factor(0.25, 0.0), 1.0);
         assert_eq!(occlusion_factor(0.25, 0.5), 0.625);
         let light = Light::point(Vec3::Y, Vec3::ONE);
-        let eye = Vec3::new(0.0, 5.0, 0.0);
+        let eye = Vec4::new(0.0, 5.0, 0.0, 1.0);
         let full = shade_surface(&s, &[light], eye);
         let occluded = shade_point(&s, &[light], eye, 0.25, Vec3::ZERO);
         // Only the ambient part (0.2 · albedo) loses three quarters.

@@ -1,6 +1,6 @@
 //! Tangent frames from glTF: supplied tangents under the v flip, mirrored nodes.
 
-use glam::Vec3;
+use glam::{Vec3, Vec4};
 use serde_json::json;
 
 use crate::builders::{Gltf, Prim, png};
@@ -122,7 +122,7 @@ fn supplied_tangents_light_a_bump_from_the_right_side() {
         shininess: 1.0,
         model: relief_core::LightingModel::BlinnPhong,
     };
-    let eye = Vec3::new(0.0, 0.0, 5.0);
+    let eye = Vec4::new(0.0, 0.0, 5.0, 1.0);
     let from_above = Light::point(Vec3::new(0.0, 3.0, 1.0), Vec3::ONE);
     let from_below = Light::point(Vec3::new(0.0, -3.0, 1.0), Vec3::ONE);
     let lit_above = shade_light(&surface(n_top), &from_above, eye).x;

@@ -21,8 +21,9 @@ struct LightUniform {
 
 struct FrameUniform {
     view_proj: mat4x4<f32>,
-    camera_position: vec3<f32>,
-    _pad: f32,
+    // The camera's position (w = 1) or, orthographic, the direction towards the viewer
+    // (w = 0): V is eye.xyz − p · eye.w, as a light's L is.
+    eye: vec4<f32>,
     lights: array<LightUniform, MAX_LIGHTS>,
 }
 

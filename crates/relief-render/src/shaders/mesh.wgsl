@@ -105,7 +105,7 @@ fn vertex(v: VertexIn) -> VertexOut {
     if SPEC_TBN == TBN_TANGENT {
         to_space = transpose(tangent_frame(out.world_normal, out.world_tangent));
     }
-    out.to_view = to_space * (frame.camera_position - out.world_pos);
+    out.to_view = to_space * (frame.eye.xyz - out.world_pos * frame.eye.w);
     if SPEC_LIGHTS > 0u { out.to_light0 = towards_light(frame_light(0u), to_space, out.world_pos); }
     if SPEC_LIGHTS > 1u { out.to_light1 = towards_light(frame_light(1u), to_space, out.world_pos); }
     if SPEC_LIGHTS > 2u { out.to_light2 = towards_light(frame_light(2u), to_space, out.world_pos); }
@@ -252,7 +252,7 @@ fn shade(in: VertexOut, front: bool, curvature: vec2<f32>) -> Shaded {
     var v_tangent = world_to_tangent * v_shading;
     if tangent_mode {
         // Needed in world space only for the hit point (shadow maps, depth offsets).
-        v_world = normalize(frame.camera_position - in.world_pos);
+        v_world = normalize(frame.eye.xyz - in.world_pos * frame.eye.w);
         v_tangent = v_shading;
         if back {
             v_tangent = mirror_yz(v_tangent);

@@ -62,7 +62,7 @@ fn steps(
         for x in 0..W {
             let Some(p) = hit(&s, x, y) else { continue };
             let uv = (p.truncate() + Vec2::ONE) * 0.5;
-            let v = (s.camera.position - p).normalize();
+            let v = s.camera.towards_eye(p);
             let ours = twin(uv, v, &params);
             let g = decode_steps(image.get_pixel(x, y), params.max_layers);
             r.pixels += 1;

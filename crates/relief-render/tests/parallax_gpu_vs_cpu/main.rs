@@ -135,7 +135,7 @@ fn compare(method: ParallaxMethod) {
             let Some(p) = hit(&s, x, y) else { continue };
             total += 1;
             let uv = (p.truncate() + Vec2::ONE) * 0.5;
-            let v = (s.camera.position - p).normalize();
+            let v = s.camera.towards_eye(p);
             let depth = |uv| tex.sample_bilinear(uv).x;
             let r = match method {
                 ParallaxMethod::MaxMip => parallax_maxmip(uv, v, &params, Some(&skip), depth),

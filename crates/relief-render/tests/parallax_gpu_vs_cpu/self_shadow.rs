@@ -44,7 +44,7 @@ fn compare(method: ParallaxMethod, towards_light: Vec3, mean_limit: f64) {
             );
             total += 1;
             let uv = (p.truncate() + Vec2::ONE) * 0.5;
-            let v = (s.camera.position - p).normalize();
+            let v = s.camera.towards_eye(p);
             // The quad's tangent frame is the world's: L in tangent space is L.
             let r = parallax_uv(uv, v, &params, depth);
             let expect = parallax_shadow(r.uv, r.depth, l, &params, depth);
