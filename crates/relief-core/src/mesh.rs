@@ -144,6 +144,15 @@ impl Mesh {
         Ok(())
     }
 
+    /// Whether any triangle has an area: a mesh of degenerate triangles (repeated or collinear
+    /// corners) rasterises to nothing.
+    pub fn has_area(&self) -> bool {
+        self.triangles().any(|[a, b, c]| {
+            let p = &self.positions;
+            (p[b] - p[a]).cross(p[c] - p[a]).length_squared() > 0.0
+        })
+    }
+
     /// Axis-aligned bounds `(min, max)`; `None` for a mesh without vertices.
     pub fn bounds(&self) -> Option<(Vec3, Vec3)> {
         let first = *self.positions.first()?;

@@ -268,11 +268,11 @@ pub fn open(path: &Path, opts: &LoadOptions) -> Result<Scene, LoadError> {
             let model = load_model(path, opts)?;
             // A blank image that exits 0 would pass for a render of the model. (A model with
             // only lights or a camera may still be part of a scene file.)
-            if model.objects.is_empty() {
+            if !model.objects.iter().any(|o| o.mesh.has_area()) {
                 return Err(LoadError::Format {
                     file: path.display().to_string(),
-                    message: "no triangles to draw (points, lines and nodes of zero scale are \
-                              not drawn)"
+                    message: "no triangles to draw (points, lines, triangles of no area and \
+                              nodes of zero scale are not drawn)"
                         .to_owned(),
                 });
             }

@@ -82,7 +82,22 @@ fn nothing_to_draw() {
     hidden.json["nodes"][0]["scale"] = json!([0.0, 0.0, 0.0]);
     let mut empty = lines;
     empty.json["scenes"][0]["nodes"] = json!([]);
-    for (name, g) in [("lines", lines_only), ("hidden", hidden), ("empty", empty)] {
+    // Every corner on one line: triangles, but of no area.
+    let flat = quad_doc(Prim {
+        positions: vec![
+            [0.0, 0.0, 0.0],
+            [1.0, 0.0, 0.0],
+            [2.0, 0.0, 0.0],
+            [3.0, 0.0, 0.0],
+        ],
+        ..Prim::quad()
+    });
+    for (name, g) in [
+        ("lines", lines_only),
+        ("hidden", hidden),
+        ("empty", empty),
+        ("no-area", flat),
+    ] {
         let path = g.write_glb(dir.path(), name);
         // A model with nothing drawable loads (its lights may serve a scene file), but is
         // refused as the whole scene.
