@@ -262,27 +262,27 @@ pub fn load_model(path: &Path, opts: &LoadOptions) -> Result<LoadedScene, LoadEr
 /// # Ok::<(), Box<dyn std::error::Error>>(())
 /// ```
 pub fn open(path: &Path, opts: &LoadOptions) -> Result<Scene, LoadError> {
-    match extension(path).as_deref() {
-        Some("toml") => load_scene_file(path, opts),
-        Some("gltf" | "glb" | "obj") => {
-            let model = load_model(path, opts)?;
-            // A blank image that exits 0 would pass for a render of the model. (A model with
-            // only lights or a camera may still be part of a scene file.)
-            if !model.objects.iter().any(|o| o.mesh.has_area()) {
-                return Err(LoadError::Format {
-                    file: path.display().to_string(),
-                    message: "no triangles to draw (points, lines, triangles of no area and \
-                              nodes of zero scale are not drawn)"
-                        .to_owned(),
-                });
-            }
-            Ok(model.into_scene())
+    let scene = match extension(path).as_deref() {
+        Some("toml") => load_scene_file(path, opts)?,
+        Some("gltf" | "glb" | "obj") => load_model(path, opts)?.into_scene(),
+        _ => {
+            return Err(LoadError::UnknownFormat {
+                path: path.display().to_string(),
+                expected: ".gltf, .glb, .obj or .toml",
+            });
         }
-        _ => Err(LoadError::UnknownFormat {
-            path: path.display().to_string(),
-            expected: ".gltf, .glb, .obj or .toml",
-        }),
+    };
+    // A blank image that exits 0 would pass for a render. (A model with only lights or a
+    // camera may still be part of a scene file, next to objects that draw.)
+    if !scene.objects.iter().any(|o| o.mesh.has_area()) {
+        return Err(LoadError::Format {
+            file: path.display().to_string(),
+            message: "no triangles to draw (points, lines, triangles of no area and nodes of \
+                      zero scale are not drawn)"
+                .to_owned(),
+        });
     }
+    Ok(scene)
 }
 
 fn extension(path: &Path) -> Option<String> {

@@ -96,7 +96,7 @@ fn nothing_to_draw() {
         ("lines", lines_only),
         ("hidden", hidden),
         ("empty", empty),
-        ("no-area", flat),
+        ("no-area", flat.clone()),
     ] {
         let path = g.write_glb(dir.path(), name);
         // A model with nothing drawable loads (its lights may serve a scene file), but is
@@ -106,6 +106,29 @@ fn nothing_to_draw() {
             panic!("{name}: opened");
         };
         let m = message(&e);
+        assert!(
+            m.starts_with(&path.display().to_string()) && m.contains("no triangles to draw"),
+            "{name}: {m}"
+        );
+    }
+    // A scene file with no objects, or only such a model, draws nothing either.
+    let flat_path = flat.write_glb(dir.path(), "flat");
+    for (name, text) in [
+        (
+            "lights-only.toml",
+            String::from("[[lights]]\nkind = \"point\"\nposition = [1, 2, 3]\n"),
+        ),
+        (
+            "flat-model.toml",
+            format!(
+                "[[objects]]\nmodel = {:?}\n",
+                flat_path.file_name().unwrap()
+            ),
+        ),
+    ] {
+        let path = dir.path().join(name);
+        std::fs::write(&path, text).unwrap();
+        let m = message(&open(&path, &LoadOptions::default()).unwrap_err());
         assert!(
             m.starts_with(&path.display().to_string()) && m.contains("no triangles to draw"),
             "{name}: {m}"
