@@ -195,6 +195,21 @@ pub fn cases() -> Vec<Case> {
             &["doctor", "huge-float.exr"],
             "16384×16384 decodes to 4294967296 bytes, over the limit of 1073741824 decoded bytes",
         ),
+        case(
+            "gltf-lines-only",
+            &r("lines.gltf", "out-11.png"),
+            "lines.gltf: no triangles to draw",
+        ),
+        case(
+            "obj-no-area",
+            &r("collinear.obj", "out-12.png"),
+            "collinear.obj: no triangles to draw",
+        ),
+        case(
+            "scene-no-objects",
+            &r("lights-only.toml", "out-13.png"),
+            "lights-only.toml: no triangles to draw",
+        ),
     ]
 }
 
@@ -210,6 +225,14 @@ pub fn make(dir: &Path) {
     let (bin, json) = triangle_gltf("\"uri\":\"model.bin\"", "tri", "", "");
     w("model.bin", &bin);
     w("model.gltf", json.as_bytes());
+    let lines = json.replace("\"material\":0}", "\"material\":0,\"mode\":1}");
+    assert_ne!(lines, json);
+    w("lines.gltf", lines.as_bytes());
+    w("collinear.obj", b"v 0 0 0\nv 1 0 0\nv 2 0 0\nf 1 2 3\n");
+    w(
+        "lights-only.toml",
+        b"[[lights]]\nkind = \"point\"\nposition = [1, 2, 3]\n",
+    );
     let png = {
         let img = image::RgbImage::from_pixel(4, 4, image::Rgb([200, 100, 50]));
         let mut v = Vec::new();
