@@ -14,11 +14,12 @@ struct VertexOut {
     @location(1) world_normal: vec3<f32>,
     @location(2) world_tangent: vec4<f32>,
     @location(3) uv: vec2<f32>,
-    // From the point towards the eye, and towards each light (from the point for point and
-    // spot lights, the light's direction for directional ones), unnormalised, in the
-    // shading space: tangent space for the tangent strategy, world space otherwise. Made per
-    // vertex: a difference of positions is affine in the point, so interpolating it is exact,
-    // and the fragment stage neither subtracts nor reads the lights' and camera's uniforms.
+    // From the point towards the eye (to_eye: one direction for an orthographic camera), and
+    // towards each light (from the point for point and spot lights, the light's direction for
+    // directional ones), unnormalised, in the shading space: tangent space for the tangent
+    // strategy, world space otherwise. Made per vertex: a difference of positions is affine
+    // in the point, so interpolating it is exact, and the fragment stage neither subtracts nor
+    // reads the lights' and camera's uniforms.
     @location(4) to_view: vec3<f32>,
     @location(5) to_light0: vec3<f32>,
     @location(6) to_light1: vec3<f32>,
@@ -70,6 +71,13 @@ fn tangent_frame(n_in: vec3<f32>, t_in: vec4<f32>) -> mat3x3<f32> {
     return mat3x3<f32>(t, bitangent(n, vec4<f32>(t, handedness)), n);
 }
 
+// From `p` towards the eye, not unit (the vertex stage's value is interpolated): the frame's
+// eye is a position (w = 1) or an orthographic camera's direction (w = 0). The CPU's
+// `relief_core::camera::towards_eye` is this, normalised.
+fn to_eye(p: vec3<f32>) -> vec3<f32> {
+    return frame.eye.xyz - p * frame.eye.w;
+}
+
 // Towards the light from `world_pos`, brought into the shading space by `to_space` (see
 // VertexOut::to_light0).
 fn towards_light(light: LightUniform, to_space: mat3x3<f32>, world_pos: vec3<f32>) -> vec3<f32> {
@@ -105,7 +113,7 @@ fn vertex(v: VertexIn) -> VertexOut {
     if SPEC_TBN == TBN_TANGENT {
         to_space = transpose(tangent_frame(out.world_normal, out.world_tangent));
     }
-    out.to_view = to_space * (frame.eye.xyz - out.world_pos * frame.eye.w);
+    out.to_view = to_space * to_eye(out.world_pos);
     if SPEC_LIGHTS > 0u { out.to_light0 = towards_light(frame_light(0u), to_space, out.world_pos); }
     if SPEC_LIGHTS > 1u { out.to_light1 = towards_light(frame_light(1u), to_space, out.world_pos); }
     if SPEC_LIGHTS > 2u { out.to_light2 = towards_light(frame_light(2u), to_space, out.world_pos); }
@@ -252,7 +260,7 @@ fn shade(in: VertexOut, front: bool, curvature: vec2<f32>) -> Shaded {
     var v_tangent = world_to_tangent * v_shading;
     if tangent_mode {
         // Needed in world space only for the hit point (shadow maps, depth offsets).
-        v_world = normalize(frame.eye.xyz - in.world_pos * frame.eye.w);
+        v_world = normalize(to_eye(in.world_pos));
         v_tangent = v_shading;
         if back {
             v_tangent = mirror_yz(v_tangent);
