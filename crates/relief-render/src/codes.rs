@@ -65,6 +65,9 @@ pub const MAT_SPECULAR_AA: u32 = 32;
 /// A curved silhouette ([`relief_core::shading::silhouette`]): the march bends with the mesh's
 /// curvature and discards rays that leave the relief.
 pub const MAT_SILHOUETTE: u32 = 512;
+/// The specular colour takes part of the albedo (a metal's highlight,
+/// [`relief_core::shading::surface::specular_colour`]).
+pub const MAT_TINTED_SPECULAR: u32 = 1024;
 
 /// Bindings of the per-draw group (group 1); the maps follow from [`MapSlot::binding`].
 pub const DRAW_BINDING: u32 = 0;
@@ -173,6 +176,7 @@ pub fn constants() -> Vec<(String, ConstValue)> {
         ("MAT_UNIT_NORMAL_STRENGTH", U32(MAT_UNIT_NORMAL_STRENGTH)),
         ("MAT_SPECULAR_AA", U32(MAT_SPECULAR_AA)),
         ("MAT_SILHOUETTE", U32(MAT_SILHOUETTE)),
+        ("MAT_TINTED_SPECULAR", U32(MAT_TINTED_SPECULAR)),
         ("LENGTH_ALLOWANCE", F32(LENGTH_ALLOWANCE)),
         ("MAX_PARALLAX_STEPS", U32(MAX_PARALLAX_STEPS)),
         ("MAX_REFINE_STEPS", U32(MAX_REFINE_STEPS)),

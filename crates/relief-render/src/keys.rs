@@ -16,8 +16,8 @@ use relief_core::{DebugView, LightingModel, MAX_LIGHTS, Scene, ShadowFilter, Tbn
 use crate::codes::{
     FRAME_GRAM_SCHMIDT, FRAME_TARGET_SRGB, MAT_DOUBLE_SIDED, MAT_EDGE_CLAMP, MAT_HEIGHT_IS_DEPTH,
     MAT_MAPS_AT_HEIGHT_SIZE, MAT_NORMAL_DIRECTX, MAT_NORMAL_XY, MAT_SILHOUETTE, MAT_SPECULAR_AA,
-    MAT_UNIT_NORMAL_STRENGTH, MAT_WHITE_ALBEDO, OutputTransfer, debug_view_code, light_code,
-    model_code, parallax_code, shadow_filter_code, tbn_code,
+    MAT_TINTED_SPECULAR, MAT_UNIT_NORMAL_STRENGTH, MAT_WHITE_ALBEDO, OutputTransfer,
+    debug_view_code, light_code, model_code, parallax_code, shadow_filter_code, tbn_code,
 };
 
 /// The code paths a material takes, as bevy's `StandardMaterialKey`.
@@ -47,6 +47,8 @@ pub struct MaterialKey {
     pub white_albedo: bool,
     /// The normal map's strength is exactly 1 (or there is no normal map).
     pub unit_normal_strength: bool,
+    /// The specular colour takes part of the albedo (a metal).
+    pub tinted_specular: bool,
     /// Effective: `Curved` only with a layered march, and then with `depth_offset`; drawn
     /// with `vs_curved`/`fs_curved` and the mesh's curvature buffer.
     pub silhouette: Silhouette,
@@ -85,6 +87,7 @@ impl MaterialKey {
             // per fragment that changes nothing.
             white_albedo: m.blinn_phong().albedo == Vec3::ONE,
             unit_normal_strength: m.normal_map.as_ref().is_none_or(|n| n.strength == 1.0),
+            tinted_specular: m.blinn_phong().specular_from_albedo != 0.0,
             specular_aa: m.effective_specular_aa(),
             silhouette: p.silhouette,
         }
@@ -123,6 +126,9 @@ impl MaterialKey {
         }
         if self.silhouette == Silhouette::Curved {
             f |= MAT_SILHOUETTE;
+        }
+        if self.tinted_specular {
+            f |= MAT_TINTED_SPECULAR;
         }
         f
     }

@@ -113,7 +113,7 @@ pub struct DrawUniform {
     pub min_layers: f32,
     pub max_layers: f32,
     pub refine_steps: u32,
-    pub _pad0: u32,
+    pub specular_from_albedo: f32,
     pub _pad1: u32,
     pub _pad2: u32,
 }
@@ -142,6 +142,7 @@ impl DrawUniform {
             occlusion_strength: material.occlusion_map.as_ref().map_or(0.0, |o| o.strength),
             ambient: material.ambient,
             specular_strength: surface.specular_strength,
+            specular_from_albedo: surface.specular_from_albedo,
             shininess: surface.shininess,
             normal_strength: material.normal_map.as_ref().map_or(1.0, |n| n.strength),
             height_scale: p.height_scale,
@@ -231,7 +232,7 @@ mod tests {
                 min_layers,
                 max_layers,
                 refine_steps,
-                _pad0,
+                specular_from_albedo,
                 _pad1,
                 _pad2
             ]

@@ -114,7 +114,7 @@ fn gltf_occlusion_and_emission_render_as_the_cpu_reference() {
                 normal: Vec3::Z,
                 albedo: m.albedo,
                 ambient: m.ambient,
-                specular_strength: m.specular_strength,
+                specular: Vec3::splat(m.specular_strength),
                 shininess: m.shininess,
                 model: LightingModel::BlinnPhong,
             };

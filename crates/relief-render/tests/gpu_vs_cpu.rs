@@ -90,7 +90,7 @@ fn check(model: LightingModel, output: OutputEncoding) {
             normal: Vec3::Z,
             albedo: m.albedo,
             ambient: m.ambient,
-            specular_strength: m.specular_strength,
+            specular: Vec3::splat(m.specular_strength),
             shininess: m.shininess,
             model,
         };

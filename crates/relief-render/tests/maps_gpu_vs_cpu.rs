@@ -85,7 +85,7 @@ fn check(scene: &Scene) {
             normal: Vec3::Z,
             albedo: m.albedo,
             ambient: m.ambient,
-            specular_strength: m.specular_strength,
+            specular: Vec3::splat(m.specular_strength),
             shininess: m.shininess,
             model: LightingModel::BlinnPhong,
         };

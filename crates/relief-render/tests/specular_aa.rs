@@ -85,7 +85,7 @@ fn worst_against_cpu(scene: &Scene) -> i32 {
             normal,
             albedo: m.albedo,
             ambient: m.ambient,
-            specular_strength: strength,
+            specular: Vec3::splat(strength),
             shininess,
             model: m.lighting,
         };

@@ -187,7 +187,7 @@ fn material_section(ui: &mut Ui, state: &mut ViewState) {
             edit(
                 ui,
                 state,
-                |m| m.blinn_phong().specular_strength,
+                |m| m.blinn_phong().mean_specular(),
                 |m, v| {
                     m.make_blinn_phong();
                     m.specular_strength = v

@@ -98,8 +98,9 @@ pub struct Surface {
     pub albedo: Vec3,
     /// Ambient term as a fraction of the albedo.
     pub ambient: f32,
-    /// Scale of the specular term.
-    pub specular_strength: f32,
+    /// Linear RGB specular colour: the material's strength, tinted by the albedo for a metal
+    /// ([`surface::specular_colour`]).
+    pub specular: Vec3,
     /// Specular exponent.
     pub shininess: f32,
     /// Which specular term is used.
@@ -111,7 +112,7 @@ impl Surface {
     pub fn brdf_inputs(&self) -> BlinnPhongInputs {
         BlinnPhongInputs {
             albedo: self.albedo,
-            specular_strength: self.specular_strength,
+            specular: self.specular,
             shininess: self.shininess,
             model: self.model,
         }
@@ -124,8 +125,8 @@ impl Surface {
 pub struct BlinnPhongInputs {
     /// Linear RGB base colour.
     pub albedo: Vec3,
-    /// Scale of the specular term.
-    pub specular_strength: f32,
+    /// Linear RGB specular colour.
+    pub specular: Vec3,
     /// Specular exponent.
     pub shininess: f32,
     /// Which specular term is used.
@@ -133,11 +134,10 @@ pub struct BlinnPhongInputs {
 }
 
 /// Reflected light for a unit light from `l` seen from `v`, the cosine term included:
-/// `diffuse · albedo + strength · specular`.
+/// `diffuse · albedo + specular term · specular colour`.
 pub fn brdf(n: Vec3, l: Vec3, v: Vec3, s: &BlinnPhongInputs) -> Vec3 {
     let diffuse = diffuse_term(n, l) * s.albedo;
-    let specular = s.specular_strength * specular_term(s.model, n, l, v, s.shininess);
-    diffuse + Vec3::splat(specular)
+    diffuse + specular_term(s.model, n, l, v, s.shininess) * s.specular
 }
 
 /// Distance and cone falloff of `light` at `position`.
@@ -297,7 +297,7 @@ mod tests {
             normal: N,
             albedo: Vec3::new(1.0, 0.5, 0.25),
             ambient: 0.05,
-            specular_strength: 0.3,
+            specular: Vec3::splat(0.3),
             shininess: 32.0,
             model: LightingModel::BlinnPhong,
         };
@@ -316,7 +316,7 @@ mod tests {
             normal: N,
             albedo: Vec3::new(1.0, 0.5, 0.25),
             ambient: 0.2,
-            specular_strength: 0.3,
+            specular: Vec3::splat(0.3),
             shininess: 32.0,
             model: LightingModel::BlinnPhong,
         };

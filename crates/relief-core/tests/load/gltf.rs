@@ -105,10 +105,18 @@ fn two_primitives_get_two_materials_and_pbr_maps_to_blinn_phong() {
         r.shininess
     );
     assert!((r.specular_strength - 0.04 * 38.0 / 8.0).abs() < 1e-5);
+    assert_eq!(
+        r.specular_from_albedo, 0.0,
+        "a dielectric's highlight is grey"
+    );
     assert!(!rm.double_sided);
-    // Metallic: half the base colour stays diffuse; F0 = mean(base) drives the highlight.
+    // Metallic: half the base colour stays diffuse; F0 = the base colour tints the highlight.
     assert!(au.albedo.abs_diff_eq(Vec3::new(0.5, 0.4, 0.2), 1e-6));
-    assert_eq!(au.specular_strength, 1.0);
+    let highlight = au.specular_at(au.albedo);
+    assert!(
+        highlight.abs_diff_eq(Vec3::new(1.0, 0.8, 0.4), 1e-6),
+        "{highlight}"
+    );
     assert!((au.shininess - (2.0 / 0.3f32.powi(4) - 2.0)).abs() < 1e-2);
     assert!(aum.double_sided);
 }

@@ -118,7 +118,7 @@ fn supplied_tangents_light_a_bump_from_the_right_side() {
         normal: n,
         albedo: Vec3::ONE,
         ambient: 0.0,
-        specular_strength: 0.0,
+        specular: Vec3::ZERO,
         shininess: 1.0,
         model: relief_core::LightingModel::BlinnPhong,
     };

@@ -47,7 +47,9 @@ struct DrawUniform {
     min_layers: f32,
     max_layers: f32,
     refine_steps: u32,
-    _pad0: u32,
+    // Share of the fragment's albedo in its specular colour: a metal's highlight takes its
+    // base colour (relief_core::shading::surface). Read only under MAT_TINTED_SPECULAR.
+    specular_from_albedo: f32,
     _pad1: u32,
     _pad2: u32,
 }

@@ -87,7 +87,7 @@ fn falloff_along(light: LightUniform, lv: vec4<f32>) -> f32 {
 // so its CPU twin (relief_core::shading::BlinnPhongInputs, brdf) is the same pure function.
 struct BlinnPhongInputs {
     albedo: vec3<f32>,
-    specular_strength: f32,
+    specular: vec3<f32>,
     shininess: f32,
     // MODEL_* code.
     model: u32,
@@ -96,8 +96,13 @@ struct BlinnPhongInputs {
 // Reflected light for a unit light from `l` seen from `v`, the cosine term included.
 fn brdf(n: vec3<f32>, l: vec3<f32>, v: vec3<f32>, s: BlinnPhongInputs) -> vec3<f32> {
     let diffuse = diffuse_term(n, l) * s.albedo;
-    let spec = s.specular_strength * specular_term(s.model, n, l, v, s.shininess);
-    return diffuse + vec3<f32>(spec);
+    return diffuse + specular_term(s.model, n, l, v, s.shininess) * s.specular;
+}
+
+// A fragment's specular colour: the grey `strength` plus `from_albedo` of its albedo, which
+// only a metal has (relief_core::shading::surface::specular_colour, its twin).
+fn specular_colour(albedo: vec3<f32>, strength: f32, from_albedo: f32) -> vec3<f32> {
+    return vec3<f32>(strength) + from_albedo * albedo;
 }
 
 // One light's contribution with L and V already in the space of `n`.

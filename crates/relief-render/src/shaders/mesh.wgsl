@@ -297,7 +297,7 @@ fn shade(in: VertexOut, front: bool, curvature: vec2<f32>) -> Shaded {
 
     var n_tangent = vec3<f32>(0.0, 0.0, 1.0);
     var shininess = draw_fs.shininess;
-    var specular_strength = draw_fs.specular_strength;
+    var specular_scale = 1.0;
     if SPEC_NORMAL_MAP {
         let texel = sample_material(normal_map, uv, g);
         let strength = select(draw_fs.normal_strength, 1.0, has_flag(SPEC_MATERIAL_FLAGS, MAT_UNIT_NORMAL_STRENGTH));
@@ -305,14 +305,18 @@ fn shade(in: VertexOut, front: bool, curvature: vec2<f32>) -> Shaded {
         if has_flag(SPEC_MATERIAL_FLAGS, MAT_SPECULAR_AA) {
             // The filtered texel's length is the spread of the normals under the pixel.
             shininess = toksvig_shininess(draw_fs.shininess, normal_length(texel, SPEC_MATERIAL_FLAGS));
-            specular_strength *= toksvig_scale(draw_fs.shininess, shininess);
+            specular_scale = toksvig_scale(draw_fs.shininess, shininess);
         }
     }
     var albedo = sample_material(albedo_map, uv, g).rgb;
     if !has_flag(SPEC_MATERIAL_FLAGS, MAT_WHITE_ALBEDO) {
         albedo *= draw.albedo.rgb;
     }
-    let surface = BlinnPhongInputs(albedo, specular_strength, shininess, SPEC_LIGHTING_MODEL);
+    var specular = vec3<f32>(draw_fs.specular_strength);
+    if has_flag(SPEC_MATERIAL_FLAGS, MAT_TINTED_SPECULAR) {
+        specular = specular_colour(albedo, draw_fs.specular_strength, draw.specular_from_albedo);
+    }
+    let surface = BlinnPhongInputs(albedo, specular * specular_scale, shininess, SPEC_LIGHTING_MODEL);
 
     var occlusion = 1.0;
     if SPEC_OCCLUSION_MAP {
