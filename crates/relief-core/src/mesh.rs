@@ -1,4 +1,4 @@
-//! Indexed triangle meshes with optional vec4 tangents (w = handedness).
+//! Indexed triangle meshes with optional vec4 tangents (w = handedness) and vertex colours.
 
 use glam::{Vec2, Vec3, Vec4};
 use thiserror::Error;
@@ -25,7 +25,7 @@ pub enum MeshError {
     /// A vertex attribute has a different length from [`Mesh::positions`].
     #[error("{attribute} has {found} entries but the mesh has {expected} vertices")]
     AttributeLength {
-        /// The attribute: "normals", "uvs" or "tangents".
+        /// The attribute: "normals", "uvs", "tangents" or "colours".
         attribute: &'static str,
         /// Entries the attribute has.
         found: usize,
@@ -35,8 +35,15 @@ pub enum MeshError {
     /// A vertex attribute holds a NaN or an infinity.
     #[error("{attribute} of vertex {vertex} is not finite")]
     NotFinite {
-        /// The attribute: "position", "normal", "uv" or "tangent".
+        /// The attribute: "position", "normal", "uv", "tangent" or "colour".
         attribute: &'static str,
+        /// The vertex.
+        vertex: usize,
+    },
+    /// A vertex colour has a negative channel (a colour multiplies the albedo, which cannot
+    /// reflect less than nothing).
+    #[error("colour of vertex {vertex} has a negative channel")]
+    NegativeColour {
         /// The vertex.
         vertex: usize,
     },
@@ -63,6 +70,9 @@ pub struct Mesh {
     /// Tangents with the bitangent sign in `w`, one per position; `None` until supplied or
     /// generated.
     pub tangents: Option<Vec<Vec4>>,
+    /// Linear RGB vertex colours multiplying the albedo (glTF's `COLOR_0`, OBJ's `v x y z r g
+    /// b`), one per position; `None` for white.
+    pub colors: Option<Vec<Vec3>>,
     /// Triangle list: three indices per triangle, into the vertex attributes.
     pub indices: Vec<u32>,
 }
@@ -110,6 +120,9 @@ impl Mesh {
         if let Some(t) = &self.tangents {
             check_len("tangents", t.len())?;
         }
+        if let Some(c) = &self.colors {
+            check_len("colours", c.len())?;
+        }
         if let Some((at, &index)) = self
             .indices
             .iter()
@@ -132,6 +145,12 @@ impl Mesh {
         )?;
         first_bad("normal", self.normals.iter().position(|p| !p.is_finite()))?;
         first_bad("uv", self.uvs.iter().position(|p| !p.is_finite()))?;
+        if let Some(c) = &self.colors {
+            first_bad("colour", c.iter().position(|c| !c.is_finite()))?;
+            if let Some(vertex) = c.iter().position(|c| c.min_element() < 0.0) {
+                return Err(MeshError::NegativeColour { vertex });
+            }
+        }
         if let Some(t) = &self.tangents {
             first_bad("tangent", t.iter().position(|p| !p.is_finite()))?;
             if let Some(vertex) = t.iter().position(|t| (t.w.abs() - 1.0).abs() > 1e-3) {
@@ -224,6 +243,37 @@ mod tests {
         let mut m = good.clone();
         m.indices.pop();
         assert_eq!(m.validate(), Err(MeshError::RaggedIndices(5)));
+
+        let mut m = good.clone();
+        m.colors = Some(vec![Vec3::ONE; 3]);
+        assert!(matches!(
+            m.validate(),
+            Err(MeshError::AttributeLength {
+                attribute: "colours",
+                found: 3,
+                expected: 4
+            })
+        ));
+        m.colors = Some(vec![
+            Vec3::ONE,
+            Vec3::ONE,
+            Vec3::new(0.5, f32::NAN, 0.5),
+            Vec3::ONE,
+        ]);
+        assert_eq!(
+            m.validate(),
+            Err(MeshError::NotFinite {
+                attribute: "colour",
+                vertex: 2
+            })
+        );
+        m.colors = Some(vec![
+            Vec3::ONE,
+            Vec3::new(0.5, -0.1, 0.5),
+            Vec3::ONE,
+            Vec3::ONE,
+        ]);
+        assert_eq!(m.validate(), Err(MeshError::NegativeColour { vertex: 1 }));
 
         let mut m = good;
         m.tangents = Some(vec![Vec4::new(1.0, 0.0, 0.0, 0.5); 4]);

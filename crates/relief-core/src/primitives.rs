@@ -108,6 +108,7 @@ fn face(centre: Vec3, u_edge: Vec3, v_edge: Vec3, uv_scale: Vec2) -> Mesh {
             .map(|&(a, b)| Vec2::new(a, b) * uv_scale)
             .collect(),
         tangents: Some(vec![t; 4]),
+        colors: None,
         indices: vec![0, 1, 2, 0, 2, 3],
     }
 }

@@ -61,6 +61,7 @@ fn mesh() -> impl Strategy<Value = Mesh> {
                     normals,
                     uvs,
                     tangents: None,
+                    colors: None,
                     indices,
                 }
             })

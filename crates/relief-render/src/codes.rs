@@ -68,6 +68,8 @@ pub const MAT_SILHOUETTE: u32 = 512;
 /// The specular colour takes part of the albedo (a metal's highlight,
 /// [`relief_core::shading::surface::specular_colour`]).
 pub const MAT_TINTED_SPECULAR: u32 = 1024;
+/// The mesh's vertex colours multiply the albedo (drawn with `vs_colored`).
+pub const MAT_VERTEX_COLORS: u32 = 2048;
 
 /// Bindings of the per-draw group (group 1); the maps follow from [`MapSlot::binding`].
 pub const DRAW_BINDING: u32 = 0;
@@ -177,6 +179,7 @@ pub fn constants() -> Vec<(String, ConstValue)> {
         ("MAT_SPECULAR_AA", U32(MAT_SPECULAR_AA)),
         ("MAT_SILHOUETTE", U32(MAT_SILHOUETTE)),
         ("MAT_TINTED_SPECULAR", U32(MAT_TINTED_SPECULAR)),
+        ("MAT_VERTEX_COLORS", U32(MAT_VERTEX_COLORS)),
         ("LENGTH_ALLOWANCE", F32(LENGTH_ALLOWANCE)),
         ("MAX_PARALLAX_STEPS", U32(MAX_PARALLAX_STEPS)),
         ("MAX_REFINE_STEPS", U32(MAX_REFINE_STEPS)),

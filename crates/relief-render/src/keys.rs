@@ -16,8 +16,9 @@ use relief_core::{DebugView, LightingModel, MAX_LIGHTS, Scene, ShadowFilter, Tbn
 use crate::codes::{
     FRAME_GRAM_SCHMIDT, FRAME_TARGET_SRGB, MAT_DOUBLE_SIDED, MAT_EDGE_CLAMP, MAT_HEIGHT_IS_DEPTH,
     MAT_MAPS_AT_HEIGHT_SIZE, MAT_NORMAL_DIRECTX, MAT_NORMAL_XY, MAT_SILHOUETTE, MAT_SPECULAR_AA,
-    MAT_TINTED_SPECULAR, MAT_UNIT_NORMAL_STRENGTH, MAT_WHITE_ALBEDO, OutputTransfer,
-    debug_view_code, light_code, model_code, parallax_code, shadow_filter_code, tbn_code,
+    MAT_TINTED_SPECULAR, MAT_UNIT_NORMAL_STRENGTH, MAT_VERTEX_COLORS, MAT_WHITE_ALBEDO,
+    OutputTransfer, debug_view_code, light_code, model_code, parallax_code, shadow_filter_code,
+    tbn_code,
 };
 
 /// The code paths a material takes, as bevy's `StandardMaterialKey`.
@@ -49,6 +50,9 @@ pub struct MaterialKey {
     pub unit_normal_strength: bool,
     /// The specular colour takes part of the albedo (a metal).
     pub tinted_specular: bool,
+    /// The mesh's vertex colours multiply the albedo: the one part of the key that comes from
+    /// the mesh ([`MaterialKey::with_vertex_colors`]), false from [`MaterialKey::new`].
+    pub vertex_colors: bool,
     /// Effective: `Curved` only with a layered march, and then with `depth_offset`; drawn
     /// with `vs_curved`/`fs_curved` and the mesh's curvature buffer.
     pub silhouette: Silhouette,
@@ -88,9 +92,17 @@ impl MaterialKey {
             white_albedo: m.blinn_phong().albedo == Vec3::ONE,
             unit_normal_strength: m.normal_map.as_ref().is_none_or(|n| n.strength == 1.0),
             tinted_specular: m.blinn_phong().specular_from_albedo != 0.0,
+            vertex_colors: false,
             specular_aa: m.effective_specular_aa(),
             silhouette: p.silhouette,
         }
+    }
+
+    /// The key for a mesh with vertex colours (`colors`) or without. A curved silhouette takes
+    /// the one interstage location the colours would need, so it draws them white.
+    pub fn with_vertex_colors(mut self, colors: bool) -> Self {
+        self.vertex_colors = colors && self.silhouette != Silhouette::Curved;
+        self
     }
 
     fn flags(&self) -> u32 {
@@ -129,6 +141,9 @@ impl MaterialKey {
         }
         if self.tinted_specular {
             f |= MAT_TINTED_SPECULAR;
+        }
+        if self.vertex_colors {
+            f |= MAT_VERTEX_COLORS;
         }
         f
     }
@@ -425,10 +440,16 @@ mod tests {
                 );
             }
         }
-        m.parallax.silhouette = Silhouette::Flat;
+        // The curved silhouette's vertex stage takes the location colours would need.
         m.parallax.method = ParallaxMethod::Occlusion;
+        let key = MaterialKey::new(&m, LightingModel::BlinnPhong).with_vertex_colors(true);
+        assert!(!key.vertex_colors && key.flags() & MAT_VERTEX_COLORS == 0);
+        m.parallax.silhouette = Silhouette::Flat;
         let key = MaterialKey::new(&m, LightingModel::BlinnPhong);
         assert!(key.flags() & MAT_SILHOUETTE == 0 && !key.depth_offset);
+        assert!(!key.vertex_colors, "a material alone has no vertex colours");
+        let key = key.with_vertex_colors(true);
+        assert!(key.vertex_colors && key.flags() & MAT_VERTEX_COLORS != 0);
     }
 
     #[test]

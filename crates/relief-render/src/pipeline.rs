@@ -8,8 +8,8 @@ use relief_core::MapSlot;
 
 use crate::RenderError;
 use crate::codes::{DRAW_BINDING, SAMPLER_BINDING};
-use crate::keys::ShaderKey;
-use crate::resources::{Vertex, curvature_layout};
+use crate::keys::{FrameKey, MaterialKey, ShaderKey};
+use crate::resources::{Vertex, color_layout, curvature_layout};
 use crate::uniforms::{DrawUniform, FrameUniform};
 
 pub const DEPTH_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Depth32Float;
@@ -21,6 +21,27 @@ pub struct PipelineKey {
     pub format: wgpu::TextureFormat,
     pub samples: u32,
     pub shader: ShaderKey,
+}
+
+impl PipelineKey {
+    /// The key of `object`'s draw in `scene` into a target of `format`.
+    pub(crate) fn for_object(
+        format: wgpu::TextureFormat,
+        scene: &relief_core::Scene,
+        frame: FrameKey,
+        object: &relief_core::Object,
+    ) -> Self {
+        let m = &object.material;
+        Self {
+            format,
+            samples: scene.settings.msaa,
+            shader: ShaderKey {
+                frame,
+                material: MaterialKey::new(m, scene.lighting_for(m))
+                    .with_vertex_colors(object.mesh.colors.is_some()),
+            },
+        }
+    }
 }
 
 #[derive(Debug)]
@@ -215,7 +236,15 @@ fn mesh_pipeline(
     let constants = key.shader.constants();
     let material = &key.shader.material;
     let curved = material.silhouette == relief_core::Silhouette::Curved;
-    let buffers = [Some(Vertex::layout()), Some(curvature_layout())];
+    // The vertex stage, and the second vertex buffer it reads, if any.
+    let (entry, second) = if curved {
+        ("vs_curved", Some(curvature_layout()))
+    } else if material.vertex_colors {
+        ("vs_colored", Some(color_layout()))
+    } else {
+        ("vs_main", None)
+    };
+    let buffers = [Some(Vertex::layout()), second];
     let options = wgpu::PipelineCompilationOptions {
         constants: &constants,
         ..Default::default()
@@ -225,9 +254,9 @@ fn mesh_pipeline(
         layout: Some(layout),
         vertex: wgpu::VertexState {
             module: shader,
-            entry_point: Some(if curved { "vs_curved" } else { "vs_main" }),
+            entry_point: Some(entry),
             compilation_options: options.clone(),
-            buffers: &buffers[..if curved { 2 } else { 1 }],
+            buffers: &buffers[..if buffers[1].is_some() { 2 } else { 1 }],
         },
         primitive: wgpu::PrimitiveState {
             topology: wgpu::PrimitiveTopology::TriangleList,
@@ -372,7 +401,8 @@ mod tests {
     }
 
     /// The vertex buffers each pipeline binds feed exactly its entry point's inputs: the
-    /// mesh's for `vs_main`, and the curvature buffer as well for `vs_curved`.
+    /// mesh's for `vs_main`, and the curvature or the colour buffer as well for `vs_curved` and
+    /// `vs_colored`.
     #[test]
     fn vertex_buffers_are_the_entry_points_inputs() {
         let module = naga::front::wgsl::parse_str(&crate::shaders::mesh_source())
@@ -384,6 +414,10 @@ mod tests {
         assert_eq!(
             vertex_inputs(&module, "vs_curved"),
             buffer_inputs(&[Vertex::layout(), curvature_layout()])
+        );
+        assert_eq!(
+            vertex_inputs(&module, "vs_colored"),
+            buffer_inputs(&[Vertex::layout(), color_layout()])
         );
     }
 

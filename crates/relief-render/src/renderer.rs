@@ -9,7 +9,7 @@ use crate::attachments::AttachmentCache;
 use crate::codes::{DRAW_BINDING, OutputTransfer, SAMPLER_BINDING};
 use crate::gpu::RenderError;
 use crate::health::{DeviceHealth, scoped};
-use crate::keys::{FrameKey, MaterialKey, ShaderKey};
+use crate::keys::FrameKey;
 use crate::pipeline::{PipelineKey, Pipelines};
 use crate::resources::{GpuTexture, Resources};
 use crate::shadow::ShadowMaps;
@@ -20,22 +20,6 @@ use crate::uniforms::{DrawUniform, FrameUniform};
 fn frame_key(scene: &Scene, format: wgpu::TextureFormat) -> FrameKey {
     let transfer = Renderer::output_transfer(scene.settings.output, format);
     FrameKey::new(scene, transfer, format.is_srgb())
-}
-
-fn pipeline_key(
-    format: wgpu::TextureFormat,
-    scene: &Scene,
-    frame: FrameKey,
-    m: &relief_core::Material,
-) -> PipelineKey {
-    PipelineKey {
-        format,
-        samples: scene.settings.msaa,
-        shader: ShaderKey {
-            frame,
-            material: MaterialKey::new(m, scene.lighting_for(m)),
-        },
-    }
 }
 
 /// Addresses of the views of every map slot, and the anisotropy of the sampler.
@@ -230,19 +214,25 @@ impl Renderer {
                     .material_map(&self.device, &self.queue, m, slot)
             });
             let group_key = self.draw_group(views, scene.settings.anisotropy);
-            let key = pipeline_key(format, scene, frame_key, m);
+            let key = PipelineKey::for_object(format, scene, frame_key, object);
             self.pipelines.get(&self.device, key);
             if casting {
                 self.pipelines.prepare_shadow(&self.device, key.shader);
             }
-            let curvature = (key.shader.material.silhouette == relief_core::Silhouette::Curved)
-                .then(|| self.resources.curvature(&self.device, &object.mesh));
+            // The second vertex buffer, if the pipeline's vertex stage reads one.
+            let second = if key.shader.material.silhouette == relief_core::Silhouette::Curved {
+                Some(self.resources.curvature(&self.device, &object.mesh))
+            } else if key.shader.material.vertex_colors {
+                mesh.colors.clone()
+            } else {
+                None
+            };
             draws.push((
                 mesh,
                 group_key,
                 (i as u64 * self.draw_stride) as u32,
                 key,
-                curvature,
+                second,
             ));
         }
         if !staging.is_empty() {
@@ -326,11 +316,11 @@ impl Renderer {
             });
             pass.set_bind_group(0, &self.frame_group, &[]);
             pass.set_bind_group(crate::codes::SHADOW_GROUP, self.shadows.group(), &[]);
-            for (mesh, group_key, offset, key, curvature) in &draws {
+            for (mesh, group_key, offset, key, second) in &draws {
                 pass.set_pipeline(self.pipelines.get(&self.device, *key));
                 pass.set_bind_group(1, &self.draw_groups[group_key].0, &[*offset]);
                 pass.set_vertex_buffer(0, mesh.vertices.slice(..));
-                if let Some(k) = curvature {
+                if let Some(k) = second {
                     pass.set_vertex_buffer(1, k.slice(..));
                 }
                 pass.set_index_buffer(mesh.indices.slice(..), wgpu::IndexFormat::Uint32);
@@ -358,8 +348,16 @@ impl Renderer {
         let (device, health) = (self.device.clone(), self.health.clone());
         let frame = frame_key(scene, format);
         let keys: Vec<_> = (scene.objects.iter())
-            .map(|o| pipeline_key(format, scene, frame, &o.material))
+            .map(|o| PipelineKey::for_object(format, scene, frame, o))
             .collect();
+        for (o, key) in scene.objects.iter().zip(&keys) {
+            if o.mesh.colors.is_some() && !key.shader.material.vertex_colors {
+                log::warn!(
+                    "{}: a curved silhouette draws the mesh's vertex colours white",
+                    o.name
+                );
+            }
+        }
         scoped(&device, Some(&health), || {
             self.pipelines
                 .build_all(&self.device, keys.iter().copied())?;

@@ -66,6 +66,7 @@ pub fn twins() -> Vec<(&'static str, *const ())> {
         ("light_falloff", s::light_falloff as *const ()),
         ("brdf", s::brdf as *const ()),
         ("shade_light", s::shade_light as *const ()),
+        ("specular_colour", s::surface::specular_colour as *const ()),
         ("occlusion_factor", s::occlusion_factor as *const ()),
         ("ambient_term", s::ambient_term as *const ()),
         ("linear_to_srgb", s::linear_to_srgb as *const ()),
@@ -161,6 +162,7 @@ mod tests {
                 "fs_depth_offset",
                 "fs_main",
                 "fs_shadow_depth_offset",
+                "vs_colored",
                 "vs_curved",
                 "vs_main"
             ]

@@ -12,6 +12,8 @@ use crate::procedural::{ProceduralKind, generated_bytes};
 
 /// Bytes of one vertex of a [`crate::mesh::Mesh`]: position, normal, uv, tangent.
 pub(crate) const MESH_VERTEX_BYTES: u64 = 12 + 12 + 8 + 16;
+/// Bytes of one vertex colour, in the mesh and in the renderer's colour buffer.
+pub(crate) const COLOR_BYTES: u64 = 12;
 /// The renderer's copy of a vertex (the same attributes in its vertex buffer); on a software
 /// rasteriser it lives in the process too.
 const GPU_VERTEX_BYTES: u64 = MESH_VERTEX_BYTES;
@@ -57,6 +59,11 @@ pub(crate) fn gltf_meshes(
                 .saturating_add(read(Semantic::Normals, 3))
                 .saturating_add(uvs.saturating_mul(8))
                 .saturating_add(read(Semantic::Tangents, 4))
+                .saturating_add(count(Semantic::Colors(0)).map_or(0, |c| {
+                    // Read as up to four components; kept as RGB, and the renderer's copy.
+                    c.saturating_mul(16)
+                        .saturating_add(n.saturating_mul(COLOR_BYTES * 2))
+                }))
                 .saturating_add(indices.saturating_mul(4 + 4))
                 .saturating_add(n.saturating_mul(GPU_VERTEX_BYTES));
             bytes = bytes.saturating_add(prim_bytes);
@@ -75,10 +82,15 @@ pub(crate) fn gltf_meshes(
 /// at worst once triangulated and split to single indices, relief's mesh and the renderer's
 /// copy.
 pub(crate) fn obj_text(text: &str, file: &str) -> Result<(), LoadError> {
-    let (mut table, mut corners) = (0u64, 0u64);
+    let (mut table, mut corners, mut colors) = (0u64, 0u64, false);
     for line in text.split('\n') {
         let mut words = line.split_ascii_whitespace();
         match words.next() {
+            Some("v") if words.clone().count() >= 6 => {
+                // A vertex colour: in tobj's table, relief's mesh and the renderer's copy.
+                table += 24;
+                colors = true;
+            }
             Some("v") | Some("vn") => table += 12,
             Some("vt") => table += 8,
             Some("f") => corners += (words.count() as u64).saturating_sub(2) * 3,
@@ -87,7 +99,13 @@ pub(crate) fn obj_text(text: &str, file: &str) -> Result<(), LoadError> {
     }
     // tobj: 32 bytes of attributes and a 4-byte index per corner; relief's mesh and the
     // renderer's copy: one vertex and one index each.
-    let per_corner = 32 + 4 + MESH_VERTEX_BYTES + 4 + GPU_VERTEX_BYTES + 4;
+    let per_corner = 32
+        + 4
+        + MESH_VERTEX_BYTES
+        + 4
+        + GPU_VERTEX_BYTES
+        + 4
+        + if colors { 12 + 2 * COLOR_BYTES } else { 0 };
     let bytes = table.saturating_add(corners.saturating_mul(per_corner));
     budget::run()
         .charge(bytes, || {

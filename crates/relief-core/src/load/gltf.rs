@@ -366,6 +366,26 @@ fn build_mesh(
         ),
         None => None,
     };
+    // glTF's vertex colour multiplies the base colour; its alpha, like the material's, is not
+    // represented.
+    let colors = match prim.get(&gltf::Semantic::Colors(0)) {
+        Some(acc) => {
+            let e = |e| read_err(format!("COLOR_0: {e}"));
+            Some(match acc.dimensions() {
+                gltf::accessor::Dimensions::Vec4 => read_floats::<4>(&acc, buffers)
+                    .map_err(e)?
+                    .into_iter()
+                    .map(|c| Vec3::new(c[0], c[1], c[2]))
+                    .collect(),
+                _ => read_floats::<3>(&acc, buffers)
+                    .map_err(e)?
+                    .into_iter()
+                    .map(Vec3::from)
+                    .collect(),
+            })
+        }
+        None => None,
+    };
     let raw_indices = match prim.indices() {
         Some(acc) => read_indices(&acc, buffers).map_err(|e| read_err(format!("indices: {e}")))?,
         None => (0..n as u32).collect(),
@@ -395,6 +415,7 @@ fn build_mesh(
         ),
         uvs,
         tangents,
+        colors,
         indices,
     };
     let mesh_err = |source| LoadError::Mesh {

@@ -339,6 +339,7 @@ impl Writer {
                 .map(|[u, v]| Vec2::new(u, 1.0 - v))
                 .collect(),
             tangents: None,
+            colors: None,
             indices,
         };
         let mesh_err = |source| LoadError::Mesh {

@@ -120,6 +120,7 @@ pub(crate) fn generate_normals(mesh: &mut Mesh, crease_deg: f32) {
     let mut remap: HashMap<(u32, [u32; 3]), u32> = HashMap::with_capacity(mesh.positions.len());
     let mut out = Mesh {
         tangents: mesh.tangents.as_ref().map(|_| Vec::new()),
+        colors: mesh.colors.as_ref().map(|_| Vec::new()),
         indices: Vec::with_capacity(mesh.indices.len()),
         ..Mesh::default()
     };
@@ -140,6 +141,9 @@ pub(crate) fn generate_normals(mesh: &mut Mesh, crease_deg: f32) {
                                 .copied()
                                 .unwrap_or(glam::Vec4::new(1.0, 0.0, 0.0, 1.0)),
                         );
+                    }
+                    if let (Some(dst), Some(src)) = (out.colors.as_mut(), mesh.colors.as_ref()) {
+                        dst.push(src.get(v).copied().unwrap_or(Vec3::ONE));
                     }
                     next
                 });

@@ -285,6 +285,13 @@ fn build_mesh(m: tobj::Mesh, opts: &LoadOptions) -> Result<(Mesh, bool), crate::
     // A file may give normals or UVs to some faces only: then they are treated as missing.
     let has_normals = normals.len() == n;
     let has_uvs = uvs.len() == n;
+    // `v x y z r g b`: read as `Kd` is, linear RGB multiplying the albedo.
+    let colors: Vec<Vec3> = m
+        .vertex_color
+        .chunks_exact(3)
+        .map(Vec3::from_slice)
+        .collect();
+    let has_colors = !colors.is_empty();
     let mut mesh = Mesh {
         positions,
         normals: if has_normals {
@@ -294,6 +301,7 @@ fn build_mesh(m: tobj::Mesh, opts: &LoadOptions) -> Result<(Mesh, bool), crate::
         },
         uvs: if has_uvs { uvs } else { vec![Vec2::ZERO; n] },
         tangents: None,
+        colors: has_colors.then_some(colors),
         indices: m.indices,
     };
     mesh.validate()?;

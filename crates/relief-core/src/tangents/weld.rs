@@ -53,6 +53,9 @@ pub(super) fn weld_or_split(
                         mesh.positions.push(mesh.positions[v]);
                         mesh.normals.push(mesh.normals[v]);
                         mesh.uvs.push(mesh.uvs[v]);
+                        if let Some(c) = mesh.colors.as_mut() {
+                            c.push(c[v]);
+                        }
                         tangents.push(t);
                         copied_from.push(v as u32);
                         (mesh.positions.len() - 1) as u32

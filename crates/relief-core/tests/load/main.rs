@@ -10,6 +10,7 @@ mod models_in_scenes;
 mod obj;
 mod scene;
 mod scene_paths;
+mod vertex_colors;
 
 use std::path::Path;
 

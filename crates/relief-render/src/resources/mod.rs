@@ -54,9 +54,26 @@ pub fn curvature_layout() -> wgpu::VertexBufferLayout<'static> {
     }
 }
 
+/// Location of the per-vertex colour in `vs_colored`, in a buffer of its own so that only
+/// meshes with colours upload and fetch it.
+pub const COLOR_LOCATION: u32 = 5;
+const COLOR_ATTRIBUTES: [wgpu::VertexAttribute; 1] =
+    wgpu::vertex_attr_array![COLOR_LOCATION => Float32x3];
+
+/// The second vertex buffer of a mesh with vertex colours: [`Mesh::colors`].
+pub fn color_layout() -> wgpu::VertexBufferLayout<'static> {
+    wgpu::VertexBufferLayout {
+        array_stride: size_of::<[f32; 3]>() as u64,
+        step_mode: wgpu::VertexStepMode::Vertex,
+        attributes: &COLOR_ATTRIBUTES,
+    }
+}
+
 #[derive(Debug)]
 pub struct GpuMesh {
     pub vertices: wgpu::Buffer,
+    /// The mesh's vertex colours, if it has any.
+    pub colors: Option<Arc<wgpu::Buffer>>,
     pub indices: wgpu::Buffer,
     pub index_count: u32,
 }
@@ -323,7 +340,18 @@ fn upload_mesh(device: &wgpu::Device, mesh: &Mesh) -> GpuMesh {
                 .map_or_else(|| fallback_tangent(mesh.normals[i]), |t| t[i].to_array()),
         })
         .collect();
+    let colors = mesh.colors.as_ref().map(|c| {
+        let rgb: Vec<[f32; 3]> = c.iter().map(|c| c.to_array()).collect();
+        Arc::new(
+            device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
+                label: Some("vertex colours"),
+                contents: bytemuck::cast_slice(&rgb),
+                usage: wgpu::BufferUsages::VERTEX,
+            }),
+        )
+    });
     GpuMesh {
+        colors,
         vertices: device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
             label: Some("vertices"),
             contents: bytemuck::cast_slice(&vertices),

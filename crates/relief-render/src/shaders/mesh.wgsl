@@ -32,6 +32,11 @@ struct VertexOut {
     // The draw's scalars (see DrawScalars), constant over the draw.
     @location(13) @interpolate(flat) scalars_lit: vec4<f32>,
     @location(14) @interpolate(flat) scalars_relief: vec4<f32>,
+    // What one of the vertex stages adds from a second vertex buffer (the interstage
+    // locations are all taken but this one): the mesh's vertex colour in rgb (vs_colored,
+    // MAT_VERTEX_COLORS), or its curvature along T and B in xy (vs_curved, MAT_SILHOUETTE).
+    // vs_main leaves it white; the fragment stage reads it only under those flags.
+    @location(15) extra: vec4<f32>,
 }
 
 // The per-draw values the fragment stage reads on every fragment. They reach it as flat inputs
@@ -98,6 +103,7 @@ fn vertex(v: VertexIn) -> VertexOut {
     out.clip = frame.view_proj * world;
     out.world_pos = world.xyz;
     out.world_normal = draw.normal_matrix * v.normal;
+    out.extra = vec4<f32>(1.0);
     // The material's UV transform is applied here, once per vertex: the fragment stage gets the
     // interpolated coordinate the maps are sampled at (a computed coordinate per fragment costs
     // software samplers their fast path), and the tangent frame of that texture space.
@@ -312,6 +318,9 @@ fn shade(in: VertexOut, front: bool, curvature: vec2<f32>) -> Shaded {
     if !has_flag(SPEC_MATERIAL_FLAGS, MAT_WHITE_ALBEDO) {
         albedo *= draw.albedo.rgb;
     }
+    if has_flag(SPEC_MATERIAL_FLAGS, MAT_VERTEX_COLORS) {
+        albedo *= in.extra.rgb;
+    }
     var specular = vec3<f32>(draw_fs.specular_strength);
     if has_flag(SPEC_MATERIAL_FLAGS, MAT_TINTED_SPECULAR) {
         specular = specular_colour(albedo, draw_fs.specular_strength, draw.specular_from_albedo);
@@ -431,30 +440,10 @@ fn fs_shadow_depth_offset(in: VertexOut) -> @builtin(frag_depth) f32 {
 }
 
 // A curved silhouette's stages: the mesh's per-vertex curvature (a second vertex buffer, bound
-// only for these pipelines) reaches the fragment as one more interpolant.
-struct CurvedVertexOut {
-    @builtin(position) clip: vec4<f32>,
-    @location(0) world_pos: vec3<f32>,
-    @location(1) world_normal: vec3<f32>,
-    @location(2) world_tangent: vec4<f32>,
-    @location(3) uv: vec2<f32>,
-    @location(4) to_view: vec3<f32>,
-    @location(5) to_light0: vec3<f32>,
-    @location(6) to_light1: vec3<f32>,
-    @location(7) to_light2: vec3<f32>,
-    @location(8) to_light3: vec3<f32>,
-    @location(9) to_light4: vec3<f32>,
-    @location(10) to_light5: vec3<f32>,
-    @location(11) to_light6: vec3<f32>,
-    @location(12) to_light7: vec3<f32>,
-    @location(13) @interpolate(flat) scalars_lit: vec4<f32>,
-    @location(14) @interpolate(flat) scalars_relief: vec4<f32>,
-    @location(15) curvature: vec2<f32>,
-}
-
+// only for these pipelines) reaches the fragment in `extra`.
 @vertex
-fn vs_curved(v: VertexIn, @location(4) curvature: vec2<f32>) -> CurvedVertexOut {
-    let o = vertex(v);
+fn vs_curved(v: VertexIn, @location(4) curvature: vec2<f32>) -> VertexOut {
+    var o = vertex(v);
     // The lengths the model matrix gives unit T, B and N (N's through the inverse transpose).
     let n = normalize(v.normal);
     let t = normalize(v.tangent.xyz);
@@ -462,12 +451,21 @@ fn vs_curved(v: VertexIn, @location(4) curvature: vec2<f32>) -> CurvedVertexOut 
     let along_t = length((draw.model * vec4<f32>(t, 0.0)).xyz);
     let along_b = length((draw.model * vec4<f32>(b, 0.0)).xyz);
     let along_n = 1.0 / max(length(draw.normal_matrix * n), 1e-12);
-    let k = world_curvature(curvature, along_t, along_b, along_n);
-    return CurvedVertexOut(o.clip, o.world_pos, o.world_normal, o.world_tangent, o.uv, o.to_view, o.to_light0, o.to_light1, o.to_light2, o.to_light3, o.to_light4, o.to_light5, o.to_light6, o.to_light7, o.scalars_lit, o.scalars_relief, k);
+    o.extra = vec4<f32>(world_curvature(curvature, along_t, along_b, along_n), 0.0, 0.0);
+    return o;
 }
 
 // Always writes the hit's depth: the clipped relief meets other geometry where it is.
 @fragment
-fn fs_curved(in: VertexOut, @location(15) curvature: vec2<f32>, @builtin(front_facing) front: bool) -> DepthOut {
-    return depth_out(shade(in, front, curvature));
+fn fs_curved(in: VertexOut, @builtin(front_facing) front: bool) -> DepthOut {
+    return depth_out(shade(in, front, in.extra.xy));
+}
+
+// A mesh with vertex colours: they come in a second vertex buffer, bound only for these
+// pipelines, and multiply the albedo (glTF's COLOR_0).
+@vertex
+fn vs_colored(v: VertexIn, @location(5) color: vec3<f32>) -> VertexOut {
+    var o = vertex(v);
+    o.extra = vec4<f32>(color, 1.0);
+    return o;
 }

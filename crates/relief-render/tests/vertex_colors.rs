@@ -1,0 +1,130 @@
+//! Vertex colours on the GPU against the CPU reference: they multiply the albedo (glTF's
+//! `COLOR_0`), and nothing else.
+//!
+//! A quad fills an orthographic view exactly (as in `gpu_vs_cpu.rs`). Its corner colours are
+//! an affine function of the position, so the rasteriser's interpolation over either triangle
+//! gives that function at every pixel centre, which the CPU evaluates directly.
+
+mod common;
+
+use std::sync::Arc;
+
+use glam::{Mat4, UVec2, Vec2, Vec3, Vec4};
+use relief_core::material::SurfaceParams;
+use relief_core::shading::{Surface, shade_surface, to_rgba8};
+use relief_core::{Camera, Light, Material, Object, OutputEncoding, Projection, Scene, primitives};
+use relief_render::render_to_image;
+
+const SIZE: u32 = 96;
+/// Per channel, in 8-bit steps, sRGB output (as the lighting test).
+const TOLERANCE: i32 = 2;
+
+fn color_at(p: Vec3) -> Vec3 {
+    Vec3::new(
+        0.5 + 0.4 * p.x,
+        0.55 + 0.35 * p.y,
+        0.8 - 0.3 * p.x + 0.1 * p.y,
+    )
+}
+
+fn scene(material: Material) -> Scene {
+    let mut scene = Scene::new(Camera::look_at(
+        Vec3::new(0.0, 0.0, 4.0),
+        Vec3::ZERO,
+        Projection::Orthographic {
+            height: 2.0,
+            near: 0.1,
+            far: 10.0,
+        },
+    ));
+    let mut mesh = primitives::quad(2.0, 2.0);
+    mesh.colors = Some(mesh.positions.iter().map(|&p| color_at(p)).collect());
+    scene
+        .objects
+        .push(Object::new("quad", mesh, Mat4::IDENTITY, material));
+    scene.lights = vec![Light::point(Vec3::new(0.3, -0.2, 1.3), Vec3::splat(0.9))];
+    scene.settings.msaa = 1;
+    scene.settings.output = OutputEncoding::Srgb;
+    scene.settings.size = UVec2::splat(SIZE);
+    scene
+}
+
+/// The worst channel difference from the CPU reference, where the vertex colour multiplies the
+/// albedo (times `weight`: 1 where the colours are drawn, 0 where they are not).
+fn worst(scene: &Scene, weight: f32) -> (i32, u32, u32) {
+    let (_ctx, mut renderer) = common::gpu();
+    let image = render_to_image(&mut renderer, scene, SIZE, SIZE).unwrap();
+    let m = &scene.objects[0].material;
+    let p = m.blinn_phong();
+    let mut worst = (0, 0, 0);
+    for (x, y, px) in image.enumerate_pixels() {
+        let ndc = Vec2::new(
+            (x as f32 + 0.5) / SIZE as f32 * 2.0 - 1.0,
+            1.0 - (y as f32 + 0.5) / SIZE as f32 * 2.0,
+        );
+        let position = ndc.extend(0.0);
+        let albedo = p.albedo * Vec3::ONE.lerp(color_at(position), weight);
+        let s = Surface {
+            position,
+            normal: Vec3::Z,
+            albedo,
+            ambient: m.ambient,
+            specular: p.specular_at(albedo),
+            shininess: p.shininess,
+            model: m.lighting,
+        };
+        let c = shade_surface(&s, &scene.lights, scene.camera.eye());
+        let expect = to_rgba8(Vec4::from((c, 1.0)), true);
+        let err = (0..3)
+            .map(|i| (px[i] as i32 - expect[i] as i32).abs())
+            .max()
+            .unwrap();
+        if err > worst.0 {
+            worst = (err, x, y);
+        }
+    }
+    worst
+}
+
+#[test]
+fn vertex_colours_multiply_the_albedo_and_leave_the_highlight_grey() {
+    let plastic = Material {
+        albedo: Vec3::new(0.9, 0.8, 0.7),
+        ambient: 0.1,
+        specular_strength: 0.5,
+        shininess: 24.0,
+        ..Material::default()
+    };
+    let (err, x, y) = worst(&scene(plastic.clone()), 1.0);
+    assert!(
+        err <= TOLERANCE,
+        "pixel ({x}, {y}) is {err}/255 from the CPU reference"
+    );
+    // The check can fail: drawn white, the same quad is far from the coloured reference.
+    let mut white = scene(plastic);
+    Arc::make_mut(&mut white.objects[0].mesh).colors = None;
+    let (err, ..) = worst(&white, 1.0);
+    assert!(
+        err > 20,
+        "white is only {err}/255 from the coloured reference"
+    );
+}
+
+/// A metal's base colour includes its vertex colour, so its highlight takes that too.
+#[test]
+fn a_metal_s_highlight_takes_its_vertex_colour() {
+    let metal = Material {
+        albedo: Vec3::ONE,
+        ambient: 0.05,
+        surface: SurfaceParams::MetallicRoughness {
+            metallic: 1.0,
+            roughness: 0.5,
+        },
+        ..Material::default()
+    };
+    let (err, x, y) = worst(&scene(metal), 1.0);
+    assert!(
+        err <= TOLERANCE,
+        "pixel ({x}, {y}) is {err}/255 from the CPU reference"
+    );
+}
