@@ -30,7 +30,7 @@ pub(crate) fn parse_document(json: &[u8], file: &str) -> Result<gltf::Document, 
     {
         return Err(LoadError::Unsupported {
             file: file.to_owned(),
-            what: format!("the glTF extension {ext}, which the file requires,"),
+            what: format!("the glTF extension {ext} (the file requires it)"),
         });
     }
     // The gltf crate does not know KHR_mesh_quantization; the accessor readers here do.

@@ -292,7 +292,9 @@ fn invalid_documents() {
     g.json["extensionsRequired"] = json!(["KHR_draco_mesh_compression"]);
     let m = message(&load_err(&g.write_glb(dir.path(), "draco")));
     assert!(
-        m.contains("not supported yet: the glTF extension KHR_draco_mesh_compression"),
+        m.ends_with(
+            "not supported yet: the glTF extension KHR_draco_mesh_compression (the file requires it)"
+        ),
         "{m}"
     );
 
