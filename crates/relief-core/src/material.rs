@@ -327,6 +327,9 @@ pub struct Material {
     pub emissive: Vec3,
     /// sRGB colour of the emission (glTF's `emissiveTexture`).
     pub emissive_map: Option<Arc<Texture>>,
+    /// Shown as its albedo (times the albedo map and vertex colours) plus its emission, which
+    /// no light changes (glTF's `KHR_materials_unlit`: baked lighting, scans, markers).
+    pub unlit: bool,
     /// How `albedo`, `specular_strength` and `shininess` are to be read.
     pub surface: SurfaceParams,
     /// Specular anti-aliasing of the normal map; only in effect with one
@@ -360,6 +363,7 @@ impl Default for Material {
             occlusion_map: None,
             emissive: Vec3::ZERO,
             emissive_map: None,
+            unlit: false,
             surface: SurfaceParams::BlinnPhong,
             specular_aa: SpecularAa::default(),
         }

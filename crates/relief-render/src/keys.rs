@@ -16,7 +16,7 @@ use relief_core::{DebugView, LightingModel, MAX_LIGHTS, Scene, ShadowFilter, Tbn
 use crate::codes::{
     FRAME_GRAM_SCHMIDT, FRAME_TARGET_SRGB, MAT_DOUBLE_SIDED, MAT_EDGE_CLAMP, MAT_HEIGHT_IS_DEPTH,
     MAT_MAPS_AT_HEIGHT_SIZE, MAT_NORMAL_DIRECTX, MAT_NORMAL_XY, MAT_SILHOUETTE, MAT_SPECULAR_AA,
-    MAT_TINTED_SPECULAR, MAT_UNIT_NORMAL_STRENGTH, MAT_VERTEX_COLORS, MAT_WHITE_ALBEDO,
+    MAT_TINTED_SPECULAR, MAT_UNIT_NORMAL_STRENGTH, MAT_UNLIT, MAT_VERTEX_COLORS, MAT_WHITE_ALBEDO,
     OutputTransfer, debug_view_code, light_code, model_code, parallax_code, shadow_filter_code,
     tbn_code,
 };
@@ -50,6 +50,8 @@ pub struct MaterialKey {
     pub unit_normal_strength: bool,
     /// The specular colour takes part of the albedo (a metal).
     pub tinted_specular: bool,
+    /// Shown as its albedo plus emission, without lighting.
+    pub unlit: bool,
     /// The mesh's vertex colours multiply the albedo: the one part of the key that comes from
     /// the mesh ([`MaterialKey::with_vertex_colors`]), false from [`MaterialKey::new`].
     pub vertex_colors: bool,
@@ -93,6 +95,7 @@ impl MaterialKey {
             unit_normal_strength: m.normal_map.as_ref().is_none_or(|n| n.strength == 1.0),
             tinted_specular: m.blinn_phong().specular_from_albedo != 0.0,
             vertex_colors: false,
+            unlit: m.unlit,
             specular_aa: m.effective_specular_aa(),
             silhouette: p.silhouette,
         }
@@ -144,6 +147,9 @@ impl MaterialKey {
         }
         if self.vertex_colors {
             f |= MAT_VERTEX_COLORS;
+        }
+        if self.unlit {
+            f |= MAT_UNLIT;
         }
         f
     }

@@ -128,3 +128,30 @@ fn a_metal_s_highlight_takes_its_vertex_colour() {
         "pixel ({x}, {y}) is {err}/255 from the CPU reference"
     );
 }
+
+/// An unlit material (glTF's `KHR_materials_unlit`) shows its albedo times its vertex colours,
+/// whatever the lights: the light here would brighten a lit one well past it.
+#[test]
+fn an_unlit_material_shows_its_albedo_times_its_vertex_colours() {
+    let scene = scene(Material {
+        albedo: Vec3::new(0.9, 0.8, 0.7),
+        unlit: true,
+        ..Material::default()
+    });
+    let (_ctx, mut renderer) = common::gpu();
+    let image = render_to_image(&mut renderer, &scene, SIZE, SIZE).unwrap();
+    let albedo = scene.objects[0].material.albedo;
+    let mut worst = 0;
+    for (x, y, px) in image.enumerate_pixels() {
+        let position = Vec2::new(
+            (x as f32 + 0.5) / SIZE as f32 * 2.0 - 1.0,
+            1.0 - (y as f32 + 0.5) / SIZE as f32 * 2.0,
+        )
+        .extend(0.0);
+        let expect = to_rgba8(Vec4::from((albedo * color_at(position), 1.0)), true);
+        for i in 0..3 {
+            worst = worst.max((px[i] as i32 - expect[i] as i32).abs());
+        }
+    }
+    assert!(worst <= TOLERANCE, "{worst}/255 from the albedo");
+}

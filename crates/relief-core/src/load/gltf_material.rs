@@ -226,8 +226,12 @@ pub(crate) fn convert_material(
     }
     if let Some(ext) = m.extensions() {
         for key in ext.keys() {
-            ctx.warnings
-                .push(format!("{label}: extension {key} ignored"));
+            if key == "KHR_materials_unlit" {
+                material.unlit = true;
+            } else {
+                ctx.warnings
+                    .push(format!("{label}: extension {key} ignored"));
+            }
         }
     }
     Ok(GltfMaterial { material, uv_set })

@@ -50,6 +50,9 @@ pub(crate) fn material(ctx: &mut Ctx, m: &MaterialSpec, el: &str) -> Result<Mate
     if let Some(d) = m.double_sided {
         out.double_sided = d;
     }
+    if let Some(u) = m.unlit {
+        out.unlit = u;
+    }
     if let Some(a) = m.specular_aa {
         out.specular_aa = a;
     }

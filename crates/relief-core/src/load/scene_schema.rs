@@ -142,6 +142,7 @@ pub(crate) struct MaterialSpec {
     pub specular: Option<f32>,
     pub ambient: Option<f32>,
     pub double_sided: Option<bool>,
+    pub unlit: Option<bool>,
     pub uv: Option<UvSpec>,
     pub specular_aa: Option<SpecularAa>,
 }

@@ -417,7 +417,8 @@ fn unsupported_sampler_and_ignored_features_are_warned_about() {
     g.json["textures"] = json!([{ "source": img, "sampler": s }]);
     let mat = g.material(
         json!({ "name": "painted", "pbrMetallicRoughness": { "baseColorTexture": { "index": 0 } },
-        "emissiveFactor": [1.0, 1.0, 1.0], "alphaMode": "BLEND" }),
+        "emissiveFactor": [1.0, 1.0, 1.0], "alphaMode": "BLEND",
+        "extensions": { "KHR_materials_unlit": {}, "KHR_materials_sheen": {} } }),
     );
     let prim = Prim {
         material: Some(mat),
@@ -437,6 +438,13 @@ fn unsupported_sampler_and_ignored_features_are_warned_about() {
     assert_eq!(scene.objects[0].material.emissive, Vec3::ONE);
     assert!(all.contains("alpha mode Blend drawn opaque"), "{all}");
     assert!(scene.objects[0].material.albedo_map.is_some());
+    // Unlit is shown as such; an extension relief does not know is named.
+    assert!(scene.objects[0].material.unlit);
+    assert!(!all.contains("KHR_materials_unlit"), "{all}");
+    assert!(
+        all.contains("extension KHR_materials_sheen ignored"),
+        "{all}"
+    );
 }
 
 #[test]

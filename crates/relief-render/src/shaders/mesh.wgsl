@@ -356,8 +356,14 @@ fn shade(in: VertexOut, front: bool, curvature: vec2<f32>) -> Shaded {
     if SPEC_LIGHTS > 5u { color += light_contribution(5u, at, &shadow_debug); }
     if SPEC_LIGHTS > 6u { color += light_contribution(6u, at, &shadow_debug); }
     if SPEC_LIGHTS > 7u { color += light_contribution(7u, at, &shadow_debug); }
+    var emission = vec3<f32>(0.0);
     if SPEC_EMISSIVE {
-        color += draw.emissive * sample_material(emissive_map, uv, g).rgb;
+        emission = draw.emissive * sample_material(emissive_map, uv, g).rgb;
+    }
+    color += emission;
+    if has_flag(SPEC_MATERIAL_FLAGS, MAT_UNLIT) {
+        // No light reaches it: the lighting above is then dead code, which the compiler drops.
+        color = albedo + emission;
     }
 
     switch SPEC_DEBUG {
