@@ -330,6 +330,13 @@ pub struct Material {
     /// Shown as its albedo (times the albedo map and vertex colours) plus its emission, which
     /// no light changes (glTF's `KHR_materials_unlit`: baked lighting, scans, markers).
     pub unlit: bool,
+    /// Opacity that multiplies the albedo map's alpha (glTF's `baseColorFactor` alpha); only
+    /// [`Material::alpha_cutoff`] reads it.
+    pub alpha: f32,
+    /// A cut-out (glTF's `alphaMode: MASK`): where the albedo map's alpha times [`Material::alpha`]
+    /// is below the cutoff the surface is not there, for the camera and for shadow maps alike.
+    /// `None`: opaque.
+    pub alpha_cutoff: Option<f32>,
     /// How `albedo`, `specular_strength` and `shininess` are to be read.
     pub surface: SurfaceParams,
     /// Specular anti-aliasing of the normal map; only in effect with one
@@ -364,6 +371,8 @@ impl Default for Material {
             emissive: Vec3::ZERO,
             emissive_map: None,
             unlit: false,
+            alpha: 1.0,
+            alpha_cutoff: None,
             surface: SurfaceParams::BlinnPhong,
             specular_aa: SpecularAa::default(),
         }

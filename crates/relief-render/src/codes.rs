@@ -72,6 +72,8 @@ pub const MAT_TINTED_SPECULAR: u32 = 1024;
 pub const MAT_VERTEX_COLORS: u32 = 2048;
 /// The material is shown unlit ([`relief_core::Material::unlit`]).
 pub const MAT_UNLIT: u32 = 4096;
+/// The material is a cut-out ([`relief_core::Material::alpha_cutoff`]).
+pub const MAT_ALPHA_MASK: u32 = 8192;
 
 /// Bindings of the per-draw group (group 1); the maps follow from [`MapSlot::binding`].
 pub const DRAW_BINDING: u32 = 0;
@@ -183,6 +185,7 @@ pub fn constants() -> Vec<(String, ConstValue)> {
         ("MAT_TINTED_SPECULAR", U32(MAT_TINTED_SPECULAR)),
         ("MAT_VERTEX_COLORS", U32(MAT_VERTEX_COLORS)),
         ("MAT_UNLIT", U32(MAT_UNLIT)),
+        ("MAT_ALPHA_MASK", U32(MAT_ALPHA_MASK)),
         ("LENGTH_ALLOWANCE", F32(LENGTH_ALLOWANCE)),
         ("MAX_PARALLAX_STEPS", U32(MAX_PARALLAX_STEPS)),
         ("MAX_REFINE_STEPS", U32(MAX_REFINE_STEPS)),

@@ -14,11 +14,11 @@ use relief_core::material::{Material, ParallaxMethod, Silhouette, SpecularAa};
 use relief_core::{DebugView, LightingModel, MAX_LIGHTS, Scene, ShadowFilter, TbnStrategy};
 
 use crate::codes::{
-    FRAME_GRAM_SCHMIDT, FRAME_TARGET_SRGB, MAT_DOUBLE_SIDED, MAT_EDGE_CLAMP, MAT_HEIGHT_IS_DEPTH,
-    MAT_MAPS_AT_HEIGHT_SIZE, MAT_NORMAL_DIRECTX, MAT_NORMAL_XY, MAT_SILHOUETTE, MAT_SPECULAR_AA,
-    MAT_TINTED_SPECULAR, MAT_UNIT_NORMAL_STRENGTH, MAT_UNLIT, MAT_VERTEX_COLORS, MAT_WHITE_ALBEDO,
-    OutputTransfer, debug_view_code, light_code, model_code, parallax_code, shadow_filter_code,
-    tbn_code,
+    FRAME_GRAM_SCHMIDT, FRAME_TARGET_SRGB, MAT_ALPHA_MASK, MAT_DOUBLE_SIDED, MAT_EDGE_CLAMP,
+    MAT_HEIGHT_IS_DEPTH, MAT_MAPS_AT_HEIGHT_SIZE, MAT_NORMAL_DIRECTX, MAT_NORMAL_XY,
+    MAT_SILHOUETTE, MAT_SPECULAR_AA, MAT_TINTED_SPECULAR, MAT_UNIT_NORMAL_STRENGTH, MAT_UNLIT,
+    MAT_VERTEX_COLORS, MAT_WHITE_ALBEDO, OutputTransfer, debug_view_code, light_code, model_code,
+    parallax_code, shadow_filter_code, tbn_code,
 };
 
 /// The code paths a material takes, as bevy's `StandardMaterialKey`.
@@ -52,6 +52,8 @@ pub struct MaterialKey {
     pub tinted_specular: bool,
     /// Shown as its albedo plus emission, without lighting.
     pub unlit: bool,
+    /// A cut-out: fragments under the alpha cutoff are discarded, in the shadow pass too.
+    pub alpha_mask: bool,
     /// The mesh's vertex colours multiply the albedo: the one part of the key that comes from
     /// the mesh ([`MaterialKey::with_vertex_colors`]), false from [`MaterialKey::new`].
     pub vertex_colors: bool,
@@ -96,6 +98,7 @@ impl MaterialKey {
             tinted_specular: m.blinn_phong().specular_from_albedo != 0.0,
             vertex_colors: false,
             unlit: m.unlit,
+            alpha_mask: m.alpha_cutoff.is_some(),
             specular_aa: m.effective_specular_aa(),
             silhouette: p.silhouette,
         }
@@ -150,6 +153,9 @@ impl MaterialKey {
         }
         if self.unlit {
             f |= MAT_UNLIT;
+        }
+        if self.alpha_mask {
+            f |= MAT_ALPHA_MASK;
         }
         f
     }

@@ -144,7 +144,7 @@ impl Pipelines {
 
     /// Makes sure the shadow pass of a draw with `key` exists ([`Self::shadow_pipeline`]).
     pub fn prepare_shadow(&mut self, device: &wgpu::Device, key: ShaderKey) {
-        if !key.material.depth_offset {
+        if !casts_its_own_shadow(key) {
             return;
         }
         let (pass, draw, shader) = (&self.shadow_pass_layout, &self.draw_layout, &self.shader);
@@ -154,10 +154,11 @@ impl Pipelines {
     }
 
     /// The shadow pass of a draw with `key`: the vertex stage alone, or for a depth-offset
-    /// material the relief's own depth ([`Self::prepare_shadow`] first).
+    /// material the relief's own depth and for a cut-out its holes ([`Self::prepare_shadow`]
+    /// first).
     pub fn shadow_pipeline(&self, key: ShaderKey) -> &wgpu::RenderPipeline {
         match self.shadow_cache.get(&key) {
-            Some(p) if key.material.depth_offset => p,
+            Some(p) if casts_its_own_shadow(key) => p,
             _ => &self.shadow_pass,
         }
     }
@@ -300,10 +301,16 @@ fn mesh_pipeline(
     })
 }
 
+/// Whether a material's shadow pass needs a fragment stage of its own.
+fn casts_its_own_shadow(key: ShaderKey) -> bool {
+    key.material.depth_offset || key.material.alpha_mask
+}
+
 /// Every face is drawn (no culling): a single-sided caster seen from behind by the light
 /// still blocks it, and acne is the receiver's biases' business. A depth-offset material
 /// (`depth_offset`, specialised by its key) also gets a fragment stage that writes the depth
-/// of its relief as the light sees it (`fs_shadow_depth_offset`).
+/// of its relief as the light sees it (`fs_shadow_depth_offset`), and a cut-out one that
+/// discards its holes (`fs_shadow_mask`, or the former).
 fn shadow_pass_pipeline(
     device: &wgpu::Device,
     pass_layout: &wgpu::BindGroupLayout,
@@ -343,9 +350,13 @@ fn shadow_pass_pipeline(
             bias: Default::default(),
         }),
         multisample: Default::default(),
-        fragment: relief.map(|_| wgpu::FragmentState {
+        fragment: relief.map(|k| wgpu::FragmentState {
             module: shader,
-            entry_point: Some("fs_shadow_depth_offset"),
+            entry_point: Some(if k.material.depth_offset {
+                "fs_shadow_depth_offset"
+            } else {
+                "fs_shadow_mask"
+            }),
             compilation_options: options,
             targets: &[],
         }),

@@ -67,6 +67,7 @@ pub fn twins() -> Vec<(&'static str, *const ())> {
         ("brdf", s::brdf as *const ()),
         ("shade_light", s::shade_light as *const ()),
         ("specular_colour", s::surface::specular_colour as *const ()),
+        ("alpha_masked", s::alpha_masked as *const ()),
         ("occlusion_factor", s::occlusion_factor as *const ()),
         ("ambient_term", s::ambient_term as *const ()),
         ("linear_to_srgb", s::linear_to_srgb as *const ()),
@@ -162,6 +163,7 @@ mod tests {
                 "fs_depth_offset",
                 "fs_main",
                 "fs_shadow_depth_offset",
+                "fs_shadow_mask",
                 "vs_colored",
                 "vs_curved",
                 "vs_main"

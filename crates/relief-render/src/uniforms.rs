@@ -114,7 +114,7 @@ pub struct DrawUniform {
     pub max_layers: f32,
     pub refine_steps: u32,
     pub specular_from_albedo: f32,
-    pub _pad1: u32,
+    pub alpha_cutoff: f32,
     pub _pad2: u32,
 }
 
@@ -137,7 +137,8 @@ impl DrawUniform {
             model: model.to_cols_array_2d(),
             normal_matrix: mat3_padded(normal_matrix),
             uv_transform: mat3_padded(material.uv_transform),
-            albedo: surface.albedo.extend(1.0).to_array(),
+            albedo: surface.albedo.extend(material.alpha).to_array(),
+            alpha_cutoff: material.alpha_cutoff.unwrap_or(0.0),
             emissive: material.emissive.to_array(),
             occlusion_strength: material.occlusion_map.as_ref().map_or(0.0, |o| o.strength),
             ambient: material.ambient,
@@ -233,7 +234,7 @@ mod tests {
                 max_layers,
                 refine_steps,
                 specular_from_albedo,
-                _pad1,
+                alpha_cutoff,
                 _pad2
             ]
         );

@@ -74,6 +74,10 @@ impl Fixtures {
             "v 0 nan 0\nv 1 0 0\nv 0 1 0\nvt 0 0\nf 1/1 2/1 3/1\n",
         );
         self.write("empty.obj", "");
+        // Vertex colours: a negative green at vertex 1, a NaN red at vertex 2.
+        let coloured = "v 0 0 0 1 1 1\nv 1 0 0 0.5 -0.2 0.5\nv 0 1 0 nan 1 1\nf 1 2 3\n";
+        self.write("dark-colour.obj", coloured.replace("nan", "1"));
+        self.write("nan-colour.obj", coloured.replace("-0.2", "0.2"));
         self.write("model.fbx", "Kaydara FBX Binary");
         self.write(
             "cyclic.gltf",

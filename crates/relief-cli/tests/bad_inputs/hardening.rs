@@ -239,14 +239,6 @@ pub fn make(dir: &Path) {
     assert_ne!(lines, json);
     w("lines.gltf", lines.as_bytes());
     w("collinear.obj", b"v 0 0 0\nv 1 0 0\nv 2 0 0\nf 1 2 3\n");
-    let coloured = |c: &str| format!("v 0 0 0 1 1 1\nv 1 0 0 {c}\nv 0 1 0 {c}\nf 1 2 3\n");
-    w("dark-colour.obj", coloured("0.5 -0.2 0.5").as_bytes());
-    w(
-        "nan-colour.obj",
-        coloured("0.5 0.5 0.5")
-            .replace("0 1 0 0.5", "0 1 0 nan")
-            .as_bytes(),
-    );
     w(
         "lights-only.toml",
         b"[[lights]]\nkind = \"point\"\nposition = [1, 2, 3]\n",

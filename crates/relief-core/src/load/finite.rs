@@ -62,6 +62,8 @@ fn material_fault(m: &Material) -> Option<&'static str> {
     let p = &m.parallax;
     [
         ("colour", m.albedo.is_finite()),
+        ("alpha", m.alpha.is_finite()),
+        ("alpha cutoff", m.alpha_cutoff.is_none_or(f32::is_finite)),
         ("ambient", m.ambient.is_finite()),
         ("specular strength", m.specular_strength.is_finite()),
         ("shininess", m.shininess.is_finite()),

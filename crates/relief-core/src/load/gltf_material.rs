@@ -8,7 +8,9 @@
 //! * `occlusionTexture` (R, with its `strength`) darkens the ambient term only, as glTF's
 //!   occlusion darkens indirect light only; `emissiveFactor` × `KHR_materials_emissive_strength`
 //!   × `emissiveTexture` (sRGB) is added to the lit colour.
-//! * The `metallicRoughnessTexture` and alpha are not represented: each is reported in the
+//! * `alphaMode: MASK` cuts the surface out where the base colour's alpha is under
+//!   `alphaCutoff`; `BLEND` is drawn opaque.
+//! * The `metallicRoughnessTexture` and blended alpha are not represented: each is reported in the
 //!   warnings. A primitive without a material gets relief's default grey, not glTF's default
 //!   (fully metallic, fully rough), which Blinn-Phong shows as a flat wash.
 //!
@@ -137,7 +139,7 @@ pub(crate) fn convert_material(
         None => format!("{file}: material {index}"),
     };
     let pbr = m.pbr_metallic_roughness();
-    let [r, g, b, _alpha] = pbr.base_color_factor();
+    let [r, g, b, alpha] = pbr.base_color_factor();
     let base = Vec3::new(r, g, b);
     let mut material = Material {
         albedo: base,
@@ -147,6 +149,9 @@ pub(crate) fn convert_material(
         },
         lighting: LightingModel::BlinnPhong,
         double_sided: m.double_sided(),
+        alpha: alpha.clamp(0.0, 1.0),
+        alpha_cutoff: (m.alpha_mode() == gltf::material::AlphaMode::Mask)
+            .then(|| m.alpha_cutoff().unwrap_or(0.5)),
         ..Material::default()
     };
 
@@ -218,7 +223,7 @@ pub(crate) fn convert_material(
             "{label}: metallicRoughnessTexture ignored (its factors set shininess and specular)"
         ));
     }
-    if m.alpha_mode() != gltf::material::AlphaMode::Opaque {
+    if m.alpha_mode() == gltf::material::AlphaMode::Blend {
         ctx.warnings.push(format!(
             "{label}: alpha mode {:?} drawn opaque",
             m.alpha_mode()

@@ -143,6 +143,7 @@ pub(crate) struct MaterialSpec {
     pub ambient: Option<f32>,
     pub double_sided: Option<bool>,
     pub unlit: Option<bool>,
+    pub alpha_cutoff: Option<f32>,
     pub uv: Option<UvSpec>,
     pub specular_aa: Option<SpecularAa>,
 }

@@ -140,6 +140,12 @@ pub fn brdf(n: Vec3, l: Vec3, v: Vec3, s: &BlinnPhongInputs) -> Vec3 {
     diffuse + specular_term(s.model, n, l, v, s.shininess) * s.specular
 }
 
+/// Whether a cut-out surface is missing where its `coverage` (albedo alpha times the
+/// material's) is under `cutoff`: glTF's `MASK`.
+pub fn alpha_masked(coverage: f32, cutoff: f32) -> bool {
+    coverage < cutoff
+}
+
 /// Distance and cone falloff of `light` at `position`.
 pub fn light_falloff(light: &Light, position: Vec3) -> f32 {
     let (l, distance) = light_vector(light, position);

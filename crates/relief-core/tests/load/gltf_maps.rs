@@ -77,3 +77,39 @@ fn occlusion_on_another_uv_set_is_warned_about() {
     );
     assert!(scene.objects[0].material.occlusion_map.is_some());
 }
+
+#[test]
+fn mask_materials_are_cut_outs_and_blended_ones_are_drawn_opaque() {
+    let dir = tempdir();
+    let mut g = Gltf::new();
+    let mut prims = Vec::new();
+    for material in [
+        json!({ "alphaMode": "MASK", "alphaCutoff": 0.3,
+                "pbrMetallicRoughness": { "baseColorFactor": [1.0, 1.0, 1.0, 0.8] } }),
+        json!({ "alphaMode": "MASK" }),
+        json!({ "alphaMode": "BLEND" }),
+        json!({}),
+    ] {
+        let m = g.material(material);
+        prims.push(
+            Prim {
+                material: Some(m),
+                ..Prim::quad()
+            }
+            .write(&mut g),
+        );
+    }
+    let mesh = g.mesh(prims);
+    g.node(json!({ "mesh": mesh }), true);
+    let scene = load(&g.write_glb(dir.path(), "alpha"));
+    let m: Vec<_> = scene.objects.iter().map(|o| &o.material).collect();
+    assert_eq!((m[0].alpha_cutoff, m[0].alpha), (Some(0.3), 0.8));
+    assert_eq!(m[1].alpha_cutoff, Some(0.5), "glTF's default cutoff");
+    assert_eq!((m[2].alpha_cutoff, m[3].alpha_cutoff), (None, None));
+    let all = scene.warnings.join("\n");
+    assert!(
+        all.contains("material 2: alpha mode Blend drawn opaque"),
+        "{all}"
+    );
+    assert!(!all.contains("Mask"), "{all}");
+}

@@ -115,6 +115,7 @@ specular = 0.3
 ambient = 0.1
 double_sided = true
 unlit = true
+alpha_cutoff = 0.25
 uv = { scale = [2, 2], offset = [0.5, 0], rotate_deg = 90 }
 
 [[objects]]
@@ -238,6 +239,7 @@ material = { albedo = [0.5, 0.5, 0.5] }
         (LightingModel::Phong, 64.0, 0.3, 0.1)
     );
     assert!(m.double_sided && m.unlit);
+    assert_eq!(m.alpha_cutoff, Some(0.25));
     // uv = T(0.5, 0) · R(90°) · S(2): (1, 0) → (2, 0) → (0, 2) → (0.5, 2).
     let uv = m.uv_transform.transform_point2(Vec2::X);
     assert!(uv.abs_diff_eq(Vec2::new(0.5, 2.0), 1e-6), "{uv}");

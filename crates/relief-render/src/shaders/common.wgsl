@@ -50,7 +50,8 @@ struct DrawUniform {
     // Share of the fragment's albedo in its specular colour: a metal's highlight takes its
     // base colour (relief_core::shading::surface). Read only under MAT_TINTED_SPECULAR.
     specular_from_albedo: f32,
-    _pad1: u32,
+    // Under MAT_ALPHA_MASK: coverage (albedo alpha × albedo.a) under which a fragment is cut out.
+    alpha_cutoff: f32,
     _pad2: u32,
 }
 

@@ -99,6 +99,11 @@ fn brdf(n: vec3<f32>, l: vec3<f32>, v: vec3<f32>, s: BlinnPhongInputs) -> vec3<f
     return diffuse + specular_term(s.model, n, l, v, s.shininess) * s.specular;
 }
 
+// Whether a cut-out surface is missing here (relief_core::shading::alpha_masked, its twin).
+fn alpha_masked(coverage: f32, cutoff: f32) -> bool {
+    return coverage < cutoff;
+}
+
 // A fragment's specular colour: the grey `strength` plus `from_albedo` of its albedo, which
 // only a metal has (relief_core::shading::surface::specular_colour, its twin).
 fn specular_colour(albedo: vec3<f32>, strength: f32, from_albedo: f32) -> vec3<f32> {

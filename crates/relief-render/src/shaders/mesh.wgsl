@@ -314,7 +314,11 @@ fn shade(in: VertexOut, front: bool, curvature: vec2<f32>) -> Shaded {
             specular_scale = toksvig_scale(draw_fs.shininess, shininess);
         }
     }
-    var albedo = sample_material(albedo_map, uv, g).rgb;
+    let base = sample_material(albedo_map, uv, g);
+    if has_flag(SPEC_MATERIAL_FLAGS, MAT_ALPHA_MASK) && alpha_masked(base.a * draw.albedo.a, draw.alpha_cutoff) {
+        discard;
+    }
+    var albedo = base.rgb;
     if !has_flag(SPEC_MATERIAL_FLAGS, MAT_WHITE_ALBEDO) {
         albedo *= draw.albedo.rgb;
     }
@@ -438,11 +442,28 @@ fn fs_shadow_depth_offset(in: VertexOut) -> @builtin(frag_depth) f32 {
     if has_flag(SPEC_MATERIAL_FLAGS, MAT_EDGE_CLAMP) && outside && facing {
         discard;
     }
+    shadow_mask(select(in.uv, p.uv, facing));
     let world_per_uv = length(dpdx(in.world_pos)) / max(length(g.dx), 1e-8);
     let along = p.depth * draw_fs.height_scale * world_per_uv / max(v_tangent.z, 1e-3);
     let hit = select(in.world_pos, in.world_pos - towards * along, facing);
     let clip = frame.view_proj * vec4<f32>(hit, 1.0);
     return clamp(clip.z / clip.w, 0.0, 1.0);
+}
+
+// The shadow pass of a cut-out without a depth offset: where the camera sees through it, so
+// does the light.
+@fragment
+fn fs_shadow_mask(in: VertexOut) {
+    shadow_mask(in.uv);
+}
+
+fn shadow_mask(uv: vec2<f32>) {
+    if has_flag(SPEC_MATERIAL_FLAGS, MAT_ALPHA_MASK) {
+        let a = textureSample(albedo_map, material_sampler, uv).a;
+        if alpha_masked(a * draw.albedo.a, draw.alpha_cutoff) {
+            discard;
+        }
+    }
 }
 
 // A curved silhouette's stages: the mesh's per-vertex curvature (a second vertex buffer, bound
