@@ -8,8 +8,8 @@
 //! * `occlusionTexture` (R, with its `strength`) darkens the ambient term only, as glTF's
 //!   occlusion darkens indirect light only; `emissiveFactor` × `KHR_materials_emissive_strength`
 //!   × `emissiveTexture` (sRGB) is added to the lit colour.
-//! * `alphaMode: MASK` cuts the surface out where the base colour's alpha is under
-//!   `alphaCutoff`; `BLEND` is drawn opaque.
+//! * `alphaMode: MASK` cuts the surface out where the base colour's alpha (factor times
+//!   texture; `COLOR_0`'s alpha is not read) is under `alphaCutoff`; `BLEND` is drawn opaque.
 //! * The `metallicRoughnessTexture` and blended alpha are not represented: each is reported in the
 //!   warnings. A primitive without a material gets relief's default grey, not glTF's default
 //!   (fully metallic, fully rough), which Blinn-Phong shows as a flat wash.
