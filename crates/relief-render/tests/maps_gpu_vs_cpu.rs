@@ -1,6 +1,6 @@
 //! The occlusion and emissive map slots on the GPU against the CPU reference, pixel by pixel.
 //!
-//! A quad fills an orthographic view exactly (as in `gpu_vs_cpu.rs`), so every pixel centre's
+//! The quad fills the view exactly ([`common::quad_filling_view`]), so every pixel centre's
 //! position and UV are known; the maps are magnified 12×, so the GPU samples their base level
 //! and the CPU's bilinear twin ([`Texture::sample_bilinear`]) gives the same value. The CPU
 //! shades with [`shade_point`]: occlusion darkens the ambient term only, emission is added.
@@ -9,13 +9,10 @@ mod common;
 
 use std::sync::Arc;
 
-use glam::{Mat4, UVec2, Vec2, Vec3, Vec4};
+use glam::{Vec3, Vec4};
 use relief_core::material::OcclusionMap;
 use relief_core::shading::{Surface, occlusion_factor, shade_point, to_rgba8};
-use relief_core::{
-    Camera, ColorSpace, Light, LightingModel, Material, Object, OutputEncoding, Projection, Scene,
-    Texture, primitives,
-};
+use relief_core::{ColorSpace, Light, LightingModel, Material, Scene, Texture, primitives};
 use relief_render::render_to_image;
 
 const SIZE: u32 = 96;
@@ -35,37 +32,21 @@ fn pattern(name: &str, space: ColorSpace, f: impl Fn(u32, u32, usize) -> u8) -> 
 }
 
 fn scene(occlusion: Option<OcclusionMap>, emissive: Vec3, map: Option<Arc<Texture>>) -> Scene {
-    let mut scene = Scene::new(Camera::look_at(
-        Vec3::new(0.0, 0.0, 4.0),
-        Vec3::ZERO,
-        Projection::Orthographic {
-            height: 2.0,
-            near: 0.1,
-            far: 10.0,
-        },
-    ));
-    scene.objects.push(Object::new(
-        "quad",
-        primitives::quad(2.0, 2.0),
-        Mat4::IDENTITY,
-        Material {
-            albedo: Vec3::new(0.7, 0.6, 0.5),
-            ambient: 0.5,
-            specular_strength: 0.3,
-            shininess: 16.0,
-            occlusion_map: occlusion,
-            emissive,
-            emissive_map: map,
-            ..Material::default()
-        },
-    ));
+    let material = Material {
+        albedo: Vec3::new(0.7, 0.6, 0.5),
+        ambient: 0.5,
+        specular_strength: 0.3,
+        shininess: 16.0,
+        occlusion_map: occlusion,
+        emissive,
+        emissive_map: map,
+        ..Material::default()
+    };
+    let mut scene = common::quad_filling_view(primitives::quad(2.0, 2.0), material, SIZE);
     scene.lights = vec![Light::point(
         Vec3::new(0.3, -0.2, 1.5),
         Vec3::new(0.4, 0.4, 0.35),
     )];
-    scene.settings.msaa = 1;
-    scene.settings.output = OutputEncoding::Srgb;
-    scene.settings.size = UVec2::splat(SIZE);
     scene
 }
 
@@ -73,15 +54,10 @@ fn check(scene: &Scene) {
     let (_ctx, mut renderer) = common::gpu();
     let image = render_to_image(&mut renderer, scene, SIZE, SIZE).unwrap();
     let m = &scene.objects[0].material;
-    let mut worst = (0, 0, 0);
-    for (x, y, px) in image.enumerate_pixels() {
-        let ndc = Vec2::new(
-            (x as f32 + 0.5) / SIZE as f32 * 2.0 - 1.0,
-            1.0 - (y as f32 + 0.5) / SIZE as f32 * 2.0,
-        );
-        let uv = ndc * 0.5 + 0.5;
+    let (err, x, y) = common::worst_channel(&image, |x, y| {
+        let (position, uv) = common::quad_pixel(x, y, SIZE);
         let s = Surface {
-            position: ndc.extend(0.0),
+            position,
             normal: Vec3::Z,
             albedo: m.albedo,
             ambient: m.ambient,
@@ -97,21 +73,11 @@ fn check(scene: &Scene) {
                 .as_ref()
                 .map_or(Vec3::ONE, |t| t.sample_bilinear(uv).truncate());
         let c = shade_point(&s, &scene.lights, scene.camera.eye(), occlusion, emission);
-        let expect = to_rgba8(Vec4::from((c, 1.0)), true);
-        let err = (0..3)
-            .map(|i| (px[i] as i32 - expect[i] as i32).abs())
-            .max()
-            .unwrap();
-        if err > worst.0 {
-            worst = (err, x, y);
-        }
-    }
+        to_rgba8(Vec4::from((c, 1.0)), true)
+    });
     assert!(
-        worst.0 <= TOLERANCE,
-        "pixel ({}, {}) differs from the CPU reference by {}/255",
-        worst.1,
-        worst.2,
-        worst.0
+        err <= TOLERANCE,
+        "pixel ({x}, {y}) differs from the CPU reference by {err}/255"
     );
 }
 

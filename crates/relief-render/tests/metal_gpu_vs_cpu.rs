@@ -1,21 +1,18 @@
 //! Metallic-roughness materials on the GPU against the CPU reference: a metal's highlight
 //! takes its base colour, texel by texel ([`relief_core::shading::surface`]).
 //!
-//! A quad fills an orthographic view exactly (as in `gpu_vs_cpu.rs`), so every pixel centre's
-//! position and UV are known; the albedo map is magnified 12×, so the GPU samples its base
-//! level and the CPU's bilinear twin gives the same value.
+//! The quad fills the view exactly ([`common::quad_filling_view`]); the albedo map is
+//! magnified 12×, so the GPU samples its base level and the CPU's bilinear twin gives the
+//! same value.
 
 mod common;
 
 use std::sync::Arc;
 
-use glam::{Mat4, UVec2, Vec2, Vec3, Vec4};
+use glam::{Vec3, Vec4};
 use relief_core::material::SurfaceParams;
 use relief_core::shading::{Surface, shade_surface, to_rgba8};
-use relief_core::{
-    Camera, ColorSpace, Light, Material, Object, OutputEncoding, Projection, Scene, Texture,
-    primitives,
-};
+use relief_core::{ColorSpace, Light, Material, Scene, Texture, primitives};
 use relief_render::render_to_image;
 
 const SIZE: u32 = 96;
@@ -24,58 +21,34 @@ const MAP: u32 = 8;
 const TOLERANCE: i32 = 2;
 
 fn scene(albedo: Vec3, albedo_map: Option<Arc<Texture>>, metallic: f32) -> Scene {
-    let mut scene = Scene::new(Camera::look_at(
-        Vec3::new(0.0, 0.0, 4.0),
-        Vec3::ZERO,
-        Projection::Orthographic {
-            height: 2.0,
-            near: 0.1,
-            far: 10.0,
+    let material = Material {
+        albedo,
+        albedo_map,
+        ambient: 0.05,
+        surface: SurfaceParams::MetallicRoughness {
+            metallic,
+            roughness: 0.45,
         },
-    ));
-    scene.objects.push(Object::new(
-        "quad",
-        primitives::quad(2.0, 2.0),
-        Mat4::IDENTITY,
-        Material {
-            albedo,
-            albedo_map,
-            ambient: 0.05,
-            surface: SurfaceParams::MetallicRoughness {
-                metallic,
-                roughness: 0.45,
-            },
-            ..Material::default()
-        },
-    ));
+        ..Material::default()
+    };
+    let mut scene = common::quad_filling_view(primitives::quad(2.0, 2.0), material, SIZE);
     // Close to the quad, so the highlight is a spot inside it.
     scene.lights = vec![Light::point(Vec3::new(0.2, -0.1, 1.2), Vec3::splat(0.8))];
-    scene.settings.msaa = 1;
-    scene.settings.output = OutputEncoding::Srgb;
-    scene.settings.size = UVec2::splat(SIZE);
     scene
 }
 
-/// The worst channel difference from the CPU reference, and where.
+/// Renders `scene` and checks every pixel against the CPU reference.
 fn check(scene: &Scene) -> image::RgbaImage {
     let (_ctx, mut renderer) = common::gpu();
     let image = render_to_image(&mut renderer, scene, SIZE, SIZE).unwrap();
     let m = &scene.objects[0].material;
     let p = m.blinn_phong();
-    let mut worst = (0, 0, 0);
-    for (x, y, px) in image.enumerate_pixels() {
-        let ndc = Vec2::new(
-            (x as f32 + 0.5) / SIZE as f32 * 2.0 - 1.0,
-            1.0 - (y as f32 + 0.5) / SIZE as f32 * 2.0,
-        );
-        let uv = ndc * 0.5 + 0.5;
-        let texel = m
-            .albedo_map
-            .as_ref()
-            .map_or(Vec3::ONE, |t| t.sample_bilinear(uv).truncate());
+    let (err, x, y) = common::worst_channel(&image, |x, y| {
+        let (position, uv) = common::quad_pixel(x, y, SIZE);
+        let texel = (m.albedo_map.as_ref()).map_or(Vec3::ONE, |t| t.sample_bilinear(uv).truncate());
         let albedo = p.albedo * texel;
         let s = Surface {
-            position: ndc.extend(0.0),
+            position,
             normal: Vec3::Z,
             albedo,
             ambient: m.ambient,
@@ -84,21 +57,11 @@ fn check(scene: &Scene) -> image::RgbaImage {
             model: m.lighting,
         };
         let c = shade_surface(&s, &scene.lights, scene.camera.eye());
-        let expect = to_rgba8(Vec4::from((c, 1.0)), true);
-        let err = (0..3)
-            .map(|i| (px[i] as i32 - expect[i] as i32).abs())
-            .max()
-            .unwrap();
-        if err > worst.0 {
-            worst = (err, x, y);
-        }
-    }
+        to_rgba8(Vec4::from((c, 1.0)), true)
+    });
     assert!(
-        worst.0 <= TOLERANCE,
-        "pixel ({}, {}) differs from the CPU reference by {}/255",
-        worst.1,
-        worst.2,
-        worst.0
+        err <= TOLERANCE,
+        "pixel ({x}, {y}) differs from the CPU reference by {err}/255"
     );
     image
 }

@@ -1,18 +1,16 @@
 //! Vertex colours on the GPU against the CPU reference: they multiply the albedo (glTF's
 //! `COLOR_0`), and nothing else.
 //!
-//! A quad fills an orthographic view exactly (as in `gpu_vs_cpu.rs`). Its corner colours are
+//! The quad fills the view exactly ([`common::quad_filling_view`]). Its corner colours are
 //! an affine function of the position, so the rasteriser's interpolation over either triangle
 //! gives that function at every pixel centre, which the CPU evaluates directly.
 
 mod common;
 
-use std::sync::Arc;
-
-use glam::{Mat4, UVec2, Vec2, Vec3, Vec4};
+use glam::{Vec3, Vec4};
 use relief_core::material::SurfaceParams;
 use relief_core::shading::{Surface, shade_surface, to_rgba8};
-use relief_core::{Camera, Light, Material, Object, OutputEncoding, Projection, Scene, primitives};
+use relief_core::{Light, Material, Scene, primitives};
 use relief_render::render_to_image;
 
 const SIZE: u32 = 96;
@@ -28,24 +26,10 @@ fn color_at(p: Vec3) -> Vec3 {
 }
 
 fn scene(material: Material) -> Scene {
-    let mut scene = Scene::new(Camera::look_at(
-        Vec3::new(0.0, 0.0, 4.0),
-        Vec3::ZERO,
-        Projection::Orthographic {
-            height: 2.0,
-            near: 0.1,
-            far: 10.0,
-        },
-    ));
     let mut mesh = primitives::quad(2.0, 2.0);
     mesh.colors = Some(mesh.positions.iter().map(|&p| color_at(p)).collect());
-    scene
-        .objects
-        .push(Object::new("quad", mesh, Mat4::IDENTITY, material));
+    let mut scene = common::quad_filling_view(mesh, material, SIZE);
     scene.lights = vec![Light::point(Vec3::new(0.3, -0.2, 1.3), Vec3::splat(0.9))];
-    scene.settings.msaa = 1;
-    scene.settings.output = OutputEncoding::Srgb;
-    scene.settings.size = UVec2::splat(SIZE);
     scene
 }
 
@@ -56,13 +40,8 @@ fn worst(scene: &Scene, weight: f32) -> (i32, u32, u32) {
     let image = render_to_image(&mut renderer, scene, SIZE, SIZE).unwrap();
     let m = &scene.objects[0].material;
     let p = m.blinn_phong();
-    let mut worst = (0, 0, 0);
-    for (x, y, px) in image.enumerate_pixels() {
-        let ndc = Vec2::new(
-            (x as f32 + 0.5) / SIZE as f32 * 2.0 - 1.0,
-            1.0 - (y as f32 + 0.5) / SIZE as f32 * 2.0,
-        );
-        let position = ndc.extend(0.0);
+    common::worst_channel(&image, |x, y| {
+        let (position, _) = common::quad_pixel(x, y, SIZE);
         let albedo = p.albedo * Vec3::ONE.lerp(color_at(position), weight);
         let s = Surface {
             position,
@@ -74,16 +53,8 @@ fn worst(scene: &Scene, weight: f32) -> (i32, u32, u32) {
             model: m.lighting,
         };
         let c = shade_surface(&s, &scene.lights, scene.camera.eye());
-        let expect = to_rgba8(Vec4::from((c, 1.0)), true);
-        let err = (0..3)
-            .map(|i| (px[i] as i32 - expect[i] as i32).abs())
-            .max()
-            .unwrap();
-        if err > worst.0 {
-            worst = (err, x, y);
-        }
-    }
-    worst
+        to_rgba8(Vec4::from((c, 1.0)), true)
+    })
 }
 
 #[test]
@@ -102,7 +73,7 @@ fn vertex_colours_multiply_the_albedo_and_leave_the_highlight_grey() {
     );
     // The check can fail: drawn white, the same quad is far from the coloured reference.
     let mut white = scene(plastic);
-    Arc::make_mut(&mut white.objects[0].mesh).colors = None;
+    std::sync::Arc::make_mut(&mut white.objects[0].mesh).colors = None;
     let (err, ..) = worst(&white, 1.0);
     assert!(
         err > 20,
@@ -141,17 +112,9 @@ fn an_unlit_material_shows_its_albedo_times_its_vertex_colours() {
     let (_ctx, mut renderer) = common::gpu();
     let image = render_to_image(&mut renderer, &scene, SIZE, SIZE).unwrap();
     let albedo = scene.objects[0].material.albedo;
-    let mut worst = 0;
-    for (x, y, px) in image.enumerate_pixels() {
-        let position = Vec2::new(
-            (x as f32 + 0.5) / SIZE as f32 * 2.0 - 1.0,
-            1.0 - (y as f32 + 0.5) / SIZE as f32 * 2.0,
-        )
-        .extend(0.0);
-        let expect = to_rgba8(Vec4::from((albedo * color_at(position), 1.0)), true);
-        for i in 0..3 {
-            worst = worst.max((px[i] as i32 - expect[i] as i32).abs());
-        }
-    }
+    let (worst, ..) = common::worst_channel(&image, |x, y| {
+        let (position, _) = common::quad_pixel(x, y, SIZE);
+        to_rgba8(Vec4::from((albedo * color_at(position), 1.0)), true)
+    });
     assert!(worst <= TOLERANCE, "{worst}/255 from the albedo");
 }

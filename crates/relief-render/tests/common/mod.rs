@@ -104,3 +104,56 @@ pub fn floor_from_above(half: f32, floor: relief_core::Material) -> relief_core:
     ));
     scene
 }
+
+/// The GPU-vs-CPU tests' stage: `mesh` (a 2×2 quad in z = 0) with `material` filling an
+/// orthographic view `size` pixels a side exactly, one sRGB-encoded sample per pixel, so
+/// every pixel centre's point and UV are known in closed form ([`quad_pixel`]).
+pub fn quad_filling_view(
+    mesh: relief_core::Mesh,
+    material: relief_core::Material,
+    size: u32,
+) -> relief_core::Scene {
+    use relief_core::{Camera, Object, OutputEncoding, Projection, Scene};
+    let mut scene = Scene::new(Camera::look_at(
+        glam::Vec3::new(0.0, 0.0, 4.0),
+        glam::Vec3::ZERO,
+        Projection::Orthographic {
+            height: 2.0,
+            near: 0.1,
+            far: 10.0,
+        },
+    ));
+    scene
+        .objects
+        .push(Object::new("quad", mesh, glam::Mat4::IDENTITY, material));
+    scene.settings.msaa = 1;
+    scene.settings.output = OutputEncoding::Srgb;
+    scene.settings.size = glam::UVec2::splat(size);
+    scene
+}
+
+/// The point of [`quad_filling_view`]'s quad under pixel `(x, y)`'s centre (z = 0), and its UV.
+pub fn quad_pixel(x: u32, y: u32, size: u32) -> (glam::Vec3, glam::Vec2) {
+    let ndc = glam::Vec2::new(
+        (x as f32 + 0.5) / size as f32 * 2.0 - 1.0,
+        1.0 - (y as f32 + 0.5) / size as f32 * 2.0,
+    );
+    (ndc.extend(0.0), ndc * 0.5 + 0.5)
+}
+
+/// The largest difference of any colour channel between `image` and `expect` of each pixel,
+/// with the pixel where it is.
+pub fn worst_channel(image: &RgbaImage, expect: impl Fn(u32, u32) -> [u8; 4]) -> (i32, u32, u32) {
+    let mut worst = (0, 0, 0);
+    for (x, y, px) in image.enumerate_pixels() {
+        let want = expect(x, y);
+        let err = (0..3)
+            .map(|i| (px[i] as i32 - want[i] as i32).abs())
+            .max()
+            .unwrap();
+        if err > worst.0 {
+            worst = (err, x, y);
+        }
+    }
+    worst
+}
