@@ -9,9 +9,8 @@ mod common;
 
 use std::sync::Arc;
 
-use glam::{Vec3, Vec4};
+use glam::Vec3;
 use relief_core::material::SurfaceParams;
-use relief_core::shading::{Surface, shade_surface, to_rgba8};
 use relief_core::{ColorSpace, Light, Material, Scene, Texture, primitives};
 use relief_render::render_to_image;
 
@@ -42,22 +41,10 @@ fn check(scene: &Scene) -> image::RgbaImage {
     let (_ctx, mut renderer) = common::gpu();
     let image = render_to_image(&mut renderer, scene, SIZE, SIZE).unwrap();
     let m = &scene.objects[0].material;
-    let p = m.blinn_phong();
     let (err, x, y) = common::worst_channel(&image, |x, y| {
         let (position, uv) = common::quad_pixel(x, y, SIZE);
         let texel = (m.albedo_map.as_ref()).map_or(Vec3::ONE, |t| t.sample_bilinear(uv).truncate());
-        let albedo = p.albedo * texel;
-        let s = Surface {
-            position,
-            normal: Vec3::Z,
-            albedo,
-            ambient: m.ambient,
-            specular: p.specular_at(albedo),
-            shininess: p.shininess,
-            model: m.lighting,
-        };
-        let c = shade_surface(&s, &scene.lights, scene.camera.eye());
-        to_rgba8(Vec4::from((c, 1.0)), true)
+        common::expected_quad_pixel(scene, position, texel)
     });
     assert!(
         err <= TOLERANCE,

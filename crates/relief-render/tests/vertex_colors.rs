@@ -9,7 +9,7 @@ mod common;
 
 use glam::{Vec3, Vec4};
 use relief_core::material::SurfaceParams;
-use relief_core::shading::{Surface, shade_surface, to_rgba8};
+use relief_core::shading::to_rgba8;
 use relief_core::{Light, Material, Scene, primitives};
 use relief_render::render_to_image;
 
@@ -38,22 +38,10 @@ fn scene(material: Material) -> Scene {
 fn worst(scene: &Scene, weight: f32) -> (i32, u32, u32) {
     let (_ctx, mut renderer) = common::gpu();
     let image = render_to_image(&mut renderer, scene, SIZE, SIZE).unwrap();
-    let m = &scene.objects[0].material;
-    let p = m.blinn_phong();
     common::worst_channel(&image, |x, y| {
         let (position, _) = common::quad_pixel(x, y, SIZE);
-        let albedo = p.albedo * Vec3::ONE.lerp(color_at(position), weight);
-        let s = Surface {
-            position,
-            normal: Vec3::Z,
-            albedo,
-            ambient: m.ambient,
-            specular: p.specular_at(albedo),
-            shininess: p.shininess,
-            model: m.lighting,
-        };
-        let c = shade_surface(&s, &scene.lights, scene.camera.eye());
-        to_rgba8(Vec4::from((c, 1.0)), true)
+        let factor = Vec3::ONE.lerp(color_at(position), weight);
+        common::expected_quad_pixel(scene, position, factor)
     })
 }
 

@@ -157,3 +157,28 @@ pub fn worst_channel(image: &RgbaImage, expect: impl Fn(u32, u32) -> [u8; 4]) ->
     }
     worst
 }
+
+/// The stored pixel the CPU reference gives [`quad_filling_view`]'s quad at `position`, where
+/// its material `m` has the albedo `factor` (the mapped factor times whatever the fragment
+/// multiplies in: texel, vertex colour), lit by `scene`'s lights.
+pub fn expected_quad_pixel(
+    scene: &relief_core::Scene,
+    position: glam::Vec3,
+    factor: glam::Vec3,
+) -> [u8; 4] {
+    use relief_core::shading::{Surface, shade_surface, to_rgba8};
+    let m = &scene.objects[0].material;
+    let p = m.blinn_phong();
+    let albedo = p.albedo * factor;
+    let s = Surface {
+        position,
+        normal: glam::Vec3::Z,
+        albedo,
+        ambient: m.ambient,
+        specular: p.specular_at(albedo),
+        shininess: p.shininess,
+        model: m.lighting,
+    };
+    let c = shade_surface(&s, &scene.lights, scene.camera.eye());
+    to_rgba8(glam::Vec4::from((c, 1.0)), true)
+}
