@@ -63,7 +63,7 @@ const COLOR_ATTRIBUTES: [wgpu::VertexAttribute; 1] =
 /// The second vertex buffer of a mesh with vertex colours: [`Mesh::colors`].
 pub fn color_layout() -> wgpu::VertexBufferLayout<'static> {
     wgpu::VertexBufferLayout {
-        array_stride: size_of::<[f32; 3]>() as u64,
+        array_stride: size_of::<glam::Vec3>() as u64,
         step_mode: wgpu::VertexStepMode::Vertex,
         attributes: &COLOR_ATTRIBUTES,
     }
@@ -341,11 +341,11 @@ fn upload_mesh(device: &wgpu::Device, mesh: &Mesh) -> GpuMesh {
         })
         .collect();
     let colors = mesh.colors.as_ref().map(|c| {
-        let rgb: Vec<[f32; 3]> = c.iter().map(|c| c.to_array()).collect();
         Arc::new(
             device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
                 label: Some("vertex colours"),
-                contents: bytemuck::cast_slice(&rgb),
+                // glam's Vec3 is three packed f32s, the layout `color_layout` reads.
+                contents: bytemuck::cast_slice(c.as_slice()),
                 usage: wgpu::BufferUsages::VERTEX,
             }),
         )

@@ -246,9 +246,7 @@ fn light_contribution(i: u32, at: ShadePoint, shadow_debug: ptr<function, vec3<f
     return shade_light(n, l, v, at.surface, color, lit);
 }
 
-// `curvature`: the mesh's along T and B in world units, read only by a curved silhouette
-// (MAT_SILHOUETTE).
-fn shade(in: VertexOut, front: bool, curvature: vec2<f32>) -> Shaded {
+fn shade(in: VertexOut, front: bool) -> Shaded {
     begin_fragment(in);
     // Already in the material's texture space (see vs_main).
     let uv0 = in.uv;
@@ -283,6 +281,8 @@ fn shade(in: VertexOut, front: bool, curvature: vec2<f32>) -> Shaded {
     if SPEC_PARALLAX != PARALLAX_NONE {
         if has_flag(SPEC_MATERIAL_FLAGS, MAT_SILHOUETTE) {
             // Seen from behind, a convex surface is a concave one.
+            // The mesh's curvature along T and B in world units (see VertexOut::extra).
+            let curvature = in.extra.xy;
             let k = select(curvature, -curvature, back);
             let c = parallax_curved(uv0, v_tangent, g, silhouette_bend(k, world_per_uv, draw_fs.height_scale), SPEC_PARALLAX);
             if c.exits {
@@ -403,7 +403,7 @@ fn shade(in: VertexOut, front: bool, curvature: vec2<f32>) -> Shaded {
 
 @fragment
 fn fs_main(in: VertexOut, @builtin(front_facing) front: bool) -> @location(0) vec4<f32> {
-    return shade(in, front, vec2<f32>(0.0)).color;
+    return shade(in, front).color;
 }
 
 struct DepthOut {
@@ -415,7 +415,7 @@ struct DepthOut {
 // the relief is, not where the flat polygon is. Costs early depth testing for these draws.
 @fragment
 fn fs_depth_offset(in: VertexOut, @builtin(front_facing) front: bool) -> DepthOut {
-    return depth_out(shade(in, front, vec2<f32>(0.0)));
+    return depth_out(shade(in, front));
 }
 
 fn depth_out(s: Shaded) -> DepthOut {
@@ -485,7 +485,7 @@ fn vs_curved(v: VertexIn, @location(4) curvature: vec2<f32>) -> VertexOut {
 // Always writes the hit's depth: the clipped relief meets other geometry where it is.
 @fragment
 fn fs_curved(in: VertexOut, @builtin(front_facing) front: bool) -> DepthOut {
-    return depth_out(shade(in, front, in.extra.xy));
+    return depth_out(shade(in, front));
 }
 
 // A mesh with vertex colours: they come in a second vertex buffer, bound only for these
