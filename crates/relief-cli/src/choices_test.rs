@@ -13,8 +13,8 @@ use relief_core::material::{
 use relief_core::procedural::ProceduralKind;
 use relief_core::texture::{ColorSpace, VOrigin};
 use relief_core::{
-    Backend, Choice, DebugView, LightingModel, OutputEncoding, Scene, ShadowFilter, Silhouette,
-    SpecularAa, TbnStrategy, Toggle,
+    Backend, Choice, DebugView, LightingModel, OutputEncoding, Scene, ShaderCompile, ShadowFilter,
+    Silhouette, SpecularAa, TbnStrategy, Toggle,
 };
 
 use crate::cmd::choice::or_list;
@@ -99,6 +99,7 @@ fn every_choice_parses_on_the_command_line_and_is_listed_by_help() {
         other => panic!("not a bench command: {other:?}"),
     });
     check_cli::<Backend>("render", &[], "--backend", |c| c.backend);
+    check_cli::<ShaderCompile>("render", &[], "--compile", |c| c.compile);
     let files = ["in.png", "-o", "out.png"];
     let bake = |c: &Cli| match &c.command {
         Some(Command::Bake(a)) => (a.convention, a.kernel, a.wrap),

@@ -28,6 +28,13 @@ struct Cli {
     /// e.g. 4G or 512M; checked before anything is loaded. Default: RELIEF_MAX_MEMORY, else 4G.
     #[arg(long, global = true, value_name = "SIZE", value_parser = parse_memory)]
     max_memory: Option<u64>,
+    /// How hard Mesa's software rasterisers (llvmpipe, lavapipe) optimise the shaders they
+    /// compile at the first draw: quick skips LLVM's optimisation passes, about half the
+    /// compile for frames about 1.3× slower. Default: quick for the commands that draw each
+    /// pipeline once (render, preview, compare, material), full for bench and view. Other
+    /// drivers ignore it, and a GALLIVM_PERF already set wins.
+    #[arg(long, global = true, value_parser = cmd::choice::choice::<relief_core::ShaderCompile>())]
+    compile: Option<relief_core::ShaderCompile>,
     /// No status lines ("wrote ...") and no progress bars; errors are still printed, and so is
     /// the data asked for (reports, --json, -o -).
     #[arg(long, short, global = true)]
@@ -92,6 +99,46 @@ fn ensure_runtime_dir() {
     if private {
         // SAFETY: called first thing in main, before any other thread exists.
         unsafe { std::env::set_var("XDG_RUNTIME_DIR", &dir) };
+    }
+}
+
+impl Command {
+    /// Commands that draw each pipeline once spend most of a software rasteriser's run
+    /// compiling; those that draw many frames win back an optimised shader's time every frame.
+    fn default_compile(command: Option<&Self>) -> relief_core::ShaderCompile {
+        use relief_core::ShaderCompile::{Full, Quick};
+        match command {
+            None
+            | Some(Self::Render(_) | Self::Compare(_) | Self::Preview(_) | Self::Material(_)) => {
+                Quick
+            }
+            Some(_) => Full,
+        }
+    }
+}
+
+/// The environment variable Mesa's JIT reads its performance switches from, once, when the
+/// driver loads.
+const GALLIVM_PERF: &str = "GALLIVM_PERF";
+
+/// What `compile` asks of the environment: the value for [`GALLIVM_PERF`], if any. A value
+/// the user set already is theirs and stays.
+fn compile_setting(
+    compile: relief_core::ShaderCompile,
+    already: Option<&std::ffi::OsStr>,
+) -> Option<&'static str> {
+    match (compile, already) {
+        (_, Some(_)) | (relief_core::ShaderCompile::Full, None) => None,
+        (relief_core::ShaderCompile::Quick, None) => Some("nopt"),
+    }
+}
+
+/// Applies `compile` before any driver is loaded.
+#[allow(unsafe_code)]
+fn apply_compile(compile: relief_core::ShaderCompile) {
+    if let Some(value) = compile_setting(compile, std::env::var_os(GALLIVM_PERF).as_deref()) {
+        // SAFETY: called in main before any thread but the main one exists.
+        unsafe { std::env::set_var(GALLIVM_PERF, value) };
     }
 }
 
@@ -165,11 +212,15 @@ fn broken_pipe(e: &(dyn std::error::Error + 'static)) -> bool {
 
 fn main() {
     ensure_runtime_dir();
-    install_signal_handler();
-    // EGL logs an error for each driver it probes before the one that works; that is noise.
     let cli = Cli::parse();
+    apply_compile(
+        cli.compile
+            .unwrap_or_else(|| Command::default_compile(cli.command.as_ref())),
+    );
+    install_signal_handler();
     output::set_quiet(cli.quiet);
-    // Quiet keeps errors only; RUST_LOG, when set, still decides.
+    // Quiet keeps errors only; RUST_LOG, when set, still decides. EGL logs an error for each
+    // driver it probes before the one that works; that is noise.
     let level = if cli.quiet { "error" } else { "warn" };
     env_logger::Builder::from_env(
         env_logger::Env::default().default_filter_or(format!("{level},wgpu_hal::gles::egl=off")),
@@ -210,5 +261,46 @@ fn main() {
         let line = relief_core::text::one_line(&format!("{e:#}"));
         let _ = writeln!(std::io::stderr(), "error: {line}");
         std::process::exit(1);
+    }
+}
+
+#[cfg(test)]
+mod compile_tests {
+    use super::*;
+    use relief_core::ShaderCompile::{Full, Quick};
+
+    fn parsed(args: &[&str]) -> Cli {
+        Cli::try_parse_from(std::iter::once("relief").chain(args.iter().copied())).unwrap()
+    }
+
+    #[test]
+    fn one_image_commands_compile_quick_and_frame_loops_full() {
+        for (args, expected) in [
+            (&[][..], Quick),
+            (&["render"][..], Quick),
+            (&["preview", "a.png"][..], Quick),
+            (&["bench"][..], Full),
+            (&["view"][..], Full),
+        ] {
+            let cli = parsed(args);
+            assert_eq!(
+                Command::default_compile(cli.command.as_ref()),
+                expected,
+                "{args:?}"
+            );
+        }
+        assert_eq!(
+            parsed(&["bench", "--compile", "quick"]).compile,
+            Some(Quick)
+        );
+    }
+
+    #[test]
+    fn quick_asks_mesa_for_no_optimisation_unless_the_user_chose() {
+        assert_eq!(compile_setting(Quick, None), Some("nopt"));
+        assert_eq!(compile_setting(Full, None), None);
+        let theirs = std::ffi::OsStr::new("no_brilinear");
+        assert_eq!(compile_setting(Quick, Some(theirs)), None);
+        assert_eq!(compile_setting(Quick, Some(std::ffi::OsStr::new(""))), None);
     }
 }

@@ -175,6 +175,22 @@ crate::choice!(Backend, "backend", {
     Gl => "gl" | "opengl" | "gles",
 });
 
+/// How hard a software rasteriser's JIT (Mesa's llvmpipe and lavapipe) optimises the shaders
+/// it compiles at their first draw (`--compile`). Real GPUs' drivers ignore it.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum ShaderCompile {
+    /// Skip LLVM's optimisation passes: about half the compile, frames about 1.3× slower.
+    /// Right when each pipeline draws once (one image), where the compile is most of the run.
+    Quick,
+    /// LLVM's full optimisation: the fastest frames, for anything that draws many.
+    Full,
+}
+
+crate::choice!(ShaderCompile, "shader compile", {
+    Quick => "quick" | "fast",
+    Full => "full" | "optimised" | "optimized",
+});
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -41,7 +41,7 @@ pub use glam;
 pub use image;
 
 pub use camera::{Camera, Projection};
-pub use choice::{Backend, Choice, ParseNameError, Toggle};
+pub use choice::{Backend, Choice, ParseNameError, ShaderCompile, Toggle};
 pub use light::{Attenuation, Light, LightKind, MAX_LIGHTS, ShadowSettings};
 pub use maps::MapSlot;
 pub use material::{LightingModel, Material, Silhouette, SpecularAa};

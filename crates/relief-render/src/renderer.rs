@@ -375,17 +375,15 @@ impl Renderer {
         scene.validate()?;
         self.resources.check_cone_budget(scene)?;
         let (device, health) = (self.device.clone(), self.health.clone());
-        scoped(&device, Some(&health), || self.upload_all(scene))
+        scoped(&device, Some(&health), || self.upload_all(scene))?
     }
 
-    fn upload_all(&mut self, scene: &Scene) {
+    fn upload_all(&mut self, scene: &Scene) -> Result<(), RenderError> {
         for o in &scene.objects {
             self.resources.mesh(&self.device, &o.mesh);
-            for slot in MapSlot::ALL {
-                self.resources
-                    .material_map(&self.device, &self.queue, &o.material, slot);
-            }
         }
+        let materials = scene.objects.iter().map(|o| &o.material);
+        (self.resources).upload_maps(&self.device, &self.queue, materials)
     }
 
     fn sampler(&mut self, anisotropy: u16) -> &wgpu::Sampler {

@@ -43,20 +43,23 @@ impl Default for Args {
     }
 }
 
+fn elapsed_ms(since: Instant) -> f64 {
+    since.elapsed().as_secs_f64() * 1e3
+}
+
 /// Milliseconds of each phase, in order.
 #[derive(Debug, Default)]
 struct Phases(Vec<(&'static str, f64)>);
 
 impl Phases {
     fn mark(&mut self, name: &'static str, since: &mut Instant) {
-        self.0.push((name, since.elapsed().as_secs_f64() * 1e3));
+        self.0.push((name, elapsed_ms(*since)));
         *since = Instant::now();
     }
 }
 
 pub fn run(args: Args, backend: Option<Backend>) -> Result<()> {
     let started = Instant::now();
-    let mut t = Instant::now();
     let mut phases = Phases::default();
     if args.json && relief_core::files::is_stdout(&args.output) {
         bail!(
@@ -65,17 +68,34 @@ pub fn run(args: Args, backend: Option<Backend>) -> Result<()> {
         );
     }
     relief_core::files::claim_stdout(&args.output);
-    let scene = args.scene.scene()?;
+    // The device and the renderer's shader modules do not depend on the scene: they are made
+    // while the scene's textures are generated, which a cold start otherwise waits for.
+    let (scene, gpu) = std::thread::scope(|s| {
+        let scene = s.spawn(|| {
+            let t = Instant::now();
+            args.scene.scene().map(|scene| (scene, elapsed_ms(t)))
+        });
+        let t = Instant::now();
+        let gpu = GpuContext::headless(backend).map(|ctx| {
+            let renderer = Renderer::for_context(&ctx);
+            (ctx, renderer, elapsed_ms(t))
+        });
+        let scene = scene
+            .join()
+            .unwrap_or_else(|panic| std::panic::resume_unwind(panic));
+        (scene, gpu)
+    });
+    let (scene, scene_ms) = scene?;
     check_not_input(&args.output)?;
+    let (ctx, mut renderer, device_ms) = gpu?;
     let size = args.size.unwrap_or(Size {
         width: scene.settings.size.x,
         height: scene.settings.size.y,
     });
-    phases.mark("scene and textures", &mut t);
-    let ctx = GpuContext::headless(backend)?;
     check_size(&ctx, size)?;
-    phases.mark("device", &mut t);
-    let mut renderer = Renderer::for_context(&ctx);
+    phases.0.push(("scene and textures", scene_ms));
+    phases.0.push(("device (beside the scene)", device_ms));
+    let mut t = Instant::now();
     let target = HeadlessTarget::new(&ctx.device, size.width, size.height, scene.settings.output)?;
     renderer.prepare(&scene, target.texture.format())?;
     phases.mark("shaders and pipelines", &mut t);

@@ -94,6 +94,10 @@ struct Cached<T, G> {
 /// not all four.
 type TextureKey = (usize, TextureRole, Option<usize>);
 
+/// A height map's address, the channel its cone map is built from, and whether that channel
+/// holds depth.
+type ConeKey = (usize, usize, bool);
+
 /// Uploads and caches the GPU side of scene data.
 pub struct Resources {
     meshes: HashMap<usize, Cached<Mesh, Arc<GpuMesh>>>,
@@ -104,7 +108,7 @@ pub struct Resources {
     textures: HashMap<TextureKey, Cached<Texture, Arc<GpuTexture>>>,
     /// Cone maps, built and uploaded the first time a cone-stepped material draws the height
     /// map: by address, channel and whether the channel holds depth.
-    cones: HashMap<(usize, usize, bool), Cached<Texture, Arc<GpuTexture>>>,
+    cones: HashMap<ConeKey, Cached<Texture, Arc<GpuTexture>>>,
     /// 1×1 stand-ins bound where a material has no map, one per slot
     /// ([`MapSlot::fallback_texel`]).
     fallbacks: [Arc<GpuTexture>; MapSlot::COUNT],
@@ -208,10 +212,8 @@ impl Resources {
         channel: Option<usize>,
     ) -> Arc<GpuTexture> {
         let key = (Arc::as_ptr(tex) as usize, role, channel);
-        if let Some(c) = self.textures.get(&key)
-            && c.source.upgrade().is_some_and(|t| Arc::ptr_eq(&t, tex))
-        {
-            return c.gpu.clone();
+        if let Some(gpu) = self.cached_texture(key, tex) {
+            return gpu;
         }
         let gpu = Arc::new(texture::upload(device, queue, tex, role, channel));
         self.textures.insert(
@@ -222,6 +224,82 @@ impl Resources {
             },
         );
         gpu
+    }
+
+    fn cached_texture(&self, key: TextureKey, tex: &Arc<Texture>) -> Option<Arc<GpuTexture>> {
+        self.textures
+            .get(&key)
+            .filter(|c| c.source.upgrade().is_some_and(|t| Arc::ptr_eq(&t, tex)))
+            .map(|c| c.gpu.clone())
+    }
+
+    /// Uploads every map of `materials` not on the GPU yet, several at once. Each map's mip
+    /// chain, and a height map's bounds or cone map, is built on the CPU: one map after
+    /// another would leave all cores but one idle while a scene's maps go up.
+    pub fn upload_maps<'a>(
+        &mut self,
+        device: &wgpu::Device,
+        queue: &wgpu::Queue,
+        materials: impl IntoIterator<Item = &'a relief_core::Material>,
+    ) -> Result<(), crate::RenderError> {
+        let mut textures: Vec<(TextureKey, &Arc<Texture>)> = Vec::new();
+        let mut cones: Vec<(ConeKey, &Arc<Texture>)> = Vec::new();
+        for m in materials {
+            for slot in MapSlot::ALL {
+                let Some(map) = m.map(slot) else { continue };
+                let tex = map.texture;
+                let address = Arc::as_ptr(tex) as usize;
+                match (slot, cone_source(m)) {
+                    (MapSlot::Height, Some((tex, channel, depth))) => {
+                        let key = (address, channel, depth);
+                        if self.cached_cones(tex, channel, depth).is_none()
+                            && !cones.iter().any(|(k, _)| *k == key)
+                        {
+                            cones.push((key, tex));
+                        }
+                    }
+                    _ => {
+                        let key = (address, slot.role(), map.channel);
+                        if self.cached_texture(key, tex).is_none()
+                            && !textures.iter().any(|(k, _)| *k == key)
+                        {
+                            textures.push((key, tex));
+                        }
+                    }
+                }
+            }
+        }
+        // Error scopes belong to the thread that pushed them, so each upload checks its own.
+        let scoped = |f: &dyn Fn() -> GpuTexture| crate::health::scoped(device, None, f);
+        use rayon::prelude::*;
+        let (texture_gpus, cone_gpus) = rayon::join(
+            || {
+                (textures.par_iter())
+                    .map(|&((_, role, channel), tex)| {
+                        scoped(&|| texture::upload(device, queue, tex, role, channel))
+                    })
+                    .collect::<Result<Vec<_>, _>>()
+            },
+            || {
+                (cones.par_iter())
+                    .map(|&((_, channel, depth), tex)| {
+                        scoped(&|| cone::upload_cones(device, queue, tex, channel, depth))
+                    })
+                    .collect::<Result<Vec<_>, _>>()
+            },
+        );
+        let (texture_gpus, cone_gpus) = (texture_gpus?, cone_gpus?);
+        for ((key, tex), gpu) in textures.into_iter().zip(texture_gpus) {
+            let source = Arc::downgrade(tex);
+            let gpu = Arc::new(gpu);
+            self.textures.insert(key, Cached { source, gpu });
+        }
+        for ((key, tex), gpu) in cones.into_iter().zip(cone_gpus) {
+            let source = Arc::downgrade(tex);
+            let gpu = Arc::new(gpu);
+            self.cones.insert(key, Cached { source, gpu });
+        }
+        Ok(())
     }
 
     /// What is bound in `slot` for `m`: its map as uploaded for the slot's role (the cone map
