@@ -330,13 +330,18 @@ pub struct Material {
     /// Shown as its albedo (times the albedo map and vertex colours) plus its emission, which
     /// no light changes (glTF's `KHR_materials_unlit`: baked lighting, scans, markers).
     pub unlit: bool,
-    /// Opacity that multiplies the albedo map's alpha (glTF's `baseColorFactor` alpha); only
-    /// [`Material::alpha_cutoff`] reads it.
+    /// Opacity that multiplies the albedo map's alpha (glTF's `baseColorFactor` alpha, MTL's
+    /// `d`); only [`Material::alpha_cutoff`] and [`Material::alpha_blend`] read it.
     pub alpha: f32,
     /// A cut-out (glTF's `alphaMode: MASK`): where the albedo map's alpha times [`Material::alpha`]
     /// is below the cutoff the surface is not there, for the camera and for shadow maps alike.
     /// `None`: opaque.
     pub alpha_cutoff: Option<f32>,
+    /// See-through (glTF's `alphaMode: BLEND`, MTL's `d` under 1): the lit colour goes over
+    /// what is behind it by the albedo map's alpha times [`Material::alpha`]. Drawn after
+    /// everything opaque, farthest first by its bounds' centre, without writing depth; in
+    /// shadow maps it is a cut-out at its [`Material::alpha_cutoff`], else at one half.
+    pub alpha_blend: bool,
     /// How `albedo`, `specular_strength` and `shininess` are to be read.
     pub surface: SurfaceParams,
     /// Specular anti-aliasing of the normal map; only in effect with one
@@ -373,6 +378,7 @@ impl Default for Material {
             unlit: false,
             alpha: 1.0,
             alpha_cutoff: None,
+            alpha_blend: false,
             surface: SurfaceParams::BlinnPhong,
             specular_aa: SpecularAa::default(),
         }

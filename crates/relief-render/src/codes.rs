@@ -74,6 +74,9 @@ pub const MAT_VERTEX_COLORS: u32 = 2048;
 pub const MAT_UNLIT: u32 = 4096;
 /// The material is a cut-out ([`relief_core::Material::alpha_cutoff`]).
 pub const MAT_ALPHA_MASK: u32 = 8192;
+/// The material is see-through ([`relief_core::Material::alpha_blend`]): the fragment's alpha
+/// is its opacity, and its shadow is a cut-out.
+pub const MAT_ALPHA_BLEND: u32 = 16384;
 
 /// Bindings of the per-draw group (group 1); the maps follow from [`MapSlot::binding`].
 pub const DRAW_BINDING: u32 = 0;
@@ -186,6 +189,7 @@ pub fn constants() -> Vec<(String, ConstValue)> {
         ("MAT_VERTEX_COLORS", U32(MAT_VERTEX_COLORS)),
         ("MAT_UNLIT", U32(MAT_UNLIT)),
         ("MAT_ALPHA_MASK", U32(MAT_ALPHA_MASK)),
+        ("MAT_ALPHA_BLEND", U32(MAT_ALPHA_BLEND)),
         ("LENGTH_ALLOWANCE", F32(LENGTH_ALLOWANCE)),
         ("MAX_PARALLAX_STEPS", U32(MAX_PARALLAX_STEPS)),
         ("MAX_REFINE_STEPS", U32(MAX_REFINE_STEPS)),

@@ -14,11 +14,11 @@ use relief_core::material::{Material, ParallaxMethod, Silhouette, SpecularAa};
 use relief_core::{DebugView, LightingModel, MAX_LIGHTS, Scene, ShadowFilter, TbnStrategy};
 
 use crate::codes::{
-    FRAME_GRAM_SCHMIDT, FRAME_TARGET_SRGB, MAT_ALPHA_MASK, MAT_DOUBLE_SIDED, MAT_EDGE_CLAMP,
-    MAT_HEIGHT_IS_DEPTH, MAT_MAPS_AT_HEIGHT_SIZE, MAT_NORMAL_DIRECTX, MAT_NORMAL_XY,
-    MAT_SILHOUETTE, MAT_SPECULAR_AA, MAT_TINTED_SPECULAR, MAT_UNIT_NORMAL_STRENGTH, MAT_UNLIT,
-    MAT_VERTEX_COLORS, MAT_WHITE_ALBEDO, OutputTransfer, debug_view_code, light_code, model_code,
-    parallax_code, shadow_filter_code, tbn_code,
+    FRAME_GRAM_SCHMIDT, FRAME_TARGET_SRGB, MAT_ALPHA_BLEND, MAT_ALPHA_MASK, MAT_DOUBLE_SIDED,
+    MAT_EDGE_CLAMP, MAT_HEIGHT_IS_DEPTH, MAT_MAPS_AT_HEIGHT_SIZE, MAT_NORMAL_DIRECTX,
+    MAT_NORMAL_XY, MAT_SILHOUETTE, MAT_SPECULAR_AA, MAT_TINTED_SPECULAR, MAT_UNIT_NORMAL_STRENGTH,
+    MAT_UNLIT, MAT_VERTEX_COLORS, MAT_WHITE_ALBEDO, OutputTransfer, debug_view_code, light_code,
+    model_code, parallax_code, shadow_filter_code, tbn_code,
 };
 
 /// The code paths a material takes, as bevy's `StandardMaterialKey`.
@@ -54,6 +54,9 @@ pub struct MaterialKey {
     pub unlit: bool,
     /// A cut-out: fragments under the alpha cutoff are discarded, in the shadow pass too.
     pub alpha_mask: bool,
+    /// See-through: blended over what is behind, drawn after the opaque draws without
+    /// writing depth, a cut-out in the shadow pass.
+    pub alpha_blend: bool,
     /// The mesh's vertex colours multiply the albedo: the one part of the key that comes from
     /// the mesh ([`MaterialKey::with_vertex_colors`]), false from [`MaterialKey::new`].
     pub vertex_colors: bool,
@@ -99,6 +102,7 @@ impl MaterialKey {
             vertex_colors: false,
             unlit: m.unlit,
             alpha_mask: m.alpha_cutoff.is_some(),
+            alpha_blend: m.alpha_blend,
             specular_aa: m.effective_specular_aa(),
             silhouette: p.silhouette,
         }
@@ -156,6 +160,9 @@ impl MaterialKey {
         }
         if self.alpha_mask {
             f |= MAT_ALPHA_MASK;
+        }
+        if self.alpha_blend {
+            f |= MAT_ALPHA_BLEND;
         }
         f
     }

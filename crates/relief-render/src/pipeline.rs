@@ -271,7 +271,9 @@ fn mesh_pipeline(
         },
         depth_stencil: Some(wgpu::DepthStencilState {
             format: DEPTH_FORMAT,
-            depth_write_enabled: Some(true),
+            // A see-through surface hides nothing drawn after it: those behind it are
+            // farther, drawn first ([`relief_core::scene::draw_order`]).
+            depth_write_enabled: Some(!material.alpha_blend),
             depth_compare: Some(wgpu::CompareFunction::Less),
             stencil: Default::default(),
             bias: Default::default(),
@@ -292,7 +294,9 @@ fn mesh_pipeline(
             compilation_options: options,
             targets: &[Some(wgpu::ColorTargetState {
                 format: key.format,
-                blend: None,
+                blend: material
+                    .alpha_blend
+                    .then_some(wgpu::BlendState::ALPHA_BLENDING),
                 write_mask: wgpu::ColorWrites::ALL,
             })],
         }),
@@ -303,7 +307,7 @@ fn mesh_pipeline(
 
 /// Whether a material's shadow pass needs a fragment stage of its own.
 fn casts_its_own_shadow(key: ShaderKey) -> bool {
-    key.material.depth_offset || key.material.alpha_mask
+    key.material.depth_offset || key.material.alpha_mask || key.material.alpha_blend
 }
 
 /// Every face is drawn (no culling): a single-sided caster seen from behind by the light

@@ -316,7 +316,8 @@ impl Renderer {
             });
             pass.set_bind_group(0, &self.frame_group, &[]);
             pass.set_bind_group(crate::codes::SHADOW_GROUP, self.shadows.group(), &[]);
-            for (mesh, group_key, offset, key, second) in &draws {
+            for i in scene.draw_order() {
+                let (mesh, group_key, offset, key, second) = &draws[i];
                 pass.set_pipeline(self.pipelines.get(&self.device, *key));
                 pass.set_bind_group(1, &self.draw_groups[group_key].0, &[*offset]);
                 pass.set_vertex_buffer(0, mesh.vertices.slice(..));

@@ -11,6 +11,7 @@ pub const MESH_FILES: &[(&str, &str)] = &[
     ("silhouette.wgsl", include_str!("shaders/silhouette.wgsl")),
     ("shadow.wgsl", include_str!("shaders/shadow.wgsl")),
     ("mesh.wgsl", include_str!("shaders/mesh.wgsl")),
+    ("shadow_pass.wgsl", include_str!("shaders/shadow_pass.wgsl")),
 ];
 
 /// Values the surface shader's stages hand on, at most (the highest `@location` of a stage's

@@ -138,7 +138,12 @@ impl DrawUniform {
             normal_matrix: mat3_padded(normal_matrix),
             uv_transform: mat3_padded(material.uv_transform),
             albedo: surface.albedo.extend(material.alpha).to_array(),
-            alpha_cutoff: material.alpha_cutoff.unwrap_or(0.0),
+            // A see-through material's shadow is cut where it is more clear than not.
+            alpha_cutoff: (material.alpha_cutoff).unwrap_or(if material.alpha_blend {
+                0.5
+            } else {
+                0.0
+            }),
             emissive: material.emissive.to_array(),
             occlusion_strength: material.occlusion_map.as_ref().map_or(0.0, |o| o.strength),
             ambient: material.ambient,

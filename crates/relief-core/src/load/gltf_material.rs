@@ -9,9 +9,9 @@
 //!   occlusion darkens indirect light only; `emissiveFactor` × `KHR_materials_emissive_strength`
 //!   × `emissiveTexture` (sRGB) is added to the lit colour.
 //! * `alphaMode: MASK` cuts the surface out where the base colour's alpha (factor times
-//!   texture; `COLOR_0`'s alpha is not read) is under `alphaCutoff`; `BLEND` is drawn opaque.
-//! * The `metallicRoughnessTexture` and blended alpha are not represented: each is reported in the
-//!   warnings. A primitive without a material gets relief's default grey, not glTF's default
+//!   texture; `COLOR_0`'s alpha is not read) is under `alphaCutoff`; `BLEND` lays the lit
+//!   colour over what is behind by that alpha ([`Material::alpha_blend`]).
+//! * The `metallicRoughnessTexture` is not represented: it is reported in the warnings. A primitive without a material gets relief's default grey, not glTF's default
 //!   (fully metallic, fully rough), which Blinn-Phong shows as a flat wash.
 //!
 //! # Textures
@@ -152,6 +152,7 @@ pub(crate) fn convert_material(
         alpha: alpha.clamp(0.0, 1.0),
         alpha_cutoff: (m.alpha_mode() == gltf::material::AlphaMode::Mask)
             .then(|| m.alpha_cutoff().unwrap_or(0.5)),
+        alpha_blend: m.alpha_mode() == gltf::material::AlphaMode::Blend,
         ..Material::default()
     };
 
@@ -221,12 +222,6 @@ pub(crate) fn convert_material(
     if pbr.metallic_roughness_texture().is_some() {
         ctx.warnings.push(format!(
             "{label}: metallicRoughnessTexture ignored (its factors set shininess and specular)"
-        ));
-    }
-    if m.alpha_mode() == gltf::material::AlphaMode::Blend {
-        ctx.warnings.push(format!(
-            "{label}: alpha mode {:?} drawn opaque",
-            m.alpha_mode()
         ));
     }
     if let Some(ext) = m.extensions() {

@@ -17,7 +17,10 @@
 //!   instead, with a warning.
 //! * `disp` → height map (it wins over a `bump` height map). `-imfchan m` reads alpha.
 //! * `-o` / `-s` → the material's UV transform (from the normal map's statement, else the
-//!   albedo's). `d`/`Tr` below opaque, `map_d` and the other maps are warned about and ignored.
+//!   albedo's).
+//! * `d` under 1 (or `Tr` over 0) → a see-through material of that opacity
+//!   ([`Material::alpha_blend`](crate::Material::alpha_blend)). `map_d` and the other maps are
+//!   warned about and ignored.
 //! * `Ka` is ignored: exporters write 1 there, which as an ambient fraction would wash
 //!   everything out; relief's default ambient is kept.
 //!
@@ -336,8 +339,9 @@ fn convert(
     if let Some(ns) = m.ns {
         material.shininess = ns.clamp(1.0, 1024.0);
     }
-    if m.opacity.is_some_and(|d| d < 1.0) {
-        warnings.push(format!("{label}: transparency (d/Tr) ignored"));
+    if let Some(d) = m.opacity.filter(|d| *d < 1.0) {
+        material.alpha = d.max(0.0);
+        material.alpha_blend = true;
     }
     let mut albedo_uv = None;
     let mut normal_uv = None;

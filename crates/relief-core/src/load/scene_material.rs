@@ -53,8 +53,14 @@ pub(crate) fn material(ctx: &mut Ctx, m: &MaterialSpec, el: &str) -> Result<Mate
     if let Some(u) = m.unlit {
         out.unlit = u;
     }
+    if let Some(a) = m.alpha {
+        out.alpha = unit(ctx, el, "alpha", a, 1.0)?;
+    }
     if let Some(c) = m.alpha_cutoff {
         out.alpha_cutoff = Some(unit(ctx, el, "alpha_cutoff", c, 1.0)?);
+    }
+    if let Some(b) = m.alpha_blend {
+        out.alpha_blend = b;
     }
     if let Some(a) = m.specular_aa {
         out.specular_aa = a;

@@ -143,7 +143,9 @@ pub(crate) struct MaterialSpec {
     pub ambient: Option<f32>,
     pub double_sided: Option<bool>,
     pub unlit: Option<bool>,
+    pub alpha: Option<f32>,
     pub alpha_cutoff: Option<f32>,
+    pub alpha_blend: Option<bool>,
     pub uv: Option<UvSpec>,
     pub specular_aa: Option<SpecularAa>,
 }

@@ -436,7 +436,11 @@ fn unsupported_sampler_and_ignored_features_are_warned_about() {
     // Emission is shaded now (emissiveFactor, no strength extension: × 1), not warned about.
     assert!(!all.contains("emission"), "{all}");
     assert_eq!(scene.objects[0].material.emissive, Vec3::ONE);
-    assert!(all.contains("alpha mode Blend drawn opaque"), "{all}");
+    assert!(
+        !all.contains("alpha"),
+        "BLEND is drawn blended, not warned about: {all}"
+    );
+    assert!(scene.objects[0].material.alpha_blend);
     assert!(scene.objects[0].material.albedo_map.is_some());
     // Unlit is shown as such; an extension relief does not know is named.
     assert!(scene.objects[0].material.unlit);

@@ -79,7 +79,7 @@ fn occlusion_on_another_uv_set_is_warned_about() {
 }
 
 #[test]
-fn mask_materials_are_cut_outs_and_blended_ones_are_drawn_opaque() {
+fn mask_materials_are_cut_outs_and_blended_ones_see_through() {
     let dir = tempdir();
     let mut g = Gltf::new();
     let mut prims = Vec::new();
@@ -106,10 +106,8 @@ fn mask_materials_are_cut_outs_and_blended_ones_are_drawn_opaque() {
     assert_eq!((m[0].alpha_cutoff, m[0].alpha), (Some(0.3), 0.8));
     assert_eq!(m[1].alpha_cutoff, Some(0.5), "glTF's default cutoff");
     assert_eq!((m[2].alpha_cutoff, m[3].alpha_cutoff), (None, None));
+    let blended: Vec<bool> = m.iter().map(|m| m.alpha_blend).collect();
+    assert_eq!(blended, [false, false, true, false]);
     let all = scene.warnings.join("\n");
-    assert!(
-        all.contains("material 2: alpha mode Blend drawn opaque"),
-        "{all}"
-    );
-    assert!(!all.contains("Mask"), "{all}");
+    assert!(!all.contains("alpha"), "{all}");
 }

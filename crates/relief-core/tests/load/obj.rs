@@ -142,6 +142,11 @@ fn mtl_colours_and_every_map() {
     assert_eq!(brick.albedo, Vec3::new(0.6, 0.3, 0.2), "Kd is linear");
     assert!((brick.specular_strength - 0.6).abs() < 1e-6);
     assert_eq!(brick.shininess, 1024.0, "Ns clamped");
+    assert_eq!(
+        (brick.alpha, brick.alpha_blend),
+        (0.5, true),
+        "d 0.5 sees through"
+    );
     let albedo = brick.albedo_map.as_ref().expect("map_Kd");
     assert_eq!(albedo.color_space, ColorSpace::Srgb);
     assert!(albedo.name.ends_with("albedo.png"));
@@ -158,6 +163,7 @@ fn mtl_colours_and_every_map() {
 
     let bumpy = mat(1);
     assert_eq!(bumpy.albedo, Vec3::splat(0.5));
+    assert!(!bumpy.alpha_blend, "no d: opaque");
     assert_eq!(bumpy.specular_strength, 0.0, "illum 1 has no highlight");
     let h = bumpy.height_map.as_ref().expect("bump as a height map");
     assert!((h.scale - 0.1).abs() < 1e-6, "-bm 2 · 0.05");
@@ -173,7 +179,7 @@ fn mtl_colours_and_every_map() {
 
     assert_eq!(*mat(3), relief_core::Material::default());
     let all = scene.warnings.join("\n");
-    assert!(all.contains("transparency (d/Tr) ignored"), "{all}");
+    assert!(!all.contains("transparency"), "{all}");
     assert!(
         all.contains("map_d ../textures/alpha.png: map not supported"),
         "{all}"

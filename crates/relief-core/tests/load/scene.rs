@@ -36,7 +36,10 @@ fn the_showcase_example_loads() {
     let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../examples/scenes/showcase.toml");
     let scene = load_scene_file(&path, &LoadOptions::default()).unwrap_or_else(|e| panic!("{e}"));
     let names: Vec<&str> = scene.objects.iter().map(|o| o.name.as_str()).collect();
-    assert_eq!(names, ["floor", "ball", "box", "ring", "wall", "card"]);
+    assert_eq!(
+        names,
+        ["floor", "ball", "box", "ring", "wall", "card", "glass"]
+    );
     assert_eq!(scene.lights.len(), 3);
     assert_eq!(scene.settings.size, UVec2::new(1280, 720));
     assert_eq!(scene.camera.position, Vec3::new(0.0, 2.6, 6.5));
@@ -45,6 +48,8 @@ fn the_showcase_example_loads() {
     assert!(wall.normal_map.is_some() && wall.height_map.is_some());
     assert_eq!(wall.parallax.method, ParallaxMethod::Occlusion);
     assert!(scene.objects[5].material.double_sided);
+    let glass = &scene.objects[6].material;
+    assert_eq!((glass.alpha, glass.alpha_blend), (0.35, true));
     scene.validate().unwrap();
 }
 
@@ -115,7 +120,9 @@ specular = 0.3
 ambient = 0.1
 double_sided = true
 unlit = true
+alpha = 0.75
 alpha_cutoff = 0.25
+alpha_blend = true
 uv = { scale = [2, 2], offset = [0.5, 0], rotate_deg = 90 }
 
 [[objects]]
@@ -239,7 +246,10 @@ material = { albedo = [0.5, 0.5, 0.5] }
         (LightingModel::Phong, 64.0, 0.3, 0.1)
     );
     assert!(m.double_sided && m.unlit);
-    assert_eq!(m.alpha_cutoff, Some(0.25));
+    assert_eq!(
+        (m.alpha, m.alpha_cutoff, m.alpha_blend),
+        (0.75, Some(0.25), true)
+    );
     // uv = T(0.5, 0) · R(90°) · S(2): (1, 0) → (2, 0) → (0, 2) → (0.5, 2).
     let uv = m.uv_transform.transform_point2(Vec2::X);
     assert!(uv.abs_diff_eq(Vec2::new(0.5, 2.0), 1e-6), "{uv}");
@@ -350,6 +360,18 @@ fn bad_values_are_errors_naming_the_element() {
         (
             "[materials.m]\nalbedo_map = \"missing.png\"\n",
             "missing texture missing.png",
+        ),
+        (
+            "[materials.m]\nalpha = 1.5\nalpha_blend = true\n",
+            "material m: alpha must be within 0..=1, not 1.5",
+        ),
+        (
+            "[materials.m]\nalpha = nan\n",
+            "material m: alpha must be within 0..=1, not NaN",
+        ),
+        (
+            "[materials.m]\nalpha_blend = \"yes\"\n",
+            "line 2, column 15: invalid type: string \"yes\", expected a boolean",
         ),
     ];
     for (i, (text, want)) in cases.iter().enumerate() {
