@@ -33,6 +33,7 @@ mod mtl;
 mod normals;
 mod obj;
 mod obj_check;
+mod obj_material;
 mod paths;
 mod scene_ctx;
 mod scene_file;

@@ -18,7 +18,9 @@ pub(crate) enum MapKind {
     Normal,
     /// `disp`: a displacement (height) map.
     Displacement,
-    /// Any other map (`map_d`, `map_Ks`, `map_Ns`, `map_Ka`, `map_Ke`, `refl`, ...).
+    /// `map_d`: opacity, read from `-imfchan`'s channel.
+    Opacity,
+    /// Any other map (`map_Ks`, `map_Ns`, `map_Ka`, `map_Ke`, `refl`, ...).
     Unsupported,
 }
 
@@ -129,6 +131,7 @@ pub(crate) fn parse(text: &str) -> Result<(Vec<MtlMaterial>, Vec<String>), (usiz
                     "bump" | "map_bump" => MapKind::Bump,
                     "norm" | "map_kn" => MapKind::Normal,
                     "disp" => MapKind::Displacement,
+                    "map_d" => MapKind::Opacity,
                     _ => MapKind::Unsupported,
                 };
                 let map = parse_map(kind, keyword, rest, line, &mut warnings)?;
@@ -257,7 +260,7 @@ mod tests {
     fn colours_numbers_and_maps_with_options() {
         let text = "# lib\r\nnewmtl brick wall\r\nKd 0.5\r\nKs 0.1 0.2 0.3\r\nNs 64\r\nd 0.5\r\n\
                     map_Kd -o 0.5 0.25 -s 2 2 tex/albedo file.png\r\n\
-                    map_Bump -bm 0.3 bump.png\r\nnorm n.png\r\ndisp -imfchan m h.png\r\nmap_d a.png\r\n";
+                    map_Bump -bm 0.3 bump.png\r\nnorm n.png\r\ndisp -imfchan m h.png\r\nmap_d a.png\r\nmap_Ks s.png\r\n";
         let (mats, warnings) = parse(text).unwrap();
         assert!(warnings.is_empty(), "{warnings:?}");
         let m = &mats[0];
@@ -268,7 +271,10 @@ mod tests {
         assert_eq!(m.opacity, Some(0.5));
         let kinds: Vec<MapKind> = m.maps.iter().map(|m| m.kind).collect();
         use MapKind::*;
-        assert_eq!(kinds, [Diffuse, Bump, Normal, Displacement, Unsupported]);
+        assert_eq!(
+            kinds,
+            [Diffuse, Bump, Normal, Displacement, Opacity, Unsupported]
+        );
         assert_eq!(m.maps[0].file, "tex/albedo file.png");
         assert_eq!(m.maps[0].offset, Vec2::new(0.5, 0.25));
         assert_eq!(m.maps[0].scale, Vec2::new(2.0, 2.0));

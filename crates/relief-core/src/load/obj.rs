@@ -19,7 +19,10 @@
 //! * `-o` / `-s` → the material's UV transform (from the normal map's statement, else the
 //!   albedo's).
 //! * `d` under 1 (or `Tr` over 0) → a see-through material of that opacity
-//!   ([`Material::alpha_blend`](crate::Material::alpha_blend)). `map_d` and the other maps are
+//!   ([`Material::alpha_blend`](crate::Material::alpha_blend)).
+//! * `map_d` → the albedo map's alpha (a white albedo map if there is none), read from
+//!   `-imfchan`'s channel, else from the image's alpha if it has any below opaque, else its
+//!   luminance; a cut-out at one half, or blended with `d` under 1. The other maps are
 //!   warned about and ignored.
 //! * `Ka` is ignored: exporters write 1 there, which as an ambient fraction would wash
 //!   everything out; relief's default ambient is kept.
@@ -30,21 +33,18 @@ use std::cell::RefCell;
 use std::io::Cursor;
 use std::path::{Path, PathBuf};
 
-use glam::{Mat3, Vec2, Vec3};
+use glam::{Vec2, Vec3};
 
 use super::images::FileImages;
-use super::mtl::{self, MapKind, MapRef, MtlMaterial};
+use super::mtl::{self, MapKind, MtlMaterial};
 use super::normals::generate_normals;
 use super::obj_check::check_faces;
+use super::obj_material::convert;
 use super::paths::AssetRoot;
 use super::{LoadError, LoadOptions, LoadedScene, Warnings};
-use crate::material::{Channel, HeightKind, HeightMap, Material, NormalMap};
+use crate::material::Material;
 use crate::mesh::Mesh;
 use crate::scene::Object;
-use crate::texture::ColorSpace;
-
-/// Height (UV units) of a `bump` map at `-bm 1`.
-pub(crate) const BUMP_HEIGHT_SCALE: f32 = 0.05;
 
 /// A material library as loaded: its path and its materials.
 struct Library {
@@ -312,145 +312,4 @@ fn build_mesh(m: tobj::Mesh, opts: &LoadOptions) -> Result<(Mesh, bool), crate::
         generate_normals(&mut mesh, opts.crease_angle_deg);
     }
     Ok((mesh, has_uvs))
-}
-
-fn convert(
-    m: &MtlMaterial,
-    mtl_path: &Path,
-    root: &AssetRoot,
-    images: &mut FileImages,
-    warnings: &mut Warnings,
-) -> Result<Material, LoadError> {
-    let label = format!(
-        "{}: material {}",
-        mtl_path.display(),
-        crate::text::quoted(&m.name)
-    );
-    let mut material = Material::default();
-    if let Some(kd) = m.kd {
-        material.albedo = kd;
-    }
-    if let Some(ks) = m.ks {
-        material.specular_strength = ks.element_sum() / 3.0;
-    }
-    if matches!(m.illum, Some(0 | 1)) {
-        material.specular_strength = 0.0;
-    }
-    if let Some(ns) = m.ns {
-        material.shininess = ns.clamp(1.0, 1024.0);
-    }
-    if let Some(d) = m.opacity.filter(|d| *d < 1.0) {
-        material.alpha = d.max(0.0);
-        material.alpha_blend = true;
-    }
-    let mut albedo_uv = None;
-    let mut normal_uv = None;
-    let mut bump_height = None;
-    for map in &m.maps {
-        let at = |what: &str| {
-            format!(
-                "{label}: line {}: {} {}: {what}",
-                map.line,
-                crate::text::quoted(&map.keyword),
-                crate::text::quoted(&map.file)
-            )
-        };
-        if map.kind == MapKind::Unsupported {
-            warnings.push(at("map not supported, ignored"));
-            continue;
-        }
-        let path = root.resolve(mtl_path, &map.file.replace('\\', "/"), "texture")?;
-        let by = mtl_path.display().to_string();
-        let uv = uv_matrix(map);
-        match map.kind {
-            MapKind::Diffuse => {
-                material.albedo_map = images.texture(&path, ColorSpace::Srgb, &by)?;
-                albedo_uv = Some(uv);
-            }
-            MapKind::Normal => {
-                material.normal_map = normal_map(images, &path, map, &by)?;
-                normal_uv = Some(uv);
-            }
-            MapKind::Bump => {
-                let looks_normal = images.decoded(&path).is_some_and(|d| {
-                    let [r, g, b, _] = d.mean();
-                    b > 0.7 && (r - 0.5).abs() < 0.15 && (g - 0.5).abs() < 0.15
-                });
-                if looks_normal && material.normal_map.is_none() {
-                    warnings.push(at(
-                        "looks like a tangent-space normal map (bluish); used as one",
-                    ));
-                    material.normal_map = normal_map(images, &path, map, &by)?;
-                    normal_uv = Some(uv);
-                } else {
-                    bump_height = height_map(
-                        images,
-                        &path,
-                        map,
-                        BUMP_HEIGHT_SCALE * map.bump_multiplier.unwrap_or(1.0),
-                        &by,
-                    )?;
-                }
-            }
-            MapKind::Displacement => {
-                material.height_map = height_map(images, &path, map, BUMP_HEIGHT_SCALE, &by)?;
-            }
-            MapKind::Unsupported => {}
-        }
-    }
-    if material.height_map.is_none() {
-        material.height_map = bump_height;
-    }
-    material.uv_transform = match (normal_uv, albedo_uv) {
-        (Some(n), Some(a)) if n != a => {
-            warnings.push(format!(
-                "{label}: albedo and normal maps have different -o/-s; the normal map's are used"
-            ));
-            n
-        }
-        (Some(one), _) | (None, Some(one)) => one,
-        (None, None) => Mat3::IDENTITY,
-    };
-    Ok(material)
-}
-
-fn uv_matrix(map: &MapRef) -> Mat3 {
-    Mat3::from_translation(map.offset) * Mat3::from_scale(map.scale)
-}
-
-fn normal_map(
-    images: &mut FileImages,
-    path: &Path,
-    map: &MapRef,
-    by: &str,
-) -> Result<Option<NormalMap>, LoadError> {
-    let Some(t) = images.texture(path, ColorSpace::Linear, by)? else {
-        return Ok(None);
-    };
-    let mut n = NormalMap::new(t);
-    n.strength = map.bump_multiplier.unwrap_or(1.0);
-    Ok(Some(n))
-}
-
-fn height_map(
-    images: &mut FileImages,
-    path: &Path,
-    map: &MapRef,
-    scale: f32,
-    by: &str,
-) -> Result<Option<HeightMap>, LoadError> {
-    let Some(texture) = images.texture(path, ColorSpace::Linear, by)? else {
-        return Ok(None);
-    };
-    Ok(Some(HeightMap {
-        texture,
-        kind: HeightKind::Height,
-        channel: if map.channel == Some('m') {
-            Channel::A
-        } else {
-            Channel::R
-        },
-        scale,
-        bias: 0.0,
-    }))
 }

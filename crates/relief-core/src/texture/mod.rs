@@ -15,6 +15,7 @@ mod format;
 mod jpeg;
 mod load;
 mod mip;
+pub mod opacity;
 mod png;
 mod png_read;
 

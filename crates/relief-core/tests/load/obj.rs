@@ -149,7 +149,10 @@ fn mtl_colours_and_every_map() {
     );
     let albedo = brick.albedo_map.as_ref().expect("map_Kd");
     assert_eq!(albedo.color_space, ColorSpace::Srgb);
-    assert!(albedo.name.ends_with("albedo.png"));
+    assert!(albedo.name.contains("albedo.png"), "{}", albedo.name);
+    // map_d's clear image (alpha 0 everywhere) is the albedo's alpha; with d 0.5 it blends.
+    assert_eq!(albedo.texel(0, 0), [255, 0, 0, 0]);
+    assert_eq!(brick.alpha_cutoff, None);
     let normal = brick.normal_map.as_ref().expect("norm");
     assert_eq!(normal.strength, 0.7);
     assert_eq!(normal.texture.color_space, ColorSpace::Linear);
@@ -180,10 +183,7 @@ fn mtl_colours_and_every_map() {
     assert_eq!(*mat(3), relief_core::Material::default());
     let all = scene.warnings.join("\n");
     assert!(!all.contains("transparency"), "{all}");
-    assert!(
-        all.contains("map_d ../textures/alpha.png: map not supported"),
-        "{all}"
-    );
+    assert!(!all.contains("map_d"), "{all}");
     assert!(
         all.contains("map_Bump ../textures/normal.png: looks like a tangent-space normal map"),
         "{all}"
@@ -323,4 +323,53 @@ fn short_colours_in_mtl_do_not_panic() {
     let m = &load(&write(dir.path(), "g.obj", &obj)).objects[0].material;
     assert_eq!(m.albedo, Vec3::splat(0.25));
     assert_eq!(m.specular_strength, 0.5);
+}
+
+#[test]
+fn an_opacity_map_cuts_the_albedo_out() {
+    let dir = tempdir();
+    textures(dir.path());
+    // A 2×1 grey mask, clear on the left, opaque on the right; no map_Kd on the second.
+    std::fs::write(
+        dir.path().join("textures/mask.png"),
+        png(2, 1, &[0, 0, 0, 255, 255, 255, 255, 255]),
+    )
+    .unwrap();
+    write(
+        dir.path(),
+        "m.mtl",
+        "newmtl leaf\nmap_Kd textures/albedo.png\nmap_d textures/mask.png\n\
+         newmtl bare\nKd 0.5\nmap_d -imfchan r textures/mask.png\n",
+    );
+    let obj = format!(
+        "mtllib m.mtl\n{QUAD}o a\nusemtl leaf\nf 1/1 2/2 3/3 4/4\no b\nusemtl bare\nf 1/1 2/2 3/3\n"
+    );
+    let scene = load(&write(dir.path(), "m.obj", &obj));
+    let leaf = &scene.objects[0].material;
+    assert_eq!(
+        leaf.alpha_cutoff,
+        Some(0.5),
+        "a mask without d is a cut-out"
+    );
+    assert!(!leaf.alpha_blend);
+    // The 1×1 albedo's one texel centre samples the mask halfway: half opaque.
+    let a = leaf.albedo_map.as_ref().unwrap();
+    assert_eq!((a.width, a.height), (1, 1));
+    assert_eq!(a.texel(0, 0), [255, 0, 0, 128]);
+    let bare = &scene.objects[1].material;
+    let b = bare
+        .albedo_map
+        .as_ref()
+        .expect("a white map carries the mask");
+    assert_eq!((b.width, b.height), (2, 1));
+    assert_eq!(
+        [b.texel(0, 0), b.texel(1, 0)],
+        [[255, 255, 255, 0], [255; 4]]
+    );
+    assert_eq!(bare.albedo, glam::Vec3::splat(0.5), "Kd still tints it");
+    assert!(
+        scene.warnings.iter().all(|w| !w.contains("map_d")),
+        "{:?}",
+        scene.warnings
+    );
 }
