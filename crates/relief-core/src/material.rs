@@ -330,8 +330,9 @@ pub struct Material {
     /// Shown as its albedo (times the albedo map and vertex colours) plus its emission, which
     /// no light changes (glTF's `KHR_materials_unlit`: baked lighting, scans, markers).
     pub unlit: bool,
-    /// Opacity that multiplies the albedo map's alpha (glTF's `baseColorFactor` alpha, MTL's
-    /// `d`); only [`Material::alpha_cutoff`] and [`Material::alpha_blend`] read it.
+    /// Opacity that multiplies the albedo map's alpha and the mesh's vertex alpha (glTF's
+    /// `baseColorFactor` alpha, MTL's `d`); only [`Material::alpha_cutoff`] and
+    /// [`Material::alpha_blend`] read it.
     pub alpha: f32,
     /// A cut-out (glTF's `alphaMode: MASK`): where the albedo map's alpha times [`Material::alpha`]
     /// is below the cutoff the surface is not there, for the camera and for shadow maps alike.

@@ -47,6 +47,14 @@ pub enum MeshError {
         /// The vertex.
         vertex: usize,
     },
+    /// A vertex colour's alpha is an opacity: over 1 is more than opaque.
+    #[error("alpha of vertex {vertex}'s colour is {alpha}, over 1")]
+    ColourAlpha {
+        /// The vertex.
+        vertex: usize,
+        /// Its alpha.
+        alpha: f32,
+    },
     /// A tangent's `w` is not a bitangent sign.
     #[error("tangent of vertex {vertex} has handedness w = {w}, expected +1 or -1")]
     BadHandedness {
@@ -70,9 +78,10 @@ pub struct Mesh {
     /// Tangents with the bitangent sign in `w`, one per position; `None` until supplied or
     /// generated.
     pub tangents: Option<Vec<Vec4>>,
-    /// Linear RGB vertex colours multiplying the albedo (glTF's `COLOR_0`, OBJ's `v x y z r g
-    /// b`), one per position; `None` for white.
-    pub colors: Option<Vec<Vec3>>,
+    /// Linear RGB vertex colours multiplying the albedo, and an opacity multiplying the
+    /// material's (glTF's `COLOR_0`, OBJ's `v x y z r g b` with alpha 1), one per position;
+    /// `None` for opaque white.
+    pub colors: Option<Vec<Vec4>>,
     /// Triangle list: three indices per triangle, into the vertex attributes.
     pub indices: Vec<u32>,
 }
@@ -149,6 +158,10 @@ impl Mesh {
             first_bad("colour", c.iter().position(|c| !c.is_finite()))?;
             if let Some(vertex) = c.iter().position(|c| c.min_element() < 0.0) {
                 return Err(MeshError::NegativeColour { vertex });
+            }
+            if let Some(vertex) = c.iter().position(|c| c.w > 1.0) {
+                let alpha = c[vertex].w;
+                return Err(MeshError::ColourAlpha { vertex, alpha });
             }
         }
         if let Some(t) = &self.tangents {
@@ -245,7 +258,7 @@ mod tests {
         assert_eq!(m.validate(), Err(MeshError::RaggedIndices(5)));
 
         let mut m = good.clone();
-        m.colors = Some(vec![Vec3::ONE; 3]);
+        m.colors = Some(vec![Vec4::ONE; 3]);
         assert!(matches!(
             m.validate(),
             Err(MeshError::AttributeLength {
@@ -255,10 +268,10 @@ mod tests {
             })
         ));
         m.colors = Some(vec![
-            Vec3::ONE,
-            Vec3::ONE,
-            Vec3::new(0.5, f32::NAN, 0.5),
-            Vec3::ONE,
+            Vec4::ONE,
+            Vec4::ONE,
+            Vec4::new(0.5, f32::NAN, 0.5, 1.0),
+            Vec4::ONE,
         ]);
         assert_eq!(
             m.validate(),
@@ -268,12 +281,25 @@ mod tests {
             })
         );
         m.colors = Some(vec![
-            Vec3::ONE,
-            Vec3::new(0.5, -0.1, 0.5),
-            Vec3::ONE,
-            Vec3::ONE,
+            Vec4::ONE,
+            Vec4::new(0.5, -0.1, 0.5, 1.0),
+            Vec4::ONE,
+            Vec4::ONE,
         ]);
         assert_eq!(m.validate(), Err(MeshError::NegativeColour { vertex: 1 }));
+        m.colors = Some(vec![
+            Vec4::ONE,
+            Vec4::ONE,
+            Vec4::ONE,
+            Vec4::new(1.0, 1.0, 1.0, 1.5),
+        ]);
+        assert_eq!(
+            m.validate(),
+            Err(MeshError::ColourAlpha {
+                vertex: 3,
+                alpha: 1.5
+            })
+        );
 
         let mut m = good;
         m.tangents = Some(vec![Vec4::new(1.0, 0.0, 0.0, 0.5); 4]);

@@ -306,7 +306,7 @@ fn mesh_pipeline(
 }
 
 /// Whether a material's shadow pass needs a fragment stage of its own.
-fn casts_its_own_shadow(key: ShaderKey) -> bool {
+pub(crate) fn casts_its_own_shadow(key: ShaderKey) -> bool {
     key.material.depth_offset || key.material.alpha_mask || key.material.alpha_blend
 }
 
@@ -332,14 +332,17 @@ fn shadow_pass_pipeline(
         constants: &constants,
         ..Default::default()
     };
+    // A cut-out's vertex colours take part in its coverage, in its shadow too.
+    let colored = relief.is_some_and(|k| k.material.vertex_colors);
+    let buffers = [Some(Vertex::layout()), colored.then(color_layout)];
     device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
         label: Some("shadow pass"),
         layout: Some(&layout),
         vertex: wgpu::VertexState {
             module: shader,
-            entry_point: Some("vs_main"),
+            entry_point: Some(if colored { "vs_colored" } else { "vs_main" }),
             compilation_options: options.clone(),
-            buffers: &[Some(Vertex::layout())],
+            buffers: &buffers[..if colored { 2 } else { 1 }],
         },
         primitive: wgpu::PrimitiveState {
             topology: wgpu::PrimitiveTopology::TriangleList,

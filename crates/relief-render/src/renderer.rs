@@ -273,10 +273,18 @@ impl Renderer {
         };
         let pipelines = &self.pipelines;
         self.shadows.encode(&mut encoder, &plan, casters, |pass| {
-            for (mesh, group_key, offset, key, _) in &draws {
+            for (mesh, group_key, offset, key, second) in &draws {
                 pass.set_pipeline(pipelines.shadow_pipeline(key.shader));
                 pass.set_bind_group(1, &self.draw_groups[group_key].0, &[*offset]);
                 pass.set_vertex_buffer(0, mesh.vertices.slice(..));
+                // A cut-out's shadow pass reads its vertex colours' opacity.
+                let own = crate::pipeline::casts_its_own_shadow(key.shader);
+                if let Some(colors) = second
+                    .as_ref()
+                    .filter(|_| own && key.shader.material.vertex_colors)
+                {
+                    pass.set_vertex_buffer(1, colors.slice(..));
+                }
                 pass.set_index_buffer(mesh.indices.slice(..), wgpu::IndexFormat::Uint32);
                 pass.draw_indexed(0..mesh.index_count, 0, 0..1);
             }

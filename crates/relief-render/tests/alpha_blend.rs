@@ -1,6 +1,6 @@
 //! See-through materials (glTF's `alphaMode: BLEND`, MTL's `d`): the lit colour goes over what
 //! is behind it by its alpha, whatever order the scene lists objects in, and its shadow is a
-//! cut-out at one half.
+//! cut-out at one half. A vertex colour's alpha multiplies the opacity, in the shadow pass too.
 //!
 //! The stage is the shadow tests' (a floor at z = 0 seen from straight above, orthographically)
 //! with squares floating over it. Each square's lit colour does not depend on what is behind
@@ -223,4 +223,46 @@ fn a_see_through_square_shadows_as_a_cut_out_at_one_half() {
         0,
         "alpha 0.8 casts the opaque square's shadow"
     );
+}
+
+/// `square` with vertex colours of white and opacity `alpha` at every corner.
+fn with_vertex_alpha(mut o: Object, alpha: f32) -> Object {
+    let mesh = std::sync::Arc::make_mut(&mut o.mesh);
+    mesh.colors = Some(vec![Vec3::ONE.extend(alpha); mesh.vertex_count()]);
+    o
+}
+
+#[test]
+fn a_vertex_colours_alpha_is_opacity_for_the_camera_and_the_light() {
+    let output = OutputEncoding::Linear;
+    let red = Vec3::new(0.9, 0.15, 0.1);
+    let scene_with = |o: Object, light: Light| {
+        let mut s = stage(output, light);
+        s.objects.push(o);
+        render(&s)
+    };
+    // Blended: a vertex alpha of 0.4 is the material's 0.4.
+    let by_material = scene_with(square("glass", 0.0, 0.5, red, 0.4, true), light_above());
+    let by_vertex = scene_with(
+        with_vertex_alpha(square("glass", 0.0, 0.5, red, 1.0, true), 0.4),
+        light_above(),
+    );
+    let err = worst(&by_vertex, |x, y| by_material.get_pixel(x, y).0);
+    assert!(err <= 1, "{err}/255 between vertex and material opacity");
+    let opaque = scene_with(square("red", 0.0, 0.5, red, 1.0, false), light_above());
+    assert!(worst(&by_vertex, |x, y| opaque.get_pixel(x, y).0) > 30);
+    // A cut-out whose corners are all clear: gone, and so is its shadow.
+    let light = Light::directional(Vec3::new(1.0, 0.4, -1.0), Vec3::ONE).with_shadows();
+    let floor = render(&stage(output, light));
+    let mut cut = with_vertex_alpha(square("cut", 0.0, 0.5, Vec3::ONE, 1.0, false), 0.0);
+    cut.material.alpha_cutoff = Some(0.5);
+    let gone = scene_with(cut.clone(), light);
+    let err = worst(&gone, |x, y| floor.get_pixel(x, y).0);
+    assert!(
+        err <= 1,
+        "a clear cut-out still shows by {err}/255, or shadows"
+    );
+    // The same square opaque at its corners shows and shadows: the check can fail.
+    let shown = scene_with(with_vertex_alpha(cut.clone(), 1.0), light);
+    assert!(worst(&shown, |x, y| floor.get_pixel(x, y).0) > 30);
 }

@@ -27,7 +27,12 @@ fn color_at(p: Vec3) -> Vec3 {
 
 fn scene(material: Material) -> Scene {
     let mut mesh = primitives::quad(2.0, 2.0);
-    mesh.colors = Some(mesh.positions.iter().map(|&p| color_at(p)).collect());
+    mesh.colors = Some(
+        mesh.positions
+            .iter()
+            .map(|&p| color_at(p).extend(1.0))
+            .collect(),
+    );
     let mut scene = common::quad_filling_view(mesh, material, SIZE);
     scene.lights = vec![Light::point(Vec3::new(0.3, -0.2, 1.3), Vec3::splat(0.9))];
     scene

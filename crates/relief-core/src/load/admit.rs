@@ -13,7 +13,7 @@ use crate::procedural::{ProceduralKind, generated_bytes};
 /// Bytes of one vertex of a [`crate::mesh::Mesh`]: position, normal, uv, tangent.
 pub(crate) const MESH_VERTEX_BYTES: u64 = 12 + 12 + 8 + 16;
 /// Bytes of one vertex colour, in the mesh and in the renderer's colour buffer.
-pub(crate) const COLOR_BYTES: u64 = 12;
+pub(crate) const COLOR_BYTES: u64 = 16;
 /// The renderer's copy of a vertex (the same attributes in its vertex buffer); on a software
 /// rasteriser it lives in the process too.
 const GPU_VERTEX_BYTES: u64 = MESH_VERTEX_BYTES;

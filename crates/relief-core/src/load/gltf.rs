@@ -366,8 +366,8 @@ fn build_mesh(
         ),
         None => None,
     };
-    // glTF's vertex colour multiplies the base colour; its alpha, like the material's, is not
-    // represented.
+    // glTF's vertex colour multiplies the base colour, alpha included. glTF bounds float
+    // colours to [0, 1]; an alpha a rounding over is taken as opaque rather than refused.
     let colors = match prim.get(&gltf::Semantic::Colors(0)) {
         Some(acc) => {
             let e = |e| read_err(format!("COLOR_0: {e}"));
@@ -375,12 +375,12 @@ fn build_mesh(
                 gltf::accessor::Dimensions::Vec4 => read_floats::<4>(&acc, buffers)
                     .map_err(e)?
                     .into_iter()
-                    .map(|c| Vec3::new(c[0], c[1], c[2]))
+                    .map(|c| Vec4::new(c[0], c[1], c[2], c[3].min(1.0)))
                     .collect(),
                 _ => read_floats::<3>(&acc, buffers)
                     .map_err(e)?
                     .into_iter()
-                    .map(Vec3::from)
+                    .map(|c| Vec3::from(c).extend(1.0))
                     .collect(),
             })
         }

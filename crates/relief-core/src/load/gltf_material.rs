@@ -9,10 +9,11 @@
 //!   occlusion darkens indirect light only; `emissiveFactor` × `KHR_materials_emissive_strength`
 //!   × `emissiveTexture` (sRGB) is added to the lit colour.
 //! * `alphaMode: MASK` cuts the surface out where the base colour's alpha (factor times
-//!   texture; `COLOR_0`'s alpha is not read) is under `alphaCutoff`; `BLEND` lays the lit
+//!   texture times `COLOR_0`'s alpha) is under `alphaCutoff`; `BLEND` lays the lit
 //!   colour over what is behind by that alpha ([`Material::alpha_blend`]).
-//! * The `metallicRoughnessTexture` is not represented: it is reported in the warnings. A primitive without a material gets relief's default grey, not glTF's default
-//!   (fully metallic, fully rough), which Blinn-Phong shows as a flat wash.
+//! * The `metallicRoughnessTexture` is not represented: it is reported in the warnings. A
+//!   primitive without a material gets relief's default grey, not glTF's default (fully
+//!   metallic, fully rough), which Blinn-Phong shows as a flat wash.
 //!
 //! # Textures
 //! `baseColorTexture` becomes the sRGB albedo map (times the factor above), `normalTexture` a

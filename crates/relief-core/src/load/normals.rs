@@ -9,7 +9,7 @@
 
 use std::collections::HashMap;
 
-use glam::Vec3;
+use glam::{Vec3, Vec4};
 
 use crate::mesh::Mesh;
 
@@ -143,7 +143,7 @@ pub(crate) fn generate_normals(mesh: &mut Mesh, crease_deg: f32) {
                         );
                     }
                     if let (Some(dst), Some(src)) = (out.colors.as_mut(), mesh.colors.as_ref()) {
-                        dst.push(src.get(v).copied().unwrap_or(Vec3::ONE));
+                        dst.push(src.get(v).copied().unwrap_or(Vec4::ONE));
                     }
                     next
                 });

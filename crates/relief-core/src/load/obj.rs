@@ -33,7 +33,7 @@ use std::cell::RefCell;
 use std::io::Cursor;
 use std::path::{Path, PathBuf};
 
-use glam::{Vec2, Vec3};
+use glam::{Vec2, Vec3, Vec4};
 
 use super::images::FileImages;
 use super::mtl::{self, MapKind, MtlMaterial};
@@ -289,10 +289,10 @@ fn build_mesh(m: tobj::Mesh, opts: &LoadOptions) -> Result<(Mesh, bool), crate::
     let has_normals = normals.len() == n;
     let has_uvs = uvs.len() == n;
     // `v x y z r g b`: read as `Kd` is, linear RGB multiplying the albedo.
-    let colors: Vec<Vec3> = m
+    let colors: Vec<Vec4> = m
         .vertex_color
         .chunks_exact(3)
-        .map(Vec3::from_slice)
+        .map(|c| Vec3::from_slice(c).extend(1.0))
         .collect();
     let has_colors = !colors.is_empty();
     let mut mesh = Mesh {

@@ -18,11 +18,11 @@ fn color_of(p: [f32; 3]) -> [f32; 3] {
     ]
 }
 
-fn assert_colours_follow_positions(mesh: &relief_core::Mesh, tolerance: f32) {
+fn assert_colours_follow_positions(mesh: &relief_core::Mesh, alpha: f32, tolerance: f32) {
     let colors = mesh.colors.as_ref().expect("the colours load");
     assert_eq!(colors.len(), mesh.vertex_count());
     for (p, c) in mesh.positions.iter().zip(colors) {
-        let want = Vec3::from(color_of(p.to_array()));
+        let want = Vec3::from(color_of(p.to_array())).extend(alpha);
         assert!(c.abs_diff_eq(want, tolerance), "{p}: {c} against {want}");
     }
 }
@@ -36,7 +36,7 @@ fn color_0_as_float_rgb_and_as_normalised_rgba_bytes() {
     let rgb = g.floats(&floats, "VEC3");
     let mut a = quad.write(&mut g);
     a["attributes"]["COLOR_0"] = json!(rgb);
-    // The same colours as unsigned bytes, normalised, with an alpha that is not used.
+    // The same colours as unsigned bytes, normalised, with an alpha of one half.
     let bytes: Vec<u8> = quad
         .positions
         .iter()
@@ -57,8 +57,9 @@ fn color_0_as_float_rgb_and_as_normalised_rgba_bytes() {
     let m = g.mesh(vec![a, b]);
     g.node(json!({ "mesh": m }), true);
     let scene = load(&g.write_gltf(dir.path(), "colours", BufferMode::External));
-    assert_colours_follow_positions(&scene.objects[0].mesh, 1e-6);
-    assert_colours_follow_positions(&scene.objects[1].mesh, 0.5 / 255.0 + 1e-6);
+    // RGB is opaque; RGBA's alpha is read (0.5 stored as 128).
+    assert_colours_follow_positions(&scene.objects[0].mesh, 1.0, 1e-6);
+    assert_colours_follow_positions(&scene.objects[1].mesh, 128.0 / 255.0, 0.5 / 255.0 + 1e-6);
 }
 
 /// The eight corners of a cube, shared by its twelve triangles, without normals: generated
@@ -120,7 +121,7 @@ fn colours_stay_with_their_vertices_through_normals_tangents_and_mirrors() {
         let colors = mesh.colors.as_ref().unwrap();
         assert_eq!(colors.len(), mesh.vertex_count());
         for (p, c) in mesh.positions.iter().zip(colors) {
-            let want = Vec3::from(color_of([-p.x, p.y, p.z]));
+            let want = Vec3::from(color_of([-p.x, p.y, p.z])).extend(1.0);
             assert!(c.abs_diff_eq(want, 1e-6), "{p}: {c} against {want}");
         }
     }
@@ -143,7 +144,7 @@ fn obj_vertex_colours_are_read() {
     }
     text += "f 1 2 3\nf 1 3 4\n";
     std::fs::write(&path, text).unwrap();
-    assert_colours_follow_positions(&load(&path).objects[0].mesh, 1e-6);
+    assert_colours_follow_positions(&load(&path).objects[0].mesh, 1.0, 1e-6);
 }
 
 #[test]
@@ -171,4 +172,28 @@ fn non_finite_and_negative_colours_are_refused() {
         let text = chain(&e);
         assert!(text.contains(says), "{text}");
     }
+}
+
+#[test]
+fn a_float_alpha_over_one_by_rounding_is_opaque() {
+    let dir = tempdir();
+    let mut g = Gltf::new();
+    let quad = Prim::quad();
+    let alphas = [0.25, 1.0, 1.000_001, 0.0];
+    let floats: Vec<f32> = (quad.positions.iter().zip(alphas))
+        .flat_map(|(&p, a)| {
+            let c = color_of(p);
+            [c[0], c[1], c[2], a]
+        })
+        .collect();
+    let colors = g.floats(&floats, "VEC4");
+    let mut p = quad.write(&mut g);
+    p["attributes"]["COLOR_0"] = json!(colors);
+    let m = g.mesh(vec![p]);
+    g.node(json!({ "mesh": m }), true);
+    let scene = load(&g.write_gltf(dir.path(), "alpha", BufferMode::External));
+    let read: Vec<f32> = (scene.objects[0].mesh.colors.as_ref().unwrap().iter())
+        .map(|c| c.w)
+        .collect();
+    assert_eq!(read, [0.25, 1.0, 1.0, 0.0]);
 }

@@ -58,12 +58,12 @@ pub fn curvature_layout() -> wgpu::VertexBufferLayout<'static> {
 /// meshes with colours upload and fetch it.
 pub const COLOR_LOCATION: u32 = 5;
 const COLOR_ATTRIBUTES: [wgpu::VertexAttribute; 1] =
-    wgpu::vertex_attr_array![COLOR_LOCATION => Float32x3];
+    wgpu::vertex_attr_array![COLOR_LOCATION => Float32x4];
 
 /// The second vertex buffer of a mesh with vertex colours: [`Mesh::colors`].
 pub fn color_layout() -> wgpu::VertexBufferLayout<'static> {
     wgpu::VertexBufferLayout {
-        array_stride: size_of::<glam::Vec3>() as u64,
+        array_stride: size_of::<glam::Vec4>() as u64,
         step_mode: wgpu::VertexStepMode::Vertex,
         attributes: &COLOR_ATTRIBUTES,
     }
@@ -422,7 +422,7 @@ fn upload_mesh(device: &wgpu::Device, mesh: &Mesh) -> GpuMesh {
         Arc::new(
             device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
                 label: Some("vertex colours"),
-                // glam's Vec3 is three packed f32s, the layout `color_layout` reads.
+                // glam's Vec4 is four packed f32s, the layout `color_layout` reads.
                 contents: bytemuck::cast_slice(c.as_slice()),
                 usage: wgpu::BufferUsages::VERTEX,
             }),

@@ -33,7 +33,7 @@ struct VertexOut {
     @location(13) @interpolate(flat) scalars_lit: vec4<f32>,
     @location(14) @interpolate(flat) scalars_relief: vec4<f32>,
     // What one of the vertex stages adds from a second vertex buffer (the interstage
-    // locations are all taken but this one): the mesh's vertex colour in rgb (vs_colored,
+    // locations are all taken but this one): the mesh's vertex colour and opacity (vs_colored,
     // MAT_VERTEX_COLORS), or its curvature along T and B in xy (vs_curved, MAT_SILHOUETTE).
     // vs_main leaves it white; the fragment stage reads it only under those flags.
     @location(15) extra: vec4<f32>,
@@ -315,7 +315,8 @@ fn shade(in: VertexOut, front: bool) -> Shaded {
         }
     }
     let base = sample_material(albedo_map, uv, g);
-    if has_flag(SPEC_MATERIAL_FLAGS, MAT_ALPHA_MASK) && alpha_masked(base.a * draw.albedo.a, draw.alpha_cutoff) {
+    let coverage = base.a * draw.albedo.a * vertex_alpha(in);
+    if has_flag(SPEC_MATERIAL_FLAGS, MAT_ALPHA_MASK) && alpha_masked(coverage, draw.alpha_cutoff) {
         discard;
     }
     var albedo = base.rgb;
@@ -402,7 +403,7 @@ fn shade(in: VertexOut, front: bool) -> Shaded {
     // every other pipeline ignores it.
     var alpha = 1.0;
     if has_flag(SPEC_MATERIAL_FLAGS, MAT_ALPHA_BLEND) {
-        alpha = base.a * draw.albedo.a;
+        alpha = coverage;
     }
     return Shaded(vec4<f32>(stored, alpha), hit_world);
 }
@@ -451,11 +452,17 @@ fn fs_curved(in: VertexOut, @builtin(front_facing) front: bool) -> DepthOut {
     return depth_out(shade(in, front));
 }
 
+// The vertex colour's opacity, which multiplies the material's: 1 without vertex colours (a
+// curved silhouette's `extra` holds curvature).
+fn vertex_alpha(in: VertexOut) -> f32 {
+    return select(1.0, in.extra.a, has_flag(SPEC_MATERIAL_FLAGS, MAT_VERTEX_COLORS));
+}
+
 // A mesh with vertex colours: they come in a second vertex buffer, bound only for these
-// pipelines, and multiply the albedo (glTF's COLOR_0).
+// pipelines, and multiply the albedo and its opacity (glTF's COLOR_0).
 @vertex
-fn vs_colored(v: VertexIn, @location(5) color: vec3<f32>) -> VertexOut {
+fn vs_colored(v: VertexIn, @location(5) color: vec4<f32>) -> VertexOut {
     var o = vertex(v);
-    o.extra = vec4<f32>(color, 1.0);
+    o.extra = color;
     return o;
 }

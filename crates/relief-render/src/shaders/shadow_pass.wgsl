@@ -20,7 +20,7 @@ fn fs_shadow_depth_offset(in: VertexOut) -> @builtin(frag_depth) f32 {
     if has_flag(SPEC_MATERIAL_FLAGS, MAT_EDGE_CLAMP) && outside && facing {
         discard;
     }
-    shadow_mask(select(in.uv, p.uv, facing));
+    shadow_mask(select(in.uv, p.uv, facing), vertex_alpha(in));
     let world_per_uv = length(dpdx(in.world_pos)) / max(length(g.dx), 1e-8);
     let along = p.depth * draw_fs.height_scale * world_per_uv / max(v_tangent.z, 1e-3);
     let hit = select(in.world_pos, in.world_pos - towards * along, facing);
@@ -33,13 +33,13 @@ fn fs_shadow_depth_offset(in: VertexOut) -> @builtin(frag_depth) f32 {
 // DrawUniform::new makes one half when the material has none).
 @fragment
 fn fs_shadow_mask(in: VertexOut) {
-    shadow_mask(in.uv);
+    shadow_mask(in.uv, vertex_alpha(in));
 }
 
-fn shadow_mask(uv: vec2<f32>) {
+fn shadow_mask(uv: vec2<f32>, vertex_alpha: f32) {
     if has_flag(SPEC_MATERIAL_FLAGS, MAT_ALPHA_MASK | MAT_ALPHA_BLEND) {
         let a = textureSample(albedo_map, material_sampler, uv).a;
-        if alpha_masked(a * draw.albedo.a, draw.alpha_cutoff) {
+        if alpha_masked(a * draw.albedo.a * vertex_alpha, draw.alpha_cutoff) {
             discard;
         }
     }
