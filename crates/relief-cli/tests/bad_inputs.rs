@@ -19,7 +19,7 @@ use std::path::{Path, PathBuf};
 use std::process::Command;
 
 use fixtures::Fixtures;
-use more_cases::{argument_cases, diff_cases, material_cases, tangents_cases};
+use more_cases::{argument_cases, diff_cases, material_cases, output_cases, tangents_cases};
 
 /// One catalogue entry.
 struct Case {
@@ -325,70 +325,15 @@ fn model_cases() -> Vec<Case> {
             &["bench", "oob.obj", "--frames", "1"],
             "oob.obj: line 3: position index 3 is out of range",
         ),
-    ]
-}
-
-fn output_cases() -> Vec<Case> {
-    vec![
         case(
-            "output-disk-full-bake",
-            &["bake", "h.png", "-o", "/dev/full"],
-            "cannot write /dev/full: No space left on device",
+            "scene-alpha",
+            &r("alpha.toml"),
+            "alpha.toml: object 0 material: alpha must be within 0..=1, not 2",
         ),
         case(
-            "output-disk-full-render",
-            &[
-                "render",
-                "--preset",
-                "phong-cutoff",
-                "--size",
-                "16x16",
-                "-o",
-                "/dev/full",
-            ],
-            "cannot write /dev/full: No space left on device",
-        ),
-        case(
-            "output-disk-full-compare",
-            &[
-                "compare",
-                "--lighting",
-                "--size",
-                "16x16",
-                "-o",
-                "/dev/full",
-            ],
-            "cannot write /dev/full: No space left on device",
-        ),
-        case(
-            "output-directory",
-            &["render", "--size", "16x16", "-o", "dir.png"],
-            "cannot write dir.png: it is a directory",
-        ),
-        case(
-            "output-missing-folder",
-            &["bake", "h.png", "-o", "no/such/out.png"],
-            "cannot write no/such/out.png: No such file or directory",
-        ),
-        case(
-            "output-under-a-file",
-            &["bake", "h.png", "-o", "notes.bin/out.png"],
-            "cannot write notes.bin/out.png: Not a directory",
-        ),
-        case(
-            "output-is-input-bake",
-            &["bake", "h.png", "-o", "./h.png"],
-            "refusing to overwrite the input ./h.png with the output",
-        ),
-        case(
-            "output-is-input-render",
-            &["render", "ok.toml", "--size", "16x16", "-o", "ok.toml"],
-            "output ok.toml is also an input; refusing to overwrite it",
-        ),
-        case(
-            "output-folder-is-a-file",
-            &["procedural", "bricks", "--size", "8", "-o", "notes.bin"],
-            "cannot write into notes.bin: it is not a directory",
+            "obj-opacity-map-missing",
+            &r("no-mask.obj"),
+            "missing texture gone-mask.png",
         ),
     ]
 }

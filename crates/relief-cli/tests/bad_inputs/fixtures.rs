@@ -77,6 +77,11 @@ impl Fixtures {
         // Vertex colours: a negative green at vertex 1, a NaN red at vertex 2.
         let coloured = "v 0 0 0 1 1 1\nv 1 0 0 0.5 -0.2 0.5\nv 0 1 0 nan 1 1\nf 1 2 3\n";
         self.write("dark-colour.obj", coloured.replace("nan", "1"));
+        self.write(
+            "no-mask.obj",
+            "mtllib no-mask.mtl\nv 0 0 0\nv 1 0 0\nv 0 1 0\nvt 0 0\nvt 1 0\nvt 0 1\nusemtl leaf\nf 1/1 2/2 3/3\n",
+        );
+        self.write("no-mask.mtl", "newmtl leaf\nmap_d gone-mask.png\n");
         self.write("nan-colour.obj", coloured.replace("-0.2", "0.2"));
         self.write("model.fbx", "Kaydara FBX Binary");
         self.write(
@@ -129,6 +134,10 @@ impl Fixtures {
         self.write(
             "outside.toml",
             "[[objects]]\nprimitive = \"quad\"\nmaterial = { albedo_map = \"../h.png\" }\n",
+        );
+        self.write(
+            "alpha.toml",
+            "[[objects]]\nprimitive = \"quad\"\nmaterial = { alpha = 2, alpha_blend = true }\n",
         );
         self.write(
             "cut-texture.toml",

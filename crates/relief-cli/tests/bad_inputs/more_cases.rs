@@ -1,5 +1,5 @@
-//! The catalogue's cases for `relief tangents`, `relief diff`, `relief material` and for bad
-//! arguments.
+//! The catalogue's cases for `relief tangents`, `relief diff`, `relief material`, for bad
+//! arguments and for outputs that cannot be written.
 
 use super::{Case, case, usage};
 
@@ -330,6 +330,72 @@ pub(super) fn material_cases() -> Vec<Case> {
             "material-photo-is-its-own-output",
             &["material", "h.png", "-o", ".", "--preview", "h.png"],
             "output h.png is also an input; refusing to overwrite it",
+        ),
+    ]
+}
+
+/// Outputs that cannot be written, or would overwrite an input.
+pub(super) fn output_cases() -> Vec<Case> {
+    vec![
+        case(
+            "output-disk-full-bake",
+            &["bake", "h.png", "-o", "/dev/full"],
+            "cannot write /dev/full: No space left on device",
+        ),
+        case(
+            "output-disk-full-render",
+            &[
+                "render",
+                "--preset",
+                "phong-cutoff",
+                "--size",
+                "16x16",
+                "-o",
+                "/dev/full",
+            ],
+            "cannot write /dev/full: No space left on device",
+        ),
+        case(
+            "output-disk-full-compare",
+            &[
+                "compare",
+                "--lighting",
+                "--size",
+                "16x16",
+                "-o",
+                "/dev/full",
+            ],
+            "cannot write /dev/full: No space left on device",
+        ),
+        case(
+            "output-directory",
+            &["render", "--size", "16x16", "-o", "dir.png"],
+            "cannot write dir.png: it is a directory",
+        ),
+        case(
+            "output-missing-folder",
+            &["bake", "h.png", "-o", "no/such/out.png"],
+            "cannot write no/such/out.png: No such file or directory",
+        ),
+        case(
+            "output-under-a-file",
+            &["bake", "h.png", "-o", "notes.bin/out.png"],
+            "cannot write notes.bin/out.png: Not a directory",
+        ),
+        case(
+            "output-is-input-bake",
+            &["bake", "h.png", "-o", "./h.png"],
+            "refusing to overwrite the input ./h.png with the output",
+        ),
+        case(
+            "output-is-input-render",
+            &["render", "ok.toml", "--size", "16x16", "-o", "ok.toml"],
+            "output ok.toml is also an input; refusing to overwrite it",
+        ),
+        case(
+            "output-folder-is-a-file",
+            &["procedural", "bricks", "--size", "8", "-o", "notes.bin"],
+            "cannot write into notes.bin: it is not a directory",
         ),
     ]
 }
