@@ -36,6 +36,7 @@ use super::gltf_data::{read_floats, read_indices, read_uri, split_glb};
 use super::gltf_document::{SUPPORTED_REQUIRED, load_buffers, parse_document};
 use super::gltf_instancing::instances;
 use super::gltf_material::{GltfMaterial, convert_material, gltf_material_name, used_images};
+use super::gltf_morph;
 use super::gltf_nodes::{node_camera, node_light, scene_nodes};
 use super::images::Decoded;
 use super::normals::generate_normals;
@@ -256,6 +257,7 @@ fn node_objects(
         .or(mesh.name())
         .map_or_else(|| format!("node {}", node.index()), crate::text::quoted);
     let count = mesh.primitives().len();
+    let weights = gltf_morph::default_weights(node, mesh);
     for prim in mesh.primitives() {
         let element = mesh_element(mesh, prim.index());
         if !matches!(
@@ -269,12 +271,6 @@ fn node_objects(
             ));
             continue;
         }
-        if prim.morph_targets().next().is_some() {
-            ctx.warnings.push(format!(
-                "{}: {element}: morph targets are ignored",
-                ctx.file
-            ));
-        }
         let gm = material_for(ctx, &prim)?;
         let has_uvs = prim.get(&gltf::Semantic::TexCoords(gm.uv_set)).is_some();
         let mut material = gm.material.clone();
@@ -286,11 +282,13 @@ fn node_objects(
             material.normal_map = None;
             material.albedo_map = None;
         }
-        let key = (mesh.index(), prim.index(), mirrored);
+        let shape = weights.iter().map(|w| w.to_bits()).collect();
+        let key = (mesh.index(), prim.index(), mirrored, shape);
         let mesh_arc = match ctx.meshes.get(&key) {
             Some(m) => m.clone(),
             None => {
-                let m = Arc::new(build_mesh(ctx, &prim, gm.uv_set, mirrored, &element)?);
+                let how = (gm.uv_set, mirrored, weights.as_slice());
+                let m = Arc::new(build_mesh(ctx, &prim, how, &element)?);
                 ctx.meshes.insert(key, m.clone());
                 m
             }
@@ -325,8 +323,7 @@ fn material_for(ctx: &mut Ctx, prim: &gltf::Primitive) -> Result<GltfMaterial, L
 fn build_mesh(
     ctx: &mut Ctx,
     prim: &gltf::Primitive,
-    uv_set: u32,
-    mirrored: bool,
+    (uv_set, mirrored, weights): (u32, bool, &[f32]),
     element: &str,
 ) -> Result<Mesh, LoadError> {
     let buffers = &ctx.buffers;
@@ -418,6 +415,9 @@ fn build_mesh(
         colors,
         indices,
     };
+    if !weights.is_empty() {
+        gltf_morph::apply(prim, buffers, weights, !generate, &mut mesh).map_err(read_err)?;
+    }
     let mesh_err = |source| LoadError::Mesh {
         file: ctx.file.clone(),
         element: element.to_owned(),

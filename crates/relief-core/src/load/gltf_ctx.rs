@@ -24,7 +24,8 @@ pub(crate) struct Ctx<'a> {
     pub images: HashMap<usize, Decoded>,
     pub textures: HashMap<(usize, ColorSpace), Arc<Texture>>,
     pub materials: HashMap<Option<usize>, GltfMaterial>,
-    pub meshes: HashMap<(usize, usize, bool), Arc<Mesh>>,
+    /// By mesh, primitive, whether mirrored, and the bits of the morph weights it is shown at.
+    pub meshes: HashMap<(usize, usize, bool, Vec<u32>), Arc<Mesh>>,
 }
 
 impl Ctx<'_> {

@@ -26,6 +26,7 @@ mod gltf_data;
 mod gltf_document;
 mod gltf_instancing;
 mod gltf_material;
+mod gltf_morph;
 mod gltf_nodes;
 mod gltf_write;
 mod images;

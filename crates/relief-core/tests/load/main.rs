@@ -5,6 +5,7 @@ mod builders;
 mod gltf;
 mod gltf_maps;
 mod gltf_mirror;
+mod gltf_morph;
 mod gltf_tangents;
 mod models_in_scenes;
 mod obj;
