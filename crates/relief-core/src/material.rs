@@ -5,7 +5,7 @@ use std::sync::Arc;
 
 use glam::{Mat3, Vec3};
 
-use crate::texture::Texture;
+use crate::texture::{Texture, Wrap};
 
 /// Which specular term lights the surface.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Hash)]
@@ -343,6 +343,9 @@ pub struct Material {
     /// everything opaque, farthest first by its bounds' centre, without writing depth; in
     /// shadow maps it is a cut-out at its [`Material::alpha_cutoff`], else at one half.
     pub alpha_blend: bool,
+    /// How every map of the material is sampled beyond its edges, along u and along v (glTF's
+    /// sampler `wrapS`/`wrapT`): tiled, or clamped to the edge texels.
+    pub wrap: [Wrap; 2],
     /// How `albedo`, `specular_strength` and `shininess` are to be read.
     pub surface: SurfaceParams,
     /// Specular anti-aliasing of the normal map; only in effect with one
@@ -380,6 +383,7 @@ impl Default for Material {
             alpha: 1.0,
             alpha_cutoff: None,
             alpha_blend: false,
+            wrap: [Wrap::Repeat; 2],
             surface: SurfaceParams::BlinnPhong,
             specular_aa: SpecularAa::default(),
         }

@@ -28,6 +28,7 @@ pub mod health;
 mod keys;
 mod pipeline;
 mod resources;
+mod samplers;
 mod shaders;
 mod shadow;
 mod timing;

@@ -12,6 +12,7 @@ use crate::health::{DeviceHealth, scoped};
 use crate::keys::FrameKey;
 use crate::pipeline::{PipelineKey, Pipelines};
 use crate::resources::{GpuTexture, Resources};
+use crate::samplers::{SamplerKey, Samplers};
 use crate::shadow::ShadowMaps;
 use crate::timing::FrameTimer;
 use crate::uniforms::{DrawUniform, FrameUniform};
@@ -23,7 +24,7 @@ fn frame_key(scene: &Scene, format: wgpu::TextureFormat) -> FrameKey {
 }
 
 /// Addresses of the views of every map slot, and the anisotropy of the sampler.
-type DrawGroupKey = ([usize; MapSlot::COUNT], u16);
+type DrawGroupKey = ([usize; MapSlot::COUNT], SamplerKey);
 
 /// How many GPU copies and bind groups a [`Renderer`] holds (see [`Renderer::cached`]).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -47,7 +48,7 @@ pub struct Renderer {
     pipelines: Pipelines,
     resources: Resources,
     /// One sampler per anisotropy level asked for.
-    samplers: HashMap<u16, wgpu::Sampler>,
+    samplers: Samplers,
     frame_buffer: wgpu::Buffer,
     frame_group: wgpu::BindGroup,
     draw_buffer: wgpu::Buffer,
@@ -105,7 +106,7 @@ impl Renderer {
             queue: queue.clone(),
             resources: Resources::new(device, queue),
             pipelines,
-            samplers: HashMap::new(),
+            samplers: Samplers::default(),
             frame_buffer,
             frame_group,
             draw_buffer: device.create_buffer(&wgpu::BufferDescriptor {
@@ -213,7 +214,8 @@ impl Renderer {
                 self.resources
                     .material_map(&self.device, &self.queue, m, slot)
             });
-            let group_key = self.draw_group(views, scene.settings.anisotropy);
+            let sampler = Samplers::key(scene.settings.anisotropy, m.wrap);
+            let group_key = self.draw_group(views, sampler);
             let key = PipelineKey::for_object(format, scene, frame_key, object);
             self.pipelines.get(&self.device, key);
             if casting {
@@ -395,33 +397,14 @@ impl Renderer {
         (self.resources).upload_maps(&self.device, &self.queue, materials)
     }
 
-    fn sampler(&mut self, anisotropy: u16) -> &wgpu::Sampler {
-        let clamp = anisotropy.clamp(1, 16);
-        self.samplers.entry(clamp).or_insert_with(|| {
-            self.device.create_sampler(&wgpu::SamplerDescriptor {
-                label: Some("material"),
-                address_mode_u: wgpu::AddressMode::Repeat,
-                address_mode_v: wgpu::AddressMode::Repeat,
-                mag_filter: wgpu::FilterMode::Linear,
-                min_filter: wgpu::FilterMode::Linear,
-                mipmap_filter: wgpu::MipmapFilterMode::Linear,
-                anisotropy_clamp: clamp,
-                ..Default::default()
-            })
-        })
-    }
-
     fn draw_group(
         &mut self,
         views: [Arc<GpuTexture>; MapSlot::COUNT],
-        anisotropy: u16,
+        sampler: SamplerKey,
     ) -> DrawGroupKey {
-        let key = (
-            views.each_ref().map(|v| Arc::as_ptr(v) as usize),
-            anisotropy,
-        );
+        let key = (views.each_ref().map(|v| Arc::as_ptr(v) as usize), sampler);
         if !self.draw_groups.contains_key(&key) {
-            let sampler = self.sampler(anisotropy).clone();
+            let sampler = self.samplers.get(&self.device, sampler).clone();
             let mut entries = vec![
                 wgpu::BindGroupEntry {
                     binding: DRAW_BINDING,

@@ -313,20 +313,7 @@ crate::choice!(Kernel, "kernel", {
     Scharr => "scharr",
 });
 
-/// What lies beyond the image's edges.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default)]
-pub enum Wrap {
-    /// The image tiles: the column left of 0 is the last one.
-    #[default]
-    Repeat,
-    /// The edge texel repeats outwards (so edges read as flat across the border).
-    Clamp,
-}
-
-crate::choice!(Wrap, "wrap mode", {
-    Repeat => "repeat",
-    Clamp => "clamp",
-});
+pub use crate::texture::Wrap;
 
 /// Parses `opengl`/`gl` and `directx`/`dx`.
 pub fn parse_convention(s: &str) -> Result<NormalConvention, ParseNameError> {

@@ -33,7 +33,7 @@ use super::LoadError;
 pub(crate) use super::gltf_ctx::GltfMaterial;
 use super::gltf_ctx::{Ctx, image_name};
 use crate::material::{LightingModel, Material, NormalMap, OcclusionMap, SurfaceParams};
-use crate::texture::{ColorSpace, Texture, VOrigin};
+use crate::texture::{ColorSpace, Texture, VOrigin, Wrap};
 
 /// The images the given meshes' materials sample (base colour, normal, occlusion and emissive
 /// textures).
@@ -235,7 +235,35 @@ pub(crate) fn convert_material(
             }
         }
     }
+    let (wrap, mixed) = material_wrap(m);
+    material.wrap = wrap;
+    if mixed {
+        ctx.warnings.push(format!(
+            "{label}: its textures wrap differently; all use the first one's ({wrap:?})"
+        ));
+    }
     Ok(GltfMaterial { material, uv_set })
+}
+
+/// The wrapping of `m`'s textures, the base colour's first (one sampler serves a relief
+/// material's maps), and whether any other texture of it wraps differently.
+fn material_wrap(m: &gltf::Material) -> ([Wrap; 2], bool) {
+    let pbr = m.pbr_metallic_roughness();
+    let textures = [
+        pbr.base_color_texture().map(|t| t.texture()),
+        m.normal_texture().map(|t| t.texture()),
+        m.occlusion_texture().map(|t| t.texture()),
+        m.emissive_texture().map(|t| t.texture()),
+    ];
+    let of = |w: WrappingMode| match w {
+        WrappingMode::ClampToEdge => Wrap::Clamp,
+        WrappingMode::Repeat | WrappingMode::MirroredRepeat => Wrap::Repeat,
+    };
+    let wraps: Vec<[Wrap; 2]> = (textures.iter().flatten())
+        .map(|t| [of(t.sampler().wrap_s()), of(t.sampler().wrap_t())])
+        .collect();
+    let first = wraps.first().copied().unwrap_or([Wrap::Repeat; 2]);
+    (first, wraps.iter().any(|w| *w != first))
 }
 
 fn texture(
@@ -246,12 +274,12 @@ fn texture(
 ) -> Result<Arc<Texture>, LoadError> {
     let sampler = tex.sampler();
     let wraps = [sampler.wrap_s(), sampler.wrap_t()];
-    if wraps.iter().any(|w| *w != WrappingMode::Repeat)
+    if wraps.contains(&WrappingMode::MirroredRepeat)
         || sampler.mag_filter() == Some(MagFilter::Nearest)
     {
         ctx.warnings.push(format!(
             "{label}: texture {} samples with {:?}/{:?} wrapping and {:?} magnification; \
-             relief repeats and filters linearly",
+             relief repeats mirrored wrapping and filters linearly",
             tex.index(),
             wraps[0],
             wraps[1],

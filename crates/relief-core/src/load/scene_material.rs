@@ -62,6 +62,9 @@ pub(crate) fn material(ctx: &mut Ctx, m: &MaterialSpec, el: &str) -> Result<Mate
     if let Some(b) = m.alpha_blend {
         out.alpha_blend = b;
     }
+    if let Some(w) = m.wrap {
+        out.wrap = [w; 2];
+    }
     if let Some(a) = m.specular_aa {
         out.specular_aa = a;
     }

@@ -146,6 +146,7 @@ pub(crate) struct MaterialSpec {
     pub alpha: Option<f32>,
     pub alpha_cutoff: Option<f32>,
     pub alpha_blend: Option<bool>,
+    pub wrap: Option<crate::texture::Wrap>,
     pub uv: Option<UvSpec>,
     pub specular_aa: Option<SpecularAa>,
 }

@@ -52,6 +52,21 @@ crate::choice!(ColorSpace, "colour space", {
     Linear => "linear",
 });
 
+/// What lies beyond the image's edges: for a bake, and for a material's sampler.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default)]
+pub enum Wrap {
+    /// The image tiles: the column left of 0 is the last one.
+    #[default]
+    Repeat,
+    /// The edge texel repeats outwards (so edges read as flat across the border).
+    Clamp,
+}
+
+crate::choice!(Wrap, "wrap mode", {
+    Repeat => "repeat",
+    Clamp => "clamp",
+});
+
 /// What a texture is used for; decides its colour space and how its mip levels are filtered.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
 pub enum TextureRole {
@@ -315,6 +330,12 @@ impl Texture {
     /// Bilinear sample with repeat wrapping at `uv`, the CPU twin of a linear, repeating
     /// sampler on the base mip level (texel centres at half-integers).
     pub fn sample_bilinear(&self, uv: Vec2) -> Vec4 {
+        self.sample_bilinear_wrapped(uv, [Wrap::Repeat; 2])
+    }
+
+    /// [`Texture::sample_bilinear`] with `wrap` along u and along v: the twin of a linear
+    /// sampler with those address modes.
+    pub fn sample_bilinear_wrapped(&self, uv: Vec2, wrap: [Wrap; 2]) -> Vec4 {
         let v = match self.v_origin {
             VOrigin::Bottom => 1.0 - uv.y,
             VOrigin::Top => uv.y,
@@ -323,9 +344,13 @@ impl Texture {
         let (x, y) = (uv.x * w - 0.5, v * h - 0.5);
         let (x0, y0) = (x.floor(), y.floor());
         let (fx, fy) = (x - x0, y - y0);
-        let wrap = |i: f32, n: u32| (i as i64).rem_euclid(n as i64) as u32;
+        let index = |i: f32, n: u32, w: Wrap| match w {
+            Wrap::Repeat => (i as i64).rem_euclid(n as i64) as u32,
+            Wrap::Clamp => (i as i64).clamp(0, n as i64 - 1) as u32,
+        };
         let at = |dx: f32, dy: f32| {
-            self.texel_value(wrap(x0 + dx, self.width), wrap(y0 + dy, self.height))
+            let x = index(x0 + dx, self.width, wrap[0]);
+            self.texel_value(x, index(y0 + dy, self.height, wrap[1]))
         };
         let top = at(0.0, 0.0).lerp(at(1.0, 0.0), fx);
         let bottom = at(0.0, 1.0).lerp(at(1.0, 1.0), fx);

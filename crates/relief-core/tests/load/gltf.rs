@@ -429,10 +429,13 @@ fn unsupported_sampler_and_ignored_features_are_warned_about() {
     g.node(json!({ "mesh": m }), true);
     let scene = load(&g.write_glb(dir.path(), "warn"));
     let all = scene.warnings.join("\n");
+    // Nearest magnification is warned about; the wrapping is the material's now.
     assert!(
         all.contains("material 0 (painted): texture 0 samples with ClampToEdge/Repeat"),
         "{all}"
     );
+    use relief_core::texture::Wrap;
+    assert_eq!(scene.objects[0].material.wrap, [Wrap::Clamp, Wrap::Repeat]);
     // Emission is shaded now (emissiveFactor, no strength extension: × 1), not warned about.
     assert!(!all.contains("emission"), "{all}");
     assert_eq!(scene.objects[0].material.emissive, Vec3::ONE);

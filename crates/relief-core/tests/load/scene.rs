@@ -123,6 +123,7 @@ unlit = true
 alpha = 0.75
 alpha_cutoff = 0.25
 alpha_blend = true
+wrap = "clamp"
 uv = { scale = [2, 2], offset = [0.5, 0], rotate_deg = 90 }
 
 [[objects]]
@@ -250,6 +251,7 @@ material = { albedo = [0.5, 0.5, 0.5] }
         (m.alpha, m.alpha_cutoff, m.alpha_blend),
         (0.75, Some(0.25), true)
     );
+    assert_eq!(m.wrap, [relief_core::texture::Wrap::Clamp; 2]);
     // uv = T(0.5, 0) · R(90°) · S(2): (1, 0) → (2, 0) → (0, 2) → (0.5, 2).
     let uv = m.uv_transform.transform_point2(Vec2::X);
     assert!(uv.abs_diff_eq(Vec2::new(0.5, 2.0), 1e-6), "{uv}");
