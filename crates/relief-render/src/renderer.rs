@@ -23,7 +23,7 @@ fn frame_key(scene: &Scene, format: wgpu::TextureFormat) -> FrameKey {
     FrameKey::new(scene, transfer, format.is_srgb())
 }
 
-/// Addresses of the views of every map slot, and the anisotropy of the sampler.
+/// Addresses of the views of every map slot, and which sampler (anisotropy, wrapping).
 type DrawGroupKey = ([usize; MapSlot::COUNT], SamplerKey);
 
 /// How many GPU copies and bind groups a [`Renderer`] holds (see [`Renderer::cached`]).
@@ -47,7 +47,7 @@ pub struct Renderer {
     queue: wgpu::Queue,
     pipelines: Pipelines,
     resources: Resources,
-    /// One sampler per anisotropy level asked for.
+    /// One sampler per anisotropy and wrapping asked for.
     samplers: Samplers,
     frame_buffer: wgpu::Buffer,
     frame_group: wgpu::BindGroup,
