@@ -5,7 +5,7 @@ use std::sync::Arc;
 
 use glam::{Mat3, Vec3};
 
-use crate::texture::{Texture, Wrap};
+use crate::texture::{Magnification, Texture, Wrap};
 
 /// Which specular term lights the surface.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Hash)]
@@ -346,6 +346,8 @@ pub struct Material {
     /// How every map of the material is sampled beyond its edges, along u and along v (glTF's
     /// sampler `wrapS`/`wrapT`): tiled, or clamped to the edge texels.
     pub wrap: [Wrap; 2],
+    /// How every map of the material is filtered when magnified (glTF's sampler `magFilter`).
+    pub magnification: Magnification,
     /// How `albedo`, `specular_strength` and `shininess` are to be read.
     pub surface: SurfaceParams,
     /// Specular anti-aliasing of the normal map; only in effect with one
@@ -384,6 +386,7 @@ impl Default for Material {
             alpha_cutoff: None,
             alpha_blend: false,
             wrap: [Wrap::Repeat; 2],
+            magnification: Magnification::Linear,
             surface: SurfaceParams::BlinnPhong,
             specular_aa: SpecularAa::default(),
         }

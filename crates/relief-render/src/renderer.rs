@@ -23,7 +23,7 @@ fn frame_key(scene: &Scene, format: wgpu::TextureFormat) -> FrameKey {
     FrameKey::new(scene, transfer, format.is_srgb())
 }
 
-/// Addresses of the views of every map slot, and which sampler (anisotropy, wrapping).
+/// Addresses of the views of every map slot, and which sampler.
 type DrawGroupKey = ([usize; MapSlot::COUNT], SamplerKey);
 
 /// How many GPU copies and bind groups a [`Renderer`] holds (see [`Renderer::cached`]).
@@ -214,7 +214,7 @@ impl Renderer {
                 self.resources
                     .material_map(&self.device, &self.queue, m, slot)
             });
-            let sampler = Samplers::key(scene.settings.anisotropy, m.wrap);
+            let sampler = Samplers::key(scene.settings.anisotropy, m);
             let group_key = self.draw_group(views, sampler);
             let key = PipelineKey::for_object(format, scene, frame_key, object);
             self.pipelines.get(&self.device, key);

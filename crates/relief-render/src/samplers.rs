@@ -3,22 +3,27 @@
 
 use std::collections::HashMap;
 
-use relief_core::texture::Wrap;
+use relief_core::texture::{Magnification, Wrap};
 
-/// What tells two material samplers apart: the anisotropy (clamped to 1–16) and the
-/// wrapping along u and v.
-pub type SamplerKey = (u16, [Wrap; 2]);
+/// What tells two material samplers apart: the anisotropy (clamped to 1–16), the wrapping
+/// along u and v, and the magnification.
+pub type SamplerKey = (u16, [Wrap; 2], Magnification);
 
 #[derive(Debug, Default)]
 pub struct Samplers(HashMap<SamplerKey, wgpu::Sampler>);
 
 impl Samplers {
-    /// The key of a sampler with `anisotropy` and `wrap`, as [`Samplers::get`] makes it.
-    pub fn key(anisotropy: u16, wrap: [Wrap; 2]) -> SamplerKey {
-        (anisotropy.clamp(1, 16), wrap)
+    /// The key of the sampler of a material `m` drawn with `anisotropy`. Anisotropic
+    /// filtering needs linear magnification, so a nearest-magnifying sampler has none.
+    pub fn key(anisotropy: u16, m: &relief_core::Material) -> SamplerKey {
+        let anisotropy = match m.magnification {
+            Magnification::Linear => anisotropy.clamp(1, 16),
+            Magnification::Nearest => 1,
+        };
+        (anisotropy, m.wrap, m.magnification)
     }
 
-    /// Trilinear (and anisotropic, above 1), with `wrap`'s address modes.
+    /// Trilinear (and anisotropic, above 1), with the key's address modes and magnification.
     pub fn get(&mut self, device: &wgpu::Device, key: SamplerKey) -> &wgpu::Sampler {
         let mode = |w: Wrap| match w {
             Wrap::Repeat => wgpu::AddressMode::Repeat,
@@ -29,7 +34,10 @@ impl Samplers {
                 label: Some("material"),
                 address_mode_u: mode(key.1[0]),
                 address_mode_v: mode(key.1[1]),
-                mag_filter: wgpu::FilterMode::Linear,
+                mag_filter: match key.2 {
+                    Magnification::Linear => wgpu::FilterMode::Linear,
+                    Magnification::Nearest => wgpu::FilterMode::Nearest,
+                },
                 min_filter: wgpu::FilterMode::Linear,
                 mipmap_filter: wgpu::MipmapFilterMode::Linear,
                 anisotropy_clamp: key.0,

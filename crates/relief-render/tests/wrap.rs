@@ -1,6 +1,7 @@
-//! A material's wrapping (glTF's sampler `wrapS`/`wrapT`): at a map's edge, repeat filters in
-//! the texels of the opposite edge and clamp does not, pixel for pixel as the CPU twin
-//! (`Texture::sample_bilinear_wrapped`) samples.
+//! A material's sampler (glTF's `wrapS`/`wrapT`, `magFilter`): at a map's edge, repeat filters in
+//! the texels of the opposite edge and clamp does not, and nearest magnification shows each
+//! texel as a square, pixel for pixel as the CPU twins (`Texture::sample_bilinear_wrapped`,
+//! `Texture::sample_nearest_wrapped`) sample.
 
 mod common;
 
@@ -66,4 +67,40 @@ fn clamp_keeps_the_opposite_edge_out_and_repeat_lets_it_in() {
         edge(&clamp)
     );
     assert!(worst_against_twin(&clamp, [Wrap::Repeat; 2]) > 40);
+}
+
+#[test]
+fn nearest_magnification_shows_each_texel_as_a_square_even_with_anisotropy() {
+    let map = halves();
+    for anisotropy in [1, 16] {
+        let material = Material {
+            albedo: Vec3::ONE,
+            albedo_map: Some(map.clone()),
+            unlit: true,
+            magnification: relief_core::texture::Magnification::Nearest,
+            ..Material::default()
+        };
+        let mut scene = common::quad_filling_view(primitives::quad(2.0, 2.0), material, SIZE);
+        scene.settings.anisotropy = anisotropy;
+        let (_ctx, mut renderer) = common::gpu();
+        let image = render_to_image(&mut renderer, &scene, SIZE, SIZE).unwrap();
+        let (err, x, y) = common::worst_channel(&image, |x, y| {
+            let (_, uv) = common::quad_pixel(x, y, SIZE);
+            let c = map.sample_nearest_wrapped(uv, [Wrap::Repeat; 2]);
+            let q = |v: f32| (linear_to_srgb(v) * 255.0).round() as u8;
+            [q(c.x), q(c.y), q(c.z), 255]
+        });
+        assert!(
+            err <= 2,
+            "anisotropy {anisotropy}: ({x}, {y}) is {err}/255 from the twin"
+        );
+    }
+    // Linear magnification blends across the middle: the check can fail.
+    let linear = render([Wrap::Repeat; 2]);
+    let mid = |img: &image::RgbaImage| img.get_pixel(SIZE / 2 - 1, SIZE / 2)[2] as i32;
+    assert!(
+        mid(&linear) > 40,
+        "linear is {} blue left of the middle",
+        mid(&linear)
+    );
 }

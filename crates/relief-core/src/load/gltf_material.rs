@@ -33,7 +33,7 @@ use super::LoadError;
 pub(crate) use super::gltf_ctx::GltfMaterial;
 use super::gltf_ctx::{Ctx, image_name};
 use crate::material::{LightingModel, Material, NormalMap, OcclusionMap, SurfaceParams};
-use crate::texture::{ColorSpace, Texture, VOrigin, Wrap};
+use crate::texture::{ColorSpace, Magnification, Texture, VOrigin, Wrap};
 
 /// The images the given meshes' materials sample (base colour, normal, occlusion and emissive
 /// textures).
@@ -235,19 +235,20 @@ pub(crate) fn convert_material(
             }
         }
     }
-    let (wrap, mixed) = material_wrap(m);
-    material.wrap = wrap;
+    let (wrap, magnification, mixed) = material_sampler(m);
+    (material.wrap, material.magnification) = (wrap, magnification);
     if mixed {
         ctx.warnings.push(format!(
-            "{label}: its textures wrap differently; all use the first one's ({wrap:?})"
+            "{label}: its textures sample differently; all use the first one's \
+             ({wrap:?} wrapping, {magnification:?} magnification)"
         ));
     }
     Ok(GltfMaterial { material, uv_set })
 }
 
-/// The wrapping of `m`'s textures, the base colour's first (one sampler serves a relief
-/// material's maps), and whether any other texture of it wraps differently.
-fn material_wrap(m: &gltf::Material) -> ([Wrap; 2], bool) {
+/// The wrapping and magnification of `m`'s textures, the base colour's first (one sampler
+/// serves a relief material's maps), and whether any other texture of it samples differently.
+fn material_sampler(m: &gltf::Material) -> ([Wrap; 2], Magnification, bool) {
     let pbr = m.pbr_metallic_roughness();
     let textures = [
         pbr.base_color_texture().map(|t| t.texture()),
@@ -259,11 +260,19 @@ fn material_wrap(m: &gltf::Material) -> ([Wrap; 2], bool) {
         WrappingMode::ClampToEdge => Wrap::Clamp,
         WrappingMode::Repeat | WrappingMode::MirroredRepeat => Wrap::Repeat,
     };
-    let wraps: Vec<[Wrap; 2]> = (textures.iter().flatten())
-        .map(|t| [of(t.sampler().wrap_s()), of(t.sampler().wrap_t())])
+    let magnification = |f: Option<MagFilter>| match f {
+        Some(MagFilter::Nearest) => Magnification::Nearest,
+        Some(MagFilter::Linear) | None => Magnification::Linear,
+    };
+    let samplers: Vec<([Wrap; 2], Magnification)> = (textures.iter().flatten())
+        .map(|t| {
+            let s = t.sampler();
+            let wrap = [of(s.wrap_s()), of(s.wrap_t())];
+            (wrap, magnification(s.mag_filter()))
+        })
         .collect();
-    let first = wraps.first().copied().unwrap_or([Wrap::Repeat; 2]);
-    (first, wraps.iter().any(|w| *w != first))
+    let first = (samplers.first().copied()).unwrap_or(([Wrap::Repeat; 2], Magnification::Linear));
+    (first.0, first.1, samplers.iter().any(|s| *s != first))
 }
 
 fn texture(
@@ -274,16 +283,12 @@ fn texture(
 ) -> Result<Arc<Texture>, LoadError> {
     let sampler = tex.sampler();
     let wraps = [sampler.wrap_s(), sampler.wrap_t()];
-    if wraps.contains(&WrappingMode::MirroredRepeat)
-        || sampler.mag_filter() == Some(MagFilter::Nearest)
-    {
+    if wraps.contains(&WrappingMode::MirroredRepeat) {
         ctx.warnings.push(format!(
-            "{label}: texture {} samples with {:?}/{:?} wrapping and {:?} magnification; \
-             relief repeats mirrored wrapping and filters linearly",
+            "{label}: texture {} samples with {:?}/{:?} wrapping; relief repeats it unmirrored",
             tex.index(),
             wraps[0],
             wraps[1],
-            sampler.mag_filter().unwrap_or(MagFilter::Linear)
         ));
     }
     let image = tex.source();

@@ -65,6 +65,9 @@ pub(crate) fn material(ctx: &mut Ctx, m: &MaterialSpec, el: &str) -> Result<Mate
     if let Some(w) = m.wrap {
         out.wrap = [w; 2];
     }
+    if let Some(f) = m.magnification {
+        out.magnification = f;
+    }
     if let Some(a) = m.specular_aa {
         out.specular_aa = a;
     }

@@ -147,6 +147,7 @@ pub(crate) struct MaterialSpec {
     pub alpha_cutoff: Option<f32>,
     pub alpha_blend: Option<bool>,
     pub wrap: Option<crate::texture::Wrap>,
+    pub magnification: Option<crate::texture::Magnification>,
     pub uv: Option<UvSpec>,
     pub specular_aa: Option<SpecularAa>,
 }

@@ -67,6 +67,21 @@ crate::choice!(Wrap, "wrap mode", {
     Clamp => "clamp",
 });
 
+/// How a material's maps are filtered where a texel covers more than a pixel.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default)]
+pub enum Magnification {
+    /// Bilinear: texels blend smoothly into each other.
+    #[default]
+    Linear,
+    /// Nearest: each texel a sharp square (glTF's `magFilter: NEAREST`, pixel art, voxels).
+    Nearest,
+}
+
+crate::choice!(Magnification, "magnification", {
+    Linear => "linear",
+    Nearest => "nearest",
+});
+
 /// What a texture is used for; decides its colour space and how its mip levels are filtered.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
 pub enum TextureRole {
@@ -355,6 +370,24 @@ impl Texture {
         let top = at(0.0, 0.0).lerp(at(1.0, 0.0), fx);
         let bottom = at(0.0, 1.0).lerp(at(1.0, 1.0), fx);
         top.lerp(bottom, fy)
+    }
+
+    /// The texel under `uv` with `wrap` along u and v: the twin of a nearest-magnifying
+    /// sampler on the base mip level.
+    pub fn sample_nearest_wrapped(&self, uv: Vec2, wrap: [Wrap; 2]) -> Vec4 {
+        let v = match self.v_origin {
+            VOrigin::Bottom => 1.0 - uv.y,
+            VOrigin::Top => uv.y,
+        };
+        let index = |t: f32, n: u32, w: Wrap| {
+            let i = (t * n as f32).floor() as i64;
+            match w {
+                Wrap::Repeat => i.rem_euclid(n as i64) as u32,
+                Wrap::Clamp => i.clamp(0, n as i64 - 1) as u32,
+            }
+        };
+        let x = index(uv.x, self.width, wrap[0]);
+        self.texel_value(x, index(v, self.height, wrap[1]))
     }
 }
 

@@ -429,13 +429,12 @@ fn unsupported_sampler_and_ignored_features_are_warned_about() {
     g.node(json!({ "mesh": m }), true);
     let scene = load(&g.write_glb(dir.path(), "warn"));
     let all = scene.warnings.join("\n");
-    // Nearest magnification is warned about; the wrapping is the material's now.
-    assert!(
-        all.contains("material 0 (painted): texture 0 samples with ClampToEdge/Repeat"),
-        "{all}"
-    );
-    use relief_core::texture::Wrap;
-    assert_eq!(scene.objects[0].material.wrap, [Wrap::Clamp, Wrap::Repeat]);
+    // The sampler's wrapping and magnification are the material's, not warned about.
+    assert!(!all.contains("samples with"), "{all}");
+    use relief_core::texture::{Magnification, Wrap};
+    let m = &scene.objects[0].material;
+    assert_eq!(m.wrap, [Wrap::Clamp, Wrap::Repeat]);
+    assert_eq!(m.magnification, Magnification::Nearest);
     // Emission is shaded now (emissiveFactor, no strength extension: × 1), not warned about.
     assert!(!all.contains("emission"), "{all}");
     assert_eq!(scene.objects[0].material.emissive, Vec3::ONE);

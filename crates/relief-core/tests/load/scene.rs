@@ -124,6 +124,7 @@ alpha = 0.75
 alpha_cutoff = 0.25
 alpha_blend = true
 wrap = "clamp"
+magnification = "nearest"
 uv = { scale = [2, 2], offset = [0.5, 0], rotate_deg = 90 }
 
 [[objects]]
@@ -252,6 +253,10 @@ material = { albedo = [0.5, 0.5, 0.5] }
         (0.75, Some(0.25), true)
     );
     assert_eq!(m.wrap, [relief_core::texture::Wrap::Clamp; 2]);
+    assert_eq!(
+        m.magnification,
+        relief_core::texture::Magnification::Nearest
+    );
     // uv = T(0.5, 0) · R(90°) · S(2): (1, 0) → (2, 0) → (0, 2) → (0.5, 2).
     let uv = m.uv_transform.transform_point2(Vec2::X);
     assert!(uv.abs_diff_eq(Vec2::new(0.5, 2.0), 1e-6), "{uv}");
