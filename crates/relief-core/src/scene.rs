@@ -364,13 +364,18 @@ impl Scene {
                 .map_or(Vec3::ZERO, |(lo, hi)| (lo + hi) * 0.5);
             (o.transform.transform_point3(centre) - self.camera.position).dot(forward)
         };
-        let (mut blended, opaque): (Vec<usize>, Vec<usize>) =
+        let (blended, opaque): (Vec<usize>, Vec<usize>) =
             (0..self.objects.len()).partition(|&i| self.objects[i].material.alpha_blend);
-        blended.sort_by(|&a, &b| {
-            let (da, db) = (depth(&self.objects[a]), depth(&self.objects[b]));
-            db.total_cmp(&da)
-        });
-        opaque.into_iter().chain(blended).collect()
+        // A depth is a pass over the mesh's vertices: once each, not once a comparison. The
+        // sort is stable, so ties keep their listed order.
+        let mut blended: Vec<(f32, usize)> = (blended.into_iter())
+            .map(|i| (depth(&self.objects[i]), i))
+            .collect();
+        blended.sort_by(|a, b| b.0.total_cmp(&a.0));
+        opaque
+            .into_iter()
+            .chain(blended.into_iter().map(|(_, i)| i))
+            .collect()
     }
 }
 

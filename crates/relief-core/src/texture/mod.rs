@@ -351,21 +351,13 @@ impl Texture {
     /// [`Texture::sample_bilinear`] with `wrap` along u and along v: the twin of a linear
     /// sampler with those address modes.
     pub fn sample_bilinear_wrapped(&self, uv: Vec2, wrap: [Wrap; 2]) -> Vec4 {
-        let v = match self.v_origin {
-            VOrigin::Bottom => 1.0 - uv.y,
-            VOrigin::Top => uv.y,
-        };
         let (w, h) = (self.width as f32, self.height as f32);
-        let (x, y) = (uv.x * w - 0.5, v * h - 0.5);
+        let (x, y) = (uv.x * w - 0.5, self.image_v(uv) * h - 0.5);
         let (x0, y0) = (x.floor(), y.floor());
         let (fx, fy) = (x - x0, y - y0);
-        let index = |i: f32, n: u32, w: Wrap| match w {
-            Wrap::Repeat => (i as i64).rem_euclid(n as i64) as u32,
-            Wrap::Clamp => (i as i64).clamp(0, n as i64 - 1) as u32,
-        };
         let at = |dx: f32, dy: f32| {
-            let x = index(x0 + dx, self.width, wrap[0]);
-            self.texel_value(x, index(y0 + dy, self.height, wrap[1]))
+            let x = wrap_index((x0 + dx) as i64, self.width, wrap[0]);
+            self.texel_value(x, wrap_index((y0 + dy) as i64, self.height, wrap[1]))
         };
         let top = at(0.0, 0.0).lerp(at(1.0, 0.0), fx);
         let bottom = at(0.0, 1.0).lerp(at(1.0, 1.0), fx);
@@ -375,19 +367,25 @@ impl Texture {
     /// The texel under `uv` with `wrap` along u and v: the twin of a nearest-magnifying
     /// sampler on the base mip level.
     pub fn sample_nearest_wrapped(&self, uv: Vec2, wrap: [Wrap; 2]) -> Vec4 {
-        let v = match self.v_origin {
+        let index = |t: f32, n: u32, w| wrap_index((t * n as f32).floor() as i64, n, w);
+        let x = index(uv.x, self.width, wrap[0]);
+        self.texel_value(x, index(self.image_v(uv), self.height, wrap[1]))
+    }
+
+    /// `uv`'s v as a fraction of the image's height from its top row.
+    fn image_v(&self, uv: Vec2) -> f32 {
+        match self.v_origin {
             VOrigin::Bottom => 1.0 - uv.y,
             VOrigin::Top => uv.y,
-        };
-        let index = |t: f32, n: u32, w: Wrap| {
-            let i = (t * n as f32).floor() as i64;
-            match w {
-                Wrap::Repeat => i.rem_euclid(n as i64) as u32,
-                Wrap::Clamp => i.clamp(0, n as i64 - 1) as u32,
-            }
-        };
-        let x = index(uv.x, self.width, wrap[0]);
-        self.texel_value(x, index(v, self.height, wrap[1]))
+        }
+    }
+}
+
+/// Texel `i` of a row or column of `n`, beyond the edges as `wrap` says.
+fn wrap_index(i: i64, n: u32, wrap: Wrap) -> u32 {
+    match wrap {
+        Wrap::Repeat => i.rem_euclid(n as i64) as u32,
+        Wrap::Clamp => i.clamp(0, n as i64 - 1) as u32,
     }
 }
 

@@ -89,22 +89,11 @@ pub fn with_opacity(albedo: Option<&Texture>, mask: &Texture, channel: MaskChann
     };
     Texture {
         name: format!("{} with opacity from {}", albedo.name, mask.name),
+        width: w,
+        height: h,
         texels,
-        ..albedo.clone_header()
-    }
-}
-
-impl Texture {
-    /// This texture's description with no texels: a template for one derived from it.
-    fn clone_header(&self) -> Texture {
-        Texture {
-            name: self.name.clone(),
-            width: self.width,
-            height: self.height,
-            texels: Texels::Rgba8(Vec::new()),
-            color_space: self.color_space,
-            v_origin: self.v_origin,
-        }
+        color_space: albedo.color_space,
+        v_origin: albedo.v_origin,
     }
 }
 

@@ -203,34 +203,28 @@ impl Resources {
         gpu
     }
 
-    pub fn texture(
-        &mut self,
-        device: &wgpu::Device,
-        queue: &wgpu::Queue,
-        tex: &Arc<Texture>,
-        role: TextureRole,
-        channel: Option<usize>,
-    ) -> Arc<GpuTexture> {
-        let key = (Arc::as_ptr(tex) as usize, role, channel);
-        if let Some(gpu) = self.cached_texture(key, tex) {
-            return gpu;
-        }
-        let gpu = Arc::new(texture::upload(device, queue, tex, role, channel));
-        self.textures.insert(
-            key,
-            Cached {
-                source: Arc::downgrade(tex),
-                gpu: gpu.clone(),
-            },
-        );
-        gpu
-    }
-
-    fn cached_texture(&self, key: TextureKey, tex: &Arc<Texture>) -> Option<Arc<GpuTexture>> {
-        self.textures
-            .get(&key)
+    /// The GPU copy of `source`, if it is cached and its texture still the one cached.
+    fn cached(&self, source: Source) -> Option<Arc<GpuTexture>> {
+        let (found, tex) = match source {
+            Source::Texture(key, tex) => (self.textures.get(&key), tex),
+            Source::Cone(key, tex) => (self.cones.get(&key), tex),
+        };
+        (found)
             .filter(|c| c.source.upgrade().is_some_and(|t| Arc::ptr_eq(&t, tex)))
             .map(|c| c.gpu.clone())
+    }
+
+    fn insert(&mut self, source: Source, gpu: GpuTexture) -> Arc<GpuTexture> {
+        let gpu = Arc::new(gpu);
+        let cached = |tex| Cached {
+            source: Arc::downgrade(tex),
+            gpu: gpu.clone(),
+        };
+        match source {
+            Source::Texture(key, tex) => self.textures.insert(key, cached(tex)),
+            Source::Cone(key, tex) => self.cones.insert(key, cached(tex)),
+        };
+        gpu
     }
 
     /// Uploads every map of `materials` not on the GPU yet, several at once. Each map's mip
@@ -242,62 +236,21 @@ impl Resources {
         queue: &wgpu::Queue,
         materials: impl IntoIterator<Item = &'a relief_core::Material>,
     ) -> Result<(), crate::RenderError> {
-        let mut textures: Vec<(TextureKey, &Arc<Texture>)> = Vec::new();
-        let mut cones: Vec<(ConeKey, &Arc<Texture>)> = Vec::new();
+        let mut missing: Vec<Source> = Vec::new();
         for m in materials {
-            for slot in MapSlot::ALL {
-                let Some(map) = m.map(slot) else { continue };
-                let tex = map.texture;
-                let address = Arc::as_ptr(tex) as usize;
-                match (slot, cone_source(m)) {
-                    (MapSlot::Height, Some((tex, channel, depth))) => {
-                        let key = (address, channel, depth);
-                        if self.cached_cones(tex, channel, depth).is_none()
-                            && !cones.iter().any(|(k, _)| *k == key)
-                        {
-                            cones.push((key, tex));
-                        }
-                    }
-                    _ => {
-                        let key = (address, slot.role(), map.channel);
-                        if self.cached_texture(key, tex).is_none()
-                            && !textures.iter().any(|(k, _)| *k == key)
-                        {
-                            textures.push((key, tex));
-                        }
-                    }
+            for s in MapSlot::ALL.iter().filter_map(|&slot| Source::of(m, slot)) {
+                if self.cached(s).is_none() && !missing.contains(&s) {
+                    missing.push(s);
                 }
             }
         }
-        // Error scopes belong to the thread that pushed them, so each upload checks its own.
-        let scoped = |f: &dyn Fn() -> GpuTexture| crate::health::scoped(device, None, f);
         use rayon::prelude::*;
-        let (texture_gpus, cone_gpus) = rayon::join(
-            || {
-                (textures.par_iter())
-                    .map(|&((_, role, channel), tex)| {
-                        scoped(&|| texture::upload(device, queue, tex, role, channel))
-                    })
-                    .collect::<Result<Vec<_>, _>>()
-            },
-            || {
-                (cones.par_iter())
-                    .map(|&((_, channel, depth), tex)| {
-                        scoped(&|| cone::upload_cones(device, queue, tex, channel, depth))
-                    })
-                    .collect::<Result<Vec<_>, _>>()
-            },
-        );
-        let (texture_gpus, cone_gpus) = (texture_gpus?, cone_gpus?);
-        for ((key, tex), gpu) in textures.into_iter().zip(texture_gpus) {
-            let source = Arc::downgrade(tex);
-            let gpu = Arc::new(gpu);
-            self.textures.insert(key, Cached { source, gpu });
-        }
-        for ((key, tex), gpu) in cones.into_iter().zip(cone_gpus) {
-            let source = Arc::downgrade(tex);
-            let gpu = Arc::new(gpu);
-            self.cones.insert(key, Cached { source, gpu });
+        // Error scopes belong to the thread that pushed them, so each upload checks its own.
+        let built: Vec<GpuTexture> = (missing.par_iter())
+            .map(|&s| crate::health::scoped(device, None, || s.build(device, queue)))
+            .collect::<Result<_, _>>()?;
+        for (s, gpu) in missing.into_iter().zip(built) {
+            self.insert(s, gpu);
         }
         Ok(())
     }
@@ -311,14 +264,15 @@ impl Resources {
         m: &relief_core::Material,
         slot: MapSlot,
     ) -> Arc<GpuTexture> {
-        let Some(map) = m.map(slot) else {
+        let Some(s) = Source::of(m, slot) else {
             return self.fallback(slot);
         };
-        match (slot, cone_source(m)) {
-            (MapSlot::Height, Some((tex, channel, depth))) => {
-                self.cone_texture(device, queue, tex, channel, depth)
+        match self.cached(s) {
+            Some(gpu) => gpu,
+            None => {
+                let gpu = s.build(device, queue);
+                self.insert(s, gpu)
             }
-            _ => self.texture(device, queue, map.texture, slot.role(), map.channel),
         }
     }
 
@@ -329,10 +283,10 @@ impl Resources {
     /// [`ConeMap::working_bytes`]: relief_core::texture::cone::ConeMap::working_bytes
     pub fn check_cone_budget(&self, scene: &relief_core::Scene) -> Result<(), BudgetError> {
         for o in &scene.objects {
-            let Some((tex, channel, depth)) = cone_source(&o.material) else {
+            let Some(s @ Source::Cone(_, tex)) = Source::of(&o.material, MapSlot::Height) else {
                 continue;
             };
-            if self.cached_cones(tex, channel, depth).is_some() {
+            if self.cached(s).is_some() {
                 continue;
             }
             let bytes = relief_core::texture::cone::ConeMap::working_bytes(tex.width, tex.height);
@@ -344,50 +298,6 @@ impl Resources {
             })?;
         }
         Ok(())
-    }
-
-    fn cached_cones(
-        &self,
-        tex: &Arc<Texture>,
-        channel: usize,
-        depth: bool,
-    ) -> Option<Arc<GpuTexture>> {
-        let key = (Arc::as_ptr(tex) as usize, channel, depth);
-        self.cones
-            .get(&key)
-            .filter(|c| c.source.upgrade().is_some_and(|t| Arc::ptr_eq(&t, tex)))
-            .map(|c| c.gpu.clone())
-    }
-
-    /// The cone map of channel `channel` of `tex` (read as depth when `height_is_depth`),
-    /// bound in the height slot of cone-stepped materials.
-    pub fn cone_texture(
-        &mut self,
-        device: &wgpu::Device,
-        queue: &wgpu::Queue,
-        tex: &Arc<Texture>,
-        channel: usize,
-        height_is_depth: bool,
-    ) -> Arc<GpuTexture> {
-        if let Some(gpu) = self.cached_cones(tex, channel, height_is_depth) {
-            return gpu;
-        }
-        let key = (Arc::as_ptr(tex) as usize, channel, height_is_depth);
-        let gpu = Arc::new(cone::upload_cones(
-            device,
-            queue,
-            tex,
-            channel,
-            height_is_depth,
-        ));
-        self.cones.insert(
-            key,
-            Cached {
-                source: Arc::downgrade(tex),
-                gpu: gpu.clone(),
-            },
-        );
-        gpu
     }
 
     /// Cached meshes and textures (cone maps among them).
@@ -459,4 +369,47 @@ fn cone_source(m: &relief_core::Material) -> Option<(&Arc<Texture>, usize, bool)
         channel,
         h.kind == relief_core::material::HeightKind::Depth,
     ))
+}
+
+/// Where the GPU copy of a material's map comes from, and the cache it belongs in: the map
+/// uploaded for its slot's role, or a cone-stepped height map's cone map.
+#[derive(Debug, Clone, Copy)]
+enum Source<'a> {
+    Texture(TextureKey, &'a Arc<Texture>),
+    Cone(ConeKey, &'a Arc<Texture>),
+}
+
+impl PartialEq for Source<'_> {
+    fn eq(&self, other: &Self) -> bool {
+        match (self, other) {
+            (Self::Texture(a, _), Self::Texture(b, _)) => a == b,
+            (Self::Cone(a, _), Self::Cone(b, _)) => a == b,
+            _ => false,
+        }
+    }
+}
+
+impl<'a> Source<'a> {
+    /// `m`'s map in `slot`, if it has one.
+    fn of(m: &'a relief_core::Material, slot: MapSlot) -> Option<Self> {
+        let map = m.map(slot)?;
+        let address = Arc::as_ptr(map.texture) as usize;
+        Some(match (slot, cone_source(m)) {
+            (MapSlot::Height, Some((tex, channel, depth))) => {
+                Self::Cone((address, channel, depth), tex)
+            }
+            _ => Self::Texture((address, slot.role(), map.channel), map.texture),
+        })
+    }
+
+    fn build(self, device: &wgpu::Device, queue: &wgpu::Queue) -> GpuTexture {
+        match self {
+            Self::Texture((_, role, channel), tex) => {
+                texture::upload(device, queue, tex, role, channel)
+            }
+            Self::Cone((_, channel, depth), tex) => {
+                cone::upload_cones(device, queue, tex, channel, depth)
+            }
+        }
+    }
 }
