@@ -111,7 +111,7 @@ fn streamed_png_integrates_exactly_as_the_decoded_map() {
         n += 1;
         dir.path().join(format!("{stem}{n}.png"))
     };
-    for wrap in [Wrap::Repeat, Wrap::Clamp] {
+    for wrap in Wrap::ALL {
         for convention in [NormalConvention::OpenGl, NormalConvention::DirectX] {
             let opts = IntegrateOptions { convention, wrap };
             for (input, bits) in [

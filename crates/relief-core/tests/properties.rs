@@ -120,7 +120,7 @@ fn bake_options() -> impl Strategy<Value = BakeOptions> {
             Just(Kernel::Sobel),
             Just(Kernel::Scharr)
         ],
-        prop_oneof![Just(Wrap::Repeat), Just(Wrap::Clamp)],
+        prop_oneof![Just(Wrap::Repeat), Just(Wrap::Clamp), Just(Wrap::Mirror)],
         prop_oneof![
             Just(NormalConvention::OpenGl),
             Just(NormalConvention::DirectX)

@@ -28,6 +28,7 @@ impl Samplers {
         let mode = |w: Wrap| match w {
             Wrap::Repeat => wgpu::AddressMode::Repeat,
             Wrap::Clamp => wgpu::AddressMode::ClampToEdge,
+            Wrap::Mirror => wgpu::AddressMode::MirrorRepeat,
         };
         self.0.entry(key).or_insert_with(|| {
             device.create_sampler(&wgpu::SamplerDescriptor {

@@ -1,13 +1,13 @@
 //! A material's sampler (glTF's `wrapS`/`wrapT`, `magFilter`): at a map's edge, repeat filters in
-//! the texels of the opposite edge and clamp does not, and nearest magnification shows each
-//! texel as a square, pixel for pixel as the CPU twins (`Texture::sample_bilinear_wrapped`,
+//! the texels of the opposite edge and clamp does not, mirroring reflects the map beyond its
+//! edges, and nearest magnification shows each texel as a square, pixel for pixel as the CPU twins (`Texture::sample_bilinear_wrapped`,
 //! `Texture::sample_nearest_wrapped`) sample.
 
 mod common;
 
 use std::sync::Arc;
 
-use glam::Vec3;
+use glam::{Mat3, Vec2, Vec3};
 use relief_core::shading::linear_to_srgb;
 use relief_core::texture::Wrap;
 use relief_core::{ColorSpace, Material, Texture, primitives};
@@ -27,11 +27,17 @@ fn halves() -> Arc<Texture> {
 }
 
 fn render(wrap: [Wrap; 2]) -> image::RgbaImage {
+    render_uv(wrap, Mat3::IDENTITY)
+}
+
+/// The quad with its UVs mapped through `uv_transform` before sampling.
+fn render_uv(wrap: [Wrap; 2], uv_transform: Mat3) -> image::RgbaImage {
     let material = Material {
         albedo: Vec3::ONE,
         albedo_map: Some(halves()),
         unlit: true,
         wrap,
+        uv_transform,
         ..Material::default()
     };
     let scene = common::quad_filling_view(primitives::quad(2.0, 2.0), material, SIZE);
@@ -40,9 +46,14 @@ fn render(wrap: [Wrap; 2]) -> image::RgbaImage {
 }
 
 fn worst_against_twin(image: &image::RgbaImage, wrap: [Wrap; 2]) -> i32 {
+    worst_against_twin_uv(image, wrap, Mat3::IDENTITY)
+}
+
+fn worst_against_twin_uv(image: &image::RgbaImage, wrap: [Wrap; 2], uv_transform: Mat3) -> i32 {
     let map = halves();
     common::worst_channel(image, |x, y| {
         let (_, uv) = common::quad_pixel(x, y, SIZE);
+        let uv = uv_transform.transform_point2(uv);
         let c = map.sample_bilinear_wrapped(uv, wrap);
         let q = |v: f32| (linear_to_srgb(v) * 255.0).round() as u8;
         [q(c.x), q(c.y), q(c.z), 255]
@@ -67,6 +78,29 @@ fn clamp_keeps_the_opposite_edge_out_and_repeat_lets_it_in() {
         edge(&clamp)
     );
     assert!(worst_against_twin(&clamp, [Wrap::Repeat; 2]) > 40);
+}
+
+/// UVs from −0.5 to 1.5 across the quad: mirrored, the map's red left half meets its own
+/// reflection at u = 0 (blue, red | red, blue | blue, red); repeated, blue meets red there.
+#[test]
+fn mirror_reflects_the_map_beyond_its_edges() {
+    let spread = Mat3::from_scale_angle_translation(Vec2::splat(2.0), 0.0, Vec2::splat(-0.5));
+    let mirror = render_uv([Wrap::Mirror; 2], spread);
+    let err = worst_against_twin_uv(&mirror, [Wrap::Mirror; 2], spread);
+    assert!(err <= 2, "mirror: {err}/255 from the CPU twin");
+    let repeat = render_uv([Wrap::Repeat; 2], spread);
+    let err = worst_against_twin_uv(&repeat, [Wrap::Repeat; 2], spread);
+    assert!(err <= 2, "repeat: {err}/255 from the CPU twin");
+    // Where u runs from −0.5 to 0 (the left quarter) mirroring shows red, repeating blue: the
+    // check above fails for either mode rendered as the other.
+    assert!(worst_against_twin_uv(&mirror, [Wrap::Repeat; 2], spread) > 40);
+    let blue = |img: &image::RgbaImage| img.get_pixel(SIZE / 16, SIZE / 2)[2] as i32;
+    assert!(
+        blue(&repeat) > blue(&mirror) + 100,
+        "{} against {}",
+        blue(&repeat),
+        blue(&mirror)
+    );
 }
 
 #[test]

@@ -42,7 +42,8 @@ pub struct Args {
     /// Derivative estimate.
     #[arg(long, default_value = "central", value_parser = choice::<Kernel>())]
     pub kernel: Kernel,
-    /// What lies beyond the edges: repeat for tiling maps, clamp otherwise.
+    /// What lies beyond the edges: repeat for tiling maps, mirror for maps sampled mirrored,
+    /// clamp otherwise.
     #[arg(long, default_value = "repeat", value_parser = choice::<Wrap>())]
     pub wrap: Wrap,
     /// Green channel convention: opengl (green up) or directx (green down). Written maps

@@ -55,8 +55,9 @@ pub struct Args {
     /// Bits per channel of the normal map (the height map is always 16-bit, the others 8).
     #[arg(long, default_value = "8", value_parser = super::choice::bits())]
     pub bits: BitDepth,
-    /// Whether the photo tiles (repeat: blurs, occlusion and normals wrap around its edges)
-    /// or not (clamp). --seamless makes it tile.
+    /// Whether the photo tiles (repeat: blurs, occlusion and normals wrap around its edges),
+    /// is sampled mirrored (mirror: they see it reflected there) or not (clamp). --seamless
+    /// makes it tile.
     #[arg(long, default_value = "repeat", value_parser = choice::<Wrap>())]
     pub wrap: Wrap,
     /// How far the occlusion looks for a horizon, as a fraction of the width: larger darkens

@@ -152,7 +152,7 @@ mod tests {
                 if (c + r) % 23 == 0 { f32::NAN } else { v * 3.0 }
             });
             for kernel in [Kernel::Central, Kernel::Sobel, Kernel::Scharr] {
-                for wrap in [Wrap::Repeat, Wrap::Clamp] {
+                for wrap in Wrap::ALL {
                     for convention in [NormalConvention::OpenGl, NormalConvention::DirectX] {
                         let opts = BakeOptions {
                             strength: 2.5,

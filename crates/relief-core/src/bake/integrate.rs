@@ -15,7 +15,8 @@ use crate::material::NormalConvention;
 pub struct IntegrateOptions {
     /// The convention the map was stored in.
     pub convention: NormalConvention,
-    /// Whether the map tiles ([`Wrap::Repeat`]) or has free edges ([`Wrap::Clamp`]).
+    /// Whether the map tiles ([`Wrap::Repeat`]) or has free edges ([`Wrap::Clamp`]; a
+    /// [`Wrap::Mirror`] map's mirrored tiling gives the same heights).
     pub wrap: Wrap,
 }
 
@@ -52,7 +53,8 @@ const MIN_NZ: f32 = 0.05;
 /// dividing by it would amplify noise without bound; beyond `|ω| = π/2` (periods under four
 /// texels) the response is held at `±j`, which keeps the amplification at most 1 there.
 ///
-/// The DFT assumes the field tiles. With [`Wrap::Clamp`] the slope field is mirrored into a
+/// The DFT assumes the field tiles. With [`Wrap::Clamp`] (or [`Wrap::Mirror`], whose tiling
+/// is that mirror) the slope field is mirrored into a
 /// field twice as wide and high first (slopes change sign in the mirror), which makes it tile
 /// without a seam and lets the edges take whatever height the slopes say.
 ///
@@ -82,7 +84,7 @@ pub fn normal_to_height(normals: &NormalField, opts: &IntegrateOptions) -> Integ
 /// field it transforms (twice as wide and high when mirrored), the only large allocation.
 pub(crate) fn working_bytes(width: u32, height: u32, wrap: Wrap) -> u64 {
     let texels = width as u64 * height as u64;
-    let mirrored = if wrap == Wrap::Clamp { 4 } else { 1 };
+    let mirrored = if wrap == Wrap::Repeat { 1 } else { 4 };
     texels * mirrored * std::mem::size_of::<Complex32>() as u64
 }
 
@@ -196,7 +198,7 @@ impl Solved {
 /// The transformed field's size (twice the map's when mirrored) and the sign that turns the
 /// map's green channel into an upward y slope.
 fn frame(w: usize, h: usize, opts: &IntegrateOptions) -> (usize, usize, f32) {
-    let mirror = opts.wrap == Wrap::Clamp;
+    let mirror = opts.wrap != Wrap::Repeat;
     let (fw, fh) = if mirror { (2 * w, 2 * h) } else { (w, h) };
     let y_sign = match opts.convention {
         NormalConvention::OpenGl => 1.0,
@@ -333,7 +335,7 @@ mod tests {
     /// for bit.
     fn old_normal_to_height(normals: &NormalField, opts: &IntegrateOptions) -> IntegratedHeight {
         let (w, h) = (normals.width as usize, normals.height as usize);
-        let mirror = opts.wrap == Wrap::Clamp;
+        let mirror = opts.wrap != Wrap::Repeat;
         let (fw, fh) = if mirror { (2 * w, 2 * h) } else { (w, h) };
         let y_sign = match opts.convention {
             NormalConvention::OpenGl => 1.0,
@@ -476,7 +478,7 @@ mod tests {
                 y: (0..n).map(|i| v(i, 2) * 0.6).collect(),
                 z: (0..n).map(|i| v(i, 3).abs()).collect(),
             };
-            for wrap in [Wrap::Repeat, Wrap::Clamp] {
+            for wrap in Wrap::ALL {
                 for convention in [NormalConvention::OpenGl, NormalConvention::DirectX] {
                     let opts = IntegrateOptions { convention, wrap };
                     let new = normal_to_height(&normals, &opts);

@@ -112,7 +112,8 @@ impl Params {
 pub(crate) fn neighbours(i: usize, n: usize, wrap: Wrap) -> (usize, usize) {
     match wrap {
         Wrap::Repeat => ((i + n - 1) % n, (i + 1) % n),
-        Wrap::Clamp => (i.saturating_sub(1), (i + 1).min(n - 1)),
+        // One texel beyond a mirrored edge is the edge texel itself, as when clamped.
+        Wrap::Clamp | Wrap::Mirror => (i.saturating_sub(1), (i + 1).min(n - 1)),
     }
 }
 

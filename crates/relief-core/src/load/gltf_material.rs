@@ -159,13 +159,13 @@ pub(crate) fn convert_material(
 
     let mut albedo_uv = None;
     if let Some(info) = pbr.base_color_texture() {
-        let tex = texture(ctx, &info.texture(), ColorSpace::Srgb, &label)?;
+        let tex = texture(ctx, &info.texture(), ColorSpace::Srgb)?;
         material.albedo_map = Some(tex);
         albedo_uv = Some(info_uv(&info));
     }
     let mut normal_uv = None;
     if let Some(nt) = m.normal_texture() {
-        let tex = texture(ctx, &nt.texture(), ColorSpace::Linear, &label)?;
+        let tex = texture(ctx, &nt.texture(), ColorSpace::Linear)?;
         let mut map = NormalMap::new(tex);
         map.strength = nt.scale();
         material.normal_map = Some(map);
@@ -174,7 +174,7 @@ pub(crate) fn convert_material(
     }
     let mut occlusion_uv = None;
     if let Some(ot) = m.occlusion_texture() {
-        let tex = texture(ctx, &ot.texture(), ColorSpace::Linear, &label)?;
+        let tex = texture(ctx, &ot.texture(), ColorSpace::Linear)?;
         material.occlusion_map = Some(OcclusionMap {
             texture: tex,
             strength: ot.strength().clamp(0.0, 1.0),
@@ -193,7 +193,7 @@ pub(crate) fn convert_material(
     }
     let mut emissive_uv = None;
     if let Some(info) = m.emissive_texture() {
-        let tex = texture(ctx, &info.texture(), ColorSpace::Srgb, &label)?;
+        let tex = texture(ctx, &info.texture(), ColorSpace::Srgb)?;
         material.emissive_map = Some(tex);
         emissive_uv = Some(info_uv(&info));
     }
@@ -258,7 +258,8 @@ fn material_sampler(m: &gltf::Material) -> ([Wrap; 2], Magnification, bool) {
     ];
     let of = |w: WrappingMode| match w {
         WrappingMode::ClampToEdge => Wrap::Clamp,
-        WrappingMode::Repeat | WrappingMode::MirroredRepeat => Wrap::Repeat,
+        WrappingMode::Repeat => Wrap::Repeat,
+        WrappingMode::MirroredRepeat => Wrap::Mirror,
     };
     let magnification = |f: Option<MagFilter>| match f {
         Some(MagFilter::Nearest) => Magnification::Nearest,
@@ -279,18 +280,7 @@ fn texture(
     ctx: &mut Ctx,
     tex: &gltf::Texture,
     color_space: ColorSpace,
-    label: &str,
 ) -> Result<Arc<Texture>, LoadError> {
-    let sampler = tex.sampler();
-    let wraps = [sampler.wrap_s(), sampler.wrap_t()];
-    if wraps.contains(&WrappingMode::MirroredRepeat) {
-        ctx.warnings.push(format!(
-            "{label}: texture {} samples with {:?}/{:?} wrapping; relief repeats it unmirrored",
-            tex.index(),
-            wraps[0],
-            wraps[1],
-        ));
-    }
     let image = tex.source();
     let key = (image.index(), color_space);
     if let Some(t) = ctx.textures.get(&key) {

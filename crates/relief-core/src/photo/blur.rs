@@ -1,4 +1,4 @@
-//! Separable Gaussian blur of one `f32` plane, tiling or clamped at the edges: an exact kernel
+//! Separable Gaussian blur of one `f32` plane, tiling, mirrored or clamped at the edges: an exact kernel
 //! for small widths (where three boxes would be a poor Gaussian), three box passes for large
 //! ones (whose cost does not grow with the width). Rows are blurred in parallel but each in a
 //! fixed order, so the result does not depend on the number of threads.
@@ -34,10 +34,7 @@ fn transpose(src: &[f32], w: usize, h: usize) -> Vec<f32> {
 /// The index `i` (possibly outside `0..n`) stands for.
 #[inline]
 fn at(i: isize, n: usize, wrap: Wrap) -> usize {
-    match wrap {
-        Wrap::Repeat => i.rem_euclid(n as isize) as usize,
-        Wrap::Clamp => i.clamp(0, n as isize - 1) as usize,
-    }
+    wrap.index(i as i64, n)
 }
 
 fn blur_rows(src: &[f32], w: usize, sigma: f32, wrap: Wrap) -> Vec<f32> {
@@ -129,6 +126,35 @@ mod tests {
             assert!(
                 (var / (sigma * sigma) - 1.0).abs() < 0.12,
                 "σ {sigma}: {var}"
+            );
+        }
+    }
+
+    /// A mirrored image is the repeating tiling of itself reflected into a field twice as wide
+    /// and high: blurred mirrored, it is that field's repeating blur, to the bit.
+    #[test]
+    fn mirrored_blur_is_the_blur_of_the_reflected_tiling() {
+        let (w, h) = (13, 9);
+        let src: Vec<f32> = (0..w * h)
+            .map(|i| ((i * 7919) % 101) as f32 / 100.0)
+            .collect();
+        let reflect = |i: usize, n: usize| if i < n { i } else { 2 * n - 1 - i };
+        let field: Vec<f32> = (0..4 * w * h)
+            .map(|i| src[reflect(i / (2 * w), h) * w + reflect(i % (2 * w), w)])
+            .collect();
+        for sigma in [0.7, 2.5, 6.0] {
+            let mirrored = gaussian(&src, w, h, sigma, Wrap::Mirror);
+            let tiled = gaussian(&field, 2 * w, 2 * h, sigma, Wrap::Repeat);
+            for y in 0..h {
+                for x in 0..w {
+                    let (a, b) = (mirrored[y * w + x], tiled[y * 2 * w + x]);
+                    assert_eq!(a.to_bits(), b.to_bits(), "σ {sigma} ({x}, {y}): {a} {b}");
+                }
+            }
+            assert_ne!(
+                mirrored,
+                gaussian(&src, w, h, sigma, Wrap::Clamp),
+                "σ {sigma}"
             );
         }
     }

@@ -8,7 +8,6 @@ use rayon::prelude::*;
 
 use super::PhotoOptions;
 use super::blur::gaussian;
-use crate::bake::Wrap;
 use crate::color::linear_to_srgb;
 use crate::texture::Texture;
 
@@ -106,11 +105,11 @@ pub fn ambient_occlusion(height: &[f32], w: u32, h: u32, opts: &PhotoOptions) ->
     let dirs = directions();
     let wrap = opts.wrap;
     let fetch = |x: isize, y: isize| -> f32 {
-        let (x, y) = match wrap {
-            Wrap::Repeat => (x.rem_euclid(wi), y.rem_euclid(hi)),
-            Wrap::Clamp => (x.clamp(0, wi - 1), y.clamp(0, hi - 1)),
-        };
-        height[(y * wi + x) as usize]
+        let (x, y) = (
+            wrap.index(x as i64, wi as usize),
+            wrap.index(y as i64, hi as usize),
+        );
+        height[y * wi as usize + x]
     };
     let mut out = vec![0.0; height.len()];
     out.par_chunks_mut(w as usize)
@@ -228,7 +227,7 @@ mod tests {
             })
             .collect();
         let o = PhotoOptions {
-            wrap: Wrap::Clamp,
+            wrap: crate::bake::Wrap::Clamp,
             ..opts()
         };
         let hgt = band_pass_height(&lum, w, h, &o);

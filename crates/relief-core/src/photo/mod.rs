@@ -45,7 +45,7 @@ pub struct PhotoOptions {
     pub convention: NormalConvention,
     /// Bits per channel of the normal map.
     pub bits: BitDepth,
-    /// Whether the photo tiles (its edges meet) or not.
+    /// Whether the photo tiles (its edges meet), is reflected at its edges, or neither.
     pub wrap: Wrap,
     /// Largest distance the occlusion looks for a horizon, as a fraction of the width.
     pub ao_radius: f32,

@@ -18,10 +18,11 @@ mod mip;
 pub mod opacity;
 mod png;
 mod png_read;
+mod sampling;
 
 use std::borrow::Cow;
 
-use glam::{Vec2, Vec4};
+use glam::Vec4;
 
 use crate::color::srgb_to_linear;
 
@@ -36,6 +37,7 @@ pub use mip::MipLevel;
 pub use png::PngLayout;
 pub(crate) use png::{PngRows, encode_png8, encode_png16, write_png};
 pub(crate) use png_read::PngRowReader;
+pub use sampling::{Magnification, Wrap};
 
 /// How stored values map to shading values.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
@@ -50,36 +52,6 @@ pub enum ColorSpace {
 crate::choice!(ColorSpace, "colour space", {
     Srgb => "srgb",
     Linear => "linear",
-});
-
-/// What lies beyond the image's edges: for a bake, and for a material's sampler.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default)]
-pub enum Wrap {
-    /// The image tiles: the column left of 0 is the last one.
-    #[default]
-    Repeat,
-    /// The edge texel repeats outwards (so edges read as flat across the border).
-    Clamp,
-}
-
-crate::choice!(Wrap, "wrap mode", {
-    Repeat => "repeat",
-    Clamp => "clamp",
-});
-
-/// How a material's maps are filtered where a texel covers more than a pixel.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default)]
-pub enum Magnification {
-    /// Bilinear: texels blend smoothly into each other.
-    #[default]
-    Linear,
-    /// Nearest: each texel a sharp square (glTF's `magFilter: NEAREST`, pixel art, voxels).
-    Nearest,
-}
-
-crate::choice!(Magnification, "magnification", {
-    Linear => "linear",
-    Nearest => "nearest",
 });
 
 /// What a texture is used for; decides its colour space and how its mip levels are filtered.
@@ -341,52 +313,6 @@ impl Texture {
             ColorSpace::Linear => c,
         }
     }
-
-    /// Bilinear sample with repeat wrapping at `uv`, the CPU twin of a linear, repeating
-    /// sampler on the base mip level (texel centres at half-integers).
-    pub fn sample_bilinear(&self, uv: Vec2) -> Vec4 {
-        self.sample_bilinear_wrapped(uv, [Wrap::Repeat; 2])
-    }
-
-    /// [`Texture::sample_bilinear`] with `wrap` along u and along v: the twin of a linear
-    /// sampler with those address modes.
-    pub fn sample_bilinear_wrapped(&self, uv: Vec2, wrap: [Wrap; 2]) -> Vec4 {
-        let (w, h) = (self.width as f32, self.height as f32);
-        let (x, y) = (uv.x * w - 0.5, self.image_v(uv) * h - 0.5);
-        let (x0, y0) = (x.floor(), y.floor());
-        let (fx, fy) = (x - x0, y - y0);
-        let at = |dx: f32, dy: f32| {
-            let x = wrap_index((x0 + dx) as i64, self.width, wrap[0]);
-            self.texel_value(x, wrap_index((y0 + dy) as i64, self.height, wrap[1]))
-        };
-        let top = at(0.0, 0.0).lerp(at(1.0, 0.0), fx);
-        let bottom = at(0.0, 1.0).lerp(at(1.0, 1.0), fx);
-        top.lerp(bottom, fy)
-    }
-
-    /// The texel under `uv` with `wrap` along u and v: the twin of a nearest-magnifying
-    /// sampler on the base mip level.
-    pub fn sample_nearest_wrapped(&self, uv: Vec2, wrap: [Wrap; 2]) -> Vec4 {
-        let index = |t: f32, n: u32, w| wrap_index((t * n as f32).floor() as i64, n, w);
-        let x = index(uv.x, self.width, wrap[0]);
-        self.texel_value(x, index(self.image_v(uv), self.height, wrap[1]))
-    }
-
-    /// `uv`'s v as a fraction of the image's height from its top row.
-    fn image_v(&self, uv: Vec2) -> f32 {
-        match self.v_origin {
-            VOrigin::Bottom => 1.0 - uv.y,
-            VOrigin::Top => uv.y,
-        }
-    }
-}
-
-/// Texel `i` of a row or column of `n`, beyond the edges as `wrap` says.
-fn wrap_index(i: i64, n: u32, wrap: Wrap) -> u32 {
-    match wrap {
-        Wrap::Repeat => i.rem_euclid(n as i64) as u32,
-        Wrap::Clamp => i.clamp(0, n as i64 - 1) as u32,
-    }
 }
 
 #[inline]
@@ -458,7 +384,7 @@ mod tests {
             ColorSpace::Linear,
         )
         .unwrap();
-        let bottom = Vec2::new(0.5, 0.25);
+        let bottom = glam::Vec2::new(0.5, 0.25);
         assert_eq!(t.sample_bilinear(bottom).x, 1.0);
         assert_eq!(
             t.clone()

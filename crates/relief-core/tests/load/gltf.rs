@@ -413,7 +413,7 @@ fn unsupported_sampler_and_ignored_features_are_warned_about() {
     let dir = tempdir();
     let mut g = Gltf::new();
     let img = g.image_in_buffer(&four_colours());
-    let s = g.sampler(json!({ "magFilter": 9728, "wrapS": 33071 }));
+    let s = g.sampler(json!({ "magFilter": 9728, "wrapS": 33071, "wrapT": 33648 }));
     g.json["textures"] = json!([{ "source": img, "sampler": s }]);
     let mat = g.material(
         json!({ "name": "painted", "pbrMetallicRoughness": { "baseColorTexture": { "index": 0 } },
@@ -429,11 +429,12 @@ fn unsupported_sampler_and_ignored_features_are_warned_about() {
     g.node(json!({ "mesh": m }), true);
     let scene = load(&g.write_glb(dir.path(), "warn"));
     let all = scene.warnings.join("\n");
-    // The sampler's wrapping and magnification are the material's, not warned about.
+    // The sampler's wrapping (mirrored repeat too) and magnification are the material's, not
+    // warned about.
     assert!(!all.contains("samples with"), "{all}");
     use relief_core::texture::{Magnification, Wrap};
     let m = &scene.objects[0].material;
-    assert_eq!(m.wrap, [Wrap::Clamp, Wrap::Repeat]);
+    assert_eq!(m.wrap, [Wrap::Clamp, Wrap::Mirror]);
     assert_eq!(m.magnification, Magnification::Nearest);
     // Emission is shaded now (emissiveFactor, no strength extension: × 1), not warned about.
     assert!(!all.contains("emission"), "{all}");
