@@ -77,6 +77,11 @@ pub const MAT_ALPHA_MASK: u32 = 8192;
 /// The material is see-through ([`relief_core::Material::alpha_blend`]): the fragment's alpha
 /// is its opacity, and its shadow is a cut-out.
 pub const MAT_ALPHA_BLEND: u32 = 16384;
+/// The normal map is sampled with mirrored repeat along u ([`relief_core::texture::Wrap::Mirror`]):
+/// its normals' x turns over in the reflected copies ([`relief_core::shading::mirrored_normal`]).
+pub const MAT_MIRROR_U: u32 = 32768;
+/// The same along v, for the normals' y.
+pub const MAT_MIRROR_V: u32 = 65536;
 
 /// Bindings of the per-draw group (group 1); the maps follow from [`MapSlot::binding`].
 pub const DRAW_BINDING: u32 = 0;
@@ -190,6 +195,8 @@ pub fn constants() -> Vec<(String, ConstValue)> {
         ("MAT_UNLIT", U32(MAT_UNLIT)),
         ("MAT_ALPHA_MASK", U32(MAT_ALPHA_MASK)),
         ("MAT_ALPHA_BLEND", U32(MAT_ALPHA_BLEND)),
+        ("MAT_MIRROR_U", U32(MAT_MIRROR_U)),
+        ("MAT_MIRROR_V", U32(MAT_MIRROR_V)),
         ("LENGTH_ALLOWANCE", F32(LENGTH_ALLOWANCE)),
         ("MAX_PARALLAX_STEPS", U32(MAX_PARALLAX_STEPS)),
         ("MAX_REFINE_STEPS", U32(MAX_REFINE_STEPS)),

@@ -11,14 +11,15 @@ use relief_core::light::{Attenuation, LightKind};
 use relief_core::maps::MapSlot;
 use relief_core::material::{EdgeMode, HeightKind, NormalConvention, NormalEncoding};
 use relief_core::material::{Material, ParallaxMethod, Silhouette, SpecularAa};
+use relief_core::texture::Wrap;
 use relief_core::{DebugView, LightingModel, MAX_LIGHTS, Scene, ShadowFilter, TbnStrategy};
 
 use crate::codes::{
     FRAME_GRAM_SCHMIDT, FRAME_TARGET_SRGB, MAT_ALPHA_BLEND, MAT_ALPHA_MASK, MAT_DOUBLE_SIDED,
-    MAT_EDGE_CLAMP, MAT_HEIGHT_IS_DEPTH, MAT_MAPS_AT_HEIGHT_SIZE, MAT_NORMAL_DIRECTX,
-    MAT_NORMAL_XY, MAT_SILHOUETTE, MAT_SPECULAR_AA, MAT_TINTED_SPECULAR, MAT_UNIT_NORMAL_STRENGTH,
-    MAT_UNLIT, MAT_VERTEX_COLORS, MAT_WHITE_ALBEDO, OutputTransfer, debug_view_code, light_code,
-    model_code, parallax_code, shadow_filter_code, tbn_code,
+    MAT_EDGE_CLAMP, MAT_HEIGHT_IS_DEPTH, MAT_MAPS_AT_HEIGHT_SIZE, MAT_MIRROR_U, MAT_MIRROR_V,
+    MAT_NORMAL_DIRECTX, MAT_NORMAL_XY, MAT_SILHOUETTE, MAT_SPECULAR_AA, MAT_TINTED_SPECULAR,
+    MAT_UNIT_NORMAL_STRENGTH, MAT_UNLIT, MAT_VERTEX_COLORS, MAT_WHITE_ALBEDO, OutputTransfer,
+    debug_view_code, light_code, model_code, parallax_code, shadow_filter_code, tbn_code,
 };
 
 /// The code paths a material takes, as bevy's `StandardMaterialKey`.
@@ -57,6 +58,9 @@ pub struct MaterialKey {
     /// See-through: blended over what is behind, drawn after the opaque draws without
     /// writing depth, a cut-out in the shadow pass.
     pub alpha_blend: bool,
+    /// Along u and v: the normal map is sampled mirrored there, so its reflected copies turn
+    /// their normals over.
+    pub mirrored_normals: [bool; 2],
     /// The mesh's vertex colours multiply the albedo: the one part of the key that comes from
     /// the mesh ([`MaterialKey::with_vertex_colors`]), false from [`MaterialKey::new`].
     pub vertex_colors: bool,
@@ -103,6 +107,7 @@ impl MaterialKey {
             unlit: m.unlit,
             alpha_mask: m.alpha_cutoff.is_some(),
             alpha_blend: m.alpha_blend,
+            mirrored_normals: m.wrap.map(|w| m.normal_map.is_some() && w == Wrap::Mirror),
             specular_aa: m.effective_specular_aa(),
             silhouette: p.silhouette,
         }
@@ -163,6 +168,12 @@ impl MaterialKey {
         }
         if self.alpha_blend {
             f |= MAT_ALPHA_BLEND;
+        }
+        if self.mirrored_normals[0] {
+            f |= MAT_MIRROR_U;
+        }
+        if self.mirrored_normals[1] {
+            f |= MAT_MIRROR_V;
         }
         f
     }

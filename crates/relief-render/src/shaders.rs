@@ -74,6 +74,7 @@ pub fn twins() -> Vec<(&'static str, *const ())> {
         ("linear_to_srgb", s::linear_to_srgb as *const ()),
         ("srgb_to_linear", s::srgb_to_linear as *const ()),
         ("decode_normal", s::decode_normal as *const ()),
+        ("mirrored_normal", s::mirrored_normal as *const ()),
         ("orthonormalize", t::orthonormalize as *const ()),
         ("bitangent", t::bitangent as *const ()),
         ("parallax_offset", p::parallax_offset as Uv as *const ()),

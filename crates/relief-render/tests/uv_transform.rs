@@ -7,7 +7,7 @@
 //! shade the same point from the same texels, bilinearly from level 0 (the maps are small
 //! enough to be magnified everywhere). Tolerance: 3/255 per channel for at least 98% of the
 //! quad's pixels, mean under 0.6/255. A second set of checks does not use the twins at all: the
-//! lit flank of a dome faces the light whatever the transform.
+//! lit flank of a dome faces the light whatever the transform, and in a mirrored copy of it.
 
 mod common;
 
@@ -21,8 +21,8 @@ use relief_core::material::{
     ParallaxMethod,
 };
 use relief_core::shading::parallax::{ParallaxParams, layer_count, parallax_uv};
-use relief_core::shading::{decode_normal, uv_tangent};
-use relief_core::texture::{ColorSpace, Texture};
+use relief_core::shading::{decode_normal, mirrored_normal, uv_tangent};
+use relief_core::texture::{ColorSpace, Texture, Wrap};
 use relief_core::{
     Camera, DebugView, Light, Material, Object, OutputEncoding, Projection, Scene, TbnStrategy,
     primitives,
@@ -155,13 +155,19 @@ fn frame(uv_transform: Mat3) -> (Vec3, Vec3, Vec3) {
 
 /// The CPU's world-space shading normal at quad point `p`.
 fn expected_normal(tex: &Texture, uv_transform: Mat3, p: Vec2) -> Vec3 {
+    expected_normal_wrapped(tex, uv_transform, [Wrap::Repeat; 2], p)
+}
+
+/// The texel of `tex` at `uv` under `wrap`, decoded as it is stored.
+fn decoded(tex: &Texture, uv: Vec2, wrap: [Wrap; 2]) -> Vec3 {
+    let texel = tex.sample_bilinear_wrapped(uv, wrap);
+    decode_normal(texel, NormalConvention::OpenGl, NormalEncoding::Xyz, 1.0)
+}
+
+/// [`expected_normal`] for a map sampled with `wrap`.
+fn expected_normal_wrapped(tex: &Texture, uv_transform: Mat3, wrap: [Wrap; 2], p: Vec2) -> Vec3 {
     let uv = uv_transform.transform_point2((p + Vec2::ONE) * 0.5);
-    let n = decode_normal(
-        tex.sample_bilinear(uv),
-        NormalConvention::OpenGl,
-        NormalEncoding::Xyz,
-        1.0,
-    );
+    let n = mirrored_normal(decoded(tex, uv, wrap), uv, wrap);
     let (t, b, nn) = frame(uv_transform);
     (t * n.x + b * n.y + nn * n.z).normalize()
 }
@@ -279,6 +285,85 @@ fn the_lit_flank_of_a_dome_faces_the_light_whatever_the_transform() {
                 assert!(
                     near > far + 40,
                     "{tbn:?}, {name}: lit along {axis}: flank facing the light {near}, away {far}"
+                );
+            }
+        }
+    }
+}
+
+/// Mirrored repeat (glTF's `MIRRORED_REPEAT`) with the UVs spread over the map and its
+/// reflections (uv' from −0.5 to 1.5): the normals, and the light in both strategies, match
+/// the twins, which turn a reflected copy's normals over (`mirrored_normal`).
+#[test]
+fn mirrored_copies_match_the_twins() {
+    let spread = about_centre(0.0, Vec2::splat(2.0));
+    let wrap = [Wrap::Mirror; 2];
+    let to_light = Vec3::new(0.6, 0.35, 0.72).normalize();
+    for map in [wavy_map(), dome_map()] {
+        let material = Material {
+            wrap,
+            ..normal_material(map.clone(), spread)
+        };
+        let mut s = scene(material.clone(), Vec3::NEG_Z, TbnStrategy::World);
+        s.settings.debug = DebugView::Normals;
+        assert_close(
+            &format!("mirrored normals, {}", map.name),
+            &render(&s),
+            3,
+            |p| expected_normal_wrapped(&map, spread, wrap, p) * 0.5 + Vec3::splat(0.5),
+        );
+        for tbn in [TbnStrategy::World, TbnStrategy::Tangent] {
+            let img = render(&scene(material.clone(), -to_light, tbn));
+            assert_close(
+                &format!("mirrored diffuse, {tbn:?}, {}", map.name),
+                &img,
+                1,
+                |p| {
+                    let n = expected_normal_wrapped(&map, spread, wrap, p);
+                    Vec3::splat(n.dot(to_light).max(0.0))
+                },
+            );
+        }
+        // Normals not turned over would be far off over the reflected copies: the checks
+        // above can fail.
+        let apart = (0..SIZE * SIZE)
+            .filter_map(|i| world_at(i % SIZE, i / SIZE))
+            .filter(|&p| {
+                let uv = spread.transform_point2((p + Vec2::ONE) * 0.5);
+                let n = decoded(&map, uv, wrap);
+                (mirrored_normal(n, uv, wrap) - n).abs().max_element() > 0.1
+            })
+            .count();
+        assert!(apart > (SIZE * SIZE / 10) as usize, "{}: {apart}", map.name);
+    }
+}
+
+/// Without the twins: a mirrored dome is a dome. With the map mirrored and the UVs spread over
+/// two copies along one axis, the stored copy and its reflection both have their lit flank
+/// towards the light. Sampled mirrored but not turned over, the reflection was lit from the
+/// far side.
+#[test]
+fn a_mirrored_copy_of_a_dome_is_lit_as_a_dome() {
+    let map = dome_map();
+    for tbn in [TbnStrategy::World, TbnStrategy::Tangent] {
+        for (axis, light) in [
+            (Vec2::X, Vec3::new(-1.0, 0.0, -0.6)),
+            (Vec2::Y, Vec3::new(0.0, -1.0, -0.6)),
+        ] {
+            // uv' = 2 along the axis: texture 0.5 (the stored dome) lands at world −0.5 and
+            // texture 1.5 (its reflection) at world 0.5; a texture offset is a world offset.
+            let scale = Vec2::ONE + axis;
+            let material = Material {
+                wrap: [Wrap::Mirror; 2],
+                ..normal_material(map.clone(), Mat3::from_scale(scale))
+            };
+            let img = render(&scene(material, light, tbn));
+            for centre in [-0.5, 0.5] {
+                let c = axis * centre;
+                let (near, far) = (red_at(&img, c + axis * 0.2), red_at(&img, c - axis * 0.2));
+                assert!(
+                    near > far + 40,
+                    "{tbn:?}, copy at {c}: lit along {axis}: flank facing the light {near}, away {far}"
                 );
             }
         }

@@ -23,7 +23,7 @@ pub mod silhouette;
 pub mod specular_aa;
 pub mod surface;
 
-pub use normal::{decode_normal, encode_normal, height_value, uv_tangent};
+pub use normal::{decode_normal, encode_normal, height_value, mirrored_normal, uv_tangent};
 
 pub use crate::color::{linear_to_srgb, srgb_to_linear};
 use crate::light::{Attenuation, Light, LightKind};

@@ -2,9 +2,10 @@
 //! `decode_normal`, with the same maths; [`height_value`] is what the shader gets from the
 //! height texture's R (where the uploader puts the material's channel) after its `texel_depth`.
 
-use glam::{Mat3, Vec3, Vec4};
+use glam::{Mat3, Vec2, Vec3, Vec4};
 
 use crate::material::{Channel, HeightKind, NormalConvention, NormalEncoding};
+use crate::texture::Wrap;
 
 /// A normal-map texel (linear, [0, 1]) to a unit tangent-space normal, in OpenGL's frame
 /// (+X along +u, +Y along +v, +Z out of the surface):
@@ -38,6 +39,19 @@ pub fn decode_normal(
     } else {
         Vec3::Z
     }
+}
+
+/// A decoded normal `n` of a map sampled at `uv` with `wrap` along u and v. Mirrored repeat
+/// ([`Wrap::Mirror`]) shows every other copy of the map reflected, and a reflected copy's
+/// slopes run the other way: `n.x` turns over where `floor(u)` is odd, `n.y` where `floor(v)`
+/// is, so a mirrored copy of a bump is lit as a bump. (A parallax march needs nothing of the
+/// kind: a reflected height field is still a height field.) The twin of the shader's
+/// `mirrored_normal`.
+pub fn mirrored_normal(n: Vec3, uv: Vec2, wrap: [Wrap; 2]) -> Vec3 {
+    // fract as WGSL has it (x − floor x): at least a half for an odd floor, negative u too.
+    let odd = |t: f32| t * 0.5 - (t * 0.5).floor() >= 0.5;
+    let turn = |c: f32, t: f32, w: Wrap| if w == Wrap::Mirror && odd(t) { -c } else { c };
+    Vec3::new(turn(n.x, uv.x, wrap[0]), turn(n.y, uv.y, wrap[1]), n.z)
 }
 
 /// The inverse of [`decode_normal`] at strength 1 for [`NormalEncoding::Xyz`]: a unit normal in
@@ -184,5 +198,27 @@ mod tests {
         assert_eq!(height_value(t, HeightKind::Depth, Channel::R), 0.8);
         assert_eq!(height_value(t, HeightKind::Height, Channel::A), 0.9);
         assert!((height_value(t, HeightKind::Depth, Channel::A) - 0.1).abs() < 1e-6);
+    }
+
+    #[test]
+    fn mirrored_copies_turn_their_normals_over() {
+        let n = Vec3::new(0.6, -0.48, 0.64);
+        // u's copy: 0 kept, 1 reflected, −1 reflected, 2 kept, −2 kept.
+        for (u, flipped) in [
+            (0.2, false),
+            (1.2, true),
+            (-0.2, true),
+            (2.7, false),
+            (-1.3, false),
+        ] {
+            let m = mirrored_normal(n, Vec2::new(u, 0.5), [Wrap::Mirror, Wrap::Repeat]);
+            let x = if flipped { -n.x } else { n.x };
+            assert_eq!(m, Vec3::new(x, n.y, n.z), "u {u}");
+        }
+        let both = mirrored_normal(n, Vec2::new(1.5, 1.5), [Wrap::Mirror; 2]);
+        assert_eq!(both, Vec3::new(-n.x, -n.y, n.z));
+        for w in [Wrap::Repeat, Wrap::Clamp] {
+            assert_eq!(mirrored_normal(n, Vec2::new(1.5, -0.5), [w; 2]), n, "{w}");
+        }
     }
 }

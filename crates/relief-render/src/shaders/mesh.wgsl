@@ -308,6 +308,9 @@ fn shade(in: VertexOut, front: bool) -> Shaded {
         let texel = sample_material(normal_map, uv, g);
         let strength = select(draw_fs.normal_strength, 1.0, has_flag(SPEC_MATERIAL_FLAGS, MAT_UNIT_NORMAL_STRENGTH));
         n_tangent = decode_normal(texel, SPEC_MATERIAL_FLAGS, strength);
+        if has_flag(SPEC_MATERIAL_FLAGS, MAT_MIRROR_U | MAT_MIRROR_V) {
+            n_tangent = mirrored_normal(n_tangent, uv, SPEC_MATERIAL_FLAGS);
+        }
         if has_flag(SPEC_MATERIAL_FLAGS, MAT_SPECULAR_AA) {
             // The filtered texel's length is the spread of the normals under the pixel.
             shininess = toksvig_shininess(draw_fs.shininess, normal_length(texel, SPEC_MATERIAL_FLAGS));

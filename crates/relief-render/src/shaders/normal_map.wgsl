@@ -1,5 +1,6 @@
 // Tangent frames and normal maps. CPU twins: relief_core::tangents (orthonormalize, bitangent)
-// and relief_core::shading (decode_normal; normal_length and toksvig_shininess in specular_aa).
+// and relief_core::shading (decode_normal, mirrored_normal; normal_length and toksvig_shininess
+// in specular_aa).
 
 // Gram-Schmidt: removes from T its component along N, so that T, B, N are orthonormal even
 // after interpolation or a shear from the model matrix.
@@ -51,6 +52,15 @@ fn decode_normal(texel: vec4<f32>, flags: u32, strength: f32) -> vec3<f32> {
     let n = vec3<f32>(xy * strength, z);
     let len2 = dot(n, n);
     return select(vec3<f32>(0.0, 0.0, 1.0), n * inverseSqrt(len2), len2 > 1e-12);
+}
+
+// A map sampled with mirrored repeat shows every other copy reflected, whose slopes run the
+// other way: the normal's x (y) turns over where floor(u) (floor(v)) is odd. A parallax march
+// needs nothing of the kind: a reflected height field is still a height field.
+fn mirrored_normal(n: vec3<f32>, uv: vec2<f32>, flags: u32) -> vec3<f32> {
+    let odd = fract(uv * 0.5) >= vec2<f32>(0.5);
+    let mirror = vec2<bool>(has_flag(flags, MAT_MIRROR_U), has_flag(flags, MAT_MIRROR_V));
+    return vec3<f32>(select(n.xy, -n.xy, odd & mirror), n.z);
 }
 
 // Toksvig's |Na|: the length of the fetched texel's vector before strength, rounding allowance
