@@ -14,6 +14,7 @@ pub mod choice;
 pub mod color;
 pub mod curvature;
 pub mod doctor;
+mod draw_order;
 pub mod files;
 pub mod fix;
 pub mod image_diff;

@@ -185,6 +185,32 @@ impl Mesh {
         })
     }
 
+    /// Adds `part`'s vertices, moved by `offset`, and its triangles. Tangents stay only if
+    /// both meshes have them (or this one is empty), to be generated again otherwise; colours
+    /// are kept if either has them, the other's vertices opaque white.
+    pub fn append(&mut self, part: &Mesh, offset: Vec3) {
+        let (base, empty) = (self.vertex_count(), self.positions.is_empty());
+        (self.positions).extend(part.positions.iter().map(|p| *p + offset));
+        self.normals.extend(&part.normals);
+        self.uvs.extend(&part.uvs);
+        self.tangents = match (self.tangents.take(), &part.tangents) {
+            (Some(mut t), Some(more)) => {
+                t.extend(more);
+                Some(t)
+            }
+            (None, Some(more)) if empty => Some(more.clone()),
+            _ => None,
+        };
+        if self.colors.is_some() || part.colors.is_some() {
+            let colors = self.colors.get_or_insert_with(|| vec![Vec4::ONE; base]);
+            match &part.colors {
+                Some(c) => colors.extend(c),
+                None => colors.resize(base + part.vertex_count(), Vec4::ONE),
+            }
+        }
+        (self.indices).extend(part.indices.iter().map(|i| i + base as u32));
+    }
+
     /// Axis-aligned bounds `(min, max)`; `None` for a mesh without vertices.
     pub fn bounds(&self) -> Option<(Vec3, Vec3)> {
         let first = *self.positions.first()?;
@@ -216,6 +242,30 @@ impl Mesh {
 mod tests {
     use super::*;
     use crate::primitives;
+
+    #[test]
+    fn append_moves_renumbers_and_keeps_what_both_parts_have() {
+        let quad = primitives::quad(1.0, 1.0);
+        let mut mesh = Mesh::default();
+        mesh.append(&quad, Vec3::ZERO);
+        assert_eq!(mesh, quad);
+        let mut coloured = quad.clone();
+        coloured.colors = Some(vec![Vec4::new(1.0, 0.0, 0.0, 0.5); 4]);
+        coloured.tangents = None;
+        mesh.append(&coloured, Vec3::Z);
+        assert_eq!(mesh.vertex_count(), 8);
+        assert_eq!(mesh.positions[4], quad.positions[0] + Vec3::Z);
+        assert_eq!(
+            mesh.indices[6..],
+            quad.indices.iter().map(|i| i + 4).collect::<Vec<_>>()[..]
+        );
+        // The first part's vertices are opaque white; one part without tangents drops them.
+        let colors = mesh.colors.as_ref().unwrap();
+        assert_eq!(colors[..4], [Vec4::ONE; 4]);
+        assert_eq!(colors[4], Vec4::new(1.0, 0.0, 0.0, 0.5));
+        assert!(mesh.tangents.is_none());
+        mesh.validate().unwrap();
+    }
 
     #[test]
     fn validation_catches_each_fault() {

@@ -43,7 +43,7 @@ pub fn cube(size: f32) -> Mesh {
     let mut mesh = Mesh::default();
     for (n, u) in faces {
         let v = n.cross(u);
-        append(&mut mesh, &face(n * h, u * size, v * size, Vec2::ONE));
+        mesh.append(&face(n * h, u * size, v * size, Vec2::ONE), Vec3::ZERO);
     }
     mesh
 }
@@ -139,16 +139,6 @@ fn grid(cols: u32, rows: u32, at: impl Fn(f32, f32) -> (Vec3, Vec3, Vec3)) -> Me
         }
     }
     mesh
-}
-
-fn append(into: &mut Mesh, part: &Mesh) {
-    let base = into.positions.len() as u32;
-    into.positions.extend(&part.positions);
-    into.normals.extend(&part.normals);
-    into.uvs.extend(&part.uvs);
-    let tangents = into.tangents.get_or_insert_with(Vec::new);
-    tangents.extend(part.tangents.iter().flatten().copied());
-    into.indices.extend(part.indices.iter().map(|i| i + base));
 }
 
 #[cfg(test)]

@@ -349,75 +349,11 @@ impl Scene {
             })
             .reduce(|(a, b), (c, d)| (a.min(c), b.max(d)))
     }
-
-    /// The order objects are drawn in, as indices into `objects`: the opaque ones as listed,
-    /// then the see-through ones ([`Material::alpha_blend`]) farthest first along the
-    /// camera's view direction, by the centre of their bounds. Each lays its colour over what
-    /// is behind it, so whatever is behind must be there first; ties keep the listed order.
-    /// Within one object faces are not sorted.
-    pub fn draw_order(&self) -> Vec<usize> {
-        let forward = (self.camera.target - self.camera.position).normalize_or_zero();
-        let depth = |o: &Object| {
-            let centre = o
-                .mesh
-                .bounds()
-                .map_or(Vec3::ZERO, |(lo, hi)| (lo + hi) * 0.5);
-            (o.transform.transform_point3(centre) - self.camera.position).dot(forward)
-        };
-        let (blended, opaque): (Vec<usize>, Vec<usize>) =
-            (0..self.objects.len()).partition(|&i| self.objects[i].material.alpha_blend);
-        // A depth is a pass over the mesh's vertices: once each, not once a comparison. The
-        // sort is stable, so ties keep their listed order.
-        let mut blended: Vec<(f32, usize)> = (blended.into_iter())
-            .map(|i| (depth(&self.objects[i]), i))
-            .collect();
-        blended.sort_by(|a, b| b.0.total_cmp(&a.0));
-        opaque
-            .into_iter()
-            .chain(blended.into_iter().map(|(_, i)| i))
-            .collect()
-    }
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::camera::Projection;
-
-    #[test]
-    fn see_through_objects_draw_after_the_opaque_ones_farthest_first() {
-        let mut scene = Scene::new(Camera::look_at(
-            Vec3::new(0.0, 0.0, 5.0),
-            Vec3::ZERO,
-            Projection::Orthographic {
-                height: 4.0,
-                near: 0.1,
-                far: 20.0,
-            },
-        ));
-        let glass = Material {
-            alpha_blend: true,
-            ..Material::default()
-        };
-        let at = |z: f32| Mat4::from_translation(Vec3::new(0.0, 0.0, z));
-        let quad = || crate::primitives::quad(1.0, 1.0);
-        for (name, z, m) in [
-            ("near glass", 2.0, glass.clone()),
-            ("wall", -3.0, Material::default()),
-            ("far glass", -1.0, glass.clone()),
-            ("floor", 0.0, Material::default()),
-            ("middle glass", 0.0, glass),
-        ] {
-            scene.objects.push(Object::new(name, quad(), at(z), m));
-        }
-        let names: Vec<&str> = (scene.draw_order().into_iter())
-            .map(|i| scene.objects[i].name.as_str())
-            .collect();
-        assert_eq!(
-            names,
-            ["wall", "floor", "far glass", "middle glass", "near glass"]
-        );
-    }
     use crate::primitives;
 
     #[test]

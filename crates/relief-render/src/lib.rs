@@ -31,6 +31,7 @@ mod resources;
 mod samplers;
 mod shaders;
 mod shadow;
+mod sorted;
 mod timing;
 mod uniforms;
 

@@ -58,6 +58,8 @@ pub struct Renderer {
     /// grows. The values hold the views too, so an address is never reused while its group
     /// lives.
     draw_groups: HashMap<DrawGroupKey, (wgpu::BindGroup, [Arc<GpuTexture>; MapSlot::COUNT])>,
+    /// See-through objects' triangles, farthest first.
+    sorted: crate::sorted::SortedIndices,
     attachments: AttachmentCache,
     shadows: ShadowMaps,
     timer: Option<FrameTimer>,
@@ -118,6 +120,7 @@ impl Renderer {
             draw_stride,
             draw_capacity: 1,
             draw_groups: HashMap::new(),
+            sorted: Default::default(),
             attachments: AttachmentCache::default(),
             timer: None,
             health,
@@ -241,6 +244,7 @@ impl Renderer {
             self.queue.write_buffer(&self.draw_buffer, 0, &staging);
         }
 
+        self.sorted.prepare(&self.device, &self.queue, scene);
         let plan = relief_core::shading::shadow::ShadowPlan::of(scene);
         self.shadows.prepare(
             &self.device,
@@ -334,7 +338,8 @@ impl Renderer {
                 if let Some(k) = second {
                     pass.set_vertex_buffer(1, k.slice(..));
                 }
-                pass.set_index_buffer(mesh.indices.slice(..), wgpu::IndexFormat::Uint32);
+                let indices = self.sorted.get(i).unwrap_or(&mesh.indices);
+                pass.set_index_buffer(indices.slice(..), wgpu::IndexFormat::Uint32);
                 pass.draw_indexed(0..mesh.index_count, 0, 0..1);
             }
         }

@@ -1,5 +1,5 @@
 //! See-through materials (glTF's `alphaMode: BLEND`, MTL's `d`): the lit colour goes over what
-//! is behind it by its alpha, whatever order the scene lists objects in, and its shadow is a
+//! is behind it by its alpha, whatever order the scene lists objects (or a mesh its triangles) in, and its shadow is a
 //! cut-out at one half. A vertex colour's alpha multiplies the opacity, in the shadow pass too.
 //!
 //! The stage is the shadow tests' (a floor at z = 0 seen from straight above, orthographically)
@@ -112,26 +112,26 @@ fn a_see_through_square_lays_its_colour_over_the_floor() {
     }
 }
 
-#[test]
-fn see_through_squares_compose_farthest_first_whatever_their_order() {
+/// A square: centre x and height z over the floor, colour and opacity.
+type Square = (f32, f32, Vec3, f32);
+/// Two overlapping squares, the near one red and half opaque, the far one blue.
+const NEAR: Square = (-0.5, 1.0, Vec3::new(0.9, 0.1, 0.1), 0.5);
+const FAR: Square = (0.5, 0.5, Vec3::new(0.1, 0.2, 0.9), 0.7);
+
+/// How far `frame` is from [`FAR`] laid over the floor and [`NEAR`] over that (`right`), and
+/// from the other order (`wrong`), each composed from opaque renders of the squares alone.
+fn far_first_errors(frame: &image::RgbaImage) -> (i32, i32) {
     let output = OutputEncoding::Linear;
-    let (red, blue) = (Vec3::new(0.9, 0.1, 0.1), Vec3::new(0.1, 0.2, 0.9));
-    let (near, far) = ((-0.5, 1.0, red, 0.5), (0.5, 0.5, blue, 0.7));
-    let alone = |(x, z, c, _): (f32, f32, Vec3, f32)| {
+    let alone = |(x, z, c, _): Square| {
         let mut s = stage(output, light_above());
         s.objects.push(square("alone", x, z, c, 1.0, false));
         render(&s)
     };
     let floor = render(&stage(output, light_above()));
-    let (near_opaque, far_opaque) = (alone(near), alone(far));
-    let mut both = stage(output, light_above());
-    for (name, (x, z, c, a)) in [("near", near), ("far", far)] {
-        both.objects.push(square(name, x, z, c, a, true));
-    }
-    let both = render(&both);
+    let (near_opaque, far_opaque) = (alone(NEAR), alone(FAR));
     let worst_of = |first, second| {
         let mut worst = 0;
-        for (x, y, p) in both.enumerate_pixels() {
+        for (x, y, p) in frame.enumerate_pixels() {
             if let Some(want) = compose(&floor, first, second, x, y) {
                 let err = (0..3).map(|i| (p[i] as i32 - want[i] as i32).abs()).max();
                 worst = worst.max(err.unwrap());
@@ -139,14 +139,48 @@ fn see_through_squares_compose_farthest_first_whatever_their_order() {
         }
         worst
     };
-    let right = worst_of((&far_opaque, far.0, far.3), (&near_opaque, near.0, near.3));
+    let right = worst_of((&far_opaque, FAR.0, FAR.3), (&near_opaque, NEAR.0, NEAR.3));
+    let wrong = worst_of((&near_opaque, NEAR.0, NEAR.3), (&far_opaque, FAR.0, FAR.3));
+    (right, wrong)
+}
+
+#[test]
+fn see_through_squares_compose_farthest_first_whatever_their_order() {
+    let mut both = stage(OutputEncoding::Linear, light_above());
+    for (name, (x, z, c, a)) in [("near", NEAR), ("far", FAR)] {
+        both.objects.push(square(name, x, z, c, a, true));
+    }
+    let (right, wrong) = far_first_errors(&render(&both));
     assert!(
         right <= 2,
         "{right}/255 from the far square under the near one"
     );
     // Where they overlap, the other order gives another colour: the check can fail.
-    let wrong = worst_of((&near_opaque, near.0, near.3), (&far_opaque, far.0, far.3));
     assert!(wrong > 20, "the two orders differ by only {wrong}/255");
+}
+
+/// The same two squares as one see-through mesh, coloured by vertex (COLOR_0's alpha the
+/// opacity), the near one's triangles listed first: its triangles are drawn farthest first,
+/// as separate objects are.
+#[test]
+fn the_faces_of_one_see_through_mesh_compose_farthest_first() {
+    let mut mesh = relief_core::Mesh::default();
+    for (x, z, c, a) in [NEAR, FAR] {
+        let mut q = primitives::quad(2.0, 2.0);
+        q.colors = Some(vec![c.extend(a); q.vertex_count()]);
+        mesh.append(&q, Vec3::new(x, 0.0, z));
+    }
+    let mut scene = stage(OutputEncoding::Linear, light_above());
+    let glass = Material {
+        alpha_blend: true,
+        ..common::matte_white()
+    };
+    (scene.objects).push(Object::new("glass", mesh, Mat4::IDENTITY, glass));
+    let (right, wrong) = far_first_errors(&render(&scene));
+    assert!(
+        right <= 2,
+        "{right}/255 from the far square under the near one (listed order: {wrong}/255)"
+    );
 }
 
 /// How much of a square centred at x = `cx` covers pixel (x, y): 1 inside, 0 outside, `None`
