@@ -398,10 +398,17 @@ impl Material {
     /// map there is nothing to march through, so no parallax, and self-shadows and the depth
     /// offset need a parallax hit. A curved silhouette needs a layered march (the single
     /// offsets have no ray to bend) and writes the hit's depth, so it turns the depth offset on.
+    /// The accelerated marches' bounds (the maximum mipmap, the cone map) are built for maps
+    /// that repeat: beyond a clamped or mirrored edge they would bound other texels than the
+    /// sampler reads, so such a material takes the march they accelerate, occlusion, which
+    /// they agree with.
     pub fn effective_parallax(&self) -> Parallax {
         let mut p = self.parallax;
         if self.height_map.is_none() {
             p.method = ParallaxMethod::None;
+        }
+        if self.marches_unaccelerated() {
+            p.method = ParallaxMethod::Occlusion;
         }
         let marching = p.method != ParallaxMethod::None;
         p.shadows &= marching;
@@ -415,6 +422,16 @@ impl Material {
         }
         p.depth_offset |= p.silhouette == Silhouette::Curved;
         p
+    }
+
+    /// Whether an accelerated march was asked for on maps that do not repeat, and occlusion is
+    /// drawn instead ([`Material::effective_parallax`]).
+    pub fn marches_unaccelerated(&self) -> bool {
+        let accelerated = matches!(
+            self.parallax.method,
+            ParallaxMethod::MaxMip | ParallaxMethod::Cone
+        );
+        accelerated && self.height_map.is_some() && self.wrap != [Wrap::Repeat; 2]
     }
 
     /// The specular anti-aliasing the surface is shaded with: without a normal map every
@@ -433,5 +450,48 @@ impl Material {
             albedo,
             ..Self::default()
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::texture::ColorSpace;
+
+    #[test]
+    fn accelerated_marches_fall_back_to_occlusion_on_maps_that_do_not_repeat() {
+        let heights = Texture::from_rgba8("h", 2, 2, vec![128; 16], ColorSpace::Linear).unwrap();
+        let with = |method, wrap| Material {
+            height_map: Some(HeightMap {
+                texture: Arc::new(heights.clone()),
+                kind: HeightKind::Height,
+                channel: Channel::default(),
+                scale: 0.05,
+                bias: 0.0,
+            }),
+            parallax: Parallax {
+                method,
+                ..Parallax::default()
+            },
+            wrap,
+            ..Material::default()
+        };
+        for method in [ParallaxMethod::MaxMip, ParallaxMethod::Cone] {
+            let repeating = with(method, [Wrap::Repeat; 2]);
+            assert_eq!(repeating.effective_parallax().method, method);
+            assert!(!repeating.marches_unaccelerated());
+            for wrap in [[Wrap::Clamp, Wrap::Repeat], [Wrap::Repeat, Wrap::Mirror]] {
+                let m = with(method, wrap);
+                assert_eq!(
+                    m.effective_parallax().method,
+                    ParallaxMethod::Occlusion,
+                    "{method} {wrap:?}"
+                );
+                assert!(m.marches_unaccelerated());
+            }
+        }
+        // The other methods read the map as the sampler does, whatever its wrap.
+        let relief = with(ParallaxMethod::Relief, [Wrap::Mirror; 2]);
+        assert_eq!(relief.effective_parallax().method, ParallaxMethod::Relief);
     }
 }

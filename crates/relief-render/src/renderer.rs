@@ -373,6 +373,13 @@ impl Renderer {
                     o.name
                 );
             }
+            if o.material.marches_unaccelerated() {
+                log::warn!(
+                    "{}: {} needs repeating maps; their clamped or mirrored edges march as occlusion",
+                    o.name,
+                    o.material.parallax.method
+                );
+            }
         }
         scoped(&device, Some(&health), || {
             self.pipelines
