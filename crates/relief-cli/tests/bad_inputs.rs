@@ -331,6 +331,11 @@ fn model_cases() -> Vec<Case> {
             "alpha.toml: object 0 material: alpha must be within 0..=1, not 2",
         ),
         case(
+            "scene-wrap",
+            &r("wrap.toml"),
+            "wrap.toml: line 3, column 12: unknown variant `mirrored`, expected one of `repeat`, `clamp`, `mirror`",
+        ),
+        case(
             "obj-opacity-map-missing",
             &r("no-mask.obj"),
             "missing texture gone-mask.png",

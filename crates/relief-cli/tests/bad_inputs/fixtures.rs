@@ -140,6 +140,10 @@ impl Fixtures {
             "[[objects]]\nprimitive = \"quad\"\nmaterial = { alpha = 2, alpha_blend = true }\n",
         );
         self.write(
+            "wrap.toml",
+            "[[objects]]\nprimitive = \"quad\"\nmaterial = { wrap = \"mirrored\" }\n",
+        );
+        self.write(
             "cut-texture.toml",
             "[[objects]]\nprimitive = \"quad\"\nmaterial = { normal_map = \"cut.png\" }\n",
         );
