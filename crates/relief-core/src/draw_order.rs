@@ -50,8 +50,14 @@ impl Object {
     /// file listed them in. `None` for an opaque object or a single triangle, drawn as listed.
     /// Triangles that cross each other have no such order; each is placed by its centroid.
     pub fn far_first_indices(&self, camera: &Camera) -> Option<Vec<u32>> {
-        (self.material.alpha_blend && self.mesh.triangle_count() > 1)
+        self.draws_far_first()
             .then(|| far_first(&self.mesh, self.transform, camera))
+    }
+
+    /// Whether [`Object::far_first_indices`] orders this object's triangles: see-through,
+    /// with more than one.
+    pub fn draws_far_first(&self) -> bool {
+        self.material.alpha_blend && self.mesh.triangle_count() > 1
     }
 }
 

@@ -12,7 +12,7 @@ use relief_core::{Mesh, Scene};
 struct SortKey {
     mesh: Arc<Mesh>,
     transform: [u32; 16],
-    eye: [u32; 6],
+    eye: [[u32; 3]; 2],
 }
 
 impl PartialEq for SortKey {
@@ -27,14 +27,10 @@ impl SortKey {
     fn of(scene: &Scene, i: usize) -> Self {
         let o = &scene.objects[i];
         let c = &scene.camera;
-        let bits = |v: &[f32]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
-        let eye = bits(&[c.position.to_array(), c.target.to_array()].concat());
         Self {
             mesh: o.mesh.clone(),
-            transform: bits(&o.transform.to_cols_array())
-                .try_into()
-                .expect("16 floats"),
-            eye: eye.try_into().expect("6 floats"),
+            transform: o.transform.to_cols_array().map(f32::to_bits),
+            eye: [c.position, c.target].map(|p| p.to_array().map(f32::to_bits)),
         }
     }
 }
@@ -52,8 +48,7 @@ impl SortedIndices {
         self.by_object.resize_with(scene.objects.len(), || None);
         self.by_object.truncate(scene.objects.len());
         for (i, object) in scene.objects.iter().enumerate() {
-            let blended = object.material.alpha_blend && object.mesh.triangle_count() > 1;
-            if !blended {
+            if !object.draws_far_first() {
                 self.by_object[i] = None;
                 continue;
             }
