@@ -184,6 +184,18 @@ impl Material {
         }
         false
     }
+
+    /// Takes the map out of `slot`; the material's other settings stay. Returns whether there
+    /// was one.
+    pub fn remove_map(&mut self, slot: MapSlot) -> bool {
+        match slot {
+            MapSlot::Albedo => self.albedo_map.take().is_some(),
+            MapSlot::Normal => self.normal_map.take().is_some(),
+            MapSlot::Height => self.height_map.take().is_some(),
+            MapSlot::Occlusion => self.occlusion_map.take().is_some(),
+            MapSlot::Emissive => self.emissive_map.take().is_some(),
+        }
+    }
 }
 
 #[cfg(test)]
@@ -224,5 +236,10 @@ mod tests {
         assert_eq!(maps[MapSlot::Albedo.index()].unwrap().channel, None);
         assert_eq!(m.parallax.method, ParallaxMethod::Occlusion);
         assert_eq!(m.emissive, glam::Vec3::ONE);
+        for slot in MapSlot::ALL {
+            assert!(m.remove_map(slot), "{slot}");
+            assert!(m.map(slot).is_none() && !m.remove_map(slot), "{slot}");
+        }
+        assert!(m.maps().iter().all(Option::is_none));
     }
 }

@@ -35,13 +35,17 @@ use super::gltf_ctx::{Ctx, image_name};
 use super::gltf_data::{read_floats, read_indices, read_uri, split_glb};
 use super::gltf_document::{SUPPORTED_REQUIRED, load_buffers, parse_document};
 use super::gltf_instancing::instances;
-use super::gltf_material::{GltfMaterial, convert_material, gltf_material_name, used_images};
+use super::gltf_material::{
+    GltfMaterial, convert_material, gltf_material_name, leave_out, used_images,
+};
 use super::gltf_morph;
 use super::gltf_nodes::{node_camera, node_light, scene_nodes};
 use super::images::Decoded;
 use super::normals::generate_normals;
 use super::paths::AssetRoot;
 use super::{LoadError, LoadOptions, LoadedScene, Warnings, bake_mirror};
+use crate::maps::MapSlot;
+use crate::material::Material;
 use crate::mesh::Mesh;
 use crate::scene::Object;
 
@@ -272,16 +276,7 @@ fn node_objects(
             continue;
         }
         let gm = material_for(ctx, &prim)?;
-        let has_uvs = prim.get(&gltf::Semantic::TexCoords(gm.uv_set)).is_some();
-        let mut material = gm.material.clone();
-        if !has_uvs && (material.normal_map.is_some() || material.albedo_map.is_some()) {
-            ctx.warnings.push(format!(
-                "{}: {element}: no TEXCOORD_{} for its material's textures; textures ignored",
-                ctx.file, gm.uv_set
-            ));
-            material.normal_map = None;
-            material.albedo_map = None;
-        }
+        let material = primitive_material(ctx, &prim, &gm, &element);
         let shape = weights.iter().map(|w| w.to_bits()).collect();
         let key = (mesh.index(), prim.index(), mirrored, shape);
         let mesh_arc = match ctx.meshes.get(&key) {
@@ -318,6 +313,54 @@ fn material_for(ctx: &mut Ctx, prim: &gltf::Primitive) -> Result<GltfMaterial, L
     let gm = convert_material(ctx, &m)?;
     ctx.materials.insert(m.index(), gm.clone());
     Ok(gm)
+}
+
+/// `gm`'s material as `prim` can draw it: without the maps whose UVs it lacks. A map on
+/// another UV set stays where that set holds the same UVs as the material's own (exporters often
+/// write one set twice); elsewhere it would show its texels in the wrong places.
+fn primitive_material(
+    ctx: &mut Ctx,
+    prim: &gltf::Primitive,
+    gm: &GltfMaterial,
+    element: &str,
+) -> Material {
+    let mut material = gm.material.clone();
+    let uvs = |ctx: &Ctx, set: u32| {
+        let acc = prim.get(&gltf::Semantic::TexCoords(set))?;
+        read_floats::<2>(&acc, &ctx.buffers).ok()
+    };
+    if prim.get(&gltf::Semantic::TexCoords(gm.uv_set)).is_none() {
+        let mut dropped = false;
+        for slot in MapSlot::ALL {
+            dropped |= leave_out(&mut material, slot);
+        }
+        if dropped {
+            ctx.warnings.push(format!(
+                "{}: {element}: no TEXCOORD_{} for its material's textures; textures ignored",
+                ctx.file, gm.uv_set
+            ));
+        }
+        return material;
+    }
+    // Read only where a map needs the comparison: most materials use one set.
+    let own = if gm.other_sets.is_empty() {
+        None
+    } else {
+        uvs(ctx, gm.uv_set)
+    };
+    for other in &gm.other_sets {
+        if own.is_some() && uvs(ctx, other.set) == own {
+            continue;
+        }
+        leave_out(&mut material, other.slot);
+        ctx.warnings.push(format!(
+            "{}: {element}: its material's {} texture reads TEXCOORD_{}, its other textures \
+             TEXCOORD_{}; the {} texture is not drawn (relief reads a material's maps through \
+             one UV set)",
+            ctx.file, other.name, other.set, gm.uv_set, other.name
+        ));
+    }
+    material
 }
 
 fn build_mesh(

@@ -8,6 +8,7 @@ use std::sync::Arc;
 use super::images::Decoded;
 use super::paths::AssetRoot;
 use super::{LoadError, LoadOptions, Warnings};
+use crate::maps::MapSlot;
 use crate::material::Material;
 use crate::mesh::Mesh;
 use crate::texture::{ColorSpace, Texture};
@@ -58,4 +59,16 @@ pub(crate) fn image_name(image: &gltf::Image) -> String {
 pub(crate) struct GltfMaterial {
     pub material: Material,
     pub uv_set: u32,
+    /// Its maps that read another UV set through the same transform: drawn only on a
+    /// primitive whose two sets hold the same UVs.
+    pub other_sets: Vec<OtherSet>,
+}
+
+/// A material's map on another UV set than its others.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct OtherSet {
+    pub slot: MapSlot,
+    /// Its glTF name in messages ("occlusion").
+    pub name: &'static str,
+    pub set: u32,
 }

@@ -19,9 +19,11 @@
 //! `baseColorTexture` becomes the sRGB albedo map (times the factor above), `normalTexture` a
 //! linear, OpenGL-convention normal map whose `scale` is the strength, `occlusionTexture` the
 //! occlusion map and `emissiveTexture` the sRGB emissive map. relief's material has one UV set
-//! and one UV transform: both come from the first of the normal, base colour, occlusion and
-//! emissive textures the material has, and a disagreement is warned about. Samplers other than
-//! repeat/linear are warned about (relief's renderer repeats and filters linearly).
+//! and one UV transform: both come from the first of the base colour, normal, occlusion and
+//! emissive textures the material has. A texture with another transform is not drawn, nor one
+//! on another UV set unless the primitive's two sets hold the same UVs; each is warned about.
+//! One sampler serves all of a material's maps: the base colour's, with a warning where
+//! another texture samples differently.
 
 use std::collections::BTreeSet;
 use std::sync::Arc;
@@ -31,7 +33,8 @@ use gltf::texture::{MagFilter, WrappingMode};
 
 use super::LoadError;
 pub(crate) use super::gltf_ctx::GltfMaterial;
-use super::gltf_ctx::{Ctx, image_name};
+use super::gltf_ctx::{Ctx, OtherSet, image_name};
+use crate::maps::MapSlot;
 use crate::material::{LightingModel, Material, NormalMap, OcclusionMap, SurfaceParams};
 use crate::texture::{ColorSpace, Magnification, Texture, VOrigin, Wrap};
 
@@ -132,6 +135,7 @@ pub(crate) fn convert_material(
         return Ok(GltfMaterial {
             material: Material::default(),
             uv_set: 0,
+            other_sets: Vec::new(),
         });
     };
     let file = ctx.file.clone();
@@ -197,21 +201,35 @@ pub(crate) fn convert_material(
         material.emissive_map = Some(tex);
         emissive_uv = Some(info_uv(&info));
     }
+    // One UV mapping per material: the first of these textures gives it, the base colour's
+    // first because it shows most. A texture read through another mapping would show its
+    // texels in the wrong places, so it is not drawn at all.
     let used = [
-        ("normal", normal_uv),
-        ("base colour", albedo_uv),
-        ("occlusion", occlusion_uv),
-        ("emissive", emissive_uv),
+        (MapSlot::Albedo, "base colour", albedo_uv),
+        (MapSlot::Normal, "normal", normal_uv),
+        (MapSlot::Occlusion, "occlusion", occlusion_uv),
+        (MapSlot::Emissive, "emissive", emissive_uv),
     ];
-    let mut present = used.iter().filter_map(|(name, uv)| Some((*name, (*uv)?)));
+    let mut present = used
+        .iter()
+        .filter_map(|&(slot, name, uv)| Some((slot, name, uv?)));
+    let mut other_sets = Vec::new();
     let (transform, uv_set) = match present.next() {
-        Some((first, uv)) => {
-            for (other, o) in present {
-                if o != uv {
+        Some((_, first, uv)) => {
+            for (slot, other, (t, set)) in present {
+                if t != uv.0 {
+                    leave_out(&mut material, slot);
                     ctx.warnings.push(format!(
-                        "{label}: {first} and {other} textures use different UV sets or \
-                         transforms; the {first} texture's are used for both"
+                        "{label}: its {other} texture's KHR_texture_transform differs from its \
+                         {first} texture's; the {other} texture is not drawn (relief reads a \
+                         material's maps through one UV transform)"
                     ));
+                } else if set != uv.1 {
+                    other_sets.push(OtherSet {
+                        slot,
+                        name: other,
+                        set,
+                    });
                 }
             }
             uv
@@ -243,7 +261,21 @@ pub(crate) fn convert_material(
              ({wrap:?} wrapping, {magnification:?} magnification)"
         ));
     }
-    Ok(GltfMaterial { material, uv_set })
+    Ok(GltfMaterial {
+        material,
+        uv_set,
+        other_sets,
+    })
+}
+
+/// Takes `slot`'s map out of `material`, and with the emissive map its emission: glTF's factor
+/// scales the texture, and alone it would light the whole surface.
+pub(crate) fn leave_out(material: &mut Material, slot: MapSlot) -> bool {
+    let had = material.remove_map(slot);
+    if slot == MapSlot::Emissive && had {
+        material.emissive = Vec3::ZERO;
+    }
+    had
 }
 
 /// The wrapping and magnification of `m`'s textures, the base colour's first (one sampler

@@ -52,30 +52,137 @@ fn occlusion_and_emission_are_loaded_with_their_factors() {
     );
 }
 
-#[test]
-fn occlusion_on_another_uv_set_is_warned_about() {
+/// A quad whose material samples `tex` as base colour on TEXCOORD_0 and as `slot` (a glTF
+/// material key) with `reference`'s extra fields, its second set `uv1`.
+fn two_mappings(
+    name: &str,
+    slot: &str,
+    reference: serde_json::Value,
+    uv1: Option<Vec<[f32; 2]>>,
+) -> relief_core::load::LoadedScene {
     let dir = tempdir();
     let mut g = Gltf::new();
+    g.extension_used("KHR_texture_transform");
     let img = g.image_in_buffer(&grey(128));
     let tex = g.texture(img);
-    let mat = g.material(json!({
+    let mut second = json!({ "index": tex });
+    second
+        .as_object_mut()
+        .unwrap()
+        .extend(reference.as_object().unwrap().clone());
+    let mut material = json!({
         "pbrMetallicRoughness": { "baseColorTexture": { "index": tex } },
-        "occlusionTexture": { "index": tex, "texCoord": 1 }
-    }));
+        "emissiveFactor": [1.0, 1.0, 1.0],
+    });
+    material[slot] = second;
+    let mat = g.material(material);
     let prim = Prim {
         material: Some(mat),
+        uv1,
         ..Prim::quad()
     }
     .write(&mut g);
     let m = g.mesh(vec![prim]);
     g.node(json!({ "mesh": m }), true);
-    let scene = load(&g.write_glb(dir.path(), "uvsets"));
+    load(&g.write_glb(dir.path(), name))
+}
+
+#[test]
+fn a_map_on_uvs_the_others_do_not_use_is_left_out_with_a_warning() {
+    // TEXCOORD_1 absent, then present with other UVs: the occlusion map would be read through
+    // TEXCOORD_0, at other texels than its own UVs name.
+    let other = vec![[0.2, 0.1]; 4];
+    for (name, uv1) in [("missing", None), ("different", Some(other))] {
+        let scene = two_mappings(name, "occlusionTexture", json!({ "texCoord": 1 }), uv1);
+        let all = scene.warnings.join("\n");
+        assert!(
+            all.contains(
+                "its material's occlusion texture reads TEXCOORD_1, its other textures \
+                 TEXCOORD_0; the occlusion texture is not drawn"
+            ),
+            "{name}: {all}"
+        );
+        let material = &scene.objects[0].material;
+        assert!(material.occlusion_map.is_none(), "{name}");
+        assert!(
+            material.albedo_map.is_some(),
+            "{name}: the base colour stays"
+        );
+    }
+}
+
+#[test]
+fn a_second_set_that_repeats_the_first_reads_the_same_texels() {
+    let uv0 = Prim::quad().uv0;
+    let scene = two_mappings("same", "occlusionTexture", json!({ "texCoord": 1 }), uv0);
+    assert!(scene.warnings.is_empty(), "{:?}", scene.warnings);
+    assert!(scene.objects[0].material.occlusion_map.is_some());
+}
+
+#[test]
+fn a_map_with_its_own_texture_transform_is_left_out_and_emits_nothing() {
+    let transform = json!({ "extensions": { "KHR_texture_transform": { "scale": [4.0, 4.0] } } });
+    let scene = two_mappings("tt", "emissiveTexture", transform, None);
     let all = scene.warnings.join("\n");
     assert!(
-        all.contains("base colour and occlusion textures use different UV sets"),
+        all.contains(
+            "its emissive texture's KHR_texture_transform differs from its base colour \
+             texture's; the emissive texture is not drawn"
+        ),
         "{all}"
     );
-    assert!(scene.objects[0].material.occlusion_map.is_some());
+    let material = &scene.objects[0].material;
+    assert!(material.emissive_map.is_none());
+    // The factor scales the texture: alone it would light the whole quad white.
+    assert_eq!(material.emissive, Vec3::ZERO);
+    assert!(material.albedo_map.is_some());
+}
+
+#[test]
+fn the_base_colour_keeps_its_mapping_over_the_normal_map() {
+    let other = vec![[0.2, 0.1]; 4];
+    let scene = two_mappings(
+        "normal",
+        "normalTexture",
+        json!({ "texCoord": 1 }),
+        Some(other),
+    );
+    let material = &scene.objects[0].material;
+    assert!(material.normal_map.is_none());
+    assert!(material.albedo_map.is_some());
+    // The mesh carries the base colour's UVs (TEXCOORD_0, v flipped).
+    let uvs = &scene.objects[0].mesh.uvs;
+    assert_eq!(uvs[2], glam::Vec2::new(1.0, 1.0));
+}
+
+#[test]
+fn a_primitive_without_uvs_draws_none_of_its_maps() {
+    let dir = tempdir();
+    let mut g = Gltf::new();
+    let img = g.image_in_buffer(&grey(64));
+    let tex = g.texture(img);
+    let mat = g.material(json!({
+        "occlusionTexture": { "index": tex },
+        "emissiveTexture": { "index": tex },
+        "emissiveFactor": [1.0, 0.5, 0.25],
+    }));
+    let prim = Prim {
+        material: Some(mat),
+        uv0: None,
+        ..Prim::quad()
+    }
+    .write(&mut g);
+    let m = g.mesh(vec![prim]);
+    g.node(json!({ "mesh": m }), true);
+    let scene = load(&g.write_glb(dir.path(), "nouv"));
+    let all = scene.warnings.join("\n");
+    assert!(
+        all.contains("no TEXCOORD_0 for its material's textures"),
+        "{all}"
+    );
+    let material = &scene.objects[0].material;
+    assert!(material.maps().iter().all(Option::is_none));
+    assert_eq!(material.emissive, Vec3::ZERO);
 }
 
 #[test]
