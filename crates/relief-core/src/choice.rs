@@ -60,7 +60,12 @@ pub fn deserialize<'de, T: Choice, D: serde::Deserializer<'de>>(d: D) -> Result<
     impl<T: Choice> serde::de::Visitor<'_> for V<T> {
         type Value = T;
         fn expecting(&self, f: &mut fmt::Formatter) -> fmt::Result {
-            write!(f, "a {}: one of {}", T::WHAT, T::NAMES.join(", "))
+            let article = if T::WHAT.starts_with(['a', 'e', 'i', 'o', 'u']) {
+                "an"
+            } else {
+                "a"
+            };
+            write!(f, "{article} {}: one of {}", T::WHAT, T::NAMES.join(", "))
         }
         fn visit_str<E: serde::de::Error>(self, s: &str) -> Result<T, E> {
             T::parse_name(s).map_err(|_| E::unknown_variant(s, T::NAMES))

@@ -176,6 +176,11 @@ fn colour(ctx: &Ctx, el: &str, key: &str, v: [f32; 3]) -> Result<Vec3, LoadError
 fn unit(ctx: &Ctx, el: &str, key: &str, v: f32, max: f32) -> Result<f32, LoadError> {
     if v.is_finite() && (0.0..=max).contains(&v) {
         Ok(v)
+    } else if max == f32::MAX {
+        Err(ctx.invalid(
+            el,
+            format!("{key} must be a finite number, at least 0, not {v}"),
+        ))
     } else {
         Err(ctx.invalid(el, format!("{key} must be within 0..={max}, not {v}")))
     }

@@ -380,6 +380,14 @@ fn bad_values_are_errors_naming_the_element() {
             "[materials.m]\nalpha_blend = \"yes\"\n",
             "line 2, column 15: invalid type: string \"yes\", expected a boolean",
         ),
+        (
+            "[materials.m]\nspecular = inf\n",
+            "material m: specular must be a finite number, at least 0, not inf",
+        ),
+        (
+            "[render]\noutput = 1\n",
+            "expected an output encoding: one of srgb, linear",
+        ),
     ];
     for (i, (text, want)) in cases.iter().enumerate() {
         let m = scene_err(&write(dir.path(), &format!("b{i}.toml"), text));
