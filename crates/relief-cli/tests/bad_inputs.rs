@@ -331,6 +331,11 @@ fn model_cases() -> Vec<Case> {
             "alpha.toml: object 0 material: alpha must be within 0..=1, not 2",
         ),
         case(
+            "gltf-skin-joint",
+            &r("skin.gltf"),
+            "skin.gltf: mesh 0 primitive 0: JOINTS_0: vertex 0 names joint 5 of a skin with 1 joint",
+        ),
+        case(
             "scene-wrap",
             &r("wrap.toml"),
             "wrap.toml: line 3, column 12: unknown variant `mirrored`, expected one of `repeat`, `clamp`, `mirror`",

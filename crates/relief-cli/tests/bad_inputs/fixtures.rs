@@ -94,6 +94,7 @@ impl Fixtures {
         nan[3] = f32::NAN;
         self.write("nan.gltf", gltf(&nan, &[0, 1, 2], 3));
         self.write("huge.gltf", gltf(&tri, &[0, 1, 2], 1_000_000_000));
+        self.write("skin.gltf", skinned_gltf(&tri, 5));
         let mut cut = b"glTF".to_vec();
         cut.extend(2u32.to_le_bytes());
         cut.extend(255u32.to_le_bytes());
@@ -294,6 +295,27 @@ fn gltf(positions: &[f32], indices: &[u32], count: u64) -> String {
         base64(&buf),
         buf.len() - pos_len,
         indices.len()
+    )
+}
+
+/// A triangle skinned to one joint, every vertex hanging from joint index `joint` alone.
+fn skinned_gltf(positions: &[f32], joint: u8) -> String {
+    let mut buf: Vec<u8> = positions.iter().flat_map(|f| f.to_le_bytes()).collect();
+    buf.extend([joint, 0, 0, 0].repeat(3));
+    let weights = [1.0f32, 0.0, 0.0, 0.0].repeat(3);
+    buf.extend(weights.iter().flat_map(|f| f.to_le_bytes()));
+    format!(
+        r#"{{"asset":{{"version":"2.0"}},
+"buffers":[{{"byteLength":{},"uri":"data:application/octet-stream;base64,{}"}}],
+"bufferViews":[{{"buffer":0,"byteLength":36}},{{"buffer":0,"byteOffset":36,"byteLength":12}},{{"buffer":0,"byteOffset":48,"byteLength":48}}],
+"accessors":[{{"bufferView":0,"componentType":5126,"count":3,"type":"VEC3","min":[0,0,0],"max":[1,1,0]}},
+{{"bufferView":1,"componentType":5121,"count":3,"type":"VEC4"}},
+{{"bufferView":2,"componentType":5126,"count":3,"type":"VEC4"}}],
+"meshes":[{{"primitives":[{{"attributes":{{"POSITION":0,"JOINTS_0":1,"WEIGHTS_0":2}}}}]}}],
+"skins":[{{"joints":[1]}}],
+"nodes":[{{"mesh":0,"skin":0}},{{}}],"scenes":[{{"nodes":[0,1]}}]}}"#,
+        buf.len(),
+        base64(&buf),
     )
 }
 

@@ -17,6 +17,9 @@
 //! * **Mirrored nodes.** A node whose world matrix has a negative determinant gets a mesh with
 //!   the mirror baked in (x negated, winding reversed, tangent `w` negated) and a transform
 //!   with a positive determinant, so renderers and tangent generators never see a mirror.
+//! * **Skins.** A skinned mesh is posed at load as the nodes stand ([`super::gltf_skin`]) and
+//!   kept in world space with an identity transform; a triangle that a mirroring joint turns
+//!   over is wound the other way.
 //! * **Lights.** glTF lights are photometric and meant for a BRDF with a Lambert term of
 //!   `albedo / π`; relief's diffuse term has no `1/π`, so colours are `color · intensity / π`.
 //!   Point and spot lights fall off with the inverse square of distance, as glTF specifies;
@@ -36,16 +39,15 @@ use super::gltf_data::{read_floats, read_indices, read_uri, split_glb};
 use super::gltf_document::{SUPPORTED_REQUIRED, load_buffers, parse_document};
 use super::gltf_instancing::instances;
 use super::gltf_material::{
-    GltfMaterial, convert_material, gltf_material_name, leave_out, used_images,
+    GltfMaterial, convert_material, gltf_material_name, primitive_material, used_images,
 };
 use super::gltf_morph;
-use super::gltf_nodes::{node_camera, node_light, scene_nodes};
+use super::gltf_nodes::{global_matrices, node_camera, node_light, scene_nodes};
+use super::gltf_skin::{self, joint_matrices};
 use super::images::Decoded;
 use super::normals::generate_normals;
 use super::paths::AssetRoot;
 use super::{LoadError, LoadOptions, LoadedScene, Warnings, bake_mirror};
-use crate::maps::MapSlot;
-use crate::material::Material;
 use crate::mesh::Mesh;
 use crate::scene::Object;
 
@@ -89,14 +91,22 @@ pub(crate) fn load(
     decode_images(&mut ctx, &nodes)?;
 
     let mut out = LoadedScene::default();
+    let globals = match doc.skins().len() {
+        0 => Vec::new(),
+        _ => global_matrices(&doc),
+    };
     for (node, world) in &nodes {
         if let Some(mesh) = node.mesh() {
+            let skin = (node.skin())
+                .map(|s| Ok::<_, LoadError>((s.index(), joint_matrices(&ctx, &s, &globals)?)))
+                .transpose()?;
+            let mesh = (&mesh, skin.as_ref());
             match instances(&ctx, node)? {
-                None => node_objects(&mut ctx, node, &mesh, *world, &mut out)?,
+                None => node_objects(&mut ctx, node, mesh, *world, &mut out)?,
                 Some(list) => {
                     for (i, local) in list.into_iter().enumerate() {
                         let first = out.objects.len();
-                        node_objects(&mut ctx, node, &mesh, *world * local, &mut out)?;
+                        node_objects(&mut ctx, node, mesh, *world * local, &mut out)?;
                         for o in &mut out.objects[first..] {
                             o.name = format!("{} [instance {i}]", o.name);
                         }
@@ -149,11 +159,6 @@ fn warn_ignored_features(ctx: &mut Ctx) {
     if ctx.doc.animations().next().is_some() {
         ctx.warnings.push(format!(
             "{file}: animations are ignored (the rest pose is shown)"
-        ));
-    }
-    if ctx.doc.skins().next().is_some() {
-        ctx.warnings.push(format!(
-            "{file}: skins are ignored (meshes are shown unskinned)"
         ));
     }
 }
@@ -233,15 +238,16 @@ fn mesh_element(mesh: &gltf::Mesh, primitive: usize) -> String {
     }
 }
 
+/// The objects of `node`'s mesh, and of its skin (its index and joint matrices) if it has one.
 fn node_objects(
     ctx: &mut Ctx,
     node: &gltf::Node,
-    mesh: &gltf::Mesh,
+    (mesh, skin): (&gltf::Mesh, Option<&(usize, Vec<Mat4>)>),
     world: Mat4,
     out: &mut LoadedScene,
 ) -> Result<(), LoadError> {
     let det = world.determinant();
-    if !crate::scene::placeable(&world) {
+    if skin.is_none() && !crate::scene::placeable(&world) {
         // Exporters hide nodes with a zero scale; a singular matrix has no normal matrix.
         ctx.warnings.push(format!(
             "{}: node {}: zero scale, not drawn",
@@ -250,8 +256,11 @@ fn node_objects(
         ));
         return Ok(());
     }
-    let mirrored = det < 0.0;
-    let transform = if mirrored {
+    // A posed skin lies in world space, and glTF ignores its node's own transform.
+    let mirrored = skin.is_none() && det < 0.0;
+    let transform = if skin.is_some() {
+        Mat4::IDENTITY
+    } else if mirrored {
         world * Mat4::from_scale(Vec3::new(-1.0, 1.0, 1.0))
     } else {
         world
@@ -278,12 +287,28 @@ fn node_objects(
         let gm = material_for(ctx, &prim)?;
         let material = primitive_material(ctx, &prim, &gm, &element);
         let shape = weights.iter().map(|w| w.to_bits()).collect();
-        let key = (mesh.index(), prim.index(), mirrored, shape);
+        let key = (
+            mesh.index(),
+            prim.index(),
+            mirrored,
+            shape,
+            skin.map(|s| s.0),
+        );
         let mesh_arc = match ctx.meshes.get(&key) {
             Some(m) => m.clone(),
             None => {
                 let how = (gm.uv_set, mirrored, weights.as_slice());
-                let m = Arc::new(build_mesh(ctx, &prim, how, &element)?);
+                let mut m = build_mesh(ctx, &prim, how, &element)?;
+                if let Some((index, joints)) = skin
+                    && !gltf_skin::pose(ctx, &prim, &mut m, joints, world, &element)?
+                {
+                    ctx.warnings.push(format!(
+                        "{}: {element}: its node has skin {index}, but it has no \
+                         JOINTS_0/WEIGHTS_0; drawn where its node stands",
+                        ctx.file
+                    ));
+                }
+                let m = Arc::new(m);
                 ctx.meshes.insert(key, m.clone());
                 m
             }
@@ -313,54 +338,6 @@ fn material_for(ctx: &mut Ctx, prim: &gltf::Primitive) -> Result<GltfMaterial, L
     let gm = convert_material(ctx, &m)?;
     ctx.materials.insert(m.index(), gm.clone());
     Ok(gm)
-}
-
-/// `gm`'s material as `prim` can draw it: without the maps whose UVs it lacks. A map on
-/// another UV set stays where that set holds the same UVs as the material's own (exporters often
-/// write one set twice); elsewhere it would show its texels in the wrong places.
-fn primitive_material(
-    ctx: &mut Ctx,
-    prim: &gltf::Primitive,
-    gm: &GltfMaterial,
-    element: &str,
-) -> Material {
-    let mut material = gm.material.clone();
-    let uvs = |ctx: &Ctx, set: u32| {
-        let acc = prim.get(&gltf::Semantic::TexCoords(set))?;
-        read_floats::<2>(&acc, &ctx.buffers).ok()
-    };
-    if prim.get(&gltf::Semantic::TexCoords(gm.uv_set)).is_none() {
-        let mut dropped = false;
-        for slot in MapSlot::ALL {
-            dropped |= leave_out(&mut material, slot);
-        }
-        if dropped {
-            ctx.warnings.push(format!(
-                "{}: {element}: no TEXCOORD_{} for its material's textures; textures ignored",
-                ctx.file, gm.uv_set
-            ));
-        }
-        return material;
-    }
-    // Read only where a map needs the comparison: most materials use one set.
-    let own = if gm.other_sets.is_empty() {
-        None
-    } else {
-        uvs(ctx, gm.uv_set)
-    };
-    for other in &gm.other_sets {
-        if own.is_some() && uvs(ctx, other.set) == own {
-            continue;
-        }
-        leave_out(&mut material, other.slot);
-        ctx.warnings.push(format!(
-            "{}: {element}: its material's {} texture reads TEXCOORD_{}, its other textures \
-             TEXCOORD_{}; the {} texture is not drawn (relief reads a material's maps through \
-             one UV set)",
-            ctx.file, other.name, other.set, gm.uv_set, other.name
-        ));
-    }
-    material
 }
 
 fn build_mesh(

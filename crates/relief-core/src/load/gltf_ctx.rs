@@ -26,7 +26,8 @@ pub(crate) struct Ctx<'a> {
     pub textures: HashMap<(usize, ColorSpace), Arc<Texture>>,
     pub materials: HashMap<Option<usize>, GltfMaterial>,
     /// By mesh, primitive, whether mirrored, and the bits of the morph weights it is shown at.
-    pub meshes: HashMap<(usize, usize, bool, Vec<u32>), Arc<Mesh>>,
+    /// Built meshes by glTF mesh, primitive, mirroring, morph weights' bits and skin.
+    pub meshes: HashMap<(usize, usize, bool, Vec<u32>, Option<usize>), Arc<Mesh>>,
 }
 
 impl Ctx<'_> {

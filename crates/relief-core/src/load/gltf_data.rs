@@ -228,6 +228,8 @@ fn dims_len(d: Dimensions) -> Option<usize> {
         Dimensions::Vec2 => Some(2),
         Dimensions::Vec3 => Some(3),
         Dimensions::Vec4 => Some(4),
+        // Only float matrices read as 16 components: narrower ones pad their columns.
+        Dimensions::Mat4 => Some(16),
         _ => None,
     }
 }

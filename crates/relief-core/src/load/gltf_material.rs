@@ -34,6 +34,7 @@ use gltf::texture::{MagFilter, WrappingMode};
 use super::LoadError;
 pub(crate) use super::gltf_ctx::GltfMaterial;
 use super::gltf_ctx::{Ctx, OtherSet, image_name};
+use super::gltf_data::read_floats;
 use crate::maps::MapSlot;
 use crate::material::{LightingModel, Material, NormalMap, OcclusionMap, SurfaceParams};
 use crate::texture::{ColorSpace, Magnification, Texture, VOrigin, Wrap};
@@ -266,6 +267,54 @@ pub(crate) fn convert_material(
         uv_set,
         other_sets,
     })
+}
+
+/// `gm`'s material as `prim` can draw it: without the maps whose UVs it lacks. A map on
+/// another UV set stays where that set holds the same UVs as the material's own (exporters often
+/// write one set twice); elsewhere it would show its texels in the wrong places.
+pub(crate) fn primitive_material(
+    ctx: &mut Ctx,
+    prim: &gltf::Primitive,
+    gm: &GltfMaterial,
+    element: &str,
+) -> Material {
+    let mut material = gm.material.clone();
+    let uvs = |ctx: &Ctx, set: u32| {
+        let acc = prim.get(&gltf::Semantic::TexCoords(set))?;
+        read_floats::<2>(&acc, &ctx.buffers).ok()
+    };
+    if prim.get(&gltf::Semantic::TexCoords(gm.uv_set)).is_none() {
+        let mut dropped = false;
+        for slot in MapSlot::ALL {
+            dropped |= leave_out(&mut material, slot);
+        }
+        if dropped {
+            ctx.warnings.push(format!(
+                "{}: {element}: no TEXCOORD_{} for its material's textures; textures ignored",
+                ctx.file, gm.uv_set
+            ));
+        }
+        return material;
+    }
+    // Read only where a map needs the comparison: most materials use one set.
+    let own = if gm.other_sets.is_empty() {
+        None
+    } else {
+        uvs(ctx, gm.uv_set)
+    };
+    for other in &gm.other_sets {
+        if own.is_some() && uvs(ctx, other.set) == own {
+            continue;
+        }
+        leave_out(&mut material, other.slot);
+        ctx.warnings.push(format!(
+            "{}: {element}: its material's {} texture reads TEXCOORD_{}, its other textures \
+             TEXCOORD_{}; the {} texture is not drawn (relief reads a material's maps through \
+             one UV set)",
+            ctx.file, other.name, other.set, gm.uv_set, other.name
+        ));
+    }
+    material
 }
 
 /// Takes `slot`'s map out of `material`, and with the emissive map its emission: glTF's factor

@@ -102,6 +102,38 @@ pub(crate) fn scene_nodes<'d>(ctx: &mut Ctx<'d>) -> Result<Vec<(gltf::Node<'d>, 
     Ok(out)
 }
 
+/// Every node's world matrix, in or out of the shown scene (a skin's joints need not be in
+/// it), by node index. The hierarchy must have passed [`scene_nodes`]'s checks.
+pub(crate) fn global_matrices(doc: &gltf::Document) -> Vec<Mat4> {
+    let n = doc.nodes().len();
+    let mut parent = vec![None; n];
+    for node in doc.nodes() {
+        for child in node.children() {
+            parent[child.index()] = Some(node.index());
+        }
+    }
+    let locals: Vec<Mat4> = doc.nodes().map(|node| local_matrix(&node)).collect();
+    let mut global: Vec<Option<Mat4>> = vec![None; n];
+    for start in 0..n {
+        // Up to the first node already known (or the root), then back down.
+        let mut chain = Vec::new();
+        let mut cur = Some(start);
+        while let Some(c) = cur.filter(|&c| global[c].is_none()) {
+            chain.push(c);
+            cur = parent[c];
+        }
+        let mut above = cur.and_then(|c| global[c]).unwrap_or(Mat4::IDENTITY);
+        for &c in chain.iter().rev() {
+            above *= locals[c];
+            global[c] = Some(above);
+        }
+    }
+    global
+        .into_iter()
+        .map(|g| g.unwrap_or(Mat4::IDENTITY))
+        .collect()
+}
+
 fn local_matrix(node: &gltf::Node) -> Mat4 {
     match node.transform() {
         gltf::scene::Transform::Matrix { matrix } => Mat4::from_cols_array_2d(&matrix),

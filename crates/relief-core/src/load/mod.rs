@@ -28,6 +28,7 @@ mod gltf_instancing;
 mod gltf_material;
 mod gltf_morph;
 mod gltf_nodes;
+mod gltf_skin;
 mod gltf_write;
 mod images;
 mod mtl;

@@ -6,6 +6,7 @@ mod gltf;
 mod gltf_maps;
 mod gltf_mirror;
 mod gltf_morph;
+mod gltf_skin;
 mod gltf_tangents;
 mod models_in_scenes;
 mod obj;
