@@ -34,7 +34,7 @@ use std::sync::Arc;
 use glam::{Mat4, Vec2, Vec3, Vec4};
 use gltf::mesh::Mode;
 
-use super::gltf_ctx::{Ctx, image_name};
+use super::gltf_ctx::{Ctx, MeshKey, image_name};
 use super::gltf_data::{read_floats, read_indices, read_uri, split_glb};
 use super::gltf_document::{SUPPORTED_REQUIRED, load_buffers, parse_document};
 use super::gltf_instancing::instances;
@@ -287,13 +287,13 @@ fn node_objects(
         let gm = material_for(ctx, &prim)?;
         let material = primitive_material(ctx, &prim, &gm, &element);
         let shape = weights.iter().map(|w| w.to_bits()).collect();
-        let key = (
-            mesh.index(),
-            prim.index(),
+        let key = MeshKey {
+            mesh: mesh.index(),
+            primitive: prim.index(),
             mirrored,
             shape,
-            skin.map(|s| s.0),
-        );
+            skin: skin.map(|s| s.0),
+        };
         let mesh_arc = match ctx.meshes.get(&key) {
             Some(m) => m.clone(),
             None => {

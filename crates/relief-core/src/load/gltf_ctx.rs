@@ -26,8 +26,7 @@ pub(crate) struct Ctx<'a> {
     pub textures: HashMap<(usize, ColorSpace), Arc<Texture>>,
     pub materials: HashMap<Option<usize>, GltfMaterial>,
     /// By mesh, primitive, whether mirrored, and the bits of the morph weights it is shown at.
-    /// Built meshes by glTF mesh, primitive, mirroring, morph weights' bits and skin.
-    pub meshes: HashMap<(usize, usize, bool, Vec<u32>, Option<usize>), Arc<Mesh>>,
+    pub meshes: HashMap<MeshKey, Arc<Mesh>>,
 }
 
 impl Ctx<'_> {
@@ -53,6 +52,19 @@ pub(crate) fn image_name(image: &gltf::Image) -> String {
         }
         _ => image.index().to_string(),
     }
+}
+
+/// What a built mesh depends on, so that nodes sharing a glTF mesh share its build.
+#[derive(Debug, Clone, PartialEq, Eq, Hash)]
+pub(crate) struct MeshKey {
+    pub mesh: usize,
+    pub primitive: usize,
+    /// Built with the mirror of its node baked in.
+    pub mirrored: bool,
+    /// The morph weights' bits.
+    pub shape: Vec<u32>,
+    /// Posed by this skin.
+    pub skin: Option<usize>,
 }
 
 /// A converted material with the UV set its textures read.
