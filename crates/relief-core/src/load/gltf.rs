@@ -298,17 +298,8 @@ fn node_objects(
             Some(m) => m.clone(),
             None => {
                 let how = (gm.uv_set, mirrored, weights.as_slice());
-                let mut m = build_mesh(ctx, &prim, how, &element)?;
-                if let Some((index, joints)) = skin
-                    && !gltf_skin::pose(ctx, &prim, &mut m, joints, world, &element)?
-                {
-                    ctx.warnings.push(format!(
-                        "{}: {element}: its node has skin {index}, but it has no \
-                         JOINTS_0/WEIGHTS_0; drawn where its node stands",
-                        ctx.file
-                    ));
-                }
-                let m = Arc::new(m);
+                let pose = skin.map(|(index, joints)| (*index, joints.as_slice(), world));
+                let m = Arc::new(build_mesh(ctx, &prim, how, pose, &element)?);
                 ctx.meshes.insert(key, m.clone());
                 m
             }
@@ -344,6 +335,7 @@ fn build_mesh(
     ctx: &mut Ctx,
     prim: &gltf::Primitive,
     (uv_set, mirrored, weights): (u32, bool, &[f32]),
+    pose: Option<(usize, &[Mat4], Mat4)>,
     element: &str,
 ) -> Result<Mesh, LoadError> {
     let buffers = &ctx.buffers;
@@ -445,6 +437,14 @@ fn build_mesh(
     };
     // Validate before generating normals: that indexes positions with the mesh's indices.
     mesh.validate().map_err(mesh_err)?;
+    // Posed before normals are generated: generation splits vertices, and the joints and
+    // weights name the file's vertices.
+    let mut unposed = None;
+    if let Some((index, joints, world)) = pose
+        && !gltf_skin::pose(ctx, prim, &mut mesh, joints, world, element)?
+    {
+        unposed = Some(index);
+    }
     if generate {
         generate_normals(&mut mesh, ctx.opts.crease_angle_deg);
     }
@@ -455,6 +455,13 @@ fn build_mesh(
     if odd_w {
         ctx.warnings.push(format!(
             "{}: {element}: tangent w not ±1; its sign is used",
+            ctx.file
+        ));
+    }
+    if let Some(index) = unposed {
+        ctx.warnings.push(format!(
+            "{}: {element}: its node has skin {index}, but it has no JOINTS_0/WEIGHTS_0; \
+             drawn where its node stands",
             ctx.file
         ));
     }

@@ -75,13 +75,13 @@ pub(crate) fn pose(
     element: &str,
 ) -> Result<bool, LoadError> {
     let n = mesh.positions.len();
-    let mut blend = vec![Mat4::ZERO; n];
-    let mut total = vec![0.0f32; n];
-    let mut set = 0;
+    // Every JOINTS_n/WEIGHTS_n pair, read whole: a vertex blends all of its sets at once.
+    let mut sets = Vec::new();
     while let (Some(j), Some(w)) = (
-        prim.get(&Semantic::Joints(set)),
-        prim.get(&Semantic::Weights(set)),
+        prim.get(&Semantic::Joints(sets.len() as u32)),
+        prim.get(&Semantic::Weights(sets.len() as u32)),
     ) {
+        let set = sets.len();
         let read = |acc: &gltf::Accessor, what: &str| {
             let v = read_floats::<4>(acc, &ctx.buffers)
                 .map_err(|e| ctx.invalid(element, format!("{what}_{set}: {e}")))?;
@@ -93,8 +93,12 @@ pub(crate) fn pose(
             }
             Ok(v)
         };
-        let (js, ws) = (read(&j, "JOINTS")?, read(&w, "WEIGHTS")?);
-        for v in 0..n {
+        sets.push((read(&j, "JOINTS")?, read(&w, "WEIGHTS")?));
+    }
+    let mut mirrored = vec![false; n];
+    for v in 0..n {
+        let (mut blend, mut total) = (Mat4::ZERO, 0.0f32);
+        for (set, (js, ws)) in sets.iter().enumerate() {
             for k in 0..4 {
                 let weight = ws[v][k];
                 if weight == 0.0 {
@@ -116,37 +120,30 @@ pub(crate) fn pose(
                         ),
                     ));
                 };
-                blend[v] += *m * weight;
-                total[v] += weight;
+                blend += *m * weight;
+                total += weight;
             }
         }
-        set += 1;
-    }
-    let mut mirrored = vec![false; n];
-    for v in 0..n {
         // Weights should sum to one; exporters round, so they are normalised.
-        let m = if total[v] > 0.0 {
-            blend[v] * (1.0 / total[v])
+        let m = if total > 0.0 {
+            blend * (1.0 / total)
         } else {
             fallback
         };
         let linear = Mat3::from_mat4(m);
-        let normal_matrix = if linear.determinant().abs() > 1e-20 {
+        let det = linear.determinant();
+        let normal_matrix = if det.abs() > 1e-20 {
             linear.inverse().transpose()
         } else {
             linear
         };
-        mirrored[v] = linear.determinant() < 0.0;
+        mirrored[v] = det < 0.0;
         mesh.positions[v] = m.transform_point3(mesh.positions[v]);
         mesh.normals[v] = (normal_matrix * mesh.normals[v]).normalize_or_zero();
         if let Some(t) = mesh.tangents.as_mut() {
             let t = &mut t[v];
             let xyz = (linear * t.truncate()).normalize_or_zero();
-            let w = if linear.determinant() < 0.0 {
-                -t.w
-            } else {
-                t.w
-            };
+            let w = if det < 0.0 { -t.w } else { t.w };
             *t = Vec4::new(xyz.x, xyz.y, xyz.z, w);
         }
     }
@@ -157,7 +154,7 @@ pub(crate) fn pose(
             t.swap(1, 2);
         }
     }
-    Ok(set > 0)
+    Ok(!sets.is_empty())
 }
 
 /// "1 joint", "2 joints".

@@ -256,3 +256,62 @@ fn a_skinned_node_without_joints_stands_where_its_node_does() {
     let want: Vec<Vec3> = quad_corners().iter().map(|c| *c * 10.0).collect();
     assert_eq!(world, want);
 }
+
+#[test]
+fn a_skinned_mesh_without_normals_gets_them_from_its_pose() {
+    // Generating normals splits vertices at creases; the joints name the file's vertices, so
+    // the pose comes first. A normal map makes the loader generate tangents too.
+    let dir = tempdir();
+    let mut g = Gltf::new();
+    let img = g.image_in_buffer(&crate::builders::png(1, 1, &[128, 128, 255, 255]));
+    let tex = g.texture(img);
+    let material = g.material(json!({ "normalTexture": { "index": tex } }));
+    let cube_corner = Prim {
+        normals: None,
+        material: Some(material),
+        // Two quads at right angles, sharing an edge: a crease that generation splits.
+        positions: vec![
+            [0.0, 0.0, 0.0],
+            [1.0, 0.0, 0.0],
+            [1.0, 1.0, 0.0],
+            [0.0, 1.0, 0.0],
+            [0.0, 0.0, -1.0],
+            [0.0, 1.0, -1.0],
+        ],
+        uv0: Some(vec![
+            [0.0, 1.0],
+            [1.0, 1.0],
+            [1.0, 0.0],
+            [0.0, 0.0],
+            [1.0, 1.0],
+            [1.0, 0.0],
+        ]),
+        indices: Some(vec![0, 1, 2, 0, 2, 3, 4, 0, 3, 4, 3, 5]),
+        ..Prim::quad()
+    };
+    let mut p = cube_corner.write(&mut g);
+    let j = joints(&mut g, &[[0, 0, 0, 0]; 6]);
+    let w = g.floats(&[1.0, 0.0, 0.0, 0.0].repeat(6), "VEC4");
+    p["attributes"]["JOINTS_0"] = json!(j);
+    p["attributes"]["WEIGHTS_0"] = json!(w);
+    let mesh = g.mesh(vec![p]);
+    let turn = Quat::from_rotation_y(std::f32::consts::FRAC_PI_2);
+    let joint = g.node(json!({ "rotation": turn.to_array() }), true);
+    g.json["skins"] = json!([{ "joints": [joint] }]);
+    g.node(json!({ "mesh": mesh, "skin": 0 }), true);
+    let scene = load(&g.write_glb(dir.path(), "bare"));
+    let m = &scene.objects[0].mesh;
+    assert!(
+        m.positions.len() > 6,
+        "the crease was split: {}",
+        m.positions.len()
+    );
+    assert!(m.tangents.is_some());
+    // The quad in z = 0 faced +Z; turned a quarter about +Y it faces +X.
+    let faces_x = m
+        .normals
+        .iter()
+        .filter(|n| n.abs_diff_eq(Vec3::X, 1e-5))
+        .count();
+    assert_eq!(faces_x, 4, "{:?}", m.normals);
+}
