@@ -116,8 +116,20 @@ fn diff_reports_flip_and_channels_as_json_and_exits_1_over_a_limit() {
         ],
     ));
     // Usage errors are status 2.
-    let o = relief(dir.path(), &["diff", "a.png", "--max-channel", "300"]);
-    assert_eq!(o.status.code(), Some(2));
+    for limit in ["300", "inf", "2.5"] {
+        let o = relief(
+            dir.path(),
+            &["diff", "a.png", "b.png", "--max-channel", limit],
+        );
+        assert_eq!(o.status.code(), Some(2), "{limit}");
+        let err = text(&o.stderr);
+        assert!(
+            err.contains(&format!(
+                "invalid channel limit '{limit}': expected a whole number from 0 to 255"
+            )),
+            "{err}"
+        );
+    }
 }
 
 #[test]

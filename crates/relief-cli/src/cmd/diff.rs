@@ -19,7 +19,7 @@ pub struct Args {
     #[arg(long, value_name = "X", value_parser = parse_flip)]
     pub max_flip: Option<f32>,
     /// Largest difference of any channel of any pixel accepted, 0 to 255; over it, exit 1.
-    #[arg(long, value_name = "N")]
+    #[arg(long, value_name = "N", value_parser = parse_channel)]
     pub max_channel: Option<u8>,
     /// Write the FLIP error map as a heat map PNG (black: no visible difference).
     #[arg(short, long, value_name = "DIFF.png")]
@@ -36,6 +36,11 @@ fn parse_flip(s: &str) -> Result<f32, String> {
             "invalid FLIP limit '{s}': expected a number from 0 to 1"
         )),
     }
+}
+
+fn parse_channel(s: &str) -> Result<u8, String> {
+    s.parse::<u8>()
+        .map_err(|_| format!("invalid channel limit '{s}': expected a whole number from 0 to 255"))
 }
 
 /// An image read for comparison, as 8-bit RGBA.
