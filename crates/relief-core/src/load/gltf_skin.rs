@@ -82,6 +82,17 @@ pub(crate) fn pose(
         prim.get(&Semantic::Weights(sets.len() as u32)),
     ) {
         let set = sets.len();
+        // Joint indices are whole numbers: a float or normalised index would be truncated into
+        // some joint silently.
+        if !matches!(j.data_type(), DataType::U8 | DataType::U16) || j.normalized() {
+            return Err(ctx.invalid(
+                element,
+                format!(
+                    "JOINTS_{set} (accessor {}) must be unsigned bytes or shorts",
+                    j.index()
+                ),
+            ));
+        }
         let read = |acc: &gltf::Accessor, what: &str| {
             let v = read_floats::<4>(acc, &ctx.buffers)
                 .map_err(|e| ctx.invalid(element, format!("{what}_{set}: {e}")))?;
