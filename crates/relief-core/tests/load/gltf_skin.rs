@@ -335,7 +335,7 @@ fn rewrite_glb_json(glb: &std::path::Path, doc: &Value) -> std::path::PathBuf {
     let len = u32::from_le_bytes(bytes[12..16].try_into().unwrap()) as usize;
     let bin = &bytes[20 + len..];
     let mut json = serde_json::to_vec(doc).unwrap();
-    while json.len() % 4 != 0 {
+    while !json.len().is_multiple_of(4) {
         json.push(b' ');
     }
     let mut out = Vec::new();
