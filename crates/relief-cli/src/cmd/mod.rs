@@ -137,6 +137,13 @@ pub struct SceneArgs {
     /// Let a scene or model read files outside its own folder (absolute paths, `..`).
     #[arg(long)]
     pub allow_outside_paths: bool,
+    /// Pose glTF models at this moment of an animation, in seconds from its start (the first
+    /// animation, unless --animation names another); without it, as their nodes stand.
+    #[arg(long, value_name = "SECONDS", value_parser = parse_seconds)]
+    pub time: Option<f32>,
+    /// The glTF animation to pose models by: its name or index (at --time, else at 0 s).
+    #[arg(long, value_name = "NAME|INDEX")]
+    pub animation: Option<String>,
     /// Built-in scene, used when no scene or model is given.
     #[arg(
         long,
@@ -259,11 +266,21 @@ impl SceneArgs {
         let mut scene = match self.file() {
             _ if self.maps.any() => self.maps.scene()?,
             Some(path) => {
+                let animation = (self.time.is_some() || self.animation.is_some()).then(|| {
+                    relief_core::load::AnimationTime {
+                        animation: self.animation.clone(),
+                        seconds: self.time.unwrap_or(0.0),
+                    }
+                });
                 let opts = relief_core::load::LoadOptions {
                     allow_outside_paths: self.allow_outside_paths,
+                    animation,
                     ..Default::default()
                 };
                 relief_core::load::open(path, &opts)?
+            }
+            None if self.time.is_some() || self.animation.is_some() => {
+                bail!("--time and --animation pose glTF models: give a model or a scene file")
             }
             None => preset(&self.preset)?,
         };
@@ -340,6 +357,15 @@ impl SceneArgs {
         if let Some(e) = self.encoding {
             scene.settings.output = e;
         }
+    }
+}
+
+fn parse_seconds(s: &str) -> Result<f32, String> {
+    match s.parse::<f32>() {
+        Ok(t) if t.is_finite() => Ok(t),
+        _ => Err(format!(
+            "invalid time '{s}': expected a finite number of seconds"
+        )),
     }
 }
 

@@ -100,6 +100,16 @@ pub(super) fn argument_cases() -> Vec<Case> {
             &["compare", "--lighting", "--size", "99999x99999"],
             "invalid size '99999x99999'",
         ),
+        case(
+            "time-without-model",
+            &["render", "--time", "1.5"],
+            "--time and --animation pose glTF models: give a model or a scene file",
+        ),
+        usage(
+            "time-nan",
+            &["render", "--time", "nan"],
+            "invalid time 'nan': expected a finite number of seconds",
+        ),
         usage(
             "msaa-unsupported",
             &["render", "--msaa", "3"],

@@ -20,6 +20,9 @@
 //! * **Skins.** A skinned mesh is posed at load as the nodes stand ([`super::gltf_skin`]) and
 //!   kept in world space with an identity transform; a triangle that a mirroring joint turns
 //!   over is wound the other way.
+//! * **Animations.** With [`LoadOptions::animation`], one animation is sampled at a moment
+//!   ([`super::gltf_animation`]); its channels stand in for the animated nodes' translation,
+//!   rotation, scale and morph weights before any matrix or mesh is built.
 //! * **Lights.** glTF lights are photometric and meant for a BRDF with a Lambert term of
 //!   `albedo / π`; relief's diffuse term has no `1/π`, so colours are `color · intensity / π`.
 //!   Point and spot lights fall off with the inverse square of distance, as glTF specifies;
@@ -34,6 +37,7 @@ use std::sync::Arc;
 use glam::{Mat4, Vec2, Vec3, Vec4};
 use gltf::mesh::Mode;
 
+use super::gltf_animation;
 use super::gltf_ctx::{Ctx, MeshKey, image_name};
 use super::gltf_data::{read_floats, read_indices, read_uri, split_glb};
 use super::gltf_document::{SUPPORTED_REQUIRED, load_buffers, parse_document};
@@ -81,8 +85,12 @@ pub(crate) fn load(
         textures: HashMap::new(),
         materials: HashMap::new(),
         meshes: HashMap::new(),
+        poses: Default::default(),
     };
     warn_ignored_features(&mut ctx);
+    if let Some(at) = &opts.animation {
+        ctx.poses = gltf_animation::sample(&mut ctx, at)?;
+    }
     let nodes = scene_nodes(&mut ctx)?;
     let used_meshes = nodes
         .iter()
@@ -93,7 +101,7 @@ pub(crate) fn load(
     let mut out = LoadedScene::default();
     let globals = match doc.skins().len() {
         0 => Vec::new(),
-        _ => global_matrices(&doc),
+        _ => global_matrices(&doc, &ctx.poses),
     };
     for (node, world) in &nodes {
         if let Some(mesh) = node.mesh() {
@@ -156,9 +164,10 @@ fn warn_ignored_features(ctx: &mut Ctx) {
                 .push(format!("{file}: extension {ext} is ignored"));
         }
     }
-    if ctx.doc.animations().next().is_some() {
+    if ctx.doc.animations().next().is_some() && ctx.opts.animation.is_none() {
         ctx.warnings.push(format!(
-            "{file}: animations are ignored (the rest pose is shown)"
+            "{file}: animations are not played without a time to pose them at; the nodes' \
+             own pose is shown"
         ));
     }
 }
@@ -270,7 +279,7 @@ fn node_objects(
         .or(mesh.name())
         .map_or_else(|| format!("node {}", node.index()), crate::text::quoted);
     let count = mesh.primitives().len();
-    let weights = gltf_morph::default_weights(node, mesh);
+    let weights = gltf_morph::default_weights(node, mesh, &ctx.poses);
     for prim in mesh.primitives() {
         let element = mesh_element(mesh, prim.index());
         if !matches!(

@@ -5,6 +5,7 @@ use std::collections::HashMap;
 use std::path::Path;
 use std::sync::Arc;
 
+use super::gltf_animation::Poses;
 use super::images::Decoded;
 use super::paths::AssetRoot;
 use super::{LoadError, LoadOptions, Warnings};
@@ -27,6 +28,8 @@ pub(crate) struct Ctx<'a> {
     pub materials: HashMap<Option<usize>, GltfMaterial>,
     /// By mesh, primitive, whether mirrored, and the bits of the morph weights it is shown at.
     pub meshes: HashMap<MeshKey, Arc<Mesh>>,
+    /// The animated nodes' poses at the chosen moment; empty without one.
+    pub poses: Poses,
 }
 
 impl Ctx<'_> {

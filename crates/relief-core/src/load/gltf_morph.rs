@@ -1,23 +1,29 @@
 //! glTF morph targets at their default weights: a mesh's shape is its attributes plus each
 //! target's displacements times the target's weight (the node's `weights`, else the mesh's),
-//! so a model whose resting pose is a blend of targets is shown in that pose. Animations of
-//! the weights are not played.
+//! so a model whose resting pose is a blend of targets is shown in that pose; an animation
+//! sampled at a moment ([`super::gltf_animation`]) sets them in their place.
 
 use glam::{Vec3, Vec4};
 
+use super::gltf_animation::Poses;
 use super::gltf_data::read_floats;
 use crate::mesh::Mesh;
 
-/// The weights a primitive of `mesh` drawn by `node` is morphed by: the node's, else the
+/// The weights a primitive of `mesh` drawn by `node` is morphed by: the animated ones where
+/// `poses` has them, else the node's, else the
 /// mesh's; empty (the attributes as they are) when no weight differs from 0 or the mesh has
 /// no targets.
-pub(super) fn default_weights(node: &gltf::Node, mesh: &gltf::Mesh) -> Vec<f32> {
+pub(super) fn default_weights(node: &gltf::Node, mesh: &gltf::Mesh, poses: &Poses) -> Vec<f32> {
     let targets = mesh
         .primitives()
         .map(|p| p.morph_targets().len())
         .max()
         .unwrap_or(0);
-    let weights = node.weights().or(mesh.weights()).unwrap_or(&[]);
+    let animated = poses.get(&node.index()).and_then(|p| p.weights.as_deref());
+    let weights = animated
+        .or(node.weights())
+        .or(mesh.weights())
+        .unwrap_or(&[]);
     if targets == 0 || weights.iter().all(|&w| w == 0.0) {
         return Vec::new();
     }

@@ -3,6 +3,7 @@
 use glam::{Mat4, Quat, Vec3};
 
 use super::LoadError;
+use super::gltf_animation::Poses;
 use super::gltf_ctx::Ctx;
 use crate::camera::{Camera, Projection};
 use crate::light::{Attenuation, Light};
@@ -90,7 +91,7 @@ pub(crate) fn scene_nodes<'d>(ctx: &mut Ctx<'d>) -> Result<Vec<(gltf::Node<'d>, 
         .map(|r| (r, Mat4::IDENTITY))
         .collect();
     while let Some((node, parent_world)) = stack.pop() {
-        let local = local_matrix(&node);
+        let local = local_matrix(&node, &ctx.poses);
         if !local.is_finite() {
             return Err(ctx.invalid(format!("node {}", node.index()), "transform is not finite"));
         }
@@ -104,7 +105,7 @@ pub(crate) fn scene_nodes<'d>(ctx: &mut Ctx<'d>) -> Result<Vec<(gltf::Node<'d>, 
 
 /// Every node's world matrix, in or out of the shown scene (a skin's joints need not be in
 /// it), by node index. The hierarchy must have passed [`scene_nodes`]'s checks.
-pub(crate) fn global_matrices(doc: &gltf::Document) -> Vec<Mat4> {
+pub(crate) fn global_matrices(doc: &gltf::Document, poses: &Poses) -> Vec<Mat4> {
     let n = doc.nodes().len();
     let mut parent = vec![None; n];
     for node in doc.nodes() {
@@ -112,7 +113,7 @@ pub(crate) fn global_matrices(doc: &gltf::Document) -> Vec<Mat4> {
             parent[child.index()] = Some(node.index());
         }
     }
-    let locals: Vec<Mat4> = doc.nodes().map(|node| local_matrix(&node)).collect();
+    let locals: Vec<Mat4> = doc.nodes().map(|node| local_matrix(&node, poses)).collect();
     let mut global: Vec<Option<Mat4>> = vec![None; n];
     for start in 0..n {
         // Up to the first node already known (or the root), then back down.
@@ -134,7 +135,15 @@ pub(crate) fn global_matrices(doc: &gltf::Document) -> Vec<Mat4> {
         .collect()
 }
 
-fn local_matrix(node: &gltf::Node) -> Mat4 {
+/// `node`'s own transform, with what `poses` animates of it in place of the file's.
+fn local_matrix(node: &gltf::Node, poses: &Poses) -> Mat4 {
+    if let Some(pose) = poses.get(&node.index()) {
+        let (t, r, s) = node.transform().decomposed();
+        let t = pose.translation.unwrap_or(t.into());
+        let r = pose.rotation.unwrap_or(Quat::from_array(r));
+        let s = pose.scale.unwrap_or(s.into());
+        return Mat4::from_scale_rotation_translation(s, r.normalize(), t);
+    }
     match node.transform() {
         gltf::scene::Transform::Matrix { matrix } => Mat4::from_cols_array_2d(&matrix),
         gltf::scene::Transform::Decomposed {

@@ -21,6 +21,7 @@
 mod admit;
 mod finite;
 mod gltf;
+mod gltf_animation;
 mod gltf_ctx;
 mod gltf_data;
 mod gltf_document;
@@ -75,6 +76,19 @@ pub struct LoadOptions {
     /// Tangents of normal- or height-mapped meshes: the file's kept where it has them
     /// (MikkTSpace ones generated where not), or always regenerated.
     pub tangents: TangentPolicy,
+    /// Pose glTF models at a moment of one of their animations instead of as their nodes
+    /// stand.
+    pub animation: Option<AnimationTime>,
+}
+
+/// A moment of a glTF animation to show a model at.
+#[derive(Debug, Clone, PartialEq)]
+pub struct AnimationTime {
+    /// The animation's name, or its index; `None` for the first.
+    pub animation: Option<String>,
+    /// Seconds from the animation's start; before its first key or after its last, each
+    /// channel holds its first or last value.
+    pub seconds: f32,
 }
 
 impl Default for LoadOptions {
@@ -85,6 +99,7 @@ impl Default for LoadOptions {
             max_texture_bytes: 1 << 30,
             crease_angle_deg: 60.0,
             tangents: TangentPolicy::UseSupplied,
+            animation: None,
         }
     }
 }

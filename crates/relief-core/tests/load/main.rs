@@ -3,6 +3,7 @@
 mod bad_input;
 mod builders;
 mod gltf;
+mod gltf_animation;
 mod gltf_maps;
 mod gltf_mirror;
 mod gltf_morph;
