@@ -3,26 +3,12 @@
 //! interpolations, giving the animated nodes' translation, rotation, scale and morph weights
 //! there. Before its first key a channel holds its first value, after its last its last.
 
-use std::collections::HashMap;
-
 use glam::{Quat, Vec3};
 use gltf::animation::{Interpolation, Property};
 
-use super::gltf_ctx::Ctx;
+use super::gltf_ctx::{Ctx, Poses};
 use super::gltf_data::read_floats;
 use super::{AnimationTime, LoadError};
-
-/// What an animation sets on one node; the rest stays as the file has it.
-#[derive(Debug, Clone, Default, PartialEq)]
-pub(crate) struct NodePose {
-    pub translation: Option<Vec3>,
-    pub rotation: Option<Quat>,
-    pub scale: Option<Vec3>,
-    pub weights: Option<Vec<f32>>,
-}
-
-/// The animated nodes' poses, by node index.
-pub(crate) type Poses = HashMap<usize, NodePose>;
 
 /// The poses `at` picks: its animation (by name, else by index; the first when it names none)
 /// at its time.

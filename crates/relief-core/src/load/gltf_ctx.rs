@@ -5,7 +5,8 @@ use std::collections::HashMap;
 use std::path::Path;
 use std::sync::Arc;
 
-use super::gltf_animation::Poses;
+use glam::{Quat, Vec3};
+
 use super::images::Decoded;
 use super::paths::AssetRoot;
 use super::{LoadError, LoadOptions, Warnings};
@@ -56,6 +57,18 @@ pub(crate) fn image_name(image: &gltf::Image) -> String {
         _ => image.index().to_string(),
     }
 }
+
+/// What an animation sets on one node; the rest stays as the file has it.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub(crate) struct NodePose {
+    pub translation: Option<Vec3>,
+    pub rotation: Option<Quat>,
+    pub scale: Option<Vec3>,
+    pub weights: Option<Vec<f32>>,
+}
+
+/// The animated nodes' poses, by node index.
+pub(crate) type Poses = HashMap<usize, NodePose>;
 
 /// What a built mesh depends on, so that nodes sharing a glTF mesh share its build.
 #[derive(Debug, Clone, PartialEq, Eq, Hash)]

@@ -5,7 +5,7 @@
 
 use glam::{Vec3, Vec4};
 
-use super::gltf_animation::Poses;
+use super::gltf_ctx::Poses;
 use super::gltf_data::read_floats;
 use crate::mesh::Mesh;
 

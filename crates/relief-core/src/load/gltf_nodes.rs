@@ -3,8 +3,7 @@
 use glam::{Mat4, Quat, Vec3};
 
 use super::LoadError;
-use super::gltf_animation::Poses;
-use super::gltf_ctx::Ctx;
+use super::gltf_ctx::{Ctx, Poses};
 use crate::camera::{Camera, Projection};
 use crate::light::{Attenuation, Light};
 
