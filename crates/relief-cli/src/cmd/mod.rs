@@ -139,7 +139,12 @@ pub struct SceneArgs {
     pub allow_outside_paths: bool,
     /// Pose glTF models at this moment of an animation, in seconds from its start (the first
     /// animation, unless --animation names another); without it, as their nodes stand.
-    #[arg(long, value_name = "SECONDS", value_parser = parse_seconds)]
+    #[arg(
+        long,
+        value_name = "SECONDS",
+        value_parser = parse_seconds,
+        allow_negative_numbers = true
+    )]
     pub time: Option<f32>,
     /// The glTF animation to pose models by: its name or index (at --time, else at 0 s).
     #[arg(long, value_name = "NAME|INDEX")]

@@ -5,6 +5,7 @@
 
 use glam::{Quat, Vec3};
 use gltf::animation::{Interpolation, Property};
+use gltf::json::validation::Checked;
 
 use super::gltf_ctx::{Ctx, Poses};
 use super::gltf_data::read_floats;
@@ -45,6 +46,25 @@ pub(crate) fn sample(ctx: &mut Ctx, at: &AnimationTime) -> Result<Poses, LoadErr
                 )
             })?,
     };
+    // The gltf crate does not validate a channel's target, and unwraps it: check it here.
+    let root = doc.as_json();
+    for (c, channel) in root.animations[animation.index()]
+        .channels
+        .iter()
+        .enumerate()
+    {
+        let element = format!("animation {} channel {c}", animation.index());
+        let node = channel.target.node.value();
+        if node >= root.nodes.len() {
+            return Err(ctx.invalid(
+                element,
+                format!("targets node {node}, of {} nodes", root.nodes.len()),
+            ));
+        }
+        if !matches!(channel.target.path, Checked::Valid(_)) {
+            return Err(ctx.invalid(element, "targets a property glTF does not define"));
+        }
+    }
     let mut poses = Poses::new();
     for (c, channel) in animation.channels().enumerate() {
         let element = format!("animation {} channel {c}", animation.index());

@@ -216,6 +216,39 @@ fn bad_channels_are_errors_naming_the_channel() {
         e.contains("its key times are not finite and increasing"),
         "{e}"
     );
+    // A target outside the file, or a property glTF has no name for: the gltf crate would
+    // panic on either.
+    for (target, want) in [
+        (
+            json!({ "node": 7, "path": "translation" }),
+            "targets node 7, of 1 nodes",
+        ),
+        (
+            json!({ "node": 0, "path": "colour" }),
+            "targets a property glTF does not define",
+        ),
+    ] {
+        let path = animated_quad(dir.path(), "translation", &[0.0], &[0.0; 3], "LINEAR");
+        let bytes = std::fs::read(&path).unwrap();
+        let len = u32::from_le_bytes(bytes[12..16].try_into().unwrap()) as usize;
+        let mut doc: Value = serde_json::from_slice(&bytes[20..20 + len]).unwrap();
+        doc["animations"][0]["channels"][0]["target"] = target;
+        let mut json = serde_json::to_vec(&doc).unwrap();
+        while !json.len().is_multiple_of(4) {
+            json.push(b' ');
+        }
+        let bin = &bytes[20 + len..];
+        let mut out = b"glTF".to_vec();
+        out.extend(2u32.to_le_bytes());
+        out.extend(((20 + json.len() + bin.len()) as u32).to_le_bytes());
+        out.extend((json.len() as u32).to_le_bytes());
+        out.extend(b"JSON");
+        out.extend(&json);
+        out.extend(bin);
+        std::fs::write(&path, out).unwrap();
+        let e = at(&path, None, 0.0).unwrap_err();
+        assert!(e.contains(&format!("animation 0 channel 0: {want}")), "{e}");
+    }
 }
 
 fn push(g: &mut Gltf, v: Value) -> usize {
