@@ -319,7 +319,7 @@ pub(crate) fn primitive_material(
 
 /// Takes `slot`'s map out of `material`, and with the emissive map its emission: glTF's factor
 /// scales the texture, and alone it would light the whole surface.
-pub(crate) fn leave_out(material: &mut Material, slot: MapSlot) -> bool {
+fn leave_out(material: &mut Material, slot: MapSlot) -> bool {
     let had = material.remove_map(slot);
     if slot == MapSlot::Emissive && had {
         material.emissive = Vec3::ZERO;

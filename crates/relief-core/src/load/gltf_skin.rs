@@ -1,7 +1,7 @@
-//! glTF skins, posed as the file's nodes stand: each vertex moves by its joints' matrices
-//! (the joint node's world matrix times its inverse bind matrix), blended by its weights, once
-//! at load. relief plays no animation, so the pose the nodes hold is the one drawn; a skinned
-//! mesh then lies in world space, and glTF has its own node's transform ignored.
+//! glTF skins, posed as the file's nodes stand (or as an animation sampled at one moment sets
+//! them, [`super::gltf_animation`]): each vertex moves by its joints' matrices (the joint
+//! node's world matrix times its inverse bind matrix), blended by its weights, once at load. A
+//! skinned mesh then lies in world space, and glTF has its own node's transform ignored.
 
 use glam::{Mat3, Mat4, Vec4};
 use gltf::Semantic;
