@@ -360,3 +360,30 @@ pub fn base64(bytes: &[u8]) -> String {
     }
     s
 }
+
+/// A GLB's JSON chunk.
+pub fn glb_json(bytes: &[u8]) -> Value {
+    let len = u32::from_le_bytes(bytes[12..16].try_into().unwrap()) as usize;
+    serde_json::from_slice(&bytes[20..20 + len]).unwrap()
+}
+
+/// Rewrites the GLB at `path` with `edit` applied to its JSON chunk, keeping its binary chunk.
+pub fn edit_glb_json(path: &Path, edit: impl FnOnce(&mut Value)) {
+    let bytes = std::fs::read(path).unwrap();
+    let len = u32::from_le_bytes(bytes[12..16].try_into().unwrap()) as usize;
+    let mut doc = glb_json(&bytes);
+    edit(&mut doc);
+    let mut json = serde_json::to_vec(&doc).unwrap();
+    while !json.len().is_multiple_of(4) {
+        json.push(b' ');
+    }
+    let bin = &bytes[20 + len..];
+    let mut out = b"glTF".to_vec();
+    out.extend(2u32.to_le_bytes());
+    out.extend(((20 + json.len() + bin.len()) as u32).to_le_bytes());
+    out.extend((json.len() as u32).to_le_bytes());
+    out.extend(b"JSON");
+    out.extend(&json);
+    out.extend(bin);
+    std::fs::write(path, out).unwrap();
+}

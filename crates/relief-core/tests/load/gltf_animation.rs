@@ -7,7 +7,7 @@ use glam::{Quat, Vec3};
 use relief_core::load::{AnimationTime, LoadOptions, LoadedScene, load_model};
 use serde_json::{Value, json};
 
-use crate::builders::{Gltf, Prim};
+use crate::builders::{Gltf, Prim, edit_glb_json};
 use crate::tempdir;
 
 /// A quad on node 0, animated by one channel on `path` with `times`, `values` (flat) and
@@ -229,23 +229,9 @@ fn bad_channels_are_errors_naming_the_channel() {
         ),
     ] {
         let path = animated_quad(dir.path(), "translation", &[0.0], &[0.0; 3], "LINEAR");
-        let bytes = std::fs::read(&path).unwrap();
-        let len = u32::from_le_bytes(bytes[12..16].try_into().unwrap()) as usize;
-        let mut doc: Value = serde_json::from_slice(&bytes[20..20 + len]).unwrap();
-        doc["animations"][0]["channels"][0]["target"] = target;
-        let mut json = serde_json::to_vec(&doc).unwrap();
-        while !json.len().is_multiple_of(4) {
-            json.push(b' ');
-        }
-        let bin = &bytes[20 + len..];
-        let mut out = b"glTF".to_vec();
-        out.extend(2u32.to_le_bytes());
-        out.extend(((20 + json.len() + bin.len()) as u32).to_le_bytes());
-        out.extend((json.len() as u32).to_le_bytes());
-        out.extend(b"JSON");
-        out.extend(&json);
-        out.extend(bin);
-        std::fs::write(&path, out).unwrap();
+        edit_glb_json(&path, |doc| {
+            doc["animations"][0]["channels"][0]["target"] = target
+        });
         let e = at(&path, None, 0.0).unwrap_err();
         assert!(e.contains(&format!("animation 0 channel 0: {want}")), "{e}");
     }

@@ -4,9 +4,9 @@
 
 use relief_core::load::{LoadOptions, glb_with_tangents, load_model};
 use relief_core::tangents::{TangentMethod, TangentPolicy, compare_tangents, report_for};
-use serde_json::{Value, json};
+use serde_json::json;
 
-use crate::builders::{Gltf, Prim, png};
+use crate::builders::{Gltf, Prim, glb_json, png};
 use crate::tempdir;
 
 fn as_supplied() -> LoadOptions {
@@ -49,12 +49,6 @@ fn stripped_tangents_regenerate_within_a_degree_with_every_handedness_kept() {
             .windows(2)
             .all(|w| w[0].max_deg >= w[1].max_deg)
     );
-}
-
-/// The GLB's JSON chunk.
-fn glb_json(bytes: &[u8]) -> Value {
-    let len = u32::from_le_bytes(bytes[12..16].try_into().unwrap()) as usize;
-    serde_json::from_slice(&bytes[20..20 + len]).unwrap()
 }
 
 #[test]

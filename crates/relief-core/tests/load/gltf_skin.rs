@@ -3,7 +3,7 @@
 use glam::{Mat4, Quat, Vec3};
 use serde_json::{Value, json};
 
-use crate::builders::{Gltf, Prim};
+use crate::builders::{Gltf, Prim, edit_glb_json};
 use crate::{load, load_err, tempdir};
 
 /// A u16 `VEC4` accessor (joint indices).
@@ -227,15 +227,12 @@ fn bad_skins_are_errors_naming_the_skin_or_vertex() {
     ];
     // Joint indices as floats.
     let floats = skinned_quad(d, "float-joints", Vec3::ZERO, id, one, None, [0, 1]);
-    let mut doc: Value = {
-        let bytes = std::fs::read(&floats).unwrap();
-        let len = u32::from_le_bytes(bytes[12..16].try_into().unwrap()) as usize;
-        serde_json::from_slice(&bytes[20..20 + len]).unwrap()
-    };
-    let joints_accessor = doc["meshes"][0]["primitives"][0]["attributes"]["JOINTS_0"].clone();
-    doc["accessors"][joints_accessor.as_u64().unwrap() as usize]["componentType"] = json!(5126);
+    edit_glb_json(&floats, |doc| {
+        let joints = doc["meshes"][0]["primitives"][0]["attributes"]["JOINTS_0"].clone();
+        doc["accessors"][joints.as_u64().unwrap() as usize]["componentType"] = json!(5126);
+    });
     let cases = cases.into_iter().chain([(
-        rewrite_glb_json(&floats, &doc),
+        floats,
         "JOINTS_0 (accessor 5) must be unsigned bytes or shorts",
     )]);
     for (path, want) in cases {
@@ -327,26 +324,4 @@ fn a_skinned_mesh_without_normals_gets_them_from_its_pose() {
         .filter(|n| n.abs_diff_eq(Vec3::X, 1e-5))
         .count();
     assert_eq!(faces_x, 4, "{:?}", m.normals);
-}
-
-/// `glb` with its JSON chunk replaced by `doc` (the binary chunk kept), written beside it.
-fn rewrite_glb_json(glb: &std::path::Path, doc: &Value) -> std::path::PathBuf {
-    let bytes = std::fs::read(glb).unwrap();
-    let len = u32::from_le_bytes(bytes[12..16].try_into().unwrap()) as usize;
-    let bin = &bytes[20 + len..];
-    let mut json = serde_json::to_vec(doc).unwrap();
-    while !json.len().is_multiple_of(4) {
-        json.push(b' ');
-    }
-    let mut out = Vec::new();
-    out.extend(b"glTF");
-    out.extend(2u32.to_le_bytes());
-    out.extend(((12 + 8 + json.len() + bin.len()) as u32).to_le_bytes());
-    out.extend((json.len() as u32).to_le_bytes());
-    out.extend(b"JSON");
-    out.extend(&json);
-    out.extend(bin);
-    let path = glb.with_file_name("rewritten.glb");
-    std::fs::write(&path, out).unwrap();
-    path
 }
