@@ -42,7 +42,8 @@ impl Gltf {
         }
     }
 
-    fn push(&mut self, key: &str, v: Value) -> usize {
+    /// Appends `v` to the root's `key` array (creating nothing: the array must exist).
+    pub fn push(&mut self, key: &str, v: Value) -> usize {
         let arr = self.json[key].as_array_mut().expect("array");
         arr.push(v);
         arr.len() - 1

@@ -5,7 +5,7 @@ use std::path::{Path, PathBuf};
 
 use glam::{Quat, Vec3};
 use relief_core::load::{AnimationTime, LoadOptions, LoadedScene, load_model};
-use serde_json::{Value, json};
+use serde_json::json;
 
 use crate::builders::{Gltf, Prim, edit_glb_json};
 use crate::tempdir;
@@ -163,8 +163,8 @@ fn a_skin_follows_its_animated_joint() {
         .flat_map(|j| j.to_le_bytes())
         .collect();
     let view = g.view(&joints_bytes);
-    let joints = push(
-        &mut g,
+    let joints = g.push(
+        "accessors",
         json!({ "bufferView": view, "componentType": 5123, "count": 4, "type": "VEC4" }),
     );
     let weights = g.floats(&[1.0, 0.0, 0.0, 0.0].repeat(4), "VEC4");
@@ -235,10 +235,4 @@ fn bad_channels_are_errors_naming_the_channel() {
         let e = at(&path, None, 0.0).unwrap_err();
         assert!(e.contains(&format!("animation 0 channel 0: {want}")), "{e}");
     }
-}
-
-fn push(g: &mut Gltf, v: Value) -> usize {
-    let list = g.json["accessors"].as_array_mut().expect("array");
-    list.push(v);
-    list.len() - 1
 }

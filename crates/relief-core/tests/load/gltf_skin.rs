@@ -1,7 +1,7 @@
 //! glTF skins: posed as the nodes stand, into world space, at load.
 
 use glam::{Mat4, Quat, Vec3};
-use serde_json::{Value, json};
+use serde_json::json;
 
 use crate::builders::{Gltf, Prim, edit_glb_json};
 use crate::{load, load_err, tempdir};
@@ -14,8 +14,7 @@ fn joints(g: &mut Gltf, data: &[[u16; 4]]) -> usize {
         .flat_map(|j| j.to_le_bytes())
         .collect();
     let view = g.view(&bytes);
-    push(
-        g,
+    g.push(
         "accessors",
         json!({ "bufferView": view, "componentType": 5123, "count": data.len(), "type": "VEC4" }),
     )
@@ -28,17 +27,10 @@ fn matrices(g: &mut Gltf, data: &[Mat4]) -> usize {
         .flat_map(f32::to_le_bytes)
         .collect();
     let view = g.view(&bytes);
-    push(
-        g,
+    g.push(
         "accessors",
         json!({ "bufferView": view, "componentType": 5126, "count": data.len(), "type": "MAT4" }),
     )
-}
-
-fn push(g: &mut Gltf, key: &str, v: Value) -> usize {
-    let list = g.json[key].as_array_mut().expect("array");
-    list.push(v);
-    list.len() - 1
 }
 
 /// Two joints: node A at the origin, its child B at `b` turned by `turn`. The quad's corners
