@@ -268,6 +268,11 @@ impl MapArgs {
 impl SceneArgs {
     /// The scene file, model, texture-set preview or preset, with every given override applied.
     pub fn scene(&self) -> Result<relief_core::Scene> {
+        if (self.time.is_some() || self.animation.is_some())
+            && (self.file().is_none() || self.maps.any())
+        {
+            bail!("--time and --animation pose glTF models: give a model or a scene file");
+        }
         let mut scene = match self.file() {
             _ if self.maps.any() => self.maps.scene()?,
             Some(path) => {
@@ -283,9 +288,6 @@ impl SceneArgs {
                     ..Default::default()
                 };
                 relief_core::load::open(path, &opts)?
-            }
-            None if self.time.is_some() || self.animation.is_some() => {
-                bail!("--time and --animation pose glTF models: give a model or a scene file")
             }
             None => preset(&self.preset)?,
         };
