@@ -316,7 +316,15 @@ pub(crate) fn load_model_in(
 ) -> Result<LoadedScene, LoadError> {
     let mut scene = match extension(path).as_deref() {
         Some("gltf") | Some("glb") => self::gltf::load(path, root, opts),
-        Some("obj") => obj::load(path, root, opts),
+        Some("obj") => obj::load(path, root, opts).map(|mut scene| {
+            if opts.animation.is_some() {
+                scene.warnings.push(format!(
+                    "{}: OBJ has no animations; shown as it is",
+                    path.display()
+                ));
+            }
+            scene
+        }),
         Some("toml") => Err(LoadError::UnknownFormat {
             path: path.display().to_string(),
             expected: ".gltf, .glb or .obj: a scene file cannot be a model",

@@ -236,3 +236,24 @@ fn bad_channels_are_errors_naming_the_channel() {
         assert!(e.contains(&format!("animation 0 channel 0: {want}")), "{e}");
     }
 }
+
+#[test]
+fn a_model_without_animations_is_shown_as_it_is_with_a_warning() {
+    let dir = tempdir();
+    let mut g = Gltf::new();
+    let p = Prim::quad().write(&mut g);
+    let mesh = g.mesh(vec![p]);
+    g.node(json!({ "mesh": mesh }), true);
+    let gltf = g.write_glb(dir.path(), "still");
+    let obj = dir.path().join("still.obj");
+    std::fs::write(&obj, "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n").unwrap();
+    for (path, want) in [
+        (gltf, "no animations; shown in the nodes' own pose"),
+        (obj, "OBJ has no animations; shown as it is"),
+    ] {
+        let scene = at(&path, None, 1.0).unwrap();
+        let all = scene.warnings.join("\n");
+        assert!(all.contains(want), "{all}");
+        assert_eq!(translation(&scene), Vec3::ZERO);
+    }
+}
