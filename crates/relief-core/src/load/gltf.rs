@@ -251,29 +251,14 @@ fn mesh_element(mesh: &gltf::Mesh, primitive: usize) -> String {
 fn node_objects(
     ctx: &mut Ctx,
     node: &gltf::Node,
-    (mesh, skin): (&gltf::Mesh, Option<&(usize, Vec<Mat4>)>),
+    (mesh, node_skin): (&gltf::Mesh, Option<&(usize, Vec<Mat4>)>),
     world: Mat4,
     out: &mut LoadedScene,
 ) -> Result<(), LoadError> {
     let det = world.determinant();
-    if skin.is_none() && !crate::scene::placeable(&world) {
-        // Exporters hide nodes with a zero scale; a singular matrix has no normal matrix.
-        ctx.warnings.push(format!(
-            "{}: node {}: zero scale, not drawn",
-            ctx.file,
-            node.index()
-        ));
-        return Ok(());
-    }
-    // A posed skin lies in world space, and glTF ignores its node's own transform.
-    let mirrored = skin.is_none() && det < 0.0;
-    let transform = if skin.is_some() {
-        Mat4::IDENTITY
-    } else if mirrored {
-        world * Mat4::from_scale(Vec3::new(-1.0, 1.0, 1.0))
-    } else {
-        world
-    };
+    // Exporters hide nodes with a zero scale; a singular matrix has no normal matrix.
+    let placeable = crate::scene::placeable(&world);
+    let mut hidden_said = false;
     let base_name = node
         .name()
         .or(mesh.name())
@@ -293,6 +278,38 @@ fn node_objects(
             ));
             continue;
         }
+        // A primitive without joints is drawn rigidly where its node stands, even on a
+        // skinned node: posing it would bake that node's matrix into a mesh other nodes share.
+        let has_joints = prim.get(&gltf::Semantic::Joints(0)).is_some()
+            && prim.get(&gltf::Semantic::Weights(0)).is_some();
+        let skin = node_skin.filter(|_| has_joints);
+        if let (Some((index, _)), None) = (node_skin, skin) {
+            ctx.warnings.push(format!(
+                "{}: {element}: its node has skin {index}, but it has no JOINTS_0/WEIGHTS_0; \
+                 drawn where its node stands",
+                ctx.file
+            ));
+        }
+        if skin.is_none() && !placeable {
+            if !hidden_said {
+                ctx.warnings.push(format!(
+                    "{}: node {}: zero scale, not drawn",
+                    ctx.file,
+                    node.index()
+                ));
+                hidden_said = true;
+            }
+            continue;
+        }
+        // A posed skin lies in world space, and glTF ignores its node's own transform.
+        let mirrored = skin.is_none() && det < 0.0;
+        let transform = if skin.is_some() {
+            Mat4::IDENTITY
+        } else if mirrored {
+            world * Mat4::from_scale(Vec3::new(-1.0, 1.0, 1.0))
+        } else {
+            world
+        };
         let gm = material_for(ctx, &prim)?;
         let material = primitive_material(ctx, &prim, &gm, &element);
         let shape = weights.iter().map(|w| w.to_bits()).collect();
@@ -307,7 +324,7 @@ fn node_objects(
             Some(m) => m.clone(),
             None => {
                 let how = (gm.uv_set, mirrored, weights.as_slice());
-                let pose = skin.map(|(index, joints)| (*index, joints.as_slice(), world));
+                let pose = skin.map(|(_, joints)| (joints.as_slice(), world));
                 let m = Arc::new(build_mesh(ctx, &prim, how, pose, &element)?);
                 ctx.meshes.insert(key, m.clone());
                 m
@@ -344,7 +361,7 @@ fn build_mesh(
     ctx: &mut Ctx,
     prim: &gltf::Primitive,
     (uv_set, mirrored, weights): (u32, bool, &[f32]),
-    pose: Option<(usize, &[Mat4], Mat4)>,
+    pose: Option<(&[Mat4], Mat4)>,
     element: &str,
 ) -> Result<Mesh, LoadError> {
     let buffers = &ctx.buffers;
@@ -448,11 +465,8 @@ fn build_mesh(
     mesh.validate().map_err(mesh_err)?;
     // Posed before normals are generated: generation splits vertices, and the joints and
     // weights name the file's vertices.
-    let mut unposed = None;
-    if let Some((index, joints, world)) = pose
-        && !gltf_skin::pose(ctx, prim, &mut mesh, joints, world, element)?
-    {
-        unposed = Some(index);
+    if let Some((joints, world)) = pose {
+        gltf_skin::pose(ctx, prim, &mut mesh, joints, world, element)?;
     }
     if generate {
         generate_normals(&mut mesh, ctx.opts.crease_angle_deg);
@@ -464,13 +478,6 @@ fn build_mesh(
     if odd_w {
         ctx.warnings.push(format!(
             "{}: {element}: tangent w not ±1; its sign is used",
-            ctx.file
-        ));
-    }
-    if let Some(index) = unposed {
-        ctx.warnings.push(format!(
-            "{}: {element}: its node has skin {index}, but it has no JOINTS_0/WEIGHTS_0; \
-             drawn where its node stands",
             ctx.file
         ));
     }

@@ -64,8 +64,7 @@ pub(crate) fn joint_matrices(
 /// Moves `mesh` (in its node's mesh space) by `prim`'s `JOINTS_n`/`WEIGHTS_n` and `joints`
 /// into world space: positions by the blended matrix, normals by its inverse transpose,
 /// tangents by the matrix itself. A vertex whose weights are all zero takes `fallback` (its
-/// node's world matrix, as if unskinned), and so does every vertex where the primitive has no
-/// `JOINTS_0`/`WEIGHTS_0` pair: then it returns false.
+/// node's world matrix, as if unskinned).
 pub(crate) fn pose(
     ctx: &Ctx,
     prim: &gltf::Primitive,
@@ -73,7 +72,7 @@ pub(crate) fn pose(
     joints: &[Mat4],
     fallback: Mat4,
     element: &str,
-) -> Result<bool, LoadError> {
+) -> Result<(), LoadError> {
     let n = mesh.positions.len();
     // Every JOINTS_n/WEIGHTS_n pair, read whole: a vertex blends all of its sets at once.
     let mut sets = Vec::new();
@@ -165,7 +164,7 @@ pub(crate) fn pose(
             t.swap(1, 2);
         }
     }
-    Ok(!sets.is_empty())
+    Ok(())
 }
 
 /// "1 joint", "2 joints".
