@@ -15,6 +15,10 @@ use relief_core::shading::shadow_filter::{
 use relief_core::shading::specular_aa::LENGTH_ALLOWANCE;
 use relief_core::{DebugView, LightKind, LightingModel, MAX_LIGHTS, ShadowFilter, TbnStrategy};
 
+// The blocker search reads the first PCSS_SEARCH_TAPS of POISSON_DISK, and the shader is
+// compiled without bounds checks (`pipeline::mesh_shader`).
+const _: () = assert!(PCSS_SEARCH_TAPS as usize <= POISSON_DISK.len());
+
 /// What the fragment shader applies so the stored pixel is right for the target's format.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
 #[repr(u32)]

@@ -102,6 +102,32 @@ fn draw_entries() -> Vec<wgpu::BindGroupLayoutEntry> {
     entries
 }
 
+/// The mesh shaders' module, compiled without wgpu's bounds checks and loop bounding. Both
+/// are for code wgpu cannot trust; on Vulkan they wrap every array index in a clamp and every
+/// loop in a second counter, which made lavapipe's LLVM compile of the parallax pipeline 40%
+/// longer and its fragment code slower. What they guard is held by the shaders themselves:
+/// every loop ends on a counted step limit (`tests/shader_loops.rs`), and every array index is
+/// a loop counter under the array's length (a `codes` constant) or a shadow layer that the
+/// Rust side writes into the same array first (`shadow.rs`). GL is compiled without them
+/// anyway (wgpu adds neither there).
+fn mesh_shader(device: &wgpu::Device) -> wgpu::ShaderModule {
+    let desc = wgpu::ShaderModuleDescriptor {
+        label: Some("mesh.wgsl"),
+        source: wgpu::ShaderSource::Wgsl(crate::shaders::mesh_source().into()),
+    };
+    let checks = wgpu::ShaderRuntimeChecks {
+        bounds_checks: false,
+        force_loop_bounding: false,
+        ..wgpu::ShaderRuntimeChecks::checked()
+    };
+    // SAFETY: the WGSL is the crate's own, with the invariants above; a module that broke
+    // them could read outside a binding or hang the device, which wgpu's checks exist to stop.
+    #[allow(unsafe_code)]
+    unsafe {
+        device.create_shader_module_trusted(desc, checks)
+    }
+}
+
 impl Pipelines {
     pub fn new(device: &wgpu::Device) -> Self {
         let frame_layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
@@ -123,10 +149,7 @@ impl Pipelines {
             ],
             immediate_size: 0,
         });
-        let shader = device.create_shader_module(wgpu::ShaderModuleDescriptor {
-            label: Some("mesh.wgsl"),
-            source: wgpu::ShaderSource::Wgsl(crate::shaders::mesh_source().into()),
-        });
+        let shader = mesh_shader(device);
         let shadow_pass =
             shadow_pass_pipeline(device, &shadow_pass_layout, &draw_layout, &shader, None);
         Self {

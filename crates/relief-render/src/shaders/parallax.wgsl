@@ -384,6 +384,9 @@ fn parallax_shadow(uv: vec2<f32>, depth: f32, l: vec3<f32>, g: UvGrad) -> f32 {
     var cur_uv = uv + delta;
     var r = steps - 1.0;
     var worst = 0.0;
+    // The count bounds the loop whatever r holds: a NaN light or depth would make the tests
+    // on r never end it, and the shaders are compiled without wgpu's own loop bounding.
+    var taken = 0u;
     // Tested at the bottom (see the top of this file). A ray that starts at or above the
     // surface (one step, r = 0) still reads one depth, as it would with the test at the top,
     // and its weight 0 keeps nothing of it.
@@ -394,10 +397,11 @@ fn parallax_shadow(uv: vec2<f32>, depth: f32, l: vec3<f32>, g: UvGrad) -> f32 {
         worst = max(worst, (r * layer_depth - d) * r * weight);
         cur_uv += delta;
         r -= 1.0;
+        taken += 1u;
         // A step darkens by at most its layer's depth times its weight, r² · most, and both
         // fall along the ray: once that is no more than the worst so far, or the worst is
         // total, the answer is final. r = 0 gives 0 and ends the ray at the top.
-        if min(r * r * most, 1.0) <= worst || r < 0.0 {
+        if min(r * r * most, 1.0) <= worst || r < 0.0 || taken >= MAX_PARALLAX_STEPS {
             break;
         }
     }
