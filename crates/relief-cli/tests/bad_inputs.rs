@@ -250,6 +250,11 @@ fn model_cases() -> Vec<Case> {
             "nan.toml: object 0: translate must be finite",
         ),
         case(
+            "scene-time-on-primitive",
+            &r("posed-cube.toml"),
+            "posed-cube.toml: object 0: time applies to models, not to a primitive",
+        ),
+        case(
             "scene-missing-texture",
             &r("missing-texture.toml"),
             "missing-texture.toml: missing texture gone.png",

@@ -129,6 +129,10 @@ impl Fixtures {
             "[[objects]]\nprimitive = \"cube\"\ntranslate = [nan, 0.0, 0.0]\n",
         );
         self.write(
+            "posed-cube.toml",
+            "[[objects]]\nprimitive = \"cube\"\ntime = 1.5\n",
+        );
+        self.write(
             "missing-texture.toml",
             "[[objects]]\nprimitive = \"quad\"\nmaterial = { albedo_map = \"gone.png\" }\n",
         );

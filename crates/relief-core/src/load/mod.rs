@@ -42,6 +42,7 @@ mod scene_ctx;
 mod scene_file;
 mod scene_material;
 mod scene_object_material;
+mod scene_pose;
 mod scene_schema;
 
 use std::path::Path;

@@ -16,6 +16,7 @@ use super::paths::AssetRoot;
 use super::scene_ctx::{Ctx, finite, positive};
 use super::scene_material::material;
 use super::scene_object_material::{override_model_materials, position, primitive_material};
+use super::scene_pose::{model_options, no_pose};
 use super::scene_schema::*;
 use super::{LoadError, LoadOptions, framing_camera, load_model_in, read_file, unmirror};
 use crate::camera::{Camera, Projection};
@@ -368,6 +369,7 @@ fn object(
         (Some(_), Some(_)) => Err(ctx.invalid(&el, "give primitive or model, not both")),
         (None, None) => Err(ctx.invalid(&el, "needs a primitive or a model")),
         (Some(p), None) => {
+            no_pose(ctx, &el, o)?;
             let mesh = primitive(ctx, &el, p, o)?;
             let material = primitive_material(ctx, &el, o.material.as_ref(), materials)?;
             let name = o
@@ -385,7 +387,7 @@ fn object(
                 return Err(ctx.invalid(&el, format!("{p} applies to primitives, not to a model")));
             }
             let path = ctx.root.resolve(ctx.path, model, "model")?;
-            let mut loaded = load_model_in(&path, &ctx.root, ctx.opts)?;
+            let mut loaded = load_model_in(&path, &ctx.root, &model_options(ctx, &el, o)?)?;
             override_model_materials(ctx, &el, model, o.material.as_ref(), materials, &mut loaded)?;
             let stem = crate::text::quoted(o.name.as_deref().unwrap_or(model));
             for mut obj in loaded.objects {

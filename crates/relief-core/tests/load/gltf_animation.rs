@@ -4,7 +4,7 @@ use std::f32::consts::FRAC_PI_2;
 use std::path::{Path, PathBuf};
 
 use glam::{Quat, Vec3};
-use relief_core::load::{AnimationTime, LoadOptions, LoadedScene, load_model};
+use relief_core::load::{AnimationTime, LoadOptions, LoadedScene, load_model, load_scene_file};
 use serde_json::json;
 
 use crate::builders::{Gltf, Prim, edit_glb_json};
@@ -255,5 +255,82 @@ fn a_model_without_animations_is_shown_as_it_is_with_a_warning() {
         let all = scene.warnings.join("\n");
         assert!(all.contains(want), "{all}");
         assert_eq!(translation(&scene), Vec3::ZERO);
+    }
+}
+
+#[test]
+fn scene_objects_pose_their_models_each_at_their_own_moment() {
+    let dir = tempdir();
+    let keys = [0.0, 2.0];
+    let model = animated_quad(
+        dir.path(),
+        "translation",
+        &keys,
+        &[0.0, 0.0, 0.0, 4.0, 0.0, 0.0],
+        "LINEAR",
+    );
+    let model = model.file_name().unwrap().to_str().unwrap();
+    let objects = [
+        "time = 1.0",
+        "animation = \"move\"\ntime = 2.0",
+        "",
+        // The second animation, "", holds the node at the origin.
+        "animation = 1\ntime = 2.0",
+        // An animation alone is at 0 s.
+        "animation = 0",
+    ];
+    let text: String = objects
+        .iter()
+        .map(|keys| format!("[[objects]]\nmodel = \"{model}\"\n{keys}\n"))
+        .collect();
+    let scene_path = dir.path().join("poses.toml");
+    std::fs::write(&scene_path, text).unwrap();
+    let xs = |opts: &LoadOptions| -> Vec<f32> {
+        let scene = load_scene_file(&scene_path, opts).unwrap_or_else(|e| panic!("{e}"));
+        scene.objects.iter().map(|o| o.transform.w_axis.x).collect()
+    };
+    assert_eq!(xs(&LoadOptions::default()), [2.0, 4.0, 0.0, 0.0, 0.0]);
+    // The command line's moment wins over every object's own.
+    let cli = LoadOptions {
+        animation: Some(AnimationTime {
+            animation: None,
+            seconds: 0.5,
+        }),
+        ..LoadOptions::default()
+    };
+    assert_eq!(xs(&cli), [1.0; 5]);
+
+    for (keys, want) in [
+        (
+            "primitive = \"cube\"\ntime = 1.0",
+            "object 0: time applies to models, not to a primitive",
+        ),
+        (
+            "primitive = \"cube\"\nanimation = \"move\"",
+            "object 0: animation applies to models, not to a primitive",
+        ),
+        (
+            &format!("model = \"{model}\"\nanimation = 1.5"),
+            "animation must be an animation's name or its index (0 or more), not 1.5",
+        ),
+        (
+            &format!("model = \"{model}\"\nanimation = -1"),
+            "animation must be an animation's name or its index (0 or more), not -1",
+        ),
+        (
+            &format!("model = \"{model}\"\ntime = nan"),
+            "object 0: time must be finite",
+        ),
+        (
+            &format!("model = \"{model}\"\nanimation = \"walk\""),
+            "none is named or numbered walk",
+        ),
+    ] {
+        std::fs::write(&scene_path, format!("[[objects]]\n{keys}\n")).unwrap();
+        let e = load_scene_file(&scene_path, &LoadOptions::default())
+            .expect_err("must not load")
+            .to_string();
+        assert!(e.contains(want), "{keys}: {e}");
+        assert_eq!(e.lines().count(), 1, "{e}");
     }
 }
