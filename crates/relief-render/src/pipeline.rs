@@ -103,9 +103,10 @@ fn draw_entries() -> Vec<wgpu::BindGroupLayoutEntry> {
 }
 
 /// The mesh shaders' module, compiled without wgpu's bounds checks and loop bounding. Both
-/// are for code wgpu cannot trust; on Vulkan they wrap every array index in a clamp and every
-/// loop in a second counter, which made lavapipe's LLVM compile of the parallax pipeline 40%
-/// longer and its fragment code slower. What they guard is held by the shaders themselves:
+/// are for code wgpu cannot trust; on Vulkan they wrap every dynamic array index in a clamp
+/// and every loop in a second counter, which lavapipe runs at every step of every march (3%
+/// of the fragment code's instructions on the POM presets). What they guard is held by the
+/// shaders themselves:
 /// every loop ends on a counted step limit (`tests/shader_loops.rs`), and every array index is
 /// a loop counter under the array's length (a `codes` constant) or a shadow layer that the
 /// Rust side writes into the same array first (`shadow.rs`). GL is compiled without them
