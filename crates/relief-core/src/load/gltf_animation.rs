@@ -36,12 +36,17 @@ pub(crate) fn sample(ctx: &mut Ctx, at: &AnimationTime) -> Result<Poses, LoadErr
                         None => a.index().to_string(),
                     })
                     .collect();
+                // "there are 0" would read as a count: say what the numbers are.
+                let has = match names.len() {
+                    0 => "no animations".to_owned(),
+                    1 => format!("animation {}", names[0]),
+                    _ => format!("animations {}", names.join(", ")),
+                };
                 ctx.invalid(
                     "animations",
                     format!(
-                        "none is named or numbered {}; there are {}",
+                        "none is named or numbered {}; the file has {has}",
                         crate::text::quoted(key),
-                        names.join(", ")
                     ),
                 )
             })?,

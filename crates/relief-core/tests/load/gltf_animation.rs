@@ -117,7 +117,18 @@ fn animations_are_picked_by_name_or_index() {
     assert_eq!(translation(&at(&path, Some("1"), 1.0).unwrap()).x, 0.0);
     let e = at(&path, Some("walk"), 1.0).unwrap_err();
     assert!(
-        e.contains("animations: none is named or numbered walk; there are 0 (move), 1"),
+        e.contains(
+            "animations: none is named or numbered walk; the file has animations 0 (move), 1"
+        ),
+        "{e}"
+    );
+    // One animation: its number is not read as a count.
+    edit_glb_json(&path, |doc| {
+        doc["animations"].as_array_mut().unwrap().truncate(1);
+    });
+    let e = at(&path, Some("2"), 1.0).unwrap_err();
+    assert!(
+        e.contains("none is named or numbered 2; the file has animation 0 (move)"),
         "{e}"
     );
     // Without a moment the nodes' own pose, with a warning.
