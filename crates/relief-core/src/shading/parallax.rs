@@ -263,7 +263,11 @@ pub fn parallax_shadow(
     // r² · layer_depth · weight is no more than the worst so far, no later step changes the
     // answer.
     let most = layer_depth * weight;
-    while !(r <= 0.0 || worst >= 1.0 || r * r * most <= worst) {
+    // As the shader's: a count bounds the march whatever r holds (for finite input r ends it
+    // first).
+    let mut taken = 0;
+    while !(r <= 0.0 || worst >= 1.0 || r * r * most <= worst || taken >= MAX_PARALLAX_STEPS) {
+        taken += 1;
         // Nothing stands above the top: a float map's height over 1 shadows as the top does.
         let d = depth_at(cur_uv).max(0.0);
         let cur_layer = r * layer_depth;
