@@ -260,6 +260,11 @@ translate = [1.0, 0.0, 0.0]
 model = "quad.glb"
 scale = [1.0, 2.0, 1.0]
 rotate_deg = [0, 45, 0]
+
+[[objects]]
+model = "quad.glb"
+animation = 0
+time = 0.5
 "#;
     let procedural = r#"
 [materials.p]
