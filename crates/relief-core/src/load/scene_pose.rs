@@ -20,9 +20,11 @@ pub(crate) fn no_pose(ctx: &Ctx, el: &str, o: &ObjectSpec) -> Result<(), LoadErr
 /// it gives them (an animation without a time is at 0 s, as `--animation` alone is).
 pub(crate) fn model_options(ctx: &Ctx, el: &str, o: &ObjectSpec) -> Result<LoadOptions, LoadError> {
     let mut opts = ctx.opts.clone();
-    if opts.animation.is_some() || (o.animation.is_none() && o.time.is_none()) {
+    if o.animation.is_none() && o.time.is_none() {
         return Ok(opts);
     }
+    // The keys' form is checked even where the command line's moment wins over them, so a
+    // malformed key is never passed over (a name is looked up only where it is used).
     let [seconds] = finite(ctx, el, "time", [o.time.unwrap_or(0.0)])?;
     let animation = match o.animation.as_ref().map(|v| v.get_ref()) {
         None => None,
@@ -35,6 +37,8 @@ pub(crate) fn model_options(ctx: &Ctx, el: &str, o: &ObjectSpec) -> Result<LoadO
             ));
         }
     };
-    opts.animation = Some(AnimationTime { animation, seconds });
+    if opts.animation.is_none() {
+        opts.animation = Some(AnimationTime { animation, seconds });
+    }
     Ok(opts)
 }

@@ -338,10 +338,16 @@ fn scene_objects_pose_their_models_each_at_their_own_moment() {
         ),
     ] {
         std::fs::write(&scene_path, format!("[[objects]]\n{keys}\n")).unwrap();
-        let e = load_scene_file(&scene_path, &LoadOptions::default())
-            .expect_err("must not load")
-            .to_string();
-        assert!(e.contains(want), "{keys}: {e}");
-        assert_eq!(e.lines().count(), 1, "{e}");
+        // A command-line moment does not pass over a bad key either.
+        for opts in [LoadOptions::default(), cli.clone()] {
+            if want.starts_with("none is named") && opts.animation.is_some() {
+                continue;
+            }
+            let e = load_scene_file(&scene_path, &opts)
+                .expect_err("must not load")
+                .to_string();
+            assert!(e.contains(want), "{keys}: {e}");
+            assert_eq!(e.lines().count(), 1, "{e}");
+        }
     }
 }
