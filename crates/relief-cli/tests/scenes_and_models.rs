@@ -2,7 +2,7 @@
 
 mod common;
 
-use common::{ok, relief};
+use common::{ok, relief, stderr};
 
 use std::path::Path;
 
@@ -198,4 +198,27 @@ fn paths_outside_the_scene_folder_need_permission() {
             "a.png",
         ],
     ));
+}
+
+/// A model opened alone gets a light when it has none; a scene file gets none it did not ask
+/// for, and says so, because its picture is then ambient light only.
+#[test]
+fn a_scene_without_lights_says_so() {
+    let dir = tempfile::tempdir().unwrap();
+    let unlit = "[[objects]]\nprimitive = \"quad\"\n";
+    let lit = "[[lights]]\nkind = \"directional\"\ndirection = [0, 0, -1]\n\n[[objects]]\nprimitive = \"quad\"\n";
+    for (text, warned) in [(unlit, true), (lit, false)] {
+        std::fs::write(dir.path().join("s.toml"), text).unwrap();
+        let o = relief(
+            dir.path(),
+            &["render", "s.toml", "--size", "16x16", "-o", "s.png"],
+        );
+        ok(&o);
+        let e = stderr(&o);
+        assert_eq!(
+            e.contains("s.toml: no lights: only ambient and emitted light show"),
+            warned,
+            "{e}"
+        );
+    }
 }

@@ -107,6 +107,10 @@ fn build(ctx: &mut Ctx, spec: SceneFile) -> Result<Scene, LoadError> {
         file: ctx.file.clone(),
         message: e.to_string(),
     })?;
+    if scene.lights.is_empty() {
+        let file = &ctx.file; // a scene, unlike a model opened alone, gets no light of relief's
+        log::warn!("{file}: no lights: only ambient and emitted light show");
+    }
     Ok(scene)
 }
 
