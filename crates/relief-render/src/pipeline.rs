@@ -105,12 +105,11 @@ fn draw_entries() -> Vec<wgpu::BindGroupLayoutEntry> {
 /// The mesh shaders' module, compiled without wgpu's bounds checks and loop bounding. Both
 /// are for code wgpu cannot trust; on Vulkan they wrap every dynamic array index in a clamp
 /// and every loop in a second counter, which lavapipe runs at every step of every march (3%
-/// of the fragment code's instructions on the POM presets). What they guard is held by the
-/// shaders themselves:
-/// every loop ends on a counted step limit (`tests/shader_loops.rs`), and every array index is
-/// a loop counter under the array's length (a `codes` constant) or a shadow layer that the
-/// Rust side writes into the same array first (`shadow.rs`). GL is compiled without them
-/// anyway (wgpu adds neither there).
+/// of the fragment code's instructions with POM and self-shadows, 1% on the default scene).
+/// What they guard is held by the shaders themselves: every loop ends on a counted step
+/// limit (`tests/shader_loops.rs`), and every array index is a loop counter under the
+/// array's length (a `codes` constant) or a shadow layer that the Rust side writes into the
+/// same array first (`shadow.rs`). GL is compiled without them anyway (wgpu adds neither).
 fn mesh_shader(device: &wgpu::Device) -> wgpu::ShaderModule {
     let desc = wgpu::ShaderModuleDescriptor {
         label: Some("mesh.wgsl"),

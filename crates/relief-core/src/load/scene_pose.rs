@@ -26,7 +26,7 @@ pub(crate) fn model_options(ctx: &Ctx, el: &str, o: &ObjectSpec) -> Result<LoadO
     // The keys' form is checked even where the command line's moment wins over them, so a
     // malformed key is never passed over (a name is looked up only where it is used).
     let [seconds] = finite(ctx, el, "time", [o.time.unwrap_or(0.0)])?;
-    let animation = match o.animation.as_ref().map(|v| v.get_ref()) {
+    let animation = match &o.animation {
         None => None,
         Some(toml::Value::String(name)) => Some(name.clone()),
         Some(toml::Value::Integer(i)) if *i >= 0 => Some(i.to_string()),

@@ -295,7 +295,7 @@ pub(crate) struct ObjectSpec {
     pub rotate_deg: Option<[f32; 3]>,
     pub scale: Option<ScaleSpec>,
     /// A glTF model's animation, by name (a string) or index (a number); see `time`.
-    pub animation: Option<toml::Spanned<toml::Value>>,
+    pub animation: Option<toml::Value>,
     /// Seconds into the model's animation to pose it at.
     pub time: Option<f32>,
 }
