@@ -21,7 +21,6 @@ pub use params::{ParamError, PatternParams, Recipe};
 pub use stream::{reserve, stream_bytes, write_pngs, write_pngs_to, write_recipe};
 
 use crate::bake::{BakeOptions, BitDepth, HeightField, Kernel, Wrap, height_to_normal};
-use crate::shading::linear_to_srgb;
 use crate::texture::{ColorSpace, PngLayout, Texels, Texture, TextureError};
 
 /// The patterns relief can generate.
@@ -114,8 +113,7 @@ fn bake_options(recipe: &Recipe) -> BakeOptions {
 /// An albedo texel as stored: sRGB, 8 bits.
 #[inline]
 fn albedo8(albedo: Vec3) -> [u8; 3] {
-    let q = |x: f32| (linear_to_srgb(x) * 255.0).round() as u8;
-    [q(albedo.x), q(albedo.y), q(albedo.z)]
+    [albedo.x, albedo.y, albedo.z].map(crate::color::linear_to_srgb8)
 }
 
 /// Bytes [`generate`] holds at `size`: RGBA8 albedo, RGBA16 height and RGBA8 normal maps,
