@@ -35,7 +35,7 @@ pub fn linear_to_srgb8(c: f32) -> u8 {
 }
 
 /// What [`linear_to_srgb8`] stands for.
-pub fn encode_srgb8(c: f32) -> u8 {
+fn encode_srgb8(c: f32) -> u8 {
     (linear_to_srgb(c) * 255.0).round() as u8
 }
 
